@@ -1,0 +1,278 @@
+//! The floating condition: draft, trim and heel at which buoyancy equals weight and the centre
+//! of buoyancy lies on the vertical through G, from the clipped hull mesh (not small-angle
+//! formulas), with GMt, GMl and the drafts at the perpendiculars.
+//!
+//! Method: for given heel and trim the waterplane offset is found by a safeguarded Newton
+//! iteration on the monotone submerged volume (dV/dd = Awp); heel and trim are then found by
+//! Newton's method on the two horizontal components of the lever B − G, with a finite-difference
+//! Jacobian, a step limit and backtracking.
+//!
+//! Perpendiculars: AP at `APP` (else the aft end of the design waterline), FP at `FPP` (else the
+//! fore end of the design waterline). `draft_mean` is the mean of the drafts at AP and FP; trim
+//! is T_AP − T_FP, positive by the stern.
+
+use nalgebra::{Matrix2, Vector2, Vector3};
+
+use super::clip::{Submerged, Waterplane, submerged};
+use super::offsets::Hydrostatics;
+use crate::error::{Error, Result};
+use crate::hull::HullMesh;
+use crate::ship::Ship;
+use crate::weights::WeightSummary;
+
+/// Convergence tolerance on the lever and draft residuals, m.
+const LEVER_TOL: f64 = 1e-10;
+
+/// The equilibrium of a ship with a given weight, ship frame S, SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FloatingCondition {
+    /// Total mass, kg.
+    pub mass: f64,
+    /// Centre of gravity, m.
+    pub cog: Vector3<f64>,
+    /// Heel φ, rad (rotation about +x; positive lowers starboard).
+    pub heel: f64,
+    /// Trim angle θ, rad (rotation about +y; positive bow down).
+    pub trim_angle: f64,
+    /// The equilibrium waterplane in the ship frame.
+    pub plane: Waterplane,
+    /// What is below it (volume, centre of buoyancy, waterplane moments).
+    pub submerged: Submerged,
+    /// x of the aft perpendicular, m.
+    pub x_ap: f64,
+    /// x of the fore perpendicular, m.
+    pub x_fp: f64,
+    /// Draft at the AP, m.
+    pub draft_ap: f64,
+    /// Draft at the FP, m.
+    pub draft_fp: f64,
+    /// Mean draft (T_AP + T_FP)/2, m.
+    pub draft_mean: f64,
+    /// Trim T_AP − T_FP, m (positive by the stern).
+    pub trim: f64,
+    /// Transverse metacentric radius I_T/∇ of the inclined waterplane, m.
+    pub bmt: f64,
+    /// Longitudinal metacentric radius, m.
+    pub bml: f64,
+    /// Transverse metacentric height (solid), m: BMt + (B − G)·n.
+    pub gmt: f64,
+    /// Longitudinal metacentric height, m.
+    pub gml: f64,
+    /// Even-keel hydrostatics at the mean draft (for LWL, BWL and form coefficients).
+    pub even_keel: Hydrostatics,
+    /// The top of the hull (the deck or the top of the offsets) is partly under water.
+    pub deck_immersed: bool,
+    /// Part of the bottom is out of the water.
+    pub bottom_emerged: bool,
+}
+
+/// Waterplane offset d at which the mesh displaces `target` m³ for the given normal.
+pub fn offset_for_volume(mesh: &HullMesh, normal: Vector3<f64>, target: f64, guess: f64) -> Option<(f64, Submerged)> {
+    let (mut lo, mut hi) = mesh
+        .vertices
+        .iter()
+        .map(|v| normal.dot(v))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| (a.min(s), b.max(s)));
+    let full = submerged(mesh, &Waterplane { normal, offset: hi });
+    if target > full.volume || target <= 0.0 {
+        return None;
+    }
+    let mut d = if guess > lo && guess < hi { guess } else { 0.5 * (lo + hi) };
+    for _ in 0..200 {
+        let s = submerged(mesh, &Waterplane { normal, offset: d });
+        let f = s.volume - target;
+        if f.abs() <= 1e-13 * target {
+            return Some((d, s));
+        }
+        if f > 0.0 {
+            hi = d;
+        } else {
+            lo = d;
+        }
+        let mut next = if s.awp > 0.0 { d - f / s.awp } else { f64::NAN };
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - d).abs() < 1e-14 * (1.0 + d.abs()) {
+            let s = submerged(mesh, &Waterplane { normal, offset: next });
+            return Some((next, s));
+        }
+        d = next;
+    }
+    let s = submerged(mesh, &Waterplane { normal, offset: d });
+    Some((d, s))
+}
+
+/// Lever components ((B − G)·e_t, (B − G)·e_l) and the state at heel/trim, with the offset solved.
+pub(crate) fn levers(
+    mesh: &HullMesh,
+    cog: &Vector3<f64>,
+    target: f64,
+    heel: f64,
+    trim: f64,
+    guess: f64,
+) -> Option<(Vector2<f64>, f64, Submerged)> {
+    let n = Waterplane::from_angles(heel, trim, 0.0).normal;
+    let (d, s) = offset_for_volume(mesh, n, target, guess)?;
+    let (el, et) = Waterplane { normal: n, offset: d }.axes();
+    let bg = s.centroid - cog;
+    Some((Vector2::new(bg.dot(&et), bg.dot(&el)), d, s))
+}
+
+/// Solves heel and trim (or trim only when `free_heel` is false) for equilibrium.
+fn solve_angles(
+    mesh: &HullMesh,
+    cog: &Vector3<f64>,
+    target: f64,
+    mut heel: f64,
+    mut trim: f64,
+    mut d: f64,
+    free_heel: bool,
+) -> Option<(f64, f64, f64, Submerged)> {
+    let eps = 1e-7;
+    let (mut r, mut dd, mut s) = levers(mesh, cog, target, heel, trim, d)?;
+    d = dd;
+    for _ in 0..60 {
+        let rr = if free_heel { r } else { Vector2::new(0.0, r.y) };
+        if rr.amax() < LEVER_TOL {
+            return Some((heel, trim, d, s));
+        }
+        // Finite-difference Jacobian of the levers with respect to (heel, trim).
+        let (rt, _, _) = levers(mesh, cog, target, heel, trim + eps, d)?;
+        let col_t = (rt - r) / eps;
+        let step = if free_heel {
+            let (rh, _, _) = levers(mesh, cog, target, heel + eps, trim, d)?;
+            let col_h = (rh - r) / eps;
+            let jac = Matrix2::from_columns(&[col_h, col_t]);
+            match jac.lu().solve(&(-r)) {
+                Some(x) => x,
+                None => Vector2::new(0.0, -r.y / col_t.y),
+            }
+        } else {
+            Vector2::new(0.0, -r.y / col_t.y)
+        };
+        if !step.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let limit = 0.15;
+        let scale = if step.amax() > limit { limit / step.amax() } else { 1.0 };
+        let mut lambda = scale;
+        let norm0 = rr.norm();
+        let mut accepted = false;
+        for _ in 0..30 {
+            let (h1, t1) = (heel + lambda * step.x, trim + lambda * step.y);
+            if let Some((r1, d1, s1)) = levers(mesh, cog, target, h1, t1, d) {
+                let rr1 = if free_heel { r1 } else { Vector2::new(0.0, r1.y) };
+                if rr1.norm() < norm0 || lambda < 1e-6 {
+                    heel = h1;
+                    trim = t1;
+                    r = r1;
+                    dd = d1;
+                    s = s1;
+                    accepted = true;
+                    break;
+                }
+            }
+            lambda *= 0.5;
+        }
+        if !accepted {
+            return None;
+        }
+        d = dd;
+    }
+    let rr = if free_heel { r } else { Vector2::new(0.0, r.y) };
+    (rr.amax() < 1e-6).then_some((heel, trim, d, s))
+}
+
+/// Perpendiculars (x_AP, x_FP) of a ship, m.
+pub fn perpendiculars(ship: &Ship) -> (f64, f64) {
+    let design = ship.offsets.at_draft(ship.design.draft);
+    (
+        ship.dims.app.unwrap_or(design.x_wl_aft),
+        ship.dims.fpp.unwrap_or(design.x_wl_fwd),
+    )
+}
+
+/// The floating condition of a ship carrying `weights` in water of density `rho` (kg/m³).
+///
+/// Errors: [`Error::Physics`] when the ship is too heavy to float, when GMt ≤ 0 upright, or when
+/// no equilibrium is found.
+pub fn floating_condition(ship: &Ship, weights: &WeightSummary, rho: f64) -> Result<FloatingCondition> {
+    let mesh = &ship.mesh;
+    let target = weights.mass / rho;
+    let cog = weights.cg;
+    let top = ship.grid().z_top();
+    let full = ship.offsets.volume(top);
+    let t0 = ship.offsets.draft_for_volume(target).ok_or_else(|| {
+        Error::Physics(format!(
+            "{}: too heavy to float: a mass of {:.1} t needs {:.3} m³ of displacement, the hull displaces at most {:.3} m³ (immersed to the top of its offsets, {:.3} m)",
+            ship.name,
+            weights.mass / 1000.0,
+            target,
+            full,
+            top
+        ))
+    })?;
+    let h0 = ship.offsets.at_draft(t0);
+    let fail = |what: &str| Error::Physics(format!("{}: no equilibrium found ({what})", ship.name));
+    // Upright first: trim only, heel held at zero, to judge initial stability.
+    let gml0 = h0.kb + h0.bml - cog.z;
+    let trim0 = if gml0 > 0.0 { ((cog.x - h0.lcb) / gml0).atan() } else { 0.0 };
+    let (_, trim_u, d_u, s_u) =
+        solve_angles(mesh, &cog, target, 0.0, trim0, t0, false).ok_or_else(|| fail("upright trim"))?;
+    let plane_u = Waterplane::from_angles(0.0, trim_u, d_u);
+    let gmt_u = s_u.i_t / s_u.volume + (s_u.centroid - cog).dot(&plane_u.normal);
+    if gmt_u <= 0.0 {
+        return Err(Error::Physics(format!(
+            "{}: unstable upright: GMt = {:.4} m ≤ 0 (KG = {:.3} m, KB = {:.3} m, BMt = {:.3} m)",
+            ship.name,
+            gmt_u,
+            cog.z,
+            s_u.centroid.z,
+            s_u.i_t / s_u.volume
+        )));
+    }
+    let (heel, trim, d, s) = if cog.y.abs() > 0.0 {
+        let heel0 = (-cog.y / gmt_u).atan();
+        solve_angles(mesh, &cog, target, heel0, trim_u, d_u, true).ok_or_else(|| fail("heel and trim"))?
+    } else {
+        (0.0, trim_u, d_u, s_u)
+    };
+    let plane = Waterplane::from_angles(heel, trim, d);
+    let (x_ap, x_fp) = perpendiculars(ship);
+    let draft_ap = plane.z_at(x_ap, 0.0);
+    let draft_fp = plane.z_at(x_fp, 0.0);
+    let draft_mean = 0.5 * (draft_ap + draft_fp);
+    let bg_n = (s.centroid - cog).dot(&plane.normal);
+    let bmt = s.i_t / s.volume;
+    let bml = s.i_l / s.volume;
+    let even_keel = ship
+        .offsets
+        .at_draft(draft_mean.clamp(ship.grid().z_bottom() + 1e-9, top));
+    let grid = ship.grid();
+    let (zb, zt) = (grid.z_bottom(), grid.z_top());
+    let below = |v: &Vector3<f64>| plane.normal.dot(v) < plane.offset;
+    let deck_immersed = mesh.vertices.iter().any(|v| v.z >= zt - 1e-9 && v.y.abs() > 0.0 && below(v));
+    let bottom_emerged = mesh.vertices.iter().any(|v| v.z <= zb + 1e-9 && !below(v));
+    Ok(FloatingCondition {
+        deck_immersed,
+        bottom_emerged,
+        mass: weights.mass,
+        cog,
+        heel,
+        trim_angle: trim,
+        plane,
+        submerged: s,
+        x_ap,
+        x_fp,
+        draft_ap,
+        draft_fp,
+        draft_mean,
+        trim: draft_ap - draft_fp,
+        bmt,
+        bml,
+        gmt: bmt + bg_n,
+        gml: bml + bg_n,
+        even_keel,
+    })
+}

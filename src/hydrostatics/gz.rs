@@ -1,0 +1,126 @@
+//! The GZ curve: righting arm against heel at constant displacement with free trim, from the
+//! clipped hull mesh; with the angle of maximum GZ, the angle of vanishing stability and the
+//! areas under the curve (dynamic stability) to 30° and 40°.
+//!
+//! Heel is applied towards the side G lies on (starboard when TCG ≤ 0), the conservative side;
+//! GZ is positive when the buoyancy moment about G rights the ship.
+
+use nalgebra::Vector3;
+
+use super::clip::Waterplane;
+use super::equilibrium::levers;
+use crate::error::{Error, Result};
+use crate::hull::HullMesh;
+
+/// One point of the GZ curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GzPoint {
+    /// Heel angle magnitude, rad.
+    pub heel: f64,
+    /// Righting arm, m.
+    pub gz: f64,
+    /// Equilibrium trim angle at that heel, rad (positive bow down).
+    pub trim: f64,
+}
+
+/// A GZ curve and its stability criteria.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GzCurve {
+    /// Points from 0 to the last angle.
+    pub points: Vec<GzPoint>,
+    /// `+1` heeling to starboard, `-1` to port.
+    pub side: f64,
+    /// Maximum GZ, m.
+    pub gz_max: f64,
+    /// Angle of maximum GZ, rad.
+    pub angle_gz_max: f64,
+    /// Angle of vanishing stability, rad (None if GZ stays positive to the last angle).
+    pub angle_vanishing: Option<f64>,
+    /// Area under the curve from 0 to 30°, m·rad.
+    pub area_30: f64,
+    /// Area under the curve from 0 to 40° (or to the vanishing angle if smaller), m·rad.
+    pub area_40: f64,
+}
+
+/// Computes GZ at `n` + 1 equally spaced heels from 0 to `max_heel` (rad) for a displaced
+/// volume `volume` (m³) and centre of gravity `cog` (ship frame, m).
+pub fn gz_curve(mesh: &HullMesh, cog: &Vector3<f64>, volume: f64, max_heel: f64, n: usize) -> Result<GzCurve> {
+    let side = if cog.y > 0.0 { -1.0 } else { 1.0 };
+    let mut points = Vec::with_capacity(n + 1);
+    let mut trim = 0.0;
+    let mut d = f64::NAN;
+    for k in 0..=n {
+        let heel = max_heel * k as f64 / n as f64;
+        let phi = side * heel;
+        // Newton on trim for the longitudinal lever, the volume solved inside.
+        let eps = 1e-7;
+        let mut ok = false;
+        for _ in 0..50 {
+            let (r, dd, _) = levers(mesh, cog, volume, phi, trim, d)
+                .ok_or_else(|| Error::Physics(format!("GZ: no waterplane at heel {:.1}°", heel.to_degrees())))?;
+            d = dd;
+            if r.y.abs() < 1e-10 {
+                ok = true;
+                break;
+            }
+            let (r2, _, _) = levers(mesh, cog, volume, phi, trim + eps, d)
+                .ok_or_else(|| Error::Physics("GZ: trim derivative failed".into()))?;
+            let slope = (r2.y - r.y) / eps;
+            let mut step = -r.y / slope;
+            if !step.is_finite() {
+                break;
+            }
+            step = step.clamp(-0.1, 0.1);
+            trim += step;
+        }
+        if !ok {
+            return Err(Error::Physics(format!(
+                "GZ: no free-trim equilibrium at heel {:.1}°",
+                heel.to_degrees()
+            )));
+        }
+        let (r, _, _) = levers(mesh, cog, volume, phi, trim, d).expect("solved just above");
+        let _ = Waterplane::from_angles(phi, trim, d);
+        points.push(GzPoint {
+            heel,
+            gz: -side * r.x,
+            trim,
+        });
+    }
+    let (mut gz_max, mut angle_gz_max) = (f64::NEG_INFINITY, 0.0);
+    for p in &points {
+        if p.gz > gz_max {
+            gz_max = p.gz;
+            angle_gz_max = p.heel;
+        }
+    }
+    let mut angle_vanishing = None;
+    for w in points.windows(2) {
+        if w[0].heel >= angle_gz_max && w[0].gz > 0.0 && w[1].gz <= 0.0 {
+            angle_vanishing = Some(w[0].heel + (w[1].heel - w[0].heel) * w[0].gz / (w[0].gz - w[1].gz));
+            break;
+        }
+    }
+    let area_to = |limit: f64| -> f64 {
+        let mut a = 0.0;
+        for w in points.windows(2) {
+            let (h0, h1) = (w[0].heel, w[1].heel.min(limit));
+            if h1 <= h0 {
+                break;
+            }
+            let g1 = w[0].gz + (w[1].gz - w[0].gz) * (h1 - h0) / (w[1].heel - w[0].heel);
+            a += 0.5 * (w[0].gz + g1) * (h1 - h0);
+        }
+        a
+    };
+    let a40_limit = angle_vanishing.map_or(40f64.to_radians(), |v| v.min(40f64.to_radians()));
+    Ok(GzCurve {
+        area_30: area_to(30f64.to_radians()),
+        area_40: area_to(a40_limit),
+        points,
+        side,
+        gz_max,
+        angle_gz_max,
+        angle_vanishing,
+    })
+}

@@ -1,0 +1,13 @@
+//! Hydrostatics and stability: even-keel integrals of the offsets, the mesh clipped at any
+//! waterplane, the floating condition of a loading, and the GZ curve. Pure functions, SI units,
+//! ship frame S.
+
+pub mod clip;
+pub mod equilibrium;
+pub mod gz;
+pub mod offsets;
+
+pub use clip::{Submerged, Waterplane, submerged};
+pub use equilibrium::{FloatingCondition, floating_condition};
+pub use gz::{GzCurve, gz_curve};
+pub use offsets::{Hydrostatics, OffsetHydrostatics};

@@ -1,0 +1,68 @@
+//! Loading conditions: the fullness and presence of every object, starting from the design
+//! state and overridden per derived object or per group (`--fill NAME=FRACTION`).
+
+use crate::error::{Error, Result};
+use crate::ship::{ObjectState, Ship};
+
+/// The state of every object of a ship, in the order of [`Ship::objects`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadingCondition {
+    /// One state per object.
+    pub states: Vec<ObjectState>,
+}
+
+impl LoadingCondition {
+    /// The design loading condition of the spec.
+    pub fn design(ship: &Ship) -> Self {
+        LoadingCondition {
+            states: ship.objects.iter().map(|o| o.design_state).collect(),
+        }
+    }
+
+    /// Sets the fullness of every object whose group is `name`, or of the object whose id is
+    /// `name` (an id takes precedence over a group of the same name).
+    pub fn fill(&mut self, ship: &Ship, name: &str, fullness: f64) -> Result<()> {
+        if !(0.0..=1.0).contains(&fullness) {
+            return Err(Error::input(
+                format!("--fill {name}"),
+                format!("fullness must lie in [0, 1], found {fullness}"),
+            ));
+        }
+        let by_id: Vec<usize> = (0..ship.objects.len()).filter(|&k| ship.objects[k].id == name).collect();
+        let hits = if by_id.is_empty() {
+            (0..ship.objects.len())
+                .filter(|&k| ship.objects[k].group.as_deref() == Some(name))
+                .collect()
+        } else {
+            by_id
+        };
+        if hits.is_empty() {
+            let mut groups: Vec<&str> = ship.objects.iter().filter_map(|o| o.group.as_deref()).collect();
+            groups.sort();
+            groups.dedup();
+            return Err(Error::input(
+                format!("--fill {name}"),
+                format!("no derived object or group of that name (groups: {})", groups.join(", ")),
+            ));
+        }
+        for k in hits {
+            self.states[k].fullness = fullness;
+        }
+        Ok(())
+    }
+
+    /// Applies `NAME=FRACTION` strings in order (groups and ids as in [`LoadingCondition::fill`]).
+    pub fn apply_fills(&mut self, ship: &Ship, fills: &[String]) -> Result<()> {
+        for f in fills {
+            let (name, value) = f
+                .rsplit_once('=')
+                .ok_or_else(|| Error::input(format!("--fill {f}"), "expected NAME=FRACTION"))?;
+            let v: f64 = value
+                .trim()
+                .parse()
+                .map_err(|_| Error::input(format!("--fill {f}"), format!("expected a number, found \"{value}\"")))?;
+            self.fill(ship, name.trim(), v)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,22 @@
+//! The `keel` binary: parses the command line, runs the library, maps errors to exit codes
+//! (2 for bad input, 1 for a physical or simulation failure).
+
+use std::io::Write;
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    let cli = keel::cli::Cli::parse();
+    match keel::cli::run(&cli) {
+        Ok(out) => {
+            // A closed pipe (e.g. `| head`) is not an error of ours.
+            let _ = writeln!(std::io::stdout(), "{out}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

@@ -1,0 +1,373 @@
+//! Output: the machine-readable reports (JSON contracts), text tables, CSV files and PNG plots.
+//! This is the only library module that writes files.
+
+pub mod plot;
+
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::hydrostatics::{FloatingCondition, GzCurve, Hydrostatics};
+use crate::weights::WeightSummary;
+
+/// The `keel hydro --json` contract: one flat object, SI units with the unit in each key.
+/// Keys that need weights are `null` in the even-keel `--draft` mode.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct HydroReport {
+    /// Ship name.
+    pub ship: String,
+    /// `"floating"` (equilibrium of the loading condition) or `"draft"` (given even-keel draft).
+    pub mode: String,
+    /// Mean draft (T_AP + T_FP)/2, m.
+    pub draft_m: f64,
+    /// Draft at the aft perpendicular, m.
+    pub draft_ap_m: f64,
+    /// Draft at the fore perpendicular, m.
+    pub draft_fp_m: f64,
+    /// x of the aft perpendicular, m.
+    pub x_ap_m: f64,
+    /// x of the fore perpendicular, m.
+    pub x_fp_m: f64,
+    /// T_AP − T_FP, m (positive by the stern).
+    pub trim_m: f64,
+    /// Trim angle, degrees (positive bow down).
+    pub trim_deg: f64,
+    /// Heel, degrees (positive starboard down).
+    pub heel_deg: f64,
+    /// Displacement, kg.
+    pub displacement_kg: f64,
+    /// Displaced volume, m³.
+    pub volume_m3: f64,
+    /// Vertical centre of gravity above the baseline, m.
+    pub kg_m: Option<f64>,
+    /// Longitudinal centre of gravity, m.
+    pub lcg_m: Option<f64>,
+    /// Transverse centre of gravity, m (port positive).
+    pub tcg_m: Option<f64>,
+    /// Vertical centre of buoyancy, m.
+    pub kb_m: f64,
+    /// Longitudinal centre of buoyancy, m.
+    pub lcb_m: f64,
+    /// Transverse centre of buoyancy, m.
+    pub tcb_m: f64,
+    /// Transverse metacentric radius, m.
+    pub bmt_m: f64,
+    /// Longitudinal metacentric radius, m.
+    pub bml_m: f64,
+    /// Transverse metacentric height (solid), m.
+    pub gmt_m: Option<f64>,
+    /// Longitudinal metacentric height, m.
+    pub gml_m: Option<f64>,
+    /// GMt corrected for the free surfaces of partly filled tanks, m.
+    pub gmt_fluid_m: Option<f64>,
+    /// Waterplane area, m².
+    pub awp_m2: f64,
+    /// Longitudinal centre of flotation, m.
+    pub lcf_m: f64,
+    /// Transverse second moment of the waterplane, m⁴.
+    pub i_t_m4: f64,
+    /// Longitudinal second moment of the waterplane about the LCF, m⁴.
+    pub i_l_m4: f64,
+    /// Waterline length, m.
+    pub lwl_m: f64,
+    /// Waterline breadth, m.
+    pub bwl_m: f64,
+    /// Wetted surface, m².
+    pub wetted_area_m2: f64,
+    /// Block coefficient on the submerged bounding box.
+    pub cb: f64,
+    /// Prismatic coefficient.
+    pub cp: f64,
+    /// Midship-section coefficient.
+    pub cm: f64,
+    /// Waterplane coefficient.
+    pub cwp: f64,
+    /// Lightship mass, kg.
+    pub lightship_kg: Option<f64>,
+    /// Deadweight, kg.
+    pub deadweight_kg: Option<f64>,
+    /// Radii of gyration about G (roll, pitch, yaw), m.
+    pub radii_of_gyration_m: Option<[f64; 3]>,
+    /// Warnings about the spec.
+    pub warnings: Vec<String>,
+}
+
+impl HydroReport {
+    /// Report of an even-keel draft (no weights).
+    pub fn at_draft(ship: &str, h: &Hydrostatics, rho: f64, x_ap: f64, x_fp: f64, warnings: &[String]) -> Self {
+        HydroReport {
+            ship: ship.to_string(),
+            mode: "draft".into(),
+            draft_m: h.draft,
+            draft_ap_m: h.draft,
+            draft_fp_m: h.draft,
+            x_ap_m: x_ap,
+            x_fp_m: x_fp,
+            trim_m: 0.0,
+            trim_deg: 0.0,
+            heel_deg: 0.0,
+            displacement_kg: rho * h.volume,
+            volume_m3: h.volume,
+            kg_m: None,
+            lcg_m: None,
+            tcg_m: None,
+            kb_m: h.kb,
+            lcb_m: h.lcb,
+            tcb_m: 0.0,
+            bmt_m: h.bmt,
+            bml_m: h.bml,
+            gmt_m: None,
+            gml_m: None,
+            gmt_fluid_m: None,
+            awp_m2: h.awp,
+            lcf_m: h.lcf,
+            i_t_m4: h.i_t,
+            i_l_m4: h.i_l,
+            lwl_m: h.lwl,
+            bwl_m: h.bwl,
+            wetted_area_m2: h.wetted_area,
+            cb: h.cb,
+            cp: h.cp,
+            cm: h.cm,
+            cwp: h.cwp,
+            lightship_kg: None,
+            deadweight_kg: None,
+            radii_of_gyration_m: None,
+            warnings: warnings.to_vec(),
+        }
+    }
+
+    /// Report of a floating condition.
+    pub fn floating(ship: &str, fc: &FloatingCondition, w: &WeightSummary, rho: f64, warnings: &[String]) -> Self {
+        let s = &fc.submerged;
+        let ek = &fc.even_keel;
+        let rg = w.radii_of_gyration();
+        let mut warnings = warnings.to_vec();
+        if fc.deck_immersed {
+            warnings.push(format!(
+                "{ship}: the top of the hull is partly under water at equilibrium (heel {:.2}°, trim {:.2}°): the result assumes a watertight hull",
+                fc.heel.to_degrees(),
+                fc.trim_angle.to_degrees()
+            ));
+        }
+        if fc.bottom_emerged {
+            warnings.push(format!("{ship}: part of the bottom is out of the water at equilibrium"));
+        }
+        HydroReport {
+            ship: ship.to_string(),
+            mode: "floating".into(),
+            draft_m: fc.draft_mean,
+            draft_ap_m: fc.draft_ap,
+            draft_fp_m: fc.draft_fp,
+            x_ap_m: fc.x_ap,
+            x_fp_m: fc.x_fp,
+            trim_m: fc.trim,
+            trim_deg: fc.trim_angle.to_degrees(),
+            heel_deg: fc.heel.to_degrees(),
+            displacement_kg: rho * s.volume,
+            volume_m3: s.volume,
+            kg_m: Some(w.cg.z),
+            lcg_m: Some(w.cg.x),
+            tcg_m: Some(w.cg.y),
+            kb_m: s.centroid.z,
+            lcb_m: s.centroid.x,
+            tcb_m: s.centroid.y,
+            bmt_m: fc.bmt,
+            bml_m: fc.bml,
+            gmt_m: Some(fc.gmt),
+            gml_m: Some(fc.gml),
+            gmt_fluid_m: Some(fc.gmt - w.free_surface_t / (rho * s.volume)),
+            awp_m2: s.awp,
+            lcf_m: s.flotation.x,
+            i_t_m4: s.i_t,
+            i_l_m4: s.i_l,
+            lwl_m: ek.lwl,
+            bwl_m: ek.bwl,
+            wetted_area_m2: s.wetted_area,
+            cb: ek.cb,
+            cp: ek.cp,
+            cm: ek.cm,
+            cwp: ek.cwp,
+            lightship_kg: Some(w.lightship),
+            deadweight_kg: Some(w.deadweight),
+            radii_of_gyration_m: Some([rg.x, rg.y, rg.z]),
+            warnings,
+        }
+    }
+
+    /// A human-readable table.
+    pub fn table(&self) -> String {
+        let mut out = String::new();
+        let title = if self.mode == "draft" {
+            format!("{}: hydrostatics at an even-keel draft of {:.3} m", self.ship, self.draft_m)
+        } else {
+            format!("{}: floating condition of the loading", self.ship)
+        };
+        out.push_str(&title);
+        out.push('\n');
+        let opt = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| format!("{v:.p$}"));
+        let rows: Vec<(&str, String, &str)> = vec![
+            ("draft (mean)", format!("{:.4}", self.draft_m), "m"),
+            ("draft at AP", format!("{:.4}", self.draft_ap_m), "m"),
+            ("draft at FP", format!("{:.4}", self.draft_fp_m), "m"),
+            ("AP, FP at x", format!("{:.3}, {:.3}", self.x_ap_m, self.x_fp_m), "m"),
+            ("trim (by stern +)", format!("{:.4}", self.trim_m), "m"),
+            ("trim angle (bow down +)", format!("{:.4}", self.trim_deg), "deg"),
+            ("heel (starboard down +)", format!("{:.4}", self.heel_deg), "deg"),
+            ("displacement", format!("{:.1}", self.displacement_kg / 1000.0), "t"),
+            ("volume", format!("{:.3}", self.volume_m3), "m3"),
+            ("KG", opt(self.kg_m, 4), "m"),
+            ("LCG", opt(self.lcg_m, 4), "m"),
+            ("TCG", opt(self.tcg_m, 4), "m"),
+            ("KB", format!("{:.4}", self.kb_m), "m"),
+            ("LCB", format!("{:.4}", self.lcb_m), "m"),
+            ("BMt", format!("{:.4}", self.bmt_m), "m"),
+            ("BMl", format!("{:.3}", self.bml_m), "m"),
+            ("GMt", opt(self.gmt_m, 4), "m"),
+            ("GMt (free surface)", opt(self.gmt_fluid_m, 4), "m"),
+            ("GMl", opt(self.gml_m, 3), "m"),
+            ("Awp", format!("{:.3}", self.awp_m2), "m2"),
+            ("LCF", format!("{:.4}", self.lcf_m), "m"),
+            ("LWL", format!("{:.3}", self.lwl_m), "m"),
+            ("BWL", format!("{:.3}", self.bwl_m), "m"),
+            ("wetted area", format!("{:.3}", self.wetted_area_m2), "m2"),
+            ("Cb", format!("{:.4}", self.cb), "-"),
+            ("Cp", format!("{:.4}", self.cp), "-"),
+            ("Cm", format!("{:.4}", self.cm), "-"),
+            ("Cwp", format!("{:.4}", self.cwp), "-"),
+            ("lightship", opt(self.lightship_kg.map(|v| v / 1000.0), 1), "t"),
+            ("deadweight", opt(self.deadweight_kg.map(|v| v / 1000.0), 1), "t"),
+        ];
+        for (k, v, u) in rows {
+            out.push_str(&format!("  {k:<26} {v:>18} {u}\n"));
+        }
+        for w in &self.warnings {
+            out.push_str(&format!("warning: {w}\n"));
+        }
+        out
+    }
+}
+
+/// A table of the weight components.
+pub fn weights_table(w: &WeightSummary) -> String {
+    let mut out = format!("weights: {} components\n", w.components.len());
+    out.push_str(&format!(
+        "  {:<40} {:>12} {:>10} {:>10} {:>10}\n",
+        "component", "mass [t]", "x [m]", "y [m]", "z [m]"
+    ));
+    for c in &w.components {
+        out.push_str(&format!(
+            "  {:<40} {:>12.3} {:>10.3} {:>10.3} {:>10.3}\n",
+            c.name,
+            c.mass / 1000.0,
+            c.cg.x,
+            c.cg.y,
+            c.cg.z
+        ));
+    }
+    out.push_str(&format!(
+        "  {:<40} {:>12.3} {:>10.3} {:>10.3} {:>10.3}\n",
+        "total",
+        w.mass / 1000.0,
+        w.cg.x,
+        w.cg.y,
+        w.cg.z
+    ));
+    out
+}
+
+/// The `keel gz` summary.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct GzReport {
+    /// Ship name.
+    pub ship: String,
+    /// Side of heel: `"starboard"` or `"port"`.
+    pub heel_side: String,
+    /// Maximum GZ, m.
+    pub gz_max_m: f64,
+    /// Angle of maximum GZ, degrees.
+    pub angle_gz_max_deg: f64,
+    /// Angle of vanishing stability, degrees (null if beyond the last angle).
+    pub angle_vanishing_deg: Option<f64>,
+    /// Area under GZ to 30°, m·rad.
+    pub area_30_m_rad: f64,
+    /// Area under GZ to 40° (or the vanishing angle), m·rad.
+    pub area_40_m_rad: f64,
+    /// Initial GMt of the floating condition, m.
+    pub gmt_m: f64,
+    /// Displacement, kg.
+    pub displacement_kg: f64,
+}
+
+impl GzReport {
+    /// Summary of a curve.
+    pub fn new(ship: &str, c: &GzCurve, gmt: f64, displacement: f64) -> Self {
+        GzReport {
+            ship: ship.to_string(),
+            heel_side: if c.side > 0.0 { "starboard" } else { "port" }.into(),
+            gz_max_m: c.gz_max,
+            angle_gz_max_deg: c.angle_gz_max.to_degrees(),
+            angle_vanishing_deg: c.angle_vanishing.map(f64::to_degrees),
+            area_30_m_rad: c.area_30,
+            area_40_m_rad: c.area_40,
+            gmt_m: gmt,
+            displacement_kg: displacement,
+        }
+    }
+}
+
+/// Creates a directory (and parents).
+pub fn create_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+        path: dir.to_path_buf(),
+        source,
+    })
+}
+
+/// Writes text to a file.
+pub fn write_text(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Writes a CSV file with a header and rows of numbers.
+pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<f64>]) -> Result<()> {
+    let io = |e: csv::Error| Error::Output {
+        what: path.display().to_string(),
+        reason: e.to_string(),
+    };
+    let mut w = csv::Writer::from_path(path).map_err(io)?;
+    w.write_record(header).map_err(io)?;
+    for r in rows {
+        w.write_record(r.iter().map(|v| format!("{v}"))).map_err(io)?;
+    }
+    w.flush().map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Writes the GZ curve's CSV (`gz.csv`), plot (`gz.png`) and summary (`gz_summary.json`).
+pub fn write_gz(dir: &Path, report: &GzReport, c: &GzCurve) -> Result<()> {
+    create_dir(dir)?;
+    let rows: Vec<Vec<f64>> = c
+        .points
+        .iter()
+        .map(|p| vec![p.heel.to_degrees(), p.gz, p.trim.to_degrees()])
+        .collect();
+    write_csv(&dir.join("gz.csv"), &["heel_deg", "gz_m", "trim_deg"], &rows)?;
+    let pts: Vec<(f64, f64)> = c.points.iter().map(|p| (p.heel.to_degrees(), p.gz)).collect();
+    let gm_line: Vec<(f64, f64)> = vec![(0.0, 0.0), (57.2958, report.gmt_m)];
+    plot::line_plot(
+        &dir.join("gz.png"),
+        &format!("{}: GZ curve (free trim, heel to {})", report.ship, report.heel_side),
+        "heel [deg]",
+        "GZ [m]",
+        &[("GZ", pts), ("GMt slope", gm_line)],
+    )?;
+    let json = serde_json::to_string_pretty(report).expect("a report serialises");
+    write_text(&dir.join("gz_summary.json"), &json)
+}

@@ -1,0 +1,135 @@
+//! Scaling a design by factors on length (x), beam (y) and draft/depth (z), as the paper's apps
+//! do, but for the whole design: hull, design parameters, decks, bulkheads, object boxes,
+//! positions, CG mappings, tank capacities and object lightweights.
+//!
+//! Tank capacities and object lightweights scale with the volume factor sL·sB·sD (a
+//! geometrically similar object of the same density); deck and bulkhead plate thickness is kept,
+//! so their masses scale with plate area. Vessel.js's `scaleShipSpec` misses the design
+//! parameters, lightweights and CG mappings (model book bug 16).
+
+use serde_json::Value;
+
+use crate::error::{Error, Result};
+use crate::spec::ShipSpec;
+
+/// Scale factors along x (length), y (beam) and z (draft and depth).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScaleFactors {
+    /// Length factor.
+    pub length: f64,
+    /// Beam factor.
+    pub beam: f64,
+    /// Draft (and depth) factor.
+    pub draft: f64,
+}
+
+impl ScaleFactors {
+    /// No scaling.
+    pub const ONE: ScaleFactors = ScaleFactors {
+        length: 1.0,
+        beam: 1.0,
+        draft: 1.0,
+    };
+
+    /// Checks that every factor is finite and positive.
+    pub fn checked(self) -> Result<Self> {
+        for (name, v) in [
+            ("--scale-length", self.length),
+            ("--scale-beam", self.beam),
+            ("--scale-draft", self.draft),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::input(name, format!("expected a positive factor, found {v}")));
+            }
+        }
+        Ok(self)
+    }
+
+    fn volume(&self) -> f64 {
+        self.length * self.beam * self.draft
+    }
+}
+
+fn scale_value(v: &mut Value, f: f64) {
+    if let Some(x) = v.as_f64() {
+        *v = serde_json::json!(x * f);
+    }
+}
+
+/// Returns a copy of the spec scaled by `s`.
+pub fn scale_spec(spec: &ShipSpec, s: ScaleFactors) -> ShipSpec {
+    let mut out = spec.clone();
+    let (sl, sb, sd) = (s.length, s.beam, s.draft);
+    let a = &mut out.structure.hull.attributes;
+    a.loa *= sl;
+    a.boa *= sb;
+    a.depth *= sd;
+    a.app = a.app.map(|v| v * sl);
+    a.fpp = a.fpp.map(|v| v * sl);
+    for (key, f) in [("LWL_design", sl), ("BWL", sb), ("Draft_design", sd)] {
+        if let Some(v) = out.design_state.calculation_parameters.get_mut(key) {
+            scale_value(v, f);
+        }
+    }
+    for d in out.structure.decks.values_mut() {
+        d.z_floor *= sd;
+        d.x_aft *= sl;
+        d.x_fwd *= sl;
+        d.y_centre *= sb;
+        d.breadth *= sb;
+    }
+    for b in out.structure.bulkheads.values_mut() {
+        b.x_aft *= sl;
+    }
+    let scale_base = |b: &mut crate::spec::BaseObjectSpec| {
+        if let Some(d) = &mut b.box_dimensions {
+            d.length *= sl;
+            d.breadth *= sb;
+            d.height *= sd;
+        }
+        let w = &mut b.weight_information;
+        w.lightweight *= s.volume();
+        w.volume_capacity = w.volume_capacity.map(|v| v * s.volume());
+        if let Some(m) = &mut w.fullness_cg_mapping {
+            for c in &mut m.cgs {
+                c[0] *= sl;
+                c[1] *= sb;
+                c[2] *= sd;
+            }
+        }
+        if let Some(c) = &mut w.cg {
+            c[0] *= sl;
+            c[1] *= sb;
+            c[2] *= sd;
+        }
+        scale_state(&mut b.base_state, s);
+    };
+    for b in &mut out.base_objects {
+        scale_base(b);
+    }
+    for d in &mut out.derived_objects {
+        scale_state(&mut d.reference_state, s);
+        if let crate::spec::BaseRefSpec::Inline(b) = &mut d.base_object {
+            scale_base(b);
+        }
+    }
+    let ov = &mut out.design_state.object_overrides;
+    scale_state(&mut ov.common, s);
+    for l in ov
+        .base_by_id
+        .values_mut()
+        .chain(ov.derived_by_group.values_mut())
+        .chain(ov.derived_by_id.values_mut())
+    {
+        scale_state(l, s);
+    }
+    out
+}
+
+fn scale_state(state: &mut std::collections::BTreeMap<String, Value>, s: ScaleFactors) {
+    for (key, f) in [("xCentre", s.length), ("yCentre", s.beam), ("zBase", s.draft)] {
+        if let Some(v) = state.get_mut(key) {
+            scale_value(v, f);
+        }
+    }
+}

@@ -1,0 +1,158 @@
+//! The checked ship: hull, structure, objects and design parameters in SI units, built from a
+//! [`ShipSpec`](crate::spec::ShipSpec) by [`validate`](crate::spec::validate::validate).
+
+use nalgebra::Vector3;
+
+use crate::hull::{HullMesh, OffsetGrid};
+use crate::hydrostatics::offsets::OffsetHydrostatics;
+
+/// Default mesh refinement used for the hull mesh (sub-cells per cell edge).
+pub const DEFAULT_MESH_REFINEMENT: usize = 2;
+
+/// Hull dimensions from `structure.hull.attributes`, m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HullDimensions {
+    /// Length spanned by the stations, m.
+    pub loa: f64,
+    /// Breadth overall, m.
+    pub boa: f64,
+    /// Moulded depth, m.
+    pub depth: f64,
+    /// x of the aft perpendicular, m, if the spec gives it.
+    pub app: Option<f64>,
+    /// x of the fore perpendicular, m, if the spec gives it.
+    pub fpp: Option<f64>,
+    /// Jensen's roll-model length ratio δ, if given.
+    pub prismatic_length_ratio: Option<f64>,
+}
+
+/// Design parameters for the parametric hull weight (`designState.calculationParameters`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DesignParameters {
+    /// Design waterline length L, m.
+    pub lwl: f64,
+    /// Design draft T, m.
+    pub draft: f64,
+    /// Design block coefficient.
+    pub cb: f64,
+    /// Design speed, m/s.
+    pub speed: f64,
+    /// Watson–Gilfillan structural coefficient K, t/m^2.72.
+    pub k: f64,
+}
+
+/// A deck as an equivalent plate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Deck {
+    /// Name.
+    pub name: String,
+    /// Height of the top face, m.
+    pub z_floor: f64,
+    /// Thickness, m.
+    pub thickness: f64,
+    /// Aft end, m.
+    pub x_aft: f64,
+    /// Fore end, m.
+    pub x_fwd: f64,
+    /// Transverse centre, m.
+    pub y_centre: f64,
+    /// Transverse extent, m.
+    pub breadth: f64,
+    /// Material density, kg/m³.
+    pub density: f64,
+}
+
+/// A transverse bulkhead as an equivalent plate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bulkhead {
+    /// Name.
+    pub name: String,
+    /// x of the aft face, m.
+    pub x_aft: f64,
+    /// Thickness, m.
+    pub thickness: f64,
+    /// Material density, kg/m³.
+    pub density: f64,
+}
+
+/// Where an object's centre of gravity comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CgRule {
+    /// CG relative to (xCentre, yCentre, zBase) as a piecewise-linear function of fullness:
+    /// (fullness, relative CG in m), fullness ascending.
+    Mapping(Vec<(f64, Vector3<f64>)>),
+    /// A fixed relative CG, m.
+    Fixed(Vector3<f64>),
+}
+
+/// The state of one object in a loading condition.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObjectState {
+    /// Box centre in x, box centre in y, box bottom in z, m (ship frame).
+    pub position: Vector3<f64>,
+    /// Filled fraction of the capacity, in [0, 1].
+    pub fullness: f64,
+    /// Whether the object is on board.
+    pub exists: bool,
+}
+
+/// A derived object together with its base object's data.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShipObject {
+    /// Derived object id.
+    pub id: String,
+    /// Base object id.
+    pub base_id: String,
+    /// `affiliations.group` (or the top-level `group`).
+    pub group: Option<String>,
+    /// Box dimensions (length, breadth, height), m.
+    pub box_dims: Option<Vector3<f64>>,
+    /// Dry mass, kg.
+    pub lightweight: f64,
+    /// Content density, kg/m³.
+    pub content_density: f64,
+    /// Capacity, m³.
+    pub volume_capacity: f64,
+    /// CG rule.
+    pub cg: CgRule,
+    /// STL file named by the base object (visual only).
+    pub file_3d: Option<String>,
+    /// State in the design loading condition (after all overrides).
+    pub design_state: ObjectState,
+}
+
+/// A checked ship, ready for hydrostatics and weights.
+#[derive(Debug, Clone)]
+pub struct Ship {
+    /// Name (file stem).
+    pub name: String,
+    /// Main dimensions.
+    pub dims: HullDimensions,
+    /// Offsets in metres and their cumulative integrals.
+    pub offsets: OffsetHydrostatics,
+    /// Closed hull mesh (ship frame).
+    pub mesh: HullMesh,
+    /// Design parameters (with documented fallbacks applied).
+    pub design: DesignParameters,
+    /// Decks.
+    pub decks: Vec<Deck>,
+    /// Bulkheads.
+    pub bulkheads: Vec<Bulkhead>,
+    /// Objects (derived objects with their base data).
+    pub objects: Vec<ShipObject>,
+    /// Named warnings about missing or contradictory data, with JSON paths.
+    pub warnings: Vec<String>,
+}
+
+impl Ship {
+    /// The offsets grid, m.
+    pub fn grid(&self) -> &OffsetGrid {
+        self.offsets.grid()
+    }
+
+    /// Rebuilds the mesh with another refinement.
+    pub fn with_mesh_refinement(mut self, refinement: usize) -> Self {
+        self.mesh = HullMesh::from_grid(self.offsets.grid(), refinement);
+        self
+    }
+}

@@ -1,0 +1,292 @@
+//! The Vessel.js ship specification as JSON (serde types), and its parsing with JSON-path errors.
+//!
+//! The types here mirror the file format (model book §1) and are not used by the physics directly:
+//! [`validate`](crate::spec::validate) turns a [`ShipSpec`] into a checked [`Ship`](crate::ship::Ship).
+//! Unknown fields are accepted and ignored. Masses are kg, lengths m, speeds knots (as in the files).
+
+pub mod validate;
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+use serde_json::Value;
+
+use crate::error::{Error, Result};
+
+/// A whole ship specification file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ShipSpec {
+    /// Free-form attributes (ignored by the physics).
+    #[serde(default)]
+    pub attributes: Value,
+    /// The design loading state.
+    pub design_state: DesignStateSpec,
+    /// Hull, decks and bulkheads.
+    pub structure: StructureSpec,
+    /// Object templates (tanks, equipment, compartments).
+    #[serde(default)]
+    pub base_objects: Vec<BaseObjectSpec>,
+    /// Object instances placed in the ship.
+    #[serde(default)]
+    pub derived_objects: Vec<DerivedObjectSpec>,
+}
+
+/// `designState`: calculation parameters and object overrides.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct DesignStateSpec {
+    /// `LWL_design`, `Draft_design`, `Cb_design`, `speed` (kn), `K`, …; values may be numbers or
+    /// empty strings in public specs, so they are read as JSON values and checked later.
+    #[serde(default)]
+    pub calculation_parameters: BTreeMap<String, Value>,
+    /// Object state overrides.
+    #[serde(default)]
+    pub object_overrides: ObjectOverridesSpec,
+}
+
+/// `designState.objectOverrides`: four layers applied in this order.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ObjectOverridesSpec {
+    /// Applies to every derived object.
+    #[serde(default)]
+    pub common: BTreeMap<String, Value>,
+    /// Applies to derived objects of a base object id.
+    #[serde(default, rename = "baseByID")]
+    pub base_by_id: BTreeMap<String, BTreeMap<String, Value>>,
+    /// Applies to derived objects whose `affiliations.group` matches.
+    #[serde(default)]
+    pub derived_by_group: BTreeMap<String, BTreeMap<String, Value>>,
+    /// Applies to one derived object.
+    #[serde(default, rename = "derivedByID")]
+    pub derived_by_id: BTreeMap<String, BTreeMap<String, Value>>,
+}
+
+/// `structure`.
+#[derive(Debug, Clone, Deserialize)]
+pub struct StructureSpec {
+    /// The hull.
+    pub hull: HullSpec,
+    /// Decks by name.
+    #[serde(default)]
+    pub decks: BTreeMap<String, DeckSpec>,
+    /// Transverse bulkheads by name.
+    #[serde(default)]
+    pub bulkheads: BTreeMap<String, BulkheadSpec>,
+}
+
+/// `structure.hull`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct HullSpec {
+    /// Main dimensions.
+    pub attributes: HullAttributesSpec,
+    /// The table of offsets.
+    pub half_breadths: HalfBreadthsSpec,
+}
+
+/// `structure.hull.attributes`.
+#[derive(Debug, Clone, Deserialize)]
+pub struct HullAttributesSpec {
+    /// Length spanned by the stations, m.
+    #[serde(rename = "LOA")]
+    pub loa: f64,
+    /// Breadth overall, m (half-breadths are fractions of BOA/2).
+    #[serde(rename = "BOA")]
+    pub boa: f64,
+    /// Moulded depth, m (waterlines are fractions of it).
+    #[serde(rename = "Depth")]
+    pub depth: f64,
+    /// x of the aft perpendicular, m.
+    #[serde(rename = "APP", default)]
+    pub app: Option<f64>,
+    /// x of the fore perpendicular, m.
+    #[serde(rename = "FPP", default)]
+    pub fpp: Option<f64>,
+    /// Length ratio δ of the first box of Jensen's roll model.
+    #[serde(rename = "prismaticLengthRatio", default)]
+    pub prismatic_length_ratio: Option<f64>,
+}
+
+/// `structure.hull.halfBreadths`: fractions of Depth, LOA and BOA/2.
+#[derive(Debug, Clone, Deserialize)]
+pub struct HalfBreadthsSpec {
+    /// Waterline heights as fractions of Depth, non-decreasing.
+    pub waterlines: Vec<f64>,
+    /// Station positions as fractions of LOA, increasing.
+    pub stations: Vec<f64>,
+    /// `table[j][i]`: half-breadth of waterline j at station i as a fraction of BOA/2; null = no hull.
+    pub table: Vec<Vec<Option<f64>>>,
+}
+
+/// A deck (equivalent plate).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct DeckSpec {
+    /// Height of the deck's top face above the baseline, m.
+    pub z_floor: f64,
+    /// Plate thickness, m.
+    pub thickness: f64,
+    /// Aft end, m.
+    pub x_aft: f64,
+    /// Fore end, m.
+    pub x_fwd: f64,
+    /// Transverse centre, m (port positive).
+    #[serde(default)]
+    pub y_centre: f64,
+    /// Transverse extent, m.
+    pub breadth: f64,
+    /// Plate material density, kg/m³.
+    pub density: f64,
+}
+
+/// A transverse bulkhead (equivalent plate).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct BulkheadSpec {
+    /// x of the aft face, m.
+    pub x_aft: f64,
+    /// Plate thickness, m.
+    pub thickness: f64,
+    /// Plate material density, kg/m³.
+    pub density: f64,
+}
+
+/// A base object (template).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct BaseObjectSpec {
+    /// Identifier.
+    pub id: String,
+    /// Bounding box.
+    #[serde(default)]
+    pub box_dimensions: Option<BoxDimensionsSpec>,
+    /// Weight data.
+    pub weight_information: WeightInformationSpec,
+    /// Default state (`fullness`, …).
+    #[serde(default)]
+    pub base_state: BTreeMap<String, Value>,
+    /// STL file name (visual only).
+    #[serde(default, rename = "file3D")]
+    pub file_3d: Option<String>,
+}
+
+/// `boxDimensions`, m.
+#[derive(Debug, Clone, Deserialize)]
+pub struct BoxDimensionsSpec {
+    /// Along x, m.
+    pub length: f64,
+    /// Along y, m.
+    pub breadth: f64,
+    /// Along z, m.
+    pub height: f64,
+}
+
+/// `weightInformation`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct WeightInformationSpec {
+    /// Dry mass, kg.
+    pub lightweight: f64,
+    /// Content density, kg/m³.
+    #[serde(default)]
+    pub content_density: Option<f64>,
+    /// Tank capacity, m³.
+    #[serde(default)]
+    pub volume_capacity: Option<f64>,
+    /// CG of the whole object against fullness, relative to (xCentre, yCentre, zBase).
+    #[serde(default, rename = "fullnessCGMapping")]
+    pub fullness_cg_mapping: Option<FullnessCgMappingSpec>,
+    /// Fixed relative CG, m.
+    #[serde(default)]
+    pub cg: Option<[f64; 3]>,
+}
+
+/// `fullnessCGMapping`.
+#[derive(Debug, Clone, Deserialize)]
+pub struct FullnessCgMappingSpec {
+    /// Fullness values, ascending.
+    pub fullnesses: Vec<f64>,
+    /// CG at each fullness, m, relative.
+    pub cgs: Vec<[f64; 3]>,
+}
+
+/// A derived object (instance).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct DerivedObjectSpec {
+    /// Identifier.
+    pub id: String,
+    /// A base object id, or an inline base object.
+    pub base_object: BaseRefSpec,
+    /// Placement and state: `xCentre`, `yCentre`, `zBase` (m), optionally `fullness`, `exists`.
+    #[serde(default)]
+    pub reference_state: BTreeMap<String, Value>,
+    /// `group` is what `derivedByGroup` and `--fill` match.
+    #[serde(default)]
+    pub affiliations: BTreeMap<String, Value>,
+    /// Top-level group (used when `affiliations.group` is absent).
+    #[serde(default)]
+    pub group: Option<Value>,
+}
+
+/// A reference to a base object.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum BaseRefSpec {
+    /// By id.
+    Id(String),
+    /// Inline.
+    Inline(Box<BaseObjectSpec>),
+}
+
+/// Parses a ship specification from JSON text; `file` names the source in errors.
+pub fn parse(text: &str, file: &str) -> Result<ShipSpec> {
+    parse_json(text, file)
+}
+
+/// Reads and parses a ship specification file.
+pub fn load(path: &std::path::Path) -> Result<ShipSpec> {
+    let text = read_text(path)?;
+    parse(&text, &path.display().to_string())
+}
+
+/// Reads a text file with an [`Error::Io`] naming it.
+pub fn read_text(path: &std::path::Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Deserialises any JSON document, reporting syntax errors with line and column and type errors
+/// with the JSON path of the offending field.
+pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T> {
+    // Syntax first, so that malformed JSON gets line and column rather than a path.
+    if let Err(e) = serde_json::from_str::<serde::de::IgnoredAny>(text) {
+        return Err(Error::Json {
+            file: file.to_string(),
+            line: e.line(),
+            column: e.column(),
+            reason: strip_position(&e.to_string()),
+        });
+    }
+    let de = &mut serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        Error::Spec {
+            file: file.to_string(),
+            path: if path == "." { "(top level)".into() } else { path },
+            reason: strip_position(&inner.to_string()),
+        }
+    })
+}
+
+fn strip_position(msg: &str) -> String {
+    match msg.find(" at line ") {
+        Some(i) => msg[..i].to_string(),
+        None => msg.to_string(),
+    }
+}

@@ -1,0 +1,550 @@
+//! Checks a [`ShipSpec`] and turns it into a [`Ship`]: SI units, one null rule, every object's
+//! design state resolved through the override layers, and named warnings for missing data.
+//!
+//! Override layers (model book §1.2) are applied in the order `common`, `baseByID`,
+//! `derivedByGroup`, `derivedByID`, a later layer winning. Unlike Vessel.js, an override key is
+//! authoritative even when the base state lacks it (Vessel.js silently drops such overrides,
+//! bug 14), and fullness must lie in [0, 1] (bug 15).
+
+use std::collections::{BTreeMap, HashMap};
+
+use nalgebra::Vector3;
+use serde_json::Value;
+
+use super::{BaseObjectSpec, BaseRefSpec, ShipSpec};
+use crate::error::{Error, Result};
+use crate::hull::{HullMesh, OffsetGrid};
+use crate::hydrostatics::offsets::OffsetHydrostatics;
+use crate::ship::{
+    Bulkhead, CgRule, DEFAULT_MESH_REFINEMENT, Deck, DesignParameters, HullDimensions, ObjectState, Ship,
+    ShipObject,
+};
+use crate::units::KNOT;
+
+/// The structural coefficient K used when a spec gives none (the value of every public spec).
+pub const DEFAULT_K: f64 = 0.032;
+
+struct Ctx<'a> {
+    file: &'a str,
+    warnings: Vec<String>,
+}
+
+impl Ctx<'_> {
+    fn err(&self, path: impl Into<String>, reason: impl Into<String>) -> Error {
+        Error::spec(self.file, path, reason)
+    }
+
+    fn finite(&self, path: &str, v: f64) -> Result<f64> {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.err(path, "expected a finite number"))
+        }
+    }
+
+    fn positive(&self, path: &str, v: f64) -> Result<f64> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(path, format!("expected a positive number, found {v}")))
+        }
+    }
+
+    fn non_negative(&self, path: &str, v: f64) -> Result<f64> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(path, format!("expected a non-negative number, found {v}")))
+        }
+    }
+
+    fn fullness(&self, path: &str, v: &Value) -> Result<f64> {
+        let f = v
+            .as_f64()
+            .ok_or_else(|| self.err(path, format!("expected a number in [0, 1], found {v}")))?;
+        if (0.0..=1.0).contains(&f) {
+            Ok(f)
+        } else {
+            Err(self.err(path, format!("fullness must lie in [0, 1], found {f}")))
+        }
+    }
+}
+
+/// Validates a parsed spec. `file` names it in errors and warnings; `name` is the ship's name.
+pub fn validate(spec: &ShipSpec, file: &str, name: &str) -> Result<Ship> {
+    let mut cx = Ctx {
+        file,
+        warnings: Vec::new(),
+    };
+    let dims = hull_dimensions(&cx, spec)?;
+    let grid = offsets_grid(&cx, spec, &dims)?;
+    let offsets = OffsetHydrostatics::new(grid);
+    let design = design_parameters(&mut cx, spec, &dims, &offsets)?;
+    let decks = decks(&mut cx, spec)?;
+    let bulkheads = bulkheads(&cx, spec)?;
+    let objects = objects(&mut cx, spec)?;
+    let mesh = HullMesh::from_grid(offsets.grid(), DEFAULT_MESH_REFINEMENT);
+    Ok(Ship {
+        name: name.to_string(),
+        dims,
+        offsets,
+        mesh,
+        design,
+        decks,
+        bulkheads,
+        objects,
+        warnings: cx.warnings,
+    })
+}
+
+fn hull_dimensions(cx: &Ctx, spec: &ShipSpec) -> Result<HullDimensions> {
+    let a = &spec.structure.hull.attributes;
+    let p = "structure.hull.attributes";
+    let opt = |name: &str, v: Option<f64>| -> Result<Option<f64>> {
+        v.map(|v| cx.finite(&format!("{p}.{name}"), v)).transpose()
+    };
+    let plr = opt("prismaticLengthRatio", a.prismatic_length_ratio)?;
+    if let Some(d) = plr
+        && !(0.0..=1.0).contains(&d)
+    {
+        return Err(cx.err(format!("{p}.prismaticLengthRatio"), format!("expected a value in [0, 1], found {d}")));
+    }
+    Ok(HullDimensions {
+        loa: cx.positive(&format!("{p}.LOA"), a.loa)?,
+        boa: cx.positive(&format!("{p}.BOA"), a.boa)?,
+        depth: cx.positive(&format!("{p}.Depth"), a.depth)?,
+        app: opt("APP", a.app)?,
+        fpp: opt("FPP", a.fpp)?,
+        prismatic_length_ratio: plr,
+    })
+}
+
+fn offsets_grid(cx: &Ctx, spec: &ShipSpec, dims: &HullDimensions) -> Result<OffsetGrid> {
+    let hb = &spec.structure.hull.half_breadths;
+    let p = "structure.hull.halfBreadths";
+    let (m, n) = (hb.waterlines.len(), hb.stations.len());
+    if m < 2 {
+        return Err(cx.err(format!("{p}.waterlines"), format!("expected at least 2 waterlines, found {m}")));
+    }
+    if n < 2 {
+        return Err(cx.err(format!("{p}.stations"), format!("expected at least 2 stations, found {n}")));
+    }
+    for (j, w) in hb.waterlines.iter().enumerate() {
+        cx.finite(&format!("{p}.waterlines[{j}]"), *w)?;
+        if j > 0 && *w < hb.waterlines[j - 1] {
+            return Err(cx.err(
+                format!("{p}.waterlines[{j}]"),
+                format!("waterlines must not decrease, found {w} after {}", hb.waterlines[j - 1]),
+            ));
+        }
+    }
+    if hb.waterlines[m - 1] <= hb.waterlines[0] {
+        return Err(cx.err(format!("{p}.waterlines"), "the waterlines span no height"));
+    }
+    for (i, s) in hb.stations.iter().enumerate() {
+        cx.finite(&format!("{p}.stations[{i}]"), *s)?;
+        if i > 0 && *s <= hb.stations[i - 1] {
+            return Err(cx.err(
+                format!("{p}.stations[{i}]"),
+                format!("stations must increase, found {s} after {}", hb.stations[i - 1]),
+            ));
+        }
+    }
+    if hb.table.len() != m {
+        return Err(cx.err(
+            format!("{p}.table"),
+            format!("expected {m} rows (one per waterline), found {}", hb.table.len()),
+        ));
+    }
+    let mut h = Vec::with_capacity(m);
+    let mut any = false;
+    for (j, row) in hb.table.iter().enumerate() {
+        if row.len() != n {
+            return Err(cx.err(
+                format!("{p}.table[{j}]"),
+                format!("expected {n} values (one per station), found {}", row.len()),
+            ));
+        }
+        let mut out = Vec::with_capacity(n);
+        for (i, v) in row.iter().enumerate() {
+            let v = match v {
+                None => 0.0,
+                Some(v) => cx.non_negative(&format!("{p}.table[{j}][{i}]"), *v)?,
+            };
+            any |= v > 0.0;
+            out.push(v * dims.boa / 2.0);
+        }
+        h.push(out);
+    }
+    if !any {
+        return Err(cx.err(format!("{p}.table"), "every half-breadth is zero or null: there is no hull"));
+    }
+    let top_valid = (0..n)
+        .map(|i| (0..m).rev().find(|&j| hb.table[j][i].is_some()).unwrap_or(0))
+        .collect();
+    Ok(OffsetGrid {
+        top_valid,
+        x: hb.stations.iter().map(|s| s * dims.loa).collect(),
+        z: hb.waterlines.iter().map(|w| w * dims.depth).collect(),
+        h,
+    })
+}
+
+/// Reads an optional number from `calculationParameters`; empty strings and null count as
+/// missing (public specs use ""), other strings are errors.
+fn param(cx: &Ctx, spec: &ShipSpec, key: &str) -> Result<Option<f64>> {
+    let path = format!("designState.calculationParameters.{key}");
+    match spec.design_state.calculation_parameters.get(key) {
+        None | Some(Value::Null) => Ok(None),
+        Some(Value::String(s)) if s.trim().is_empty() => Ok(None),
+        Some(Value::Number(x)) => Ok(Some(cx.finite(&path, x.as_f64().unwrap_or(f64::NAN))?)),
+        Some(v) => Err(cx.err(path, format!("expected a number, found {v}"))),
+    }
+}
+
+fn design_parameters(
+    cx: &mut Ctx,
+    spec: &ShipSpec,
+    dims: &HullDimensions,
+    offsets: &OffsetHydrostatics,
+) -> Result<DesignParameters> {
+    let p = "designState.calculationParameters";
+    let draft = match param(cx, spec, "Draft_design")? {
+        Some(t) => t,
+        None => return Err(cx.err(format!("{p}.Draft_design"), "missing: the design draft is required")),
+    };
+    let top = offsets.grid().z_top();
+    if !(draft > offsets.grid().z_bottom() && draft <= top) {
+        return Err(cx.err(
+            format!("{p}.Draft_design"),
+            format!("expected a draft within the hull (above the bottom, at most {top} m), found {draft}"),
+        ));
+    }
+    let at_design = offsets.at_draft(draft);
+    let lwl = match param(cx, spec, "LWL_design")? {
+        Some(l) => cx.positive(&format!("{p}.LWL_design"), l)?,
+        None => {
+            cx.warnings.push(format!(
+                "{}: {p}.LWL_design missing: using the waterline length at the design draft, {:.3} m",
+                cx.file, at_design.lwl
+            ));
+            at_design.lwl
+        }
+    };
+    let cb = match param(cx, spec, "Cb_design")? {
+        Some(c) if c > 0.0 && c <= 1.0 => c,
+        Some(c) => return Err(cx.err(format!("{p}.Cb_design"), format!("expected a value in (0, 1], found {c}"))),
+        None => {
+            cx.warnings.push(format!(
+                "{}: {p}.Cb_design missing: using the block coefficient at the design draft, {:.4}",
+                cx.file, at_design.cb
+            ));
+            at_design.cb
+        }
+    };
+    let speed_kn = match param(cx, spec, "speed")? {
+        Some(v) => cx.non_negative(&format!("{p}.speed"), v)?,
+        None => {
+            cx.warnings.push(format!("{}: {p}.speed missing: using 0 kn", cx.file));
+            0.0
+        }
+    };
+    let k = match param(cx, spec, "K")? {
+        Some(k) => cx.positive(&format!("{p}.K"), k)?,
+        None => {
+            cx.warnings.push(format!(
+                "{}: {p}.K missing: using K = {DEFAULT_K} for the hull steel weight",
+                cx.file
+            ));
+            DEFAULT_K
+        }
+    };
+    let _ = dims;
+    Ok(DesignParameters {
+        lwl,
+        draft,
+        cb,
+        speed: speed_kn * KNOT,
+        k,
+    })
+}
+
+fn decks(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<Deck>> {
+    let mut out = Vec::new();
+    for (name, d) in &spec.structure.decks {
+        let p = format!("structure.decks.{name}");
+        let (mut x_aft, mut x_fwd) = (cx.finite(&format!("{p}.xAft"), d.x_aft)?, cx.finite(&format!("{p}.xFwd"), d.x_fwd)?);
+        if x_aft > x_fwd {
+            cx.warnings.push(format!(
+                "{}: {p}: xAft ({x_aft}) > xFwd ({x_fwd}): the two are swapped",
+                cx.file
+            ));
+            std::mem::swap(&mut x_aft, &mut x_fwd);
+        }
+        out.push(Deck {
+            name: name.clone(),
+            z_floor: cx.finite(&format!("{p}.zFloor"), d.z_floor)?,
+            thickness: cx.non_negative(&format!("{p}.thickness"), d.thickness)?,
+            x_aft,
+            x_fwd,
+            y_centre: cx.finite(&format!("{p}.yCentre"), d.y_centre)?,
+            breadth: cx.non_negative(&format!("{p}.breadth"), d.breadth)?,
+            density: cx.non_negative(&format!("{p}.density"), d.density)?,
+        });
+    }
+    Ok(out)
+}
+
+fn bulkheads(cx: &Ctx, spec: &ShipSpec) -> Result<Vec<Bulkhead>> {
+    spec.structure
+        .bulkheads
+        .iter()
+        .map(|(name, b)| {
+            let p = format!("structure.bulkheads.{name}");
+            Ok(Bulkhead {
+                name: name.clone(),
+                x_aft: cx.finite(&format!("{p}.xAft"), b.x_aft)?,
+                thickness: cx.non_negative(&format!("{p}.thickness"), b.thickness)?,
+                density: cx.non_negative(&format!("{p}.density"), b.density)?,
+            })
+        })
+        .collect()
+}
+
+/// A base object after checking, with the path it came from.
+struct Base {
+    spec: BaseObjectSpec,
+    path: String,
+    cg: CgRule,
+    box_dims: Option<Vector3<f64>>,
+}
+
+fn check_base(cx: &mut Ctx, b: &BaseObjectSpec, path: &str) -> Result<Base> {
+    let w = &b.weight_information;
+    let wp = format!("{path}.weightInformation");
+    cx.non_negative(&format!("{wp}.lightweight"), w.lightweight)?;
+    if let Some(v) = w.content_density {
+        cx.non_negative(&format!("{wp}.contentDensity"), v)?;
+    }
+    if let Some(v) = w.volume_capacity {
+        cx.non_negative(&format!("{wp}.volumeCapacity"), v)?;
+    }
+    let box_dims = match &b.box_dimensions {
+        None => None,
+        Some(d) => Some(Vector3::new(
+            cx.non_negative(&format!("{path}.boxDimensions.length"), d.length)?,
+            cx.non_negative(&format!("{path}.boxDimensions.breadth"), d.breadth)?,
+            cx.non_negative(&format!("{path}.boxDimensions.height"), d.height)?,
+        )),
+    };
+    let cg = if let Some(m) = &w.fullness_cg_mapping {
+        let mp = format!("{wp}.fullnessCGMapping");
+        if m.fullnesses.is_empty() && m.cgs.len() == 1 {
+            // Gunnerus has such mappings: one CG and no fullness; it can only mean a fixed CG.
+            let c = m.cgs[0];
+            for (a, v) in c.iter().enumerate() {
+                cx.finite(&format!("{mp}.cgs[0][{a}]"), *v)?;
+            }
+            cx.warnings.push(format!(
+                "{}: {mp}: no fullnesses and one cg: used as a fixed CG",
+                cx.file
+            ));
+            return Ok(Base {
+                spec: b.clone(),
+                path: path.to_string(),
+                cg: CgRule::Fixed(Vector3::new(c[0], c[1], c[2])),
+                box_dims,
+            });
+        }
+        if m.fullnesses.is_empty() || m.fullnesses.len() != m.cgs.len() {
+            return Err(cx.err(
+                &mp,
+                format!(
+                    "expected as many cgs as fullnesses (at least one), found {} and {}",
+                    m.cgs.len(),
+                    m.fullnesses.len()
+                ),
+            ));
+        }
+        let mut pts = Vec::new();
+        for (k, (f, c)) in m.fullnesses.iter().zip(&m.cgs).enumerate() {
+            let fp = format!("{mp}.fullnesses[{k}]");
+            cx.finite(&fp, *f)?;
+            if k > 0 && *f <= m.fullnesses[k - 1] {
+                return Err(cx.err(fp, "fullnesses must increase"));
+            }
+            for (a, v) in c.iter().enumerate() {
+                cx.finite(&format!("{mp}.cgs[{k}][{a}]"), *v)?;
+            }
+            pts.push((*f, Vector3::new(c[0], c[1], c[2])));
+        }
+        CgRule::Mapping(pts)
+    } else if let Some(c) = w.cg {
+        for (a, v) in c.iter().enumerate() {
+            cx.finite(&format!("{wp}.cg[{a}]"), *v)?;
+        }
+        CgRule::Fixed(Vector3::new(c[0], c[1], c[2]))
+    } else {
+        CgRule::Fixed(Vector3::new(0.0, 0.0, box_dims.map_or(0.0, |d| d.z / 2.0)))
+    };
+    Ok(Base {
+        spec: b.clone(),
+        path: path.to_string(),
+        cg,
+        box_dims,
+    })
+}
+
+/// One state value and the JSON path it came from.
+type Layered = BTreeMap<String, (Value, String)>;
+
+/// Overlays one layer of state values. Empty strings (how public specs leave a value unset) are
+/// skipped with a warning.
+fn overlay(cx: &mut Ctx, state: &mut Layered, layer: &BTreeMap<String, Value>, path: &str) {
+    for (k, v) in layer {
+        let p = format!("{path}.{k}");
+        if matches!(v, Value::String(s) if s.trim().is_empty()) || v.is_null() {
+            let w = format!("{}: {p}: empty value ignored", cx.file);
+            if !cx.warnings.contains(&w) {
+                cx.warnings.push(w);
+            }
+            continue;
+        }
+        state.insert(k.clone(), (v.clone(), p));
+    }
+}
+
+fn objects(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<ShipObject>> {
+    let mut bases: HashMap<String, Base> = HashMap::new();
+    for (k, b) in spec.base_objects.iter().enumerate() {
+        let base = check_base(cx, b, &format!("baseObjects[{k}]"))?;
+        if bases.insert(b.id.clone(), base).is_some() {
+            cx.warnings.push(format!(
+                "{}: baseObjects[{k}].id: duplicate id \"{}\": the later one is used",
+                cx.file, b.id
+            ));
+        }
+    }
+    let ov = &spec.design_state.object_overrides;
+    let op = "designState.objectOverrides";
+    let ids: Vec<&str> = spec.derived_objects.iter().map(|d| d.id.as_str()).collect();
+    for id in ov.derived_by_id.keys() {
+        if !ids.contains(&id.as_str()) {
+            cx.warnings.push(format!(
+                "{}: {op}.derivedByID.{id}: no derived object has this id; the override is unused",
+                cx.file
+            ));
+        }
+    }
+    let mut out: Vec<ShipObject> = Vec::new();
+    for (k, d) in spec.derived_objects.iter().enumerate() {
+        let p = format!("derivedObjects[{k}]");
+        let inline;
+        let base = match &d.base_object {
+            BaseRefSpec::Id(id) => bases.get(id).ok_or_else(|| {
+                cx.err(format!("{p}.baseObject"), format!("unknown base object \"{id}\""))
+            })?,
+            BaseRefSpec::Inline(b) => {
+                inline = check_base(cx, b, &format!("{p}.baseObject"))?;
+                &inline
+            }
+        };
+        let group = match d.affiliations.get("group").or(d.group.as_ref()) {
+            Some(Value::String(s)) => Some(s.clone()),
+            _ => None,
+        };
+        let mut state: Layered = BTreeMap::new();
+        overlay(cx, &mut state, &base.spec.base_state, &format!("{}.baseState", base.path));
+        overlay(cx, &mut state, &d.reference_state, &format!("{p}.referenceState"));
+        overlay(cx, &mut state, &ov.common, &format!("{op}.common"));
+        if let Some(l) = ov.base_by_id.get(&base.spec.id) {
+            overlay(cx, &mut state, l, &format!("{op}.baseByID.{}", base.spec.id));
+        }
+        if let Some(g) = &group
+            && let Some(l) = ov.derived_by_group.get(g)
+        {
+            overlay(cx, &mut state, l, &format!("{op}.derivedByGroup.{g}"));
+        }
+        if let Some(l) = ov.derived_by_id.get(&d.id) {
+            overlay(cx, &mut state, l, &format!("{op}.derivedByID.{}", d.id));
+        }
+        let num = |key: &str| -> Result<f64> {
+            match state.get(key) {
+                Some((v, path)) => v
+                    .as_f64()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| cx.err(path, format!("expected a number, found {v}"))),
+                None => Err(cx.err(
+                    format!("{p}.referenceState.{key}"),
+                    "missing: an object needs xCentre, yCentre and zBase",
+                )),
+            }
+        };
+        let position = Vector3::new(num("xCentre")?, num("yCentre")?, num("zBase")?);
+        let fullness = match state.get("fullness") {
+            Some((v, path)) => cx.fullness(path, v)?,
+            None => 0.0,
+        };
+        let exists = match state.get("exists") {
+            None => true,
+            Some((Value::Bool(b), _)) => *b,
+            Some((v, path)) => return Err(cx.err(path, format!("expected true or false, found {v}"))),
+        };
+        if let Some(dims) = base.box_dims {
+            let rel = match &base.cg {
+                CgRule::Fixed(c) => vec![*c],
+                CgRule::Mapping(pts) => pts.iter().map(|p| p.1).collect(),
+            };
+            let outside = rel.iter().any(|c| {
+                c.x.abs() > dims.x / 2.0 + 1e-6 || c.y.abs() > dims.y / 2.0 + 1e-6 || c.z < -1e-6 || c.z > dims.z + 1e-6
+            });
+            if outside {
+                cx.warnings.push(format!(
+                    "{}: {}.weightInformation: the CG relative to (xCentre, yCentre, zBase) lies outside the object's box, as if given in absolute coordinates (used as relative, as Vessel.js does)",
+                    cx.file, base.path
+                ));
+            }
+        }
+        let w = &base.spec.weight_information;
+        if let Some(prev) = out.iter().position(|o| o.id == d.id) {
+            cx.warnings.push(format!(
+                "{}: {p}.id: duplicate id \"{}\": the later one is used",
+                cx.file, d.id
+            ));
+            out.remove(prev);
+        }
+        out.push(ShipObject {
+            id: d.id.clone(),
+            base_id: base.spec.id.clone(),
+            group,
+            box_dims: base.box_dims,
+            lightweight: w.lightweight,
+            content_density: w.content_density.unwrap_or(0.0),
+            volume_capacity: w.volume_capacity.unwrap_or(0.0),
+            cg: base.cg.clone(),
+            file_3d: base.spec.file_3d.clone(),
+            design_state: ObjectState {
+                position,
+                fullness,
+                exists,
+            },
+        });
+    }
+    Ok(out)
+}
+
+/// Parses, validates and names a ship from JSON text.
+pub fn ship_from_str(text: &str, file: &str, name: &str) -> Result<Ship> {
+    let spec = super::parse(text, file)?;
+    validate(&spec, file, name)
+}
+
+/// Loads and validates a ship specification file.
+pub fn load_ship(path: &std::path::Path) -> Result<Ship> {
+    let text = super::read_text(path)?;
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "ship".into());
+    ship_from_str(&text, &path.display().to_string(), &name)
+}

@@ -1,0 +1,279 @@
+//! Weights, centre of gravity and mass moments of inertia for a loading condition.
+//!
+//! * Hull steel: Watson & Gilfillan via Parsons (model book §3.1), tonnes × 1000 → kg, with the
+//!   Kupras VCG correction in its published form 0.008 D (L/B − 6.5) (Vessel.js writes L/D, bug
+//!   10), the LCB formula 0.5 L + (9.7 − 45 Fn) L/100 for every Fn (bug 11) measured from the aft
+//!   perpendicular (`APP`, else the aft end of the design waterline).
+//! * Decks: the waterplane polygon at the plate's mid-height zFloor + t/2 (Vessel.js's
+//!   placement: zFloor is the plate's lower face), clipped exactly to the deck's rectangle
+//!   (Vessel.js's mirrored strip centroid is not repeated, bug 1). Above the sheer the sides are
+//!   taken to continue vertically, so superstructure decks keep the hull's footprint.
+//! * Bulkheads: the section at xAft + t/2 from the bottom up to the moulded depth (not to the top
+//!   of the table, which may include bulwarks and forecastle).
+//! * Objects: lightweight + content density × capacity × fullness, CG from `fullnessCGMapping`
+//!   (fullness clamped to the mapping's range) or the fixed `cg` or half the box height.
+//!
+//! Inertia about G: objects are solid boxes of their dimensions (point masses without
+//! dimensions), decks and bulkheads thin plates of their polygon, and the hull steel a thin shell
+//! spread uniformly over the hull mesh, placed with its centroid at the Parsons CG.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::loading::LoadingCondition;
+use crate::polygon::{area_properties, clip_rect};
+use crate::ship::{CgRule, Ship, ShipObject};
+use crate::units::G;
+
+/// A mass with its centre of gravity and its inertia about that centre.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Component {
+    /// What it is (`hull`, `deck:<name>`, `bulkhead:<name>`, `object:<id>`).
+    pub name: String,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Centre of gravity, ship frame, m.
+    pub cg: Vector3<f64>,
+    /// Mass moments of inertia about the component's own CG, kg·m².
+    pub inertia: Matrix3<f64>,
+    /// Part of the lightship (structure and object lightweights) rather than content.
+    pub lightship_mass: f64,
+}
+
+/// The weight of a ship in a loading condition.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WeightSummary {
+    /// All components.
+    pub components: Vec<Component>,
+    /// Total mass, kg.
+    pub mass: f64,
+    /// Centre of gravity, ship frame, m.
+    pub cg: Vector3<f64>,
+    /// Mass moments of inertia about G, ship axes, kg·m².
+    pub inertia: Matrix3<f64>,
+    /// Lightship mass (structure plus object lightweights), kg.
+    pub lightship: f64,
+    /// Deadweight (contents), kg.
+    pub deadweight: f64,
+    /// Σ ρ_content · i_T of the free surfaces of partly filled tanks, kg·m² (per ρ·∇ this is the
+    /// free-surface reduction of GMt).
+    pub free_surface_t: f64,
+    /// Σ ρ_content · i_L of the free surfaces, kg·m².
+    pub free_surface_l: f64,
+}
+
+impl WeightSummary {
+    /// Radii of gyration about G (roll, pitch, yaw), m.
+    pub fn radii_of_gyration(&self) -> Vector3<f64> {
+        Vector3::new(
+            (self.inertia[(0, 0)] / self.mass).sqrt(),
+            (self.inertia[(1, 1)] / self.mass).sqrt(),
+            (self.inertia[(2, 2)] / self.mass).sqrt(),
+        )
+    }
+}
+
+fn box_inertia(m: f64, d: Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::from_diagonal(&Vector3::new(
+        m / 12.0 * (d.y * d.y + d.z * d.z),
+        m / 12.0 * (d.x * d.x + d.z * d.z),
+        m / 12.0 * (d.x * d.x + d.y * d.y),
+    ))
+}
+
+/// Inertia shift: m (|d|² 𝟙 − d dᵀ).
+fn parallel_axis(m: f64, d: Vector3<f64>) -> Matrix3<f64> {
+    m * (Matrix3::identity() * d.norm_squared() - d * d.transpose())
+}
+
+/// Parsons hull steel mass (kg) and CG (m), and the Froude number used.
+pub fn hull_steel(ship: &Ship) -> (f64, Vector3<f64>) {
+    let p = &ship.design;
+    let (l, b, t, d, cb) = (p.lwl, ship.dims.boa, p.draft, ship.dims.depth, p.cb);
+    let fn_ = p.speed / (G * l).sqrt();
+    let e = l * (b + t) + 0.85 * l * (d - t);
+    let cb1 = cb + (1.0 - cb) * (0.8 * d - t) / (3.0 * t);
+    let w_t = p.k * e.powf(1.36) * (1.0 + 0.5 * (cb1 - 0.70));
+    let mut kg = 0.01 * d * (46.6 + 0.135 * (0.81 - cb) * (l / d).powi(2));
+    if l < 120.0 {
+        kg += 0.008 * d * (l / b - 6.5);
+    }
+    let lcb = 0.5 * l + (9.7 - 45.0 * fn_) * l / 100.0;
+    let lcg = lcb - 0.15 * l / 100.0;
+    let x_ap = ship
+        .dims
+        .app
+        .unwrap_or_else(|| ship.offsets.at_draft(p.draft).x_wl_aft);
+    (1000.0 * w_t, Vector3::new(x_ap + lcg, 0.0, kg))
+}
+
+fn hull_component(ship: &Ship) -> Component {
+    let (mass, cg) = hull_steel(ship);
+    let (area, c, second) = ship.mesh.shell_moments();
+    let sc = second - area * c * c.transpose();
+    let inertia = if area > 0.0 {
+        (mass / area) * (Matrix3::identity() * sc.trace() - sc)
+    } else {
+        Matrix3::zeros()
+    };
+    Component {
+        name: "hull".into(),
+        mass,
+        cg,
+        inertia,
+        lightship_mass: mass,
+    }
+}
+
+fn deck_components(ship: &Ship) -> Vec<Component> {
+    let g = ship.grid();
+    ship.decks
+        .iter()
+        .map(|d| {
+            let zc = d.z_floor + d.thickness / 2.0;
+            let b = g.waterline_extended(zc);
+            let mut poly: Vec<[f64; 2]> = (0..g.x.len()).map(|i| [g.x[i], b[i]]).collect();
+            poly.extend((0..g.x.len()).rev().map(|i| [g.x[i], -b[i]]));
+            let half = d.breadth / 2.0;
+            let clipped = clip_rect(&poly, d.x_aft, d.x_fwd, d.y_centre - half, d.y_centre + half);
+            let ap = area_properties(&clipped);
+            let area = ap.area.abs();
+            let mass = area * d.thickness * d.density;
+            let (ixx, iyy) = if area > 0.0 {
+                (mass * ap.ivv.abs() / area, mass * ap.iuu.abs() / area)
+            } else {
+                (0.0, 0.0)
+            };
+            Component {
+                name: format!("deck:{}", d.name),
+                mass,
+                cg: Vector3::new(ap.cu, ap.cv, zc),
+                inertia: Matrix3::from_diagonal(&Vector3::new(ixx, iyy, ixx + iyy)),
+                lightship_mass: mass,
+            }
+        })
+        .collect()
+}
+
+fn bulkhead_components(ship: &Ship) -> Vec<Component> {
+    let g = ship.grid();
+    ship.bulkheads
+        .iter()
+        .map(|b| {
+            let xc = b.x_aft + b.thickness / 2.0;
+            let col = g.section(xc);
+            let top = ship.dims.depth.min(g.z_top());
+            // Section polygon in (y, z): port side up, starboard side down, cut at `top`.
+            let mut port: Vec<[f64; 2]> = Vec::new();
+            for j in 0..g.z.len() {
+                if g.z[j] <= top {
+                    port.push([col[j], g.z[j]]);
+                } else {
+                    let (z0, z1) = (g.z[j - 1], g.z[j]);
+                    let t = if z1 > z0 { (top - z0) / (z1 - z0) } else { 0.0 };
+                    port.push([col[j - 1] + t * (col[j] - col[j - 1]), top]);
+                    break;
+                }
+            }
+            let mut poly = port.clone();
+            poly.extend(port.iter().rev().map(|p| [-p[0], p[1]]));
+            let ap = area_properties(&poly);
+            let area = ap.area.abs();
+            let mass = area * b.thickness * b.density;
+            let (iyy_plate, izz_plate) = if area > 0.0 {
+                (mass * ap.ivv.abs() / area, mass * ap.iuu.abs() / area)
+            } else {
+                (0.0, 0.0)
+            };
+            Component {
+                name: format!("bulkhead:{}", b.name),
+                mass,
+                cg: Vector3::new(xc, 0.0, ap.cv),
+                // Plate in the y–z plane: I_x = ∫(y² + z²), I_y = ∫z², I_z = ∫y².
+                inertia: Matrix3::from_diagonal(&Vector3::new(iyy_plate + izz_plate, iyy_plate, izz_plate)),
+                lightship_mass: mass,
+            }
+        })
+        .collect()
+}
+
+/// Relative CG of an object at fullness f (clamped to the mapping's range), m.
+pub fn object_cg_rel(o: &ShipObject, f: f64) -> Vector3<f64> {
+    match &o.cg {
+        CgRule::Fixed(c) => *c,
+        CgRule::Mapping(pts) => {
+            let (f0, c0) = pts[0];
+            if f <= f0 {
+                return c0;
+            }
+            for w in pts.windows(2) {
+                let ((fa, ca), (fb, cb)) = (w[0], w[1]);
+                if f <= fb {
+                    return ca + (cb - ca) * ((f - fa) / (fb - fa));
+                }
+            }
+            pts[pts.len() - 1].1
+        }
+    }
+}
+
+/// The structural components (hull, decks, bulkheads), which do not depend on the loading.
+pub fn structure(ship: &Ship) -> Vec<Component> {
+    let mut c = vec![hull_component(ship)];
+    c.extend(deck_components(ship));
+    c.extend(bulkhead_components(ship));
+    c
+}
+
+/// The weight summary of a loading condition.
+pub fn weigh(ship: &Ship, loading: &LoadingCondition) -> WeightSummary {
+    let mut comps = structure(ship);
+    let mut fs_t = 0.0;
+    let mut fs_l = 0.0;
+    for (o, s) in ship.objects.iter().zip(&loading.states) {
+        if !s.exists {
+            continue;
+        }
+        let content = o.content_density * o.volume_capacity * s.fullness;
+        let mass = o.lightweight + content;
+        let cg = s.position + object_cg_rel(o, s.fullness);
+        let inertia = o.box_dims.map_or(Matrix3::zeros(), |d| box_inertia(mass, d));
+        if s.fullness > 0.0 && s.fullness < 1.0 && o.content_density > 0.0 && o.volume_capacity > 0.0 {
+            if let Some(d) = o.box_dims {
+                fs_t += o.content_density * d.x * d.y.powi(3) / 12.0;
+                fs_l += o.content_density * d.y * d.x.powi(3) / 12.0;
+            }
+        }
+        comps.push(Component {
+            name: format!("object:{}", o.id),
+            mass,
+            cg,
+            inertia,
+            lightship_mass: o.lightweight,
+        });
+    }
+    combine(comps, fs_t, fs_l)
+}
+
+fn combine(components: Vec<Component>, fs_t: f64, fs_l: f64) -> WeightSummary {
+    let mass: f64 = components.iter().map(|c| c.mass).sum();
+    let cg = if mass > 0.0 {
+        components.iter().map(|c| c.cg * c.mass).sum::<Vector3<f64>>() / mass
+    } else {
+        Vector3::zeros()
+    };
+    let inertia = components
+        .iter()
+        .map(|c| c.inertia + parallel_axis(c.mass, c.cg - cg))
+        .sum();
+    let lightship: f64 = components.iter().map(|c| c.lightship_mass).sum();
+    WeightSummary {
+        components,
+        mass,
+        cg,
+        inertia,
+        lightship,
+        deadweight: mass - lightship,
+        free_surface_t: fs_t,
+        free_surface_l: fs_l,
+    }
+}
