@@ -155,7 +155,7 @@ pub fn hydro(args: &HydroArgs) -> Result<String> {
         let g = ship.grid();
         if !(t.is_finite() && t > g.z_bottom() && t <= g.z_top()) {
             return Err(Error::input(
-                "--draft",
+                format!("{}: --draft", args.ship.spec.display()),
                 format!(
                     "expected a draft within the hull, above its bottom ({} m) and at most the top of its offsets ({} m), found {t}",
                     g.z_bottom(),

@@ -222,8 +222,11 @@ fn refine(grid: &OffsetGrid, r: usize) -> (Vec<f64>, Vec<f64>, Vec<Vec<f64>>) {
     // Sub-rows as (cell row, parameter).
     let mut rows: Vec<(usize, f64)> = Vec::new();
     for j in 0..m - 1 {
-        for k in 0..r {
-            rows.push((j, k as f64 / r as f64));
+        // A horizontal step (repeated waterline) stays one strip: subdividing it across the
+        // breadth would leave T-junctions against the end caps.
+        let rj = if grid.z[j + 1] > grid.z[j] { r } else { 1 };
+        for k in 0..rj {
+            rows.push((j, k as f64 / rj as f64));
         }
     }
     rows.push((m - 2, 1.0));

@@ -1,1 +1,7 @@
-//! Integration tests.
+//! keel's integration tests: the ship model, the closed-form models and the command line,
+//! against analytic answers, Vessel.js's recorded numbers and published cases.
+
+mod common;
+mod hydrostatics;
+mod ship_cli;
+mod weights;

@@ -1,0 +1,297 @@
+//! Hydrostatics from the offsets and from the mesh against closed forms (model book §14 H1–H11)
+//! and Vessel.js's recorded numbers.
+
+use approx::assert_relative_eq;
+use keel::hydrostatics::{Waterplane, gz_curve, submerged};
+use keel::hull::HullMesh;
+use keel::spec::validate::ship_from_str;
+use nalgebra::Vector3;
+
+use crate::common::{PUBLIC, box_ship, hull_spec, public};
+
+/// Closed forms evaluated in floating point: only round-off separates them.
+const EXACT: f64 = 1e-9;
+/// Numbers printed in the model book with 6–7 significant digits.
+const PRINTED: f64 = 2e-6;
+
+#[test]
+fn box_barge_closed_forms_at_several_drafts() {
+    let (l, b) = (22.5, 10.0);
+    let ship = box_ship(l, b, 2.5);
+    for t in [0.3, 1.0, 2.0, 2.5] {
+        let h = ship.offsets.at_draft(t);
+        assert_relative_eq!(h.volume, l * b * t, max_relative = EXACT);
+        assert_relative_eq!(h.kb, t / 2.0, max_relative = EXACT);
+        assert_relative_eq!(h.bmt, b * b / (12.0 * t), max_relative = EXACT);
+        assert_relative_eq!(h.bml, l * l / (12.0 * t), max_relative = EXACT);
+        assert_relative_eq!(h.cb, 1.0, max_relative = EXACT);
+    }
+}
+
+#[test]
+fn h1_to_h4_box_a() {
+    let ship = box_ship(22.5, 10.0, 2.5);
+    let h = ship.offsets.at_draft(2.0);
+    assert_relative_eq!(h.volume, 450.0, max_relative = EXACT);
+    assert_relative_eq!(h.kb, 1.0, max_relative = EXACT);
+    assert_relative_eq!(h.bmt, 4.166_666_666_666_667, max_relative = EXACT);
+    assert_relative_eq!(h.bml, 21.093_75, max_relative = EXACT);
+    assert_relative_eq!(h.i_t, 1875.0, max_relative = EXACT);
+    assert_relative_eq!(h.i_l, 9492.1875, max_relative = EXACT);
+    assert_relative_eq!(h.lcf, 11.25, max_relative = EXACT);
+    assert_relative_eq!(h.lcb, 11.25, max_relative = EXACT);
+    assert_relative_eq!(h.wetted_area, 355.0, max_relative = EXACT);
+}
+
+#[test]
+fn h4_wetted_area_counts_end_caps_once_with_many_waterlines() {
+    // Vessel.js gives 430 m² here: it adds the end caps at every cached level (bug 5).
+    let text = hull_spec(
+        22.5,
+        10.0,
+        2.0,
+        &[0.0, 0.0, 0.25, 0.5, 0.75, 1.0],
+        &[0.0, 1.0],
+        "[[0,0],[1,1],[1,1],[1,1],[1,1],[1,1]]",
+    );
+    let ship = ship_from_str(&text, "<box>", "box").unwrap();
+    assert_relative_eq!(ship.offsets.at_draft(2.0).wetted_area, 355.0, max_relative = EXACT);
+}
+
+#[test]
+fn h5_triangle_waterplane_is_exact_not_mirrored() {
+    // Vessel.js: LCF 6.667 (mirrored strip centroid) and I_T = 0 (left-end rule), bugs 1 and 2.
+    let text = hull_spec(20.0, 10.0, 4.0, &[0.0, 1.0], &[0.0, 1.0], "[[0,1],[0,1]]");
+    let ship = ship_from_str(&text, "<tri>", "tri").unwrap();
+    let h = ship.offsets.at_draft(2.0);
+    assert_relative_eq!(h.awp, 100.0, max_relative = EXACT);
+    assert_relative_eq!(h.lcf, 40.0 / 3.0, max_relative = EXACT);
+    assert_relative_eq!(h.i_t, 2.0 / 3.0 * (1.0 / 64.0) * 20f64.powi(4) / 4.0, max_relative = EXACT);
+    assert_relative_eq!(h.i_l, 10.0 * 8000.0 / 36.0, max_relative = EXACT);
+    assert_relative_eq!(h.volume, 200.0, max_relative = EXACT);
+    assert_relative_eq!(h.lcb, 40.0 / 3.0, max_relative = EXACT);
+}
+
+#[test]
+fn h6_diamond_waterplane() {
+    // Vessel.js: I_T = 833.33 and I_L = 5000 (bugs 2 and 3).
+    let text = hull_spec(20.0, 10.0, 4.0, &[0.0, 1.0], &[0.0, 0.5, 1.0], "[[0,1,0],[0,1,0]]");
+    let ship = ship_from_str(&text, "<diamond>", "diamond").unwrap();
+    let h = ship.offsets.at_draft(2.0);
+    assert_relative_eq!(h.lcf, 10.0, max_relative = EXACT);
+    assert_relative_eq!(h.i_t, 1250.0 / 3.0, max_relative = EXACT);
+    assert_relative_eq!(h.i_l, 20.0 * (1000.0 / 3.0 - 250.0), max_relative = EXACT);
+}
+
+#[test]
+fn h7_px121_exact_waterplane() {
+    // Vessel.js: LCF 36.6627, I_T 27 242.21, I_L 552 493.63 (bugs 1–3); volume, LCB, KB agree.
+    let ship = public("PX121");
+    let h = ship.offsets.at_draft(7.638_78);
+    assert_relative_eq!(h.awp, 1205.2708, max_relative = PRINTED);
+    assert_relative_eq!(h.lcf, 36.5314, max_relative = PRINTED);
+    assert_relative_eq!(h.i_t, 25_761.10, max_relative = PRINTED);
+    assert_relative_eq!(h.i_l, 539_541.78, max_relative = PRINTED);
+    assert_relative_eq!(h.bmt, 4.230_717, max_relative = PRINTED);
+    assert_relative_eq!(h.bml, 88.608_34, max_relative = PRINTED);
+    assert_relative_eq!(h.volume, 6089.0633, max_relative = PRINTED);
+    assert_relative_eq!(h.lcb, 36.5419, max_relative = PRINTED);
+    assert_relative_eq!(h.kb, 4.842_068, max_relative = PRINTED);
+}
+
+#[test]
+fn h8_px121_mesh_clipped_matches_vesseljs_volume() {
+    let ship = public("PX121");
+    let mesh = HullMesh::from_grid(ship.grid(), 1);
+    assert_eq!(mesh.unmatched_edges(), 0);
+    let s = submerged(&mesh, &Waterplane::from_angles(0.0, 0.0, 7.638_78));
+    // The book's reference mesh (same four-triangle fan) gives 6089.0633 m³ and LCB 36.5418.
+    assert_relative_eq!(s.volume, 6089.0633, max_relative = PRINTED);
+    assert_relative_eq!(s.centroid.x, 36.5418, max_relative = PRINTED);
+}
+
+/// Volume and centroid of the mesh below an even-keel waterplane against the offsets integrals.
+fn mesh_vs_offsets(ship: &keel::ship::Ship, mesh: &HullMesh, t: f64, tol: f64) {
+    let h = ship.offsets.at_draft(t);
+    let s = submerged(mesh, &Waterplane::from_angles(0.0, 0.0, t));
+    assert_relative_eq!(s.volume, h.volume, max_relative = tol);
+    assert_relative_eq!(s.centroid.x, h.lcb, max_relative = tol);
+    assert_relative_eq!(s.centroid.z, h.kb, max_relative = tol);
+    assert!(s.centroid.y.abs() < tol * ship.dims.boa, "TCB {} for a symmetric hull", s.centroid.y);
+}
+
+#[test]
+fn every_public_mesh_is_closed_and_matches_the_offsets_at_data_waterlines() {
+    for name in PUBLIC {
+        let ship = public(name);
+        assert_eq!(ship.mesh.unmatched_edges(), 0, "{name}: mesh not closed");
+        assert!(ship.mesh.volume_properties().volume > 0.0, "{name}: mesh not outward");
+        let g = ship.grid();
+        // Three data waterlines in the lower, middle and upper part of the table: there the
+        // four-triangle fan encloses exactly the bilinear volume, so only round-off remains.
+        let m = g.z.len();
+        for j in [m / 4, m / 2, m - 1] {
+            let t = g.z[j.max(1)];
+            if t > g.z_bottom() {
+                mesh_vs_offsets(&ship, &ship.mesh, t, 1e-9);
+            }
+        }
+    }
+}
+
+/// Between data waterlines the fan departs from the bilinear surface by a second-order term of
+/// each cell's twist; refined 4× (the mesh converges as 1/r²) it stays below 2e-4 on every
+/// public hull (PX121, the coarsest, has 8.2 m × 1.6 m cells).
+const BETWEEN_WATERLINES: f64 = 2e-4;
+
+#[test]
+fn every_public_mesh_matches_the_offsets_between_data_waterlines() {
+    for name in PUBLIC {
+        let ship = public(name);
+        let mesh = HullMesh::from_grid(ship.grid(), 4);
+        let g = ship.grid();
+        for f in [0.23, 0.51, 0.77] {
+            let t = g.z_bottom() + f * (g.z_top() - g.z_bottom());
+            mesh_vs_offsets(&ship, &mesh, t, BETWEEN_WATERLINES);
+        }
+    }
+}
+
+fn box_b_gz(heel_deg: f64) -> f64 {
+    let ship = box_ship(22.5, 10.0, 4.0);
+    let cog = Vector3::new(11.25, 0.0, 2.0);
+    let c = gz_curve(&ship.mesh, &cog, 450.0, heel_deg.to_radians(), 1).unwrap();
+    c.points[1].gz
+}
+
+fn wall_sided(gm: f64, bm: f64, phi: f64) -> f64 {
+    phi.sin() * (gm + 0.5 * bm * phi.tan().powi(2))
+}
+
+#[test]
+fn h9_h10_wall_sided_gz_box_b() {
+    let (gm, bm) = (1.0 + 100.0 / 24.0 - 2.0, 100.0 / 24.0);
+    for phi in [5.0, 10.0, 20.0] {
+        let want = wall_sided(gm, bm, f64::to_radians(phi));
+        // The mesh integration of a box is exact up to round-off and the solver tolerance.
+        assert_relative_eq!(box_b_gz(phi), want, max_relative = 1e-8);
+    }
+    assert_relative_eq!(box_b_gz(10.0), 0.561_134, max_relative = PRINTED);
+    assert_relative_eq!(box_b_gz(20.0), 1.177_457, max_relative = PRINTED);
+}
+
+#[test]
+fn h11_box_a_gz_at_5_degrees() {
+    let ship = box_ship(22.5, 10.0, 2.5);
+    let cog = Vector3::new(11.25, 0.0, 1.25);
+    let c = gz_curve(&ship.mesh, &cog, 450.0, 5f64.to_radians(), 1).unwrap();
+    assert_relative_eq!(c.points[1].gz, 0.342_750, max_relative = PRINTED);
+}
+
+#[test]
+fn gz_curve_of_a_box_has_consistent_criteria() {
+    let ship = box_ship(22.5, 10.0, 4.0);
+    let cog = Vector3::new(11.25, 0.0, 2.0);
+    let c = gz_curve(&ship.mesh, &cog, 450.0, 90f64.to_radians(), 90).unwrap();
+    let max = c.points.iter().map(|p| p.gz).fold(f64::MIN, f64::max);
+    assert_eq!(c.gz_max, max);
+    assert!(c.points[0].gz.abs() < 1e-9);
+    // Below deck-edge immersion (21.8°) the curve is the wall-sided formula; the trapezoid area
+    // with 1° steps is within 0.1 % of its integral.
+    let gm = 1.0 + 100.0 / 24.0 - 2.0;
+    let exact_30: f64 = (0..3000)
+        .map(|k| {
+            let phi = (k as f64 + 0.5) * 30f64.to_radians() / 3000.0;
+            wall_sided(gm, 100.0 / 24.0, phi) * 30f64.to_radians() / 3000.0
+        })
+        .sum();
+    assert!(c.area_30 < exact_30 * 1.001, "area to 30° must not exceed the wall-sided bound much");
+    assert!(c.area_40 > c.area_30);
+}
+
+#[test]
+fn blockcase_against_vesseljs_test() {
+    let ship = public("blockCase");
+    let w = keel::weights::weigh(&ship, &keel::loading::LoadingCondition::design(&ship));
+    let fc = keel::hydrostatics::floating_condition(&ship, &w, 1025.0).unwrap();
+    // Displacement and draft: Vessel.js's own test, 282.837 t and 3.322 m.
+    assert_relative_eq!(w.mass, 282_836.841_786_863_4, max_relative = 1e-9);
+    let even_keel = ship.offsets.draft_for_volume(w.mass / 1025.0).unwrap();
+    // The V-section prism displaces V = L·(B/2D)·T², so T = sqrt(∇ D/(L B/2)) exactly; Vessel.js's
+    // 3.3222779 stops its secant on a 1 mm step criterion.
+    let exact = (w.mass / 1025.0 * 4.0 / (20.0 * 5.0)).sqrt();
+    assert_relative_eq!(even_keel, exact, max_relative = 1e-12);
+    assert!((even_keel - 3.322_277_936_983_580_6).abs() < 1e-3);
+    // The trimmed V-hull's mean draft differs from the even-keel one by a second-order term.
+    assert_relative_eq!(fc.draft_mean, 3.322_277_9, max_relative = 1e-4);
+    // Trim: Vessel.js 0.129° from the small-angle formula, draft_ap − draft_fp = 0.0452 m; keel's
+    // free-trim solve on the mesh with the corrected KG gives the same within 1 %.
+    assert_relative_eq!(fc.trim, 0.045_181_5, max_relative = 1e-2);
+    let h = ship.offsets.at_draft(fc.draft_mean);
+    assert_relative_eq!(h.kb, 2.215, max_relative = 1e-3);
+    assert_relative_eq!(h.bmt, 3.461, max_relative = 1e-3);
+    assert_relative_eq!(h.lcb, 10.0, max_relative = EXACT);
+    assert_relative_eq!(h.lcf, 10.0, max_relative = EXACT);
+    assert_relative_eq!(h.lwl, 20.0, max_relative = EXACT);
+    assert_relative_eq!(h.bwl, 8.306, max_relative = 1e-3);
+    assert_relative_eq!(h.awp, 166.114, max_relative = 1e-5);
+    assert_relative_eq!(h.cb, 0.5, max_relative = EXACT);
+    assert_relative_eq!(h.wetted_area, 240.323, max_relative = 1e-5);
+    // GMt: Vessel.js 2.402 with the Kupras term in L/D; keel's L/B term lowers the hull KG by
+    // 0.008·D·(L/D − L/B) = 0.096 m, so KG falls by 0.096·62 836.8/282 836.8 = 0.0213 m.
+    let dkg = 0.008 * 4.0 * (20.0 / 4.0 - 20.0 / 10.0) * 62_836.841_786_863_4 / 282_836.841_786_863_4;
+    assert_relative_eq!(fc.gmt, 2.402_005 + dkg, max_relative = 2e-3);
+}
+
+#[test]
+fn equilibrium_balances_weight_and_lever_on_public_specs() {
+    for name in ["PX121", "barge", "blockCase", "gunnerus", "mississipiBarge", "top-down", "PX121_sbb"] {
+        let ship = public(name);
+        let w = keel::weights::weigh(&ship, &keel::loading::LoadingCondition::design(&ship));
+        let fc = keel::hydrostatics::floating_condition(&ship, &w, 1025.0).unwrap();
+        let s = submerged(&ship.mesh, &fc.plane);
+        assert_relative_eq!(1025.0 * s.volume, w.mass, max_relative = 1e-6);
+        // B − G parallel to the waterplane normal: the horizontal lever vanishes.
+        let bg = s.centroid - w.cg;
+        let horizontal = bg - fc.plane.normal * bg.dot(&fc.plane.normal);
+        assert!(
+            horizontal.norm() < 1e-6 * ship.dims.loa,
+            "{name}: lever {} m",
+            horizontal.norm()
+        );
+    }
+}
+
+#[test]
+fn heeling_moment_gives_the_expected_list() {
+    // A box with G off the centreline lists to tan φ = −TCG/GMt at small angles; the wall-sided
+    // formula gives the exact angle: TCG = GZ(φ) at equilibrium.
+    let ship = box_ship(22.5, 10.0, 4.0);
+    let mut w = keel::weights::weigh(&ship, &keel::loading::LoadingCondition::design(&ship));
+    w.mass = 461_250.0;
+    w.cg = Vector3::new(11.25, -0.2, 2.0);
+    let fc = keel::hydrostatics::floating_condition(&ship, &w, 1025.0).unwrap();
+    let gm = 1.0 + 100.0 / 24.0 - 2.0;
+    let phi = fc.heel;
+    // Righting arm of the wall-sided box equals the transverse offset times cos φ.
+    assert_relative_eq!(wall_sided(gm, 100.0 / 24.0, phi), 0.2 * phi.cos(), max_relative = 1e-8);
+    assert!(phi > 0.0, "G to starboard lowers starboard");
+}
+
+#[test]
+fn scaling_scales_volume_by_each_factor() {
+    let base = keel::spec::load(&crate::common::repo("specs/vesseljs/PX121.json")).unwrap();
+    let v0 = keel::spec::validate::validate(&base, "PX121", "PX121").unwrap().offsets.at_draft(6.0);
+    for (s, f) in [
+        (keel::scaling::ScaleFactors { length: 1.1, beam: 1.0, draft: 1.0 }, 1.1),
+        (keel::scaling::ScaleFactors { length: 1.0, beam: 1.05, draft: 1.0 }, 1.05),
+        (keel::scaling::ScaleFactors { length: 1.0, beam: 1.0, draft: 0.95 }, 0.95),
+    ] {
+        let scaled = keel::spec::validate::validate(&keel::scaling::scale_spec(&base, s), "PX121", "PX121").unwrap();
+        let h = scaled.offsets.at_draft(6.0 * s.draft);
+        assert_relative_eq!(h.volume, v0.volume * f, max_relative = EXACT);
+        assert_relative_eq!(h.lcb, v0.lcb * s.length, max_relative = EXACT);
+        assert_relative_eq!(h.kb, v0.kb * s.draft, max_relative = EXACT);
+        assert_relative_eq!(h.bmt, v0.bmt * s.beam * s.beam / s.draft, max_relative = EXACT);
+    }
+}

@@ -1,0 +1,67 @@
+//! Weights against the model book's checks W1–W3 and Vessel.js's recorded barge numbers.
+
+use approx::assert_relative_eq;
+use keel::loading::LoadingCondition;
+use keel::weights::{hull_steel, weigh};
+
+use crate::common::public;
+
+#[test]
+fn w1_parsons_hull_weight_with_kupras_l_over_b() {
+    let ship = public("barge");
+    let (m, cg) = hull_steel(&ship);
+    // Mass and LCG agree with Vessel.js (78 173.43 kg, 9.19159 m); KG uses L/B, 1.02806 m, where
+    // Vessel.js's L/D gives 1.16306 m (model book bug 10).
+    assert_relative_eq!(m, 78_173.43, max_relative = 1e-7);
+    assert_relative_eq!(cg.x, 9.191_59, max_relative = 1e-6);
+    assert_relative_eq!(cg.z, 1.028_06, max_relative = 1e-5);
+}
+
+#[test]
+fn w2_barge_total() {
+    let ship = public("barge");
+    let w = weigh(&ship, &LoadingCondition::design(&ship));
+    assert_relative_eq!(w.mass, 199_548.43, max_relative = 1e-7);
+    assert_relative_eq!(w.cg.x, 10.443_67, max_relative = 1e-6);
+    // Vessel.js KG 0.70598 m, lowered by the hull's KG change weighted by its mass share.
+    let want_z = 0.705_98 - (1.163_06 - 1.028_06) * 78_173.43 / 199_548.43;
+    assert_relative_eq!(w.cg.z, want_z, max_relative = 1e-5);
+    // Lightship and deadweight as Vessel.js records them (127 798.43 kg and 71 750 kg).
+    assert_relative_eq!(w.lightship, 127_798.425_670_745, max_relative = 1e-9);
+    assert_relative_eq!(w.deadweight, 71_750.0, max_relative = 1e-9);
+}
+
+#[test]
+fn w3_barge_draft_and_gm() {
+    let ship = public("barge");
+    let w = weigh(&ship, &LoadingCondition::design(&ship));
+    let t = ship.offsets.draft_for_volume(w.mass / 1025.0).unwrap();
+    assert_relative_eq!(t, 0.865_251, max_relative = 1e-6);
+    let h = ship.offsets.at_draft(t);
+    // GMt = KB + BMt − KG; Vessel.js 9.357769 with KG 0.705978.
+    assert_relative_eq!(h.kb + h.bmt - 0.705_978, 9.357_769, max_relative = 1e-6);
+}
+
+#[test]
+fn fill_by_group_and_id_changes_the_weight() {
+    let ship = public("barge");
+    let mut l = LoadingCondition::design(&ship);
+    l.apply_fills(&ship, &["ballast tanks=0.5".into(), "Tank1=1".into()]).unwrap();
+    let w = weigh(&ship, &l);
+    let want = 127_798.425_670_745 + 2.0 * 0.5 * 1025.0 * 35.0 + 850.0 * 145.0;
+    assert_relative_eq!(w.mass, want, max_relative = 1e-9);
+    assert!(l.apply_fills(&ship, &["nothing=0.5".into()]).is_err());
+    assert!(l.apply_fills(&ship, &["Tank1=1.5".into()]).is_err());
+}
+
+#[test]
+fn inertia_is_symmetric_positive_and_plausible() {
+    let ship = public("PX121");
+    let w = weigh(&ship, &LoadingCondition::design(&ship));
+    let i = w.inertia;
+    assert!((i - i.transpose()).abs().max() < 1e-6 * i.abs().max());
+    let k = w.radii_of_gyration();
+    // Typical ships: k_xx ≈ 0.35–0.45 B, k_yy ≈ k_zz ≈ 0.25–0.3 L (model book §8.2).
+    assert!(k.x > 0.25 * 18.0 && k.x < 0.5 * 18.0, "k_xx {}", k.x);
+    assert!(k.y > 0.18 * 82.0 && k.y < 0.35 * 82.0, "k_yy {}", k.y);
+}
