@@ -1,1 +1,75 @@
-fn main() {}
+//! Benchmarks of the ship model: spec parsing, hydrostatics at a draft, the equilibrium solve and
+//! a GZ curve, for PX121 and the barge (issue 2). Vessel.js on this machine: ~450 µs to parse
+//! PX121, 130–270 µs for `calculateStability()`, 17–200 µs for `calculateAttributesAtDraft()`.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use keel::hydrostatics::{floating_condition, gz_curve};
+use keel::loading::LoadingCondition;
+use keel::spec::validate::ship_from_str;
+use keel::weights::weigh;
+
+fn ship_model(c: &mut Criterion) {
+    for name in ["PX121", "barge"] {
+        let path = format!("{}/specs/vesseljs/{name}.json", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).expect("spec present");
+        let ship = ship_from_str(&text, &path, name).expect("valid");
+        let loading = LoadingCondition::design(&ship);
+        let w = weigh(&ship, &loading);
+        let draft = ship.design.draft;
+        c.bench_function(&format!("{name}/parse_json"), |b| {
+            b.iter(|| keel::spec::parse(black_box(&text), &path).expect("valid"))
+        });
+        let parsed = keel::spec::parse(&text, &path).expect("valid");
+        c.bench_function(&format!("{name}/validate"), |b| {
+            b.iter(|| {
+                keel::spec::validate::validate(black_box(&parsed), &path, name).expect("valid")
+            })
+        });
+        c.bench_function(&format!("{name}/parse_and_validate"), |b| {
+            b.iter(|| ship_from_str(black_box(&text), &path, name).expect("valid"))
+        });
+        c.bench_function(&format!("{name}/hydrostatics_at_draft"), |b| {
+            b.iter(|| ship.offsets.at_draft(black_box(draft)))
+        });
+        // The work of Vessel.js's calculateStability(): weights, even-keel draft, hydrostatics.
+        c.bench_function(
+            &format!("{name}/weights_draft_and_stability_even_keel"),
+            |b| {
+                b.iter(|| {
+                    let w = weigh(&ship, &loading);
+                    let t = ship
+                        .offsets
+                        .draft_for_volume(w.mass / 1025.0)
+                        .expect("floats");
+                    let h = ship.offsets.at_draft(t);
+                    h.kb + h.bmt - w.cg.z
+                })
+            },
+        );
+        c.bench_function(&format!("{name}/floating_condition_mesh"), |b| {
+            b.iter(|| floating_condition(&ship, black_box(&w), 1025.0).expect("floats"))
+        });
+        let fc = floating_condition(&ship, &w, 1025.0).expect("floats");
+        c.bench_function(&format!("{name}/gz_curve_0_90_by_2deg"), |b| {
+            b.iter(|| {
+                gz_curve(
+                    ship.mesh(),
+                    &w.cg,
+                    fc.submerged.volume,
+                    90f64.to_radians(),
+                    45,
+                )
+                .expect("curve")
+            })
+        });
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20).measurement_time(std::time::Duration::from_secs(2));
+    targets = ship_model
+}
+criterion_main!(benches);

@@ -119,10 +119,16 @@ pub fn load(args: &ShipArgs) -> Result<Loaded> {
     }
     .checked()?;
     if !(args.water_density.is_finite() && args.water_density > 0.0) {
-        return Err(Error::input("--water-density", "expected a positive density in kg/m³"));
+        return Err(Error::input(
+            "--water-density",
+            "expected a positive density in kg/m³",
+        ));
     }
     if args.refinement == 0 || args.refinement > 32 {
-        return Err(Error::input("--refinement", "expected an integer from 1 to 32"));
+        return Err(Error::input(
+            "--refinement",
+            "expected an integer from 1 to 32",
+        ));
     }
     let scaled = if factors == ScaleFactors::ONE {
         parsed
@@ -137,7 +143,11 @@ pub fn load(args: &ShipArgs) -> Result<Loaded> {
     let mut loading = LoadingCondition::design(&ship);
     loading.apply_fills(&ship, &args.fill)?;
     let weights = weights::weigh(&ship, &loading);
-    Ok(Loaded { ship, loading, weights })
+    Ok(Loaded {
+        ship,
+        loading,
+        weights,
+    })
 }
 
 fn stem(p: &Path) -> String {
@@ -196,17 +206,23 @@ pub fn hydro(args: &HydroArgs) -> Result<String> {
 /// Runs `keel gz` and returns what to print.
 pub fn gz(args: &GzArgs) -> Result<String> {
     if !(args.max_heel_deg > 0.0 && args.max_heel_deg <= 180.0) {
-        return Err(Error::input("--max-heel-deg", "expected a value in (0, 180]"));
+        return Err(Error::input(
+            "--max-heel-deg",
+            "expected a value in (0, 180]",
+        ));
     }
     if !(args.step_deg > 0.0 && args.step_deg <= args.max_heel_deg) {
-        return Err(Error::input("--step-deg", "expected a positive step no larger than --max-heel-deg"));
+        return Err(Error::input(
+            "--step-deg",
+            "expected a positive step no larger than --max-heel-deg",
+        ));
     }
     let l = load(&args.ship)?;
     let rho = args.ship.water_density;
     let fc = floating_condition(&l.ship, &l.weights, rho)?;
     let n = (args.max_heel_deg / args.step_deg).round().max(1.0) as usize;
     let curve = gz_curve(
-        &l.ship.mesh,
+        &l.ship.mesh(),
         &l.weights.cg,
         fc.submerged.volume,
         args.max_heel_deg.to_radians(),

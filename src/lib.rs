@@ -13,9 +13,9 @@
 //! from the baseline. The world has z up with still water at z = 0. Units are SI throughout
 //! (kg, m, s, rad); degrees and knots appear only at the JSON and CLI boundary.
 
+pub mod cli;
 pub mod error;
 pub mod hull;
-pub mod cli;
 pub mod hydrostatics;
 pub mod loading;
 pub mod polygon;

@@ -28,7 +28,9 @@ impl LoadingCondition {
                 format!("fullness must lie in [0, 1], found {fullness}"),
             ));
         }
-        let by_id: Vec<usize> = (0..ship.objects.len()).filter(|&k| ship.objects[k].id == name).collect();
+        let by_id: Vec<usize> = (0..ship.objects.len())
+            .filter(|&k| ship.objects[k].id == name)
+            .collect();
         let hits = if by_id.is_empty() {
             (0..ship.objects.len())
                 .filter(|&k| ship.objects[k].group.as_deref() == Some(name))
@@ -37,12 +39,19 @@ impl LoadingCondition {
             by_id
         };
         if hits.is_empty() {
-            let mut groups: Vec<&str> = ship.objects.iter().filter_map(|o| o.group.as_deref()).collect();
+            let mut groups: Vec<&str> = ship
+                .objects
+                .iter()
+                .filter_map(|o| o.group.as_deref())
+                .collect();
             groups.sort();
             groups.dedup();
             return Err(Error::input(
                 format!("--fill {name}"),
-                format!("no derived object or group of that name (groups: {})", groups.join(", ")),
+                format!(
+                    "no derived object or group of that name (groups: {})",
+                    groups.join(", ")
+                ),
             ));
         }
         for k in hits {
@@ -57,10 +66,12 @@ impl LoadingCondition {
             let (name, value) = f
                 .rsplit_once('=')
                 .ok_or_else(|| Error::input(format!("--fill {f}"), "expected NAME=FRACTION"))?;
-            let v: f64 = value
-                .trim()
-                .parse()
-                .map_err(|_| Error::input(format!("--fill {f}"), format!("expected a number, found \"{value}\"")))?;
+            let v: f64 = value.trim().parse().map_err(|_| {
+                Error::input(
+                    format!("--fill {f}"),
+                    format!("expected a number, found \"{value}\""),
+                )
+            })?;
             self.fill(ship, name.trim(), v)?;
         }
         Ok(())

@@ -56,7 +56,13 @@ pub fn clip_rect(p: &[[f64; 2]], u0: f64, u1: f64, v0: f64, v1: f64) -> Vec<[f64
         if out.is_empty() {
             break;
         }
-        let inside = |q: &[f64; 2]| if greater { q[axis] >= bound } else { q[axis] <= bound };
+        let inside = |q: &[f64; 2]| {
+            if greater {
+                q[axis] >= bound
+            } else {
+                q[axis] <= bound
+            }
+        };
         let input = std::mem::take(&mut out);
         let n = input.len();
         for k in 0..n {
@@ -65,7 +71,10 @@ pub fn clip_rect(p: &[[f64; 2]], u0: f64, u1: f64, v0: f64, v1: f64) -> Vec<[f64
             let (ci, pi) = (inside(&cur), inside(&prev));
             if ci != pi {
                 let t = (bound - prev[axis]) / (cur[axis] - prev[axis]);
-                out.push([prev[0] + t * (cur[0] - prev[0]), prev[1] + t * (cur[1] - prev[1])]);
+                out.push([
+                    prev[0] + t * (cur[0] - prev[0]),
+                    prev[1] + t * (cur[1] - prev[1]),
+                ]);
             }
             if ci {
                 out.push(cur);

@@ -39,7 +39,10 @@ impl ScaleFactors {
             ("--scale-draft", self.draft),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::input(name, format!("expected a positive factor, found {v}")));
+                return Err(Error::input(
+                    name,
+                    format!("expected a positive factor, found {v}"),
+                ));
             }
         }
         Ok(self)
@@ -127,7 +130,11 @@ pub fn scale_spec(spec: &ShipSpec, s: ScaleFactors) -> ShipSpec {
 }
 
 fn scale_state(state: &mut std::collections::BTreeMap<String, Value>, s: ScaleFactors) {
-    for (key, f) in [("xCentre", s.length), ("yCentre", s.beam), ("zBase", s.draft)] {
+    for (key, f) in [
+        ("xCentre", s.length),
+        ("yCentre", s.beam),
+        ("zBase", s.draft),
+    ] {
         if let Some(v) = state.get_mut(key) {
             scale_value(v, f);
         }

@@ -1,10 +1,13 @@
 //! The checked ship: hull, structure, objects and design parameters in SI units, built from a
 //! [`ShipSpec`](crate::spec::ShipSpec) by [`validate`](crate::spec::validate::validate).
 
+use std::sync::OnceLock;
+
 use nalgebra::Vector3;
 
 use crate::hull::{HullMesh, OffsetGrid};
 use crate::hydrostatics::offsets::OffsetHydrostatics;
+use crate::weights::Component;
 
 /// Default mesh refinement used for the hull mesh (sub-cells per cell edge).
 pub const DEFAULT_MESH_REFINEMENT: usize = 2;
@@ -130,8 +133,12 @@ pub struct Ship {
     pub dims: HullDimensions,
     /// Offsets in metres and their cumulative integrals.
     pub offsets: OffsetHydrostatics,
-    /// Closed hull mesh (ship frame).
-    pub mesh: HullMesh,
+    /// Mesh refinement (sub-cells per offsets cell edge).
+    pub mesh_refinement: usize,
+    /// Closed hull mesh (ship frame), built on first use.
+    pub(crate) mesh_cell: OnceLock<HullMesh>,
+    /// Structural weight components (hull, decks, bulkheads), computed on first use.
+    pub(crate) structure_cell: OnceLock<Vec<Component>>,
     /// Design parameters (with documented fallbacks applied).
     pub design: DesignParameters,
     /// Decks.
@@ -150,9 +157,23 @@ impl Ship {
         self.offsets.grid()
     }
 
-    /// Rebuilds the mesh with another refinement.
+    /// The closed hull mesh in the ship frame (built once, on first use).
+    pub fn mesh(&self) -> &HullMesh {
+        self.mesh_cell
+            .get_or_init(|| HullMesh::from_grid(self.offsets.grid(), self.mesh_refinement))
+    }
+
+    /// The structural weight components, which do not depend on the loading (computed once).
+    pub fn structure(&self) -> &[Component] {
+        self.structure_cell
+            .get_or_init(|| crate::weights::structure(self))
+    }
+
+    /// The same ship with another mesh refinement (≥ 1).
     pub fn with_mesh_refinement(mut self, refinement: usize) -> Self {
-        self.mesh = HullMesh::from_grid(self.offsets.grid(), refinement);
+        self.mesh_refinement = refinement.max(1);
+        self.mesh_cell = OnceLock::new();
+        self.structure_cell = OnceLock::new();
         self
     }
 }

@@ -108,7 +108,7 @@ pub fn hull_steel(ship: &Ship) -> (f64, Vector3<f64>) {
 
 fn hull_component(ship: &Ship) -> Component {
     let (mass, cg) = hull_steel(ship);
-    let (area, c, second) = ship.mesh.shell_moments();
+    let (area, c, second) = ship.mesh().shell_moments();
     let sc = second - area * c * c.transpose();
     let inertia = if area > 0.0 {
         (mass / area) * (Matrix3::identity() * sc.trace() - sc)
@@ -134,7 +134,13 @@ fn deck_components(ship: &Ship) -> Vec<Component> {
             let mut poly: Vec<[f64; 2]> = (0..g.x.len()).map(|i| [g.x[i], b[i]]).collect();
             poly.extend((0..g.x.len()).rev().map(|i| [g.x[i], -b[i]]));
             let half = d.breadth / 2.0;
-            let clipped = clip_rect(&poly, d.x_aft, d.x_fwd, d.y_centre - half, d.y_centre + half);
+            let clipped = clip_rect(
+                &poly,
+                d.x_aft,
+                d.x_fwd,
+                d.y_centre - half,
+                d.y_centre + half,
+            );
             let ap = area_properties(&clipped);
             let area = ap.area.abs();
             let mass = area * d.thickness * d.density;
@@ -189,7 +195,11 @@ fn bulkhead_components(ship: &Ship) -> Vec<Component> {
                 mass,
                 cg: Vector3::new(xc, 0.0, ap.cv),
                 // Plate in the y–z plane: I_x = ∫(y² + z²), I_y = ∫z², I_z = ∫y².
-                inertia: Matrix3::from_diagonal(&Vector3::new(iyy_plate + izz_plate, iyy_plate, izz_plate)),
+                inertia: Matrix3::from_diagonal(&Vector3::new(
+                    iyy_plate + izz_plate,
+                    iyy_plate,
+                    izz_plate,
+                )),
                 lightship_mass: mass,
             }
         })
@@ -226,7 +236,7 @@ pub fn structure(ship: &Ship) -> Vec<Component> {
 
 /// The weight summary of a loading condition.
 pub fn weigh(ship: &Ship, loading: &LoadingCondition) -> WeightSummary {
-    let mut comps = structure(ship);
+    let mut comps = ship.structure().to_vec();
     let mut fs_t = 0.0;
     let mut fs_l = 0.0;
     for (o, s) in ship.objects.iter().zip(&loading.states) {
@@ -236,12 +246,16 @@ pub fn weigh(ship: &Ship, loading: &LoadingCondition) -> WeightSummary {
         let content = o.content_density * o.volume_capacity * s.fullness;
         let mass = o.lightweight + content;
         let cg = s.position + object_cg_rel(o, s.fullness);
-        let inertia = o.box_dims.map_or(Matrix3::zeros(), |d| box_inertia(mass, d));
-        if s.fullness > 0.0 && s.fullness < 1.0 && o.content_density > 0.0 && o.volume_capacity > 0.0 {
-            if let Some(d) = o.box_dims {
-                fs_t += o.content_density * d.x * d.y.powi(3) / 12.0;
-                fs_l += o.content_density * d.y * d.x.powi(3) / 12.0;
-            }
+        let inertia = o
+            .box_dims
+            .map_or(Matrix3::zeros(), |d| box_inertia(mass, d));
+        let partly_filled = s.fullness > 0.0
+            && s.fullness < 1.0
+            && o.content_density > 0.0
+            && o.volume_capacity > 0.0;
+        if let (true, Some(d)) = (partly_filled, o.box_dims) {
+            fs_t += o.content_density * d.x * d.y.powi(3) / 12.0;
+            fs_l += o.content_density * d.y * d.x.powi(3) / 12.0;
         }
         comps.push(Component {
             name: format!("object:{}", o.id),
@@ -257,7 +271,11 @@ pub fn weigh(ship: &Ship, loading: &LoadingCondition) -> WeightSummary {
 fn combine(components: Vec<Component>, fs_t: f64, fs_l: f64) -> WeightSummary {
     let mass: f64 = components.iter().map(|c| c.mass).sum();
     let cg = if mass > 0.0 {
-        components.iter().map(|c| c.cg * c.mass).sum::<Vector3<f64>>() / mass
+        components
+            .iter()
+            .map(|c| c.cg * c.mass)
+            .sum::<Vector3<f64>>()
+            / mass
     } else {
         Vector3::zeros()
     };

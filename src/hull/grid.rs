@@ -90,7 +90,9 @@ impl OffsetGrid {
                     return 0.0;
                 }
                 // Linear in z along the station column, rows 0..=jt.
-                let j = self.z[..=jt].partition_point(|&zj| zj <= zc).saturating_sub(1);
+                let j = self.z[..=jt]
+                    .partition_point(|&zj| zj <= zc)
+                    .saturating_sub(1);
                 if j >= jt {
                     return self.h[jt][i];
                 }
@@ -109,7 +111,11 @@ impl OffsetGrid {
         if x < self.x[0] || x > self.x[n - 1] {
             return vec![0.0; m];
         }
-        let i = self.x.partition_point(|&xi| xi <= x).saturating_sub(1).min(n - 2);
+        let i = self
+            .x
+            .partition_point(|&xi| xi <= x)
+            .saturating_sub(1)
+            .min(n - 2);
         let mu = (x - self.x[i]) / (self.x[i + 1] - self.x[i]);
         (0..m)
             .map(|j| self.h[j][i] + mu * (self.h[j][i + 1] - self.h[j][i]))
@@ -123,7 +129,11 @@ impl OffsetGrid {
             return 0.0;
         }
         let row = self.waterline(z);
-        let i = self.x.partition_point(|&xi| xi <= x).saturating_sub(1).min(n - 2);
+        let i = self
+            .x
+            .partition_point(|&xi| xi <= x)
+            .saturating_sub(1)
+            .min(n - 2);
         let mu = (x - self.x[i]) / (self.x[i + 1] - self.x[i]);
         row[i] + mu * (row[i + 1] - row[i])
     }

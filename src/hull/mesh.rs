@@ -207,7 +207,8 @@ impl HullMesh {
             area += da;
             first += da * s / 3.0;
             // ∫_T r rᵀ dA = A/12 (Σ v vᵀ + s sᵀ), exact for a flat triangle.
-            second += da / 12.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+            second += da / 12.0
+                * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
         }
         let centroid = if area > 0.0 { first / area } else { first };
         (area, centroid, second)
@@ -254,7 +255,10 @@ fn refine(grid: &OffsetGrid, r: usize) -> (Vec<f64>, Vec<f64>, Vec<Vec<f64>>) {
                     let h10 = grid.h[j][i + 1];
                     let h01 = grid.h[j + 1][i];
                     let h11 = grid.h[j + 1][i + 1];
-                    (1.0 - s) * (1.0 - t) * h00 + s * (1.0 - t) * h10 + (1.0 - s) * t * h01 + s * t * h11
+                    (1.0 - s) * (1.0 - t) * h00
+                        + s * (1.0 - t) * h10
+                        + (1.0 - s) * t * h01
+                        + s * t * h11
                 })
                 .collect()
         })

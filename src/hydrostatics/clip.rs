@@ -26,7 +26,11 @@ impl Waterplane {
     /// n = Rᵀ e_z = (−sin θ, sin φ cos θ, cos φ cos θ).
     pub fn from_angles(heel: f64, trim: f64, offset: f64) -> Self {
         Waterplane {
-            normal: Vector3::new(-trim.sin(), heel.sin() * trim.cos(), heel.cos() * trim.cos()),
+            normal: Vector3::new(
+                -trim.sin(),
+                heel.sin() * trim.cos(),
+                heel.cos() * trim.cos(),
+            ),
             offset,
         }
     }
@@ -125,7 +129,11 @@ pub fn submerged(mesh: &HullMesh, plane: &Waterplane) -> Submerged {
         }
     }
     let volume = vol6 / 6.0;
-    let centroid = if vol6 != 0.0 { o + mom / (4.0 * vol6) } else { o };
+    let centroid = if vol6 != 0.0 {
+        o + mom / (4.0 * vol6)
+    } else {
+        o
+    };
     let awp = 0.5 * a2;
     let (ubar, vbar) = if a2 != 0.0 {
         (su / (3.0 * a2), sv / (3.0 * a2))

@@ -67,17 +67,28 @@ pub struct FloatingCondition {
 }
 
 /// Waterplane offset d at which the mesh displaces `target` m³ for the given normal.
-pub fn offset_for_volume(mesh: &HullMesh, normal: Vector3<f64>, target: f64, guess: f64) -> Option<(f64, Submerged)> {
+pub fn offset_for_volume(
+    mesh: &HullMesh,
+    normal: Vector3<f64>,
+    target: f64,
+    guess: f64,
+) -> Option<(f64, Submerged)> {
     let (mut lo, mut hi) = mesh
         .vertices
         .iter()
         .map(|v| normal.dot(v))
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| (a.min(s), b.max(s)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
+            (a.min(s), b.max(s))
+        });
     let full = submerged(mesh, &Waterplane { normal, offset: hi });
     if target > full.volume || target <= 0.0 {
         return None;
     }
-    let mut d = if guess > lo && guess < hi { guess } else { 0.5 * (lo + hi) };
+    let mut d = if guess > lo && guess < hi {
+        guess
+    } else {
+        0.5 * (lo + hi)
+    };
     for _ in 0..200 {
         let s = submerged(mesh, &Waterplane { normal, offset: d });
         let f = s.volume - target;
@@ -94,7 +105,13 @@ pub fn offset_for_volume(mesh: &HullMesh, normal: Vector3<f64>, target: f64, gue
             next = 0.5 * (lo + hi);
         }
         if (next - d).abs() < 1e-14 * (1.0 + d.abs()) {
-            let s = submerged(mesh, &Waterplane { normal, offset: next });
+            let s = submerged(
+                mesh,
+                &Waterplane {
+                    normal,
+                    offset: next,
+                },
+            );
             return Some((next, s));
         }
         d = next;
@@ -114,7 +131,11 @@ pub(crate) fn levers(
 ) -> Option<(Vector2<f64>, f64, Submerged)> {
     let n = Waterplane::from_angles(heel, trim, 0.0).normal;
     let (d, s) = offset_for_volume(mesh, n, target, guess)?;
-    let (el, et) = Waterplane { normal: n, offset: d }.axes();
+    let (el, et) = Waterplane {
+        normal: n,
+        offset: d,
+    }
+    .axes();
     let bg = s.centroid - cog;
     Some((Vector2::new(bg.dot(&et), bg.dot(&el)), d, s))
 }
@@ -155,14 +176,22 @@ fn solve_angles(
             return None;
         }
         let limit = 0.15;
-        let scale = if step.amax() > limit { limit / step.amax() } else { 1.0 };
+        let scale = if step.amax() > limit {
+            limit / step.amax()
+        } else {
+            1.0
+        };
         let mut lambda = scale;
         let norm0 = rr.norm();
         let mut accepted = false;
         for _ in 0..30 {
             let (h1, t1) = (heel + lambda * step.x, trim + lambda * step.y);
             if let Some((r1, d1, s1)) = levers(mesh, cog, target, h1, t1, d) {
-                let rr1 = if free_heel { r1 } else { Vector2::new(0.0, r1.y) };
+                let rr1 = if free_heel {
+                    r1
+                } else {
+                    Vector2::new(0.0, r1.y)
+                };
                 if rr1.norm() < norm0 || lambda < 1e-6 {
                     heel = h1;
                     trim = t1;
@@ -197,8 +226,12 @@ pub fn perpendiculars(ship: &Ship) -> (f64, f64) {
 ///
 /// Errors: [`Error::Physics`] when the ship is too heavy to float, when GMt ≤ 0 upright, or when
 /// no equilibrium is found.
-pub fn floating_condition(ship: &Ship, weights: &WeightSummary, rho: f64) -> Result<FloatingCondition> {
-    let mesh = &ship.mesh;
+pub fn floating_condition(
+    ship: &Ship,
+    weights: &WeightSummary,
+    rho: f64,
+) -> Result<FloatingCondition> {
+    let mesh = ship.mesh();
     let target = weights.mass / rho;
     let cog = weights.cg;
     let top = ship.grid().z_top();
@@ -217,9 +250,13 @@ pub fn floating_condition(ship: &Ship, weights: &WeightSummary, rho: f64) -> Res
     let fail = |what: &str| Error::Physics(format!("{}: no equilibrium found ({what})", ship.name));
     // Upright first: trim only, heel held at zero, to judge initial stability.
     let gml0 = h0.kb + h0.bml - cog.z;
-    let trim0 = if gml0 > 0.0 { ((cog.x - h0.lcb) / gml0).atan() } else { 0.0 };
-    let (_, trim_u, d_u, s_u) =
-        solve_angles(mesh, &cog, target, 0.0, trim0, t0, false).ok_or_else(|| fail("upright trim"))?;
+    let trim0 = if gml0 > 0.0 {
+        ((cog.x - h0.lcb) / gml0).atan()
+    } else {
+        0.0
+    };
+    let (_, trim_u, d_u, s_u) = solve_angles(mesh, &cog, target, 0.0, trim0, t0, false)
+        .ok_or_else(|| fail("upright trim"))?;
     let plane_u = Waterplane::from_angles(0.0, trim_u, d_u);
     let gmt_u = s_u.i_t / s_u.volume + (s_u.centroid - cog).dot(&plane_u.normal);
     if gmt_u <= 0.0 {
@@ -234,7 +271,8 @@ pub fn floating_condition(ship: &Ship, weights: &WeightSummary, rho: f64) -> Res
     }
     let (heel, trim, d, s) = if cog.y.abs() > 0.0 {
         let heel0 = (-cog.y / gmt_u).atan();
-        solve_angles(mesh, &cog, target, heel0, trim_u, d_u, true).ok_or_else(|| fail("heel and trim"))?
+        solve_angles(mesh, &cog, target, heel0, trim_u, d_u, true)
+            .ok_or_else(|| fail("heel and trim"))?
     } else {
         (0.0, trim_u, d_u, s_u)
     };
@@ -252,7 +290,10 @@ pub fn floating_condition(ship: &Ship, weights: &WeightSummary, rho: f64) -> Res
     let grid = ship.grid();
     let (zb, zt) = (grid.z_bottom(), grid.z_top());
     let below = |v: &Vector3<f64>| plane.normal.dot(v) < plane.offset;
-    let deck_immersed = mesh.vertices.iter().any(|v| v.z >= zt - 1e-9 && v.y.abs() > 0.0 && below(v));
+    let deck_immersed = mesh
+        .vertices
+        .iter()
+        .any(|v| v.z >= zt - 1e-9 && v.y.abs() > 0.0 && below(v));
     let bottom_emerged = mesh.vertices.iter().any(|v| v.z <= zb + 1e-9 && !below(v));
     Ok(FloatingCondition {
         deck_immersed,

@@ -44,7 +44,13 @@ pub struct GzCurve {
 
 /// Computes GZ at `n` + 1 equally spaced heels from 0 to `max_heel` (rad) for a displaced
 /// volume `volume` (m³) and centre of gravity `cog` (ship frame, m).
-pub fn gz_curve(mesh: &HullMesh, cog: &Vector3<f64>, volume: f64, max_heel: f64, n: usize) -> Result<GzCurve> {
+pub fn gz_curve(
+    mesh: &HullMesh,
+    cog: &Vector3<f64>,
+    volume: f64,
+    max_heel: f64,
+    n: usize,
+) -> Result<GzCurve> {
     let side = if cog.y > 0.0 { -1.0 } else { 1.0 };
     let mut points = Vec::with_capacity(n + 1);
     let mut trim = 0.0;
@@ -56,8 +62,12 @@ pub fn gz_curve(mesh: &HullMesh, cog: &Vector3<f64>, volume: f64, max_heel: f64,
         let eps = 1e-7;
         let mut ok = false;
         for _ in 0..50 {
-            let (r, dd, _) = levers(mesh, cog, volume, phi, trim, d)
-                .ok_or_else(|| Error::Physics(format!("GZ: no waterplane at heel {:.1}°", heel.to_degrees())))?;
+            let (r, dd, _) = levers(mesh, cog, volume, phi, trim, d).ok_or_else(|| {
+                Error::Physics(format!(
+                    "GZ: no waterplane at heel {:.1}°",
+                    heel.to_degrees()
+                ))
+            })?;
             d = dd;
             if r.y.abs() < 1e-10 {
                 ok = true;
@@ -97,7 +107,8 @@ pub fn gz_curve(mesh: &HullMesh, cog: &Vector3<f64>, volume: f64, max_heel: f64,
     let mut angle_vanishing = None;
     for w in points.windows(2) {
         if w[0].heel >= angle_gz_max && w[0].gz > 0.0 && w[1].gz <= 0.0 {
-            angle_vanishing = Some(w[0].heel + (w[1].heel - w[0].heel) * w[0].gz / (w[0].gz - w[1].gz));
+            angle_vanishing =
+                Some(w[0].heel + (w[1].heel - w[0].heel) * w[0].gz / (w[0].gz - w[1].gz));
             break;
         }
     }

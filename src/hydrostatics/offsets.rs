@@ -156,7 +156,8 @@ pub fn waterplane(x: &[f64], b: &[f64]) -> (f64, f64, f64, f64, f64, f64, f64) {
         it += h * (b0 + b1) * (b0 * b0 + b1 * b1) / 6.0;
         ixx0 += 2.0
             * h
-            * (b0 * (xi * xi + xi * h + h * h / 3.0) + db * (xi * xi / 2.0 + 2.0 * xi * h / 3.0 + h * h / 4.0));
+            * (b0 * (xi * xi + xi * h + h * h / 3.0)
+                + db * (xi * xi / 2.0 + 2.0 * xi * h / 3.0 + h * h / 4.0));
         if b0 + b1 > 0.0 {
             x_aft = x_aft.min(xi);
             x_fwd = x_fwd.max(x[i + 1]);
@@ -307,7 +308,9 @@ impl OffsetHydrostatics {
     pub fn waterplane_area(&self, z: f64) -> f64 {
         let b = self.grid.waterline(z);
         let x = &self.grid.x;
-        (0..x.len() - 1).map(|i| (x[i + 1] - x[i]) * (b[i] + b[i + 1])).sum()
+        (0..x.len() - 1)
+            .map(|i| (x[i + 1] - x[i]) * (b[i] + b[i + 1]))
+            .sum()
     }
 
     /// Even-keel draft whose displaced volume is `target` (m³): Newton on the monotone V(T) with
@@ -316,7 +319,7 @@ impl OffsetHydrostatics {
     pub fn draft_for_volume(&self, target: f64) -> Option<f64> {
         let g = &self.grid;
         let (mut lo, mut hi) = (g.z[0], g.z_top());
-        if !(target > 0.0) || target > self.volume(hi) {
+        if target.is_nan() || target <= 0.0 || target > self.volume(hi) {
             return None;
         }
         let mut t = 0.5 * (lo + hi);

@@ -95,7 +95,14 @@ pub struct HydroReport {
 
 impl HydroReport {
     /// Report of an even-keel draft (no weights).
-    pub fn at_draft(ship: &str, h: &Hydrostatics, rho: f64, x_ap: f64, x_fp: f64, warnings: &[String]) -> Self {
+    pub fn at_draft(
+        ship: &str,
+        h: &Hydrostatics,
+        rho: f64,
+        x_ap: f64,
+        x_fp: f64,
+        warnings: &[String],
+    ) -> Self {
         HydroReport {
             ship: ship.to_string(),
             mode: "draft".into(),
@@ -139,7 +146,13 @@ impl HydroReport {
     }
 
     /// Report of a floating condition.
-    pub fn floating(ship: &str, fc: &FloatingCondition, w: &WeightSummary, rho: f64, warnings: &[String]) -> Self {
+    pub fn floating(
+        ship: &str,
+        fc: &FloatingCondition,
+        w: &WeightSummary,
+        rho: f64,
+        warnings: &[String],
+    ) -> Self {
         let s = &fc.submerged;
         let ek = &fc.even_keel;
         let rg = w.radii_of_gyration();
@@ -152,7 +165,9 @@ impl HydroReport {
             ));
         }
         if fc.bottom_emerged {
-            warnings.push(format!("{ship}: part of the bottom is out of the water at equilibrium"));
+            warnings.push(format!(
+                "{ship}: part of the bottom is out of the water at equilibrium"
+            ));
         }
         HydroReport {
             ship: ship.to_string(),
@@ -200,7 +215,10 @@ impl HydroReport {
     pub fn table(&self) -> String {
         let mut out = String::new();
         let title = if self.mode == "draft" {
-            format!("{}: hydrostatics at an even-keel draft of {:.3} m", self.ship, self.draft_m)
+            format!(
+                "{}: hydrostatics at an even-keel draft of {:.3} m",
+                self.ship, self.draft_m
+            )
         } else {
             format!("{}: floating condition of the loading", self.ship)
         };
@@ -211,11 +229,27 @@ impl HydroReport {
             ("draft (mean)", format!("{:.4}", self.draft_m), "m"),
             ("draft at AP", format!("{:.4}", self.draft_ap_m), "m"),
             ("draft at FP", format!("{:.4}", self.draft_fp_m), "m"),
-            ("AP, FP at x", format!("{:.3}, {:.3}", self.x_ap_m, self.x_fp_m), "m"),
+            (
+                "AP, FP at x",
+                format!("{:.3}, {:.3}", self.x_ap_m, self.x_fp_m),
+                "m",
+            ),
             ("trim (by stern +)", format!("{:.4}", self.trim_m), "m"),
-            ("trim angle (bow down +)", format!("{:.4}", self.trim_deg), "deg"),
-            ("heel (starboard down +)", format!("{:.4}", self.heel_deg), "deg"),
-            ("displacement", format!("{:.1}", self.displacement_kg / 1000.0), "t"),
+            (
+                "trim angle (bow down +)",
+                format!("{:.4}", self.trim_deg),
+                "deg",
+            ),
+            (
+                "heel (starboard down +)",
+                format!("{:.4}", self.heel_deg),
+                "deg",
+            ),
+            (
+                "displacement",
+                format!("{:.1}", self.displacement_kg / 1000.0),
+                "t",
+            ),
             ("volume", format!("{:.3}", self.volume_m3), "m3"),
             ("KG", opt(self.kg_m, 4), "m"),
             ("LCG", opt(self.lcg_m, 4), "m"),
@@ -236,8 +270,16 @@ impl HydroReport {
             ("Cp", format!("{:.4}", self.cp), "-"),
             ("Cm", format!("{:.4}", self.cm), "-"),
             ("Cwp", format!("{:.4}", self.cwp), "-"),
-            ("lightship", opt(self.lightship_kg.map(|v| v / 1000.0), 1), "t"),
-            ("deadweight", opt(self.deadweight_kg.map(|v| v / 1000.0), 1), "t"),
+            (
+                "lightship",
+                opt(self.lightship_kg.map(|v| v / 1000.0), 1),
+                "t",
+            ),
+            (
+                "deadweight",
+                opt(self.deadweight_kg.map(|v| v / 1000.0), 1),
+                "t",
+            ),
         ];
         for (k, v, u) in rows {
             out.push_str(&format!("  {k:<26} {v:>18} {u}\n"));
@@ -342,7 +384,8 @@ pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<f64>]) -> Result<()> 
     let mut w = csv::Writer::from_path(path).map_err(io)?;
     w.write_record(header).map_err(io)?;
     for r in rows {
-        w.write_record(r.iter().map(|v| format!("{v}"))).map_err(io)?;
+        w.write_record(r.iter().map(|v| format!("{v}")))
+            .map_err(io)?;
     }
     w.flush().map_err(|source| Error::Io {
         path: path.to_path_buf(),
@@ -358,12 +401,23 @@ pub fn write_gz(dir: &Path, report: &GzReport, c: &GzCurve) -> Result<()> {
         .iter()
         .map(|p| vec![p.heel.to_degrees(), p.gz, p.trim.to_degrees()])
         .collect();
-    write_csv(&dir.join("gz.csv"), &["heel_deg", "gz_m", "trim_deg"], &rows)?;
-    let pts: Vec<(f64, f64)> = c.points.iter().map(|p| (p.heel.to_degrees(), p.gz)).collect();
+    write_csv(
+        &dir.join("gz.csv"),
+        &["heel_deg", "gz_m", "trim_deg"],
+        &rows,
+    )?;
+    let pts: Vec<(f64, f64)> = c
+        .points
+        .iter()
+        .map(|p| (p.heel.to_degrees(), p.gz))
+        .collect();
     let gm_line: Vec<(f64, f64)> = vec![(0.0, 0.0), (57.2958, report.gmt_m)];
     plot::line_plot(
         &dir.join("gz.png"),
-        &format!("{}: GZ curve (free trim, heel to {})", report.ship, report.heel_side),
+        &format!(
+            "{}: GZ curve (free trim, heel to {})",
+            report.ship, report.heel_side
+        ),
         "heel [deg]",
         "GZ [m]",
         &[("GZ", pts), ("GMt slope", gm_line)],

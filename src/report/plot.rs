@@ -28,13 +28,24 @@ const COLOURS: [RGBColor; 6] = [
 ];
 
 /// Draws named series of (x, y) points as lines into a PNG.
-pub fn line_plot(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[(&str, Vec<(f64, f64)>)]) -> Result<()> {
+pub fn line_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[(&str, Vec<(f64, f64)>)],
+) -> Result<()> {
     register_font();
     let err = |e: String| Error::Output {
         what: path.display().to_string(),
         reason: e,
     };
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for (_, pts) in series {
         for &(x, y) in pts {
             if x.is_finite() && y.is_finite() {

@@ -263,25 +263,44 @@ pub fn read_text(path: &std::path::Path) -> Result<String> {
 /// Deserialises any JSON document, reporting syntax errors with line and column and type errors
 /// with the JSON path of the offending field.
 pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T> {
-    // Syntax first, so that malformed JSON gets line and column rather than a path.
-    if let Err(e) = serde_json::from_str::<serde::de::IgnoredAny>(text) {
-        return Err(Error::Json {
-            file: file.to_string(),
-            line: e.line(),
-            column: e.column(),
-            reason: strip_position(&e.to_string()),
-        });
+    // Fast path; on failure parse again with path tracking to say where.
+    if let Ok(v) = serde_json::from_str::<T>(text) {
+        return Ok(v);
     }
     let de = &mut serde_json::Deserializer::from_str(text);
-    serde_path_to_error::deserialize(de).map_err(|e| {
+    let parsed: std::result::Result<T, _> = serde_path_to_error::deserialize(&mut *de);
+    let value = parsed.map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
+        if matches!(
+            inner.classify(),
+            serde_json::error::Category::Syntax | serde_json::error::Category::Eof
+        ) {
+            // Malformed JSON: line and column say more than a path.
+            return Error::Json {
+                file: file.to_string(),
+                line: inner.line(),
+                column: inner.column(),
+                reason: strip_position(&inner.to_string()),
+            };
+        }
         Error::Spec {
             file: file.to_string(),
-            path: if path == "." { "(top level)".into() } else { path },
+            path: if path == "." {
+                "(top level)".into()
+            } else {
+                path
+            },
             reason: strip_position(&inner.to_string()),
         }
-    })
+    })?;
+    de.end().map_err(|e| Error::Json {
+        file: file.to_string(),
+        line: e.line(),
+        column: e.column(),
+        reason: strip_position(&e.to_string()),
+    })?;
+    Ok(value)
 }
 
 fn strip_position(msg: &str) -> String {

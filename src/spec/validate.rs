@@ -13,11 +13,11 @@ use serde_json::Value;
 
 use super::{BaseObjectSpec, BaseRefSpec, ShipSpec};
 use crate::error::{Error, Result};
-use crate::hull::{HullMesh, OffsetGrid};
+use crate::hull::OffsetGrid;
 use crate::hydrostatics::offsets::OffsetHydrostatics;
 use crate::ship::{
-    Bulkhead, CgRule, DEFAULT_MESH_REFINEMENT, Deck, DesignParameters, HullDimensions, ObjectState, Ship,
-    ShipObject,
+    Bulkhead, CgRule, DEFAULT_MESH_REFINEMENT, Deck, DesignParameters, HullDimensions, ObjectState,
+    Ship, ShipObject,
 };
 use crate::units::KNOT;
 
@@ -34,38 +34,35 @@ impl Ctx<'_> {
         Error::spec(self.file, path, reason)
     }
 
-    fn finite(&self, path: &str, v: f64) -> Result<f64> {
+    fn finite(&self, path: impl FnOnce() -> String, v: f64) -> Result<f64> {
         if v.is_finite() {
             Ok(v)
         } else {
-            Err(self.err(path, "expected a finite number"))
+            Err(self.err(path(), "expected a finite number"))
         }
     }
 
-    fn positive(&self, path: &str, v: f64) -> Result<f64> {
+    fn positive(&self, path: impl FnOnce() -> String, v: f64) -> Result<f64> {
         if v.is_finite() && v > 0.0 {
             Ok(v)
         } else {
-            Err(self.err(path, format!("expected a positive number, found {v}")))
+            Err(self.err(path(), format!("expected a positive number, found {v}")))
         }
     }
 
-    fn non_negative(&self, path: &str, v: f64) -> Result<f64> {
+    fn non_negative(&self, path: impl FnOnce() -> String, v: f64) -> Result<f64> {
         if v.is_finite() && v >= 0.0 {
             Ok(v)
         } else {
-            Err(self.err(path, format!("expected a non-negative number, found {v}")))
+            Err(self.err(path(), format!("expected a non-negative number, found {v}")))
         }
     }
 
-    fn fullness(&self, path: &str, v: &Value) -> Result<f64> {
-        let f = v
-            .as_f64()
-            .ok_or_else(|| self.err(path, format!("expected a number in [0, 1], found {v}")))?;
-        if (0.0..=1.0).contains(&f) {
-            Ok(f)
-        } else {
-            Err(self.err(path, format!("fullness must lie in [0, 1], found {f}")))
+    fn fullness(&self, path: impl FnOnce() -> String, v: &Value) -> Result<f64> {
+        match v.as_f64() {
+            Some(f) if (0.0..=1.0).contains(&f) => Ok(f),
+            Some(f) => Err(self.err(path(), format!("fullness must lie in [0, 1], found {f}"))),
+            None => Err(self.err(path(), format!("expected a number in [0, 1], found {v}"))),
         }
     }
 }
@@ -83,12 +80,13 @@ pub fn validate(spec: &ShipSpec, file: &str, name: &str) -> Result<Ship> {
     let decks = decks(&mut cx, spec)?;
     let bulkheads = bulkheads(&cx, spec)?;
     let objects = objects(&mut cx, spec)?;
-    let mesh = HullMesh::from_grid(offsets.grid(), DEFAULT_MESH_REFINEMENT);
     Ok(Ship {
         name: name.to_string(),
         dims,
         offsets,
-        mesh,
+        mesh_refinement: DEFAULT_MESH_REFINEMENT,
+        mesh_cell: std::sync::OnceLock::new(),
+        structure_cell: std::sync::OnceLock::new(),
         design,
         decks,
         bulkheads,
@@ -101,18 +99,22 @@ fn hull_dimensions(cx: &Ctx, spec: &ShipSpec) -> Result<HullDimensions> {
     let a = &spec.structure.hull.attributes;
     let p = "structure.hull.attributes";
     let opt = |name: &str, v: Option<f64>| -> Result<Option<f64>> {
-        v.map(|v| cx.finite(&format!("{p}.{name}"), v)).transpose()
+        v.map(|v| cx.finite(|| format!("{p}.{name}"), v))
+            .transpose()
     };
     let plr = opt("prismaticLengthRatio", a.prismatic_length_ratio)?;
     if let Some(d) = plr
         && !(0.0..=1.0).contains(&d)
     {
-        return Err(cx.err(format!("{p}.prismaticLengthRatio"), format!("expected a value in [0, 1], found {d}")));
+        return Err(cx.err(
+            format!("{p}.prismaticLengthRatio"),
+            format!("expected a value in [0, 1], found {d}"),
+        ));
     }
     Ok(HullDimensions {
-        loa: cx.positive(&format!("{p}.LOA"), a.loa)?,
-        boa: cx.positive(&format!("{p}.BOA"), a.boa)?,
-        depth: cx.positive(&format!("{p}.Depth"), a.depth)?,
+        loa: cx.positive(|| format!("{p}.LOA"), a.loa)?,
+        boa: cx.positive(|| format!("{p}.BOA"), a.boa)?,
+        depth: cx.positive(|| format!("{p}.Depth"), a.depth)?,
         app: opt("APP", a.app)?,
         fpp: opt("FPP", a.fpp)?,
         prismatic_length_ratio: plr,
@@ -124,17 +126,26 @@ fn offsets_grid(cx: &Ctx, spec: &ShipSpec, dims: &HullDimensions) -> Result<Offs
     let p = "structure.hull.halfBreadths";
     let (m, n) = (hb.waterlines.len(), hb.stations.len());
     if m < 2 {
-        return Err(cx.err(format!("{p}.waterlines"), format!("expected at least 2 waterlines, found {m}")));
+        return Err(cx.err(
+            format!("{p}.waterlines"),
+            format!("expected at least 2 waterlines, found {m}"),
+        ));
     }
     if n < 2 {
-        return Err(cx.err(format!("{p}.stations"), format!("expected at least 2 stations, found {n}")));
+        return Err(cx.err(
+            format!("{p}.stations"),
+            format!("expected at least 2 stations, found {n}"),
+        ));
     }
     for (j, w) in hb.waterlines.iter().enumerate() {
-        cx.finite(&format!("{p}.waterlines[{j}]"), *w)?;
+        cx.finite(|| format!("{p}.waterlines[{j}]"), *w)?;
         if j > 0 && *w < hb.waterlines[j - 1] {
             return Err(cx.err(
                 format!("{p}.waterlines[{j}]"),
-                format!("waterlines must not decrease, found {w} after {}", hb.waterlines[j - 1]),
+                format!(
+                    "waterlines must not decrease, found {w} after {}",
+                    hb.waterlines[j - 1]
+                ),
             ));
         }
     }
@@ -142,18 +153,24 @@ fn offsets_grid(cx: &Ctx, spec: &ShipSpec, dims: &HullDimensions) -> Result<Offs
         return Err(cx.err(format!("{p}.waterlines"), "the waterlines span no height"));
     }
     for (i, s) in hb.stations.iter().enumerate() {
-        cx.finite(&format!("{p}.stations[{i}]"), *s)?;
+        cx.finite(|| format!("{p}.stations[{i}]"), *s)?;
         if i > 0 && *s <= hb.stations[i - 1] {
             return Err(cx.err(
                 format!("{p}.stations[{i}]"),
-                format!("stations must increase, found {s} after {}", hb.stations[i - 1]),
+                format!(
+                    "stations must increase, found {s} after {}",
+                    hb.stations[i - 1]
+                ),
             ));
         }
     }
     if hb.table.len() != m {
         return Err(cx.err(
             format!("{p}.table"),
-            format!("expected {m} rows (one per waterline), found {}", hb.table.len()),
+            format!(
+                "expected {m} rows (one per waterline), found {}",
+                hb.table.len()
+            ),
         ));
     }
     let mut h = Vec::with_capacity(m);
@@ -169,7 +186,7 @@ fn offsets_grid(cx: &Ctx, spec: &ShipSpec, dims: &HullDimensions) -> Result<Offs
         for (i, v) in row.iter().enumerate() {
             let v = match v {
                 None => 0.0,
-                Some(v) => cx.non_negative(&format!("{p}.table[{j}][{i}]"), *v)?,
+                Some(v) => cx.non_negative(|| format!("{p}.table[{j}][{i}]"), *v)?,
             };
             any |= v > 0.0;
             out.push(v * dims.boa / 2.0);
@@ -177,10 +194,18 @@ fn offsets_grid(cx: &Ctx, spec: &ShipSpec, dims: &HullDimensions) -> Result<Offs
         h.push(out);
     }
     if !any {
-        return Err(cx.err(format!("{p}.table"), "every half-breadth is zero or null: there is no hull"));
+        return Err(cx.err(
+            format!("{p}.table"),
+            "every half-breadth is zero or null: there is no hull",
+        ));
     }
     let top_valid = (0..n)
-        .map(|i| (0..m).rev().find(|&j| hb.table[j][i].is_some()).unwrap_or(0))
+        .map(|i| {
+            (0..m)
+                .rev()
+                .find(|&j| hb.table[j][i].is_some())
+                .unwrap_or(0)
+        })
         .collect();
     Ok(OffsetGrid {
         top_valid,
@@ -197,7 +222,9 @@ fn param(cx: &Ctx, spec: &ShipSpec, key: &str) -> Result<Option<f64>> {
     match spec.design_state.calculation_parameters.get(key) {
         None | Some(Value::Null) => Ok(None),
         Some(Value::String(s)) if s.trim().is_empty() => Ok(None),
-        Some(Value::Number(x)) => Ok(Some(cx.finite(&path, x.as_f64().unwrap_or(f64::NAN))?)),
+        Some(Value::Number(x)) => Ok(Some(
+            cx.finite(|| path.to_string(), x.as_f64().unwrap_or(f64::NAN))?,
+        )),
         Some(v) => Err(cx.err(path, format!("expected a number, found {v}"))),
     }
 }
@@ -211,7 +238,12 @@ fn design_parameters(
     let p = "designState.calculationParameters";
     let draft = match param(cx, spec, "Draft_design")? {
         Some(t) => t,
-        None => return Err(cx.err(format!("{p}.Draft_design"), "missing: the design draft is required")),
+        None => {
+            return Err(cx.err(
+                format!("{p}.Draft_design"),
+                "missing: the design draft is required",
+            ));
+        }
     };
     let top = offsets.grid().z_top();
     if !(draft > offsets.grid().z_bottom() && draft <= top) {
@@ -222,7 +254,7 @@ fn design_parameters(
     }
     let at_design = offsets.at_draft(draft);
     let lwl = match param(cx, spec, "LWL_design")? {
-        Some(l) => cx.positive(&format!("{p}.LWL_design"), l)?,
+        Some(l) => cx.positive(|| format!("{p}.LWL_design"), l)?,
         None => {
             cx.warnings.push(format!(
                 "{}: {p}.LWL_design missing: using the waterline length at the design draft, {:.3} m",
@@ -233,7 +265,12 @@ fn design_parameters(
     };
     let cb = match param(cx, spec, "Cb_design")? {
         Some(c) if c > 0.0 && c <= 1.0 => c,
-        Some(c) => return Err(cx.err(format!("{p}.Cb_design"), format!("expected a value in (0, 1], found {c}"))),
+        Some(c) => {
+            return Err(cx.err(
+                format!("{p}.Cb_design"),
+                format!("expected a value in (0, 1], found {c}"),
+            ));
+        }
         None => {
             cx.warnings.push(format!(
                 "{}: {p}.Cb_design missing: using the block coefficient at the design draft, {:.4}",
@@ -243,14 +280,15 @@ fn design_parameters(
         }
     };
     let speed_kn = match param(cx, spec, "speed")? {
-        Some(v) => cx.non_negative(&format!("{p}.speed"), v)?,
+        Some(v) => cx.non_negative(|| format!("{p}.speed"), v)?,
         None => {
-            cx.warnings.push(format!("{}: {p}.speed missing: using 0 kn", cx.file));
+            cx.warnings
+                .push(format!("{}: {p}.speed missing: using 0 kn", cx.file));
             0.0
         }
     };
     let k = match param(cx, spec, "K")? {
-        Some(k) => cx.positive(&format!("{p}.K"), k)?,
+        Some(k) => cx.positive(|| format!("{p}.K"), k)?,
         None => {
             cx.warnings.push(format!(
                 "{}: {p}.K missing: using K = {DEFAULT_K} for the hull steel weight",
@@ -273,7 +311,10 @@ fn decks(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<Deck>> {
     let mut out = Vec::new();
     for (name, d) in &spec.structure.decks {
         let p = format!("structure.decks.{name}");
-        let (mut x_aft, mut x_fwd) = (cx.finite(&format!("{p}.xAft"), d.x_aft)?, cx.finite(&format!("{p}.xFwd"), d.x_fwd)?);
+        let (mut x_aft, mut x_fwd) = (
+            cx.finite(|| format!("{p}.xAft"), d.x_aft)?,
+            cx.finite(|| format!("{p}.xFwd"), d.x_fwd)?,
+        );
         if x_aft > x_fwd {
             cx.warnings.push(format!(
                 "{}: {p}: xAft ({x_aft}) > xFwd ({x_fwd}): the two are swapped",
@@ -283,13 +324,13 @@ fn decks(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<Deck>> {
         }
         out.push(Deck {
             name: name.clone(),
-            z_floor: cx.finite(&format!("{p}.zFloor"), d.z_floor)?,
-            thickness: cx.non_negative(&format!("{p}.thickness"), d.thickness)?,
+            z_floor: cx.finite(|| format!("{p}.zFloor"), d.z_floor)?,
+            thickness: cx.non_negative(|| format!("{p}.thickness"), d.thickness)?,
             x_aft,
             x_fwd,
-            y_centre: cx.finite(&format!("{p}.yCentre"), d.y_centre)?,
-            breadth: cx.non_negative(&format!("{p}.breadth"), d.breadth)?,
-            density: cx.non_negative(&format!("{p}.density"), d.density)?,
+            y_centre: cx.finite(|| format!("{p}.yCentre"), d.y_centre)?,
+            breadth: cx.non_negative(|| format!("{p}.breadth"), d.breadth)?,
+            density: cx.non_negative(|| format!("{p}.density"), d.density)?,
         });
     }
     Ok(out)
@@ -303,38 +344,38 @@ fn bulkheads(cx: &Ctx, spec: &ShipSpec) -> Result<Vec<Bulkhead>> {
             let p = format!("structure.bulkheads.{name}");
             Ok(Bulkhead {
                 name: name.clone(),
-                x_aft: cx.finite(&format!("{p}.xAft"), b.x_aft)?,
-                thickness: cx.non_negative(&format!("{p}.thickness"), b.thickness)?,
-                density: cx.non_negative(&format!("{p}.density"), b.density)?,
+                x_aft: cx.finite(|| format!("{p}.xAft"), b.x_aft)?,
+                thickness: cx.non_negative(|| format!("{p}.thickness"), b.thickness)?,
+                density: cx.non_negative(|| format!("{p}.density"), b.density)?,
             })
         })
         .collect()
 }
 
 /// A base object after checking, with the path it came from.
-struct Base {
-    spec: BaseObjectSpec,
+struct Base<'a> {
+    spec: &'a BaseObjectSpec,
     path: String,
     cg: CgRule,
     box_dims: Option<Vector3<f64>>,
 }
 
-fn check_base(cx: &mut Ctx, b: &BaseObjectSpec, path: &str) -> Result<Base> {
+fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec, path: &str) -> Result<Base<'a>> {
     let w = &b.weight_information;
     let wp = format!("{path}.weightInformation");
-    cx.non_negative(&format!("{wp}.lightweight"), w.lightweight)?;
+    cx.non_negative(|| format!("{wp}.lightweight"), w.lightweight)?;
     if let Some(v) = w.content_density {
-        cx.non_negative(&format!("{wp}.contentDensity"), v)?;
+        cx.non_negative(|| format!("{wp}.contentDensity"), v)?;
     }
     if let Some(v) = w.volume_capacity {
-        cx.non_negative(&format!("{wp}.volumeCapacity"), v)?;
+        cx.non_negative(|| format!("{wp}.volumeCapacity"), v)?;
     }
     let box_dims = match &b.box_dimensions {
         None => None,
         Some(d) => Some(Vector3::new(
-            cx.non_negative(&format!("{path}.boxDimensions.length"), d.length)?,
-            cx.non_negative(&format!("{path}.boxDimensions.breadth"), d.breadth)?,
-            cx.non_negative(&format!("{path}.boxDimensions.height"), d.height)?,
+            cx.non_negative(|| format!("{path}.boxDimensions.length"), d.length)?,
+            cx.non_negative(|| format!("{path}.boxDimensions.breadth"), d.breadth)?,
+            cx.non_negative(|| format!("{path}.boxDimensions.height"), d.height)?,
         )),
     };
     let cg = if let Some(m) = &w.fullness_cg_mapping {
@@ -343,14 +384,14 @@ fn check_base(cx: &mut Ctx, b: &BaseObjectSpec, path: &str) -> Result<Base> {
             // Gunnerus has such mappings: one CG and no fullness; it can only mean a fixed CG.
             let c = m.cgs[0];
             for (a, v) in c.iter().enumerate() {
-                cx.finite(&format!("{mp}.cgs[0][{a}]"), *v)?;
+                cx.finite(|| format!("{mp}.cgs[0][{a}]"), *v)?;
             }
             cx.warnings.push(format!(
                 "{}: {mp}: no fullnesses and one cg: used as a fixed CG",
                 cx.file
             ));
             return Ok(Base {
-                spec: b.clone(),
+                spec: b,
                 path: path.to_string(),
                 cg: CgRule::Fixed(Vector3::new(c[0], c[1], c[2])),
                 box_dims,
@@ -369,48 +410,49 @@ fn check_base(cx: &mut Ctx, b: &BaseObjectSpec, path: &str) -> Result<Base> {
         let mut pts = Vec::new();
         for (k, (f, c)) in m.fullnesses.iter().zip(&m.cgs).enumerate() {
             let fp = format!("{mp}.fullnesses[{k}]");
-            cx.finite(&fp, *f)?;
+            cx.finite(|| fp.to_string(), *f)?;
             if k > 0 && *f <= m.fullnesses[k - 1] {
                 return Err(cx.err(fp, "fullnesses must increase"));
             }
             for (a, v) in c.iter().enumerate() {
-                cx.finite(&format!("{mp}.cgs[{k}][{a}]"), *v)?;
+                cx.finite(|| format!("{mp}.cgs[{k}][{a}]"), *v)?;
             }
             pts.push((*f, Vector3::new(c[0], c[1], c[2])));
         }
         CgRule::Mapping(pts)
     } else if let Some(c) = w.cg {
         for (a, v) in c.iter().enumerate() {
-            cx.finite(&format!("{wp}.cg[{a}]"), *v)?;
+            cx.finite(|| format!("{wp}.cg[{a}]"), *v)?;
         }
         CgRule::Fixed(Vector3::new(c[0], c[1], c[2]))
     } else {
         CgRule::Fixed(Vector3::new(0.0, 0.0, box_dims.map_or(0.0, |d| d.z / 2.0)))
     };
     Ok(Base {
-        spec: b.clone(),
+        spec: b,
         path: path.to_string(),
         cg,
         box_dims,
     })
 }
 
-/// One state value and the JSON path it came from.
-type Layered = BTreeMap<String, (Value, String)>;
+/// One state value and the number of the layer it came from (see `layer_path`).
+type Layered<'a> = BTreeMap<&'a str, (&'a Value, u8)>;
 
-/// Overlays one layer of state values. Empty strings (how public specs leave a value unset) are
-/// skipped with a warning.
-fn overlay(cx: &mut Ctx, state: &mut Layered, layer: &BTreeMap<String, Value>, path: &str) {
-    for (k, v) in layer {
-        let p = format!("{path}.{k}");
+/// Overlays one layer of state values. Empty strings (how public specs leave a value unset) and
+/// nulls are skipped and listed in `empty` as "layer:key" for a warning.
+fn overlay<'a>(
+    state: &mut Layered<'a>,
+    empty: &mut Vec<String>,
+    layer: &'a BTreeMap<String, Value>,
+    k: u8,
+) {
+    for (key, v) in layer {
         if matches!(v, Value::String(s) if s.trim().is_empty()) || v.is_null() {
-            let w = format!("{}: {p}: empty value ignored", cx.file);
-            if !cx.warnings.contains(&w) {
-                cx.warnings.push(w);
-            }
+            empty.push(format!("{k}:{key}"));
             continue;
         }
-        state.insert(k.clone(), (v.clone(), p));
+        state.insert(key.as_str(), (v, k));
     }
 }
 
@@ -442,7 +484,10 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<ShipObject>> {
         let inline;
         let base = match &d.base_object {
             BaseRefSpec::Id(id) => bases.get(id).ok_or_else(|| {
-                cx.err(format!("{p}.baseObject"), format!("unknown base object \"{id}\""))
+                cx.err(
+                    format!("{p}.baseObject"),
+                    format!("unknown base object \"{id}\""),
+                )
             })?,
             BaseRefSpec::Inline(b) => {
                 inline = check_base(cx, b, &format!("{p}.baseObject"))?;
@@ -453,27 +498,51 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<ShipObject>> {
             Some(Value::String(s)) => Some(s.clone()),
             _ => None,
         };
+        // Layers are numbered; their JSON paths are only spelled out for an error message.
+        let layer_path = |k: u8| -> String {
+            match k {
+                0 => format!("{}.baseState", base.path),
+                1 => format!("{p}.referenceState"),
+                2 => format!("{op}.common"),
+                3 => format!("{op}.baseByID.{}", base.spec.id),
+                4 => format!("{op}.derivedByGroup.{}", group.as_deref().unwrap_or("")),
+                _ => format!("{op}.derivedByID.{}", d.id),
+            }
+        };
         let mut state: Layered = BTreeMap::new();
-        overlay(cx, &mut state, &base.spec.base_state, &format!("{}.baseState", base.path));
-        overlay(cx, &mut state, &d.reference_state, &format!("{p}.referenceState"));
-        overlay(cx, &mut state, &ov.common, &format!("{op}.common"));
+        let mut empty: Vec<String> = Vec::new();
+        overlay(&mut state, &mut empty, &base.spec.base_state, 0);
+        overlay(&mut state, &mut empty, &d.reference_state, 1);
+        overlay(&mut state, &mut empty, &ov.common, 2);
         if let Some(l) = ov.base_by_id.get(&base.spec.id) {
-            overlay(cx, &mut state, l, &format!("{op}.baseByID.{}", base.spec.id));
+            overlay(&mut state, &mut empty, l, 3);
         }
         if let Some(g) = &group
             && let Some(l) = ov.derived_by_group.get(g)
         {
-            overlay(cx, &mut state, l, &format!("{op}.derivedByGroup.{g}"));
+            overlay(&mut state, &mut empty, l, 4);
         }
         if let Some(l) = ov.derived_by_id.get(&d.id) {
-            overlay(cx, &mut state, l, &format!("{op}.derivedByID.{}", d.id));
+            overlay(&mut state, &mut empty, l, 5);
+        }
+        for (k, key) in empty.iter().map(|e| e.split_once(':').expect("layer:key")) {
+            let w = format!(
+                "{}: {}.{key}: empty value ignored",
+                cx.file,
+                layer_path(k.parse().unwrap_or(5))
+            );
+            if !cx.warnings.contains(&w) {
+                cx.warnings.push(w);
+            }
         }
         let num = |key: &str| -> Result<f64> {
             match state.get(key) {
-                Some((v, path)) => v
-                    .as_f64()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| cx.err(path, format!("expected a number, found {v}"))),
+                Some((v, path)) => v.as_f64().filter(|x| x.is_finite()).ok_or_else(|| {
+                    cx.err(
+                        format!("{}.{key}", layer_path(*path)),
+                        format!("expected a number, found {v}"),
+                    )
+                }),
                 None => Err(cx.err(
                     format!("{p}.referenceState.{key}"),
                     "missing: an object needs xCentre, yCentre and zBase",
@@ -482,13 +551,18 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<ShipObject>> {
         };
         let position = Vector3::new(num("xCentre")?, num("yCentre")?, num("zBase")?);
         let fullness = match state.get("fullness") {
-            Some((v, path)) => cx.fullness(path, v)?,
+            Some((v, path)) => cx.fullness(|| format!("{}.fullness", layer_path(*path)), v)?,
             None => 0.0,
         };
         let exists = match state.get("exists") {
             None => true,
             Some((Value::Bool(b), _)) => *b,
-            Some((v, path)) => return Err(cx.err(path, format!("expected true or false, found {v}"))),
+            Some((v, path)) => {
+                return Err(cx.err(
+                    format!("{}.exists", layer_path(*path)),
+                    format!("expected true or false, found {v}"),
+                ));
+            }
         };
         if let Some(dims) = base.box_dims {
             let rel = match &base.cg {
@@ -496,7 +570,10 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<ShipObject>> {
                 CgRule::Mapping(pts) => pts.iter().map(|p| p.1).collect(),
             };
             let outside = rel.iter().any(|c| {
-                c.x.abs() > dims.x / 2.0 + 1e-6 || c.y.abs() > dims.y / 2.0 + 1e-6 || c.z < -1e-6 || c.z > dims.z + 1e-6
+                c.x.abs() > dims.x / 2.0 + 1e-6
+                    || c.y.abs() > dims.y / 2.0 + 1e-6
+                    || c.z < -1e-6
+                    || c.z > dims.z + 1e-6
             });
             if outside {
                 cx.warnings.push(format!(

@@ -33,7 +33,14 @@ pub const PUBLIC: [&str; 13] = [
 ];
 
 /// A spec with the given hull and no decks, bulkheads or objects.
-pub fn hull_spec(loa: f64, boa: f64, depth: f64, waterlines: &[f64], stations: &[f64], table: &str) -> String {
+pub fn hull_spec(
+    loa: f64,
+    boa: f64,
+    depth: f64,
+    waterlines: &[f64],
+    stations: &[f64],
+    table: &str,
+) -> String {
     format!(
         r#"{{"designState": {{"calculationParameters": {{"LWL_design": {loa}, "Draft_design": {t}, "Cb_design": 1, "speed": 0, "K": 0.032}}}},
         "structure": {{"hull": {{"attributes": {{"LOA": {loa}, "BOA": {boa}, "Depth": {depth}, "APP": 0}},
@@ -47,6 +54,13 @@ pub fn hull_spec(loa: f64, boa: f64, depth: f64, waterlines: &[f64], stations: &
 
 /// A box hull L × B × D with waterlines [0, 0, 1] (flat bottom, vertical sides).
 pub fn box_ship(l: f64, b: f64, d: f64) -> Ship {
-    let text = hull_spec(l, b, d, &[0.0, 0.0, 1.0], &[0.0, 1.0], "[[0,0],[1,1],[1,1]]");
+    let text = hull_spec(
+        l,
+        b,
+        d,
+        &[0.0, 0.0, 1.0],
+        &[0.0, 1.0],
+        "[[0,0],[1,1],[1,1]]",
+    );
     ship_from_str(&text, "<box>", "box").expect("box spec is valid")
 }

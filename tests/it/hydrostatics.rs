@@ -2,8 +2,8 @@
 //! and Vessel.js's recorded numbers.
 
 use approx::assert_relative_eq;
-use keel::hydrostatics::{Waterplane, gz_curve, submerged};
 use keel::hull::HullMesh;
+use keel::hydrostatics::{Waterplane, gz_curve, submerged};
 use keel::spec::validate::ship_from_str;
 use nalgebra::Vector3;
 
@@ -55,7 +55,11 @@ fn h4_wetted_area_counts_end_caps_once_with_many_waterlines() {
         "[[0,0],[1,1],[1,1],[1,1],[1,1],[1,1]]",
     );
     let ship = ship_from_str(&text, "<box>", "box").unwrap();
-    assert_relative_eq!(ship.offsets.at_draft(2.0).wetted_area, 355.0, max_relative = EXACT);
+    assert_relative_eq!(
+        ship.offsets.at_draft(2.0).wetted_area,
+        355.0,
+        max_relative = EXACT
+    );
 }
 
 #[test]
@@ -66,7 +70,11 @@ fn h5_triangle_waterplane_is_exact_not_mirrored() {
     let h = ship.offsets.at_draft(2.0);
     assert_relative_eq!(h.awp, 100.0, max_relative = EXACT);
     assert_relative_eq!(h.lcf, 40.0 / 3.0, max_relative = EXACT);
-    assert_relative_eq!(h.i_t, 2.0 / 3.0 * (1.0 / 64.0) * 20f64.powi(4) / 4.0, max_relative = EXACT);
+    assert_relative_eq!(
+        h.i_t,
+        2.0 / 3.0 * (1.0 / 64.0) * 20f64.powi(4) / 4.0,
+        max_relative = EXACT
+    );
     assert_relative_eq!(h.i_l, 10.0 * 8000.0 / 36.0, max_relative = EXACT);
     assert_relative_eq!(h.volume, 200.0, max_relative = EXACT);
     assert_relative_eq!(h.lcb, 40.0 / 3.0, max_relative = EXACT);
@@ -75,7 +83,14 @@ fn h5_triangle_waterplane_is_exact_not_mirrored() {
 #[test]
 fn h6_diamond_waterplane() {
     // Vessel.js: I_T = 833.33 and I_L = 5000 (bugs 2 and 3).
-    let text = hull_spec(20.0, 10.0, 4.0, &[0.0, 1.0], &[0.0, 0.5, 1.0], "[[0,1,0],[0,1,0]]");
+    let text = hull_spec(
+        20.0,
+        10.0,
+        4.0,
+        &[0.0, 1.0],
+        &[0.0, 0.5, 1.0],
+        "[[0,1,0],[0,1,0]]",
+    );
     let ship = ship_from_str(&text, "<diamond>", "diamond").unwrap();
     let h = ship.offsets.at_draft(2.0);
     assert_relative_eq!(h.lcf, 10.0, max_relative = EXACT);
@@ -117,15 +132,22 @@ fn mesh_vs_offsets(ship: &keel::ship::Ship, mesh: &HullMesh, t: f64, tol: f64) {
     assert_relative_eq!(s.volume, h.volume, max_relative = tol);
     assert_relative_eq!(s.centroid.x, h.lcb, max_relative = tol);
     assert_relative_eq!(s.centroid.z, h.kb, max_relative = tol);
-    assert!(s.centroid.y.abs() < tol * ship.dims.boa, "TCB {} for a symmetric hull", s.centroid.y);
+    assert!(
+        s.centroid.y.abs() < tol * ship.dims.boa,
+        "TCB {} for a symmetric hull",
+        s.centroid.y
+    );
 }
 
 #[test]
 fn every_public_mesh_is_closed_and_matches_the_offsets_at_data_waterlines() {
     for name in PUBLIC {
         let ship = public(name);
-        assert_eq!(ship.mesh.unmatched_edges(), 0, "{name}: mesh not closed");
-        assert!(ship.mesh.volume_properties().volume > 0.0, "{name}: mesh not outward");
+        assert_eq!(ship.mesh().unmatched_edges(), 0, "{name}: mesh not closed");
+        assert!(
+            ship.mesh().volume_properties().volume > 0.0,
+            "{name}: mesh not outward"
+        );
         let g = ship.grid();
         // Three data waterlines in the lower, middle and upper part of the table: there the
         // four-triangle fan encloses exactly the bilinear volume, so only round-off remains.
@@ -133,7 +155,7 @@ fn every_public_mesh_is_closed_and_matches_the_offsets_at_data_waterlines() {
         for j in [m / 4, m / 2, m - 1] {
             let t = g.z[j.max(1)];
             if t > g.z_bottom() {
-                mesh_vs_offsets(&ship, &ship.mesh, t, 1e-9);
+                mesh_vs_offsets(&ship, ship.mesh(), t, 1e-9);
             }
         }
     }
@@ -160,7 +182,7 @@ fn every_public_mesh_matches_the_offsets_between_data_waterlines() {
 fn box_b_gz(heel_deg: f64) -> f64 {
     let ship = box_ship(22.5, 10.0, 4.0);
     let cog = Vector3::new(11.25, 0.0, 2.0);
-    let c = gz_curve(&ship.mesh, &cog, 450.0, heel_deg.to_radians(), 1).unwrap();
+    let c = gz_curve(ship.mesh(), &cog, 450.0, heel_deg.to_radians(), 1).unwrap();
     c.points[1].gz
 }
 
@@ -184,7 +206,7 @@ fn h9_h10_wall_sided_gz_box_b() {
 fn h11_box_a_gz_at_5_degrees() {
     let ship = box_ship(22.5, 10.0, 2.5);
     let cog = Vector3::new(11.25, 0.0, 1.25);
-    let c = gz_curve(&ship.mesh, &cog, 450.0, 5f64.to_radians(), 1).unwrap();
+    let c = gz_curve(ship.mesh(), &cog, 450.0, 5f64.to_radians(), 1).unwrap();
     assert_relative_eq!(c.points[1].gz, 0.342_750, max_relative = PRINTED);
 }
 
@@ -192,7 +214,7 @@ fn h11_box_a_gz_at_5_degrees() {
 fn gz_curve_of_a_box_has_consistent_criteria() {
     let ship = box_ship(22.5, 10.0, 4.0);
     let cog = Vector3::new(11.25, 0.0, 2.0);
-    let c = gz_curve(&ship.mesh, &cog, 450.0, 90f64.to_radians(), 90).unwrap();
+    let c = gz_curve(ship.mesh(), &cog, 450.0, 90f64.to_radians(), 90).unwrap();
     let max = c.points.iter().map(|p| p.gz).fold(f64::MIN, f64::max);
     assert_eq!(c.gz_max, max);
     assert!(c.points[0].gz.abs() < 1e-9);
@@ -205,7 +227,10 @@ fn gz_curve_of_a_box_has_consistent_criteria() {
             wall_sided(gm, 100.0 / 24.0, phi) * 30f64.to_radians() / 3000.0
         })
         .sum();
-    assert!(c.area_30 < exact_30 * 1.001, "area to 30° must not exceed the wall-sided bound much");
+    assert!(
+        c.area_30 < exact_30 * 1.001,
+        "area to 30° must not exceed the wall-sided bound much"
+    );
     assert!(c.area_40 > c.area_30);
 }
 
@@ -239,17 +264,26 @@ fn blockcase_against_vesseljs_test() {
     assert_relative_eq!(h.wetted_area, 240.323, max_relative = 1e-5);
     // GMt: Vessel.js 2.402 with the Kupras term in L/D; keel's L/B term lowers the hull KG by
     // 0.008·D·(L/D − L/B) = 0.096 m, so KG falls by 0.096·62 836.8/282 836.8 = 0.0213 m.
-    let dkg = 0.008 * 4.0 * (20.0 / 4.0 - 20.0 / 10.0) * 62_836.841_786_863_4 / 282_836.841_786_863_4;
+    let dkg =
+        0.008 * 4.0 * (20.0 / 4.0 - 20.0 / 10.0) * 62_836.841_786_863_4 / 282_836.841_786_863_4;
     assert_relative_eq!(fc.gmt, 2.402_005 + dkg, max_relative = 2e-3);
 }
 
 #[test]
 fn equilibrium_balances_weight_and_lever_on_public_specs() {
-    for name in ["PX121", "barge", "blockCase", "gunnerus", "mississipiBarge", "top-down", "PX121_sbb"] {
+    for name in [
+        "PX121",
+        "barge",
+        "blockCase",
+        "gunnerus",
+        "mississipiBarge",
+        "top-down",
+        "PX121_sbb",
+    ] {
         let ship = public(name);
         let w = keel::weights::weigh(&ship, &keel::loading::LoadingCondition::design(&ship));
         let fc = keel::hydrostatics::floating_condition(&ship, &w, 1025.0).unwrap();
-        let s = submerged(&ship.mesh, &fc.plane);
+        let s = submerged(ship.mesh(), &fc.plane);
         assert_relative_eq!(1025.0 * s.volume, w.mass, max_relative = 1e-6);
         // B − G parallel to the waterplane normal: the horizontal lever vanishes.
         let bg = s.centroid - w.cg;
@@ -274,24 +308,58 @@ fn heeling_moment_gives_the_expected_list() {
     let gm = 1.0 + 100.0 / 24.0 - 2.0;
     let phi = fc.heel;
     // Righting arm of the wall-sided box equals the transverse offset times cos φ.
-    assert_relative_eq!(wall_sided(gm, 100.0 / 24.0, phi), 0.2 * phi.cos(), max_relative = 1e-8);
+    assert_relative_eq!(
+        wall_sided(gm, 100.0 / 24.0, phi),
+        0.2 * phi.cos(),
+        max_relative = 1e-8
+    );
     assert!(phi > 0.0, "G to starboard lowers starboard");
 }
 
 #[test]
 fn scaling_scales_volume_by_each_factor() {
     let base = keel::spec::load(&crate::common::repo("specs/vesseljs/PX121.json")).unwrap();
-    let v0 = keel::spec::validate::validate(&base, "PX121", "PX121").unwrap().offsets.at_draft(6.0);
+    let v0 = keel::spec::validate::validate(&base, "PX121", "PX121")
+        .unwrap()
+        .offsets
+        .at_draft(6.0);
     for (s, f) in [
-        (keel::scaling::ScaleFactors { length: 1.1, beam: 1.0, draft: 1.0 }, 1.1),
-        (keel::scaling::ScaleFactors { length: 1.0, beam: 1.05, draft: 1.0 }, 1.05),
-        (keel::scaling::ScaleFactors { length: 1.0, beam: 1.0, draft: 0.95 }, 0.95),
+        (
+            keel::scaling::ScaleFactors {
+                length: 1.1,
+                beam: 1.0,
+                draft: 1.0,
+            },
+            1.1,
+        ),
+        (
+            keel::scaling::ScaleFactors {
+                length: 1.0,
+                beam: 1.05,
+                draft: 1.0,
+            },
+            1.05,
+        ),
+        (
+            keel::scaling::ScaleFactors {
+                length: 1.0,
+                beam: 1.0,
+                draft: 0.95,
+            },
+            0.95,
+        ),
     ] {
-        let scaled = keel::spec::validate::validate(&keel::scaling::scale_spec(&base, s), "PX121", "PX121").unwrap();
+        let scaled =
+            keel::spec::validate::validate(&keel::scaling::scale_spec(&base, s), "PX121", "PX121")
+                .unwrap();
         let h = scaled.offsets.at_draft(6.0 * s.draft);
         assert_relative_eq!(h.volume, v0.volume * f, max_relative = EXACT);
         assert_relative_eq!(h.lcb, v0.lcb * s.length, max_relative = EXACT);
         assert_relative_eq!(h.kb, v0.kb * s.draft, max_relative = EXACT);
-        assert_relative_eq!(h.bmt, v0.bmt * s.beam * s.beam / s.draft, max_relative = EXACT);
+        assert_relative_eq!(
+            h.bmt,
+            v0.bmt * s.beam * s.beam / s.draft,
+            max_relative = EXACT
+        );
     }
 }

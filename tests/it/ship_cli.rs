@@ -18,9 +18,31 @@ fn keel(args: &[&str]) -> (i32, String, String) {
 }
 
 const HYDRO_KEYS: [&str; 25] = [
-    "draft_m", "trim_m", "heel_deg", "displacement_kg", "volume_m3", "kg_m", "lcg_m", "tcg_m", "kb_m", "lcb_m",
-    "bmt_m", "bml_m", "gmt_m", "gml_m", "awp_m2", "lcf_m", "lwl_m", "bwl_m", "wetted_area_m2", "cb", "cp", "cm",
-    "cwp", "lightship_kg", "deadweight_kg",
+    "draft_m",
+    "trim_m",
+    "heel_deg",
+    "displacement_kg",
+    "volume_m3",
+    "kg_m",
+    "lcg_m",
+    "tcg_m",
+    "kb_m",
+    "lcb_m",
+    "bmt_m",
+    "bml_m",
+    "gmt_m",
+    "gml_m",
+    "awp_m2",
+    "lcf_m",
+    "lwl_m",
+    "bwl_m",
+    "wetted_area_m2",
+    "cb",
+    "cp",
+    "cm",
+    "cwp",
+    "lightship_kg",
+    "deadweight_kg",
 ];
 
 #[test]
@@ -30,13 +52,18 @@ fn hydro_json_has_the_contract_keys_for_every_public_spec() {
         let (code, out, err) = keel(&["hydro", &spec, "--json"]);
         if code == 1 {
             // Only a physical verdict may refuse a floating condition; say which.
-            assert!(err.contains("unstable") || err.contains("too heavy"), "{name}: {err}");
+            assert!(
+                err.contains("unstable") || err.contains("too heavy"),
+                "{name}: {err}"
+            );
             continue;
         }
         assert_eq!(code, 0, "{name}: {err}");
         let v: serde_json::Value = serde_json::from_str(&out).unwrap();
         for k in HYDRO_KEYS {
-            let x = v[k].as_f64().unwrap_or_else(|| panic!("{name}: {k} missing or not a number"));
+            let x = v[k]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{name}: {k} missing or not a number"));
             assert!(x.is_finite(), "{name}: {k}");
         }
         let (code, out, _) = keel(&["hydro", &spec, "--json", "--draft", "1.5"]);
@@ -56,7 +83,12 @@ fn cruise_is_reported_unstable_with_exit_code_1() {
 
 #[test]
 fn too_heavy_to_float_is_exit_code_1() {
-    let (code, _, err) = keel(&["hydro", "specs/vesseljs/barge.json", "--water-density", "100"]);
+    let (code, _, err) = keel(&[
+        "hydro",
+        "specs/vesseljs/barge.json",
+        "--water-density",
+        "100",
+    ]);
     assert_eq!(code, 1);
     assert!(err.contains("too heavy to float"), "{err}");
 }
@@ -64,12 +96,31 @@ fn too_heavy_to_float_is_exit_code_1() {
 #[test]
 fn fill_and_scale_options_change_the_result() {
     let (_, a, _) = keel(&["hydro", "specs/vesseljs/barge.json", "--json"]);
-    let (c, b, e) = keel(&["hydro", "specs/vesseljs/barge.json", "--fill", "ballast tanks=0.5", "--fill", "Tank1=1", "--json"]);
+    let (c, b, e) = keel(&[
+        "hydro",
+        "specs/vesseljs/barge.json",
+        "--fill",
+        "ballast tanks=0.5",
+        "--fill",
+        "Tank1=1",
+        "--json",
+    ]);
     assert_eq!(c, 0, "{e}");
-    let (a, b): (serde_json::Value, serde_json::Value) = (serde_json::from_str(&a).unwrap(), serde_json::from_str(&b).unwrap());
+    let (a, b): (serde_json::Value, serde_json::Value) = (
+        serde_json::from_str(&a).unwrap(),
+        serde_json::from_str(&b).unwrap(),
+    );
     assert!(b["displacement_kg"].as_f64() > a["displacement_kg"].as_f64());
     let (c, s, e) = keel(&[
-        "hydro", "specs/vesseljs/PX121.json", "--scale-length", "1.1", "--scale-beam", "1.05", "--scale-draft", "0.95", "--json",
+        "hydro",
+        "specs/vesseljs/PX121.json",
+        "--scale-length",
+        "1.1",
+        "--scale-beam",
+        "1.05",
+        "--scale-draft",
+        "0.95",
+        "--json",
     ]);
     assert_eq!(c, 0, "{e}");
     let s: serde_json::Value = serde_json::from_str(&s).unwrap();
@@ -80,14 +131,22 @@ fn fill_and_scale_options_change_the_result() {
 fn gz_writes_csv_png_and_summary() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("gz");
-    let (code, _, err) = keel(&["gz", "specs/vesseljs/barge.json", "--out", out.to_str().unwrap(), "--json"]);
+    let (code, _, err) = keel(&[
+        "gz",
+        "specs/vesseljs/barge.json",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
     assert_eq!(code, 0, "{err}");
     let csv = std::fs::read_to_string(out.join("gz.csv")).unwrap();
     assert!(csv.starts_with("heel_deg,gz_m,trim_deg"));
     assert_eq!(csv.lines().count(), 92);
     let png = std::fs::read(out.join("gz.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("gz_summary.json")).unwrap()).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("gz_summary.json")).unwrap())
+            .unwrap();
     assert!(s["gz_max_m"].as_f64().unwrap() > 0.0);
 }
 
@@ -97,16 +156,30 @@ fn gz_writes_csv_png_and_summary() {
 fn bad_specs_exit_2_naming_the_field() {
     let list = std::fs::read_to_string(repo("tests/bad/expect.txt")).unwrap();
     let mut n = 0;
-    for line in list.lines().filter(|l| !l.trim().is_empty() && !l.starts_with('#')) {
+    for line in list
+        .lines()
+        .filter(|l| !l.trim().is_empty() && !l.starts_with('#'))
+    {
         let (file, want) = line.split_once(' ').unwrap();
         let path = format!("tests/bad/{file}");
-        let extra: Vec<&str> = if file.starts_with("draft_") { vec!["--draft", "99"] } else { vec![] };
+        let extra: Vec<&str> = if file.starts_with("draft_") {
+            vec!["--draft", "99"]
+        } else {
+            vec![]
+        };
         let mut args = vec!["hydro", path.as_str()];
         args.extend(extra);
         let (code, _, err) = keel(&args);
         assert_eq!(code, 2, "{file}: exit {code}, {err}");
-        assert!(err.contains(want.trim()), "{file}: expected '{}' in: {err}", want.trim());
-        assert!(err.contains(file), "{file}: error must name the file: {err}");
+        assert!(
+            err.contains(want.trim()),
+            "{file}: expected '{}' in: {err}",
+            want.trim()
+        );
+        assert!(
+            err.contains(file),
+            "{file}: error must name the file: {err}"
+        );
         assert_eq!(err.lines().count(), 1, "{file}: one line: {err}");
         assert!(!err.contains("panicked"));
         n += 1;

@@ -46,7 +46,8 @@ fn w3_barge_draft_and_gm() {
 fn fill_by_group_and_id_changes_the_weight() {
     let ship = public("barge");
     let mut l = LoadingCondition::design(&ship);
-    l.apply_fills(&ship, &["ballast tanks=0.5".into(), "Tank1=1".into()]).unwrap();
+    l.apply_fills(&ship, &["ballast tanks=0.5".into(), "Tank1=1".into()])
+        .unwrap();
     let w = weigh(&ship, &l);
     let want = 127_798.425_670_745 + 2.0 * 0.5 * 1025.0 * 35.0 + 850.0 * 145.0;
     assert_relative_eq!(w.mass, want, max_relative = 1e-9);
