@@ -222,7 +222,7 @@ pub fn gz(args: &GzArgs) -> Result<String> {
     let fc = floating_condition(&l.ship, &l.weights, rho)?;
     let n = (args.max_heel_deg / args.step_deg).round().max(1.0) as usize;
     let curve = gz_curve(
-        &l.ship.mesh(),
+        l.ship.mesh(),
         &l.weights.cg,
         fc.submerged.volume,
         args.max_heel_deg.to_radians(),
