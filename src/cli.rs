@@ -7,6 +7,7 @@ use clap::{Args, Parser, Subcommand};
 use crate::error::{Error, Result};
 use crate::hydrostatics::{equilibrium, floating_condition, gz_curve};
 use crate::loading::LoadingCondition;
+use crate::motion::jensen::{JensenParams, JensenShip, Response, WaveInput, jensen};
 use crate::report::{self, GzReport, HydroReport};
 use crate::scaling::{ScaleFactors, scale_spec};
 use crate::ship::Ship;
@@ -30,6 +31,56 @@ pub enum Command {
     Hydro(HydroArgs),
     /// GZ curve at constant displacement with free trim: CSV, PNG and a summary.
     Gz(GzArgs),
+    /// Jensen closed-form responses in a regular wave, or response curves (--sweep).
+    Rao(RaoArgs),
+}
+
+/// `keel rao`.
+#[derive(Debug, Args)]
+pub struct RaoArgs {
+    /// Ship selection.
+    #[command(flatten)]
+    pub ship: ShipArgs,
+    /// Wave period, s.
+    #[arg(long)]
+    pub period: Option<f64>,
+    /// Wave heading relative to the ship, degrees in [0, 360): 180 = head seas, 90 = waves
+    /// travelling towards port.
+    #[arg(long, default_value_t = 180.0)]
+    pub heading: f64,
+    /// Ship speed, knots.
+    #[arg(long, default_value_t = 0.0)]
+    pub speed_kn: f64,
+    /// Wave amplitude, m.
+    #[arg(long, default_value_t = 1.0)]
+    pub amplitude: f64,
+    /// x (ship frame, m) of the point whose vertical motion is reported (default: the CG).
+    #[arg(long)]
+    pub at_x: Option<f64>,
+    /// Even-keel draft, m, replacing the loading condition (with --kg).
+    #[arg(long, requires = "kg")]
+    pub draft: Option<f64>,
+    /// KG, m, with --draft.
+    #[arg(long, requires = "draft")]
+    pub kg: Option<f64>,
+    /// Extra roll damping, percent of critical.
+    #[arg(long, default_value_t = 20.0)]
+    pub roll_damping_pct: f64,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Response curves over period and heading, written to --out.
+    #[arg(long)]
+    pub sweep: bool,
+    /// Output directory of --sweep.
+    #[arg(long, default_value = "results/rao")]
+    pub out: PathBuf,
+    /// Headings of the sweep, degrees.
+    #[arg(long, value_delimiter = ',', default_value = "0,45,90,135,180")]
+    pub headings: Vec<f64>,
+    /// Shortest, longest period and step of the sweep, s.
+    #[arg(long, value_delimiter = ',', default_value = "3,25,0.25")]
+    pub periods: Vec<f64>,
 }
 
 /// Options that select and modify the ship.
@@ -257,5 +308,349 @@ pub fn run(cli: &Cli) -> Result<String> {
     match &cli.command {
         Command::Hydro(a) => hydro(a),
         Command::Gz(a) => gz(a),
+        Command::Rao(a) => rao(a),
     }
+}
+
+fn finite_in(what: &str, v: f64, ok: bool, expect: &str) -> Result<f64> {
+    if v.is_finite() && ok {
+        Ok(v)
+    } else {
+        Err(Error::input(what, format!("expected {expect}, found {v}")))
+    }
+}
+
+/// The Jensen inputs of a ship: its floating condition, or an even-keel draft with a KG.
+pub fn jensen_ship(
+    l: &Loaded,
+    draft: Option<f64>,
+    kg: Option<f64>,
+    rho: f64,
+) -> Result<(JensenShip, f64)> {
+    let ship = &l.ship;
+    let delta = ship.dims.prismatic_length_ratio;
+    if let (Some(t), Some(kg)) = (draft, kg) {
+        let g = ship.grid();
+        finite_in(
+            "--draft",
+            t,
+            t > g.z_bottom() && t <= g.z_top(),
+            "a draft within the hull",
+        )?;
+        finite_in("--kg", kg, true, "a finite KG in m")?;
+        let h = ship.offsets.at_draft(t);
+        return Ok((
+            JensenShip {
+                lwl: h.lwl,
+                bwl: h.bwl,
+                draft: t,
+                cb: h.cb,
+                cwp: h.cwp,
+                gmt: h.kb + h.bmt - kg,
+                x_g: h.lcb,
+                delta,
+            },
+            rho * h.volume,
+        ));
+    }
+    let fc = floating_condition(ship, &l.weights, rho)?;
+    let h = &fc.even_keel;
+    Ok((
+        JensenShip {
+            lwl: h.lwl,
+            bwl: h.bwl,
+            draft: fc.draft_mean,
+            cb: h.cb,
+            cwp: h.cwp,
+            gmt: fc.gmt,
+            x_g: fc.cog.x,
+            delta,
+        },
+        fc.mass,
+    ))
+}
+
+/// The `keel rao --json` contract.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct RaoReport {
+    /// Ship name.
+    pub ship: String,
+    /// Wave period, s.
+    pub period_s: f64,
+    /// Relative heading, degrees.
+    pub heading_deg: f64,
+    /// Speed, knots.
+    pub speed_kn: f64,
+    /// Wave amplitude, m.
+    pub amplitude_m: f64,
+    /// Point of the vertical motion, m.
+    pub at_x_m: f64,
+    /// Encounter frequency, rad/s.
+    pub encounter_freq_rad_s: f64,
+    /// Wave number, rad/m.
+    pub wave_number_rad_m: f64,
+    /// Heave amplitude, m.
+    pub heave_amp_m: f64,
+    /// Heave phase relative to the wave at the CG, rad.
+    pub heave_phase_rad: f64,
+    /// Pitch amplitude (bow down), rad.
+    pub pitch_amp_rad: f64,
+    /// Pitch phase, rad.
+    pub pitch_phase_rad: f64,
+    /// Roll amplitude (port up), rad.
+    pub roll_amp_rad: f64,
+    /// Roll phase, rad.
+    pub roll_phase_rad: f64,
+    /// Vertical motion amplitude at at_x, m.
+    pub vertical_amp_m: f64,
+    /// Vertical acceleration amplitude at at_x, m/s².
+    pub vertical_acc_m_s2: f64,
+    /// Wave bending moment amplitude, N·m.
+    pub bending_moment_nm: f64,
+    /// Natural roll period of the model, s.
+    pub roll_period_s: f64,
+    /// Inputs taken from the ship: LWL, BWL, draft, Cb, Cwp, GMt, x_G.
+    pub ship_inputs: std::collections::BTreeMap<String, f64>,
+    /// Fallbacks used.
+    pub notes: Vec<String>,
+}
+
+/// The wave and point of one `keel rao` evaluation.
+struct RaoCase {
+    period: f64,
+    heading: f64,
+    speed_kn: f64,
+    amp: f64,
+    at_x: f64,
+}
+
+fn rao_report(name: &str, js: &JensenShip, r: &Response, c: &RaoCase) -> RaoReport {
+    let RaoCase {
+        period,
+        heading,
+        speed_kn,
+        amp,
+        at_x,
+    } = *c;
+    let v = r.vertical(at_x, js.x_g);
+    let we = r.omega_e.abs();
+    let inputs = [
+        ("lwl_m", js.lwl),
+        ("bwl_m", js.bwl),
+        ("draft_m", js.draft),
+        ("cb", js.cb),
+        ("cwp", js.cwp),
+        ("gmt_m", js.gmt),
+        ("x_g_m", js.x_g),
+    ]
+    .iter()
+    .map(|(k, v)| (k.to_string(), *v))
+    .collect();
+    RaoReport {
+        ship: name.to_string(),
+        period_s: period,
+        heading_deg: heading,
+        speed_kn,
+        amplitude_m: amp,
+        at_x_m: at_x,
+        encounter_freq_rad_s: r.omega_e,
+        wave_number_rad_m: r.k,
+        heave_amp_m: r.heave_amp(),
+        heave_phase_rad: r.heave.arg(),
+        pitch_amp_rad: r.pitch_amp(),
+        pitch_phase_rad: r.pitch.arg(),
+        roll_amp_rad: r.roll_amp(),
+        roll_phase_rad: r.roll.arg(),
+        vertical_amp_m: v.norm(),
+        vertical_acc_m_s2: we * we * v.norm(),
+        bending_moment_nm: r.bending_moment,
+        roll_period_s: r.roll_period,
+        ship_inputs: inputs,
+        notes: r.notes.clone(),
+    }
+}
+
+/// Runs `keel rao`.
+pub fn rao(args: &RaoArgs) -> Result<String> {
+    let heading = finite_in(
+        "--heading",
+        args.heading,
+        (0.0..360.0).contains(&args.heading),
+        "degrees in [0, 360)",
+    )?;
+    let speed_kn = finite_in(
+        "--speed-kn",
+        args.speed_kn,
+        args.speed_kn >= 0.0,
+        "a speed ≥ 0 kn",
+    )?;
+    let amp = finite_in(
+        "--amplitude",
+        args.amplitude,
+        args.amplitude >= 0.0,
+        "an amplitude ≥ 0 m",
+    )?;
+    let damping = finite_in(
+        "--roll-damping-pct",
+        args.roll_damping_pct,
+        args.roll_damping_pct >= 0.0,
+        "a percentage ≥ 0",
+    )?;
+    if let Some(x) = args.at_x {
+        finite_in("--at-x", x, true, "a finite x in m")?;
+    }
+    let period = match (args.period, args.sweep) {
+        (Some(p), _) => Some(finite_in("--period", p, p > 0.0, "a period > 0 s")?),
+        (None, true) => None,
+        (None, false) => return Err(Error::input("--period", "required (or use --sweep)")),
+    };
+    let l = load(&args.ship)?;
+    let rho = args.ship.water_density;
+    let (js, _) = jensen_ship(&l, args.draft, args.kg, rho)?;
+    let params = JensenParams {
+        roll_damping_pct: damping,
+        rho,
+        g: crate::units::G,
+    };
+    let at_x = args.at_x.unwrap_or(js.x_g);
+    let one = |period: f64, heading: f64| -> Result<RaoReport> {
+        let w = WaveInput {
+            omega: 2.0 * std::f64::consts::PI / period,
+            amplitude: amp,
+            heading: heading.to_radians(),
+            speed: speed_kn * crate::units::KNOT,
+        };
+        let r = jensen(&js, &w, &params)?;
+        let case = RaoCase {
+            period,
+            heading,
+            speed_kn,
+            amp,
+            at_x,
+        };
+        Ok(rao_report(&l.ship.name, &js, &r, &case))
+    };
+    if !args.sweep {
+        let rep = one(period.expect("checked above"), heading)?;
+        return Ok(if args.json {
+            serde_json::to_string_pretty(&rep).expect("a report serialises")
+        } else {
+            format!(
+                "{}: T = {} s, heading {}°, {} kn, amplitude {} m\n  encounter frequency {:.4} rad/s, k {:.5} rad/m\n  heave {:.4} m, pitch {:.5} rad ({:.3}°), roll {:.5} rad ({:.3}°)\n  vertical motion at x = {:.2} m: {:.4} m, acceleration {:.4} m/s²\n  wave bending moment {:.4} MN·m\n{}",
+                rep.ship,
+                rep.period_s,
+                rep.heading_deg,
+                rep.speed_kn,
+                rep.amplitude_m,
+                rep.encounter_freq_rad_s,
+                rep.wave_number_rad_m,
+                rep.heave_amp_m,
+                rep.pitch_amp_rad,
+                rep.pitch_amp_rad.to_degrees(),
+                rep.roll_amp_rad,
+                rep.roll_amp_rad.to_degrees(),
+                rep.at_x_m,
+                rep.vertical_amp_m,
+                rep.vertical_acc_m_s2,
+                rep.bending_moment_nm / 1e6,
+                rep.notes
+                    .iter()
+                    .map(|n| format!("  note: {n}\n"))
+                    .collect::<String>()
+            )
+        });
+    }
+    let [p0, p1, dp] = args.periods[..] else {
+        return Err(Error::input(
+            "--periods",
+            "expected three numbers: shortest,longest,step",
+        ));
+    };
+    if !(p0 > 0.0 && p1 > p0 && dp > 0.0 && (p1 - p0) / dp < 1e5) {
+        return Err(Error::input(
+            "--periods",
+            "expected 0 < shortest < longest and a positive step",
+        ));
+    }
+    for h in &args.headings {
+        finite_in(
+            "--headings",
+            *h,
+            (0.0..360.0).contains(h),
+            "degrees in [0, 360)",
+        )?;
+    }
+    let n = ((p1 - p0) / dp).round() as usize;
+    let periods: Vec<f64> = (0..=n).map(|i| p0 + i as f64 * dp).collect();
+    let mut rows = Vec::new();
+    let mut curves: Vec<[Vec<(f64, f64)>; 3]> = Vec::new();
+    for &h in &args.headings {
+        let mut c: [Vec<(f64, f64)>; 3] = Default::default();
+        for &p in &periods {
+            let r = one(p, h)?;
+            rows.push(vec![
+                p,
+                h,
+                2.0 * std::f64::consts::PI / p,
+                r.encounter_freq_rad_s,
+                r.heave_amp_m,
+                r.pitch_amp_rad,
+                r.roll_amp_rad,
+                r.vertical_amp_m,
+                r.bending_moment_nm,
+            ]);
+            c[0].push((p, r.heave_amp_m / amp.max(1e-12)));
+            c[1].push((p, r.pitch_amp_rad.to_degrees() / amp.max(1e-12)));
+            c[2].push((p, r.roll_amp_rad.to_degrees() / amp.max(1e-12)));
+        }
+        curves.push(c);
+    }
+    report::create_dir(&args.out)?;
+    report::write_csv(
+        &args.out.join("rao.csv"),
+        &[
+            "period_s",
+            "heading_deg",
+            "omega_rad_s",
+            "encounter_freq_rad_s",
+            "heave_amp_m",
+            "pitch_amp_rad",
+            "roll_amp_rad",
+            "vertical_amp_m",
+            "bending_moment_nm",
+        ],
+        &rows,
+    )?;
+    let labels: Vec<String> = args.headings.iter().map(|h| format!("{h}°")).collect();
+    for (j, (file, what)) in [
+        ("heave.png", "heave [m/m]"),
+        ("pitch.png", "pitch [deg/m]"),
+        ("roll.png", "roll [deg/m]"),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let series: Vec<(&str, Vec<(f64, f64)>)> = labels
+            .iter()
+            .zip(&curves)
+            .map(|(lab, c)| (lab.as_str(), c[j].clone()))
+            .collect();
+        report::plot::line_plot(
+            &args.out.join(file),
+            &format!(
+                "{}: {} at {} kn (Jensen et al. 2004)",
+                l.ship.name, what, speed_kn
+            ),
+            "wave period [s]",
+            what,
+            &series,
+        )?;
+    }
+    Ok(format!(
+        "{}: {} periods × {} headings written to {}",
+        l.ship.name,
+        periods.len(),
+        args.headings.len(),
+        args.out.display()
+    ))
 }

@@ -18,12 +18,14 @@ pub mod error;
 pub mod hull;
 pub mod hydrostatics;
 pub mod loading;
+pub mod motion;
 pub mod polygon;
 pub mod report;
 pub mod scaling;
 pub mod ship;
 pub mod spec;
 pub mod units;
+pub mod waves;
 pub mod weights;
 
 pub use error::{Error, Result};

@@ -3,5 +3,6 @@
 
 mod common;
 mod hydrostatics;
+mod motion;
 mod ship_cli;
 mod weights;

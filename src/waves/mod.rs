@@ -1,0 +1,207 @@
+//! Wave fields in the world frame (z up, still water at z = 0): linear (Airy) regular waves with
+//! deep- or finite-depth dispersion, and irregular seas as sums of regular components.
+//!
+//! Elevation (model book §6.1): ζ(x, y, t) = Σ A_i cos(ω_i t − k_i (x cos θ_i + y sin θ_i) − φ_i),
+//! θ the direction of propagation, counter-clockwise from +x. Kinematics and dynamic pressure are
+//! first-order (§6.3, with w = ∂ζ/∂t at the surface: the book's signs of w and a_h are those of
+//! the opposite phase convention and are corrected here); above the still-water level they are held at their z = 0 values (constant
+//! extrapolation), which keeps them bounded in the crest.
+
+pub mod spectrum;
+
+use nalgebra::Vector3;
+
+pub use spectrum::{IrregularSeaParams, Spectrum};
+
+/// Wave number for angular frequency ω (rad/s) in water of depth `depth` (m; `None` = deep):
+/// the root of ω² = g k tanh(k h), by Newton's method in a bracket; deep water k = ω²/g.
+pub fn wave_number(omega: f64, depth: Option<f64>, g: f64) -> f64 {
+    let k_deep = omega * omega / g;
+    let h = match depth {
+        None => return k_deep,
+        Some(h) => h,
+    };
+    if k_deep * h > 20.0 {
+        return k_deep; // tanh(kh) = 1 to 1e-17.
+    }
+    let f = |k: f64| g * k * (k * h).tanh() - omega * omega;
+    let (mut lo, mut hi) = (k_deep, k_deep.max(omega / (g * h).sqrt()));
+    while f(hi) < 0.0 {
+        hi *= 2.0;
+    }
+    let mut k = 0.5 * (lo + hi);
+    for _ in 0..100 {
+        let fk = f(k);
+        if fk.abs() <= 1e-14 * omega * omega {
+            break;
+        }
+        if fk > 0.0 {
+            hi = k;
+        } else {
+            lo = k;
+        }
+        let th = (k * h).tanh();
+        let df = g * (th + k * h * (1.0 - th * th));
+        let mut next = k - fk / df;
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - k).abs() <= 1e-15 * k {
+            k = next;
+            break;
+        }
+        k = next;
+    }
+    k
+}
+
+/// One linear regular wave component.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RegularWave {
+    /// Amplitude, m.
+    pub amplitude: f64,
+    /// Angular frequency, rad/s.
+    pub omega: f64,
+    /// Wave number, rad/m.
+    pub k: f64,
+    /// Direction of propagation, rad, counter-clockwise from +x.
+    pub heading: f64,
+    /// Phase φ, rad.
+    pub phase: f64,
+    /// Water depth, m (`None` = deep water).
+    pub depth: Option<f64>,
+}
+
+impl RegularWave {
+    /// A wave of amplitude `a` (m), period `period` (s), heading (rad) and phase (rad), with the
+    /// dispersion relation of the depth.
+    pub fn new(a: f64, period: f64, heading: f64, phase: f64, depth: Option<f64>, g: f64) -> Self {
+        let omega = 2.0 * std::f64::consts::PI / period;
+        RegularWave {
+            amplitude: a,
+            omega,
+            k: wave_number(omega, depth, g),
+            heading,
+            phase,
+            depth,
+        }
+    }
+
+    /// Wave length, m.
+    pub fn length(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.k
+    }
+
+    /// Phase speed ω/k, m/s.
+    pub fn celerity(&self) -> f64 {
+        self.omega / self.k
+    }
+
+    /// The phase ϑ = ω t − k (x cos θ + y sin θ) − φ at (x, y), rad.
+    pub fn theta(&self, x: f64, y: f64, t: f64) -> f64 {
+        self.omega * t - self.k * (x * self.heading.cos() + y * self.heading.sin()) - self.phase
+    }
+
+    /// Depth attenuation of horizontal velocity and pressure (cosh-type) and of vertical
+    /// velocity (sinh-type) at z ≤ 0; z > 0 is taken as z = 0.
+    fn decay(&self, z: f64) -> (f64, f64, f64) {
+        let z = z.min(0.0);
+        match self.depth {
+            Some(h) if self.k * h < 20.0 => {
+                let kh = self.k * h;
+                let zz = (z + h).max(0.0);
+                let (s, c) = (kh.sinh(), kh.cosh());
+                (
+                    (self.k * zz).cosh() / s,
+                    (self.k * zz).sinh() / s,
+                    (self.k * zz).cosh() / c,
+                )
+            }
+            _ => {
+                let e = (self.k * z).exp();
+                (e, e, e)
+            }
+        }
+    }
+
+    /// Elevation at (x, y), m.
+    pub fn elevation(&self, x: f64, y: f64, t: f64) -> f64 {
+        self.amplitude * self.theta(x, y, t).cos()
+    }
+
+    /// Particle velocity at p, m/s.
+    pub fn velocity(&self, p: &Vector3<f64>, t: f64) -> Vector3<f64> {
+        let th = self.theta(p.x, p.y, t);
+        let (ch, sh, _) = self.decay(p.z);
+        let u = self.omega * self.amplitude * ch * th.cos();
+        Vector3::new(
+            u * self.heading.cos(),
+            u * self.heading.sin(),
+            -self.omega * self.amplitude * sh * th.sin(),
+        )
+    }
+
+    /// Particle acceleration at p, m/s².
+    pub fn acceleration(&self, p: &Vector3<f64>, t: f64) -> Vector3<f64> {
+        let th = self.theta(p.x, p.y, t);
+        let (ch, sh, _) = self.decay(p.z);
+        let w2a = self.omega * self.omega * self.amplitude;
+        let ah = -w2a * ch * th.sin();
+        Vector3::new(
+            ah * self.heading.cos(),
+            ah * self.heading.sin(),
+            -w2a * sh * th.cos(),
+        )
+    }
+
+    /// Incident dynamic pressure at p, Pa (hydrostatic part excluded).
+    pub fn dynamic_pressure(&self, p: &Vector3<f64>, t: f64, rho: f64, g: f64) -> f64 {
+        let (_, _, cp) = self.decay(p.z);
+        rho * g * self.amplitude * cp * self.theta(p.x, p.y, t).cos()
+    }
+}
+
+/// A sea state: calm (no components), one regular wave, or an irregular sea; one interface for
+/// the engine, the viewer and the closed-form models.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Sea {
+    /// The components.
+    pub components: Vec<RegularWave>,
+}
+
+impl Sea {
+    /// Still water.
+    pub fn calm() -> Self {
+        Sea::default()
+    }
+
+    /// A single regular wave.
+    pub fn regular(w: RegularWave) -> Self {
+        Sea {
+            components: vec![w],
+        }
+    }
+
+    /// Surface elevation at (x, y), m.
+    pub fn elevation(&self, x: f64, y: f64, t: f64) -> f64 {
+        self.components.iter().map(|w| w.elevation(x, y, t)).sum()
+    }
+
+    /// Particle velocity at p, m/s.
+    pub fn velocity(&self, p: &Vector3<f64>, t: f64) -> Vector3<f64> {
+        self.components.iter().map(|w| w.velocity(p, t)).sum()
+    }
+
+    /// Particle acceleration at p, m/s².
+    pub fn acceleration(&self, p: &Vector3<f64>, t: f64) -> Vector3<f64> {
+        self.components.iter().map(|w| w.acceleration(p, t)).sum()
+    }
+
+    /// Dynamic pressure at p, Pa.
+    pub fn dynamic_pressure(&self, p: &Vector3<f64>, t: f64, rho: f64, g: f64) -> f64 {
+        self.components
+            .iter()
+            .map(|w| w.dynamic_pressure(p, t, rho, g))
+            .sum()
+    }
+}

@@ -1,0 +1,170 @@
+//! Wave spectra (Pierson–Moskowitz and JONSWAP, in the form of DNV-RP-C205 §3.5.5) and their
+//! realisation as a sum of regular components with seeded random phases and optional cos-2s
+//! directional spreading.
+//!
+//! S_PM(ω) = 5/16 Hs² ωp⁴ ω⁻⁵ exp(−5/4 (ωp/ω)⁴);
+//! S_J(ω) = A_γ S_PM(ω) γ^exp(−(ω − ωp)²/(2 σ² ωp²)), σ = 0.07 (ω ≤ ωp) or 0.09, A_γ = 1 − 0.287 ln γ.
+//! Spreading: D(θ) ∝ cos^{2s}((θ − θ₀)/2) for |θ − θ₀| ≤ π.
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::{RegularWave, wave_number};
+
+/// A one-sided wave spectrum.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Spectrum {
+    /// Pierson–Moskowitz with significant height `hs` (m) and peak period `tp` (s).
+    PiersonMoskowitz {
+        /// Significant wave height, m.
+        hs: f64,
+        /// Peak period, s.
+        tp: f64,
+    },
+    /// JONSWAP with peak enhancement γ.
+    Jonswap {
+        /// Significant wave height, m.
+        hs: f64,
+        /// Peak period, s.
+        tp: f64,
+        /// Peak enhancement factor (1 gives Pierson–Moskowitz; 3.3 is the North Sea mean).
+        gamma: f64,
+    },
+}
+
+impl Spectrum {
+    /// Peak angular frequency, rad/s.
+    pub fn omega_peak(&self) -> f64 {
+        let tp = match self {
+            Spectrum::PiersonMoskowitz { tp, .. } | Spectrum::Jonswap { tp, .. } => *tp,
+        };
+        2.0 * std::f64::consts::PI / tp
+    }
+
+    /// Spectral density S(ω), m²·s/rad.
+    pub fn density(&self, omega: f64) -> f64 {
+        if omega <= 0.0 {
+            return 0.0;
+        }
+        let wp = self.omega_peak();
+        let (hs, gamma) = match self {
+            Spectrum::PiersonMoskowitz { hs, .. } => (*hs, 1.0),
+            Spectrum::Jonswap { hs, gamma, .. } => (*hs, *gamma),
+        };
+        let pm = 5.0 / 16.0
+            * hs
+            * hs
+            * wp.powi(4)
+            * omega.powi(-5)
+            * (-1.25 * (wp / omega).powi(4)).exp();
+        if gamma == 1.0 {
+            return pm;
+        }
+        let sigma = if omega <= wp { 0.07 } else { 0.09 };
+        let r = (-(omega - wp).powi(2) / (2.0 * sigma * sigma * wp * wp)).exp();
+        (1.0 - 0.287 * gamma.ln()) * pm * gamma.powf(r)
+    }
+
+    /// Spectral moment m_n = ∫ ωⁿ S(ω) dω over [lo, hi] (rad/s), by the composite Simpson rule.
+    pub fn moment(&self, n: i32, lo: f64, hi: f64) -> f64 {
+        let m = 20_000;
+        let h = (hi - lo) / m as f64;
+        let f = |w: f64| w.powi(n) * self.density(w);
+        let mut s = f(lo) + f(hi);
+        for i in 1..m {
+            s += f(lo + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+        }
+        s * h / 3.0
+    }
+}
+
+/// How to realise a spectrum as regular components.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IrregularSeaParams {
+    /// The spectrum.
+    pub spectrum: Spectrum,
+    /// Mean direction of propagation, rad (counter-clockwise from +x).
+    pub heading: f64,
+    /// Spreading exponent s of cos-2s (`None` = long-crested).
+    pub spreading: Option<f64>,
+    /// Number of components.
+    pub components: usize,
+    /// Seed of the random phases (and directions and frequency jitter).
+    pub seed: u64,
+    /// Lowest and highest frequency as multiples of ωp.
+    pub band: (f64, f64),
+    /// Water depth, m (`None` = deep).
+    pub depth: Option<f64>,
+}
+
+impl IrregularSeaParams {
+    /// Long-crested, 200 components over [0.5 ωp, 4 ωp], deep water.
+    pub fn new(spectrum: Spectrum, heading: f64, seed: u64) -> Self {
+        IrregularSeaParams {
+            spectrum,
+            heading,
+            spreading: None,
+            components: 200,
+            seed,
+            band: (0.5, 4.0),
+            depth: None,
+        }
+    }
+
+    /// The components: equal bands of Δω, one frequency drawn uniformly in each band (so the
+    /// record does not repeat), amplitude sqrt(2 S(ω) Δω), uniform random phase, and with
+    /// spreading a direction drawn from D(θ) by inverse sampling.
+    pub fn realise(&self, g: f64) -> Vec<RegularWave> {
+        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
+        let wp = self.spectrum.omega_peak();
+        let (lo, hi) = (self.band.0 * wp, self.band.1 * wp);
+        let n = self.components.max(1);
+        let dw = (hi - lo) / n as f64;
+        let cdf = self.spreading.map(spreading_cdf);
+        (0..n)
+            .map(|i| {
+                let omega = lo + (i as f64 + rng.random::<f64>()) * dw;
+                let phase = rng.random::<f64>() * 2.0 * std::f64::consts::PI;
+                let heading = match &cdf {
+                    None => self.heading,
+                    Some(c) => self.heading + sample(c, rng.random::<f64>()),
+                };
+                RegularWave {
+                    amplitude: (2.0 * self.spectrum.density(omega) * dw).sqrt(),
+                    omega,
+                    k: wave_number(omega, self.depth, g),
+                    heading,
+                    phase,
+                    depth: self.depth,
+                }
+            })
+            .collect()
+    }
+}
+
+/// Tabulated CDF of cos^{2s}(θ/2) on [−π, π].
+fn spreading_cdf(s: f64) -> Vec<(f64, f64)> {
+    let m = 720;
+    let mut out = Vec::with_capacity(m + 1);
+    let mut acc = 0.0;
+    let dth = 2.0 * std::f64::consts::PI / m as f64;
+    let d = |th: f64| (th / 2.0).cos().abs().powf(2.0 * s);
+    out.push((-std::f64::consts::PI, 0.0));
+    for i in 1..=m {
+        let th = -std::f64::consts::PI + i as f64 * dth;
+        acc += 0.5 * (d(th - dth) + d(th)) * dth;
+        out.push((th, acc));
+    }
+    let total = acc;
+    out.iter().map(|&(t, c)| (t, c / total)).collect()
+}
+
+fn sample(cdf: &[(f64, f64)], u: f64) -> f64 {
+    let i = cdf.partition_point(|p| p.1 < u).clamp(1, cdf.len() - 1);
+    let ((t0, c0), (t1, c1)) = (cdf[i - 1], cdf[i]);
+    if c1 > c0 {
+        t0 + (t1 - t0) * (u - c0) / (c1 - c0)
+    } else {
+        t0
+    }
+}
