@@ -37,6 +37,7 @@ pub enum Command {
 
 /// `keel rao`.
 #[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
 pub struct RaoArgs {
     /// Ship selection.
     #[command(flatten)]
@@ -110,6 +111,7 @@ pub struct ShipArgs {
 
 /// `keel hydro`.
 #[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
 pub struct HydroArgs {
     /// Ship selection.
     #[command(flatten)]
@@ -131,6 +133,7 @@ pub struct HydroArgs {
 
 /// `keel gz`.
 #[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
 pub struct GzArgs {
     /// Ship selection.
     #[command(flatten)]

@@ -186,3 +186,103 @@ fn bad_specs_exit_2_naming_the_field() {
     }
     assert!(n >= 10);
 }
+
+#[test]
+fn rao_json_contract() {
+    let (code, out, err) = keel(&[
+        "rao",
+        "specs/vesseljs/PX121.json",
+        "--period",
+        "8",
+        "--heading",
+        "180",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for k in [
+        "encounter_freq_rad_s",
+        "wave_number_rad_m",
+        "heave_amp_m",
+        "pitch_amp_rad",
+        "roll_amp_rad",
+        "vertical_amp_m",
+        "bending_moment_nm",
+    ] {
+        assert!(v[k].as_f64().unwrap().is_finite(), "{k}");
+    }
+    // Same wave, a box given by draft and KG: the box closed forms of J2 scaled by the amplitude.
+    let (code, out, err) = keel(&[
+        "rao",
+        "specs/vesseljs/barge.json",
+        "--draft",
+        "2",
+        "--kg",
+        "1.2",
+        "--period",
+        "8",
+        "--heading",
+        "180",
+        "--amplitude",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    approx::assert_relative_eq!(
+        v["heave_amp_m"].as_f64().unwrap(),
+        2.0 * 0.909_440,
+        max_relative = 2e-6
+    );
+    let (code, _, err) = keel(&[
+        "rao",
+        "specs/vesseljs/PX121.json",
+        "--period",
+        "8",
+        "--heading",
+        "150",
+        "--speed-kn",
+        "10",
+        "--at-x",
+        "70",
+    ]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn rao_bad_input_exits_2() {
+    for args in [
+        vec!["--period", "0"],
+        vec!["--period", "-3"],
+        vec!["--period", "NaN"],
+        vec!["--period", "8", "--heading", "360"],
+        vec!["--period", "8", "--heading", "-10"],
+        vec!["--period", "8", "--speed-kn", "inf"],
+    ] {
+        let mut a = vec!["rao", "specs/vesseljs/PX121.json"];
+        a.extend(args.iter());
+        let (code, _, err) = keel(&a);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.starts_with("error: --"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn rao_sweep_writes_curves() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("rao");
+    let (code, _, err) = keel(&[
+        "rao",
+        "specs/vesseljs/PX121.json",
+        "--sweep",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let csv = std::fs::read_to_string(out.join("rao.csv")).unwrap();
+    assert!(csv.starts_with("period_s,heading_deg,omega_rad_s,encounter_freq_rad_s,heave_amp_m"));
+    assert_eq!(csv.lines().count(), 1 + 89 * 5);
+    for f in ["heave.png", "pitch.png", "roll.png"] {
+        assert_eq!(&std::fs::read(out.join(f)).unwrap()[1..4], b"PNG");
+    }
+}
