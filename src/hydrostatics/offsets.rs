@@ -2,8 +2,8 @@
 //!
 //! Volume, LCB and KB use the closed forms of the bilinear patch (model book §2.4), summed from
 //! the lowest waterline up (not from z = 0: no invented wedge, bug 8b). The waterplane uses the
-//! exact piecewise-linear integrals of §2.3 [FIX] (not Vessel.js's mirrored strip centroids and
-//! left-end I_T). The wetted surface adds the bottom flat and each end cap once (§2.5 [FIX]).
+//! exact piecewise-linear integrals of §2.3 (corrected form) (not Vessel.js's mirrored strip centroids and
+//! left-end I_T). The wetted surface adds the bottom flat and each end cap once (§2.5 (corrected form)).
 //!
 //! Form coefficients use the submerged bounding box: L_bb and B_bb are the length and breadth of
 //! the box enclosing the underwater hull (Vessel.js's definition, with its box anchored correctly,

@@ -1,5 +1,5 @@
 //! Time-domain closed-form motion, the paper's Eq. (1) with the phases of the complex responses
-//! (model book §5.8 [FIX]): η_j(t) = Re{H_j e^{iϑ(t)}}, ϑ(t) = ω t − k·dist(t) − φ₀, where dist is
+//! (model book §5.8 (corrected form)): η_j(t) = Re{H_j e^{iϑ(t)}}, ϑ(t) = ω t − k·dist(t) − φ₀, where dist is
 //! the signed distance of the ship's CG along the wave's direction, so that every ship, at any
 //! position and heading, moves in phase with the wave elevation at its own CG. A ship advancing
 //! at speed U changes dist with time, which gives the encounter frequency in the earth frame.

@@ -1,7 +1,7 @@
 //! The Vessel.js ship specification as JSON (serde types), and its parsing with JSON-path errors.
 //!
 //! The types here mirror the file format (model book §1) and are not used by the physics directly:
-//! [`validate`](crate::spec::validate) turns a [`ShipSpec`] into a checked [`Ship`](crate::ship::Ship).
+//! [`validate`] turns a [`ShipSpec`] into a checked [`Ship`](crate::ship::Ship).
 //! Unknown fields are accepted and ignored. Masses are kg, lengths m, speeds knots (as in the files).
 
 pub mod validate;
