@@ -33,6 +33,28 @@ pub enum Command {
     Gz(GzArgs),
     /// Jensen closed-form responses in a regular wave, or response curves (--sweep).
     Rao(RaoArgs),
+    /// Runs a scene headless: time series, summary and plots.
+    Run(RunArgs),
+}
+
+/// `keel run`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct RunArgs {
+    /// The scene file (JSON).
+    pub scene: PathBuf,
+    /// Output directory (default results/<scene name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Duration, s (overrides simulation.duration_s).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Override a scene value, PATH=VALUE (repeatable), e.g. waves.period_s=9.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// `keel rao`.
@@ -312,6 +334,7 @@ pub fn run(cli: &Cli) -> Result<String> {
         Command::Hydro(a) => hydro(a),
         Command::Gz(a) => gz(a),
         Command::Rao(a) => rao(a),
+        Command::Run(a) => run_scene(a),
     }
 }
 
@@ -656,4 +679,81 @@ pub fn rao(args: &RaoArgs) -> Result<String> {
         args.headings.len(),
         args.out.display()
     ))
+}
+
+/// Runs `keel run`.
+pub fn run_scene(args: &RunArgs) -> Result<String> {
+    let mut sets = args.set.clone();
+    if let Some(d) = args.duration {
+        finite_in("--duration", d, d > 0.0, "a positive duration in s")?;
+        sets.push(format!("simulation.duration_s={d}"));
+    }
+    let scene = crate::scene::load(&args.scene, &sets)?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| crate::runner::default_out(&scene));
+    let mut world = crate::runner::build_world(&scene)?;
+    let sim = scene.spec.simulation;
+    let start = std::time::Instant::now();
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(1000),
+        indicatif::ProgressDrawTarget::hidden(),
+    );
+    let mut shown = false;
+    let (ts, err) = crate::runner::simulate(
+        &mut world,
+        sim.duration_s,
+        scene.spec.output.sample_dt_s,
+        |f| {
+            if !args.quiet && !shown && start.elapsed().as_secs_f64() > 1.0 {
+                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+                shown = true;
+            }
+            bar.set_position((f * 1000.0) as u64);
+        },
+    );
+    bar.finish_and_clear();
+    let status = err
+        .as_ref()
+        .map_or("ok".to_string(), |e| format!("error: {e}"));
+    let summary = crate::runner::write_outputs(&out, &scene, &world, &ts, &status)?;
+    if let Some(e) = err {
+        return Err(Error::Simulation(format!(
+            "{e} (the record up to then is in {})",
+            out.display()
+        )));
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let mut text = format!(
+        "{}: {:.1} s simulated in {:.2} s ({:.0}× real time), {} samples written to {}",
+        scene.spec.name,
+        summary.duration_s,
+        wall,
+        summary.duration_s / wall.max(1e-9),
+        ts.rows.len(),
+        out.display()
+    );
+    for (id, v) in &summary.vessels {
+        for (mode, m) in &v.modes {
+            let amp = summary
+                .channels
+                .get(&format!(
+                    "{id}.{}",
+                    if mode == "heave" {
+                        "heave_m".into()
+                    } else {
+                        format!("{mode}_deg")
+                    }
+                ))
+                .map_or(0.0, |c| c.amplitude);
+            text.push_str(&format!(
+                "\n  {id} {mode}: amplitude {amp:.4}{}, period {} (model {:.3} s)",
+                if mode == "heave" { " m" } else { "°" },
+                m.period_s.map_or("-".into(), |p| format!("{p:.3} s")),
+                m.model_period_s
+            ));
+        }
+    }
+    Ok(text)
 }

@@ -15,16 +15,21 @@
 
 pub mod cli;
 pub mod error;
+pub mod forces;
 pub mod hull;
 pub mod hydrostatics;
 pub mod loading;
 pub mod motion;
 pub mod polygon;
 pub mod report;
+pub mod runner;
 pub mod scaling;
+pub mod scene;
 pub mod ship;
+pub mod sim;
 pub mod spec;
 pub mod units;
+pub mod vessel;
 pub mod waves;
 pub mod weights;
 

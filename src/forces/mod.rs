@@ -1,0 +1,203 @@
+//! Force models of the engine: pure functions of a body's state, the environment and time,
+//! returning a wrench in the world frame about the body's centre of gravity. No physics engine
+//! here, so every model is tested on its own.
+//!
+//! * [`calm_hydrostatics`]: buoyancy of the hull mesh clipped at z = 0 (exact for still water).
+//! * [`froude_krylov`]: hydrostatic plus incident-wave pressure integrated over the hull mesh
+//!   clipped at the instantaneous surface (weakly nonlinear Froude–Krylov; model book §10.4).
+//! * [`linear_restoring`]: the restoring matrix about the equilibrium.
+//! * [`damping`]: linear and quadratic per degree of freedom, in body axes.
+
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+use crate::waves::Sea;
+
+/// Position, orientation and velocities of a body (world frame, SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyState {
+    /// Centre of gravity, m.
+    pub position: Vector3<f64>,
+    /// World from body rotation.
+    pub rotation: UnitQuaternion<f64>,
+    /// Velocity of the CG, m/s.
+    pub linvel: Vector3<f64>,
+    /// Angular velocity, rad/s.
+    pub angvel: Vector3<f64>,
+}
+
+/// A force and a torque about the CG, world frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Wrench {
+    /// Force, N.
+    pub force: Vector3<f64>,
+    /// Torque about the CG, N·m.
+    pub torque: Vector3<f64>,
+}
+
+impl std::ops::Add for Wrench {
+    type Output = Wrench;
+    fn add(self, o: Wrench) -> Wrench {
+        Wrench {
+            force: self.force + o.force,
+            torque: self.torque + o.torque,
+        }
+    }
+}
+
+/// A hull mesh in the body frame (origin at the CG, ship axes), m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyMesh {
+    /// Vertices relative to the CG.
+    pub vertices: Vec<Vector3<f64>>,
+    /// Outward-oriented triangles.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl BodyMesh {
+    fn world(&self, s: &BodyState) -> Vec<Vector3<f64>> {
+        let r = s.rotation.to_rotation_matrix();
+        self.vertices.iter().map(|v| r * v + s.position).collect()
+    }
+}
+
+/// Splits triangle (a, b, c) with heights above the surface `h` into its wet part(s), keeping the
+/// orientation; calls `f` for each wet sub-triangle.
+fn clip_triangle(
+    p: [Vector3<f64>; 3],
+    h: [f64; 3],
+    mut f: impl FnMut(Vector3<f64>, Vector3<f64>, Vector3<f64>),
+) {
+    let wet = h.iter().filter(|&&v| v <= 0.0).count();
+    match wet {
+        0 => {}
+        3 => f(p[0], p[1], p[2]),
+        1 => {
+            let k = (0..3).find(|&k| h[k] <= 0.0).expect("one wet vertex");
+            let (a, b, c) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+            let (ha, hb, hc) = (h[k], h[(k + 1) % 3], h[(k + 2) % 3]);
+            f(
+                a,
+                a + (b - a) * (ha / (ha - hb)),
+                a + (c - a) * (ha / (ha - hc)),
+            );
+        }
+        _ => {
+            let k = (0..3).find(|&k| h[k] > 0.0).expect("one dry vertex");
+            let (o, a, b) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+            let (ho, ha, hb) = (h[k], h[(k + 1) % 3], h[(k + 2) % 3]);
+            let pbo = b + (o - b) * (hb / (hb - ho));
+            let poa = o + (a - o) * (ho / (ho - ha));
+            f(a, b, pbo);
+            f(a, pbo, poa);
+        }
+    }
+}
+
+/// Buoyancy in still water: ρ g ∇ upwards at the centre of buoyancy of the mesh clipped at z = 0
+/// (signed tetrahedra with apex at the world origin, which lies on the water plane).
+pub fn calm_hydrostatics(mesh: &BodyMesh, s: &BodyState, rho: f64, g: f64) -> Wrench {
+    let w = mesh.world(s);
+    let mut vol6 = 0.0;
+    let mut mom = Vector3::zeros();
+    for t in &mesh.triangles {
+        let p = [w[t[0] as usize], w[t[1] as usize], w[t[2] as usize]];
+        clip_triangle(p, [p[0].z, p[1].z, p[2].z], |a, b, c| {
+            let v = a.dot(&b.cross(&c));
+            vol6 += v;
+            mom += v * (a + b + c);
+        });
+    }
+    if vol6 <= 0.0 {
+        return Wrench::default();
+    }
+    let cob = mom / (4.0 * vol6);
+    let force = Vector3::new(0.0, 0.0, rho * g * vol6 / 6.0);
+    Wrench {
+        force,
+        torque: (cob - s.position).cross(&force),
+    }
+}
+
+/// Hydrostatic and incident-wave pressure p = −ρ g z + p_d(x, t) integrated over the mesh
+/// clipped at the instantaneous surface η(x, y, t) (the cut is a straight line between vertex
+/// heights: first order within a triangle). Three edge-midpoint points per wet triangle, exact
+/// for the quadratic moment of the hydrostatic part.
+pub fn froude_krylov(
+    mesh: &BodyMesh,
+    s: &BodyState,
+    sea: &Sea,
+    t: f64,
+    rho: f64,
+    g: f64,
+) -> Wrench {
+    let w = mesh.world(s);
+    let h: Vec<f64> = w.iter().map(|p| p.z - sea.elevation(p.x, p.y, t)).collect();
+    let mut force = Vector3::zeros();
+    let mut torque = Vector3::zeros();
+    let pressure = |q: &Vector3<f64>| -rho * g * q.z + sea.dynamic_pressure(q, t, rho, g);
+    for tri in &mesh.triangles {
+        let i = [tri[0] as usize, tri[1] as usize, tri[2] as usize];
+        clip_triangle(
+            [w[i[0]], w[i[1]], w[i[2]]],
+            [h[i[0]], h[i[1]], h[i[2]]],
+            |a, b, c| {
+                let area = 0.5 * (b - a).cross(&(c - a));
+                for q in [(a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0] {
+                    let df = -pressure(&q).max(0.0) / 3.0 * area;
+                    force += df;
+                    torque += (q - s.position).cross(&df);
+                }
+            },
+        );
+    }
+    Wrench { force, torque }
+}
+
+/// The body's tilt and heave relative to its equilibrium: (δz, δφ, δθ) in the vessel's heading
+/// frame (small-angle rotation-vector components for roll and pitch).
+pub fn deviation(
+    s: &BodyState,
+    heading: f64,
+    tilt_eq: &UnitQuaternion<f64>,
+    z_eq: f64,
+) -> Vector3<f64> {
+    let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading);
+    let rel = yaw.inverse() * s.rotation * tilt_eq.inverse();
+    let rv = rel.scaled_axis();
+    Vector3::new(s.position.z - z_eq, rv.x, rv.y)
+}
+
+/// Linear restoring about the equilibrium: weight support m g plus −C (δz, δφ, δθ), with C the
+/// 3×3 heave–roll–pitch restoring matrix; roll and pitch moments act about the heading frame's
+/// axes.
+pub fn linear_restoring(
+    s: &BodyState,
+    c: &Matrix3<f64>,
+    weight: f64,
+    heading: f64,
+    tilt_eq: &UnitQuaternion<f64>,
+    z_eq: f64,
+) -> Wrench {
+    let d = deviation(s, heading, tilt_eq, z_eq);
+    let f = -c * d;
+    let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading);
+    Wrench {
+        force: Vector3::new(0.0, 0.0, weight + f.x),
+        torque: yaw * Vector3::new(f.y, f.z, 0.0),
+    }
+}
+
+/// Linear and quadratic damping in body axes: −B ν − B_q |ν| ν for ν = (u, v, w, p, q, r).
+pub fn damping(s: &BodyState, linear: &[f64; 6], quadratic: &[f64; 6]) -> Wrench {
+    let rinv = s.rotation.inverse();
+    let v = rinv * s.linvel;
+    let om = rinv * s.angvel;
+    let nu = [v.x, v.y, v.z, om.x, om.y, om.z];
+    let tau: Vec<f64> = (0..6)
+        .map(|j| -linear[j] * nu[j] - quadratic[j] * nu[j].abs() * nu[j])
+        .collect();
+    Wrench {
+        force: s.rotation * Vector3::new(tau[0], tau[1], tau[2]),
+        torque: s.rotation * Vector3::new(tau[3], tau[4], tau[5]),
+    }
+}

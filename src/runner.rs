@@ -1,0 +1,705 @@
+//! Headless runs of a scene: builds the vessels and loads, checks the time step, steps the
+//! engine, samples the time series and writes `timeseries.csv`, `summary.json` and PNG plots.
+//! On a failure the samples recorded so far are still written, then the error is returned.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use nalgebra::Vector2;
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::hydrostatics::floating_condition;
+use crate::loading::LoadingCondition;
+use crate::report;
+use crate::scaling::{ScaleFactors, scale_spec};
+use crate::scene::{EquipmentSpec, Scene, VesselSpec, WavesSpec};
+use crate::ship::Ship;
+use crate::sim::{LoadModel, Sample, SimWorld};
+use crate::vessel::{Excitation, Hydrostatics, MotionMode, VesselInputs, VesselModel};
+use crate::waves::{IrregularSeaParams, RegularWave, Sea, Spectrum};
+use crate::weights::{WeightSummary, weigh};
+
+/// The smallest ratio of natural period to time step accepted.
+pub const MIN_STEPS_PER_PERIOD: f64 = 20.0;
+
+/// A ship of a scene with its weights (after fills and overrides).
+pub fn scene_ship(scene: &Scene, i: usize) -> Result<(Ship, WeightSummary)> {
+    let v: &VesselSpec = &scene.spec.vessels[i];
+    let path = scene.dir.join(&v.spec);
+    let file = path.display().to_string();
+    let parsed = crate::spec::load(&path).map_err(|e| match e {
+        Error::Io { source, .. } => Error::spec(
+            &scene.file,
+            format!("vessels[{i}].spec"),
+            format!("cannot read {file}: {source}"),
+        ),
+        other => other,
+    })?;
+    let parsed = match v.scale {
+        Some(s) => scale_spec(
+            &parsed,
+            ScaleFactors {
+                length: s.length,
+                beam: s.beam,
+                draft: s.draft,
+            }
+            .checked()?,
+        ),
+        None => parsed,
+    };
+    let name = path
+        .file_stem()
+        .map_or("ship".into(), |s| s.to_string_lossy().to_string());
+    let ship = crate::spec::validate::validate(&parsed, &file, &name)?.with_mesh_refinement(
+        v.mesh_refinement
+            .unwrap_or(crate::ship::DEFAULT_MESH_REFINEMENT),
+    );
+    let mut loading = LoadingCondition::design(&ship);
+    for (k, f) in &v.fill {
+        loading.fill(&ship, k, *f).map_err(|e| {
+            Error::spec(&scene.file, format!("vessels[{i}].fill.{k}"), e.to_string())
+        })?;
+    }
+    let mut w = weigh(&ship, &loading);
+    if let Some(m) = v.mass_kg {
+        w.inertia *= m / w.mass;
+        w.mass = m;
+    }
+    if let Some(c) = v.cg_m {
+        w.cg = nalgebra::Vector3::new(c[0], c[1], c[2]);
+    }
+    if let Some(k) = v.gyration_radii_m {
+        w.inertia = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(
+            w.mass * k[0] * k[0],
+            w.mass * k[1] * k[1],
+            w.mass * k[2] * k[2],
+        ));
+    }
+    Ok((ship, w))
+}
+
+/// The sea of a scene.
+pub fn scene_sea(scene: &Scene) -> (Sea, Option<RegularWave>) {
+    let env = &scene.spec.environment;
+    let g = env.gravity_m_s2;
+    match &env.waves {
+        None | Some(WavesSpec::Calm) => (Sea::calm(), None),
+        Some(WavesSpec::Regular {
+            amplitude_m,
+            period_s,
+            heading_deg,
+            phase_deg,
+        }) => {
+            let w = RegularWave::new(
+                *amplitude_m,
+                *period_s,
+                heading_deg.to_radians(),
+                phase_deg.to_radians(),
+                env.depth_m,
+                g,
+            );
+            (Sea::regular(w), Some(w))
+        }
+        Some(WavesSpec::Jonswap {
+            hs_m,
+            tp_s,
+            gamma,
+            heading_deg,
+            spreading_s,
+            components,
+            seed,
+        }) => {
+            let mut p = IrregularSeaParams::new(
+                Spectrum::Jonswap {
+                    hs: *hs_m,
+                    tp: *tp_s,
+                    gamma: *gamma,
+                },
+                heading_deg.to_radians(),
+                *seed,
+            );
+            p.spreading = *spreading_s;
+            p.components = *components;
+            p.depth = env.depth_m;
+            (
+                Sea {
+                    components: p.realise(g),
+                },
+                None,
+            )
+        }
+        Some(WavesSpec::PiersonMoskowitz {
+            hs_m,
+            tp_s,
+            heading_deg,
+            spreading_s,
+            components,
+            seed,
+        }) => {
+            let mut p = IrregularSeaParams::new(
+                Spectrum::PiersonMoskowitz {
+                    hs: *hs_m,
+                    tp: *tp_s,
+                },
+                heading_deg.to_radians(),
+                *seed,
+            );
+            p.spreading = *spreading_s;
+            p.components = *components;
+            p.depth = env.depth_m;
+            (
+                Sea {
+                    components: p.realise(g),
+                },
+                None,
+            )
+        }
+    }
+}
+
+/// Builds the engine's world for a scene.
+pub fn build_world(scene: &Scene) -> Result<SimWorld> {
+    let sp = &scene.spec;
+    let env = &sp.environment;
+    let (rho, g) = (env.water_density_kg_m3, env.gravity_m_s2);
+    let (sea, regular) = scene_sea(scene);
+    let mut models = Vec::new();
+    let mut initial = Vec::new();
+    for (i, v) in sp.vessels.iter().enumerate() {
+        let (ship, w) = scene_ship(scene, i)?;
+        let fc = floating_condition(&ship, &w, rho)?;
+        let pick = |o: &Option<String>| o.as_deref().map(str::to_string);
+        let excitation = match pick(&v.excitation).as_deref() {
+            Some("closed_form") => Excitation::ClosedForm,
+            Some("none") => Excitation::None,
+            Some(_) => Excitation::FroudeKrylov,
+            None if sea.components.is_empty() => Excitation::None,
+            None => Excitation::FroudeKrylov,
+        };
+        let motion = match pick(&v.motion).as_deref() {
+            Some("fixed") => MotionMode::Fixed,
+            Some("prescribed") => MotionMode::Prescribed,
+            _ => MotionMode::Free,
+        };
+        if (excitation == Excitation::ClosedForm || motion == MotionMode::Prescribed)
+            && regular.is_none()
+            && !sea.components.is_empty()
+        {
+            return Err(Error::spec(
+                &scene.file,
+                format!("vessels[{i}].excitation"),
+                "the closed-form models need a regular wave (or still water)",
+            ));
+        }
+        let hydrostatics = match pick(&v.hydrostatics).as_deref() {
+            Some("linear") => Hydrostatics::Linear,
+            _ => Hydrostatics::Mesh,
+        };
+        let inputs = VesselInputs {
+            id: &v.id,
+            position: Vector2::new(v.position_m[0], v.position_m[1]),
+            heading: v.heading_deg.to_radians(),
+            added_mass: &v.added_mass,
+            damping: &v.damping,
+            quadratic: &v.quadratic_damping,
+            hydrostatics,
+            excitation,
+            motion,
+            wave: regular,
+            rho,
+            g,
+        };
+        let model = VesselModel::new(&ship, &w, &fc, &inputs);
+        if (excitation == Excitation::ClosedForm || motion == MotionMode::Prescribed)
+            && regular.is_some()
+            && model.closed_form.is_none()
+        {
+            return Err(Error::Physics(format!(
+                "vessel {}: no closed-form response (GMt = {:.4} m)",
+                v.id, fc.gmt
+            )));
+        }
+        models.push(model);
+        let ini = v.initial;
+        initial.push([
+            ini.heave_m,
+            ini.roll_deg.to_radians(),
+            ini.pitch_deg.to_radians(),
+            ini.yaw_deg.to_radians(),
+        ]);
+    }
+    let mut loads = Vec::new();
+    for q in &sp.equipment {
+        let EquipmentSpec::AFrame {
+            vessel,
+            tip_m,
+            load,
+            winch,
+            ..
+        } = q;
+        let vi = sp
+            .vessels
+            .iter()
+            .position(|v| &v.id == vessel)
+            .expect("checked in scene::check");
+        let tip = nalgebra::Vector3::new(tip_m[0], tip_m[1], tip_m[2]);
+        let mut schedule: Vec<(f64, f64)> =
+            winch.iter().map(|w| (w.t_s, w.rope_length_m)).collect();
+        if schedule.is_empty() {
+            schedule.push((0.0, load.rope_length_m));
+        }
+        loads.push(LoadModel {
+            id: load.id.clone(),
+            vessel: vi,
+            tip_body: tip - models[vi].cg_ship,
+            mass: load.mass_kg,
+            radius: load.radius_m,
+            rope_schedule: schedule,
+            initial_swing: [
+                load.initial_swing_deg[0].to_radians(),
+                load.initial_swing_deg[1].to_radians(),
+            ],
+        });
+    }
+    check_dt(scene, &models, &loads)?;
+    SimWorld::new(models, &initial, loads, sea, rho, g, sp.simulation.dt_s)
+}
+
+fn check_dt(scene: &Scene, models: &[VesselModel], loads: &[LoadModel]) -> Result<()> {
+    let dt = scene.spec.simulation.dt_s;
+    let g = scene.spec.environment.gravity_m_s2;
+    let mut shortest = (f64::INFINITY, String::new());
+    for m in models.iter().filter(|m| m.motion == MotionMode::Free) {
+        for (p, mode) in m.natural_periods().iter().zip(["heave", "roll", "pitch"]) {
+            if *p < shortest.0 {
+                shortest = (*p, format!("vessel {}'s {mode} period", m.id));
+            }
+        }
+    }
+    for l in loads {
+        let lmin = l
+            .rope_schedule
+            .iter()
+            .map(|p| p.1)
+            .fold(f64::INFINITY, f64::min);
+        let p = 2.0 * std::f64::consts::PI * (lmin / g).sqrt();
+        if p < shortest.0 {
+            shortest = (p, format!("load {}'s pendulum period", l.id));
+        }
+    }
+    if dt > shortest.0 / MIN_STEPS_PER_PERIOD {
+        return Err(Error::spec(
+            &scene.file,
+            "simulation.dt_s",
+            format!(
+                "{dt} s is too large for {} of {:.3} s: use at most {:.4} s (1/{} of it)",
+                shortest.1,
+                shortest.0,
+                shortest.0 / MIN_STEPS_PER_PERIOD,
+                MIN_STEPS_PER_PERIOD
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The recorded time series.
+#[derive(Debug, Clone, Default)]
+pub struct TimeSeries {
+    /// Column names (first `t_s`).
+    pub header: Vec<String>,
+    /// Rows.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl TimeSeries {
+    /// The column with this name.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let k = self.header.iter().position(|h| h == name)?;
+        Some(self.rows.iter().map(|r| r[k]).collect())
+    }
+}
+
+/// Channel names of a world.
+pub fn header(world: &SimWorld) -> Vec<String> {
+    let mut h = vec!["t_s".to_string()];
+    for m in world.vessel_models() {
+        for c in ["x_m", "y_m", "heave_m", "roll_deg", "pitch_deg", "yaw_deg"] {
+            h.push(format!("{}.{c}", m.id));
+        }
+    }
+    for l in world.load_models() {
+        for c in [
+            "x_m",
+            "y_m",
+            "z_m",
+            "swing_deg",
+            "tension_n",
+            "rope_length_m",
+        ] {
+            h.push(format!("{}.{c}", l.id));
+        }
+    }
+    h
+}
+
+fn row(s: &Sample) -> Vec<f64> {
+    let mut r = vec![s.t];
+    for v in &s.vessels {
+        r.extend([
+            v[0],
+            v[1],
+            v[2],
+            v[3].to_degrees(),
+            v[4].to_degrees(),
+            v[5].to_degrees(),
+        ]);
+    }
+    for l in &s.loads {
+        r.extend([l[0], l[1], l[2], l[3].to_degrees(), l[4], l[5]]);
+    }
+    r
+}
+
+/// Simulates `duration` seconds, sampling every `sample_dt`; `progress` is called with the
+/// fraction done. On failure, returns what was recorded with the error.
+pub fn simulate(
+    world: &mut SimWorld,
+    duration: f64,
+    sample_dt: f64,
+    mut progress: impl FnMut(f64),
+) -> (TimeSeries, Option<Error>) {
+    let mut ts = TimeSeries {
+        header: header(world),
+        rows: vec![row(&world.sample())],
+    };
+    let dt = world_dt(world);
+    let steps = (duration / dt).round() as usize;
+    let every = ((sample_dt / dt).round() as usize).max(1);
+    let calm = world.sea.components.is_empty() && world.load_models().count() == 0;
+    let energy0 = energy(world);
+    for k in 1..=steps {
+        if let Err(e) = world.step() {
+            return (ts, Some(e));
+        }
+        if calm && k % 10 == 0 {
+            let e = energy(world);
+            if e.0 > 1.5 * energy0.0 + 1e-6 * energy0.1 {
+                return (
+                    ts,
+                    Some(Error::Simulation(format!(
+                        "energy grows with no input at t = {:.3} s (vessels: {}): {:.4e} J against {:.4e} J at the start; check the damping and added mass",
+                        world.time(),
+                        e.2,
+                        e.0,
+                        energy0.0
+                    ))),
+                );
+            }
+        }
+        if k % every == 0 {
+            ts.rows.push(row(&world.sample()));
+        }
+        if k % 100 == 0 {
+            progress(k as f64 / steps as f64);
+        }
+    }
+    (ts, None)
+}
+
+fn world_dt(world: &SimWorld) -> f64 {
+    world.dt()
+}
+
+/// Mechanical energy of the free vessels about their equilibria (kinetic + linear restoring),
+/// a scale (m g · 1 m summed), and the ids.
+fn energy(world: &SimWorld) -> (f64, f64, String) {
+    let mut e = 0.0;
+    let mut scale = 0.0;
+    let mut ids = Vec::new();
+    for (i, m) in world.vessel_models().enumerate() {
+        if m.motion != MotionMode::Free {
+            continue;
+        }
+        let s = world.vessel_state(i);
+        let md = m.mass_diagonal();
+        let om = s.rotation.inverse() * s.angvel;
+        let d = m.deviation(&s);
+        e += 0.5 * md[2] * s.linvel.norm_squared()
+            + 0.5 * (md[3] * om.x * om.x + md[4] * om.y * om.y + md[5] * om.z * om.z)
+            + 0.5 * d.dot(&(m.restoring * d)).max(0.0);
+        scale += m.mass * 9.81;
+        ids.push(m.id.clone());
+    }
+    (e, scale, ids.join(", "))
+}
+
+/// Period (s) and damping ratio estimated from the maxima of a record: mean spacing of
+/// successive maxima, and the mean logarithmic decrement between the first and last maximum.
+pub fn estimate_mode(t: &[f64], x: &[f64]) -> (Option<f64>, Option<f64>) {
+    let mut peaks: Vec<(f64, f64)> = Vec::new();
+    for i in 1..x.len().saturating_sub(1) {
+        if x[i] > x[i - 1] && x[i] >= x[i + 1] && x[i] > 0.0 {
+            // Parabola through the three samples.
+            let (a, b, c) = (x[i - 1], x[i], x[i + 1]);
+            let den = a - 2.0 * b + c;
+            let off = if den != 0.0 { 0.5 * (a - c) / den } else { 0.0 };
+            let h = t[i + 1] - t[i];
+            peaks.push((t[i] + off * h, b - 0.25 * (a - c) * off));
+        }
+    }
+    if peaks.len() < 3 {
+        return (None, None);
+    }
+    let n = peaks.len() - 1;
+    let period = (peaks[n].0 - peaks[0].0) / n as f64;
+    let ratio = peaks[0].1 / peaks[n].1;
+    let zeta = if ratio > 0.0 {
+        let d = ratio.ln() / n as f64;
+        Some(d / (4.0 * std::f64::consts::PI * std::f64::consts::PI + d * d).sqrt())
+    } else {
+        None
+    };
+    (Some(period), zeta)
+}
+
+/// Statistics of one channel.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ChannelStats {
+    /// Minimum.
+    pub min: f64,
+    /// Maximum.
+    pub max: f64,
+    /// (max − min)/2.
+    pub amplitude: f64,
+    /// Mean.
+    pub mean: f64,
+}
+
+/// Period and damping ratio of one mode.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ModeEstimate {
+    /// Period from the record, s.
+    pub period_s: Option<f64>,
+    /// Damping ratio from the record.
+    pub damping_ratio: Option<f64>,
+    /// Uncoupled natural period of the model, s.
+    pub model_period_s: f64,
+}
+
+/// Per-vessel summary.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct VesselSummary {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Equilibrium draft, trim, heel and GMt.
+    pub equilibrium: BTreeMap<String, f64>,
+    /// Added mass used, by DOF (kg, kg·m²).
+    pub added_mass: BTreeMap<String, f64>,
+    /// Linear damping used, by DOF.
+    pub damping: BTreeMap<String, f64>,
+    /// Heave, roll, pitch estimates.
+    pub modes: BTreeMap<String, ModeEstimate>,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct RunSummary {
+    /// Scene name.
+    pub scene: String,
+    /// Simulated time, s.
+    pub duration_s: f64,
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Status: `"ok"` or the error.
+    pub status: String,
+    /// Per channel statistics.
+    pub channels: BTreeMap<String, ChannelStats>,
+    /// Per vessel.
+    pub vessels: BTreeMap<String, VesselSummary>,
+}
+
+/// Builds the summary of a record.
+pub fn summarise(scene: &Scene, world: &SimWorld, ts: &TimeSeries, status: &str) -> RunSummary {
+    let mut channels = BTreeMap::new();
+    for (k, name) in ts.header.iter().enumerate().skip(1) {
+        let col: Vec<f64> = ts.rows.iter().map(|r| r[k]).collect();
+        let (mn, mx) = col
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(*v), b.max(*v))
+            });
+        let mean = col.iter().sum::<f64>() / col.len().max(1) as f64;
+        channels.insert(
+            name.clone(),
+            ChannelStats {
+                min: mn,
+                max: mx,
+                amplitude: 0.5 * (mx - mn),
+                mean,
+            },
+        );
+    }
+    let t = ts.column("t_s").unwrap_or_default();
+    let mut vessels = BTreeMap::new();
+    for m in world.vessel_models() {
+        let fc = &m.floating;
+        let mut eq = BTreeMap::new();
+        eq.insert("draft_m".into(), fc.draft_mean);
+        eq.insert("trim_m".into(), fc.trim);
+        eq.insert("heel_deg".into(), fc.heel.to_degrees());
+        eq.insert("trim_deg".into(), fc.trim_angle.to_degrees());
+        eq.insert("gmt_m".into(), fc.gmt);
+        let names = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
+        let added = names
+            .iter()
+            .zip(m.added_mass)
+            .map(|(n, v)| (n.to_string(), v))
+            .collect();
+        let damping = names
+            .iter()
+            .zip(m.damping)
+            .map(|(n, v)| (n.to_string(), v))
+            .collect();
+        let np = m.natural_periods();
+        let mut modes = BTreeMap::new();
+        for (j, (mode, unit)) in [
+            ("heave", "heave_m"),
+            ("roll", "roll_deg"),
+            ("pitch", "pitch_deg"),
+        ]
+        .iter()
+        .enumerate()
+        {
+            if let Some(x) = ts.column(&format!("{}.{unit}", m.id)) {
+                let (p, z) = estimate_mode(&t, &x);
+                modes.insert(
+                    mode.to_string(),
+                    ModeEstimate {
+                        period_s: p,
+                        damping_ratio: z,
+                        model_period_s: np[j],
+                    },
+                );
+            }
+        }
+        vessels.insert(
+            m.id.clone(),
+            VesselSummary {
+                mass_kg: m.mass,
+                equilibrium: eq,
+                added_mass: added,
+                damping,
+                modes,
+            },
+        );
+    }
+    RunSummary {
+        scene: scene.spec.name.clone(),
+        duration_s: ts.rows.last().map_or(0.0, |r| r[0]),
+        dt_s: scene.spec.simulation.dt_s,
+        status: status.to_string(),
+        channels,
+        vessels,
+    }
+}
+
+/// Writes `timeseries.csv` (fixed 6-decimal format, so identical runs give identical bytes).
+pub fn write_timeseries(path: &Path, ts: &TimeSeries) -> Result<()> {
+    let io = |e: csv::Error| Error::Output {
+        what: path.display().to_string(),
+        reason: e.to_string(),
+    };
+    let mut w = csv::Writer::from_path(path).map_err(io)?;
+    w.write_record(&ts.header).map_err(io)?;
+    for r in &ts.rows {
+        w.write_record(r.iter().map(|v| format!("{v:.6}")))
+            .map_err(io)?;
+    }
+    w.flush().map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn plot_channels(
+    dir: &Path,
+    ts: &TimeSeries,
+    file: &str,
+    title: &str,
+    y: &str,
+    names: &[String],
+) -> Result<()> {
+    let t = ts.column("t_s").unwrap_or_default();
+    let series: Vec<(&str, Vec<(f64, f64)>)> = names
+        .iter()
+        .filter_map(|n| {
+            ts.column(n)
+                .map(|c| (n.as_str(), t.iter().copied().zip(c).collect()))
+        })
+        .collect();
+    if series.is_empty() || t.len() < 2 {
+        return Ok(());
+    }
+    report::plot::line_plot(&dir.join(file), title, "t [s]", y, &series)
+}
+
+/// Where a run writes.
+pub fn default_out(scene: &Scene) -> PathBuf {
+    PathBuf::from("results").join(&scene.spec.name)
+}
+
+/// Writes every output of a run into `dir`.
+pub fn write_outputs(
+    dir: &Path,
+    scene: &Scene,
+    world: &SimWorld,
+    ts: &TimeSeries,
+    status: &str,
+) -> Result<RunSummary> {
+    report::create_dir(dir)?;
+    write_timeseries(&dir.join("timeseries.csv"), ts)?;
+    let summary = summarise(scene, world, ts, status);
+    let json = serde_json::to_string_pretty(&summary).expect("a summary serialises");
+    report::write_text(&dir.join("summary.json"), &json)?;
+    for m in world.vessel_models() {
+        let id = &m.id;
+        plot_channels(
+            dir,
+            ts,
+            &format!("{id}_heave.png"),
+            &format!("{id}: heave"),
+            "heave [m]",
+            &[format!("{id}.heave_m")],
+        )?;
+        plot_channels(
+            dir,
+            ts,
+            &format!("{id}_roll_pitch.png"),
+            &format!("{id}: roll and pitch"),
+            "angle [deg]",
+            &[format!("{id}.roll_deg"), format!("{id}.pitch_deg")],
+        )?;
+    }
+    for l in world.load_models() {
+        let id = &l.id;
+        plot_channels(
+            dir,
+            ts,
+            &format!("{id}_swing.png"),
+            &format!("{id}: swing"),
+            "swing [deg]",
+            &[format!("{id}.swing_deg")],
+        )?;
+        plot_channels(
+            dir,
+            ts,
+            &format!("{id}_tension.png"),
+            &format!("{id}: rope tension"),
+            "tension [N]",
+            &[format!("{id}.tension_n")],
+        )?;
+    }
+    Ok(summary)
+}

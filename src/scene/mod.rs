@@ -1,0 +1,634 @@
+//! Scene files (`scenes/*.json`): ships, waves, equipment and settings, with `--set PATH=VALUE`
+//! overrides, checked into a [`Scene`] with SI values. The format is documented in
+//! `scenes/README.md`.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use serde_json::Value;
+
+use crate::error::{Error, Result};
+
+/// The scene file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneSpec {
+    /// Scene name (the default output folder is `results/<name>`).
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// Water, gravity and waves.
+    #[serde(default)]
+    pub environment: EnvironmentSpec,
+    /// The vessels.
+    pub vessels: Vec<VesselSpec>,
+    /// A-frames and loads.
+    #[serde(default)]
+    pub equipment: Vec<EquipmentSpec>,
+    /// Time step and duration.
+    pub simulation: SimulationSpec,
+    /// Output settings.
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// `environment`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentSpec {
+    /// Water density, kg/m³.
+    #[serde(default = "default_rho")]
+    pub water_density_kg_m3: f64,
+    /// Gravity, m/s².
+    #[serde(default = "default_g")]
+    pub gravity_m_s2: f64,
+    /// Water depth, m (null = deep water).
+    #[serde(default)]
+    pub depth_m: Option<f64>,
+    /// Waves (null = still water).
+    #[serde(default)]
+    pub waves: Option<WavesSpec>,
+}
+
+impl Default for EnvironmentSpec {
+    fn default() -> Self {
+        EnvironmentSpec {
+            water_density_kg_m3: default_rho(),
+            gravity_m_s2: default_g(),
+            depth_m: None,
+            waves: None,
+        }
+    }
+}
+
+fn default_rho() -> f64 {
+    crate::units::RHO_SEA
+}
+fn default_g() -> f64 {
+    crate::units::G
+}
+
+/// `environment.waves`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum WavesSpec {
+    /// Still water.
+    Calm,
+    /// One regular wave.
+    Regular {
+        /// Amplitude, m.
+        amplitude_m: f64,
+        /// Period, s.
+        period_s: f64,
+        /// Direction of propagation, degrees counter-clockwise from +x (180 = towards −x).
+        #[serde(default)]
+        heading_deg: f64,
+        /// Phase, degrees.
+        #[serde(default)]
+        phase_deg: f64,
+    },
+    /// JONSWAP spectrum.
+    Jonswap {
+        /// Significant height, m.
+        hs_m: f64,
+        /// Peak period, s.
+        tp_s: f64,
+        /// Peak enhancement (default 3.3).
+        #[serde(default = "default_gamma")]
+        gamma: f64,
+        /// Mean direction, degrees.
+        #[serde(default)]
+        heading_deg: f64,
+        /// cos-2s spreading exponent (null = long-crested).
+        #[serde(default)]
+        spreading_s: Option<f64>,
+        /// Number of components (default 200).
+        #[serde(default = "default_components")]
+        components: usize,
+        /// Random seed (default 1).
+        #[serde(default = "default_seed")]
+        seed: u64,
+    },
+    /// Pierson–Moskowitz spectrum.
+    PiersonMoskowitz {
+        /// Significant height, m.
+        hs_m: f64,
+        /// Peak period, s.
+        tp_s: f64,
+        /// Mean direction, degrees.
+        #[serde(default)]
+        heading_deg: f64,
+        /// cos-2s spreading exponent.
+        #[serde(default)]
+        spreading_s: Option<f64>,
+        /// Number of components.
+        #[serde(default = "default_components")]
+        components: usize,
+        /// Random seed.
+        #[serde(default = "default_seed")]
+        seed: u64,
+    },
+}
+
+fn default_gamma() -> f64 {
+    3.3
+}
+fn default_components() -> usize {
+    200
+}
+fn default_seed() -> u64 {
+    1
+}
+
+/// `vessels[i]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VesselSpec {
+    /// Identifier (CSV column prefix).
+    pub id: String,
+    /// Ship specification, relative to the scene file.
+    pub spec: String,
+    /// World position of the CG (x, y), m.
+    #[serde(default)]
+    pub position_m: [f64; 2],
+    /// Heading, degrees counter-clockwise from +x.
+    #[serde(default)]
+    pub heading_deg: f64,
+    /// Fullness by derived object id or group.
+    #[serde(default)]
+    pub fill: BTreeMap<String, f64>,
+    /// Scale factors of the design.
+    #[serde(default)]
+    pub scale: Option<ScaleSpec>,
+    /// Mass override, kg (with `cg_m`, for a loading the spec does not describe).
+    #[serde(default)]
+    pub mass_kg: Option<f64>,
+    /// CG override in the ship frame, m.
+    #[serde(default)]
+    pub cg_m: Option<[f64; 3]>,
+    /// Radii of gyration about G (roll, pitch, yaw), m, overriding the weight model's.
+    #[serde(default)]
+    pub gyration_radii_m: Option<[f64; 3]>,
+    /// Initial offsets from equilibrium.
+    #[serde(default)]
+    pub initial: InitialSpec,
+    /// Added mass per DOF, overriding the box-barge defaults.
+    #[serde(default)]
+    pub added_mass: BTreeMap<String, f64>,
+    /// Linear damping per DOF or as ratios of critical.
+    #[serde(default)]
+    pub damping: BTreeMap<String, f64>,
+    /// Quadratic damping per DOF (`heave_n_s2_m2`, `roll_n_m_s2_rad2`, …).
+    #[serde(default)]
+    pub quadratic_damping: BTreeMap<String, f64>,
+    /// `"mesh"` (default) or `"linear"` restoring.
+    #[serde(default)]
+    pub hydrostatics: Option<String>,
+    /// `"froude_krylov"` (default in waves), `"closed_form"` or `"none"`.
+    #[serde(default)]
+    pub excitation: Option<String>,
+    /// `"free"` (default), `"fixed"` (held still) or `"prescribed"` (kinematic, following the
+    /// closed-form motion in the scene's regular wave).
+    #[serde(default)]
+    pub motion: Option<String>,
+    /// Mesh refinement for the engine (default 2).
+    #[serde(default)]
+    pub mesh_refinement: Option<usize>,
+}
+
+/// `vessels[i].scale`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScaleSpec {
+    /// Length factor.
+    #[serde(default = "one")]
+    pub length: f64,
+    /// Beam factor.
+    #[serde(default = "one")]
+    pub beam: f64,
+    /// Draft factor.
+    #[serde(default = "one")]
+    pub draft: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// `vessels[i].initial`: offsets from equilibrium.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Heave, m.
+    #[serde(default)]
+    pub heave_m: f64,
+    /// Roll, degrees.
+    #[serde(default)]
+    pub roll_deg: f64,
+    /// Pitch, degrees.
+    #[serde(default)]
+    pub pitch_deg: f64,
+    /// Yaw, degrees.
+    #[serde(default)]
+    pub yaw_deg: f64,
+}
+
+/// `equipment[i]`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum EquipmentSpec {
+    /// An A-frame with a load on a rope.
+    AFrame {
+        /// Vessel id.
+        vessel: String,
+        /// Rope hanging point (the A-frame tip) in the ship frame, m.
+        tip_m: [f64; 3],
+        /// A-frame leg spacing, m (visual).
+        #[serde(default)]
+        span_m: Option<f64>,
+        /// The load.
+        load: LoadSpec,
+        /// Rope length schedule: (t_s, rope_length_m) points, linearly interpolated.
+        #[serde(default)]
+        winch: Vec<WinchPoint>,
+    },
+}
+
+/// A hanging load.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadSpec {
+    /// Identifier.
+    pub id: String,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Sphere radius, m.
+    pub radius_m: f64,
+    /// Initial rope length, m.
+    pub rope_length_m: f64,
+    /// Initial swing (about world x, about world y), degrees.
+    #[serde(default)]
+    pub initial_swing_deg: [f64; 2],
+}
+
+/// One winch schedule point.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WinchPoint {
+    /// Time, s.
+    pub t_s: f64,
+    /// Rope length, m.
+    pub rope_length_m: f64,
+}
+
+/// `simulation`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Duration, s.
+    pub duration_s: f64,
+}
+
+/// `output`.
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Sampling interval of the time series, s.
+    #[serde(default = "default_sample")]
+    pub sample_dt_s: f64,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        OutputSpec {
+            sample_dt_s: default_sample(),
+        }
+    }
+}
+
+fn default_sample() -> f64 {
+    0.05
+}
+
+/// A loaded scene: the checked spec and where it came from.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// The scene.
+    pub spec: SceneSpec,
+    /// The file (for errors).
+    pub file: String,
+    /// Folder of the scene file (spec paths are relative to it).
+    pub dir: PathBuf,
+}
+
+/// Applies `PATH=VALUE` to a JSON document. PATH is dotted (`simulation.dt_s`,
+/// `vessels.0.initial.heave_m`); a first key that is not at the top level is looked up under
+/// `environment`, `simulation` and `output` (so `waves.period_s` means
+/// `environment.waves.period_s`). VALUE is JSON, or a plain string.
+pub fn apply_set(doc: &mut Value, assignment: &str) -> Result<()> {
+    let bad = |r: &str| Error::input(format!("--set {assignment}"), r.to_string());
+    let (path, raw) = assignment
+        .split_once('=')
+        .ok_or_else(|| bad("expected PATH=VALUE"))?;
+    let value: Value =
+        serde_json::from_str(raw.trim()).unwrap_or_else(|_| Value::String(raw.trim().to_string()));
+    let mut keys: Vec<&str> = path.trim().split('.').collect();
+    if keys.is_empty() || keys[0].is_empty() {
+        return Err(bad("empty path"));
+    }
+    if doc.get(keys[0]).is_none() {
+        for parent in ["environment", "simulation", "output"] {
+            if doc.get(parent).and_then(|p| p.get(keys[0])).is_some() {
+                keys.insert(0, parent);
+                break;
+            }
+        }
+    }
+    let mut cur = doc;
+    for (i, k) in keys.iter().enumerate() {
+        let last = i + 1 == keys.len();
+        cur = match cur {
+            Value::Array(a) => {
+                let idx: usize = k
+                    .parse()
+                    .map_err(|_| bad(&format!("\"{k}\" is not an index of an array")))?;
+                let n = a.len();
+                a.get_mut(idx)
+                    .ok_or_else(|| bad(&format!("index {idx} out of range (length {n})")))?
+            }
+            Value::Object(o) => {
+                if last {
+                    o.insert(k.to_string(), value);
+                    return Ok(());
+                }
+                o.entry(k.to_string())
+                    .or_insert_with(|| Value::Object(Default::default()))
+            }
+            _ => {
+                return Err(bad(&format!(
+                    "\"{k}\" is inside a value that is not an object"
+                )));
+            }
+        };
+        if last {
+            *cur = value;
+            return Ok(());
+        }
+    }
+    Ok(())
+}
+
+/// Reads a scene file, applies the overrides and parses it.
+pub fn load(path: &Path, sets: &[String]) -> Result<Scene> {
+    let file = path.display().to_string();
+    let text = crate::spec::read_text(path)?;
+    let mut doc: Value = crate::spec::parse_json(&text, &file)?;
+    for s in sets {
+        apply_set(&mut doc, s)?;
+    }
+    let spec: SceneSpec = crate::spec::parse_json(&doc.to_string(), &file)?;
+    let scene = Scene {
+        spec,
+        file,
+        dir: path.parent().map(Path::to_path_buf).unwrap_or_default(),
+    };
+    check(&scene)?;
+    Ok(scene)
+}
+
+fn check(s: &Scene) -> Result<()> {
+    let e = |path: String, r: String| Error::spec(&s.file, path, r);
+    let pos = |path: &str, v: f64| -> Result<()> {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(e(
+                path.to_string(),
+                format!("expected a positive number, found {v}"),
+            ))
+        }
+    };
+    let fin = |path: String, v: f64| -> Result<()> {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(e(path, format!("expected a finite number, found {v}")))
+        }
+    };
+    let sp = &s.spec;
+    pos(
+        "environment.water_density_kg_m3",
+        sp.environment.water_density_kg_m3,
+    )?;
+    pos("environment.gravity_m_s2", sp.environment.gravity_m_s2)?;
+    if let Some(d) = sp.environment.depth_m {
+        pos("environment.depth_m", d)?;
+    }
+    match &sp.environment.waves {
+        None | Some(WavesSpec::Calm) => {}
+        Some(WavesSpec::Regular {
+            amplitude_m,
+            period_s,
+            heading_deg,
+            phase_deg,
+        }) => {
+            if !(amplitude_m.is_finite() && *amplitude_m >= 0.0) {
+                return Err(e(
+                    "environment.waves.amplitude_m".into(),
+                    format!("expected ≥ 0, found {amplitude_m}"),
+                ));
+            }
+            pos("environment.waves.period_s", *period_s)?;
+            fin("environment.waves.heading_deg".into(), *heading_deg)?;
+            fin("environment.waves.phase_deg".into(), *phase_deg)?;
+        }
+        Some(WavesSpec::Jonswap {
+            hs_m,
+            tp_s,
+            gamma,
+            components,
+            spreading_s,
+            ..
+        }) => {
+            pos("environment.waves.hs_m", *hs_m)?;
+            pos("environment.waves.tp_s", *tp_s)?;
+            pos("environment.waves.gamma", *gamma)?;
+            if *components == 0 || *components > 10_000 {
+                return Err(e(
+                    "environment.waves.components".into(),
+                    "expected 1 to 10000".into(),
+                ));
+            }
+            if let Some(s) = spreading_s {
+                pos("environment.waves.spreading_s", *s)?;
+            }
+        }
+        Some(WavesSpec::PiersonMoskowitz {
+            hs_m,
+            tp_s,
+            components,
+            spreading_s,
+            ..
+        }) => {
+            pos("environment.waves.hs_m", *hs_m)?;
+            pos("environment.waves.tp_s", *tp_s)?;
+            if *components == 0 || *components > 10_000 {
+                return Err(e(
+                    "environment.waves.components".into(),
+                    "expected 1 to 10000".into(),
+                ));
+            }
+            if let Some(s) = spreading_s {
+                pos("environment.waves.spreading_s", *s)?;
+            }
+        }
+    }
+    if sp.vessels.is_empty() {
+        return Err(e(
+            "vessels".into(),
+            "a scene needs at least one vessel".into(),
+        ));
+    }
+    for (i, v) in sp.vessels.iter().enumerate() {
+        let p = format!("vessels[{i}]");
+        if sp.vessels[..i].iter().any(|w| w.id == v.id) {
+            return Err(e(
+                format!("{p}.id"),
+                format!("duplicate vessel id \"{}\"", v.id),
+            ));
+        }
+        fin(format!("{p}.position_m[0]"), v.position_m[0])?;
+        fin(format!("{p}.position_m[1]"), v.position_m[1])?;
+        fin(format!("{p}.heading_deg"), v.heading_deg)?;
+        for (k, f) in &v.fill {
+            if !(0.0..=1.0).contains(f) {
+                return Err(e(
+                    format!("{p}.fill.{k}"),
+                    format!("fullness must lie in [0, 1], found {f}"),
+                ));
+            }
+        }
+        if let Some(m) = v.mass_kg {
+            pos(&format!("{p}.mass_kg"), m)?;
+        }
+        for (k, val) in v
+            .added_mass
+            .iter()
+            .chain(&v.damping)
+            .chain(&v.quadratic_damping)
+        {
+            fin(format!("{p}.{k}"), *val)?;
+        }
+        for (k, _) in &v.added_mass {
+            if ![
+                "surge_kg",
+                "sway_kg",
+                "heave_kg",
+                "roll_kg_m2",
+                "pitch_kg_m2",
+                "yaw_kg_m2",
+            ]
+            .contains(&k.as_str())
+            {
+                return Err(e(
+                    format!("{p}.added_mass.{k}"),
+                    "unknown key: expected surge_kg, sway_kg, heave_kg, roll_kg_m2, pitch_kg_m2 or yaw_kg_m2".into(),
+                ));
+            }
+        }
+        for k in v.damping.keys() {
+            if !crate::vessel::DAMPING_KEYS.contains(&k.as_str()) {
+                return Err(e(
+                    format!("{p}.damping.{k}"),
+                    format!(
+                        "unknown key: expected one of {}",
+                        crate::vessel::DAMPING_KEYS.join(", ")
+                    ),
+                ));
+            }
+        }
+        for k in v.quadratic_damping.keys() {
+            if !crate::vessel::QUADRATIC_KEYS.contains(&k.as_str()) {
+                return Err(e(
+                    format!("{p}.quadratic_damping.{k}"),
+                    format!(
+                        "unknown key: expected one of {}",
+                        crate::vessel::QUADRATIC_KEYS.join(", ")
+                    ),
+                ));
+            }
+        }
+        for (key, val, options) in [
+            ("hydrostatics", &v.hydrostatics, &["mesh", "linear"][..]),
+            (
+                "excitation",
+                &v.excitation,
+                &["froude_krylov", "closed_form", "none"][..],
+            ),
+            ("motion", &v.motion, &["free", "fixed", "prescribed"][..]),
+        ] {
+            if let Some(x) = val
+                && !options.contains(&x.as_str())
+            {
+                return Err(e(
+                    format!("{p}.{key}"),
+                    format!("expected one of {}, found \"{x}\"", options.join(", ")),
+                ));
+            }
+        }
+        if let Some(r) = v.mesh_refinement
+            && !(1..=16).contains(&r)
+        {
+            return Err(e(
+                format!("{p}.mesh_refinement"),
+                format!("expected 1 to 16, found {r}"),
+            ));
+        }
+    }
+    for (i, q) in sp.equipment.iter().enumerate() {
+        let EquipmentSpec::AFrame {
+            vessel,
+            load,
+            winch,
+            tip_m,
+            ..
+        } = q;
+        let p = format!("equipment[{i}]");
+        if !sp.vessels.iter().any(|v| &v.id == vessel) {
+            return Err(e(
+                format!("{p}.vessel"),
+                format!("no vessel has the id \"{vessel}\""),
+            ));
+        }
+        for (k, t) in tip_m.iter().enumerate() {
+            fin(format!("{p}.tip_m[{k}]"), *t)?;
+        }
+        pos(&format!("{p}.load.mass_kg"), load.mass_kg)?;
+        pos(&format!("{p}.load.radius_m"), load.radius_m)?;
+        pos(&format!("{p}.load.rope_length_m"), load.rope_length_m)?;
+        for (k, w) in winch.iter().enumerate() {
+            pos(&format!("{p}.winch[{k}].rope_length_m"), w.rope_length_m)?;
+            fin(format!("{p}.winch[{k}].t_s"), w.t_s)?;
+            if k > 0 && w.t_s <= winch[k - 1].t_s {
+                return Err(e(
+                    format!("{p}.winch[{k}].t_s"),
+                    "winch times must increase".into(),
+                ));
+            }
+        }
+    }
+    pos("simulation.dt_s", sp.simulation.dt_s)?;
+    pos("simulation.duration_s", sp.simulation.duration_s)?;
+    pos("output.sample_dt_s", sp.output.sample_dt_s)?;
+    if sp.output.sample_dt_s < sp.simulation.dt_s {
+        return Err(e(
+            "output.sample_dt_s".into(),
+            "must not be smaller than simulation.dt_s".into(),
+        ));
+    }
+    Ok(())
+}

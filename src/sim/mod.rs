@@ -1,0 +1,428 @@
+//! The physics engine: the only module that touches rapier. Every hull is a rapier dynamic
+//! body with a parry trimesh collider from its hull mesh; mass, CG and inertia come from the
+//! weight model, not from collider density. Force models from [`crate::forces`] are evaluated
+//! every step on the body state, rapier's persistent user forces are reset, and the new wrench
+//! is added before `step()`.
+//!
+//! Added mass: rapier holds one scalar mass and a principal inertia per body. keel puts the
+//! heave added mass A33 into the body's scalar mass (with `gravity_scale = m/(m + A33)`, so the
+//! weight stays m g) and the roll, pitch and yaw added inertia into its principal inertia; both
+//! are then implicit and unconditionally stable. The surge and sway differences A11 − A33 and
+//! A22 − A33 are applied as explicit forces −(A_jj − A33) a_j from the previous step's
+//! acceleration in body axes; that feedback is stable while |A_jj − A33| < (m + A33), which is
+//! checked (box barges: about 0.45).
+//!
+//! A load hangs from an A-frame tip on a rapier rope joint (a maximum-distance constraint, slack
+//! when compressed): the rope force acts on both bodies, so the load pulls on the ship.
+
+pub mod convert;
+
+use nalgebra::{Matrix3, SymmetricEigen, UnitQuaternion, Vector2, Vector3};
+use rapier3d::prelude::*;
+
+use crate::error::{Error, Result};
+use crate::forces::{
+    BodyState, Wrench, calm_hydrostatics, damping, froude_krylov, linear_restoring,
+};
+use crate::vessel::{Excitation, Hydrostatics, MotionMode, VesselModel};
+use crate::waves::Sea;
+use convert::{pose, rot_from_glam, rot_to_glam, vec_from_glam, vec_to_glam};
+
+/// A load on a rope from a vessel's A-frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadModel {
+    /// Identifier.
+    pub id: String,
+    /// Index of the vessel carrying the A-frame.
+    pub vessel: usize,
+    /// Rope hanging point relative to the vessel's CG, body axes, m.
+    pub tip_body: Vector3<f64>,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Sphere radius, m.
+    pub radius: f64,
+    /// Rope length schedule (t, L); a single point means constant length.
+    pub rope_schedule: Vec<(f64, f64)>,
+    /// Initial swing angles (about world x, about world y), rad.
+    pub initial_swing: [f64; 2],
+}
+
+impl LoadModel {
+    /// Rope length at time t, m (linear between schedule points, held outside).
+    pub fn rope_length(&self, t: f64) -> f64 {
+        let s = &self.rope_schedule;
+        if t <= s[0].0 {
+            return s[0].1;
+        }
+        for w in s.windows(2) {
+            if t <= w[1].0 {
+                return w[0].1 + (w[1].1 - w[0].1) * (t - w[0].0) / (w[1].0 - w[0].0);
+            }
+        }
+        s[s.len() - 1].1
+    }
+}
+
+struct SimVessel {
+    model: VesselModel,
+    handle: RigidBodyHandle,
+    a_iso: f64,
+    prev_linvel: Vector3<f64>,
+    accel: Vector3<f64>,
+}
+
+struct SimLoad {
+    model: LoadModel,
+    handle: RigidBodyHandle,
+    joint: ImpulseJointHandle,
+    prev_linvel: Vector3<f64>,
+    tension: f64,
+}
+
+/// What one sample of the world holds, per vessel and per load.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// Per vessel: x, y (m), heave (m), roll, pitch, yaw (rad).
+    pub vessels: Vec<[f64; 6]>,
+    /// Per load: x, y, z (m), swing (rad), tension (N), rope length (m).
+    pub loads: Vec<[f64; 6]>,
+}
+
+/// Many vessels and loads in one rapier world.
+pub struct SimWorld {
+    world: PhysicsWorld,
+    vessels: Vec<SimVessel>,
+    loads: Vec<SimLoad>,
+    /// The sea.
+    pub sea: Sea,
+    rho: f64,
+    g: f64,
+    t: f64,
+    dt: f64,
+}
+
+fn body_state(rb: &RigidBody) -> BodyState {
+    BodyState {
+        position: vec_from_glam(rb.translation()),
+        rotation: rot_from_glam(rb.rotation()),
+        linvel: vec_from_glam(rb.linvel()),
+        angvel: vec_from_glam(rb.angvel()),
+    }
+}
+
+impl SimWorld {
+    /// Builds the world. `initial[i]` = (heave m, roll, pitch, yaw rad) offsets of vessel i.
+    pub fn new(
+        vessels: Vec<VesselModel>,
+        initial: &[[f64; 4]],
+        loads: Vec<LoadModel>,
+        sea: Sea,
+        rho: f64,
+        g: f64,
+        dt: f64,
+    ) -> Result<SimWorld> {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -(g as f32));
+        world.integration_parameters.dt = dt as f32;
+        let mut sim_vessels = Vec::new();
+        for (i, m) in vessels.into_iter().enumerate() {
+            let a = m.added_mass;
+            let a_iso = a[2];
+            let total = m.mass + a_iso;
+            for (j, name) in [(0, "surge"), (1, "sway")] {
+                if (a[j] - a_iso).abs() >= 0.9 * total {
+                    return Err(Error::input(
+                        format!("vessel {}: added_mass", m.id),
+                        format!(
+                            "{name} added mass {:.0} kg differs from heave's {:.0} kg by more than 0.9 (m + A33): the explicit correction would be unstable",
+                            a[j], a_iso
+                        ),
+                    ));
+                }
+            }
+            let s0 = m.initial_state(initial[i][0], initial[i][1], initial[i][2], initial[i][3]);
+            let builder = match m.motion {
+                MotionMode::Free => RigidBodyBuilder::dynamic(),
+                MotionMode::Fixed | MotionMode::Prescribed => {
+                    RigidBodyBuilder::kinematic_position_based()
+                }
+            };
+            // Principal axes of (I + A_rot) in body axes.
+            let it = m.inertia + Matrix3::from_diagonal(&Vector3::new(a[3], a[4], a[5]));
+            let eig = SymmetricEigen::new(it);
+            let mut frame = eig.eigenvectors;
+            if frame.determinant() < 0.0 {
+                frame.column_mut(2).neg_mut();
+            }
+            let frame_q = UnitQuaternion::from_matrix(&frame);
+            let props = MassProperties::with_principal_inertia_frame(
+                Vector::ZERO,
+                total as f32,
+                vec_to_glam(&eig.eigenvalues),
+                rot_to_glam(&frame_q),
+            );
+            let rb = builder
+                .pose(pose(&s0.position, &s0.rotation))
+                .additional_mass_properties(props)
+                .gravity_scale((m.mass / total) as f32)
+                .can_sleep(false)
+                .build();
+            let handle = world.bodies.insert(rb);
+            let verts: Vec<Vector> = m.mesh.vertices.iter().map(vec_to_glam).collect();
+            let collider = ColliderBuilder::trimesh(verts, m.mesh.triangles.clone())
+                .map_err(|e| Error::Simulation(format!("vessel {}: hull collider: {e}", m.id)))?
+                .density(0.0)
+                .collision_groups(InteractionGroups::new(
+                    Group::from_bits_truncate(1 << (i % 30)),
+                    Group::ALL,
+                    InteractionTestMode::And,
+                ))
+                .build();
+            world
+                .colliders
+                .insert_with_parent(collider, handle, &mut world.bodies);
+            sim_vessels.push(SimVessel {
+                model: m,
+                handle,
+                a_iso,
+                prev_linvel: Vector3::zeros(),
+                accel: Vector3::zeros(),
+            });
+        }
+        let mut sim_loads = Vec::new();
+        for l in loads {
+            let v = &sim_vessels[l.vessel];
+            let vs = body_state(&world.bodies[v.handle]);
+            let tip = vs.position + vs.rotation * l.tip_body;
+            let len = l.rope_length(0.0);
+            let swing = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), l.initial_swing[0])
+                * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), l.initial_swing[1]);
+            let p = tip + swing * Vector3::new(0.0, 0.0, -len);
+            let rb = RigidBodyBuilder::dynamic()
+                .translation(vec_to_glam(&p))
+                .can_sleep(false)
+                .build();
+            let handle = world.bodies.insert(rb);
+            let own = 1u32 << (l.vessel % 30);
+            let collider = ColliderBuilder::ball(l.radius as f32)
+                .mass(l.mass as f32)
+                .collision_groups(InteractionGroups::new(
+                    Group::from_bits_truncate(1 << 31),
+                    Group::from_bits_truncate(!own & !(1 << 31)),
+                    InteractionTestMode::And,
+                ))
+                .build();
+            world
+                .colliders
+                .insert_with_parent(collider, handle, &mut world.bodies);
+            let joint = RopeJointBuilder::new(len as f32)
+                .local_anchor1(vec_to_glam(&l.tip_body))
+                .local_anchor2(Vector::ZERO)
+                .build();
+            let jh = world.impulse_joints.insert(v.handle, handle, joint, true);
+            sim_loads.push(SimLoad {
+                model: l,
+                handle,
+                joint: jh,
+                prev_linvel: Vector3::zeros(),
+                tension: 0.0,
+            });
+        }
+        Ok(SimWorld {
+            world,
+            vessels: sim_vessels,
+            loads: sim_loads,
+            sea,
+            rho,
+            g,
+            t: 0.0,
+            dt,
+        })
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// Time step, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// The vessel models.
+    pub fn vessel_models(&self) -> impl Iterator<Item = &VesselModel> {
+        self.vessels.iter().map(|v| &v.model)
+    }
+
+    /// The load models.
+    pub fn load_models(&self) -> impl Iterator<Item = &LoadModel> {
+        self.loads.iter().map(|l| &l.model)
+    }
+
+    /// State of vessel i.
+    pub fn vessel_state(&self, i: usize) -> BodyState {
+        body_state(&self.world.bodies[self.vessels[i].handle])
+    }
+
+    /// State of load i.
+    pub fn load_state(&self, i: usize) -> BodyState {
+        body_state(&self.world.bodies[self.loads[i].handle])
+    }
+
+    /// World position of load i's rope hanging point, m.
+    pub fn load_tip(&self, i: usize) -> Vector3<f64> {
+        let l = &self.loads[i].model;
+        let s = self.vessel_state(l.vessel);
+        s.position + s.rotation * l.tip_body
+    }
+
+    /// The wrench the force models put on vessel i in its current state at time t.
+    pub fn vessel_wrench(&self, i: usize) -> Wrench {
+        let v = &self.vessels[i];
+        let m = &v.model;
+        let s = self.vessel_state(i);
+        let (rho, g, t) = (self.rho, self.g, self.t);
+        let wave = !self.sea.components.is_empty();
+        let mut w = match (m.hydrostatics, m.excitation, wave) {
+            (Hydrostatics::Mesh, Excitation::FroudeKrylov, true) => {
+                froude_krylov(&m.mesh, &s, &self.sea, t, rho, g)
+            }
+            (Hydrostatics::Mesh, _, _) => calm_hydrostatics(&m.mesh, &s, rho, g),
+            (Hydrostatics::Linear, _, _) => {
+                linear_restoring(&s, &m.restoring, m.mass * g, m.heading, &m.tilt_eq, m.z_eq)
+            }
+        };
+        if m.excitation == Excitation::ClosedForm {
+            w = w + m.closed_form_wrench(t);
+        }
+        w = w + damping(&s, &m.damping, &m.quadratic_damping);
+        // Explicit surge/sway added-mass correction, body axes.
+        let a_body = s.rotation.inverse() * v.accel;
+        let corr = Vector3::new(
+            -(m.added_mass[0] - v.a_iso) * a_body.x,
+            -(m.added_mass[1] - v.a_iso) * a_body.y,
+            0.0,
+        );
+        w.force += s.rotation * corr;
+        w
+    }
+
+    /// Advances the world by one time step. Errors name the time and the body when a state
+    /// becomes non-finite or runs away.
+    pub fn step(&mut self) -> Result<()> {
+        let t1 = self.t + self.dt;
+        for i in 0..self.vessels.len() {
+            let mode = self.vessels[i].model.motion;
+            match mode {
+                MotionMode::Free => {
+                    let w = self.vessel_wrench(i);
+                    let rb = &mut self.world.bodies[self.vessels[i].handle];
+                    rb.reset_forces(false);
+                    rb.reset_torques(false);
+                    rb.add_force(vec_to_glam(&w.force), true);
+                    rb.add_torque(vec_to_glam(&w.torque), true);
+                }
+                MotionMode::Fixed => {}
+                MotionMode::Prescribed => {
+                    let s = self.vessels[i].model.prescribed_state(t1);
+                    let rb = &mut self.world.bodies[self.vessels[i].handle];
+                    rb.set_next_kinematic_position(pose(&s.position, &s.rotation));
+                }
+            }
+        }
+        for l in &self.loads {
+            let len = l.model.rope_length(t1) as f32;
+            if let Some(j) = self.world.impulse_joints.get_mut(l.joint, true) {
+                j.data.set_limits(JointAxis::LinX, [0.0, len]);
+            }
+        }
+        self.world.step();
+        self.t = t1;
+        for v in &mut self.vessels {
+            let rb = &self.world.bodies[v.handle];
+            let s = body_state(rb);
+            let ok = s
+                .position
+                .iter()
+                .chain(s.linvel.iter())
+                .chain(s.angvel.iter())
+                .all(|x| x.is_finite());
+            if !ok || s.linvel.norm() > 100.0 || s.angvel.norm() > 10.0 {
+                return Err(Error::Simulation(format!(
+                    "vessel {} diverged at t = {:.3} s (velocity {:.3e} m/s, angular velocity {:.3e} rad/s): the model is unstable for this input",
+                    v.model.id,
+                    self.t,
+                    s.linvel.norm(),
+                    s.angvel.norm()
+                )));
+            }
+            v.accel = (s.linvel - v.prev_linvel) / self.dt;
+            v.prev_linvel = s.linvel;
+        }
+        let gv = Vector3::new(0.0, 0.0, -self.g);
+        for l in &mut self.loads {
+            let s = body_state(&self.world.bodies[l.handle]);
+            if !s
+                .position
+                .iter()
+                .chain(s.linvel.iter())
+                .all(|x| x.is_finite())
+                || s.linvel.norm() > 200.0
+            {
+                return Err(Error::Simulation(format!(
+                    "load {} diverged at t = {:.3} s",
+                    l.model.id, self.t
+                )));
+            }
+            let a = (s.linvel - l.prev_linvel) / self.dt;
+            l.prev_linvel = s.linvel;
+            l.tension = (l.model.mass * (a - gv)).norm();
+        }
+        Ok(())
+    }
+
+    /// The current sample.
+    pub fn sample(&self) -> Sample {
+        let vessels = (0..self.vessels.len())
+            .map(|i| {
+                let s = self.vessel_state(i);
+                let m = self.vessels[i].model.motions(&s);
+                [s.position.x, s.position.y, m[0], m[1], m[2], m[3]]
+            })
+            .collect();
+        let loads = (0..self.loads.len())
+            .map(|i| {
+                let s = self.load_state(i);
+                let tip = self.load_tip(i);
+                let d = s.position - tip;
+                let swing = if d.norm() > 0.0 {
+                    (-d.z / d.norm()).clamp(-1.0, 1.0).acos()
+                } else {
+                    0.0
+                };
+                [
+                    s.position.x,
+                    s.position.y,
+                    s.position.z,
+                    swing,
+                    self.loads[i].tension,
+                    self.loads[i].model.rope_length(self.t),
+                ]
+            })
+            .collect();
+        Sample {
+            t: self.t,
+            vessels,
+            loads,
+        }
+    }
+
+    /// Horizontal position of vessel i, m.
+    pub fn vessel_xy(&self, i: usize) -> Vector2<f64> {
+        let s = self.vessel_state(i);
+        Vector2::new(s.position.x, s.position.y)
+    }
+}

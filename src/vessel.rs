@@ -1,0 +1,436 @@
+//! A vessel as the engine sees it: mass, inertia, added mass, damping, equilibrium pose,
+//! restoring matrix and (optionally) the closed-form wave excitation, built from a ship, its
+//! loading and a scene's vessel entry. Pure: no physics engine, no I/O.
+//!
+//! Damping keys (scene `damping`): `surge_n_s_m`, `sway_n_s_m`, `heave_n_s_m`,
+//! `roll_n_m_s_rad`, `pitch_n_m_s_rad`, `yaw_n_m_s_rad` (linear coefficients); `heave_ratio`,
+//! `roll_ratio`, `pitch_ratio` (fractions of critical, B = 2 ζ sqrt(C (M + A))); the paper's
+//! `c_d_m_s` (B11 = ρ B T C_D, B22 = ρ L T C_D, B33 = ρ Awp C_D), `b44_n_m_s`, `b55_n_m_s`.
+//! An explicit coefficient wins over a ratio, a ratio over C_D. Defaults: 5 % of critical in
+//! heave, roll and pitch, and a 30 s time constant (m + A)/B in surge, sway and yaw.
+
+use nalgebra::{Complex, Matrix3, UnitQuaternion, Vector2, Vector3};
+
+use crate::forces::{BodyMesh, BodyState, calm_hydrostatics, deviation};
+use crate::hydrostatics::FloatingCondition;
+use crate::motion::jensen::{JensenParams, JensenShip, WaveInput, jensen};
+use crate::motion::sixdof::box_barge_added_mass;
+use crate::motion::timedomain::ClosedFormMotion;
+use crate::ship::Ship;
+use crate::waves::RegularWave;
+use crate::weights::WeightSummary;
+
+/// Accepted keys of `damping`.
+pub const DAMPING_KEYS: [&str; 12] = [
+    "surge_n_s_m",
+    "sway_n_s_m",
+    "heave_n_s_m",
+    "roll_n_m_s_rad",
+    "pitch_n_m_s_rad",
+    "yaw_n_m_s_rad",
+    "heave_ratio",
+    "roll_ratio",
+    "pitch_ratio",
+    "c_d_m_s",
+    "b44_n_m_s",
+    "b55_n_m_s",
+];
+
+/// Accepted keys of `quadratic_damping`.
+pub const QUADRATIC_KEYS: [&str; 6] = [
+    "surge_n_s2_m2",
+    "sway_n_s2_m2",
+    "heave_n_s2_m2",
+    "roll_n_m_s2_rad2",
+    "pitch_n_m_s2_rad2",
+    "yaw_n_m_s2_rad2",
+];
+
+/// Default damping ratio in heave, roll and pitch.
+pub const DEFAULT_DAMPING_RATIO: f64 = 0.05;
+/// Default time constant of surge, sway and yaw, s.
+pub const DEFAULT_DRIFT_TIME: f64 = 30.0;
+
+/// How buoyancy is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Hydrostatics {
+    /// The clipped mesh (nonlinear).
+    Mesh,
+    /// The restoring matrix about the equilibrium.
+    Linear,
+}
+
+/// How waves push the hull.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Excitation {
+    /// Pressure on the instantaneous wetted mesh.
+    FroudeKrylov,
+    /// The force that makes the engine's linear model reproduce Jensen's amplitudes.
+    ClosedForm,
+    /// None (hydrostatics in still water only).
+    None,
+}
+
+/// How the body moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MotionMode {
+    /// Free (dynamic).
+    Free,
+    /// Held at its equilibrium.
+    Fixed,
+    /// Kinematic, following the closed-form motion in the scene's regular wave.
+    Prescribed,
+}
+
+/// The closed-form excitation: complex heave force (N), roll and pitch moments (N·m) per the
+/// wave's phase at the CG.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClosedFormExcitation {
+    /// [F3, F4, F5] complex amplitudes.
+    pub force: [Complex<f64>; 3],
+    /// The closed-form motion (phase reference, and the target of the prescribed mode).
+    pub motion: ClosedFormMotion,
+}
+
+/// Everything the engine needs about one vessel.
+#[derive(Debug, Clone)]
+pub struct VesselModel {
+    /// Identifier.
+    pub id: String,
+    /// Hull mesh about the CG, body axes.
+    pub mesh: BodyMesh,
+    /// Rigid-body mass, kg.
+    pub mass: f64,
+    /// Centre of gravity in the ship frame, m.
+    pub cg_ship: Vector3<f64>,
+    /// Inertia about G, body axes, kg·m².
+    pub inertia: Matrix3<f64>,
+    /// Diagonal added mass (surge, sway, heave kg; roll, pitch, yaw kg·m²).
+    pub added_mass: [f64; 6],
+    /// Linear damping per DOF.
+    pub damping: [f64; 6],
+    /// Quadratic damping per DOF.
+    pub quadratic_damping: [f64; 6],
+    /// Heading, rad.
+    pub heading: f64,
+    /// Mean horizontal position of the CG, m.
+    pub position: Vector2<f64>,
+    /// Equilibrium tilt (heel and trim) as a rotation, heading frame from body.
+    pub tilt_eq: UnitQuaternion<f64>,
+    /// World z of the CG at equilibrium, m.
+    pub z_eq: f64,
+    /// Restoring matrix (heave, roll, pitch) about the equilibrium.
+    pub restoring: Matrix3<f64>,
+    /// Buoyancy model.
+    pub hydrostatics: Hydrostatics,
+    /// Wave excitation model.
+    pub excitation: Excitation,
+    /// Motion mode.
+    pub motion: MotionMode,
+    /// Closed-form excitation, when the scene has a regular wave.
+    pub closed_form: Option<ClosedFormExcitation>,
+    /// The floating condition the vessel starts from.
+    pub floating: FloatingCondition,
+}
+
+/// Scene-level inputs for one vessel (already checked).
+#[derive(Debug, Clone)]
+pub struct VesselInputs<'a> {
+    /// Identifier.
+    pub id: &'a str,
+    /// Mean position, m.
+    pub position: Vector2<f64>,
+    /// Heading, rad.
+    pub heading: f64,
+    /// Added-mass overrides by key.
+    pub added_mass: &'a std::collections::BTreeMap<String, f64>,
+    /// Damping by key.
+    pub damping: &'a std::collections::BTreeMap<String, f64>,
+    /// Quadratic damping by key.
+    pub quadratic: &'a std::collections::BTreeMap<String, f64>,
+    /// Buoyancy model.
+    pub hydrostatics: Hydrostatics,
+    /// Excitation model.
+    pub excitation: Excitation,
+    /// Motion mode.
+    pub motion: MotionMode,
+    /// The regular wave of the scene, if any.
+    pub wave: Option<RegularWave>,
+    /// Water density, kg/m³.
+    pub rho: f64,
+    /// Gravity, m/s².
+    pub g: f64,
+}
+
+/// World pose of the CG at equilibrium plus initial offsets.
+impl VesselModel {
+    /// Builds the model from a ship (mesh at the engine's refinement), its weights and the
+    /// floating condition computed on that mesh.
+    pub fn new(ship: &Ship, w: &WeightSummary, fc: &FloatingCondition, inp: &VesselInputs) -> Self {
+        let (rho, g) = (inp.rho, inp.g);
+        let mesh = ship.mesh();
+        let cg = w.cg;
+        let body = BodyMesh {
+            vertices: mesh.vertices.iter().map(|v| v - cg).collect(),
+            triangles: mesh.triangles.clone(),
+        };
+        let tilt_eq = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), fc.trim_angle)
+            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), fc.heel);
+        let z_eq = fc.plane.normal.dot(&cg) - fc.plane.offset;
+        let mut model = VesselModel {
+            id: inp.id.to_string(),
+            mesh: body,
+            mass: w.mass,
+            cg_ship: cg,
+            inertia: w.inertia,
+            added_mass: [0.0; 6],
+            damping: [0.0; 6],
+            quadratic_damping: [0.0; 6],
+            heading: inp.heading,
+            position: inp.position,
+            tilt_eq,
+            z_eq,
+            restoring: Matrix3::zeros(),
+            hydrostatics: inp.hydrostatics,
+            excitation: inp.excitation,
+            motion: inp.motion,
+            closed_form: None,
+            floating: fc.clone(),
+        };
+        model.restoring = model.restoring_matrix(rho, g);
+        let ek = &fc.even_keel;
+        let mut a = box_barge_added_mass(ek.lwl, ek.bwl, fc.draft_mean, rho, w.inertia[(0, 0)]);
+        for (k, key) in [
+            "surge_kg",
+            "sway_kg",
+            "heave_kg",
+            "roll_kg_m2",
+            "pitch_kg_m2",
+            "yaw_kg_m2",
+        ]
+        .iter()
+        .enumerate()
+        {
+            if let Some(v) = inp.added_mass.get(*key) {
+                a[k] = *v;
+            }
+        }
+        model.added_mass = a;
+        let m = model.mass_diagonal();
+        let c = [
+            0.0,
+            0.0,
+            model.restoring[(0, 0)],
+            model.restoring[(1, 1)],
+            model.restoring[(2, 2)],
+            0.0,
+        ];
+        let mut b = [0.0; 6];
+        for j in 0..6 {
+            b[j] = if c[j] > 0.0 {
+                2.0 * DEFAULT_DAMPING_RATIO * (c[j] * m[j]).sqrt()
+            } else {
+                m[j] / DEFAULT_DRIFT_TIME
+            };
+        }
+        let d = inp.damping;
+        if let Some(cd) = d.get("c_d_m_s") {
+            b[0] = rho * ek.bwl * fc.draft_mean * cd;
+            b[1] = rho * ek.lwl * fc.draft_mean * cd;
+            b[2] = rho * fc.submerged.awp * cd;
+        }
+        for (j, key) in [(2, "heave_ratio"), (3, "roll_ratio"), (4, "pitch_ratio")] {
+            if let Some(z) = d.get(key) {
+                b[j] = 2.0 * z * (c[j].max(0.0) * m[j]).sqrt();
+            }
+        }
+        for (j, key) in [(3, "b44_n_m_s"), (4, "b55_n_m_s")] {
+            if let Some(v) = d.get(key) {
+                b[j] = *v;
+            }
+        }
+        for (j, key) in DAMPING_KEYS[..6].iter().enumerate() {
+            if let Some(v) = d.get(*key) {
+                b[j] = *v;
+            }
+        }
+        model.damping = b;
+        for (j, key) in QUADRATIC_KEYS.iter().enumerate() {
+            model.quadratic_damping[j] = inp.quadratic.get(*key).copied().unwrap_or(0.0);
+        }
+        if let Some(wave) = inp.wave {
+            model.closed_form = model.closed_form_excitation(ship, fc, &wave, rho, g);
+        }
+        model
+    }
+
+    /// Rigid-body plus added mass per DOF (kg, kg·m²).
+    pub fn mass_diagonal(&self) -> [f64; 6] {
+        let a = &self.added_mass;
+        [
+            self.mass + a[0],
+            self.mass + a[1],
+            self.mass + a[2],
+            self.inertia[(0, 0)] + a[3],
+            self.inertia[(1, 1)] + a[4],
+            self.inertia[(2, 2)] + a[5],
+        ]
+    }
+
+    /// The state at equilibrium with offsets (heave m, roll, pitch, yaw rad).
+    pub fn initial_state(&self, heave: f64, roll: f64, pitch: f64, yaw: f64) -> BodyState {
+        let yaw_q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.heading + yaw);
+        let tilt = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), pitch)
+            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), roll);
+        BodyState {
+            position: Vector3::new(self.position.x, self.position.y, self.z_eq + heave),
+            rotation: yaw_q * tilt * self.tilt_eq,
+            linvel: Vector3::zeros(),
+            angvel: Vector3::zeros(),
+        }
+    }
+
+    /// Heave (m), roll, pitch and yaw (rad) relative to the equilibrium, heading frame: yaw is
+    /// from the ZYX decomposition of the rotation relative to the equilibrium.
+    pub fn motions(&self, s: &BodyState) -> [f64; 4] {
+        let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.heading);
+        let rel = yaw.inverse() * s.rotation * self.tilt_eq.inverse();
+        let (roll, pitch, yaw_rel) = rel.euler_angles();
+        [s.position.z - self.z_eq, roll, pitch, yaw_rel]
+    }
+
+    /// Restoring matrix (heave, roll, pitch) by central differences of the still-water buoyancy
+    /// and the weight about the equilibrium.
+    fn restoring_matrix(&self, rho: f64, g: f64) -> Matrix3<f64> {
+        let steps = [1e-3, 1e-4, 1e-4];
+        let mut c = Matrix3::zeros();
+        let eval = |d: [f64; 3]| -> Vector3<f64> {
+            let s = self.initial_state(d[0], d[1], d[2], 0.0);
+            let w = calm_hydrostatics(&self.mesh, &s, rho, g);
+            let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.heading);
+            let t = yaw.inverse() * w.torque;
+            Vector3::new(w.force.z - self.mass * g, t.x, t.y)
+        };
+        for j in 0..3 {
+            let mut dp = [0.0; 3];
+            let mut dm = [0.0; 3];
+            dp[j] = steps[j];
+            dm[j] = -steps[j];
+            let col = -(eval(dp) - eval(dm)) / (2.0 * steps[j]);
+            c.set_column(j, &col);
+        }
+        c
+    }
+
+    fn closed_form_excitation(
+        &self,
+        ship: &Ship,
+        fc: &FloatingCondition,
+        wave: &RegularWave,
+        rho: f64,
+        g: f64,
+    ) -> Option<ClosedFormExcitation> {
+        let ek = &fc.even_keel;
+        let js = JensenShip {
+            lwl: ek.lwl,
+            bwl: ek.bwl,
+            draft: fc.draft_mean,
+            cb: ek.cb,
+            cwp: ek.cwp,
+            gmt: fc.gmt,
+            x_g: fc.cog.x,
+            delta: ship.dims.prismatic_length_ratio,
+        };
+        let w = WaveInput {
+            omega: wave.omega,
+            amplitude: wave.amplitude,
+            heading: wave.heading - self.heading,
+            speed: 0.0,
+        };
+        let r = jensen(
+            &js,
+            &w,
+            &JensenParams {
+                roll_damping_pct: 20.0,
+                rho,
+                g,
+            },
+        )
+        .ok()?;
+        let x = [r.heave, r.roll, r.pitch];
+        let m = self.mass_diagonal();
+        let md = [m[2], m[3], m[4]];
+        let bd = [self.damping[2], self.damping[3], self.damping[4]];
+        let om = wave.omega;
+        let mut force = [Complex::new(0.0, 0.0); 3];
+        for (i, f) in force.iter_mut().enumerate() {
+            for (j, xj) in x.iter().enumerate() {
+                let mut z = Complex::new(self.restoring[(i, j)], 0.0);
+                if i == j {
+                    z += Complex::new(-om * om * md[i], om * bd[i]);
+                }
+                *f += z * xj;
+            }
+        }
+        Some(ClosedFormExcitation {
+            force,
+            motion: ClosedFormMotion {
+                wave: *wave,
+                response: r,
+                position: self.position,
+                heading: self.heading,
+                speed: 0.0,
+            },
+        })
+    }
+
+    /// The pose of a prescribed vessel at time t: equilibrium plus the closed-form motion.
+    pub fn prescribed_state(&self, t: f64) -> BodyState {
+        match &self.closed_form {
+            None => self.initial_state(0.0, 0.0, 0.0, 0.0),
+            Some(cf) => {
+                let s = cf.motion.at(t);
+                let mut st = self.initial_state(s.value[0], s.value[1], s.value[2], 0.0);
+                let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.heading);
+                st.linvel = Vector3::new(0.0, 0.0, s.rate[0]);
+                st.angvel = yaw * Vector3::new(s.rate[1], s.rate[2], 0.0);
+                st
+            }
+        }
+    }
+
+    /// Closed-form excitation wrench at time t (world, about the CG).
+    pub fn closed_form_wrench(&self, t: f64) -> crate::forces::Wrench {
+        match &self.closed_form {
+            None => crate::forces::Wrench::default(),
+            Some(cf) => {
+                let (th, _) = cf.motion.phase(t);
+                let e = Complex::from_polar(1.0, th);
+                let f: Vec<f64> = cf.force.iter().map(|c| (c * e).re).collect();
+                let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.heading);
+                crate::forces::Wrench {
+                    force: Vector3::new(0.0, 0.0, f[0]),
+                    torque: yaw * Vector3::new(f[1], f[2], 0.0),
+                }
+            }
+        }
+    }
+
+    /// Uncoupled natural periods of heave, roll and pitch, s.
+    pub fn natural_periods(&self) -> [f64; 3] {
+        let m = self.mass_diagonal();
+        [2, 3, 4].map(|j| {
+            let c = self.restoring[(j - 2, j - 2)];
+            if c > 0.0 {
+                2.0 * std::f64::consts::PI * (m[j] / c).sqrt()
+            } else {
+                f64::INFINITY
+            }
+        })
+    }
+
+    /// Deviation from equilibrium (heave, roll, pitch), for the linear model.
+    pub fn deviation(&self, s: &BodyState) -> Vector3<f64> {
+        deviation(s, self.heading, &self.tilt_eq, self.z_eq)
+    }
+}
