@@ -20,6 +20,11 @@ use crate::vessel::{Excitation, Hydrostatics, MotionMode, VesselInputs, VesselMo
 use crate::waves::{IrregularSeaParams, RegularWave, Sea, Spectrum};
 use crate::weights::{WeightSummary, weigh};
 
+/// Default mesh refinement of the engine's hulls: the offsets' own cells, fanned into four
+/// triangles (volume-exact at every data waterline; Froude–Krylov pressure is sampled at edge
+/// midpoints, which keeps the box-barge heave force within 1e-4 of the closed form at λ/L = 4.4).
+pub const ENGINE_MESH_REFINEMENT: usize = 1;
+
 /// The smallest ratio of natural period to time step accepted.
 pub const MIN_STEPS_PER_PERIOD: f64 = 20.0;
 
@@ -51,10 +56,8 @@ pub fn scene_ship(scene: &Scene, i: usize) -> Result<(Ship, WeightSummary)> {
     let name = path
         .file_stem()
         .map_or("ship".into(), |s| s.to_string_lossy().to_string());
-    let ship = crate::spec::validate::validate(&parsed, &file, &name)?.with_mesh_refinement(
-        v.mesh_refinement
-            .unwrap_or(crate::ship::DEFAULT_MESH_REFINEMENT),
-    );
+    let ship = crate::spec::validate::validate(&parsed, &file, &name)?
+        .with_mesh_refinement(v.mesh_refinement.unwrap_or(ENGINE_MESH_REFINEMENT));
     let mut loading = LoadingCondition::design(&ship);
     for (k, f) in &v.fill {
         loading.fill(&ship, k, *f).map_err(|e| {
@@ -255,6 +258,9 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             tip_body: tip - models[vi].cg_ship,
             mass: load.mass_kg,
             radius: load.radius_m,
+            size: load
+                .size_m
+                .map(|s| nalgebra::Vector3::new(s[0], s[1], s[2])),
             rope_schedule: schedule,
             initial_swing: [
                 load.initial_swing_deg[0].to_radians(),
@@ -372,8 +378,9 @@ pub fn simulate(
 ) -> (TimeSeries, Option<Error>) {
     let mut ts = TimeSeries {
         header: header(world),
-        rows: vec![row(&world.sample())],
+        rows: Vec::new(),
     };
+    ts.rows.push(row(&world.sample()));
     let dt = world_dt(world);
     let steps = (duration / dt).round() as usize;
     let every = ((sample_dt / dt).round() as usize).max(1);

@@ -264,8 +264,11 @@ pub struct LoadSpec {
     pub id: String,
     /// Mass, kg.
     pub mass_kg: f64,
-    /// Sphere radius, m.
+    /// Sphere radius, m (the load's shape unless `size_m` is given).
     pub radius_m: f64,
+    /// Box size (length, breadth, height), m: a box-shaped load (a container) instead of a sphere.
+    #[serde(default)]
+    pub size_m: Option<[f64; 3]>,
     /// Initial rope length, m.
     pub rope_length_m: f64,
     /// Initial swing (about world x, about world y), degrees.
@@ -610,6 +613,11 @@ fn check(s: &Scene) -> Result<()> {
         pos(&format!("{p}.load.mass_kg"), load.mass_kg)?;
         pos(&format!("{p}.load.radius_m"), load.radius_m)?;
         pos(&format!("{p}.load.rope_length_m"), load.rope_length_m)?;
+        if let Some(sz) = load.size_m {
+            for (k, v) in sz.iter().enumerate() {
+                pos(&format!("{p}.load.size_m[{k}]"), *v)?;
+            }
+        }
         for (k, w) in winch.iter().enumerate() {
             pos(&format!("{p}.winch[{k}].rope_length_m"), w.rope_length_m)?;
             fin(format!("{p}.winch[{k}].t_s"), w.t_s)?;

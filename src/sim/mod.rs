@@ -41,6 +41,8 @@ pub struct LoadModel {
     pub mass: f64,
     /// Sphere radius, m.
     pub radius: f64,
+    /// Box size (length, breadth, height), m, for a box-shaped load.
+    pub size: Option<Vector3<f64>>,
     /// Rope length schedule (t, L); a single point means constant length.
     pub rope_schedule: Vec<(f64, f64)>,
     /// Initial swing angles (about world x, about world y), rad.
@@ -76,7 +78,9 @@ struct SimLoad {
     handle: RigidBodyHandle,
     joint: ImpulseJointHandle,
     prev_linvel: Vector3<f64>,
-    tension: f64,
+    /// Sum of per-step rope forces since the last sample, and their count.
+    tension_sum: f64,
+    tension_steps: usize,
 }
 
 /// What one sample of the world holds, per vessel and per load.
@@ -206,7 +210,15 @@ impl SimWorld {
                 .build();
             let handle = world.bodies.insert(rb);
             let own = 1u32 << (l.vessel % 30);
-            let collider = ColliderBuilder::ball(l.radius as f32)
+            let shape = match l.size {
+                Some(sz) => ColliderBuilder::cuboid(
+                    (sz.x / 2.0) as f32,
+                    (sz.y / 2.0) as f32,
+                    (sz.z / 2.0) as f32,
+                ),
+                None => ColliderBuilder::ball(l.radius as f32),
+            };
+            let collider = shape
                 .mass(l.mass as f32)
                 .collision_groups(InteractionGroups::new(
                     Group::from_bits_truncate(1 << 31),
@@ -227,7 +239,8 @@ impl SimWorld {
                 handle,
                 joint: jh,
                 prev_linvel: Vector3::zeros(),
-                tension: 0.0,
+                tension_sum: 0.0,
+                tension_steps: 0,
             });
         }
         Ok(SimWorld {
@@ -250,6 +263,20 @@ impl SimWorld {
     /// Time step, s.
     pub fn dt(&self) -> f64 {
         self.dt
+    }
+
+    /// Number of collider pairs currently in contact (hull–hull and load–hull).
+    pub fn active_contacts(&self) -> usize {
+        self.world
+            .narrow_phase
+            .contact_pairs()
+            .filter(|p| p.has_any_active_contact())
+            .count()
+    }
+
+    /// Number of collider pairs the broad phase keeps (diagnostics).
+    pub fn contact_pairs(&self) -> usize {
+        self.world.narrow_phase.contact_pairs().count()
     }
 
     /// The vessel models.
@@ -362,7 +389,6 @@ impl SimWorld {
             v.accel = (s.linvel - v.prev_linvel) / self.dt;
             v.prev_linvel = s.linvel;
         }
-        let gv = Vector3::new(0.0, 0.0, -self.g);
         for l in &mut self.loads {
             let s = body_state(&self.world.bodies[l.handle]);
             if !s
@@ -377,15 +403,44 @@ impl SimWorld {
                     l.model.id, self.t
                 )));
             }
-            let a = (s.linvel - l.prev_linvel) / self.dt;
+            let acc = (s.linvel - l.prev_linvel) / self.dt;
             l.prev_linvel = s.linvel;
-            l.tension = (l.model.mass * (a - gv)).norm();
+            // Rope force from the load's momentum balance along the rope, counted only while the
+            // rope is taut (a slack rope carries nothing; a load resting on a deck is held by the
+            // deck). Summed so that samples give the mean over their interval, which is what a
+            // filtered load cell shows (a rigid rope that is paid out catches the load in impulses).
+            let vs = body_state(&self.world.bodies[self.vessels[l.model.vessel].handle]);
+            let tip = vs.position + vs.rotation * l.model.tip_body;
+            let d = tip - s.position;
+            let taut = d.norm() >= l.model.rope_length(self.t) - 1e-3;
+            let along = if d.norm() > 0.0 {
+                d / d.norm()
+            } else {
+                Vector3::z()
+            };
+            let f = l.model.mass * (acc - Vector3::new(0.0, 0.0, -self.g));
+            l.tension_sum += if taut { f.dot(&along) } else { 0.0 };
+            l.tension_steps += 1;
         }
         Ok(())
     }
 
-    /// The current sample.
-    pub fn sample(&self) -> Sample {
+    /// The current sample; rope tensions are the means since the previous sample.
+    pub fn sample(&mut self) -> Sample {
+        let tensions: Vec<f64> = self
+            .loads
+            .iter_mut()
+            .map(|l| {
+                let t = if l.tension_steps > 0 {
+                    l.tension_sum / l.tension_steps as f64
+                } else {
+                    0.0
+                };
+                l.tension_sum = 0.0;
+                l.tension_steps = 0;
+                t
+            })
+            .collect();
         let vessels = (0..self.vessels.len())
             .map(|i| {
                 let s = self.vessel_state(i);
@@ -408,7 +463,7 @@ impl SimWorld {
                     s.position.y,
                     s.position.z,
                     swing,
-                    self.loads[i].tension,
+                    tensions[i],
                     self.loads[i].model.rope_length(self.t),
                 ]
             })

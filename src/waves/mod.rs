@@ -70,21 +70,43 @@ pub struct RegularWave {
     pub phase: f64,
     /// Water depth, m (`None` = deep water).
     pub depth: Option<f64>,
+    /// (cos θ, sin θ), kept with the heading so that evaluation needs one cosine per point.
+    dir: (f64, f64),
 }
 
 impl RegularWave {
+    /// A component from its parts (ω and k must satisfy the dispersion relation of the depth).
+    pub fn from_parts(
+        amplitude: f64,
+        omega: f64,
+        k: f64,
+        heading: f64,
+        phase: f64,
+        depth: Option<f64>,
+    ) -> Self {
+        RegularWave {
+            amplitude,
+            omega,
+            k,
+            heading,
+            phase,
+            depth,
+            dir: (heading.cos(), heading.sin()),
+        }
+    }
+
     /// A wave of amplitude `a` (m), period `period` (s), heading (rad) and phase (rad), with the
     /// dispersion relation of the depth.
     pub fn new(a: f64, period: f64, heading: f64, phase: f64, depth: Option<f64>, g: f64) -> Self {
         let omega = 2.0 * std::f64::consts::PI / period;
-        RegularWave {
-            amplitude: a,
+        RegularWave::from_parts(
+            a,
             omega,
-            k: wave_number(omega, depth, g),
+            wave_number(omega, depth, g),
             heading,
             phase,
             depth,
-        }
+        )
     }
 
     /// Wave length, m.
@@ -99,7 +121,7 @@ impl RegularWave {
 
     /// The phase ϑ = ω t − k (x cos θ + y sin θ) − φ at (x, y), rad.
     pub fn theta(&self, x: f64, y: f64, t: f64) -> f64 {
-        self.omega * t - self.k * (x * self.heading.cos() + y * self.heading.sin()) - self.phase
+        self.omega * t - self.k * (x * self.dir.0 + y * self.dir.1) - self.phase
     }
 
     /// Depth attenuation of horizontal velocity and pressure (cosh-type) and of vertical
@@ -135,8 +157,8 @@ impl RegularWave {
         let (ch, sh, _) = self.decay(p.z);
         let u = self.omega * self.amplitude * ch * th.cos();
         Vector3::new(
-            u * self.heading.cos(),
-            u * self.heading.sin(),
+            u * self.dir.0,
+            u * self.dir.1,
             -self.omega * self.amplitude * sh * th.sin(),
         )
     }

@@ -129,14 +129,14 @@ impl IrregularSeaParams {
                     None => self.heading,
                     Some(c) => self.heading + sample(c, rng.random::<f64>()),
                 };
-                RegularWave {
-                    amplitude: (2.0 * self.spectrum.density(omega) * dw).sqrt(),
+                RegularWave::from_parts(
+                    (2.0 * self.spectrum.density(omega) * dw).sqrt(),
                     omega,
-                    k: wave_number(omega, self.depth, g),
+                    wave_number(omega, self.depth, g),
                     heading,
                     phase,
-                    depth: self.depth,
-                }
+                    self.depth,
+                )
             })
             .collect()
     }
