@@ -526,7 +526,7 @@ fn check(s: &Scene) -> Result<()> {
         {
             fin(format!("{p}.{k}"), *val)?;
         }
-        for (k, _) in &v.added_mass {
+        for k in v.added_mass.keys() {
             if ![
                 "surge_kg",
                 "sway_kg",

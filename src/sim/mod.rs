@@ -76,6 +76,7 @@ struct SimVessel {
 struct SimLoad {
     model: LoadModel,
     handle: RigidBodyHandle,
+    collider: ColliderHandle,
     joint: ImpulseJointHandle,
     prev_linvel: Vector3<f64>,
     /// Sum of per-step rope forces since the last sample, and their count.
@@ -198,14 +199,21 @@ impl SimWorld {
         let mut sim_loads = Vec::new();
         for l in loads {
             let v = &sim_vessels[l.vessel];
-            let vs = body_state(&world.bodies[v.handle]);
-            let tip = vs.position + vs.rotation * l.tip_body;
+            // The load starts moving with its hanging point (a prescribed ship already moves).
+            let vs = match v.model.motion {
+                MotionMode::Prescribed => v.model.prescribed_state(0.0),
+                _ => body_state(&world.bodies[v.handle]),
+            };
+            let r_tip = vs.rotation * l.tip_body;
+            let tip = vs.position + r_tip;
+            let v_tip = vs.linvel + vs.angvel.cross(&r_tip);
             let len = l.rope_length(0.0);
             let swing = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), l.initial_swing[0])
                 * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), l.initial_swing[1]);
             let p = tip + swing * Vector3::new(0.0, 0.0, -len);
             let rb = RigidBodyBuilder::dynamic()
                 .translation(vec_to_glam(&p))
+                .linvel(vec_to_glam(&v_tip))
                 .can_sleep(false)
                 .build();
             let handle = world.bodies.insert(rb);
@@ -226,7 +234,7 @@ impl SimWorld {
                     InteractionTestMode::And,
                 ))
                 .build();
-            world
+            let collider = world
                 .colliders
                 .insert_with_parent(collider, handle, &mut world.bodies);
             let joint = RopeJointBuilder::new(len as f32)
@@ -237,6 +245,7 @@ impl SimWorld {
             sim_loads.push(SimLoad {
                 model: l,
                 handle,
+                collider,
                 joint: jh,
                 prev_linvel: Vector3::zeros(),
                 tension_sum: 0.0,
@@ -406,13 +415,18 @@ impl SimWorld {
             let acc = (s.linvel - l.prev_linvel) / self.dt;
             l.prev_linvel = s.linvel;
             // Rope force from the load's momentum balance along the rope, counted only while the
-            // rope is taut (a slack rope carries nothing; a load resting on a deck is held by the
-            // deck). Summed so that samples give the mean over their interval, which is what a
+            // load is clear of any deck and within 5 cm of the rope's length (a slack rope carries
+            // nothing; a load resting on a deck is held by the deck). Summed so that samples give the mean over their interval, which is what a
             // filtered load cell shows (a rigid rope that is paid out catches the load in impulses).
             let vs = body_state(&self.world.bodies[self.vessels[l.model.vessel].handle]);
             let tip = vs.position + vs.rotation * l.model.tip_body;
             let d = tip - s.position;
-            let taut = d.norm() >= l.model.rope_length(self.t) - 1e-3;
+            let resting = self
+                .world
+                .narrow_phase
+                .contact_pairs_with(l.collider)
+                .any(|p| p.has_any_active_contact());
+            let taut = !resting && d.norm() >= l.model.rope_length(self.t) - 0.05;
             let along = if d.norm() > 0.0 {
                 d / d.norm()
             } else {

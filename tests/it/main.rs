@@ -2,6 +2,7 @@
 //! against analytic answers, Vessel.js's recorded numbers and published cases.
 
 mod common;
+mod engine;
 mod hydrostatics;
 mod motion;
 mod ship_cli;

@@ -1,0 +1,529 @@
+//! The engine against the analytic models: rest, free decay, closed-form excitation, pendulum,
+//! two-way coupling, determinism and error paths (issue 4).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use approx::assert_relative_eq;
+use keel::runner::{TimeSeries, build_world, estimate_mode, simulate};
+use keel::scene::Scene;
+use serde_json::{Value, json};
+
+use crate::common::repo;
+
+fn spec_path(name: &str) -> String {
+    repo(&format!("specs/vesseljs/{name}.json"))
+        .display()
+        .to_string()
+}
+
+/// Writes a scene into a temporary folder and loads it.
+fn scene(dir: &Path, v: &Value) -> (Scene, PathBuf) {
+    let path = dir.join("scene.json");
+    std::fs::write(&path, serde_json::to_string_pretty(v).unwrap()).unwrap();
+    (keel::scene::load(&path, &[]).unwrap(), path)
+}
+
+fn run(v: &Value) -> (TimeSeries, keel::sim::SimWorld) {
+    let dir = tempfile::tempdir().unwrap();
+    let (sc, _) = scene(dir.path(), v);
+    let mut w = build_world(&sc).unwrap();
+    let sim = sc.spec.simulation;
+    let (ts, err) = simulate(&mut w, sim.duration_s, sc.spec.output.sample_dt_s, |_| {});
+    assert!(err.is_none(), "{err:?}");
+    (ts, w)
+}
+
+fn col(ts: &TimeSeries, name: &str) -> Vec<f64> {
+    ts.column(name)
+        .unwrap_or_else(|| panic!("no column {name}"))
+}
+
+fn window(ts: &TimeSeries, name: &str, from: f64) -> Vec<f64> {
+    let t = col(ts, "t_s");
+    col(ts, name)
+        .into_iter()
+        .zip(t)
+        .filter(|(_, t)| *t >= from)
+        .map(|(v, _)| v)
+        .collect()
+}
+
+fn half_range(v: &[f64]) -> f64 {
+    let (a, b) = v
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(*x), b.max(*x))
+        });
+    0.5 * (b - a)
+}
+
+fn calm_scene(spec: &str, duration: f64) -> Value {
+    json!({
+        "name": "rest",
+        "environment": { "waves": null },
+        "vessels": [ { "id": "v", "spec": spec_path(spec) } ],
+        "simulation": { "dt_s": 0.01, "duration_s": duration },
+        "output": { "sample_dt_s": 0.1 }
+    })
+}
+
+#[test]
+fn barge_and_px121_stay_at_rest_in_calm_water() {
+    for spec in ["barge", "PX121"] {
+        let (ts, _) = run(&calm_scene(spec, 60.0));
+        for (c, limit) in [
+            ("v.heave_m", 1e-3),
+            ("v.x_m", 1e-3),
+            ("v.y_m", 1e-3),
+            ("v.roll_deg", 0.01),
+            ("v.pitch_deg", 0.01),
+            ("v.yaw_deg", 0.01),
+        ] {
+            let v = col(&ts, c);
+            let drift = v.iter().map(|x| (x - v[0]).abs()).fold(0.0, f64::max);
+            assert!(drift < limit, "{spec} {c}: drift {drift}");
+        }
+    }
+}
+
+fn box_decay(initial: Value) -> Value {
+    json!({
+        "name": "decay",
+        "environment": { "waves": null },
+        "vessels": [ {
+            "id": "barge", "spec": spec_path("barge"),
+            "mass_kg": 461250, "cg_m": [11.25, 0, 1.0], "gyration_radii_m": [3.5, 5.625, 5.625],
+            "initial": initial,
+            "damping": { "heave_ratio": 0.05, "roll_ratio": 0.05, "pitch_ratio": 0.05 }
+        } ],
+        "simulation": { "dt_s": 0.005, "duration_s": 40 },
+        "output": { "sample_dt_s": 0.01 }
+    })
+}
+
+#[test]
+fn barge_free_decay_matches_the_6dof_reference() {
+    let rho_g = 1025.0 * 9.81;
+    // Box A at KG 1.0: C33 = ρ g Awp, C44 = ρ g ∇ GMt, C55 = ρ g ∇ GMl (model book §8.6).
+    let c = [
+        rho_g * 225.0,
+        rho_g * 450.0 * (1.0 + 100.0 / 24.0 - 1.0),
+        rho_g * 450.0 * (1.0 + 21.093_75 - 1.0),
+    ];
+    for (j, (init, channel)) in [
+        (json!({ "heave_m": 0.1 }), "barge.heave_m"),
+        (json!({ "roll_deg": 2.0 }), "barge.roll_deg"),
+        (json!({ "pitch_deg": 0.5 }), "barge.pitch_deg"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let (ts, w) = run(&box_decay(init));
+        let m = w.vessel_models().next().unwrap();
+        let md = m.mass_diagonal()[j + 2];
+        let b = m.damping[j + 2];
+        let t_ref = 2.0 * std::f64::consts::PI * (md / c[j]).sqrt();
+        let z_ref = b / (2.0 * (c[j] * md).sqrt());
+        let t_d = t_ref / (1.0 - z_ref * z_ref).sqrt();
+        let (p, z) = estimate_mode(&col(&ts, "t_s"), &col(&ts, channel));
+        // Periods within 1 % and damping within 5 % (the issue's tolerances); the wall-sided
+        // box is linear in heave and nonlinear only at O(φ²) in roll and pitch.
+        assert_relative_eq!(p.unwrap(), t_d, max_relative = 0.01);
+        assert_relative_eq!(z.unwrap(), z_ref, max_relative = 0.05);
+    }
+}
+
+#[test]
+fn closed_form_excitation_reproduces_jensen_amplitudes_on_px121() {
+    let v = json!({
+        "name": "cf",
+        "environment": { "waves": { "type": "regular", "amplitude_m": 1.0, "period_s": 7.0, "heading_deg": 135 } },
+        "vessels": [ {
+            "id": "psv", "spec": spec_path("PX121"), "excitation": "closed_form",
+            "damping": { "heave_ratio": 0.2, "roll_ratio": 0.15, "pitch_ratio": 0.2 }
+        } ],
+        "simulation": { "dt_s": 0.01, "duration_s": 240 },
+        "output": { "sample_dt_s": 0.05 }
+    });
+    // T = 7 s: away from 9 s, half the 18 s roll period, where the varying waterplane of the
+    // heaving hull excites parametric roll (the engine does show it, as it should).
+    let (ts, w) = run(&v);
+    let r = &w
+        .vessel_models()
+        .next()
+        .unwrap()
+        .closed_form
+        .as_ref()
+        .unwrap()
+        .motion
+        .response;
+    // Steady state over the last 60 s: transients have decayed by e^{−ζωt} < 1e-3.
+    let heave = half_range(&window(&ts, "psv.heave_m", 180.0));
+    let roll = half_range(&window(&ts, "psv.roll_deg", 180.0)).to_radians();
+    let pitch = half_range(&window(&ts, "psv.pitch_deg", 180.0)).to_radians();
+    assert_relative_eq!(heave, r.heave_amp(), max_relative = 0.05);
+    assert_relative_eq!(pitch, r.pitch_amp(), max_relative = 0.05);
+    assert_relative_eq!(roll, r.roll_amp(), max_relative = 0.05);
+}
+
+fn aframe_scene(motion: &str, waves: Value, swing: [f64; 2], rope: f64, duration: f64) -> Value {
+    json!({
+        "name": "pendulum",
+        "environment": { "waves": waves },
+        "vessels": [ { "id": "psv", "spec": spec_path("PX121"), "motion": motion } ],
+        "equipment": [ { "type": "a_frame", "vessel": "psv", "tip_m": [1.5, 0, 19.9],
+            "load": { "id": "load", "mass_kg": 5000, "radius_m": 0.5, "rope_length_m": rope, "initial_swing_deg": swing } } ],
+        "simulation": { "dt_s": 0.005, "duration_s": duration },
+        "output": { "sample_dt_s": 0.01 }
+    })
+}
+
+#[test]
+fn rope_load_under_a_ship_held_still_swings_at_the_pendulum_period() {
+    let rope = 8.0;
+    let (ts, w) = run(&aframe_scene("fixed", Value::Null, [0.0, 3.0], rope, 60.0));
+    let tip = w.load_tip(0);
+    let x: Vec<f64> = col(&ts, "load.x_m").iter().map(|v| v - tip.x).collect();
+    let (p, _) = estimate_mode(&col(&ts, "t_s"), &x);
+    let theta0 = 3f64.to_radians();
+    let t0 = 2.0 * std::f64::consts::PI * (rope / 9.81f64).sqrt() * (1.0 + theta0 * theta0 / 16.0);
+    assert_relative_eq!(p.unwrap(), t0, max_relative = 0.005);
+    // The rope carries the weight (mean over the record, 1 % for the swing's centripetal part).
+    let tension = col(&ts, "load.tension_n");
+    let mean = tension[1..].iter().sum::<f64>() / (tension.len() - 1) as f64;
+    assert_relative_eq!(mean, 5000.0 * 9.81, max_relative = 0.01);
+}
+
+#[test]
+fn swing_on_a_moving_ship_follows_the_pendulum_ode() {
+    use keel::motion::dopri::Options;
+    use keel::motion::pendulum::{ShipPivot, load_offset, simulate as pend};
+    let waves =
+        json!({ "type": "regular", "amplitude_m": 1.0, "period_s": 7.0, "heading_deg": 120 });
+    let rope = 6.0;
+    let (ts, w) = run(&aframe_scene("prescribed", waves, [0.0, 0.0], rope, 40.0));
+    let m = w.vessel_models().next().unwrap();
+    let cf = m.closed_form.as_ref().unwrap();
+    let lever = m.tilt_eq * (nalgebra::Vector3::new(1.5, 0.0, 19.9) - m.cg_ship);
+    let pivot = ShipPivot {
+        motion: cf.motion.clone(),
+        lever,
+    };
+    let sol = pend(
+        &pivot,
+        rope,
+        9.81,
+        [0.0; 4],
+        0.0,
+        40.0,
+        &Options::standard(1e-9, 1e-11),
+    )
+    .unwrap();
+    let t = col(&ts, "t_s");
+    let (lx, ly) = (col(&ts, "load.x_m"), col(&ts, "load.y_m"));
+    let mut err2 = 0.0;
+    let mut amp2 = 0.0;
+    for (k, tk) in t.iter().enumerate() {
+        let tip = {
+            let s = m.prescribed_state(*tk);
+            s.position + s.rotation * (nalgebra::Vector3::new(1.5, 0.0, 19.9) - m.cg_ship)
+        };
+        let want = load_offset(rope, &sol.at(*tk));
+        let got = nalgebra::Vector2::new(lx[k] - tip.x, ly[k] - tip.y);
+        err2 += (got - want.xy()).norm_squared();
+        amp2 += want.xy().norm_squared();
+    }
+    // The ODE's pivot kinematics are small-angle and its cable rigid; rapier's rope is a
+    // constraint solved to its tolerance at 200 Hz: within 10 % RMS of the swing.
+    assert!(amp2 > 0.0);
+    assert!(
+        (err2 / amp2).sqrt() < 0.1,
+        "RMS error {:.3} of the swing",
+        (err2 / amp2).sqrt()
+    );
+}
+
+#[test]
+fn a_heavy_load_off_the_centreline_heels_the_ship_as_hydrostatics_predict() {
+    let tip = [11.25, 4.0, 6.0];
+    let load = 10_000.0;
+    let v = json!({
+        "name": "heel",
+        "environment": { "waves": null },
+        "vessels": [ { "id": "barge", "spec": spec_path("barge"),
+            "damping": { "heave_ratio": 0.5, "roll_ratio": 0.5, "pitch_ratio": 0.5 } } ],
+        "equipment": [ { "type": "a_frame", "vessel": "barge", "tip_m": tip,
+            "load": { "id": "load", "mass_kg": load, "radius_m": 0.3, "rope_length_m": 2.0 } } ],
+        "simulation": { "dt_s": 0.01, "duration_s": 60 },
+        "output": { "sample_dt_s": 0.05 }
+    });
+    let (ts, _) = run(&v);
+    let roll = window(&ts, "barge.roll_deg", 45.0);
+    let engine = roll.iter().sum::<f64>() / roll.len() as f64;
+    // Hydrostatics: the hanging load acts at its suspension point.
+    let ship = crate::common::public("barge");
+    let mut wts = keel::weights::weigh(&ship, &keel::loading::LoadingCondition::design(&ship));
+    let fc0 = keel::hydrostatics::floating_condition(&ship, &wts, 1025.0).unwrap();
+    let total = wts.mass + load;
+    wts.cg = (wts.cg * wts.mass + nalgebra::Vector3::new(tip[0], tip[1], tip[2]) * load) / total;
+    wts.mass = total;
+    let fc = keel::hydrostatics::floating_condition(&ship, &wts, 1025.0).unwrap();
+    let predicted = (fc.heel - fc0.heel).to_degrees();
+    assert!(predicted.abs() > 1.0, "a meaningful heel: {predicted}");
+    // f32 physics and a swinging load settled by damping: within 2 %.
+    assert_relative_eq!(engine, predicted, max_relative = 0.02);
+}
+
+#[test]
+fn every_scene_loads_and_runs_with_finite_output() {
+    for entry in std::fs::read_dir(repo("scenes")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) != Some("json") {
+            continue;
+        }
+        let sc = keel::scene::load(&path, &[]).unwrap();
+        let mut w = build_world(&sc).unwrap();
+        let (ts, err) = simulate(
+            &mut w,
+            300.0 * sc.spec.simulation.dt_s,
+            sc.spec.output.sample_dt_s,
+            |_| {},
+        );
+        assert!(err.is_none(), "{}: {err:?}", path.display());
+        assert!(
+            ts.rows.iter().flatten().all(|v| v.is_finite()),
+            "{}",
+            path.display()
+        );
+    }
+}
+
+#[test]
+fn froude_krylov_on_a_fixed_box_matches_the_closed_form() {
+    use keel::forces::{BodyMesh, BodyState, froude_krylov};
+    use keel::waves::{RegularWave, Sea};
+    use nalgebra::{UnitQuaternion, Vector3};
+    let ship = crate::common::box_ship(22.5, 10.0, 2.5);
+    let mesh = keel::hull::HullMesh::from_grid(ship.grid(), 8);
+    let cg = Vector3::new(11.25, 0.0, 1.0);
+    let body = BodyMesh {
+        vertices: mesh.vertices.iter().map(|v| v - cg).collect(),
+        triangles: mesh.triangles.clone(),
+    };
+    let s = BodyState {
+        position: Vector3::new(0.0, 0.0, -1.0),
+        rotation: UnitQuaternion::identity(),
+        linvel: Vector3::zeros(),
+        angvel: Vector3::zeros(),
+    };
+    // A small amplitude, so that the weakly nonlinear pressure integral is linear.
+    let a = 0.01;
+    let sea = Sea::regular(RegularWave::new(
+        a,
+        8.0,
+        std::f64::consts::PI,
+        0.0,
+        None,
+        9.81,
+    ));
+    let (mut f3, mut f1) = (0.0f64, 0.0f64);
+    for k in 0..160 {
+        let w = froude_krylov(&body, &s, &sea, k as f64 * 0.05, 1025.0, 9.81);
+        f3 = f3.max((w.force.z - 1025.0 * 9.81 * 450.0).abs());
+        f1 = f1.max(w.force.x.abs());
+    }
+    // Model book F1: 1 832 794 N and 245 612 N per metre of amplitude; sampling the phase every
+    // 0.05 s of an 8 s period misses the peak by at most 1 − cos(π/160) = 2e-4.
+    assert_relative_eq!(f3 / a, 1_832_794.0, max_relative = 5e-4);
+    assert_relative_eq!(f1 / a, 245_612.0, max_relative = 5e-4);
+}
+
+#[test]
+fn still_water_buoyancy_at_the_equilibrium_pose_balances_the_weight() {
+    let dir = tempfile::tempdir().unwrap();
+    let (sc, _) = scene(dir.path(), &calm_scene("PX121", 1.0));
+    let w = build_world(&sc).unwrap();
+    let m = w.vessel_models().next().unwrap();
+    let s = m.initial_state(0.0, 0.0, 0.0, 0.0);
+    let wr = keel::forces::calm_hydrostatics(&m.mesh, &s, 1025.0, 9.81);
+    assert_relative_eq!(wr.force.z, m.mass * 9.81, max_relative = 1e-9);
+    assert!(
+        wr.torque.norm() < 1e-6 * m.mass * 9.81,
+        "torque {}",
+        wr.torque.norm()
+    );
+}
+
+fn keel(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_keel"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).to_string(),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
+}
+
+#[test]
+fn keel_run_writes_the_contract_files_and_is_deterministic() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    for out in [&a, &b] {
+        let (code, _, err) = keel(&[
+            "run",
+            "scenes/aframe_lift.json",
+            "--out",
+            out.to_str().unwrap(),
+            "--duration",
+            "5",
+            "--set",
+            "waves.period_s=9",
+        ]);
+        assert_eq!(code, 0, "{err}");
+    }
+    let csv = std::fs::read_to_string(a.join("timeseries.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    for c in [
+        "t_s",
+        "psv.x_m",
+        "psv.y_m",
+        "psv.heave_m",
+        "psv.roll_deg",
+        "psv.pitch_deg",
+        "psv.yaw_deg",
+        "load.x_m",
+        "load.y_m",
+        "load.z_m",
+        "load.swing_deg",
+        "load.tension_n",
+    ] {
+        assert!(
+            header.split(',').any(|h| h == c),
+            "{c} missing from {header}"
+        );
+    }
+    assert!(header.starts_with("t_s,"));
+    assert_eq!(csv.lines().count(), 1 + 101);
+    for f in ["timeseries.csv", "summary.json"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f} differs"
+        );
+    }
+    let s: Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+    assert!(s["channels"]["psv.heave_m"]["amplitude"].as_f64().is_some());
+    assert!(
+        s["vessels"]["psv"]["modes"]["roll"]["model_period_s"]
+            .as_f64()
+            .is_some()
+    );
+    assert_eq!(
+        &std::fs::read(a.join("psv_heave.png")).unwrap()[1..4],
+        b"PNG"
+    );
+}
+
+#[test]
+fn a_diverging_run_stops_with_the_time_and_the_body_and_keeps_its_record() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut v = calm_scene("barge", 60.0);
+    v["vessels"][0]["initial"] = json!({ "heave_m": 0.1 });
+    v["vessels"][0]["damping"] = json!({ "heave_n_s_m": -2.0e6 });
+    let (_, path) = scene(dir.path(), &v);
+    let out = dir.path().join("out");
+    let (code, _, err) = keel(&[
+        "run",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("t = ") && err.contains('v'), "{err}");
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert!(csv.lines().count() > 2);
+    let s: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(s["status"].as_str().unwrap().starts_with("error"));
+}
+
+#[test]
+fn bad_scenes_exit_2_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: Vec<(Value, &str)> = vec![
+        (
+            {
+                let mut v = calm_scene("barge", 1.0);
+                v["simulation"]["dt_s"] = json!(0.5);
+                v
+            },
+            "simulation.dt_s",
+        ),
+        (
+            {
+                let mut v = calm_scene("barge", 1.0);
+                v["vessels"][0]["colour"] = json!("red");
+                v
+            },
+            "vessels[0]",
+        ),
+        (
+            {
+                let mut v = calm_scene("barge", 1.0);
+                v["vessels"][0]["spec"] = json!("nowhere.json");
+                v
+            },
+            "vessels[0].spec",
+        ),
+        (
+            {
+                let mut v = calm_scene("barge", 1.0);
+                v["vessels"][0]["damping"] = json!({ "heave": 3 });
+                v
+            },
+            "vessels[0].damping.heave",
+        ),
+        (
+            {
+                let mut v = calm_scene("barge", 1.0);
+                v["environment"]["waves"] =
+                    json!({ "type": "regular", "amplitude_m": 1, "period_s": -2 });
+                v
+            },
+            "environment.waves.period_s",
+        ),
+        (
+            {
+                let mut v = calm_scene("barge", 1.0);
+                v["vessels"] = json!([]);
+                v
+            },
+            "vessels",
+        ),
+    ];
+    for (k, (v, want)) in cases.iter().enumerate() {
+        let path = dir.path().join(format!("bad{k}.json"));
+        std::fs::write(&path, v.to_string()).unwrap();
+        let (code, _, err) = keel(&[
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            dir.path().join("o").to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "case {k}: {err}");
+        assert!(err.contains(want), "case {k}: expected {want} in {err}");
+        assert!(!err.contains("panicked"));
+    }
+    let (code, _, err) = keel(&[
+        "run",
+        "scenes/barge_free_decay.json",
+        "--set",
+        "vessels.7.heading_deg=3",
+    ]);
+    assert_eq!(code, 2, "{err}");
+}
