@@ -1,0 +1,57 @@
+//! Benchmarks of the engine (issue 4): one engine step for one PSV, 10 and 100 hulls with mesh
+//! hydrostatics at dt = 0.01 s, in still water and in a regular wave (Froude–Krylov). The real-
+//! time factor is 0.01 s divided by the time per step; the triangle counts are printed.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use serde_json::json;
+
+fn world(n: usize, waves: serde_json::Value) -> keel::sim::SimWorld {
+    let spec = format!("{}/specs/vesseljs/PX121.json", env!("CARGO_MANIFEST_DIR"));
+    let side = (n as f64).sqrt().ceil() as usize;
+    let vessels: Vec<_> = (0..n)
+        .map(|i| json!({ "id": format!("v{i}"), "spec": spec, "position_m": [120.0 * (i % side) as f64, 40.0 * (i / side) as f64] }))
+        .collect();
+    let scene = json!({
+        "name": "bench", "environment": { "waves": waves }, "vessels": vessels,
+        "simulation": { "dt_s": 0.01, "duration_s": 1 }
+    });
+    let dir = std::env::temp_dir().join(format!("keel_bench_{n}_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("scene.json");
+    std::fs::write(&path, scene.to_string()).expect("write scene");
+    let sc = keel::scene::load(&path, &[]).expect("scene");
+    keel::runner::build_world(&sc).expect("world")
+}
+
+fn engine(c: &mut Criterion) {
+    let wave =
+        json!({ "type": "regular", "amplitude_m": 1.0, "period_s": 9.0, "heading_deg": 150 });
+    for (n, waves) in [
+        (1, serde_json::Value::Null),
+        (10, serde_json::Value::Null),
+        (100, serde_json::Value::Null),
+        (1, wave.clone()),
+        (10, wave),
+    ] {
+        let calm = waves.is_null();
+        let mut w = world(n, waves);
+        let tris: usize = w.vessel_models().map(|m| m.mesh.triangles.len()).sum();
+        eprintln!(
+            "{n} hull(s), {} water: {tris} triangles",
+            if calm { "still" } else { "wave" }
+        );
+        let name = format!("step/{n}_psv_{}", if calm { "calm" } else { "waves" });
+        c.bench_function(&name, |b| {
+            b.iter(|| black_box(&mut w).step().expect("steps"))
+        });
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20).measurement_time(std::time::Duration::from_secs(3));
+    targets = engine
+}
+criterion_main!(benches);
