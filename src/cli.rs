@@ -35,6 +35,43 @@ pub enum Command {
     Rao(RaoArgs),
     /// Runs a scene headless: time series, summary and plots.
     Run(RunArgs),
+    /// Shows a scene in 3D (kiss3d), or renders it to PNG (needs the `viewer` feature).
+    View(ViewArgs),
+}
+
+/// `keel view`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct ViewArgs {
+    /// The scene file (JSON).
+    pub scene: PathBuf,
+    /// Render one frame offscreen to this PNG and exit.
+    #[arg(long)]
+    pub screenshot: Option<PathBuf>,
+    /// Simulated time of the screenshot, s.
+    #[arg(long, default_value_t = 0.0)]
+    pub at: f64,
+    /// Write one PNG per frame into this folder and exit.
+    #[arg(long)]
+    pub record: Option<PathBuf>,
+    /// Duration of --record, s.
+    #[arg(long, default_value_t = 10.0)]
+    pub duration: f64,
+    /// Frames per simulated second of --record.
+    #[arg(long, default_value_t = 10.0)]
+    pub fps: f64,
+    /// A folder with the STL files the specs name (repeatable).
+    #[arg(long = "stl-dir")]
+    pub stl_dir: Vec<PathBuf>,
+    /// Width of the window or picture, pixels.
+    #[arg(long, default_value_t = 1024)]
+    pub width: u32,
+    /// Height of the window or picture, pixels.
+    #[arg(long, default_value_t = 640)]
+    pub height: u32,
+    /// Override a scene value, PATH=VALUE (repeatable).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// `keel run`.
@@ -335,6 +372,7 @@ pub fn run(cli: &Cli) -> Result<String> {
         Command::Gz(a) => gz(a),
         Command::Rao(a) => rao(a),
         Command::Run(a) => run_scene(a),
+        Command::View(a) => view(a),
     }
 }
 
@@ -756,4 +794,51 @@ pub fn run_scene(args: &RunArgs) -> Result<String> {
         }
     }
     Ok(text)
+}
+
+/// Runs `keel view`.
+pub fn view(args: &ViewArgs) -> Result<String> {
+    finite_in("--at", args.at, args.at >= 0.0, "a time ≥ 0 s")?;
+    finite_in(
+        "--duration",
+        args.duration,
+        args.duration > 0.0,
+        "a positive duration in s",
+    )?;
+    finite_in(
+        "--fps",
+        args.fps,
+        args.fps > 0.0 && args.fps <= 120.0,
+        "1 to 120 frames per second",
+    )?;
+    if args.width < 16 || args.height < 16 || args.width > 8192 || args.height > 8192 {
+        return Err(Error::input(
+            "--width/--height",
+            "expected 16 to 8192 pixels",
+        ));
+    }
+    view_impl(args)
+}
+
+#[cfg(feature = "viewer")]
+fn view_impl(args: &ViewArgs) -> Result<String> {
+    let opts = crate::viewer::ViewOptions {
+        screenshot: args.screenshot.clone(),
+        at: args.at,
+        record: args.record.clone(),
+        duration: args.duration,
+        fps: args.fps,
+        stl_dirs: args.stl_dir.clone(),
+        size: (args.width, args.height),
+        sets: args.set.clone(),
+    };
+    crate::viewer::view(&args.scene, &opts)
+}
+
+#[cfg(not(feature = "viewer"))]
+fn view_impl(_args: &ViewArgs) -> Result<String> {
+    Err(Error::input(
+        "keel view",
+        "this keel was built without the viewer: cargo run --release --features viewer -- view SCENE",
+    ))
 }

@@ -14,6 +14,7 @@
 //! (kg, m, s, rad); degrees and knots appear only at the JSON and CLI boundary.
 
 pub mod cli;
+pub mod convert;
 pub mod error;
 pub mod forces;
 pub mod hull;
@@ -30,6 +31,8 @@ pub mod sim;
 pub mod spec;
 pub mod units;
 pub mod vessel;
+#[cfg(feature = "viewer")]
+pub mod viewer;
 pub mod waves;
 pub mod weights;
 

@@ -15,18 +15,16 @@
 //! A load hangs from an A-frame tip on a rapier rope joint (a maximum-distance constraint, slack
 //! when compressed): the rope force acts on both bodies, so the load pulls on the ship.
 
-pub mod convert;
-
 use nalgebra::{Matrix3, SymmetricEigen, UnitQuaternion, Vector2, Vector3};
 use rapier3d::prelude::*;
 
+use crate::convert::{pose, rot_from_glam, rot_to_glam, vec_from_glam, vec_to_glam};
 use crate::error::{Error, Result};
 use crate::forces::{
     BodyState, Wrench, calm_hydrostatics, damping, froude_krylov, linear_restoring,
 };
 use crate::vessel::{Excitation, Hydrostatics, MotionMode, VesselModel};
 use crate::waves::Sea;
-use convert::{pose, rot_from_glam, rot_to_glam, vec_from_glam, vec_to_glam};
 
 /// A load on a rope from a vessel's A-frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -486,6 +484,13 @@ impl SimWorld {
             t: self.t,
             vessels,
             loads,
+        }
+    }
+
+    /// Holds load i's rope at a constant length from now on (a winch moved by hand), m.
+    pub fn set_rope_length(&mut self, i: usize, length: f64) {
+        if let Some(l) = self.loads.get_mut(i) {
+            l.model.rope_schedule = vec![(self.t, length.max(0.1))];
         }
     }
 

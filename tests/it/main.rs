@@ -6,4 +6,6 @@ mod engine;
 mod hydrostatics;
 mod motion;
 mod ship_cli;
+#[cfg(feature = "viewer")]
+mod viewer;
 mod weights;

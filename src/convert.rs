@@ -1,7 +1,8 @@
-//! The one place where domain types (nalgebra, f64) meet rapier's (glam, f32).
+//! The one place where domain types (nalgebra, f64) meet the glam (f32) types that rapier,
+//! parry and kiss3d share (one glam, through glamx 0.3).
 
+use glamx::{Pose3 as Pose, Quat as Rotation, Vec3 as Vector};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
-use rapier3d::math::{Pose, Rotation, Vector};
 
 /// nalgebra f64 vector → glam f32.
 pub fn vec_to_glam(v: &Vector3<f64>) -> Vector {
