@@ -411,7 +411,9 @@ pub fn write_gz(dir: &Path, report: &GzReport, c: &GzCurve) -> Result<()> {
         .iter()
         .map(|p| (p.heel.to_degrees(), p.gz))
         .collect();
-    let gm_line: Vec<(f64, f64)> = vec![(0.0, 0.0), (57.2958, report.gmt_m)];
+    // The initial slope: GMt per radian from the upright value (−TCG for a listed ship).
+    let gz0 = c.points.first().map_or(0.0, |p| p.gz);
+    let gm_line: Vec<(f64, f64)> = vec![(0.0, gz0), (1f64.to_degrees(), gz0 + report.gmt_m)];
     plot::line_plot(
         &dir.join("gz.png"),
         &format!(

@@ -80,6 +80,8 @@ struct SimLoad {
     /// Sum of per-step rope forces since the last sample, and their count.
     tension_sum: f64,
     tension_steps: usize,
+    /// Rope force of the last step, N.
+    last_tension: f64,
 }
 
 /// What one sample of the world holds, per vessel and per load.
@@ -248,6 +250,7 @@ impl SimWorld {
                 prev_linvel: Vector3::zeros(),
                 tension_sum: 0.0,
                 tension_steps: 0,
+                last_tension: 0.0,
             });
         }
         Ok(SimWorld {
@@ -431,7 +434,8 @@ impl SimWorld {
                 Vector3::z()
             };
             let f = l.model.mass * (acc - Vector3::new(0.0, 0.0, -self.g));
-            l.tension_sum += if taut { f.dot(&along) } else { 0.0 };
+            l.last_tension = if taut { f.dot(&along) } else { 0.0 };
+            l.tension_sum += l.last_tension;
             l.tension_steps += 1;
         }
         Ok(())
@@ -485,6 +489,11 @@ impl SimWorld {
             vessels,
             loads,
         }
+    }
+
+    /// Rope force on load i during the last step, N (instantaneous; samples carry the mean).
+    pub fn load_tension(&self, i: usize) -> f64 {
+        self.loads[i].last_tension
     }
 
     /// Holds load i's rope at a constant length from now on (a winch moved by hand), m.

@@ -14,14 +14,11 @@ use crate::weights::WeightSummary;
 /// A mesh part: vertices, triangles, colour.
 pub type Part = (Vec<Vec3>, Vec<[u32; 3]>, Color);
 
+/// A grid's vertices, triangles and the (x, y) of each vertex.
+pub type Grid = (Vec<Vec3>, Vec<[u32; 3]>, Vec<(f32, f32)>);
+
 /// An n × n grid over [x0, x1] × [y0, y1] at z = 0, with the (x, y) of each vertex.
-pub fn sea_grid(
-    x0: f64,
-    x1: f64,
-    y0: f64,
-    y1: f64,
-    n: usize,
-) -> (Vec<Vec3>, Vec<[u32; 3]>, Vec<(f32, f32)>) {
+pub fn sea_grid(x0: f64, x1: f64, y0: f64, y1: f64, n: usize) -> Grid {
     let mut v = Vec::new();
     let mut xy = Vec::new();
     for j in 0..=n {
@@ -191,7 +188,7 @@ pub fn vessel_meshes(
             Vector3::new(dk.x_fwd - dk.x_aft, breadth, dk.thickness.max(0.05)),
         );
     }
-    let mut boxes: Part = (Vec::new(), Vec::new(), Color::new(0.35, 0.55, 0.75, 1.0));
+    let mut boxes: Part = (Vec::new(), Vec::new(), Color::new(0.9, 0.72, 0.45, 1.0));
     for o in &ship.objects {
         let (Some(size), true) = (o.box_dims, o.design_state.exists) else {
             continue;

@@ -42,8 +42,6 @@ pub struct ViewOptions {
 
 const SEA: Color = Color::new(0.08, 0.32, 0.55, 1.0);
 const SKY: Color = Color::new(0.78, 0.86, 0.93, 1.0);
-const HULL_UPPER: Color = Color::new(0.85, 0.85, 0.82, 1.0);
-const HULL_LOWER: Color = Color::new(0.72, 0.16, 0.14, 1.0);
 
 /// What the dashboard can change.
 struct Controls {
@@ -334,6 +332,8 @@ impl App {
     fn dashboard(&mut self, ctx: &egui::Context, interactive: bool) {
         let w = &self.world;
         let c = &mut self.controls;
+        let mut rope_changes: Vec<(usize, f64)> = Vec::new();
+        let fps = self.fps_estimate;
         egui::Window::new("keel")
             .default_pos([8.0, 8.0])
             .default_width(280.0)
@@ -464,11 +464,14 @@ impl App {
                         .add(egui::Slider::new(r, 0.5..=40.0).text(format!("winch {i}: rope m")))
                         .changed()
                     {
-                        self.world.set_rope_length(i, *r);
+                        rope_changes.push((i, *r));
                     }
                 }
-                ui.label(format!("{:.1} frames/s", self.fps_estimate));
+                ui.label(format!("{:.1} frames/s", fps));
             });
+        for (i, r) in rope_changes {
+            self.world.set_rope_length(i, r);
+        }
     }
 
     fn camera_target(&self) -> Vec3 {
@@ -484,7 +487,7 @@ fn camera_for(app: &App) -> OrbitCamera3d {
         .vessel_models()
         .map(|m| m.floating.even_keel.lwl)
         .fold(20.0, f64::max) as f32;
-    let eye = at + Vec3::new(-1.3 * loa, -1.6 * loa, 0.9 * loa);
+    let eye = at + Vec3::new(-0.8 * loa, -loa, 0.55 * loa);
     let mut cam = OrbitCamera3d::new(eye, at);
     cam.set_up_axis(Vec3::Z);
     cam
@@ -523,8 +526,11 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
             app.advance_to(t)?;
             app.visuals.update(&app.world);
             let mut camera = camera_for(&app);
-            surface.draw_ui(|ctx| app.dashboard(ctx, false));
-            surface.render_3d(&mut root, &mut camera).await;
+            // egui lays a window out on its first frame and shows it from the second.
+            for _ in 0..2 {
+                surface.draw_ui(|ctx| app.dashboard(ctx, false));
+                surface.render_3d(&mut root, &mut camera).await;
+            }
             surface
                 .snap_image()
                 .save(&file)

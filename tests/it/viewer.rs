@@ -59,7 +59,7 @@ fn screenshots_show_sea_and_hull_and_move_with_the_waves() {
         .collect();
     let hull = centre
         .iter()
-        .filter(|p| !near(p, sky, 12) && !(p[2] as i32 > p[0] as i32 + 30))
+        .filter(|p| !near(p, sky, 12) && (p[2] as i32) <= p[0] as i32 + 30)
         .count();
     assert!(
         hull > centre.len() / 3,
