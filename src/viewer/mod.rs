@@ -522,12 +522,15 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
         }
         let count = frames.len();
         let start = std::time::Instant::now();
+        let mut first = true;
         for (t, file) in frames {
             app.advance_to(t)?;
             app.visuals.update(&app.world);
             let mut camera = camera_for(&app);
             // egui lays a window out on its first frame and shows it from the second.
-            for _ in 0..2 {
+            let passes = if first { 2 } else { 1 };
+            first = false;
+            for _ in 0..passes {
                 surface.draw_ui(|ctx| app.dashboard(ctx, false));
                 surface.render_3d(&mut root, &mut camera).await;
             }
