@@ -80,7 +80,7 @@ pub struct ViewArgs {
 pub struct RunArgs {
     /// The scene file (JSON).
     pub scene: PathBuf,
-    /// Output directory (default results/<scene name>).
+    /// Output directory (default `results/<scene name>`).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Duration, s (overrides simulation.duration_s).
