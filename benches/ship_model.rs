@@ -38,13 +38,13 @@ fn ship_model(c: &mut Criterion) {
             &format!("{name}/weights_draft_and_stability_even_keel"),
             |b| {
                 b.iter(|| {
-                    let w = weigh(&ship, &loading);
+                    let (mass, cg) = keel::weights::mass_and_cg(&ship, &loading);
                     let t = ship
                         .offsets
-                        .draft_for_volume(w.mass / 1025.0)
+                        .draft_for_volume(mass / 1025.0)
                         .expect("floats");
                     let h = ship.offsets.at_draft(t);
-                    h.kb + h.bmt - w.cg.z
+                    h.kb + h.bmt - cg.z
                 })
             },
         );

@@ -234,6 +234,26 @@ pub fn structure(ship: &Ship) -> Vec<Component> {
     c
 }
 
+/// Total mass (kg) and centre of gravity (ship frame, m) of a loading condition, without the
+/// component list and inertia of [`weigh`] (the quick path for stability loops).
+pub fn mass_and_cg(ship: &Ship, loading: &LoadingCondition) -> (f64, Vector3<f64>) {
+    let mut m = 0.0;
+    let mut mom = Vector3::zeros();
+    for c in ship.structure() {
+        m += c.mass;
+        mom += c.cg * c.mass;
+    }
+    for (o, s) in ship.objects.iter().zip(&loading.states) {
+        if !s.exists {
+            continue;
+        }
+        let mass = o.lightweight + o.content_density * o.volume_capacity * s.fullness;
+        m += mass;
+        mom += (s.position + object_cg_rel(o, s.fullness)) * mass;
+    }
+    (m, if m > 0.0 { mom / m } else { mom })
+}
+
 /// The weight summary of a loading condition.
 pub fn weigh(ship: &Ship, loading: &LoadingCondition) -> WeightSummary {
     let mut comps = ship.structure().to_vec();

@@ -66,3 +66,16 @@ fn inertia_is_symmetric_positive_and_plausible() {
     assert!(k.x > 0.25 * 18.0 && k.x < 0.5 * 18.0, "k_xx {}", k.x);
     assert!(k.y > 0.18 * 82.0 && k.y < 0.35 * 82.0, "k_yy {}", k.y);
 }
+
+#[test]
+fn quick_mass_and_cg_equal_the_full_weigh() {
+    for name in ["PX121", "barge", "gunnerus"] {
+        let ship = public(name);
+        let l = LoadingCondition::design(&ship);
+        let w = weigh(&ship, &l);
+        let (m, cg) = keel::weights::mass_and_cg(&ship, &l);
+        // The same sums in another order: round-off only.
+        assert_relative_eq!(m, w.mass, max_relative = 1e-12);
+        assert!((cg - w.cg).norm() < 1e-9 * (1.0 + w.cg.norm()));
+    }
+}
