@@ -185,6 +185,13 @@ pub struct HydroArgs {
     /// Also print the weight components (mass and CG of hull, decks, bulkheads and objects).
     #[arg(long)]
     pub weights: bool,
+    /// With --draft: heel, degrees (starboard down positive): hydrostatics of the hull mesh at
+    /// that pose, the waterplane passing through the draft at amidships on the centreline.
+    #[arg(long, requires = "draft")]
+    pub heel_deg: Option<f64>,
+    /// With --draft: trim angle, degrees (bow down positive), as --heel-deg.
+    #[arg(long, requires = "draft")]
+    pub trim_deg: Option<f64>,
     /// With --draft: a KG (m) so that GMt and GMl are given.
     #[arg(long)]
     pub kg: Option<f64>,
@@ -289,6 +296,54 @@ pub fn hydro(args: &HydroArgs) -> Result<String> {
         let h = ship.offsets.at_draft(t);
         let (x_ap, x_fp) = equilibrium::perpendiculars(ship);
         let mut r = HydroReport::at_draft(&ship.name, &h, rho, x_ap, x_fp, &ship.warnings);
+        if args.heel_deg.is_some() || args.trim_deg.is_some() {
+            let heel = finite_in("--heel-deg", args.heel_deg.unwrap_or(0.0), true, "degrees")?;
+            let trim = finite_in("--trim-deg", args.trim_deg.unwrap_or(0.0), true, "degrees")?;
+            if heel.abs() > 180.0 || trim.abs() >= 90.0 {
+                return Err(Error::input(
+                    "--heel-deg/--trim-deg",
+                    "expected |heel| ≤ 180° and |trim| < 90°",
+                ));
+            }
+            let x_mid = 0.5 * (x_ap + x_fp);
+            let n = crate::hydrostatics::Waterplane::from_angles(
+                heel.to_radians(),
+                trim.to_radians(),
+                0.0,
+            )
+            .normal;
+            let plane = crate::hydrostatics::Waterplane {
+                normal: n,
+                offset: n.dot(&nalgebra::Vector3::new(x_mid, 0.0, t)),
+            };
+            let s = crate::hydrostatics::submerged(ship.mesh(), &plane);
+            r.mode = "pose".into();
+            r.heel_deg = heel;
+            r.trim_deg = trim;
+            r.draft_ap_m = plane.z_at(x_ap, 0.0);
+            r.draft_fp_m = plane.z_at(x_fp, 0.0);
+            r.trim_m = r.draft_ap_m - r.draft_fp_m;
+            r.volume_m3 = s.volume;
+            r.displacement_kg = rho * s.volume;
+            r.kb_m = s.centroid.z;
+            r.lcb_m = s.centroid.x;
+            r.tcb_m = s.centroid.y;
+            r.awp_m2 = s.awp;
+            r.lcf_m = s.flotation.x;
+            r.i_t_m4 = s.i_t;
+            r.i_l_m4 = s.i_l;
+            r.bmt_m = if s.volume > 0.0 {
+                s.i_t / s.volume
+            } else {
+                0.0
+            };
+            r.bml_m = if s.volume > 0.0 {
+                s.i_l / s.volume
+            } else {
+                0.0
+            };
+            r.wetted_area_m2 = s.wetted_area;
+        }
         if let Some(kg) = args.kg {
             if !kg.is_finite() {
                 return Err(Error::input("--kg", "expected a finite height in m"));

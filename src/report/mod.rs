@@ -17,7 +17,8 @@ use crate::weights::WeightSummary;
 pub struct HydroReport {
     /// Ship name.
     pub ship: String,
-    /// `"floating"` (equilibrium of the loading condition) or `"draft"` (given even-keel draft).
+    /// `"floating"` (equilibrium of the loading condition), `"draft"` (given even-keel draft) or
+    /// `"pose"` (given draft, heel and trim: the hull mesh clipped at that waterplane).
     pub mode: String,
     /// Mean draft (T_AP + T_FP)/2, m.
     pub draft_m: f64,

@@ -286,3 +286,24 @@ fn rao_sweep_writes_curves() {
         assert_eq!(&std::fs::read(out.join(f)).unwrap()[1..4], b"PNG");
     }
 }
+
+#[test]
+fn hydro_at_a_pose_clips_the_mesh() {
+    // A box heeled at constant draft amidships keeps its volume (the waterplane turns about the
+    // centreline) while its centre of buoyancy moves to starboard: TCB = −(B²/12T) tan φ.
+    let (code, out, err) = keel(&[
+        "hydro",
+        "specs/vesseljs/barge.json",
+        "--draft",
+        "1",
+        "--heel-deg",
+        "5",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["mode"], "pose");
+    approx::assert_relative_eq!(v["volume_m3"].as_f64().unwrap(), 225.0, max_relative = 1e-9);
+    let tcb = -(100.0 / 12.0) * 5f64.to_radians().tan();
+    approx::assert_relative_eq!(v["tcb_m"].as_f64().unwrap(), tcb, max_relative = 1e-9);
+}
