@@ -1,5 +1,8 @@
-//! Plane polygons: area, centroid and second moments (shoelace / Green's theorem), and clipping
-//! to an axis-aligned rectangle (Sutherland–Hodgman, valid for any simple subject polygon).
+//! Plane polygons: area, centroid and second moments (shoelace / Green's theorem), clipping to
+//! an axis-aligned rectangle (Sutherland–Hodgman, valid for any simple subject polygon), and
+//! the clipping of a triangle at a surface shared by the hydrostatics and the force models.
+
+use nalgebra::Vector3;
 
 /// Area properties of a plane polygon, coordinates (u, v) in m.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -16,35 +19,92 @@ pub struct AreaProperties {
     pub ivv: f64,
 }
 
+/// Green's-theorem sums over oriented boundary edges. Edges may come in any order and from
+/// several loops: each edge's contribution is independent, so a boundary need not be assembled.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EdgeSums {
+    a2: f64,
+    su: f64,
+    sv: f64,
+    suu: f64,
+    svv: f64,
+}
+
+impl EdgeSums {
+    /// Adds the edge (u0, v0) → (u1, v1).
+    pub fn add(&mut self, u0: f64, v0: f64, u1: f64, v1: f64) {
+        let cr = u0 * v1 - u1 * v0;
+        self.a2 += cr;
+        self.su += (u0 + u1) * cr;
+        self.sv += (v0 + v1) * cr;
+        self.suu += (u0 * u0 + u0 * u1 + u1 * u1) * cr;
+        self.svv += (v0 * v0 + v0 * v1 + v1 * v1) * cr;
+    }
+
+    /// Area, centroid and central second moments of the enclosed region.
+    pub fn properties(&self) -> AreaProperties {
+        if self.a2 == 0.0 {
+            return AreaProperties::default();
+        }
+        let area = self.a2 / 2.0;
+        let cu = self.su / (3.0 * self.a2);
+        let cv = self.sv / (3.0 * self.a2);
+        AreaProperties {
+            area,
+            cu,
+            cv,
+            iuu: self.suu / 12.0 - area * cu * cu,
+            ivv: self.svv / 12.0 - area * cv * cv,
+        }
+    }
+}
+
 /// Area properties of a closed polygon (last vertex joins the first).
 pub fn area_properties(p: &[[f64; 2]]) -> AreaProperties {
     let n = p.len();
     if n < 3 {
         return AreaProperties::default();
     }
-    let (mut a2, mut su, mut sv, mut suu, mut svv) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    let mut sums = EdgeSums::default();
     for k in 0..n {
         let [u0, v0] = p[k];
         let [u1, v1] = p[(k + 1) % n];
-        let cr = u0 * v1 - u1 * v0;
-        a2 += cr;
-        su += (u0 + u1) * cr;
-        sv += (v0 + v1) * cr;
-        suu += (u0 * u0 + u0 * u1 + u1 * u1) * cr;
-        svv += (v0 * v0 + v0 * v1 + v1 * v1) * cr;
+        sums.add(u0, v0, u1, v1);
     }
-    if a2 == 0.0 {
-        return AreaProperties::default();
-    }
-    let area = a2 / 2.0;
-    let cu = su / (3.0 * a2);
-    let cv = sv / (3.0 * a2);
-    AreaProperties {
-        area,
-        cu,
-        cv,
-        iuu: suu / 12.0 - area * cu * cu,
-        ivv: svv / 12.0 - area * cv * cv,
+    sums.properties()
+}
+
+/// Splits a triangle with signed heights `h` above a surface into its wet part (h ≤ 0), keeping
+/// the orientation: `wet` gets one or two sub-triangles, `cut` the cut edge in the direction
+/// that closes the wet part's lid (outward normal up), when the surface crosses the triangle.
+pub fn clip_triangle(
+    p: [Vector3<f64>; 3],
+    h: [f64; 3],
+    mut wet: impl FnMut(Vector3<f64>, Vector3<f64>, Vector3<f64>),
+    mut cut: impl FnMut(Vector3<f64>, Vector3<f64>),
+) {
+    match h.iter().filter(|&&v| v <= 0.0).count() {
+        0 => {}
+        3 => wet(p[0], p[1], p[2]),
+        1 => {
+            let k = (0..3).find(|&k| h[k] <= 0.0).expect("one wet vertex");
+            let (a, b, c) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+            let (ha, hb, hc) = (h[k], h[(k + 1) % 3], h[(k + 2) % 3]);
+            let pab = a + (b - a) * (ha / (ha - hb));
+            let pac = a + (c - a) * (ha / (ha - hc));
+            wet(a, pab, pac);
+            cut(pac, pab);
+        }
+        _ => {
+            let k = (0..3).find(|&k| h[k] > 0.0).expect("one dry vertex");
+            let (o, a, b) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+            let (ho, ha, hb) = (h[k], h[(k + 1) % 3], h[(k + 2) % 3]);
+            let pbo = b + (o - b) * (hb / (hb - ho));
+            let poa = o + (a - o) * (ho / (ho - ha));
+            wet(a, b, pbo);
+            wet(a, pbo, poa);
+            cut(poa, pbo);
+        }
     }
 }
 

@@ -10,6 +10,7 @@
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
+use crate::polygon::clip_triangle;
 use crate::waves::Sea;
 
 /// Position, orientation and velocities of a body (world frame, SI).
@@ -60,39 +61,6 @@ impl BodyMesh {
     }
 }
 
-/// Splits triangle (a, b, c) with heights above the surface `h` into its wet part(s), keeping the
-/// orientation; calls `f` for each wet sub-triangle.
-fn clip_triangle(
-    p: [Vector3<f64>; 3],
-    h: [f64; 3],
-    mut f: impl FnMut(Vector3<f64>, Vector3<f64>, Vector3<f64>),
-) {
-    let wet = h.iter().filter(|&&v| v <= 0.0).count();
-    match wet {
-        0 => {}
-        3 => f(p[0], p[1], p[2]),
-        1 => {
-            let k = (0..3).find(|&k| h[k] <= 0.0).expect("one wet vertex");
-            let (a, b, c) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
-            let (ha, hb, hc) = (h[k], h[(k + 1) % 3], h[(k + 2) % 3]);
-            f(
-                a,
-                a + (b - a) * (ha / (ha - hb)),
-                a + (c - a) * (ha / (ha - hc)),
-            );
-        }
-        _ => {
-            let k = (0..3).find(|&k| h[k] > 0.0).expect("one dry vertex");
-            let (o, a, b) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
-            let (ho, ha, hb) = (h[k], h[(k + 1) % 3], h[(k + 2) % 3]);
-            let pbo = b + (o - b) * (hb / (hb - ho));
-            let poa = o + (a - o) * (ho / (ho - ha));
-            f(a, b, pbo);
-            f(a, pbo, poa);
-        }
-    }
-}
-
 /// Buoyancy in still water: ρ g ∇ upwards at the centre of buoyancy of the mesh clipped at z = 0
 /// (signed tetrahedra with apex at the world origin, which lies on the water plane).
 pub fn calm_hydrostatics(mesh: &BodyMesh, s: &BodyState, rho: f64, g: f64) -> Wrench {
@@ -101,11 +69,16 @@ pub fn calm_hydrostatics(mesh: &BodyMesh, s: &BodyState, rho: f64, g: f64) -> Wr
     let mut mom = Vector3::zeros();
     for t in &mesh.triangles {
         let p = [w[t[0] as usize], w[t[1] as usize], w[t[2] as usize]];
-        clip_triangle(p, [p[0].z, p[1].z, p[2].z], |a, b, c| {
-            let v = a.dot(&b.cross(&c));
-            vol6 += v;
-            mom += v * (a + b + c);
-        });
+        clip_triangle(
+            p,
+            [p[0].z, p[1].z, p[2].z],
+            |a, b, c| {
+                let v = a.dot(&b.cross(&c));
+                vol6 += v;
+                mom += v * (a + b + c);
+            },
+            |_, _| {},
+        );
     }
     if vol6 <= 0.0 {
         return Wrench::default();
@@ -148,6 +121,7 @@ pub fn froude_krylov(
                     torque += (q - s.position).cross(&df);
                 }
             },
+            |_, _| {},
         );
     }
     Wrench { force, torque }

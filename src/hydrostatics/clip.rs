@@ -10,6 +10,7 @@
 use nalgebra::Vector3;
 
 use crate::hull::HullMesh;
+use crate::polygon::{EdgeSums, clip_triangle};
 
 /// A waterplane in the ship frame: n·r = d with n the unit upward normal.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,55 +79,29 @@ pub fn submerged(mesh: &HullMesh, plane: &Waterplane) -> Submerged {
     let mut mom = Vector3::zeros();
     let mut wet = 0.0;
     // Waterplane polygon integrals over lid edges in (u, v) = ((p−o)·e_l, (p−o)·e_t).
-    let (mut a2, mut su, mut sv, mut suu, mut svv) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    let mut lid_edge = |p: Vector3<f64>, q: Vector3<f64>| {
-        let (u0, v0) = ((p - o).dot(&el), (p - o).dot(&et));
-        let (u1, v1) = ((q - o).dot(&el), (q - o).dot(&et));
-        let cr = u0 * v1 - u1 * v0;
-        a2 += cr;
-        su += (u0 + u1) * cr;
-        sv += (v0 + v1) * cr;
-        suu += (u0 * u0 + u0 * u1 + u1 * u1) * cr;
-        svv += (v0 * v0 + v0 * v1 + v1 * v1) * cr;
-    };
-    let mut add_tri = |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| {
-        let (ra, rb, rc) = (a - o, b - o, c - o);
-        let v = ra.dot(&rb.cross(&rc));
-        vol6 += v;
-        mom += v * (ra + rb + rc);
-        wet += 0.5 * (b - a).cross(&(c - a)).norm();
-    };
+    let mut lid = EdgeSums::default();
     for t in 0..mesh.triangles.len() {
         let p = mesh.corners(t);
-        let h = [
-            n.dot(&p[0]) - plane.offset,
-            n.dot(&p[1]) - plane.offset,
-            n.dot(&p[2]) - plane.offset,
-        ];
-        let wet_count = h.iter().filter(|&&v| v <= 0.0).count();
-        match wet_count {
-            0 => {}
-            3 => add_tri(p[0], p[1], p[2]),
-            1 => {
-                let k = (0..3).find(|&k| h[k] <= 0.0).expect("one wet vertex");
-                let (a, b, c) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
-                let (ha, hb, hc) = (h[k], h[(k + 1) % 3], h[(k + 2) % 3]);
-                let pab = a + (b - a) * (ha / (ha - hb));
-                let pac = a + (c - a) * (ha / (ha - hc));
-                add_tri(a, pab, pac);
-                lid_edge(pac, pab);
-            }
-            _ => {
-                let k = (0..3).find(|&k| h[k] > 0.0).expect("one dry vertex");
-                let (dry, a, b) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
-                let (hd, ha, hb) = (h[k], h[(k + 1) % 3], h[(k + 2) % 3]);
-                let pbo = b + (dry - b) * (hb / (hb - hd));
-                let poa = dry + (a - dry) * (hd / (hd - ha));
-                add_tri(a, b, pbo);
-                add_tri(a, pbo, poa);
-                lid_edge(poa, pbo);
-            }
-        }
+        let h = p.map(|v| n.dot(&v) - plane.offset);
+        clip_triangle(
+            p,
+            h,
+            |a, b, c| {
+                let (ra, rb, rc) = (a - o, b - o, c - o);
+                let v = ra.dot(&rb.cross(&rc));
+                vol6 += v;
+                mom += v * (ra + rb + rc);
+                wet += 0.5 * (b - a).cross(&(c - a)).norm();
+            },
+            |p, q| {
+                lid.add(
+                    (p - o).dot(&el),
+                    (p - o).dot(&et),
+                    (q - o).dot(&el),
+                    (q - o).dot(&et),
+                )
+            },
+        );
     }
     let volume = vol6 / 6.0;
     let centroid = if vol6 != 0.0 {
@@ -134,21 +109,14 @@ pub fn submerged(mesh: &HullMesh, plane: &Waterplane) -> Submerged {
     } else {
         o
     };
-    let awp = 0.5 * a2;
-    let (ubar, vbar) = if a2 != 0.0 {
-        (su / (3.0 * a2), sv / (3.0 * a2))
-    } else {
-        (0.0, 0.0)
-    };
-    let i_uu = suu / 12.0; // ∫ u² dA
-    let i_vv = svv / 12.0; // ∫ v² dA
+    let wp = lid.properties();
     Submerged {
         volume,
         centroid,
         wetted_area: wet,
-        awp,
-        flotation: o + el * ubar + et * vbar,
-        i_t: i_vv - awp * vbar * vbar,
-        i_l: i_uu - awp * ubar * ubar,
+        awp: wp.area,
+        flotation: o + el * wp.cu + et * wp.cv,
+        i_t: wp.ivv,
+        i_l: wp.iuu,
     }
 }
