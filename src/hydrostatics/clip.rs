@@ -82,7 +82,11 @@ pub fn submerged(mesh: &HullMesh, plane: &Waterplane) -> Submerged {
     let mut lid = EdgeSums::default();
     for t in 0..mesh.triangles.len() {
         let p = mesh.corners(t);
-        let h = p.map(|v| n.dot(&v) - plane.offset);
+        let h = [
+            n.dot(&p[0]) - plane.offset,
+            n.dot(&p[1]) - plane.offset,
+            n.dot(&p[2]) - plane.offset,
+        ];
         clip_triangle(
             p,
             h,
