@@ -77,7 +77,6 @@ pub fn area_properties(p: &[[f64; 2]]) -> AreaProperties {
 /// Splits a triangle with signed heights `h` above a surface into its wet part (h ≤ 0), keeping
 /// the orientation: `wet` gets one or two sub-triangles, `cut` the cut edge in the direction
 /// that closes the wet part's lid (outward normal up), when the surface crosses the triangle.
-
 #[inline]
 pub fn clip_triangle(
     p: [Vector3<f64>; 3],
