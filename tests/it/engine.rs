@@ -527,3 +527,33 @@ fn bad_scenes_exit_2_naming_the_field() {
     ]);
     assert_eq!(code, 2, "{err}");
 }
+
+#[test]
+fn hulls_alongside_collide_through_their_colliders() {
+    // Two barges 0.5 m apart; the first starts yawed 5°, so its corners overlap the second's side
+    // by about 0.5 m: the trimesh colliders must push them apart.
+    let v = json!({
+        "name": "alongside",
+        "environment": { "waves": null },
+        "vessels": [
+            { "id": "a", "spec": spec_path("barge"), "position_m": [0, 0], "initial": { "yaw_deg": 5 } },
+            { "id": "b", "spec": spec_path("barge"), "position_m": [0, -10.5] }
+        ],
+        "simulation": { "dt_s": 0.01, "duration_s": 3 },
+        "output": { "sample_dt_s": 0.1 }
+    });
+    let dir = tempfile::tempdir().unwrap();
+    let (sc, _) = scene(dir.path(), &v);
+    let mut w = build_world(&sc).unwrap();
+    let mut touched = 0;
+    for _ in 0..300 {
+        w.step().unwrap();
+        touched += usize::from(w.active_contacts() > 0);
+    }
+    assert!(touched > 0, "no contact between the hulls");
+    let gap = (w.vessel_xy(0) - w.vessel_xy(1)).norm();
+    assert!(
+        gap > 10.5,
+        "the hulls were not pushed apart: {gap} m between centres"
+    );
+}
