@@ -104,52 +104,22 @@ pub fn scene_sea(scene: &Scene) -> (Sea, Option<RegularWave>) {
             );
             (Sea::regular(w), Some(w))
         }
-        Some(WavesSpec::Jonswap {
-            hs_m,
-            tp_s,
-            gamma,
-            heading_deg,
-            spreading_s,
-            components,
-            seed,
-        }) => {
-            let mut p = IrregularSeaParams::new(
-                Spectrum::Jonswap {
-                    hs: *hs_m,
-                    tp: *tp_s,
-                    gamma: *gamma,
+        Some(w) => {
+            let ir = w.irregular().expect("calm and regular are matched above");
+            let spectrum = match ir.gamma {
+                Some(gamma) => Spectrum::Jonswap {
+                    hs: ir.hs_m,
+                    tp: ir.tp_s,
+                    gamma,
                 },
-                heading_deg.to_radians(),
-                *seed,
-            );
-            p.spreading = *spreading_s;
-            p.components = *components;
-            p.depth = env.depth_m;
-            (
-                Sea {
-                    components: p.realise(g),
+                None => Spectrum::PiersonMoskowitz {
+                    hs: ir.hs_m,
+                    tp: ir.tp_s,
                 },
-                None,
-            )
-        }
-        Some(WavesSpec::PiersonMoskowitz {
-            hs_m,
-            tp_s,
-            heading_deg,
-            spreading_s,
-            components,
-            seed,
-        }) => {
-            let mut p = IrregularSeaParams::new(
-                Spectrum::PiersonMoskowitz {
-                    hs: *hs_m,
-                    tp: *tp_s,
-                },
-                heading_deg.to_radians(),
-                *seed,
-            );
-            p.spreading = *spreading_s;
-            p.components = *components;
+            };
+            let mut p = IrregularSeaParams::new(spectrum, ir.heading_deg.to_radians(), ir.seed);
+            p.spreading = ir.spreading_s;
+            p.components = ir.components;
             p.depth = env.depth_m;
             (
                 Sea {

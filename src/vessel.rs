@@ -36,6 +36,16 @@ pub const DAMPING_KEYS: [&str; 12] = [
     "b55_n_m_s",
 ];
 
+/// Accepted keys of `added_mass`, in DOF order.
+pub const ADDED_MASS_KEYS: [&str; 6] = [
+    "surge_kg",
+    "sway_kg",
+    "heave_kg",
+    "roll_kg_m2",
+    "pitch_kg_m2",
+    "yaw_kg_m2",
+];
+
 /// Accepted keys of `quadratic_damping`.
 pub const QUADRATIC_KEYS: [&str; 6] = [
     "surge_n_s2_m2",
@@ -200,17 +210,7 @@ impl VesselModel {
         model.restoring = model.restoring_matrix(rho, g);
         let ek = &fc.even_keel;
         let mut a = box_barge_added_mass(ek.lwl, ek.bwl, fc.draft_mean, rho, w.inertia[(0, 0)]);
-        for (k, key) in [
-            "surge_kg",
-            "sway_kg",
-            "heave_kg",
-            "roll_kg_m2",
-            "pitch_kg_m2",
-            "yaw_kg_m2",
-        ]
-        .iter()
-        .enumerate()
-        {
+        for (k, key) in ADDED_MASS_KEYS.iter().enumerate() {
             if let Some(v) = inp.added_mass.get(*key) {
                 a[k] = *v;
             }

@@ -135,6 +135,67 @@ pub enum WavesSpec {
 fn default_gamma() -> f64 {
     3.3
 }
+
+/// The parameters shared by the two spectra.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IrregularSpec {
+    /// Significant height, m.
+    pub hs_m: f64,
+    /// Peak period, s.
+    pub tp_s: f64,
+    /// Peak enhancement (JONSWAP) or `None` (Pierson–Moskowitz).
+    pub gamma: Option<f64>,
+    /// Mean direction, degrees.
+    pub heading_deg: f64,
+    /// cos-2s spreading exponent.
+    pub spreading_s: Option<f64>,
+    /// Number of components.
+    pub components: usize,
+    /// Random seed.
+    pub seed: u64,
+}
+
+impl WavesSpec {
+    /// The spectrum parameters of an irregular sea (`None` for calm and regular waves).
+    pub fn irregular(&self) -> Option<IrregularSpec> {
+        match *self {
+            WavesSpec::Jonswap {
+                hs_m,
+                tp_s,
+                gamma,
+                heading_deg,
+                spreading_s,
+                components,
+                seed,
+            } => Some(IrregularSpec {
+                hs_m,
+                tp_s,
+                gamma: Some(gamma),
+                heading_deg,
+                spreading_s,
+                components,
+                seed,
+            }),
+            WavesSpec::PiersonMoskowitz {
+                hs_m,
+                tp_s,
+                heading_deg,
+                spreading_s,
+                components,
+                seed,
+            } => Some(IrregularSpec {
+                hs_m,
+                tp_s,
+                gamma: None,
+                heading_deg,
+                spreading_s,
+                components,
+                seed,
+            }),
+            _ => None,
+        }
+    }
+}
 fn default_components() -> usize {
     200
 }
@@ -449,44 +510,22 @@ fn check(s: &Scene) -> Result<()> {
             fin("environment.waves.heading_deg".into(), *heading_deg)?;
             fin("environment.waves.phase_deg".into(), *phase_deg)?;
         }
-        Some(WavesSpec::Jonswap {
-            hs_m,
-            tp_s,
-            gamma,
-            components,
-            spreading_s,
-            ..
-        }) => {
-            pos("environment.waves.hs_m", *hs_m)?;
-            pos("environment.waves.tp_s", *tp_s)?;
-            pos("environment.waves.gamma", *gamma)?;
-            if *components == 0 || *components > 10_000 {
+        Some(w) => {
+            let ir = w.irregular().expect("calm and regular are matched above");
+            pos("environment.waves.hs_m", ir.hs_m)?;
+            pos("environment.waves.tp_s", ir.tp_s)?;
+            fin("environment.waves.heading_deg".into(), ir.heading_deg)?;
+            if let Some(g) = ir.gamma {
+                pos("environment.waves.gamma", g)?;
+            }
+            if ir.components == 0 || ir.components > 10_000 {
                 return Err(e(
                     "environment.waves.components".into(),
                     "expected 1 to 10000".into(),
                 ));
             }
-            if let Some(s) = spreading_s {
-                pos("environment.waves.spreading_s", *s)?;
-            }
-        }
-        Some(WavesSpec::PiersonMoskowitz {
-            hs_m,
-            tp_s,
-            components,
-            spreading_s,
-            ..
-        }) => {
-            pos("environment.waves.hs_m", *hs_m)?;
-            pos("environment.waves.tp_s", *tp_s)?;
-            if *components == 0 || *components > 10_000 {
-                return Err(e(
-                    "environment.waves.components".into(),
-                    "expected 1 to 10000".into(),
-                ));
-            }
-            if let Some(s) = spreading_s {
-                pos("environment.waves.spreading_s", *s)?;
+            if let Some(s) = ir.spreading_s {
+                pos("environment.waves.spreading_s", s)?;
             }
         }
     }
@@ -527,16 +566,7 @@ fn check(s: &Scene) -> Result<()> {
             fin(format!("{p}.{k}"), *val)?;
         }
         for k in v.added_mass.keys() {
-            if ![
-                "surge_kg",
-                "sway_kg",
-                "heave_kg",
-                "roll_kg_m2",
-                "pitch_kg_m2",
-                "yaw_kg_m2",
-            ]
-            .contains(&k.as_str())
-            {
+            if !crate::vessel::ADDED_MASS_KEYS.contains(&k.as_str()) {
                 return Err(e(
                     format!("{p}.added_mass.{k}"),
                     "unknown key: expected surge_kg, sway_kg, heave_kg, roll_kg_m2, pitch_kg_m2 or yaw_kg_m2".into(),
