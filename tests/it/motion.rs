@@ -719,3 +719,48 @@ fn capytaine_added_mass_gives_capytaine_natural_periods() {
         max_relative = 1e-9
     );
 }
+
+#[test]
+fn j7_px121_design_state() {
+    // Vessel.js's PX121 floating condition: T = 7.63878 m with keel's (exact) LWL, BWL, Cb and
+    // Cwp at that draft (Vessel.js's are the same for this hull), x_G from the book's pitchMov /
+    // pitchAmp, 10 kn converted as Vessel.js does (0.514444).
+    let ship = crate::common::public("PX121");
+    let h = ship.offsets.at_draft(7.638_78);
+    let x_g = 2.694_663 / 0.061_197_6;
+    let mk = |gmt: f64| JensenShip {
+        lwl: h.lwl,
+        bwl: h.bwl,
+        draft: 7.638_78,
+        cb: h.cb,
+        cwp: h.cwp,
+        gmt,
+        x_g,
+        delta: ship.dims.prismatic_length_ratio,
+    };
+    let wave = |heading: f64| WaveInput {
+        omega: 2.0 * PI / 11.0,
+        amplitude: 1.0,
+        heading,
+        speed: 10.0 * 0.514_444,
+    };
+    let r = jensen(&mk(0.586_711), &wave(PI), &JensenParams::default()).unwrap();
+    assert_relative_eq!(r.omega_e, 0.742_296, max_relative = PRINTED);
+    assert_relative_eq!(r.kappa, 0.775_648, max_relative = PRINTED);
+    assert_relative_eq!(r.heave_amp(), 1.598_735, max_relative = PRINTED);
+    assert_relative_eq!(r.pitch_amp(), 0.061_197_6, max_relative = PRINTED);
+    assert_relative_eq!(
+        r.vertical(0.0, x_g).norm(),
+        3.133_235,
+        max_relative = PRINTED
+    );
+    // Beam seas: Vessel.js's GMt 0.586711 and keel's corrected 0.343471.
+    for (gmt, roll, tn) in [
+        (0.586_711, 0.081_692_7, 18.405),
+        (0.343_471, 0.069_392_5, 24.055),
+    ] {
+        let r = jensen(&mk(gmt), &wave(PI / 2.0), &JensenParams::default()).unwrap();
+        assert_relative_eq!(r.roll_amp(), roll, max_relative = PRINTED);
+        assert_relative_eq!(r.roll_period, tn, max_relative = 1e-4);
+    }
+}
