@@ -7,7 +7,6 @@
 
 use nalgebra::Vector3;
 
-use super::clip::Waterplane;
 use super::equilibrium::levers;
 use crate::error::{Error, Result};
 use crate::hull::HullMesh;
@@ -90,7 +89,6 @@ pub fn gz_curve(
             )));
         }
         let (r, _, _) = levers(mesh, cog, volume, phi, trim, d).expect("solved just above");
-        let _ = Waterplane::from_angles(phi, trim, d);
         points.push(GzPoint {
             heel,
             gz: -side * r.x,

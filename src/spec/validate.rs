@@ -76,7 +76,7 @@ pub fn validate(spec: &ShipSpec, file: &str, name: &str) -> Result<Ship> {
     let dims = hull_dimensions(&cx, spec)?;
     let grid = offsets_grid(&cx, spec, &dims)?;
     let offsets = OffsetHydrostatics::new(grid);
-    let design = design_parameters(&mut cx, spec, &dims, &offsets)?;
+    let design = design_parameters(&mut cx, spec, &offsets)?;
     let decks = decks(&mut cx, spec)?;
     let bulkheads = bulkheads(&cx, spec)?;
     let objects = objects(&mut cx, spec)?;
@@ -232,7 +232,6 @@ fn param(cx: &Ctx, spec: &ShipSpec, key: &str) -> Result<Option<f64>> {
 fn design_parameters(
     cx: &mut Ctx,
     spec: &ShipSpec,
-    dims: &HullDimensions,
     offsets: &OffsetHydrostatics,
 ) -> Result<DesignParameters> {
     let p = "designState.calculationParameters";
@@ -297,7 +296,6 @@ fn design_parameters(
             DEFAULT_K
         }
     };
-    let _ = dims;
     Ok(DesignParameters {
         lwl,
         draft,
