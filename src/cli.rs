@@ -54,9 +54,10 @@ pub struct ViewArgs {
     /// Write one PNG per frame into this folder and exit.
     #[arg(long)]
     pub record: Option<PathBuf>,
-    /// Duration of --record, s.
-    #[arg(long, default_value_t = 10.0)]
-    pub duration: f64,
+    /// Duration of --record (default 10 s); in a window, close it after this much simulated time
+    /// and report the frame rate.
+    #[arg(long)]
+    pub duration: Option<f64>,
     /// Frames per simulated second of --record.
     #[arg(long, default_value_t = 10.0)]
     pub fps: f64,
@@ -854,12 +855,9 @@ pub fn run_scene(args: &RunArgs) -> Result<String> {
 /// Runs `keel view`.
 pub fn view(args: &ViewArgs) -> Result<String> {
     finite_in("--at", args.at, args.at >= 0.0, "a time ≥ 0 s")?;
-    finite_in(
-        "--duration",
-        args.duration,
-        args.duration > 0.0,
-        "a positive duration in s",
-    )?;
+    if let Some(d) = args.duration {
+        finite_in("--duration", d, d > 0.0, "a positive duration in s")?;
+    }
     finite_in(
         "--fps",
         args.fps,

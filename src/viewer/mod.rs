@@ -27,8 +27,8 @@ pub struct ViewOptions {
     pub at: f64,
     /// Write one PNG per frame into this folder and exit.
     pub record: Option<PathBuf>,
-    /// Duration of the recording, s.
-    pub duration: f64,
+    /// Duration of the recording (default 10 s), or of a windowed session, s.
+    pub duration: Option<f64>,
     /// Frames per second of simulated time when recording.
     pub fps: f64,
     /// Folders searched for the STL files that specs name (besides the spec's folder and
@@ -513,7 +513,7 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
             (Some(file), _) => frames.push((opts.at, file.clone())),
             (None, Some(dir)) => {
                 crate::report::create_dir(dir)?;
-                let n = (opts.duration * opts.fps).round() as usize;
+                let n = (opts.duration.unwrap_or(10.0) * opts.fps).round() as usize;
                 for k in 0..=n {
                     frames.push((k as f64 / opts.fps, dir.join(format!("frame_{k:05}.png"))));
                 }
@@ -560,7 +560,15 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
     let mut last = std::time::Instant::now();
     let mut acc = 0.0;
     let mut followed = app.camera_target();
+    let opened = std::time::Instant::now();
+    let mut frames = 0usize;
+    let mut first_frame = None;
     while window.render_3d(&mut root, &mut camera).await {
+        frames += 1;
+        first_frame.get_or_insert_with(|| opened.elapsed().as_secs_f64());
+        if opts.duration.is_some_and(|d| app.world.time() >= d) {
+            break;
+        }
         for mut ev in window.events().iter() {
             if let WindowEvent::Key(key, Action::Press, _) = ev.value {
                 let c = &mut app.controls;
@@ -578,7 +586,7 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
         }
         app.apply(&mut root)?;
         let now = std::time::Instant::now();
-        let frame = now.duration_since(last).as_secs_f64().min(0.1);
+        let frame = now.duration_since(last).as_secs_f64().min(0.5);
         last = now;
         app.fps_estimate = 0.9 * app.fps_estimate + 0.1 / frame.max(1e-3);
         let dt = app.world.dt();
@@ -598,9 +606,12 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
         followed = target;
         window.draw_ui(|ctx| app.dashboard(ctx, true));
     }
+    let wall = opened.elapsed().as_secs_f64();
     Ok(format!(
-        "{}: closed at t = {:.2} s",
+        "{}: closed at t = {:.2} s after {frames} frames in {wall:.2} s ({:.1} frames/s, first frame after {:.2} s)",
         app.scene.spec.name,
-        app.world.time()
+        app.world.time(),
+        frames as f64 / wall.max(1e-9),
+        first_frame.unwrap_or(0.0)
     ))
 }
