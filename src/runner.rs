@@ -351,7 +351,7 @@ pub fn simulate(
         rows: Vec::new(),
     };
     ts.rows.push(row(&world.sample()));
-    let dt = world_dt(world);
+    let dt = world.dt();
     let steps = (duration / dt).round() as usize;
     let every = ((sample_dt / dt).round() as usize).max(1);
     let calm = world.sea.components.is_empty() && world.load_models().count() == 0;
@@ -383,10 +383,6 @@ pub fn simulate(
         }
     }
     (ts, None)
-}
-
-fn world_dt(world: &SimWorld) -> f64 {
-    world.dt()
 }
 
 /// Mechanical energy of the free vessels about their equilibria (kinetic + linear restoring),

@@ -284,11 +284,6 @@ impl SimWorld {
             .count()
     }
 
-    /// Number of collider pairs the broad phase keeps (diagnostics).
-    pub fn contact_pairs(&self) -> usize {
-        self.world.narrow_phase.contact_pairs().count()
-    }
-
     /// The vessel models.
     pub fn vessel_models(&self) -> impl Iterator<Item = &VesselModel> {
         self.vessels.iter().map(|v| &v.model)

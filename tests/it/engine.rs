@@ -557,3 +557,46 @@ fn hulls_alongside_collide_through_their_colliders() {
         "the hulls were not pushed apart: {gap} m between centres"
     );
 }
+
+#[test]
+fn linear_restoring_gives_the_same_heave_decay_as_the_mesh_for_a_box() {
+    // A wall-sided box is linear in heave, so the restoring-matrix option and the mesh agree.
+    let mut v = box_decay(json!({ "heave_m": 0.1 }));
+    let (mesh, _) = run(&v);
+    v["vessels"][0]["hydrostatics"] = json!("linear");
+    let (linear, w) = run(&v);
+    let m = w.vessel_models().next().unwrap();
+    // C33 from finite differences of the mesh buoyancy equals ρ g Awp of the box.
+    assert_relative_eq!(
+        m.restoring[(0, 0)],
+        1025.0 * 9.81 * 225.0,
+        max_relative = 1e-6
+    );
+    let t = col(&mesh, "t_s");
+    let (pm, zm) = estimate_mode(&t, &col(&mesh, "barge.heave_m"));
+    let (pl, zl) = estimate_mode(&t, &col(&linear, "barge.heave_m"));
+    assert_relative_eq!(pl.unwrap(), pm.unwrap(), max_relative = 1e-3);
+    assert_relative_eq!(zl.unwrap(), zm.unwrap(), max_relative = 1e-2);
+}
+
+#[test]
+fn damping_force_is_linear_plus_quadratic_in_body_axes() {
+    use keel::forces::{BodyState, damping};
+    use nalgebra::{UnitQuaternion, Vector3};
+    // Yawed 90°: world +y is body +x (surge).
+    let s = BodyState {
+        position: Vector3::zeros(),
+        rotation: UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2),
+        linvel: Vector3::new(0.0, 2.0, -0.5),
+        angvel: Vector3::new(0.0, 0.0, 0.1),
+    };
+    let lin = [10.0, 20.0, 30.0, 40.0, 50.0, 60.0];
+    let quad = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+    let w = damping(&s, &lin, &quad);
+    // Surge u = 2: −(10·2 + 1·2·2) = −24 along body x = world +y; heave w = −0.5:
+    // −(30·(−0.5) + 3·0.5·(−0.5)) = 15.75; yaw r = 0.1: −(6 + 6·0.01) = −6.06.
+    assert_relative_eq!(w.force.y, -24.0, max_relative = 1e-12);
+    assert_relative_eq!(w.force.z, 15.75, max_relative = 1e-12);
+    assert!(w.force.x.abs() < 1e-12);
+    assert_relative_eq!(w.torque.z, -6.06, max_relative = 1e-12);
+}

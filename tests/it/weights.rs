@@ -79,3 +79,73 @@ fn quick_mass_and_cg_equal_the_full_weigh() {
         assert!((cg - w.cg).norm() < 1e-9 * (1.0 + w.cg.norm()));
     }
 }
+
+#[test]
+fn free_surface_moments_of_partly_filled_box_tanks() {
+    // Barge ballast tanks (boxes 10.25 × 9 m, ρ_c 1025) half full: Σ ρ_c l b³/12 over two tanks
+    // (Biran; model book §3.5); full or empty tanks have no free surface.
+    let ship = public("barge");
+    let mut l = LoadingCondition::design(&ship);
+    l.apply_fills(&ship, &["ballast tanks=0.5".into()]).unwrap();
+    let w = weigh(&ship, &l);
+    let want = 2.0 * 1025.0 * 10.25 * 9f64.powi(3) / 12.0;
+    assert_relative_eq!(w.free_surface_t, want, max_relative = 1e-12);
+    assert_relative_eq!(
+        w.free_surface_l,
+        2.0 * 1025.0 * 9.0 * 10.25f64.powi(3) / 12.0,
+        max_relative = 1e-12
+    );
+    let full = weigh(&ship, &LoadingCondition::design(&ship));
+    assert_eq!(full.free_surface_t, 0.0);
+}
+
+#[test]
+fn scaling_scales_capacities_lightweights_and_plates() {
+    use keel::scaling::{ScaleFactors, scale_spec};
+    let base = keel::spec::load(&crate::common::repo("specs/vesseljs/barge.json")).unwrap();
+    let s = ScaleFactors {
+        length: 1.2,
+        beam: 0.9,
+        draft: 1.1,
+    };
+    let a = keel::spec::validate::validate(&base, "barge", "barge").unwrap();
+    let b = keel::spec::validate::validate(&scale_spec(&base, s), "barge", "barge").unwrap();
+    let vol = s.length * s.beam * s.draft;
+    for (oa, ob) in a.objects.iter().zip(&b.objects) {
+        assert_relative_eq!(
+            ob.volume_capacity,
+            oa.volume_capacity * vol,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(ob.lightweight, oa.lightweight * vol, max_relative = 1e-12);
+        assert_relative_eq!(
+            ob.design_state.position.x,
+            oa.design_state.position.x * s.length,
+            max_relative = 1e-12
+        );
+    }
+    // The deck plate keeps its thickness: its mass scales with its area, sL·sB.
+    let deck = |w: &keel::weights::WeightSummary| {
+        w.components
+            .iter()
+            .find(|c| c.name.starts_with("deck:"))
+            .unwrap()
+            .mass
+    };
+    let (wa, wb) = (
+        weigh(&a, &LoadingCondition::design(&a)),
+        weigh(&b, &LoadingCondition::design(&b)),
+    );
+    assert_relative_eq!(
+        deck(&wb),
+        deck(&wa) * s.length * s.beam,
+        max_relative = 1e-9
+    );
+    // The design parameters follow, so the Parsons hull uses the scaled L and T.
+    assert_relative_eq!(b.design.lwl, a.design.lwl * s.length, max_relative = 1e-12);
+    assert_relative_eq!(
+        b.design.draft,
+        a.design.draft * s.draft,
+        max_relative = 1e-12
+    );
+}
