@@ -5,8 +5,10 @@
 //! * [`calm_hydrostatics`]: buoyancy of the hull mesh clipped at z = 0 (exact for still water).
 //! * [`froude_krylov`]: hydrostatic plus incident-wave pressure integrated over the hull mesh
 //!   clipped at the instantaneous surface (weakly nonlinear Froude–Krylov; model book §10.4).
+//! * [`froude_krylov_linear`]: the incident dynamic pressure on the still-water wetted surface at
+//!   a reference pose (first order, zero mean).
 //! * [`linear_restoring`]: the restoring matrix about the equilibrium.
-//! * [`damping`]: linear and quadratic per degree of freedom, in body axes.
+//! * [`damping`]: linear and quadratic per degree of freedom, in the heading frame.
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
@@ -127,6 +129,41 @@ pub fn froude_krylov(
     Wrench { force, torque }
 }
 
+/// First-order Froude–Krylov force: the incident dynamic pressure p_d(x, t) integrated over the
+/// still-water wetted surface of the mesh at the reference pose `s` (clipped at z = 0; no
+/// hydrostatic part, no waterline strip). Linear in the wave amplitude, so its mean over a
+/// wave period is zero for every component: it carries no second-order drift force or yaw
+/// moment. Same quadrature as [`froude_krylov`].
+pub fn froude_krylov_linear(
+    mesh: &BodyMesh,
+    s: &BodyState,
+    sea: &Sea,
+    t: f64,
+    rho: f64,
+    g: f64,
+) -> Wrench {
+    let w = mesh.world(s);
+    let mut force = Vector3::zeros();
+    let mut torque = Vector3::zeros();
+    for tri in &mesh.triangles {
+        let p = [w[tri[0] as usize], w[tri[1] as usize], w[tri[2] as usize]];
+        clip_triangle(
+            p,
+            [p[0].z, p[1].z, p[2].z],
+            |a, b, c| {
+                let area = 0.5 * (b - a).cross(&(c - a));
+                for q in [(a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0] {
+                    let df = -sea.dynamic_pressure(&q, t, rho, g) / 3.0 * area;
+                    force += df;
+                    torque += (q - s.position).cross(&df);
+                }
+            },
+            |_, _| {},
+        );
+    }
+    Wrench { force, torque }
+}
+
 /// The body's tilt and heave relative to its equilibrium: (δz, δφ, δθ) in the vessel's heading
 /// frame (small-angle rotation-vector components for roll and pitch).
 pub fn deviation(
@@ -161,17 +198,40 @@ pub fn linear_restoring(
     }
 }
 
-/// Linear and quadratic damping in body axes: −B ν − B_q |ν| ν for ν = (u, v, w, p, q, r).
+/// The heading frame of a rotation: the yaw about world z that takes +x to the horizontal
+/// projection of the body's x axis (identity for a body pointing straight up or down).
+pub fn heading_frame(rotation: &UnitQuaternion<f64>) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading_angle(rotation))
+}
+
+/// The heading of a rotation, rad: the angle from +x to the horizontal projection of the
+/// body's x axis, counter-clockwise, in (−π, π] (0 for a body pointing straight up or down).
+pub fn heading_angle(rotation: &UnitQuaternion<f64>) -> f64 {
+    let x = rotation * Vector3::x();
+    if x.x.hypot(x.y) > 1e-12 {
+        x.y.atan2(x.x)
+    } else {
+        0.0
+    }
+}
+
+/// Linear and quadratic damping −B ν − B_q |ν| ν in the heading frame (world-horizontal axes
+/// that follow the body's yaw, the seakeeping frame of linear theory), with
+/// ν = (u, v, w, p, q, r): surge and sway along and across the heading, heave along world z,
+/// roll, pitch and yaw rates about the same axes. Heave velocity of a heeled body therefore
+/// never leaks into a horizontal force (body axes would turn −B33 w into a sway force
+/// ∝ w sin φ, whose mean in waves drifts the body).
 pub fn damping(s: &BodyState, linear: &[f64; 6], quadratic: &[f64; 6]) -> Wrench {
-    let rinv = s.rotation.inverse();
-    let v = rinv * s.linvel;
-    let om = rinv * s.angvel;
+    let h = heading_frame(&s.rotation);
+    let hinv = h.inverse();
+    let v = hinv * s.linvel;
+    let om = hinv * s.angvel;
     let nu = [v.x, v.y, v.z, om.x, om.y, om.z];
     let tau: Vec<f64> = (0..6)
         .map(|j| -linear[j] * nu[j] - quadratic[j] * nu[j].abs() * nu[j])
         .collect();
     Wrench {
-        force: s.rotation * Vector3::new(tau[0], tau[1], tau[2]),
-        torque: s.rotation * Vector3::new(tau[3], tau[4], tau[5]),
+        force: h * Vector3::new(tau[0], tau[1], tau[2]),
+        torque: h * Vector3::new(tau[3], tau[4], tau[5]),
     }
 }

@@ -21,7 +21,8 @@ use rapier3d::prelude::*;
 use crate::convert::{pose, rot_from_glam, rot_to_glam, vec_from_glam, vec_to_glam};
 use crate::error::{Error, Result};
 use crate::forces::{
-    BodyState, Wrench, calm_hydrostatics, damping, froude_krylov, linear_restoring,
+    BodyState, Wrench, calm_hydrostatics, damping, froude_krylov, froude_krylov_linear,
+    heading_angle, heading_frame, linear_restoring,
 };
 use crate::vessel::{Excitation, Hydrostatics, MotionMode, VesselModel};
 use crate::waves::Sea;
@@ -69,6 +70,37 @@ struct SimVessel {
     a_iso: f64,
     prev_linvel: Vector3<f64>,
     accel: Vector3<f64>,
+    /// Low-frequency horizontal position (m) and yaw (rad): where first-order wave loads act.
+    lf_xy: Vector2<f64>,
+    lf_yaw: f64,
+}
+
+/// Time constant of the low-frequency pose filter, s: first-order (wave-frequency) motions
+/// are filtered out, slow drift and turning are followed.
+pub const LOW_FREQUENCY_TIME_S: f64 = 30.0;
+
+impl SimVessel {
+    /// The reference pose of first-order wave loads: the equilibrium heave, heel and trim at
+    /// the low-frequency horizontal position and yaw, at rest.
+    fn reference_state(&self, m: &VesselModel) -> BodyState {
+        let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.lf_yaw);
+        BodyState {
+            position: Vector3::new(self.lf_xy.x, self.lf_xy.y, m.z_eq),
+            rotation: yaw * m.tilt_eq,
+            linvel: Vector3::zeros(),
+            angvel: Vector3::zeros(),
+        }
+    }
+
+    /// Follows the body's slow motion: a first-order low-pass filter of position and yaw.
+    fn update_low_frequency(&mut self, s: &BodyState, dt: f64) {
+        let a = (dt / LOW_FREQUENCY_TIME_S).min(1.0);
+        self.lf_xy += a * (Vector2::new(s.position.x, s.position.y) - self.lf_xy);
+        let yaw = heading_angle(&s.rotation);
+        let d = (yaw - self.lf_yaw + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+            - std::f64::consts::PI;
+        self.lf_yaw += a * d;
+    }
 }
 
 struct SimLoad {
@@ -188,12 +220,15 @@ impl SimWorld {
             world
                 .colliders
                 .insert_with_parent(collider, handle, &mut world.bodies);
+            let lf_yaw = m.heading + initial[i][3];
             sim_vessels.push(SimVessel {
                 model: m,
                 handle,
                 a_iso,
                 prev_linvel: Vector3::zeros(),
                 accel: Vector3::zeros(),
+                lf_xy: Vector2::new(s0.position.x, s0.position.y),
+                lf_yaw,
             });
         }
         let mut sim_loads = Vec::new();
@@ -311,35 +346,88 @@ impl SimWorld {
         s.position + s.rotation * l.tip_body
     }
 
+    /// Fraction p of the step at which force models are evaluated. rapier holds a force constant
+    /// over a step and integrates it in N substeps (velocity, then position, per substep), so a
+    /// position moves by dt v + c dt² a with c = (N + 1)/(2N). A force evaluated at the state
+    /// extrapolated by p dt with p = 1 − c makes the step map of a linear oscillator
+    /// area-preserving (determinant 1): no numerical damping, positive or negative, at any dt.
+    pub fn force_lead(&self) -> f64 {
+        let n = self
+            .world
+            .integration_parameters
+            .num_solver_iterations
+            .max(1) as f64;
+        1.0 - (n + 1.0) / (2.0 * n)
+    }
+
     /// The wrench the force models put on vessel i in its current state at time t.
     pub fn vessel_wrench(&self, i: usize) -> Wrench {
+        let s = self.vessel_state(i);
+        self.wrench_at(i, &s, self.t)
+    }
+
+    /// The wrench on vessel i in state `s` at time `t`. Positional and wave forces use the
+    /// state as given; damping its velocities.
+    fn wrench_at(&self, i: usize, s: &BodyState, t: f64) -> Wrench {
         let v = &self.vessels[i];
         let m = &v.model;
-        let s = self.vessel_state(i);
-        let (rho, g, t) = (self.rho, self.g, self.t);
+        let s = *s;
+        let (rho, g) = (self.rho, self.g);
         let wave = !self.sea.components.is_empty();
+        let first_order = || {
+            let r = v.reference_state(m);
+            froude_krylov_linear(&m.mesh, &r, &self.sea, t, rho, g)
+        };
         let mut w = match (m.hydrostatics, m.excitation, wave) {
             (Hydrostatics::Mesh, Excitation::FroudeKrylov, true) => {
-                froude_krylov(&m.mesh, &s, &self.sea, t, rho, g)
+                // Vertical force, roll and pitch moments from the pressure on the instantaneous
+                // wetted mesh (weakly nonlinear: parametric effects of the waterplane in waves);
+                // horizontal force and yaw moment from the first-order force on the
+                // low-frequency pose. Without diffraction the model has no physical drift
+                // force, and the nonlinear part's second-order horizontal mean (which points
+                // up-wave for a heaving, pitching hull) would drift and turn the body.
+                let nl = froude_krylov(&m.mesh, &s, &self.sea, t, rho, g);
+                let lin = first_order();
+                Wrench {
+                    force: Vector3::new(lin.force.x, lin.force.y, nl.force.z),
+                    torque: Vector3::new(nl.torque.x, nl.torque.y, lin.torque.z),
+                }
             }
             (Hydrostatics::Mesh, _, _) => calm_hydrostatics(&m.mesh, &s, rho, g),
-            (Hydrostatics::Linear, _, _) => {
-                linear_restoring(&s, &m.restoring, m.mass * g, m.heading, &m.tilt_eq, m.z_eq)
+            (Hydrostatics::Linear, excitation, wave) => {
+                let r =
+                    linear_restoring(&s, &m.restoring, m.mass * g, m.heading, &m.tilt_eq, m.z_eq);
+                if excitation == Excitation::FroudeKrylov && wave {
+                    r + first_order()
+                } else {
+                    r
+                }
             }
         };
         if m.excitation == Excitation::ClosedForm {
             w = w + m.closed_form_wrench(t);
         }
         w = w + damping(&s, &m.damping, &m.quadratic_damping);
-        // Explicit surge/sway added-mass correction, body axes.
-        let a_body = s.rotation.inverse() * v.accel;
+        // Explicit surge/sway added-mass correction in the heading frame (horizontal axes that
+        // follow the yaw), so that heave acceleration of a heeled hull never feeds a sway force.
+        let h = heading_frame(&s.rotation);
+        let a_h = h.inverse() * v.accel;
         let corr = Vector3::new(
-            -(m.added_mass[0] - v.a_iso) * a_body.x,
-            -(m.added_mass[1] - v.a_iso) * a_body.y,
+            -(m.added_mass[0] - v.a_iso) * a_h.x,
+            -(m.added_mass[1] - v.a_iso) * a_h.y,
             0.0,
         );
-        w.force += s.rotation * corr;
+        w.force += h * corr;
         w
+    }
+
+    /// The state of vessel i advanced by `lead` (s) at constant velocity: where the force
+    /// models are evaluated (see [`SimWorld::force_lead`]).
+    fn predicted_state(&self, i: usize, lead: f64) -> BodyState {
+        let mut s = self.vessel_state(i);
+        s.position += s.linvel * lead;
+        s.rotation = UnitQuaternion::from_scaled_axis(s.angvel * lead) * s.rotation;
+        s
     }
 
     /// Advances the world by one time step. Errors name the time and the body when a state
@@ -350,7 +438,9 @@ impl SimWorld {
             let mode = self.vessels[i].model.motion;
             match mode {
                 MotionMode::Free => {
-                    let w = self.vessel_wrench(i);
+                    let lead = self.force_lead() * self.dt;
+                    let s = self.predicted_state(i, lead);
+                    let w = self.wrench_at(i, &s, self.t + lead);
                     let rb = &mut self.world.bodies[self.vessels[i].handle];
                     rb.reset_forces(false);
                     rb.reset_torques(false);
@@ -393,6 +483,7 @@ impl SimWorld {
             }
             v.accel = (s.linvel - v.prev_linvel) / self.dt;
             v.prev_linvel = s.linvel;
+            v.update_low_frequency(&s, self.dt);
         }
         for l in &mut self.loads {
             let s = body_state(&self.world.bodies[l.handle]);
