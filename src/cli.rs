@@ -830,24 +830,24 @@ pub fn run_scene(args: &RunArgs) -> Result<String> {
     );
     for (id, v) in &summary.vessels {
         for (mode, m) in &v.modes {
-            let amp = summary
-                .channels
-                .get(&format!(
-                    "{id}.{}",
-                    if mode == "heave" {
-                        "heave_m".into()
-                    } else {
-                        format!("{mode}_deg")
-                    }
-                ))
-                .map_or(0.0, |c| c.amplitude);
+            let unit = if mode == "heave" { " m" } else { "°" };
+            let what = match (m.amplitude, m.phase_deg) {
+                (Some(a), Some(p)) => format!("steady amplitude {a:.4}{unit}, phase {p:.1}°"),
+                (Some(a), None) => format!("significant amplitude {a:.4}{unit}"),
+                _ => format!(
+                    "period {}, damping ratio {}",
+                    m.period_s.map_or("-".into(), |p| format!("{p:.3} s")),
+                    m.damping_ratio.map_or("-".into(), |z| format!("{z:.4}"))
+                ),
+            };
             text.push_str(&format!(
-                "\n  {id} {mode}: amplitude {amp:.4}{}, period {} (model {:.3} s)",
-                if mode == "heave" { " m" } else { "°" },
-                m.period_s.map_or("-".into(), |p| format!("{p:.3} s")),
+                "\n  {id} {mode}: {what} (model period {:.3} s)",
                 m.model_period_s
             ));
         }
+    }
+    for w in &world.warnings {
+        text.push_str(&format!("\nwarning: {w}"));
     }
     Ok(text)
 }

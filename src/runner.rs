@@ -25,6 +25,77 @@ use crate::weights::{WeightSummary, weigh};
 /// midpoints, which keeps the box-barge heave force within 1e-4 of the closed form at λ/L = 4.4).
 pub const ENGINE_MESH_REFINEMENT: usize = 1;
 
+/// Panels per shortest resolved wavelength of the engine's hydrodynamic mesh: the horizontal
+/// extent of every panel is at most λ/this. Measured on a box of one offsets cell (22.5 m) in
+/// head seas at λ = 15 m, the three-point pressure quadrature gives the pitch moment (a
+/// residual of cancelling pressures) 36 % high with one panel, 4 % low with panels of λ/1.3,
+/// within 0.7 % of the converged value at λ/2 and 0.1 % at λ/3.
+pub const PANELS_PER_WAVELENGTH: f64 = 3.0;
+
+/// The largest hydrodynamic mesh chosen automatically, in triangles (a warning says when the
+/// waves would need more; a scene's `mesh_refinement` can ask for more, up to 16).
+pub const MAX_AUTO_TRIANGLES: usize = 20_000;
+
+/// The largest refinement chosen automatically, whatever the mesh size.
+pub const MAX_AUTO_REFINEMENT: usize = 16;
+
+/// Wave components whose amplitude is below this fraction of the largest one do not set the
+/// mesh resolution (each carries less than 9 % of the largest component's energy; in a JONSWAP
+/// sea that leaves frequencies up to about 1.6 times the peak).
+pub const RESOLVED_AMPLITUDE_FRACTION: f64 = 0.3;
+
+/// The shortest wavelength the hydrodynamic mesh must resolve, m (`None` in calm water).
+pub fn shortest_resolved_wavelength(sea: &Sea) -> Option<f64> {
+    let amax = sea
+        .components
+        .iter()
+        .map(|w| w.amplitude.abs())
+        .fold(0.0, f64::max);
+    sea.components
+        .iter()
+        .filter(|w| w.amplitude.abs() >= RESOLVED_AMPLITUDE_FRACTION * amax && amax > 0.0)
+        .map(|w| w.length())
+        .reduce(f64::min)
+}
+
+/// The largest horizontal extent of a panel of a mesh at refinement 1 (m): the length of the
+/// longest triangle edge projected on the water plane.
+fn panel_extent(mesh: &crate::hull::HullMesh) -> f64 {
+    let mut e: f64 = 0.0;
+    for t in &mesh.triangles {
+        for k in 0..3 {
+            let a = mesh.vertices[t[k] as usize];
+            let b = mesh.vertices[t[(k + 1) % 3] as usize];
+            e = e.max((a.x - b.x).hypot(a.y - b.y));
+        }
+    }
+    e
+}
+
+/// The refinement of the hydrodynamic mesh for a sea: the smallest that gives
+/// [`PANELS_PER_WAVELENGTH`] panels per shortest resolved wavelength, at least `base`, at most
+/// [`MAX_AUTO_TRIANGLES`] triangles unless `base` is larger. Returns it and, when the waves need more
+/// than it gives, the warning.
+pub fn hydro_refinement(ship: &Ship, sea: &Sea, base: usize) -> (usize, Option<String>) {
+    let Some(lambda) = shortest_resolved_wavelength(sea) else {
+        return (base, None);
+    };
+    let coarse = crate::hull::HullMesh::from_grid(ship.grid(), 1);
+    let extent = panel_extent(&coarse);
+    let need = (extent * PANELS_PER_WAVELENGTH / lambda).ceil().max(1.0) as usize;
+    // Triangles grow as r² (four per sub-cell).
+    let budget = ((MAX_AUTO_TRIANGLES as f64 / coarse.triangles.len().max(1) as f64).sqrt()
+        as usize)
+        .clamp(1, MAX_AUTO_REFINEMENT);
+    let r = need.min(budget).max(base);
+    let warning = (r < need).then(|| {
+        format!(
+            "the shortest waves ({lambda:.1} m) need mesh refinement {need} for {PANELS_PER_WAVELENGTH} panels per wavelength; {r} is used, so their loads are under-resolved"
+        )
+    });
+    (r, warning)
+}
+
 /// The smallest ratio of natural period to time step accepted.
 pub const MIN_STEPS_PER_PERIOD: f64 = 20.0;
 
@@ -139,8 +210,20 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
     let (sea, regular) = scene_sea(scene);
     let mut models = Vec::new();
     let mut initial = Vec::new();
+    let mut warnings = Vec::new();
     for (i, v) in sp.vessels.iter().enumerate() {
-        let (ship, w) = scene_ship(scene, i)?;
+        let (base_ship, w) = scene_ship(scene, i)?;
+        // Weights (and so the inertia) come from the ship as loaded; the hydrodynamic mesh is
+        // refined for the waves, the collision mesh stays at the base refinement.
+        let (r, warning) = hydro_refinement(&base_ship, &sea, base_ship.mesh_refinement);
+        if let Some(wn) = warning {
+            warnings.push(format!("vessel {}: {wn}", v.id));
+        }
+        let ship = if r != base_ship.mesh_refinement {
+            base_ship.clone().with_mesh_refinement(r)
+        } else {
+            base_ship.clone()
+        };
         let fc = floating_condition(&ship, &w, rho)?;
         let pick = |o: &Option<String>| o.as_deref().map(str::to_string);
         let excitation = match pick(&v.excitation).as_deref() {
@@ -183,7 +266,14 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             rho,
             g,
         };
-        let model = VesselModel::new(&ship, &w, &fc, &inputs);
+        let mut model = VesselModel::new(&ship, &w, &fc, &inputs);
+        if r != base_ship.mesh_refinement {
+            let mesh = base_ship.mesh();
+            model.collision_mesh = crate::forces::BodyMesh {
+                vertices: mesh.vertices.iter().map(|p| p - w.cg).collect(),
+                triangles: mesh.triangles.clone(),
+            };
+        }
         if (excitation == Excitation::ClosedForm || motion == MotionMode::Prescribed)
             && regular.is_some()
             && model.closed_form.is_none()
@@ -239,7 +329,9 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
         });
     }
     check_dt(scene, &models, &loads)?;
-    SimWorld::new(models, &initial, loads, sea, rho, g, sp.simulation.dt_s)
+    let mut world = SimWorld::new(models, &initial, loads, sea, rho, g, sp.simulation.dt_s)?;
+    world.warnings = warnings;
+    Ok(world)
 }
 
 fn check_dt(scene: &Scene, models: &[VesselModel], loads: &[LoadModel]) -> Result<()> {
@@ -313,6 +405,8 @@ pub fn header(world: &SimWorld) -> Vec<String> {
             "swing_deg",
             "tension_n",
             "rope_length_m",
+            "swing_x_deg",
+            "swing_y_deg",
         ] {
             h.push(format!("{}.{c}", l.id));
         }
@@ -333,7 +427,16 @@ fn row(s: &Sample) -> Vec<f64> {
         ]);
     }
     for l in &s.loads {
-        r.extend([l[0], l[1], l[2], l[3].to_degrees(), l[4], l[5]]);
+        r.extend([
+            l[0],
+            l[1],
+            l[2],
+            l[3].to_degrees(),
+            l[4],
+            l[5],
+            l[6].to_degrees(),
+            l[7].to_degrees(),
+        ]);
     }
     r
 }
@@ -402,7 +505,7 @@ fn energy(world: &SimWorld) -> (f64, f64, String) {
         e += 0.5 * md[2] * s.linvel.norm_squared()
             + 0.5 * (md[3] * om.x * om.x + md[4] * om.y * om.y + md[5] * om.z * om.z)
             + 0.5 * d.dot(&(m.restoring * d)).max(0.0);
-        scale += m.mass * 9.81;
+        scale += m.mass * world.gravity();
         ids.push(m.id.clone());
     }
     (e, scale, ids.join(", "))
@@ -450,15 +553,77 @@ pub struct ChannelStats {
     pub mean: f64,
 }
 
-/// Period and damping ratio of one mode.
+/// One mode of a vessel: in a decay run (calm water) its period and damping ratio; in a
+/// regular wave its steady-state amplitude and phase; in an irregular sea its significant
+/// amplitude. Fields that do not apply are left out of the JSON.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct ModeEstimate {
-    /// Period from the record, s.
+    /// Period from the record, s (decay runs).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub period_s: Option<f64>,
-    /// Damping ratio from the record.
+    /// Damping ratio from the record (decay runs).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub damping_ratio: Option<f64>,
+    /// Steady-state amplitude (m or deg): regular waves, a least-squares fit at the wave
+    /// frequency over the last [`STEADY_PERIODS`] periods; irregular seas, the significant
+    /// amplitude 2σ after the settling time.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub amplitude: Option<f64>,
+    /// Amplitude per metre of wave amplitude (m/m or deg/m), regular waves.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub amplitude_per_wave_m: Option<f64>,
+    /// Phase of the response relative to the wave elevation at the vessel's mean position,
+    /// deg (response = A cos(ω t + phase) when the wave is a cos(ω t)), regular waves.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub phase_deg: Option<f64>,
     /// Uncoupled natural period of the model, s.
     pub model_period_s: f64,
+}
+
+/// Wave periods at the end of a regular-wave record over which the steady state is fitted.
+pub const STEADY_PERIODS: f64 = 10.0;
+
+/// Modes whose response stays below these (m for heave, deg for roll and pitch) are left out of
+/// the summary: they were not excited.
+pub const UNEXCITED: [f64; 3] = [1e-4, 1e-3, 1e-3];
+
+/// Least-squares fit of x ≈ c + a cos ω t + b sin ω t over samples with t ≥ t0: returns the
+/// amplitude √(a² + b²) and the phase φ of A cos(ω t + φ), rad.
+pub fn fit_harmonic(t: &[f64], x: &[f64], omega: f64, t0: f64) -> Option<(f64, f64)> {
+    let mut m = nalgebra::Matrix3::<f64>::zeros();
+    let mut r = nalgebra::Vector3::<f64>::zeros();
+    let mut n = 0;
+    for (ti, xi) in t.iter().zip(x) {
+        if *ti < t0 {
+            continue;
+        }
+        let f = nalgebra::Vector3::new(1.0, (omega * ti).cos(), (omega * ti).sin());
+        m += f * f.transpose();
+        r += f * *xi;
+        n += 1;
+    }
+    if n < 6 {
+        return None;
+    }
+    let c = m.lu().solve(&r)?;
+    let amp = c.y.hypot(c.z);
+    Some((amp, (-c.z).atan2(c.y)))
+}
+
+/// Significant amplitude 2σ of the samples with t ≥ t0.
+pub fn significant_amplitude(t: &[f64], x: &[f64], t0: f64) -> Option<f64> {
+    let v: Vec<f64> = t
+        .iter()
+        .zip(x)
+        .filter(|(ti, _)| **ti >= t0)
+        .map(|(_, x)| *x)
+        .collect();
+    if v.len() < 2 {
+        return None;
+    }
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64;
+    Some(2.0 * var.sqrt())
 }
 
 /// Per-vessel summary.
@@ -491,6 +656,29 @@ pub struct RunSummary {
     pub channels: BTreeMap<String, ChannelStats>,
     /// Per vessel.
     pub vessels: BTreeMap<String, VesselSummary>,
+    /// Per load.
+    pub loads: BTreeMap<String, LoadSummary>,
+    /// Warnings about the model (e.g. waves shorter than the mesh resolves).
+    pub warnings: Vec<String>,
+}
+
+/// Per-load summary.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct LoadSummary {
+    /// Largest swing from the vertical, deg.
+    pub max_swing_deg: f64,
+    /// Swing period in the world x–z plane from the record, s (when it swings there).
+    pub swing_x_period_s: Option<f64>,
+    /// Swing period in the world y–z plane from the record, s.
+    pub swing_y_period_s: Option<f64>,
+    /// Pendulum period 2π √(L/g) at the final rope length, s.
+    pub pendulum_period_s: f64,
+}
+
+/// Start of the statistics of an irregular-sea record: after five natural periods (the
+/// start-up transient decays), and never later than half the record.
+pub fn settling_time(t_end: f64, natural_period: f64) -> f64 {
+    (5.0 * natural_period).min(0.5 * t_end).max(0.0)
 }
 
 /// Builds the summary of a record.
@@ -537,6 +725,9 @@ pub fn summarise(scene: &Scene, world: &SimWorld, ts: &TimeSeries, status: &str)
             .collect();
         let np = m.natural_periods();
         let mut modes = BTreeMap::new();
+        let sea = &world.sea;
+        let regular = (sea.components.len() == 1).then(|| sea.components[0]);
+        let t_end = t.last().copied().unwrap_or(0.0);
         for (j, (mode, unit)) in [
             ("heave", "heave_m"),
             ("roll", "roll_deg"),
@@ -545,17 +736,42 @@ pub fn summarise(scene: &Scene, world: &SimWorld, ts: &TimeSeries, status: &str)
         .iter()
         .enumerate()
         {
-            if let Some(x) = ts.column(&format!("{}.{unit}", m.id)) {
-                let (p, z) = estimate_mode(&t, &x);
-                modes.insert(
-                    mode.to_string(),
-                    ModeEstimate {
-                        period_s: p,
-                        damping_ratio: z,
-                        model_period_s: np[j],
-                    },
-                );
+            let Some(x) = ts.column(&format!("{}.{unit}", m.id)) else {
+                continue;
+            };
+            let mut est = ModeEstimate {
+                period_s: None,
+                damping_ratio: None,
+                amplitude: None,
+                amplitude_per_wave_m: None,
+                phase_deg: None,
+                model_period_s: np[j],
+            };
+            let range = x.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+            if range < UNEXCITED[j] {
+                continue;
             }
+            if let Some(w) = regular {
+                let period = 2.0 * std::f64::consts::PI / w.omega;
+                let t0 = (t_end - STEADY_PERIODS * period).max(0.0);
+                if let Some((amp, ph)) = fit_harmonic(&t, &x, w.omega, t0) {
+                    // Phase of the wave at the vessel's mean position: ζ = a cos(ω t + ψ).
+                    let psi = w.theta(m.position.x, m.position.y, 0.0);
+                    let rel = (ph - psi + std::f64::consts::PI)
+                        .rem_euclid(2.0 * std::f64::consts::PI)
+                        - std::f64::consts::PI;
+                    est.amplitude = Some(amp);
+                    est.amplitude_per_wave_m = (w.amplitude > 0.0).then(|| amp / w.amplitude);
+                    est.phase_deg = Some(rel.to_degrees());
+                }
+            } else if !sea.components.is_empty() {
+                est.amplitude = significant_amplitude(&t, &x, settling_time(t_end, np[j]));
+            } else {
+                let (p, z) = estimate_mode(&t, &x);
+                est.period_s = p;
+                est.damping_ratio = z;
+            }
+            modes.insert(mode.to_string(), est);
         }
         vessels.insert(
             m.id.clone(),
@@ -568,6 +784,31 @@ pub fn summarise(scene: &Scene, world: &SimWorld, ts: &TimeSeries, status: &str)
             },
         );
     }
+    let mut loads = BTreeMap::new();
+    let g = scene.spec.environment.gravity_m_s2;
+    for l in world.load_models() {
+        let c = |n: &str| ts.column(&format!("{}.{n}", l.id)).unwrap_or_default();
+        let swing = c("swing_deg");
+        let period = |x: Vec<f64>| {
+            let amp = x.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+            if amp < 1e-3 {
+                return None;
+            }
+            let mean = x.iter().sum::<f64>() / x.len().max(1) as f64;
+            let centred: Vec<f64> = x.iter().map(|v| v - mean).collect();
+            estimate_mode(&t, &centred).0
+        };
+        let len = l.rope_length(ts.rows.last().map_or(0.0, |r| r[0]));
+        loads.insert(
+            l.id.clone(),
+            LoadSummary {
+                max_swing_deg: swing.iter().fold(0.0, |a: f64, v| a.max(*v)),
+                swing_x_period_s: period(c("swing_x_deg")),
+                swing_y_period_s: period(c("swing_y_deg")),
+                pendulum_period_s: 2.0 * std::f64::consts::PI * (len / g).sqrt(),
+            },
+        );
+    }
     RunSummary {
         scene: scene.spec.name.clone(),
         duration_s: ts.rows.last().map_or(0.0, |r| r[0]),
@@ -575,6 +816,8 @@ pub fn summarise(scene: &Scene, world: &SimWorld, ts: &TimeSeries, status: &str)
         status: status.to_string(),
         channels,
         vessels,
+        loads,
+        warnings: world.warnings.clone(),
     }
 }
 

@@ -107,8 +107,10 @@ pub struct ClosedFormExcitation {
 pub struct VesselModel {
     /// Identifier.
     pub id: String,
-    /// Hull mesh about the CG, body axes.
+    /// Hull mesh about the CG, body axes: the hydrodynamic mesh (pressure integration).
     pub mesh: BodyMesh,
+    /// Hull mesh for collisions, about the CG, body axes (may be coarser than `mesh`).
+    pub collision_mesh: BodyMesh,
     /// Rigid-body mass, kg.
     pub mass: f64,
     /// Centre of gravity in the ship frame, m.
@@ -189,6 +191,7 @@ impl VesselModel {
         let z_eq = fc.plane.normal.dot(&cg) - fc.plane.offset;
         let mut model = VesselModel {
             id: inp.id.to_string(),
+            collision_mesh: body.clone(),
             mesh: body,
             mass: w.mass,
             cg_ship: cg,

@@ -10,7 +10,7 @@
 //! * [`linear_restoring`]: the restoring matrix about the equilibrium.
 //! * [`damping`]: linear and quadratic per degree of freedom, in the heading frame.
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Complex, Matrix3, UnitQuaternion, Vector2, Vector3};
 
 use crate::polygon::clip_triangle;
 use crate::waves::Sea;
@@ -162,6 +162,74 @@ pub fn froude_krylov_linear(
         );
     }
     Wrench { force, torque }
+}
+
+/// The first-order Froude–Krylov wrench of every wave component as complex amplitudes at a
+/// reference pose, so that [`froude_krylov_linear`] costs O(components) per step: the wrench
+/// at time t with the pose translated horizontally by Δ is
+/// Σ_j Re(F̂_j e^{iω_j t} e^{−i k_j (Δx cos θ_j + Δy sin θ_j)}) (the incident field is the
+/// same up to that phase; the torque is about the translated CG). A change of yaw needs a new
+/// set ([`FirstOrderFk::yaw`] says for which yaw it was built).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FirstOrderFk {
+    /// Horizontal CG position of the reference pose, m.
+    pub xy: Vector2<f64>,
+    /// Heading of the reference pose, rad.
+    pub yaw: f64,
+    /// Per component: force (N) and torque about the CG (N·m) amplitudes, world axes.
+    pub amplitudes: Vec<[Complex<f64>; 6]>,
+}
+
+impl FirstOrderFk {
+    /// Integrates the phasors of every component over the still-water wetted mesh at `s`.
+    pub fn new(mesh: &BodyMesh, s: &BodyState, sea: &Sea, rho: f64, g: f64) -> FirstOrderFk {
+        let w = mesh.world(s);
+        let mut amplitudes = vec![[Complex::new(0.0, 0.0); 6]; sea.components.len()];
+        for tri in &mesh.triangles {
+            let p = [w[tri[0] as usize], w[tri[1] as usize], w[tri[2] as usize]];
+            clip_triangle(
+                p,
+                [p[0].z, p[1].z, p[2].z],
+                |a, b, c| {
+                    let area = 0.5 * (b - a).cross(&(c - a));
+                    for q in [(a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0] {
+                        let n = -area / 3.0;
+                        let m = (q - s.position).cross(&n);
+                        for (amp, wave) in amplitudes.iter_mut().zip(&sea.components) {
+                            let pp = wave.pressure_phasor(&q, rho, g);
+                            for k in 0..3 {
+                                amp[k] += pp * n[k];
+                                amp[k + 3] += pp * m[k];
+                            }
+                        }
+                    }
+                },
+                |_, _| {},
+            );
+        }
+        FirstOrderFk {
+            xy: Vector2::new(s.position.x, s.position.y),
+            yaw: heading_angle(&s.rotation),
+            amplitudes,
+        }
+    }
+
+    /// The wrench at time t with the reference pose moved to the horizontal position `xy`.
+    pub fn wrench(&self, sea: &Sea, t: f64, xy: &Vector2<f64>) -> Wrench {
+        let d = xy - self.xy;
+        let mut f = [0.0; 6];
+        for (amp, wave) in self.amplitudes.iter().zip(&sea.components) {
+            let (c, s) = wave.direction();
+            let e = Complex::from_polar(1.0, wave.omega * t - wave.k * (d.x * c + d.y * s));
+            for k in 0..6 {
+                f[k] += (amp[k] * e).re;
+            }
+        }
+        Wrench {
+            force: Vector3::new(f[0], f[1], f[2]),
+            torque: Vector3::new(f[3], f[4], f[5]),
+        }
+    }
 }
 
 /// The body's tilt and heave relative to its equilibrium: (δz, δφ, δθ) in the vessel's heading

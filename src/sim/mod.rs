@@ -21,8 +21,8 @@ use rapier3d::prelude::*;
 use crate::convert::{pose, rot_from_glam, rot_to_glam, vec_from_glam, vec_to_glam};
 use crate::error::{Error, Result};
 use crate::forces::{
-    BodyState, Wrench, calm_hydrostatics, damping, froude_krylov, froude_krylov_linear,
-    heading_angle, heading_frame, linear_restoring,
+    BodyState, FirstOrderFk, Wrench, calm_hydrostatics, damping, froude_krylov,
+    froude_krylov_linear, heading_angle, heading_frame, linear_restoring,
 };
 use crate::vessel::{Excitation, Hydrostatics, MotionMode, VesselModel};
 use crate::waves::Sea;
@@ -73,7 +73,14 @@ struct SimVessel {
     /// Low-frequency horizontal position (m) and yaw (rad): where first-order wave loads act.
     lf_xy: Vector2<f64>,
     lf_yaw: f64,
+    /// First-order Froude–Krylov phasors at the low-frequency pose (rebuilt when its yaw moves
+    /// by more than [`FK_REBUILD_YAW`]).
+    fk1: Option<FirstOrderFk>,
 }
+
+/// Change of the low-frequency yaw (rad) after which the first-order wave-load phasors are
+/// rebuilt (0.2°: a phase error below k L/2 · 0.0035, 0.1 % of the load for λ ≥ L).
+pub const FK_REBUILD_YAW: f64 = 0.2 * std::f64::consts::PI / 180.0;
 
 /// Time constant of the low-frequency pose filter, s: first-order (wave-frequency) motions
 /// are filtered out, slow drift and turning are followed.
@@ -123,8 +130,9 @@ pub struct Sample {
     pub t: f64,
     /// Per vessel: x, y (m), heave (m), roll, pitch, yaw (rad).
     pub vessels: Vec<[f64; 6]>,
-    /// Per load: x, y, z (m), swing (rad), tension (N), rope length (m).
-    pub loads: Vec<[f64; 6]>,
+    /// Per load: x, y, z (m), swing (rad), tension (N), rope length (m), signed swing in the
+    /// world x–z and y–z planes (rad, positive when the load is towards +x or +y of its tip).
+    pub loads: Vec<[f64; 8]>,
 }
 
 /// Many vessels and loads in one rapier world.
@@ -134,6 +142,8 @@ pub struct SimWorld {
     loads: Vec<SimLoad>,
     /// The sea.
     pub sea: Sea,
+    /// Warnings about the model (under-resolved waves, …), for the summary and the user.
+    pub warnings: Vec<String>,
     rho: f64,
     g: f64,
     t: f64,
@@ -207,8 +217,8 @@ impl SimWorld {
                 .can_sleep(false)
                 .build();
             let handle = world.bodies.insert(rb);
-            let verts: Vec<Vector> = m.mesh.vertices.iter().map(vec_to_glam).collect();
-            let collider = ColliderBuilder::trimesh(verts, m.mesh.triangles.clone())
+            let verts: Vec<Vector> = m.collision_mesh.vertices.iter().map(vec_to_glam).collect();
+            let collider = ColliderBuilder::trimesh(verts, m.collision_mesh.triangles.clone())
                 .map_err(|e| Error::Simulation(format!("vessel {}: hull collider: {e}", m.id)))?
                 .density(0.0)
                 .collision_groups(InteractionGroups::new(
@@ -229,6 +239,7 @@ impl SimWorld {
                 accel: Vector3::zeros(),
                 lf_xy: Vector2::new(s0.position.x, s0.position.y),
                 lf_yaw,
+                fk1: None,
             });
         }
         let mut sim_loads = Vec::new();
@@ -293,6 +304,7 @@ impl SimWorld {
             vessels: sim_vessels,
             loads: sim_loads,
             sea,
+            warnings: Vec::new(),
             rho,
             g,
             t: 0.0,
@@ -303,6 +315,11 @@ impl SimWorld {
     /// Simulated time, s.
     pub fn time(&self) -> f64 {
         self.t
+    }
+
+    /// Gravitational acceleration, m/s².
+    pub fn gravity(&self) -> f64 {
+        self.g
     }
 
     /// Time step, s.
@@ -374,9 +391,9 @@ impl SimWorld {
         let s = *s;
         let (rho, g) = (self.rho, self.g);
         let wave = !self.sea.components.is_empty();
-        let first_order = || {
-            let r = v.reference_state(m);
-            froude_krylov_linear(&m.mesh, &r, &self.sea, t, rho, g)
+        let first_order = || match &v.fk1 {
+            Some(fk) => fk.wrench(&self.sea, t, &v.lf_xy),
+            None => froude_krylov_linear(&m.mesh, &v.reference_state(m), &self.sea, t, rho, g),
         };
         let mut w = match (m.hydrostatics, m.excitation, wave) {
             (Hydrostatics::Mesh, Excitation::FroudeKrylov, true) => {
@@ -421,6 +438,28 @@ impl SimWorld {
         w
     }
 
+    /// Rebuilds vessel i's first-order wave-load phasors when it has waves and none yet, or
+    /// when its low-frequency yaw has turned by more than [`FK_REBUILD_YAW`].
+    fn refresh_first_order(&mut self, i: usize) {
+        if self.sea.components.is_empty() {
+            return;
+        }
+        let v = &self.vessels[i];
+        if v.model.excitation != Excitation::FroudeKrylov {
+            return;
+        }
+        let stale = v.fk1.as_ref().is_none_or(|fk| {
+            (fk.yaw - v.lf_yaw).abs() > FK_REBUILD_YAW
+                || fk.amplitudes.len() != self.sea.components.len()
+        });
+        if stale {
+            let r = v.reference_state(&v.model);
+            let mut fk = FirstOrderFk::new(&v.model.mesh, &r, &self.sea, self.rho, self.g);
+            fk.yaw = v.lf_yaw; // the filter's unwrapped yaw, so that turning through ±π is smooth
+            self.vessels[i].fk1 = Some(fk);
+        }
+    }
+
     /// The state of vessel i advanced by `lead` (s) at constant velocity: where the force
     /// models are evaluated (see [`SimWorld::force_lead`]).
     fn predicted_state(&self, i: usize, lead: f64) -> BodyState {
@@ -438,6 +477,7 @@ impl SimWorld {
             let mode = self.vessels[i].model.motion;
             match mode {
                 MotionMode::Free => {
+                    self.refresh_first_order(i);
                     let lead = self.force_lead() * self.dt;
                     let s = self.predicted_state(i, lead);
                     let w = self.wrench_at(i, &s, self.t + lead);
@@ -567,6 +607,8 @@ impl SimWorld {
                     swing,
                     tensions[i],
                     self.loads[i].model.rope_length(self.t),
+                    d.x.atan2(-d.z),
+                    d.y.atan2(-d.z),
                 ]
             })
             .collect();

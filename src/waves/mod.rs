@@ -176,6 +176,19 @@ impl RegularWave {
         )
     }
 
+    /// Complex amplitude P of the dynamic pressure at p (z ≤ 0), Pa: p_d = Re(P e^{iωt}),
+    /// P = ρ g a D(z) e^{−i(k (x cos θ + y sin θ) + φ)}.
+    pub fn pressure_phasor(&self, p: &Vector3<f64>, rho: f64, g: f64) -> nalgebra::Complex<f64> {
+        let (_, _, cp) = self.decay(p.z);
+        let th = -self.k * (p.x * self.dir.0 + p.y * self.dir.1) - self.phase;
+        nalgebra::Complex::from_polar(rho * g * self.amplitude * cp, th)
+    }
+
+    /// Direction of propagation (cos θ, sin θ).
+    pub fn direction(&self) -> (f64, f64) {
+        self.dir
+    }
+
     /// Incident dynamic pressure at p, Pa (hydrostatic part excluded).
     pub fn dynamic_pressure(&self, p: &Vector3<f64>, t: f64, rho: f64, g: f64) -> f64 {
         let (_, _, cp) = self.decay(p.z);
