@@ -214,6 +214,7 @@ impl SimWorld {
                 .pose(pose(&s0.position, &s0.rotation))
                 .additional_mass_properties(props)
                 .gravity_scale((m.mass / total) as f32)
+                .gyroscopic_forces_enabled(false)
                 .can_sleep(false)
                 .build();
             let handle = world.bodies.insert(rb);
@@ -435,6 +436,19 @@ impl SimWorld {
             0.0,
         );
         w.force += h * corr;
+        // Gyroscopic torque −ω × (I + A_rot) ω, explicit (rapier's own per-substep gyroscopic
+        // correction is switched off: measured, it added energy to free roll and pitch decays,
+        // 0.7 % over 20 periods at dt = 0.0025 s). The explicit torque is perpendicular to ω,
+        // so it does no work.
+        let r = s.rotation.to_rotation_matrix();
+        let om_b = r.inverse() * s.angvel;
+        let i_b = m.inertia
+            + Matrix3::from_diagonal(&Vector3::new(
+                m.added_mass[3],
+                m.added_mass[4],
+                m.added_mass[5],
+            ));
+        w.torque -= r * om_b.cross(&(i_b * om_b));
         w
     }
 

@@ -1,6 +1,7 @@
 //! keel's integration tests: the ship model, the closed-form models and the command line,
 //! against analytic answers, Vessel.js's recorded numbers and published cases.
 
+mod accuracy;
 mod common;
 mod engine;
 mod hydrostatics;

@@ -1,0 +1,301 @@
+//! Engine accuracy (issue 9): no numerical damping at the shipped and the largest allowed time
+//! steps, no spurious drift or yaw in regular waves, linear hydrostatics with Froude–Krylov
+//! waves, a hydro mesh that resolves the waves, and summaries that describe the steady state.
+
+use std::path::Path;
+
+use keel::runner::{TimeSeries, build_world, simulate, summarise};
+use keel::scene::Scene;
+use keel::sim::SimWorld;
+use serde_json::{Value, json};
+
+use crate::common::repo;
+
+fn barge_path() -> String {
+    repo("specs/vesseljs/barge.json").display().to_string()
+}
+
+fn load(dir: &Path, v: &Value) -> Scene {
+    let path = dir.join("scene.json");
+    std::fs::write(&path, serde_json::to_string_pretty(v).unwrap()).unwrap();
+    keel::scene::load(&path, &[]).unwrap()
+}
+
+fn run_scene(v: &Value) -> (Scene, TimeSeries, SimWorld) {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = load(dir.path(), v);
+    let mut w = build_world(&sc).unwrap();
+    let sim = sc.spec.simulation;
+    let (ts, err) = simulate(&mut w, sim.duration_s, sc.spec.output.sample_dt_s, |_| {});
+    assert!(err.is_none(), "{err:?}");
+    (sc, ts, w)
+}
+
+fn col(ts: &TimeSeries, name: &str) -> Vec<f64> {
+    ts.column(name)
+        .unwrap_or_else(|| panic!("no column {name}"))
+}
+
+/// The case A box (22.5 × 10 m at 2 m draft, G at mid-length 1 m above the base).
+fn barge(extra: Value) -> Value {
+    let mut v = json!({
+        "id": "b",
+        "spec": barge_path(),
+        "mass_kg": 461250,
+        "cg_m": [11.25, 0, 1.0],
+        "gyration_radii_m": [3.5, 5.625, 5.625],
+        "added_mass": { "heave_kg": 461250 }
+    });
+    for (k, x) in extra.as_object().unwrap() {
+        v[k] = x.clone();
+    }
+    v
+}
+
+/// Maxima above 2 % of the largest (parabolic interpolation), as (t, x).
+fn peaks(t: &[f64], x: &[f64]) -> Vec<(f64, f64)> {
+    let top = x.iter().fold(0.0_f64, |a, v| a.max(*v));
+    let mut out = Vec::new();
+    for i in 1..x.len() - 1 {
+        if x[i] > x[i - 1] && x[i] >= x[i + 1] && x[i] > 0.02 * top {
+            let (a, b, c) = (x[i - 1], x[i], x[i + 1]);
+            let den = a - 2.0 * b + c;
+            let off = if den != 0.0 { 0.5 * (a - c) / den } else { 0.0 };
+            out.push((t[i] + off * (t[i + 1] - t[i]), b - 0.25 * (a - c) * off));
+        }
+    }
+    out
+}
+
+/// (number of cycles, first/last peak ratio, damping ratio) of a decay record.
+fn decay_of(t: &[f64], x: &[f64]) -> (usize, f64, f64) {
+    let p = peaks(t, x);
+    assert!(p.len() >= 3, "too few peaks: {p:?}");
+    let n = p.len() - 1;
+    let ratio = p[0].1 / p[n].1;
+    let d = ratio.ln() / n as f64;
+    (
+        n,
+        ratio,
+        d / (4.0 * std::f64::consts::PI * std::f64::consts::PI + d * d).sqrt(),
+    )
+}
+
+fn decay_scene(mode: &str, zeta: f64, dt: f64, duration: f64) -> Value {
+    let initial = match mode {
+        "heave" => json!({ "heave_m": 0.2 }),
+        "roll" => json!({ "roll_deg": 3.0 }),
+        _ => json!({ "pitch_deg": 1.0 }),
+    };
+    json!({
+        "name": "decay",
+        "environment": { "waves": null },
+        "vessels": [barge(json!({
+            "initial": initial,
+            "damping": { "heave_ratio": zeta, "roll_ratio": zeta, "pitch_ratio": zeta }
+        }))],
+        "simulation": { "dt_s": dt, "duration_s": duration },
+        "output": { "sample_dt_s": dt }
+    })
+}
+
+#[test]
+fn free_decay_keeps_the_requested_damping_at_the_shipped_and_the_largest_step() {
+    // The largest step the check allows: 1/20 of the shortest natural period.
+    let probe = run_scene(&decay_scene("heave", 0.0, 0.01, 0.1)).2;
+    let shortest = probe
+        .vessel_models()
+        .flat_map(|m| m.natural_periods())
+        .fold(f64::INFINITY, f64::min);
+    let dt_max = 0.999 * shortest / keel::runner::MIN_STEPS_PER_PERIOD;
+    for dt in [0.01, dt_max] {
+        for (mode, unit, k) in [
+            ("heave", "b.heave_m", 0),
+            ("roll", "b.roll_deg", 1),
+            ("pitch", "b.pitch_deg", 2),
+        ] {
+            let period = probe.vessel_models().next().unwrap().natural_periods()[k];
+            for zeta in [0.0, 0.02, 0.05] {
+                // 20 periods without damping, fewer with (the amplitude must stay above noise).
+                let cycles = if zeta == 0.0 { 21.0 } else { 12.0 };
+                let (_, ts, _) = run_scene(&decay_scene(mode, zeta, dt, cycles * period * 1.1));
+                let (n, ratio, z) = decay_of(&col(&ts, "t_s"), &col(&ts, unit));
+                if zeta == 0.0 {
+                    // Amplitude conserved within 0.1 % over 20 periods (the issue's bound; the
+                    // integrator's step map is area-preserving, so only round-off remains).
+                    assert!(n >= 20, "{mode} dt {dt}: {n} cycles");
+                    assert!(
+                        (ratio - 1.0).abs() < 1e-3,
+                        "{mode} dt {dt}: first/last peak {ratio}"
+                    );
+                } else if zeta <= 0.02 {
+                    // 0.0005 absolute for light damping (the issue's bound; the scheme's own
+                    // error is O(ζ ω dt · ζ), a few 1e-5 at the largest step).
+                    assert!((z - zeta).abs() < 5e-4, "{mode} dt {dt}: ζ {z} for {zeta}");
+                } else {
+                    // 2 % of the requested ratio (the issue's bound; 0.4 % measured at T/20).
+                    assert!(
+                        (z / zeta - 1.0).abs() < 0.02,
+                        "{mode} dt {dt}: ζ {z} for {zeta}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+fn wave_scene(vessel: Value, amplitude: f64, period: f64, heading: f64, duration: f64) -> Value {
+    json!({
+        "name": "waves",
+        "environment": { "waves": {
+            "type": "regular", "amplitude_m": amplitude, "period_s": period, "heading_deg": heading
+        } },
+        "vessels": [vessel],
+        "simulation": { "dt_s": 0.01, "duration_s": duration },
+        "output": { "sample_dt_s": 0.1 }
+    })
+}
+
+/// Slope of a least-squares line through (t, x) for t ≥ t0.
+fn slope(t: &[f64], x: &[f64], t0: f64) -> f64 {
+    let pts: Vec<(f64, f64)> = t
+        .iter()
+        .zip(x)
+        .filter(|(t, _)| **t >= t0)
+        .map(|(a, b)| (*a, *b))
+        .collect();
+    let n = pts.len() as f64;
+    let (st, sx) = pts.iter().fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
+    let (mt, mx) = (st / n, sx / n);
+    let num: f64 = pts.iter().map(|p| (p.0 - mt) * (p.1 - mx)).sum();
+    let den: f64 = pts.iter().map(|p| (p.0 - mt).powi(2)).sum();
+    num / den
+}
+
+#[test]
+fn a_free_box_in_regular_waves_neither_drifts_nor_turns() {
+    // The case A box, free, in beam and head seas of 0.1 m at ω = 1.3 and 1.4 rad/s for 600 s.
+    // Froude–Krylov without diffraction has no physical drift force; the second-order bound
+    // ½ρga²L (1.1 kN) would move it at most ≈ 0.05 m/s against the default surge/sway damping,
+    // and the issue asks for a mean drift below 0.01 m/s (or down-wave within that bound).
+    for heading in [90.0, 180.0] {
+        for omega in [1.3_f64, 1.4] {
+            let period = 2.0 * std::f64::consts::PI / omega;
+            let (_, ts, _) = run_scene(&wave_scene(barge(json!({})), 0.1, period, heading, 600.0));
+            let t = col(&ts, "t_s");
+            let vx = slope(&t, &col(&ts, "b.x_m"), 300.0);
+            let vy = slope(&t, &col(&ts, "b.y_m"), 300.0);
+            assert!(
+                vx.hypot(vy) < 0.01,
+                "β {heading}, ω {omega}: drift ({vx}, {vy}) m/s"
+            );
+            let yaw = col(&ts, "b.yaw_deg")
+                .iter()
+                .fold(0.0_f64, |a, v| a.max(v.abs()));
+            assert!(yaw < 1.0, "β {heading}, ω {omega}: yaw {yaw}°");
+        }
+    }
+}
+
+fn steady(sc: &Scene, ts: &TimeSeries, w: &SimWorld, mode: &str) -> f64 {
+    let s = summarise(sc, w, ts, "ok");
+    s.vessels["b"].modes[mode]
+        .amplitude
+        .unwrap_or_else(|| panic!("no {mode} amplitude"))
+}
+
+#[test]
+fn linear_hydrostatics_in_waves_respond_like_the_mesh_model() {
+    // Small beam-sea waves (5 cm, 6 s): the linear restoring with the first-order
+    // Froude–Krylov force and the nonlinear mesh model agree within 5 % (the issue's bound;
+    // they differ by the waterplane's second-order terms only).
+    let mut out = Vec::new();
+    for hydro in ["linear", "mesh"] {
+        let v = barge(json!({ "hydrostatics": hydro, "excitation": "froude_krylov" }));
+        let (sc, ts, w) = run_scene(&wave_scene(v, 0.05, 6.0, 90.0, 120.0));
+        out.push((steady(&sc, &ts, &w, "heave"), steady(&sc, &ts, &w, "roll")));
+    }
+    let (lin, mesh) = (out[0], out[1]);
+    assert!(lin.0 > 0.01, "linear heave {lin:?}: the waves must move it");
+    assert!(
+        (lin.0 / mesh.0 - 1.0).abs() < 0.05,
+        "heave {lin:?} vs {mesh:?}"
+    );
+    assert!(
+        (lin.1 / mesh.1 - 1.0).abs() < 0.05,
+        "roll {lin:?} vs {mesh:?}"
+    );
+}
+
+#[test]
+fn a_two_station_box_in_short_head_seas_is_resolved_by_default() {
+    // A box of one offsets cell (22.5 m long), head seas at λ = 15 m: the default hydro mesh
+    // gives the pitch of a refined one (16) within 5 % (the issue's bound). At the offsets'
+    // own cells the pressure quadrature made it 3.5 times too large.
+    let dir = tempfile::tempdir().unwrap();
+    let spec = crate::common::hull_spec(
+        22.5,
+        10.0,
+        4.0,
+        &[0.0, 0.0, 1.0],
+        &[0.0, 1.0],
+        "[[0,0],[1,1],[1,1]]",
+    );
+    let path = dir.path().join("box.json");
+    std::fs::write(&path, spec).unwrap();
+    let period = (2.0 * std::f64::consts::PI * 15.0 / 9.81).sqrt();
+    let mut amps = Vec::new();
+    for refinement in [None, Some(16)] {
+        let mut v = json!({
+            "id": "b", "spec": path.display().to_string(), "mass_kg": 461250,
+            "cg_m": [11.25, 0, 1.0], "gyration_radii_m": [3.5, 5.625, 5.625]
+        });
+        if let Some(r) = refinement {
+            v["mesh_refinement"] = json!(r);
+        }
+        let (sc, ts, w) = run_scene(&wave_scene(v, 0.1, period, 180.0, 60.0));
+        amps.push(steady(&sc, &ts, &w, "pitch"));
+        assert!(w.warnings.is_empty(), "{:?}", w.warnings);
+    }
+    assert!((amps[0] / amps[1] - 1.0).abs() < 0.05, "pitch {amps:?}");
+}
+
+#[test]
+fn summary_of_a_regular_wave_run_gives_the_steady_state_and_skips_unexcited_modes() {
+    let (sc, ts, w) = run_scene(&wave_scene(barge(json!({})), 0.1, 5.0, 90.0, 150.0));
+    let s = summarise(&sc, &w, &ts, "ok");
+    let modes = &s.vessels["b"].modes;
+    // Beam seas on a symmetric box: heave and roll, no pitch.
+    assert!(!modes.contains_key("pitch"), "{modes:?}");
+    // An independent least-squares fit over the last 10 periods (normal equations of
+    // c + a cos ωt + b sin ωt): the summary's amplitude within 1 % (the issue's bound).
+    let omega = 2.0 * std::f64::consts::PI / 5.0;
+    let t = col(&ts, "t_s");
+    for (mode, unit) in [("heave", "b.heave_m"), ("roll", "b.roll_deg")] {
+        let x = col(&ts, unit);
+        let t0 = t.last().unwrap() - 50.0;
+        let mut m = nalgebra::Matrix3::<f64>::zeros();
+        let mut r = nalgebra::Vector3::<f64>::zeros();
+        for (ti, xi) in t.iter().zip(&x).filter(|(t, _)| **t >= t0) {
+            let f = nalgebra::Vector3::new(1.0, (omega * ti).cos(), (omega * ti).sin());
+            m += f * f.transpose();
+            r += f * *xi;
+        }
+        let c = m.try_inverse().unwrap() * r;
+        let fit = c.y.hypot(c.z);
+        let amp = modes[mode].amplitude.unwrap();
+        assert!((amp / fit - 1.0).abs() < 0.01, "{mode}: {amp} vs fit {fit}");
+        // The whole-record half range includes the start-up; the steady state is what is
+        // reported as the mode's amplitude.
+        assert!(modes[mode].amplitude_per_wave_m.unwrap() > 0.0);
+    }
+    // A decay run with only heave released reports heave alone.
+    let (sc, ts, w) = run_scene(&decay_scene("heave", 0.05, 0.01, 30.0));
+    let s = summarise(&sc, &w, &ts, "ok");
+    let modes = &s.vessels["b"].modes;
+    assert!(
+        modes.contains_key("heave") && !modes.contains_key("roll"),
+        "{modes:?}"
+    );
+    assert!(modes["heave"].period_s.is_some());
+}
