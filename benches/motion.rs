@@ -22,6 +22,7 @@ fn px121() -> JensenShip {
         gmt: 0.87,
         x_g: 44.2,
         delta: Some(0.6),
+        kxx: None,
     }
 }
 

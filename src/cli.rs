@@ -32,6 +32,14 @@ pub enum Command {
     /// GZ curve at constant displacement with free trim: CSV, PNG and a summary.
     Gz(GzArgs),
     /// Jensen closed-form responses in a regular wave, or response curves (--sweep).
+    ///
+    /// Range of the roll model: its excitation comes from an Ikeda-type roll damping fit
+    /// through the Haskind relation and decays like exp(b ω^−1.3), so as published it vanishes
+    /// in long waves (a 22.5 × 10 m box: roll over wave slope 0.22 at 20 s where a BEM solver
+    /// gives 1.01). It holds for encounter frequencies above about 0.5 rad/s (wave periods
+    /// below about 13 s and 3 natural roll periods); keel holds the excitation at its
+    /// hydrostatic long-wave limit outside that range (--published-roll turns this off).
+    #[command(verbatim_doc_comment)]
     Rao(RaoArgs),
     /// Runs a scene headless: time series, summary and plots.
     Run(RunArgs),
@@ -127,6 +135,12 @@ pub struct RaoArgs {
     /// Extra roll damping, percent of critical.
     #[arg(long, default_value_t = 20.0)]
     pub roll_damping_pct: f64,
+    /// Jensen's roll exactly as published (and as Vessel.js): k_xx = 0.4 BWL whatever the
+    /// inertia, and a roll excitation that vanishes in long waves. By default keel uses the
+    /// ship's own roll radius of gyration (the weight model's dry k_xx, or --kxx, or the spec's
+    /// kxx) and holds the excitation at its hydrostatic long-wave limit.
+    #[arg(long)]
+    pub published_roll: bool,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -167,6 +181,16 @@ pub struct ShipArgs {
     /// Mesh refinement (sub-cells per offsets cell edge) for the floating condition and GZ.
     #[arg(long, default_value_t = crate::ship::DEFAULT_MESH_REFINEMENT)]
     pub refinement: usize,
+    /// Roll radius of gyration about G, m (with --kyy and --kzz: the inertia is m k²; else
+    /// the spec's `calculationParameters.kxx/kyy/kzz`, else the sum over the weight items).
+    #[arg(long)]
+    pub kxx: Option<f64>,
+    /// Pitch radius of gyration about G, m.
+    #[arg(long)]
+    pub kyy: Option<f64>,
+    /// Yaw radius of gyration about G, m.
+    #[arg(long)]
+    pub kzz: Option<f64>,
 }
 
 /// `keel hydro`.
@@ -227,6 +251,8 @@ pub struct Loaded {
     pub loading: LoadingCondition,
     /// Its weights.
     pub weights: WeightSummary,
+    /// Roll radius of gyration given explicitly (spec `kxx` or `--kxx`), m.
+    pub explicit_kxx: Option<f64>,
 }
 
 /// Loads, scales, validates and loads a ship as the options say.
@@ -263,11 +289,29 @@ pub fn load(args: &ShipArgs) -> Result<Loaded> {
     }
     let mut loading = LoadingCondition::design(&ship);
     loading.apply_fills(&ship, &args.fill)?;
-    let weights = weights::weigh(&ship, &loading);
+    let mut weights = weights::weigh(&ship, &loading);
+    let mut explicit_kxx = ship.design.gyration_radii.map(|k| k[0]);
+    match (args.kxx, args.kyy, args.kzz) {
+        (None, None, None) => {}
+        (Some(a), Some(b), Some(c)) => {
+            explicit_kxx = Some(a);
+            for (v, name) in [(a, "--kxx"), (b, "--kyy"), (c, "--kzz")] {
+                finite_in(name, v, v > 0.0, "a positive radius of gyration in m")?;
+            }
+            weights.set_gyration_radii([a, b, c]);
+        }
+        _ => {
+            return Err(Error::input(
+                "--kxx",
+                "give all three radii of gyration --kxx, --kyy and --kzz (m) or none",
+            ));
+        }
+    }
     Ok(Loaded {
         ship,
         loading,
         weights,
+        explicit_kxx,
     })
 }
 
@@ -469,6 +513,7 @@ pub fn jensen_ship(
                 gmt: h.kb + h.bmt - kg,
                 x_g: h.lcb,
                 delta,
+                kxx: l.explicit_kxx,
             },
             rho * h.volume,
         ));
@@ -485,6 +530,8 @@ pub fn jensen_ship(
             gmt: fc.gmt,
             x_g: fc.cog.x,
             delta,
+            kxx: (l.weights.mass > 0.0 && l.weights.inertia[(0, 0)] > 0.0)
+                .then(|| l.weights.gyration_radii()[0]),
         },
         fc.mass,
     ))
@@ -626,11 +673,15 @@ pub fn rao(args: &RaoArgs) -> Result<String> {
     };
     let l = load(&args.ship)?;
     let rho = args.ship.water_density;
-    let (js, _) = jensen_ship(&l, args.draft, args.kg, rho)?;
+    let (mut js, _) = jensen_ship(&l, args.draft, args.kg, rho)?;
+    if args.published_roll {
+        js.kxx = None;
+    }
     let params = JensenParams {
         roll_damping_pct: damping,
         rho,
         g: crate::units::G,
+        long_wave_roll_limit: !args.published_roll,
     };
     let at_x = args.at_x.unwrap_or(js.x_g);
     let one = |period: f64, heading: f64| -> Result<RaoReport> {

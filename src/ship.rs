@@ -40,8 +40,12 @@ pub struct DesignParameters {
     pub cb: f64,
     /// Design speed, m/s.
     pub speed: f64,
-    /// Watson–Gilfillan structural coefficient K, t/m^2.72.
+    /// Watson–Gilfillan structural coefficient K, t/m^2.72 (0: no hull-steel estimate).
     pub k: f64,
+    /// Radii of gyration about G (kxx, kyy, kzz), m, from `calculationParameters.kxx`, `kyy`,
+    /// `kzz`: when given, the inertia is m k² about the principal axes of the ship frame
+    /// (instead of the sum over boxes, plates and the hull shell).
+    pub gyration_radii: Option<[f64; 3]>,
 }
 
 /// A deck as an equivalent plate.

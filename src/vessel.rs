@@ -343,6 +343,9 @@ impl VesselModel {
             gmt: fc.gmt,
             x_g: fc.cog.x,
             delta: ship.dims.prismatic_length_ratio,
+            // Jensen's k_xx = 0.4 B (a total, with added inertia): the excitation is built so that
+            // the engine's own linear model reproduces these amplitudes whatever its inertia.
+            kxx: None,
         };
         let w = WaveInput {
             omega: wave.omega,
@@ -357,6 +360,7 @@ impl VesselModel {
                 roll_damping_pct: 20.0,
                 rho,
                 g,
+                long_wave_roll_limit: true,
             },
         )
         .ok()?;

@@ -285,7 +285,28 @@ pub fn weigh(ship: &Ship, loading: &LoadingCondition) -> WeightSummary {
             lightship_mass: o.lightweight,
         });
     }
-    combine(comps, fs_t, fs_l)
+    let mut w = combine(comps, fs_t, fs_l);
+    if let Some(k) = ship.design.gyration_radii {
+        w.set_gyration_radii(k);
+    }
+    w
+}
+
+impl WeightSummary {
+    /// Replaces the inertia by m k² about the ship-frame axes through G (radii in m).
+    pub fn set_gyration_radii(&mut self, k: [f64; 3]) {
+        self.inertia = Matrix3::from_diagonal(&Vector3::new(
+            self.mass * k[0] * k[0],
+            self.mass * k[1] * k[1],
+            self.mass * k[2] * k[2],
+        ));
+    }
+
+    /// Radii of gyration √(I_jj/m) about G, m (0 for a massless ship).
+    pub fn gyration_radii(&self) -> [f64; 3] {
+        let m = self.mass.max(f64::MIN_POSITIVE);
+        [0, 1, 2].map(|j| (self.inertia[(j, j)].max(0.0) / m).sqrt())
+    }
 }
 
 fn combine(components: Vec<Component>, fs_t: f64, fs_l: f64) -> WeightSummary {

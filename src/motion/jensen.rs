@@ -3,7 +3,7 @@
 //!
 //! Heave and pitch: a homogeneously loaded box of length L = LWL, breadth B = Cb·BWL and draft
 //! T. Roll: two prismatic boxes (lengths δL and (1 − δ)L) with Ikeda-type sectional damping, a
-//! natural period from k_xx = 0.4 BWL and μ % of critical damping added. Amplitudes are for the
+//! natural period from k_xx (0.4 BWL unless the inertia is known) and μ % of critical damping added. Amplitudes are for the
 //! given wave amplitude. Complex responses use e^{+iω_e t} with the wave ζ = Re{ζ_a e^{iϑ}} at the
 //! CG: heave up, roll port-up (about +x), pitch bow-down (about +y) positive.
 //!
@@ -16,6 +16,15 @@
 //!   to 1 when 1 − δ < 1e-9 (one box);
 //! * k_e → 0 (beam seas): series forms of sin u/u, (sin u − u cos u)/u² and the bending moment
 //!   bracket; the beam-sea branch is chosen by the relative heading, not the wave heading (bug 18).
+//!
+//! * long waves: the roll excitation of the published model comes from the damping fit through
+//!   the Haskind relation and decays like exp(b ω_e^−1.3), so it vanishes where a hull must
+//!   follow the wave slope (the model holds for ω_e ≳ 0.5 rad/s, T ≲ 13 s and ≲ 3 T_N; a
+//!   22.5 × 10 m box gives roll/slope 0.22 at 20 s against 1.01 from BEM). With
+//!   [`JensenParams::long_wave_roll_limit`] (the default) the excitation is held at its
+//!   hydrostatic limit ρ g ∇ GMt k |sin β| e^{−kT} |sinc(k cos β L/2)| (roll/slope 1.02 at 20 s).
+//!   This is keel's choice, not Jensen's: Vessel.js and the paper's numbers need it off.
+//! * k_xx: [`JensenShip::kxx`] when the ship's inertia is known, else 0.4 BWL.
 //!
 //! GMt ≤ 0 has no roll response: [`jensen`] returns an error.
 
@@ -42,6 +51,9 @@ pub struct JensenShip {
     pub x_g: f64,
     /// Length ratio δ of the roll model's first box, if known.
     pub delta: Option<f64>,
+    /// Roll radius of gyration about G (m) when the ship's inertia is known; `None` uses
+    /// Jensen's k_xx = 0.4 BWL.
+    pub kxx: Option<f64>,
 }
 
 /// Model parameters.
@@ -53,11 +65,16 @@ pub struct JensenParams {
     pub rho: f64,
     /// Gravity, m/s².
     pub g: f64,
+    /// Hold the roll excitation at least at its long-wave (hydrostatic Froude–Krylov) limit
+    /// ρ g ∇ GMt k |sin β| e^{−kT} |sinc(k cos β L/2)| (keel's default; `false` reproduces the
+    /// published model and Vessel.js, whose excitation vanishes in long waves).
+    pub long_wave_roll_limit: bool,
 }
 
 impl Default for JensenParams {
     fn default() -> Self {
         JensenParams {
+            long_wave_roll_limit: true,
             roll_damping_pct: 20.0,
             rho: crate::units::RHO_SEA,
             g: crate::units::G,
@@ -193,7 +210,8 @@ pub fn jensen(ship: &JensenShip, w: &WaveInput, p: &JensenParams) -> Result<Resp
     let omega_e = alpha * w.omega;
     let kappa = (-k * t).exp();
     let zeta = w.amplitude;
-    let tn = 2.0 * std::f64::consts::PI * 0.4 * ship.bwl / (g * ship.gmt).sqrt();
+    let kxx = ship.kxx.unwrap_or(0.4 * ship.bwl);
+    let tn = 2.0 * std::f64::consts::PI * kxx / (g * ship.gmt).sqrt();
     let zero = Complex::new(0.0, 0.0);
     if omega_e.abs() < 1e-6 {
         notes.push("encounter frequency ≈ 0: the wave is stationary relative to the ship; motions set to zero".into());
@@ -285,7 +303,22 @@ pub fn jensen(ship: &JensenShip, w: &WaveInput, p: &JensenParams) -> Result<Resp
         let amp = b44s[i].max(0.0).sqrt() * lengths[i] * sinc(sk * lengths[i] / 2.0);
         sum += Complex::from_polar(amp, -sk * centres[i]);
     }
-    let m4 = Complex::new(0.0, -sb) * (rho * g * g / we).sqrt() * sum;
+    let mut m4 = Complex::new(0.0, -sb) * (rho * g * g / we).sqrt() * sum;
+    // The Haskind excitation inherits the damping fit's exp(b ω^−1.3) decay and vanishes in
+    // long waves, where a hull must follow the wave slope; hold it at the hydrostatic limit.
+    let m4_fk = c44 * k * sb.abs() * kappa * sinc(us).abs();
+    let m4_haskind = m4.norm();
+    if p.long_wave_roll_limit && m4_haskind < m4_fk {
+        let phase = if m4.norm() > 0.0 {
+            m4 / m4.norm()
+        } else {
+            Complex::new(0.0, -sb.signum())
+        };
+        m4 = phase * m4_fk;
+        notes.push(format!(
+            "long waves: the roll excitation ({m4_haskind:.4e} N·m/m) is below its hydrostatic limit; the limit ({m4_fk:.4e} N·m/m) is used"
+        ));
+    }
     let tuning = 1.0 - (we * tn / (2.0 * std::f64::consts::PI)).powi(2);
     let roll = m4 / Complex::new(c44 * tuning, we * b44) * zeta;
     // Bending moment.

@@ -2,7 +2,7 @@
 //!
 //! The types here mirror the file format (model book §1) and are not used by the physics directly:
 //! [`validate`] turns a [`ShipSpec`] into a checked [`Ship`](crate::ship::Ship).
-//! Unknown fields are accepted and ignored. Masses are kg, lengths m, speeds knots (as in the files).
+//! Unknown fields are accepted, ignored and reported (as warnings naming their paths). Masses are kg, lengths m, speeds knots (as in the files).
 
 pub mod validate;
 
@@ -30,6 +30,9 @@ pub struct ShipSpec {
     /// Object instances placed in the ship.
     #[serde(default)]
     pub derived_objects: Vec<DerivedObjectSpec>,
+    /// JSON paths of fields in the file that keel does not read (filled by [`parse`]).
+    #[serde(skip)]
+    pub ignored: Vec<String>,
 }
 
 /// `designState`: calculation parameters and object overrides.
@@ -241,9 +244,28 @@ pub enum BaseRefSpec {
     Inline(Box<BaseObjectSpec>),
 }
 
-/// Parses a ship specification from JSON text; `file` names the source in errors.
+/// Parses a ship specification from JSON text; `file` names the source in errors. Fields keel
+/// does not know are collected in [`ShipSpec::ignored`] (their JSON paths) so that validation
+/// can warn about them.
 pub fn parse(text: &str, file: &str) -> Result<ShipSpec> {
-    parse_json(text, file)
+    let (mut spec, ignored) = parse_json_ignored::<ShipSpec>(text, file)?;
+    spec.ignored = ignored;
+    Ok(spec)
+}
+
+/// Like [`parse_json`], also returning the JSON paths of the fields that were ignored.
+pub fn parse_json_ignored<T: serde::de::DeserializeOwned>(
+    text: &str,
+    file: &str,
+) -> Result<(T, Vec<String>)> {
+    let mut ignored = Vec::new();
+    let de = &mut serde_json::Deserializer::from_str(text);
+    let parsed = serde_ignored::deserialize(&mut *de, |p| ignored.push(p.to_string()));
+    match parsed.and_then(|v| de.end().map(|_| v)) {
+        Ok(v) => Ok((v, ignored)),
+        // The slow path says where the error is.
+        Err(_) => parse_json(text, file).map(|v| (v, Vec::new())),
+    }
 }
 
 /// Reads and parses a ship specification file.

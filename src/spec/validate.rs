@@ -67,6 +67,22 @@ impl Ctx<'_> {
     }
 }
 
+/// Vessel.js fields that keel knowingly does not read (drawing styles, buttock lines, hull
+/// features that only the drawing uses, descriptive affiliations and capabilities): ignored
+/// without a warning. Every other unknown field gets one.
+pub const VESSELJS_UNUSED: [&str; 10] = [
+    "header",
+    "data",
+    "buttockHeights",
+    "style",
+    "affiliations",
+    "capabilities",
+    "bulb",
+    "transom",
+    "cstern",
+    "appendices",
+];
+
 /// Validates a parsed spec. `file` names it in errors and warnings; `name` is the ship's name.
 pub fn validate(spec: &ShipSpec, file: &str, name: &str) -> Result<Ship> {
     let mut cx = Ctx {
@@ -80,6 +96,13 @@ pub fn validate(spec: &ShipSpec, file: &str, name: &str) -> Result<Ship> {
     let decks = decks(&mut cx, spec)?;
     let bulkheads = bulkheads(&cx, spec)?;
     let objects = objects(&mut cx, spec)?;
+    for path in &spec.ignored {
+        let last = path.rsplit('.').next().unwrap_or(path);
+        if !VESSELJS_UNUSED.contains(&last) {
+            cx.warnings
+                .push(format!("{file}: {path}: not a field keel reads; ignored"));
+        }
+    }
     Ok(Ship {
         name: name.to_string(),
         dims,
@@ -287,7 +310,8 @@ fn design_parameters(
         }
     };
     let k = match param(cx, spec, "K")? {
-        Some(k) => cx.positive(|| format!("{p}.K"), k)?,
+        // K = 0 is a ship without a hull-steel estimate (every weight given as an object).
+        Some(k) => cx.non_negative(|| format!("{p}.K"), k)?,
         None => {
             cx.warnings.push(format!(
                 "{}: {p}.K missing: using K = {DEFAULT_K} for the hull steel weight",
@@ -296,12 +320,30 @@ fn design_parameters(
             DEFAULT_K
         }
     };
+    let mut radii = [None; 3];
+    for (r, key) in radii.iter_mut().zip(["kxx", "kyy", "kzz"]) {
+        if let Some(v) = param(cx, spec, key)? {
+            *r = Some(cx.positive(|| format!("{p}.{key}"), v)?);
+        }
+    }
+    let gyration_radii = match radii {
+        [Some(a), Some(b), Some(c)] => Some([a, b, c]),
+        [None, None, None] => None,
+        _ => {
+            return Err(Error::spec(
+                cx.file,
+                format!("{p}.kxx"),
+                "give all three radii of gyration kxx, kyy and kzz (m) or none",
+            ));
+        }
+    };
     Ok(DesignParameters {
         lwl,
         draft,
         cb,
         speed: speed_kn * KNOT,
         k,
+        gyration_radii,
     })
 }
 

@@ -26,6 +26,7 @@ fn box_a() -> JensenShip {
         gmt: 3.916_667,
         x_g: 11.25,
         delta: Some(0.6),
+        kxx: None,
     }
 }
 
@@ -36,7 +37,46 @@ fn run(ship: &JensenShip, period: f64, heading_deg: f64, speed_kn: f64) -> Respo
         heading: heading_deg.to_radians(),
         speed: speed_kn * keel::units::KNOT,
     };
-    jensen(ship, &w, &JensenParams::default()).unwrap()
+    // The published model (as Vessel.js): no long-wave hold on the roll excitation.
+    let params = JensenParams {
+        long_wave_roll_limit: false,
+        ..JensenParams::default()
+    };
+    jensen(ship, &w, &params).unwrap()
+}
+
+#[test]
+fn long_wave_roll_follows_the_wave_slope() {
+    // The case A box (GMt 4.1667 m at KG 1.0), beam seas. As published, Jensen's roll over wave
+    // slope falls to 0.22 at 20 s and 0.006 at 30 s (the Haskind excitation decays with the
+    // damping fit); a BEM solver gives 1.008 and 1.003 (box_case_A.json). With keel's
+    // hydrostatic hold it follows the slope: within 3 % of the BEM values (the hold neglects
+    // the remaining dynamic amplification and radiation, < 2 % at these periods).
+    let ship = JensenShip {
+        gmt: 4.166_667,
+        ..box_a()
+    };
+    for (period, bem) in [(20.0, 1.008), (30.0, 1.003)] {
+        let w = WaveInput {
+            omega: 2.0 * PI / period,
+            amplitude: 1.0,
+            heading: PI / 2.0,
+            speed: 0.0,
+        };
+        let published = run(&ship, period, 90.0, 0.0).roll_amp() / w.omega.powi(2) * 9.81;
+        let r = jensen(&ship, &w, &JensenParams::default()).unwrap();
+        let slope = w.omega * w.omega / 9.81;
+        let ratio = r.roll_amp() / slope;
+        assert!(
+            published < 0.3,
+            "published roll/slope {published} at {period} s"
+        );
+        assert!(
+            (ratio / bem - 1.0).abs() < 0.03,
+            "roll/slope {ratio} at {period} s, BEM {bem}"
+        );
+        assert!(r.notes.iter().any(|n| n.contains("long waves")));
+    }
 }
 
 #[test]
@@ -225,6 +265,7 @@ fn vesseljs_wave_motion_where_it_is_defined() {
                 gmt: f("GMt"),
                 x_g: f("cg_x"),
                 delta: inp["delta_prismaticLengthRatio"].as_f64(),
+                kxx: None,
             };
             let x = block["position_percent_LOA"].as_f64().unwrap() / 100.0 * f("LOA");
             for sp in block["speeds"].as_array().unwrap() {
@@ -737,6 +778,7 @@ fn j7_px121_design_state() {
         gmt,
         x_g,
         delta: ship.dims.prismatic_length_ratio,
+        kxx: None,
     };
     let wave = |heading: f64| WaveInput {
         omega: 2.0 * PI / 11.0,
