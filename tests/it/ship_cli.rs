@@ -307,3 +307,103 @@ fn hydro_at_a_pose_clips_the_mesh() {
     let tcb = -(100.0 / 12.0) * 5f64.to_radians().tan();
     approx::assert_relative_eq!(v["tcb_m"].as_f64().unwrap(), tcb, max_relative = 1e-9);
 }
+
+/// blockCase with edits to its JSON, written to a temporary file.
+fn edited_block_case(edit: impl FnOnce(&mut serde_json::Value)) -> (tempfile::TempDir, String) {
+    let text = std::fs::read_to_string(repo("specs/vesseljs/blockCase.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    edit(&mut v);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("edited.json");
+    std::fs::write(&path, serde_json::to_string(&v).unwrap()).unwrap();
+    let p = path.display().to_string();
+    (dir, p)
+}
+
+#[test]
+fn k_zero_means_no_hull_steel_and_unknown_fields_are_named() {
+    let (_d, path) = edited_block_case(|v| {
+        v["designState"]["calculationParameters"]["K"] = serde_json::json!(0);
+        v["structure"]["hull"]["attributes"]["mystery"] = serde_json::json!(1);
+    });
+    let (code, out, err) = keel(&["hydro", &path, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let with_k0: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (_, out, _) = keel(&[
+        "hydro",
+        "specs/vesseljs/blockCase.json",
+        "--json",
+        "--weights",
+    ]);
+    let table = keel(&["hydro", "specs/vesseljs/blockCase.json", "--weights"]).1;
+    let hull_t: f64 = table
+        .lines()
+        .find(|l| l.trim_start().starts_with("hull "))
+        .and_then(|l| l.split_whitespace().nth(1))
+        .and_then(|v| v.parse().ok())
+        .expect("a hull row");
+    let base: serde_json::Value = serde_json::from_str(&out).unwrap();
+    // The displacement falls by exactly the hull steel (the table's 3 decimals of a tonne).
+    let drop =
+        base["displacement_kg"].as_f64().unwrap() - with_k0["displacement_kg"].as_f64().unwrap();
+    assert!(
+        (drop - hull_t * 1000.0).abs() < 1.0,
+        "{drop} kg vs hull {hull_t} t"
+    );
+    let warnings = with_k0["warnings"].to_string();
+    assert!(
+        warnings.contains("structure.hull.attributes.mystery") && warnings.contains("ignored"),
+        "{warnings}"
+    );
+    // The public blockCase's `lightweight` is reported too (keel weighs the hull from K).
+    let (_, out, err) = keel(&["hydro", "specs/vesseljs/blockCase.json"]);
+    assert!(
+        (out.clone() + &err).contains("structure.hull.attributes.lightweight"),
+        "{out}{err}"
+    );
+}
+
+#[test]
+fn radii_of_gyration_from_the_spec_and_the_command_line_set_the_roll_period() {
+    // keel rao's roll natural period is 2π k_xx / √(g GMt): with k_xx = 4 m given on the
+    // command line or in the spec, the same period (to print precision), and not Jensen's
+    // 0.4 B; --published-roll restores 0.4 B.
+    let args = |extra: &[&str], spec: &str| -> f64 {
+        let mut a = vec!["rao", spec, "--period", "8", "--heading", "90", "--json"];
+        a.extend_from_slice(extra);
+        let (code, out, err) = keel(&a);
+        assert_eq!(code, 0, "{err}");
+        let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+        j["roll_period_s"]
+            .as_f64()
+            .unwrap_or_else(|| panic!("no roll_period_s in {out}"))
+    };
+    let cli = args(
+        &["--kxx", "4", "--kyy", "5", "--kzz", "5"],
+        "specs/vesseljs/blockCase.json",
+    );
+    let (_d, path) = edited_block_case(|v| {
+        let p = &mut v["designState"]["calculationParameters"];
+        p["kxx"] = serde_json::json!(4.0);
+        p["kyy"] = serde_json::json!(5.0);
+        p["kzz"] = serde_json::json!(5.0);
+    });
+    let spec = args(&[], &path);
+    assert!((cli / spec - 1.0).abs() < 1e-9, "{cli} vs {spec}");
+    let published = args(
+        &["--kxx", "4", "--kyy", "5", "--kzz", "5", "--published-roll"],
+        &path,
+    );
+    assert!((published / cli - 1.0).abs() > 0.01, "{published} vs {cli}");
+    // Two of three radii is an error naming the option.
+    let (code, _, err) = keel(&[
+        "rao",
+        "specs/vesseljs/blockCase.json",
+        "--period",
+        "8",
+        "--kxx",
+        "4",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--kxx"), "{err}");
+}
