@@ -101,6 +101,9 @@ pub struct RunArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Lift the work limits (time steps, samples, wave components) on purpose.
+    #[arg(long)]
+    pub allow_large: bool,
 }
 
 /// `keel rao`.
@@ -424,13 +427,18 @@ pub fn gz(args: &GzArgs) -> Result<String> {
             "expected a value in (0, 180]",
         ));
     }
-    if !(args.step_deg > 0.0 && args.step_deg <= args.max_heel_deg) {
+    // At most 18,000 points (0.01° steps to 180°): every input-driven loop has a bound.
+    if !(args.step_deg >= 0.01 && args.step_deg <= args.max_heel_deg) {
         return Err(Error::input(
             "--step-deg",
-            "expected a positive step no larger than --max-heel-deg",
+            format!(
+                "expected a step from 0.01° to --max-heel-deg ({}°), found {}",
+                args.max_heel_deg, args.step_deg
+            ),
         ));
     }
     let l = load(&args.ship)?;
+    let mut dir = report::output::OutputDir::create(&args.out)?;
     let rho = args.ship.water_density;
     let fc = floating_condition(&l.ship, &l.weights, rho)?;
     let n = (args.max_heel_deg / args.step_deg).round().max(1.0) as usize;
@@ -442,7 +450,8 @@ pub fn gz(args: &GzArgs) -> Result<String> {
         n,
     )?;
     let rep = GzReport::new(&l.ship.name, &curve, fc.gmt, rho * fc.submerged.volume);
-    report::write_gz(&args.out, &rep, &curve)?;
+    report::write_gz(&mut dir, &rep, &curve)?;
+    dir.commit("gz", "ok")?;
     let mut out = if args.json {
         serde_json::to_string_pretty(&rep).expect("a report serialises")
     } else {
@@ -645,17 +654,19 @@ pub fn rao(args: &RaoArgs) -> Result<String> {
         (0.0..360.0).contains(&args.heading),
         "degrees in [0, 360)",
     )?;
+    // Ranges where the closed forms give finite numbers (and ships exist): 0–60 kn, wave
+    // periods 0.5–1000 s, amplitudes up to 100 m.
     let speed_kn = finite_in(
         "--speed-kn",
         args.speed_kn,
-        args.speed_kn >= 0.0,
-        "a speed ≥ 0 kn",
+        (0.0..=60.0).contains(&args.speed_kn),
+        "a speed from 0 to 60 kn",
     )?;
     let amp = finite_in(
         "--amplitude",
         args.amplitude,
-        args.amplitude >= 0.0,
-        "an amplitude ≥ 0 m",
+        (0.0..=100.0).contains(&args.amplitude),
+        "an amplitude from 0 to 100 m",
     )?;
     let damping = finite_in(
         "--roll-damping-pct",
@@ -667,7 +678,12 @@ pub fn rao(args: &RaoArgs) -> Result<String> {
         finite_in("--at-x", x, true, "a finite x in m")?;
     }
     let period = match (args.period, args.sweep) {
-        (Some(p), _) => Some(finite_in("--period", p, p > 0.0, "a period > 0 s")?),
+        (Some(p), _) => Some(finite_in(
+            "--period",
+            p,
+            (0.5..=1000.0).contains(&p),
+            "a period from 0.5 to 1000 s",
+        )?),
         (None, true) => None,
         (None, false) => return Err(Error::input("--period", "required (or use --sweep)")),
     };
@@ -737,10 +753,10 @@ pub fn rao(args: &RaoArgs) -> Result<String> {
             "expected three numbers: shortest,longest,step",
         ));
     };
-    if !(p0 > 0.0 && p1 > p0 && dp > 0.0 && (p1 - p0) / dp < 1e5) {
+    if !(p0 >= 0.5 && p1 > p0 && p1 <= 1000.0 && dp > 0.0 && (p1 - p0) / dp < 1e5) {
         return Err(Error::input(
             "--periods",
-            "expected 0 < shortest < longest and a positive step",
+            "expected 0.5 ≤ shortest < longest ≤ 1000 s and a positive step (at most 1e5 periods)",
         ));
     }
     for h in &args.headings {
@@ -776,9 +792,9 @@ pub fn rao(args: &RaoArgs) -> Result<String> {
         }
         curves.push(c);
     }
-    report::create_dir(&args.out)?;
+    let mut dir = report::output::OutputDir::create(&args.out)?;
     report::write_csv(
-        &args.out.join("rao.csv"),
+        &dir.file("rao.csv")?,
         &[
             "period_s",
             "heading_deg",
@@ -807,7 +823,7 @@ pub fn rao(args: &RaoArgs) -> Result<String> {
             .map(|(lab, c)| (lab.as_str(), c[j].clone()))
             .collect();
         report::plot::line_plot(
-            &args.out.join(file),
+            &dir.file(file)?,
             &format!(
                 "{}: {} at {} kn (Jensen et al. 2004)",
                 l.ship.name, what, speed_kn
@@ -817,6 +833,7 @@ pub fn rao(args: &RaoArgs) -> Result<String> {
             &series,
         )?;
     }
+    dir.commit("rao --sweep", "ok")?;
     Ok(format!(
         "{}: {} periods × {} headings written to {}",
         l.ship.name,
@@ -826,6 +843,13 @@ pub fn rao(args: &RaoArgs) -> Result<String> {
     ))
 }
 
+/// The flag a signal handler sets to stop a run cleanly (the binary installs the handler for
+/// Ctrl-C and SIGTERM; a run in the library checks the flag every step).
+pub fn interrupt_flag() -> &'static std::sync::atomic::AtomicBool {
+    static FLAG: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    &FLAG
+}
+
 /// Runs `keel run`.
 pub fn run_scene(args: &RunArgs) -> Result<String> {
     let mut sets = args.set.clone();
@@ -833,11 +857,16 @@ pub fn run_scene(args: &RunArgs) -> Result<String> {
         finite_in("--duration", d, d > 0.0, "a positive duration in s")?;
         sets.push(format!("simulation.duration_s={d}"));
     }
+    if args.allow_large {
+        sets.push("simulation.allow_large=true".into());
+    }
     let scene = crate::scene::load(&args.scene, &sets)?;
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| crate::runner::default_out(&scene));
+    // The output folder is checked and staged before any work.
+    let mut dir = report::output::OutputDir::create(&out)?;
     let mut world = crate::runner::build_world(&scene)?;
     let sim = scene.spec.simulation;
     let start = std::time::Instant::now();
@@ -846,7 +875,9 @@ pub fn run_scene(args: &RunArgs) -> Result<String> {
         indicatif::ProgressDrawTarget::hidden(),
     );
     let mut shown = false;
-    let (ts, err) = crate::runner::simulate(
+    let header = crate::runner::header(&world);
+    let mut csv = crate::runner::TimeseriesWriter::create(&dir.file("timeseries.csv")?, &header)?;
+    let (ts, err) = crate::runner::simulate_streaming(
         &mut world,
         sim.duration_s,
         scene.spec.output.sample_dt_s,
@@ -857,17 +888,33 @@ pub fn run_scene(args: &RunArgs) -> Result<String> {
             }
             bar.set_position((f * 1000.0) as u64);
         },
+        |row| csv.write(row),
+        Some(crate::cli::interrupt_flag()),
     );
     bar.finish_and_clear();
-    let status = err
-        .as_ref()
-        .map_or("ok".to_string(), |e| format!("error: {e}"));
-    let summary = crate::runner::write_outputs(&out, &scene, &world, &ts, &status)?;
-    if let Some(e) = err {
-        return Err(Error::Simulation(format!(
-            "{e} (the record up to then is in {})",
-            out.display()
-        )));
+    csv.flush()?;
+    // An output failure while streaming ends the run with that error and no record.
+    if let Some(e @ Error::Output { .. }) = err {
+        return Err(e);
+    }
+    let status = match &err {
+        None => "ok".to_string(),
+        Some(Error::Interrupted(t)) => format!("interrupted at t = {t:.3} s"),
+        Some(e) => format!("error: {e}"),
+    };
+    let summary = crate::runner::write_summary_and_plots(&mut dir, &scene, &world, &ts, &status)?;
+    dir.commit("run", &status)?;
+    match err {
+        None => {}
+        Some(Error::Interrupted(t)) => {
+            return Err(Error::Interrupted(t));
+        }
+        Some(e) => {
+            return Err(Error::Simulation(format!(
+                "{e} (the record up to then is in {})",
+                out.display()
+            )));
+        }
     }
     let wall = start.elapsed().as_secs_f64();
     let mut text = format!(

@@ -52,6 +52,9 @@ pub enum Error {
     /// A simulation diverged or a run failed.
     #[error("{0}")]
     Simulation(String),
+    /// A run was stopped by a signal (Ctrl-C, SIGTERM) at this simulated time, s.
+    #[error("interrupted at t = {0:.3} s")]
+    Interrupted(f64),
     /// A plot or CSV could not be produced.
     #[error("{what}: {reason}")]
     Output {
@@ -86,6 +89,7 @@ impl Error {
             Error::Json { .. } | Error::Spec { .. } | Error::Input { .. } => 2,
             Error::Io { .. } => 2,
             Error::Physics(_) | Error::Simulation(_) | Error::Output { .. } => 1,
+            Error::Interrupted(_) => 130,
         }
     }
 }

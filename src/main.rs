@@ -8,6 +8,10 @@ use clap::Parser;
 
 fn main() -> ExitCode {
     let cli = keel::cli::Cli::parse();
+    // Ctrl-C and SIGTERM stop a run at the next step; its record is kept, marked interrupted.
+    let _ = ctrlc::set_handler(|| {
+        keel::cli::interrupt_flag().store(true, std::sync::atomic::Ordering::Relaxed);
+    });
     match keel::cli::run(&cli) {
         Ok(out) => {
             // A closed pipe (e.g. `| head`) is not an error of ours.

@@ -12,6 +12,7 @@ use crate::error::{Error, Result};
 use crate::hydrostatics::floating_condition;
 use crate::loading::LoadingCondition;
 use crate::report;
+use crate::report::output::OutputDir;
 use crate::scaling::{ScaleFactors, scale_spec};
 use crate::scene::{EquipmentSpec, Scene, VesselSpec, WavesSpec};
 use crate::ship::Ship;
@@ -447,19 +448,49 @@ pub fn simulate(
     world: &mut SimWorld,
     duration: f64,
     sample_dt: f64,
+    progress: impl FnMut(f64),
+) -> (TimeSeries, Option<Error>) {
+    simulate_streaming(world, duration, sample_dt, progress, |_| Ok(()), None)
+}
+
+/// [`simulate`], handing every sample row to `on_row` as it is recorded (a sink that streams
+/// it to disk) and stopping with [`Error::Interrupted`] when `stop` is set. A row with a
+/// non-finite value is never recorded: the run stops with a simulation error instead.
+pub fn simulate_streaming(
+    world: &mut SimWorld,
+    duration: f64,
+    sample_dt: f64,
     mut progress: impl FnMut(f64),
+    mut on_row: impl FnMut(&[f64]) -> Result<()>,
+    stop: Option<&std::sync::atomic::AtomicBool>,
 ) -> (TimeSeries, Option<Error>) {
     let mut ts = TimeSeries {
         header: header(world),
         rows: Vec::new(),
     };
-    ts.rows.push(row(&world.sample()));
+    let mut record = |ts: &mut TimeSeries, r: Vec<f64>| -> Result<()> {
+        if let Some(k) = r.iter().position(|v| !v.is_finite()) {
+            return Err(Error::Simulation(format!(
+                "{} became {} at t = {:.3} s: the model is unstable for this input",
+                ts.header[k], r[k], r[0]
+            )));
+        }
+        on_row(&r)?;
+        ts.rows.push(r);
+        Ok(())
+    };
+    if let Err(e) = record(&mut ts, row(&world.sample())) {
+        return (ts, Some(e));
+    }
     let dt = world.dt();
     let steps = (duration / dt).round() as usize;
     let every = ((sample_dt / dt).round() as usize).max(1);
     let calm = world.sea.components.is_empty() && world.load_models().count() == 0;
     let energy0 = energy(world);
     for k in 1..=steps {
+        if stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed)) {
+            return (ts, Some(Error::Interrupted(world.time())));
+        }
         if let Err(e) = world.step() {
             return (ts, Some(e));
         }
@@ -478,14 +509,66 @@ pub fn simulate(
                 );
             }
         }
-        if k % every == 0 {
-            ts.rows.push(row(&world.sample()));
+        if k % every == 0
+            && let Err(e) = record(&mut ts, row(&world.sample()))
+        {
+            return (ts, Some(e));
         }
         if k % 100 == 0 {
             progress(k as f64 / steps as f64);
         }
     }
     (ts, None)
+}
+
+/// Streams `timeseries.csv` row by row (fixed 6-decimal format), flushing every 1000 rows so
+/// that a killed run keeps most of its record in the staging folder.
+pub struct TimeseriesWriter {
+    w: csv::Writer<std::fs::File>,
+    path: PathBuf,
+    rows: usize,
+}
+
+impl TimeseriesWriter {
+    /// Creates the file and writes the header.
+    pub fn create(path: &Path, header: &[String]) -> Result<TimeseriesWriter> {
+        let io = |e: csv::Error| Error::Output {
+            what: path.display().to_string(),
+            reason: e.to_string(),
+        };
+        let mut w = csv::Writer::from_path(path).map_err(io)?;
+        w.write_record(header).map_err(io)?;
+        Ok(TimeseriesWriter {
+            w,
+            path: path.to_path_buf(),
+            rows: 0,
+        })
+    }
+
+    /// Writes one row (refusing non-finite values).
+    pub fn write(&mut self, row: &[f64]) -> Result<()> {
+        let what = self.path.display().to_string();
+        crate::report::output::check_finite(&self.path, &[], self.rows + 1, row)?;
+        self.w
+            .write_record(row.iter().map(|v| format!("{v:.6}")))
+            .map_err(|e| Error::Output {
+                what: what.clone(),
+                reason: e.to_string(),
+            })?;
+        self.rows += 1;
+        if self.rows.is_multiple_of(1000) {
+            self.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Flushes what is written to the file.
+    pub fn flush(&mut self) -> Result<()> {
+        self.w.flush().map_err(|e| Error::Output {
+            what: self.path.display().to_string(),
+            reason: e.to_string(),
+        })
+    }
 }
 
 /// Mechanical energy of the free vessels about their equilibria (kinetic + linear restoring),
@@ -823,24 +906,15 @@ pub fn summarise(scene: &Scene, world: &SimWorld, ts: &TimeSeries, status: &str)
 
 /// Writes `timeseries.csv` (fixed 6-decimal format, so identical runs give identical bytes).
 pub fn write_timeseries(path: &Path, ts: &TimeSeries) -> Result<()> {
-    let io = |e: csv::Error| Error::Output {
-        what: path.display().to_string(),
-        reason: e.to_string(),
-    };
-    let mut w = csv::Writer::from_path(path).map_err(io)?;
-    w.write_record(&ts.header).map_err(io)?;
+    let mut w = TimeseriesWriter::create(path, &ts.header)?;
     for r in &ts.rows {
-        w.write_record(r.iter().map(|v| format!("{v:.6}")))
-            .map_err(io)?;
+        w.write(r)?;
     }
-    w.flush().map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    w.flush()
 }
 
 fn plot_channels(
-    dir: &Path,
+    dir: &mut OutputDir,
     ts: &TimeSeries,
     file: &str,
     title: &str,
@@ -858,7 +932,7 @@ fn plot_channels(
     if series.is_empty() || t.len() < 2 {
         return Ok(());
     }
-    report::plot::line_plot(&dir.join(file), title, "t [s]", y, &series)
+    report::plot::line_plot(&dir.file(file)?, title, "t [s]", y, &series)
 }
 
 /// Where a run writes.
@@ -866,7 +940,8 @@ pub fn default_out(scene: &Scene) -> PathBuf {
     PathBuf::from("results").join(&scene.spec.name)
 }
 
-/// Writes every output of a run into `dir`.
+/// Writes every output of a run into `dir` (a complete folder, renamed into place; see
+/// [`OutputDir`]).
 pub fn write_outputs(
     dir: &Path,
     scene: &Scene,
@@ -874,11 +949,25 @@ pub fn write_outputs(
     ts: &TimeSeries,
     status: &str,
 ) -> Result<RunSummary> {
-    report::create_dir(dir)?;
-    write_timeseries(&dir.join("timeseries.csv"), ts)?;
+    let mut out = OutputDir::create(dir)?;
+    write_timeseries(&out.file("timeseries.csv")?, ts)?;
+    let summary = write_summary_and_plots(&mut out, scene, world, ts, status)?;
+    out.commit("run", status)?;
+    Ok(summary)
+}
+
+/// Writes `summary.json` and the plots of a run into an output folder being written (the
+/// time series is streamed there by the caller).
+pub fn write_summary_and_plots(
+    dir: &mut OutputDir,
+    scene: &Scene,
+    world: &SimWorld,
+    ts: &TimeSeries,
+    status: &str,
+) -> Result<RunSummary> {
     let summary = summarise(scene, world, ts, status);
     let json = serde_json::to_string_pretty(&summary).expect("a summary serialises");
-    report::write_text(&dir.join("summary.json"), &json)?;
+    dir.write_text("summary.json", &json)?;
     for m in world.vessel_models() {
         let id = &m.id;
         plot_channels(

@@ -1,6 +1,7 @@
 //! Output: the machine-readable reports (JSON contracts), text tables, CSV files and PNG plots.
 //! This is the only library module that writes files.
 
+pub mod output;
 pub mod plot;
 
 use std::path::Path;
@@ -362,17 +363,17 @@ impl GzReport {
 
 /// Creates a directory (and parents).
 pub fn create_dir(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
-        path: dir.to_path_buf(),
-        source,
+    std::fs::create_dir_all(dir).map_err(|e| Error::Output {
+        what: dir.display().to_string(),
+        reason: e.to_string(),
     })
 }
 
 /// Writes text to a file.
 pub fn write_text(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
+    std::fs::write(path, text).map_err(|e| Error::Output {
+        what: path.display().to_string(),
+        reason: e.to_string(),
     })
 }
 
@@ -382,28 +383,30 @@ pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<f64>]) -> Result<()> 
         what: path.display().to_string(),
         reason: e.to_string(),
     };
+    for (i, r) in rows.iter().enumerate() {
+        output::check_finite(path, header, i + 1, r)?;
+    }
     let mut w = csv::Writer::from_path(path).map_err(io)?;
     w.write_record(header).map_err(io)?;
     for r in rows {
         w.write_record(r.iter().map(|v| format!("{v}")))
             .map_err(io)?;
     }
-    w.flush().map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
+    w.flush().map_err(|e| Error::Output {
+        what: path.display().to_string(),
+        reason: e.to_string(),
     })
 }
 
 /// Writes the GZ curve's CSV (`gz.csv`), plot (`gz.png`) and summary (`gz_summary.json`).
-pub fn write_gz(dir: &Path, report: &GzReport, c: &GzCurve) -> Result<()> {
-    create_dir(dir)?;
+pub fn write_gz(out: &mut output::OutputDir, report: &GzReport, c: &GzCurve) -> Result<()> {
     let rows: Vec<Vec<f64>> = c
         .points
         .iter()
         .map(|p| vec![p.heel.to_degrees(), p.gz, p.trim.to_degrees()])
         .collect();
     write_csv(
-        &dir.join("gz.csv"),
+        &out.file("gz.csv")?,
         &["heel_deg", "gz_m", "trim_deg"],
         &rows,
     )?;
@@ -416,7 +419,7 @@ pub fn write_gz(dir: &Path, report: &GzReport, c: &GzCurve) -> Result<()> {
     let gz0 = c.points.first().map_or(0.0, |p| p.gz);
     let gm_line: Vec<(f64, f64)> = vec![(0.0, gz0), (1f64.to_degrees(), gz0 + report.gmt_m)];
     plot::line_plot(
-        &dir.join("gz.png"),
+        &out.file("gz.png")?,
         &format!(
             "{}: GZ curve (free trim, heel to {})",
             report.ship, report.heel_side
@@ -426,5 +429,5 @@ pub fn write_gz(dir: &Path, report: &GzReport, c: &GzCurve) -> Result<()> {
         &[("GZ", pts), ("GMt slope", gm_line)],
     )?;
     let json = serde_json::to_string_pretty(report).expect("a report serialises");
-    write_text(&dir.join("gz_summary.json"), &json)
+    out.write_text("gz_summary.json", &json)
 }

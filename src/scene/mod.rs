@@ -355,6 +355,59 @@ pub struct SimulationSpec {
     pub dt_s: f64,
     /// Duration, s.
     pub duration_s: f64,
+    /// Lift the work limits ([`limits`]) on purpose (`keel run --allow-large`).
+    #[serde(default)]
+    pub allow_large: bool,
+}
+
+/// Limits on the work a scene may ask for (raised by `simulation.allow_large` or
+/// `--allow-large`), and the ranges of physical inputs, checked before anything runs.
+pub mod limits {
+    /// Time steps in one run.
+    pub const MAX_STEPS: f64 = 1e7;
+    /// Samples of the time series.
+    pub const MAX_SAMPLES: f64 = 1e6;
+    /// Components of an irregular sea.
+    pub const MAX_COMPONENTS: usize = 500;
+    /// Largest |x|, |y| of a vessel, m.
+    pub const MAX_POSITION_M: f64 = 1e7;
+    /// Largest rope length, m.
+    pub const MAX_ROPE_M: f64 = 5000.0;
+    /// Largest load dimension (radius or box side), m.
+    pub const MAX_LOAD_SIZE_M: f64 = 100.0;
+    /// Largest JONSWAP peak enhancement γ accepted (1–7 is the validated range: a warning
+    /// outside it).
+    pub const MAX_GAMMA: f64 = 20.0;
+    /// Steepest wave accepted, H/λ (the breaking limit).
+    pub const MAX_STEEPNESS: f64 = 1.0 / 7.0;
+    /// Smallest wave period in time steps.
+    pub const MIN_WAVE_STEPS: f64 = 20.0;
+    /// Longest id or scene name, characters.
+    pub const MAX_ID_LEN: usize = 64;
+}
+
+/// Checks an id or a scene name: 1 to 64 characters from A–Z, a–z, 0–9, `_`, `-` and `.`,
+/// not starting with `.` (so that it is a safe file-name stem: no separators, no `..`).
+pub fn check_id(s: &str) -> std::result::Result<(), String> {
+    if s.is_empty() || s.len() > limits::MAX_ID_LEN {
+        return Err(format!(
+            "expected 1 to {} characters, found {}",
+            limits::MAX_ID_LEN,
+            s.len()
+        ));
+    }
+    if s.starts_with('.') {
+        return Err(format!("\"{s}\" must not start with '.'"));
+    }
+    if let Some(c) = s
+        .chars()
+        .find(|c| !(c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.')))
+    {
+        return Err(format!(
+            "\"{s}\" has the character {c:?}: use letters, digits, '_', '-' and '.'"
+        ));
+    }
+    Ok(())
 }
 
 /// `output`.
@@ -484,6 +537,26 @@ fn check(s: &Scene) -> Result<()> {
         }
     };
     let sp = &s.spec;
+    let large = sp.simulation.allow_large;
+    let nonneg = |path: String, v: f64| -> Result<()> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(())
+        } else {
+            Err(e(path, format!("expected a finite number ≥ 0, found {v}")))
+        }
+    };
+    let within = |path: String, v: f64, lo: f64, hi: f64| -> Result<()> {
+        if v.is_finite() && v >= lo && v <= hi {
+            Ok(())
+        } else {
+            Err(e(path, format!("expected {lo} to {hi}, found {v}")))
+        }
+    };
+    check_id(&sp.name).map_err(|r| e("name".into(), r))?;
+    pos("simulation.dt_s", sp.simulation.dt_s)?;
+    pos("simulation.duration_s", sp.simulation.duration_s)?;
+    pos("output.sample_dt_s", sp.output.sample_dt_s)?;
+    let dt = sp.simulation.dt_s;
     pos(
         "environment.water_density_kg_m3",
         sp.environment.water_density_kg_m3,
@@ -509,19 +582,93 @@ fn check(s: &Scene) -> Result<()> {
             pos("environment.waves.period_s", *period_s)?;
             fin("environment.waves.heading_deg".into(), *heading_deg)?;
             fin("environment.waves.phase_deg".into(), *phase_deg)?;
+            if *period_s < limits::MIN_WAVE_STEPS * dt {
+                return Err(e(
+                    "environment.waves.period_s".into(),
+                    format!(
+                        "{period_s} s is shorter than {} time steps ({} s): use a smaller simulation.dt_s",
+                        limits::MIN_WAVE_STEPS,
+                        limits::MIN_WAVE_STEPS * dt
+                    ),
+                ));
+            }
+            let omega = 2.0 * std::f64::consts::PI / period_s;
+            let k = crate::waves::wave_number(
+                omega,
+                sp.environment.depth_m,
+                sp.environment.gravity_m_s2,
+            );
+            let steep = 2.0 * amplitude_m * k / (2.0 * std::f64::consts::PI);
+            if steep > limits::MAX_STEEPNESS {
+                return Err(e(
+                    "environment.waves.amplitude_m".into(),
+                    format!(
+                        "H/λ = {steep:.3} is beyond the breaking limit 1/7 (λ = {:.1} m): use an amplitude of at most {:.3} m",
+                        2.0 * std::f64::consts::PI / k,
+                        limits::MAX_STEEPNESS * std::f64::consts::PI / k
+                    ),
+                ));
+            }
         }
         Some(w) => {
             let ir = w.irregular().expect("calm and regular are matched above");
             pos("environment.waves.hs_m", ir.hs_m)?;
             pos("environment.waves.tp_s", ir.tp_s)?;
             fin("environment.waves.heading_deg".into(), ir.heading_deg)?;
-            if let Some(g) = ir.gamma {
-                pos("environment.waves.gamma", g)?;
+            if let Some(g) = ir.gamma
+                && !(g.is_finite() && g > 0.0 && g <= limits::MAX_GAMMA)
+            {
+                return Err(e(
+                    "environment.waves.gamma".into(),
+                    format!(
+                        "expected a peak enhancement above 0 and at most {} (1 to 7 is the validated range), found {g}",
+                        limits::MAX_GAMMA
+                    ),
+                ));
             }
-            if ir.components == 0 || ir.components > 10_000 {
+            let max_c = if large {
+                100_000
+            } else {
+                limits::MAX_COMPONENTS
+            };
+            if ir.components == 0 || ir.components > max_c {
                 return Err(e(
                     "environment.waves.components".into(),
-                    "expected 1 to 10000".into(),
+                    format!(
+                        "expected 1 to {max_c}, found {}{}",
+                        ir.components,
+                        if large {
+                            ""
+                        } else {
+                            " (--allow-large raises the limit)"
+                        }
+                    ),
+                ));
+            }
+            if ir.tp_s < limits::MIN_WAVE_STEPS * dt {
+                return Err(e(
+                    "environment.waves.tp_s".into(),
+                    format!(
+                        "{} s is shorter than {} time steps: use a smaller simulation.dt_s",
+                        ir.tp_s,
+                        limits::MIN_WAVE_STEPS
+                    ),
+                ));
+            }
+            let omega = 2.0 * std::f64::consts::PI / ir.tp_s;
+            let k = crate::waves::wave_number(
+                omega,
+                sp.environment.depth_m,
+                sp.environment.gravity_m_s2,
+            );
+            let steep = ir.hs_m * k / (2.0 * std::f64::consts::PI);
+            if steep > limits::MAX_STEEPNESS {
+                return Err(e(
+                    "environment.waves.hs_m".into(),
+                    format!(
+                        "Hs/λp = {steep:.3} is beyond the breaking limit 1/7 (λp = {:.1} m)",
+                        2.0 * std::f64::consts::PI / k
+                    ),
                 ));
             }
             if let Some(s) = ir.spreading_s {
@@ -537,15 +684,37 @@ fn check(s: &Scene) -> Result<()> {
     }
     for (i, v) in sp.vessels.iter().enumerate() {
         let p = format!("vessels[{i}]");
+        check_id(&v.id).map_err(|r| e(format!("{p}.id"), r))?;
         if sp.vessels[..i].iter().any(|w| w.id == v.id) {
             return Err(e(
                 format!("{p}.id"),
                 format!("duplicate vessel id \"{}\"", v.id),
             ));
         }
-        fin(format!("{p}.position_m[0]"), v.position_m[0])?;
-        fin(format!("{p}.position_m[1]"), v.position_m[1])?;
+        for k in 0..2 {
+            within(
+                format!("{p}.position_m[{k}]"),
+                v.position_m[k],
+                -limits::MAX_POSITION_M,
+                limits::MAX_POSITION_M,
+            )?;
+        }
         fin(format!("{p}.heading_deg"), v.heading_deg)?;
+        if let Some(c) = v.cg_m {
+            for (k, x) in c.iter().enumerate() {
+                fin(format!("{p}.cg_m[{k}]"), *x)?;
+            }
+        }
+        if let Some(kr) = v.gyration_radii_m {
+            for (k, x) in kr.iter().enumerate() {
+                within(format!("{p}.gyration_radii_m[{k}]"), *x, 1e-3, 1e3)?;
+            }
+        }
+        let ini = v.initial;
+        within(format!("{p}.initial.heave_m"), ini.heave_m, -100.0, 100.0)?;
+        within(format!("{p}.initial.roll_deg"), ini.roll_deg, -89.0, 89.0)?;
+        within(format!("{p}.initial.pitch_deg"), ini.pitch_deg, -89.0, 89.0)?;
+        fin(format!("{p}.initial.yaw_deg"), ini.yaw_deg)?;
         for (k, f) in &v.fill {
             if !(0.0..=1.0).contains(f) {
                 return Err(e(
@@ -557,13 +726,15 @@ fn check(s: &Scene) -> Result<()> {
         if let Some(m) = v.mass_kg {
             pos(&format!("{p}.mass_kg"), m)?;
         }
-        for (k, val) in v
-            .added_mass
-            .iter()
-            .chain(&v.damping)
-            .chain(&v.quadratic_damping)
-        {
-            fin(format!("{p}.{k}"), *val)?;
+        for (group, map) in [
+            ("added_mass", &v.added_mass),
+            ("damping", &v.damping),
+            ("quadratic_damping", &v.quadratic_damping),
+        ] {
+            for (k, val) in map {
+                // Negative added mass or damping feeds energy in: refused.
+                nonneg(format!("{p}.{group}.{k}"), *val)?;
+            }
         }
         for k in v.added_mass.keys() {
             if !crate::vessel::ADDED_MASS_KEYS.contains(&k.as_str()) {
@@ -631,6 +802,25 @@ fn check(s: &Scene) -> Result<()> {
             ..
         } = q;
         let p = format!("equipment[{i}]");
+        check_id(&load.id).map_err(|r| e(format!("{p}.load.id"), r))?;
+        if sp.vessels.iter().any(|v| v.id == load.id) {
+            return Err(e(
+                format!("{p}.load.id"),
+                format!(
+                    "\"{}\" is also a vessel's id: ids name CSV columns and must be unique",
+                    load.id
+                ),
+            ));
+        }
+        if sp.equipment[..i].iter().any(|q| {
+            let EquipmentSpec::AFrame { load: l, .. } = q;
+            l.id == load.id
+        }) {
+            return Err(e(
+                format!("{p}.load.id"),
+                format!("duplicate load id \"{}\"", load.id),
+            ));
+        }
         if !sp.vessels.iter().any(|v| &v.id == vessel) {
             return Err(e(
                 format!("{p}.vessel"),
@@ -641,15 +831,43 @@ fn check(s: &Scene) -> Result<()> {
             fin(format!("{p}.tip_m[{k}]"), *t)?;
         }
         pos(&format!("{p}.load.mass_kg"), load.mass_kg)?;
-        pos(&format!("{p}.load.radius_m"), load.radius_m)?;
-        pos(&format!("{p}.load.rope_length_m"), load.rope_length_m)?;
+        within(
+            format!("{p}.load.radius_m"),
+            load.radius_m,
+            1e-3,
+            limits::MAX_LOAD_SIZE_M,
+        )?;
+        within(
+            format!("{p}.load.rope_length_m"),
+            load.rope_length_m,
+            0.1,
+            limits::MAX_ROPE_M,
+        )?;
+        for k in 0..2 {
+            within(
+                format!("{p}.load.initial_swing_deg[{k}]"),
+                load.initial_swing_deg[k],
+                -89.0,
+                89.0,
+            )?;
+        }
         if let Some(sz) = load.size_m {
             for (k, v) in sz.iter().enumerate() {
-                pos(&format!("{p}.load.size_m[{k}]"), *v)?;
+                within(
+                    format!("{p}.load.size_m[{k}]"),
+                    *v,
+                    1e-3,
+                    limits::MAX_LOAD_SIZE_M,
+                )?;
             }
         }
         for (k, w) in winch.iter().enumerate() {
-            pos(&format!("{p}.winch[{k}].rope_length_m"), w.rope_length_m)?;
+            within(
+                format!("{p}.winch[{k}].rope_length_m"),
+                w.rope_length_m,
+                0.1,
+                limits::MAX_ROPE_M,
+            )?;
             fin(format!("{p}.winch[{k}].t_s"), w.t_s)?;
             if k > 0 && w.t_s <= winch[k - 1].t_s {
                 return Err(e(
@@ -659,13 +877,36 @@ fn check(s: &Scene) -> Result<()> {
             }
         }
     }
-    pos("simulation.dt_s", sp.simulation.dt_s)?;
-    pos("simulation.duration_s", sp.simulation.duration_s)?;
-    pos("output.sample_dt_s", sp.output.sample_dt_s)?;
     if sp.output.sample_dt_s < sp.simulation.dt_s {
         return Err(e(
             "output.sample_dt_s".into(),
             "must not be smaller than simulation.dt_s".into(),
+        ));
+    }
+    let steps = sp.simulation.duration_s / dt;
+    let samples = sp.simulation.duration_s / sp.output.sample_dt_s;
+    if !large && steps > limits::MAX_STEPS {
+        return Err(e(
+            "simulation.duration_s".into(),
+            format!(
+                "{steps:.3e} time steps is more than the limit {:.0e} (duration_s / dt_s); --allow-large raises it",
+                limits::MAX_STEPS
+            ),
+        ));
+    }
+    if !large && samples > limits::MAX_SAMPLES {
+        return Err(e(
+            "output.sample_dt_s".into(),
+            format!(
+                "{samples:.3e} samples is more than the limit {:.0e} (duration_s / sample_dt_s); --allow-large raises it",
+                limits::MAX_SAMPLES
+            ),
+        ));
+    }
+    if steps > 1e12 {
+        return Err(e(
+            "simulation.duration_s".into(),
+            format!("{steps:.3e} time steps cannot be run"),
         ));
     }
     Ok(())

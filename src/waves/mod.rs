@@ -14,45 +14,49 @@ use nalgebra::Vector3;
 pub use spectrum::{IrregularSeaParams, Spectrum};
 
 /// Wave number for angular frequency ω (rad/s) in water of depth `depth` (m; `None` = deep):
-/// the root of ω² = g k tanh(k h), by Newton's method in a bracket; deep water k = ω²/g.
+/// the root of ω² = g k tanh(k h); deep water k = ω²/g. Solved for x = k h in
+/// x tanh x = y, y = ω² h / g, inside the bracket [max(y, √y), y + √y] (x tanh x lies between
+/// x²/(1 + x) and min(x, x²)) by safeguarded Newton steps, at most 200 of them, so it returns
+/// for every finite positive input (shallow-water limit ω/√(g h) where y underflows).
 pub fn wave_number(omega: f64, depth: Option<f64>, g: f64) -> f64 {
     let k_deep = omega * omega / g;
     let h = match depth {
         None => return k_deep,
         Some(h) => h,
     };
-    if k_deep * h > 20.0 {
+    if k_deep * h > 20.0 || !(k_deep * h).is_finite() {
         return k_deep; // tanh(kh) = 1 to 1e-17.
     }
-    let f = |k: f64| g * k * (k * h).tanh() - omega * omega;
-    let (mut lo, mut hi) = (k_deep, k_deep.max(omega / (g * h).sqrt()));
-    while f(hi) < 0.0 {
-        hi *= 2.0;
+    let y = k_deep * h;
+    if y < 1e-12 {
+        return omega / (g * h).sqrt(); // x ≈ √y, relative error y/6.
     }
-    let mut k = 0.5 * (lo + hi);
-    for _ in 0..100 {
-        let fk = f(k);
-        if fk.abs() <= 1e-14 * omega * omega {
+    let f = |x: f64| x * x.tanh() - y;
+    let (mut lo, mut hi) = (y.max(y.sqrt()), y + y.sqrt());
+    let mut x = 0.5 * (lo + hi);
+    for _ in 0..200 {
+        let fx = f(x);
+        if fx.abs() <= 1e-15 * y {
             break;
         }
-        if fk > 0.0 {
-            hi = k;
+        if fx > 0.0 {
+            hi = x;
         } else {
-            lo = k;
+            lo = x;
         }
-        let th = (k * h).tanh();
-        let df = g * (th + k * h * (1.0 - th * th));
-        let mut next = k - fk / df;
+        let th = x.tanh();
+        let df = th + x * (1.0 - th * th);
+        let mut next = x - fx / df;
         if !(next > lo && next < hi) {
             next = 0.5 * (lo + hi);
         }
-        if (next - k).abs() <= 1e-15 * k {
-            k = next;
+        if (next - x).abs() <= 1e-16 * x || hi - lo <= 1e-16 * x {
+            x = next;
             break;
         }
-        k = next;
+        x = next;
     }
-    k
+    x / h
 }
 
 /// One linear regular wave component.

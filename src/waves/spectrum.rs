@@ -3,7 +3,9 @@
 //! directional spreading.
 //!
 //! S_PM(ω) = 5/16 Hs² ωp⁴ ω⁻⁵ exp(−5/4 (ωp/ω)⁴);
-//! S_J(ω) = A_γ S_PM(ω) γ^exp(−(ω − ωp)²/(2 σ² ωp²)), σ = 0.07 (ω ≤ ωp) or 0.09, A_γ = 1 − 0.287 ln γ.
+//! S_J(ω) = A_γ S_PM(ω) γ^exp(−(ω − ωp)²/(2 σ² ωp²)), σ = 0.07 (ω ≤ ωp) or 0.09, with A_γ the exact
+//! normalisation (∫ S_J dω = Hs²/16 for every γ > 0, integrated once per γ) rather than DNV's fit
+//! 1 − 0.287 ln γ, which is within 1 % for 1 ≤ γ ≤ 7 but falls to zero at γ ≈ 32.6 and below.
 //! Spreading: D(θ) ∝ cos^{2s}((θ − θ₀)/2) for |θ − θ₀| ≤ π.
 
 use rand::{RngExt, SeedableRng};
@@ -60,9 +62,7 @@ impl Spectrum {
         if gamma == 1.0 {
             return pm;
         }
-        let sigma = if omega <= wp { 0.07 } else { 0.09 };
-        let r = (-(omega - wp).powi(2) / (2.0 * sigma * sigma * wp * wp)).exp();
-        (1.0 - 0.287 * gamma.ln()) * pm * gamma.powf(r)
+        jonswap_normalisation(gamma) * pm * peak_enhancement(omega / wp, gamma)
     }
 
     /// Spectral moment m_n = ∫ ωⁿ S(ω) dω over [lo, hi] (rad/s), by the composite Simpson rule.
@@ -76,6 +76,45 @@ impl Spectrum {
         }
         s * h / 3.0
     }
+}
+
+/// γ^exp(−(x − 1)²/(2σ²)) at x = ω/ωp.
+fn peak_enhancement(x: f64, gamma: f64) -> f64 {
+    let sigma = if x <= 1.0 { 0.07 } else { 0.09 };
+    gamma.powf((-(x - 1.0).powi(2) / (2.0 * sigma * sigma)).exp())
+}
+
+/// A_γ such that the JONSWAP spectrum has ∫ S dω = Hs²/16: the Pierson–Moskowitz shape
+/// x⁻⁵ exp(−5/4 x⁻⁴) integrates to 1/5, so A_γ = (1/5) / ∫ x⁻⁵ exp(−5/4 x⁻⁴) γ^r(x) dx
+/// (Simpson on [0.3, 12], where the shape has all but 1e-9 of its area; cached per γ).
+pub fn jonswap_normalisation(gamma: f64) -> f64 {
+    use std::cell::RefCell;
+    use std::collections::HashMap;
+    thread_local! {
+        static CACHE: RefCell<HashMap<u64, f64>> = RefCell::new(HashMap::new());
+    }
+    if gamma == 1.0 {
+        return 1.0;
+    }
+    if let Some(v) = CACHE.with(|c| c.borrow().get(&gamma.to_bits()).copied()) {
+        return v;
+    }
+    let (lo, hi, n) = (0.3_f64, 12.0_f64, 8000);
+    let h = (hi - lo) / n as f64;
+    let f = |x: f64| x.powi(-5) * (-1.25 * x.powi(-4)).exp() * peak_enhancement(x, gamma);
+    let mut sum = f(lo) + f(hi);
+    for i in 1..n {
+        sum += f(lo + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    let a = 0.2 / (sum * h / 3.0);
+    CACHE.with(|c| {
+        let mut c = c.borrow_mut();
+        if c.len() > 64 {
+            c.clear();
+        }
+        c.insert(gamma.to_bits(), a);
+    });
+    a
 }
 
 /// How to realise a spectrum as regular components.

@@ -434,7 +434,10 @@ fn a_diverging_run_stops_with_the_time_and_the_body_and_keeps_its_record() {
     let dir = tempfile::tempdir().unwrap();
     let mut v = calm_scene("barge", 60.0);
     v["vessels"][0]["initial"] = json!({ "heave_m": 0.1 });
-    v["vessels"][0]["damping"] = json!({ "heave_n_s_m": -2.0e6 });
+    // A quadratic damping far beyond what an explicit step can integrate: it overshoots and
+    // grows every step (negative damping is refused at the boundary now).
+    v["vessels"][0]["quadratic_damping"] = json!({ "heave_n_s2_m2": 3.0e10 });
+    v["output"]["sample_dt_s"] = json!(0.01);
     let (_, path) = scene(dir.path(), &v);
     let out = dir.path().join("out");
     let (code, _, err) = keel(&[

@@ -1,0 +1,138 @@
+//! Crash-safe output folders. A command writes into a staging folder beside its target
+//! (`<target>.partial-<pid>`); when every file is written, a `manifest.json` naming the run and
+//! its files is added and the staging folder is renamed onto the target (an earlier run's
+//! folder there is moved aside first and then removed). A run that is killed leaves the target
+//! as it was (an earlier complete run, or nothing) and the staging folder marked by its name;
+//! an interrupted or failed run is completed and committed with its status in the manifest and
+//! the summary. File names are joined to the folder only through [`OutputDir::file`], which
+//! refuses anything but a plain file name, so no output lands outside the folder.
+
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, Result};
+
+/// An output folder being written.
+#[derive(Debug)]
+pub struct OutputDir {
+    target: PathBuf,
+    staging: PathBuf,
+    files: Vec<String>,
+}
+
+fn output_error(what: &Path, reason: impl std::fmt::Display) -> Error {
+    Error::Output {
+        what: what.display().to_string(),
+        reason: reason.to_string(),
+    }
+}
+
+impl OutputDir {
+    /// Checks the target (a folder or nothing; its parent must be creatable) and creates the
+    /// staging folder. Called before any work, so a bad `--out` costs nothing.
+    pub fn create(target: &Path) -> Result<OutputDir> {
+        if target.as_os_str().is_empty() {
+            return Err(Error::input("--out", "an empty path"));
+        }
+        if target.exists() && !target.is_dir() {
+            return Err(Error::input(
+                "--out",
+                format!("{} exists and is not a folder", target.display()),
+            ));
+        }
+        let name = target
+            .file_name()
+            .ok_or_else(|| Error::input("--out", "the path must end in a folder name"))?
+            .to_string_lossy()
+            .to_string();
+        let parent = target
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+        std::fs::create_dir_all(&parent).map_err(|e| output_error(&parent, e))?;
+        let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
+        if staging.exists() {
+            std::fs::remove_dir_all(&staging).map_err(|e| output_error(&staging, e))?;
+        }
+        std::fs::create_dir(&staging).map_err(|e| output_error(&staging, e))?;
+        Ok(OutputDir {
+            target: target.to_path_buf(),
+            staging,
+            files: Vec::new(),
+        })
+    }
+
+    /// The folder the outputs end up in.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// The path of a new file in the staging folder. `name` must be a plain file name (no
+    /// separators, not `.` or `..`).
+    pub fn file(&mut self, name: &str) -> Result<PathBuf> {
+        let plain = !name.is_empty()
+            && name != "."
+            && name != ".."
+            && !name.contains(['/', '\\', '\0'])
+            && Path::new(name).components().count() == 1;
+        if !plain {
+            return Err(output_error(
+                &self.target.join(name),
+                "not a plain file name inside the output folder",
+            ));
+        }
+        if !self.files.iter().any(|f| f == name) {
+            self.files.push(name.to_string());
+        }
+        Ok(self.staging.join(name))
+    }
+
+    /// Writes a text file.
+    pub fn write_text(&mut self, name: &str, text: &str) -> Result<()> {
+        let path = self.file(name)?;
+        std::fs::write(&path, text).map_err(|e| output_error(&self.target.join(name), e))
+    }
+
+    /// Writes `manifest.json` (the command, its status and the files) and renames the staging
+    /// folder onto the target.
+    pub fn commit(mut self, command: &str, status: &str) -> Result<PathBuf> {
+        let manifest = serde_json::json!({
+            "written_by": format!("keel {} {command}", env!("CARGO_PKG_VERSION")),
+            "status": status,
+            "files": self.files,
+        });
+        let text = serde_json::to_string_pretty(&manifest).expect("a manifest serialises");
+        self.write_text("manifest.json", &text)?;
+        let old = self.staging.with_file_name(format!(
+            ".{}.old-{}",
+            self.target
+                .file_name()
+                .unwrap_or_default()
+                .to_string_lossy(),
+            std::process::id()
+        ));
+        if self.target.exists() {
+            std::fs::rename(&self.target, &old).map_err(|e| output_error(&self.target, e))?;
+        }
+        std::fs::rename(&self.staging, &self.target).map_err(|e| output_error(&self.target, e))?;
+        if old.exists() {
+            let _ = std::fs::remove_dir_all(&old);
+        }
+        Ok(self.target.clone())
+    }
+}
+
+/// Fails with an output error naming the file, column and row when a value is not finite:
+/// no writer puts NaN or infinity into a file.
+pub fn check_finite(what: &Path, header: &[&str], row: usize, values: &[f64]) -> Result<()> {
+    if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+        return Err(output_error(
+            what,
+            format!(
+                "non-finite value {} in column {} of row {row}: not written",
+                values[k],
+                header.get(k).copied().unwrap_or("?")
+            ),
+        ));
+    }
+    Ok(())
+}
