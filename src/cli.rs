@@ -130,10 +130,10 @@ pub struct RaoArgs {
     #[arg(long)]
     pub at_x: Option<f64>,
     /// Even-keel draft, m, replacing the loading condition (with --kg).
-    #[arg(long, requires = "kg")]
+    #[arg(long, allow_hyphen_values = true, requires = "kg")]
     pub draft: Option<f64>,
     /// KG, m, with --draft.
-    #[arg(long, requires = "draft")]
+    #[arg(long, allow_hyphen_values = true, requires = "draft")]
     pub kg: Option<f64>,
     /// Extra roll damping, percent of critical.
     #[arg(long, default_value_t = 20.0)]
@@ -208,20 +208,20 @@ pub struct HydroArgs {
     pub json: bool,
     /// Hydrostatics at this even-keel draft (m above the baseline) instead of the floating
     /// condition of the loading.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub draft: Option<f64>,
     /// Also print the weight components (mass and CG of hull, decks, bulkheads and objects).
     #[arg(long)]
     pub weights: bool,
     /// With --draft: heel, degrees (starboard down positive): hydrostatics of the hull mesh at
     /// that pose, the waterplane passing through the draft at amidships on the centreline.
-    #[arg(long, requires = "draft")]
+    #[arg(long, allow_hyphen_values = true, requires = "draft")]
     pub heel_deg: Option<f64>,
     /// With --draft: trim angle, degrees (bow down positive), as --heel-deg.
-    #[arg(long, requires = "draft")]
+    #[arg(long, allow_hyphen_values = true, requires = "draft")]
     pub trim_deg: Option<f64>,
     /// With --draft: a KG (m) so that GMt and GMl are given.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub kg: Option<f64>,
 }
 
@@ -268,10 +268,13 @@ pub fn load(args: &ShipArgs) -> Result<Loaded> {
         draft: args.scale_draft,
     }
     .checked()?;
-    if !(args.water_density.is_finite() && args.water_density > 0.0) {
+    if !(args.water_density.is_finite() && (1.0..=1e5).contains(&args.water_density)) {
         return Err(Error::input(
             "--water-density",
-            "expected a positive density in kg/m³",
+            format!(
+                "expected a density from 1 to 1e5 kg/m³, found {}",
+                args.water_density
+            ),
         ));
     }
     if args.refinement == 0 || args.refinement > 32 {
@@ -299,7 +302,12 @@ pub fn load(args: &ShipArgs) -> Result<Loaded> {
         (Some(a), Some(b), Some(c)) => {
             explicit_kxx = Some(a);
             for (v, name) in [(a, "--kxx"), (b, "--kyy"), (c, "--kzz")] {
-                finite_in(name, v, v > 0.0, "a positive radius of gyration in m")?;
+                finite_in(
+                    name,
+                    v,
+                    v > 0.0 && v <= 1e3,
+                    "a radius of gyration from 0 to 1000 m",
+                )?;
             }
             weights.set_gyration_radii([a, b, c]);
         }

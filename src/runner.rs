@@ -142,6 +142,27 @@ pub fn scene_ship(scene: &Scene, i: usize) -> Result<(Ship, WeightSummary)> {
         w.mass = m;
     }
     if let Some(c) = v.cg_m {
+        // A CG must lie near the hull: within one length fore and aft of the offsets, one
+        // beam to either side, and from one depth below the base to 100 m above the deck.
+        let g = ship.grid();
+        let (l, b, d) = (ship.dims.loa, ship.dims.boa, ship.dims.depth);
+        let x0 = g.x.first().copied().unwrap_or(0.0);
+        let x1 = g.x.last().copied().unwrap_or(l);
+        let ok =
+            c[0] >= x0 - l && c[0] <= x1 + l && c[1].abs() <= b && c[2] >= -d && c[2] <= d + 100.0;
+        if !ok {
+            return Err(Error::spec(
+                &scene.file,
+                format!("vessels[{i}].cg_m"),
+                format!(
+                    "({}, {}, {}) m lies far outside the hull (x {x0:.1}–{x1:.1} m, half breadth {:.1} m, depth {d:.1} m)",
+                    c[0],
+                    c[1],
+                    c[2],
+                    b / 2.0
+                ),
+            ));
+        }
         w.cg = nalgebra::Vector3::new(c[0], c[1], c[2]);
     }
     if let Some(k) = v.gyration_radii_m {
@@ -226,6 +247,24 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             base_ship.clone()
         };
         let fc = floating_condition(&ship, &w, rho)?;
+        if let Some(h) = env.depth_m {
+            let deepest = fc.draft_ap.max(fc.draft_fp);
+            let wave = sea
+                .components
+                .iter()
+                .map(|c| c.amplitude.abs())
+                .sum::<f64>();
+            if h <= deepest + wave {
+                return Err(Error::spec(
+                    &scene.file,
+                    "environment.depth_m",
+                    format!(
+                        "{h} m of water is not enough for vessel {} (draft {deepest:.2} m plus the wave's {wave:.2} m): the hull would touch the sea floor",
+                        v.id
+                    ),
+                ));
+            }
+        }
         let pick = |o: &Option<String>| o.as_deref().map(str::to_string);
         let excitation = match pick(&v.excitation).as_deref() {
             Some("closed_form") => Excitation::ClosedForm,

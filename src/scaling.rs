@@ -38,10 +38,10 @@ impl ScaleFactors {
             ("--scale-beam", self.beam),
             ("--scale-draft", self.draft),
         ] {
-            if !(v.is_finite() && v > 0.0) {
+            if !(v.is_finite() && v > 0.0 && v <= 100.0) {
                 return Err(Error::input(
                     name,
-                    format!("expected a positive factor, found {v}"),
+                    format!("expected a positive factor of at most 100, found {v}"),
                 ));
             }
         }

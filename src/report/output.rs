@@ -17,6 +17,17 @@ pub struct OutputDir {
     target: PathBuf,
     staging: PathBuf,
     files: Vec<String>,
+    committed: bool,
+}
+
+impl Drop for OutputDir {
+    /// A folder dropped without [`OutputDir::commit`] (the command failed before it had a
+    /// record to keep) leaves nothing behind.
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.staging);
+        }
+    }
 }
 
 fn output_error(what: &Path, reason: impl std::fmt::Display) -> Error {
@@ -58,6 +69,7 @@ impl OutputDir {
             target: target.to_path_buf(),
             staging,
             files: Vec::new(),
+            committed: false,
         })
     }
 
@@ -114,6 +126,7 @@ impl OutputDir {
             std::fs::rename(&self.target, &old).map_err(|e| output_error(&self.target, e))?;
         }
         std::fs::rename(&self.staging, &self.target).map_err(|e| output_error(&self.target, e))?;
+        self.committed = true;
         if old.exists() {
             let _ = std::fs::remove_dir_all(&old);
         }

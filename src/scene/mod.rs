@@ -499,6 +499,22 @@ pub fn apply_set(doc: &mut Value, assignment: &str) -> Result<()> {
     Ok(())
 }
 
+/// Paths of a scene that must be objects (see [`crate::spec::require_objects`]).
+pub const SCENE_OBJECTS: [&str; 12] = [
+    "environment",
+    "environment.waves",
+    "simulation",
+    "output",
+    "vessels[*]",
+    "vessels[*].initial",
+    "vessels[*].scale",
+    "vessels[*].added_mass",
+    "vessels[*].damping",
+    "equipment[*]",
+    "equipment[*].load",
+    "equipment[*].winch[*]",
+];
+
 /// Reads a scene file, applies the overrides and parses it.
 pub fn load(path: &Path, sets: &[String]) -> Result<Scene> {
     let file = path.display().to_string();
@@ -507,6 +523,7 @@ pub fn load(path: &Path, sets: &[String]) -> Result<Scene> {
     for s in sets {
         apply_set(&mut doc, s)?;
     }
+    crate::spec::require_objects(&doc, &SCENE_OBJECTS, &file)?;
     let spec: SceneSpec = crate::spec::parse_json(&doc.to_string(), &file)?;
     let scene = Scene {
         spec,
@@ -557,6 +574,28 @@ fn check(s: &Scene) -> Result<()> {
     pos("simulation.duration_s", sp.simulation.duration_s)?;
     pos("output.sample_dt_s", sp.output.sample_dt_s)?;
     let dt = sp.simulation.dt_s;
+    within("simulation.dt_s".into(), dt, 1e-5, 1.0)?;
+    within(
+        "environment.gravity_m_s2".into(),
+        sp.environment.gravity_m_s2,
+        0.1,
+        100.0,
+    )?;
+    within(
+        "environment.water_density_kg_m3".into(),
+        sp.environment.water_density_kg_m3,
+        1.0,
+        1e5,
+    )?;
+    if sp.output.sample_dt_s > sp.simulation.duration_s {
+        return Err(e(
+            "output.sample_dt_s".into(),
+            format!(
+                "{} s is longer than the run (simulation.duration_s = {} s)",
+                sp.output.sample_dt_s, sp.simulation.duration_s
+            ),
+        ));
+    }
     pos(
         "environment.water_density_kg_m3",
         sp.environment.water_density_kg_m3,
@@ -724,7 +763,21 @@ fn check(s: &Scene) -> Result<()> {
             }
         }
         if let Some(m) = v.mass_kg {
-            pos(&format!("{p}.mass_kg"), m)?;
+            within(format!("{p}.mass_kg"), m, 1.0, 1e10)?;
+        }
+        if let Some(sc) = v.scale {
+            for (k, f) in [
+                ("length", sc.length),
+                ("beam", sc.beam),
+                ("draft", sc.draft),
+            ] {
+                if !(f.is_finite() && f > 0.0 && f <= 100.0) {
+                    return Err(e(
+                        format!("{p}.scale.{k}"),
+                        format!("expected a positive factor of at most 100, found {f}"),
+                    ));
+                }
+            }
         }
         for (group, map) in [
             ("added_mass", &v.added_mass),
@@ -734,6 +787,8 @@ fn check(s: &Scene) -> Result<()> {
             for (k, val) in map {
                 // Negative added mass or damping feeds energy in: refused.
                 nonneg(format!("{p}.{group}.{k}"), *val)?;
+                let top = if k.ends_with("_ratio") { 10.0 } else { 1e15 };
+                within(format!("{p}.{group}.{k}"), *val, 0.0, top)?;
             }
         }
         for k in v.added_mass.keys() {
@@ -830,7 +885,7 @@ fn check(s: &Scene) -> Result<()> {
         for (k, t) in tip_m.iter().enumerate() {
             fin(format!("{p}.tip_m[{k}]"), *t)?;
         }
-        pos(&format!("{p}.load.mass_kg"), load.mass_kg)?;
+        within(format!("{p}.load.mass_kg"), load.mass_kg, 1e-3, 1e8)?;
         within(
             format!("{p}.load.radius_m"),
             load.radius_m,

@@ -183,7 +183,7 @@ impl SimWorld {
                     return Err(Error::input(
                         format!("vessel {}: added_mass", m.id),
                         format!(
-                            "{name} added mass {:.0} kg differs from heave's {:.0} kg by more than 0.9 (m + A33): the explicit correction would be unstable",
+                            "{name} added mass {:.4e} kg differs from heave's {:.4e} kg by more than 0.9 (m + A33): the explicit correction would be unstable",
                             a[j], a_iso
                         ),
                     ));

@@ -249,6 +249,9 @@ pub enum BaseRefSpec {
 /// can warn about them.
 pub fn parse(text: &str, file: &str) -> Result<ShipSpec> {
     let (mut spec, ignored) = parse_json_ignored::<ShipSpec>(text, file)?;
+    if let Ok(v) = serde_json::from_str::<Value>(text) {
+        require_objects(&v, &SPEC_OBJECTS, file)?;
+    }
     spec.ignored = ignored;
     Ok(spec)
 }
@@ -258,6 +261,10 @@ pub fn parse_json_ignored<T: serde::de::DeserializeOwned>(
     text: &str,
     file: &str,
 ) -> Result<(T, Vec<String>)> {
+    if text.trim().is_empty() {
+        return parse_json(text, file).map(|v| (v, Vec::new()));
+    }
+    check_duplicate_keys(text, file)?;
     let mut ignored = Vec::new();
     let de = &mut serde_json::Deserializer::from_str(text);
     let parsed = serde_ignored::deserialize(&mut *de, |p| ignored.push(p.to_string()));
@@ -274,17 +281,203 @@ pub fn load(path: &std::path::Path) -> Result<ShipSpec> {
     parse(&text, &path.display().to_string())
 }
 
-/// Reads a text file with an [`Error::Io`] naming it.
+/// Reads a text file with an [`Error::Io`] naming it (a UTF-8 byte-order mark is dropped;
+/// bytes that are not UTF-8 are an error naming the file).
 pub fn read_text(path: &std::path::Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|source| Error::Io {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         source,
+    })?;
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
     })
+}
+
+/// Paths of a ship spec that must be JSON objects when present (serde would also accept an array
+/// for a struct, filling its fields by position, or an empty array as all defaults, and so drop
+/// part of a loading without a word). `*` is any key, `[*]` any element.
+pub const SPEC_OBJECTS: [&str; 17] = [
+    "designState",
+    "designState.calculationParameters",
+    "designState.objectOverrides",
+    "designState.objectOverrides.common",
+    "designState.objectOverrides.baseByID",
+    "designState.objectOverrides.baseByID.*",
+    "designState.objectOverrides.derivedByGroup",
+    "designState.objectOverrides.derivedByGroup.*",
+    "designState.objectOverrides.derivedByID",
+    "designState.objectOverrides.derivedByID.*",
+    "structure",
+    "structure.hull",
+    "structure.hull.attributes",
+    "structure.hull.halfBreadths",
+    "structure.decks.*",
+    "structure.bulkheads.*",
+    "derivedObjects[*].affiliations",
+];
+
+/// Checks that every path matching one of `patterns` holds an object (or null), naming the
+/// first that does not.
+pub fn require_objects(v: &Value, patterns: &[&str], file: &str) -> Result<()> {
+    fn walk(v: &Value, parts: &[&str], path: String, file: &str) -> Result<()> {
+        let Some((head, rest)) = parts.split_first() else {
+            return match v {
+                Value::Object(_) | Value::Null => Ok(()),
+                other => Err(Error::Spec {
+                    file: file.to_string(),
+                    path,
+                    reason: format!("expected an object, found {}", kind(other)),
+                }),
+            };
+        };
+        let join = |k: &str| {
+            if path.is_empty() {
+                k.to_string()
+            } else {
+                format!("{path}.{k}")
+            }
+        };
+        let (key, each) = match head.strip_suffix("[*]") {
+            Some(k) => (k, true),
+            None => (*head, false),
+        };
+        let children: Vec<(String, &Value)> = match (key, v) {
+            ("*", Value::Object(o)) => o.iter().map(|(k, x)| (join(k), x)).collect(),
+            (k, Value::Object(o)) => o.get(k).map(|x| (join(k), x)).into_iter().collect(),
+            _ => Vec::new(),
+        };
+        for (p, child) in children {
+            if each {
+                if let Value::Array(a) = child {
+                    for (i, x) in a.iter().enumerate() {
+                        walk(x, rest, format!("{p}[{i}]"), file)?;
+                    }
+                }
+            } else {
+                walk(child, rest, p, file)?;
+            }
+        }
+        Ok(())
+    }
+    fn kind(v: &Value) -> &'static str {
+        match v {
+            Value::Array(_) => "an array",
+            Value::String(_) => "a string",
+            Value::Number(_) => "a number",
+            Value::Bool(_) => "a boolean",
+            _ => "null",
+        }
+    }
+    for pat in patterns {
+        let parts: Vec<&str> = pat.split('.').collect();
+        walk(v, &parts, String::new(), file)?;
+    }
+    Ok(())
+}
+
+/// Refuses a JSON document in which an object has the same key twice (serde_json would keep
+/// the last silently), naming the key's path. Syntax errors are left to the parser proper.
+pub fn check_duplicate_keys(text: &str, file: &str) -> Result<()> {
+    use serde::de::{DeserializeSeed, MapAccess, SeqAccess, Visitor};
+    struct Walk<'a> {
+        path: &'a str,
+        found: &'a std::cell::RefCell<Option<String>>,
+    }
+    impl<'de> DeserializeSeed<'de> for Walk<'_> {
+        type Value = ();
+        fn deserialize<D: serde::Deserializer<'de>>(
+            self,
+            d: D,
+        ) -> std::result::Result<(), D::Error> {
+            d.deserialize_any(self)
+        }
+    }
+    impl<'de> Visitor<'de> for Walk<'_> {
+        type Value = ();
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("any JSON value")
+        }
+        fn visit_bool<E>(self, _: bool) -> std::result::Result<(), E> {
+            Ok(())
+        }
+        fn visit_i64<E>(self, _: i64) -> std::result::Result<(), E> {
+            Ok(())
+        }
+        fn visit_u64<E>(self, _: u64) -> std::result::Result<(), E> {
+            Ok(())
+        }
+        fn visit_f64<E>(self, _: f64) -> std::result::Result<(), E> {
+            Ok(())
+        }
+        fn visit_str<E>(self, _: &str) -> std::result::Result<(), E> {
+            Ok(())
+        }
+        fn visit_unit<E>(self) -> std::result::Result<(), E> {
+            Ok(())
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> std::result::Result<(), A::Error> {
+            let mut i = 0;
+            loop {
+                let path = format!("{}[{i}]", self.path);
+                let seed = Walk {
+                    path: &path,
+                    found: self.found,
+                };
+                if a.next_element_seed(seed)?.is_none() {
+                    return Ok(());
+                }
+                i += 1;
+            }
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut a: A) -> std::result::Result<(), A::Error> {
+            let mut keys = std::collections::HashSet::new();
+            while let Some(k) = a.next_key::<String>()? {
+                let path = if self.path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{}.{k}", self.path)
+                };
+                if !keys.insert(k) && self.found.borrow().is_none() {
+                    *self.found.borrow_mut() = Some(path.clone());
+                }
+                a.next_value_seed(Walk {
+                    path: &path,
+                    found: self.found,
+                })?;
+            }
+            Ok(())
+        }
+    }
+    let found = std::cell::RefCell::new(None);
+    let mut de = serde_json::Deserializer::from_str(text);
+    // A syntax error is reported by the real parse, with its line and column.
+    let _ = Walk {
+        path: "",
+        found: &found,
+    }
+    .deserialize(&mut de);
+    match found.into_inner() {
+        Some(path) => Err(Error::Spec {
+            file: file.to_string(),
+            path,
+            reason: "duplicate key: it appears twice in its object (keep one)".into(),
+        }),
+        None => Ok(()),
+    }
 }
 
 /// Deserialises any JSON document, reporting syntax errors with line and column and type errors
 /// with the JSON path of the offending field.
 pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T> {
+    if text.trim().is_empty() {
+        return Err(Error::Spec {
+            file: file.to_string(),
+            path: "(top level)".into(),
+            reason: "the file is empty: expected a JSON object".into(),
+        });
+    }
+    check_duplicate_keys(text, file)?;
     // Fast path; on failure parse again with path tracking to say where.
     if let Ok(v) = serde_json::from_str::<T>(text) {
         return Ok(v);

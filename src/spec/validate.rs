@@ -35,26 +35,37 @@ impl Ctx<'_> {
     }
 
     fn finite(&self, path: impl FnOnce() -> String, v: f64) -> Result<f64> {
-        if v.is_finite() {
+        if v.is_finite() && v.abs() <= MAX_SPEC_NUMBER {
             Ok(v)
         } else {
-            Err(self.err(path(), "expected a finite number"))
+            Err(self.err(
+                path(),
+                format!(
+                    "expected a finite number of magnitude at most {MAX_SPEC_NUMBER:e}, found {v}"
+                ),
+            ))
         }
     }
 
     fn positive(&self, path: impl FnOnce() -> String, v: f64) -> Result<f64> {
-        if v.is_finite() && v > 0.0 {
+        if v.is_finite() && v > 0.0 && v <= MAX_SPEC_NUMBER {
             Ok(v)
         } else {
-            Err(self.err(path(), format!("expected a positive number, found {v}")))
+            Err(self.err(
+                path(),
+                format!("expected a positive number up to {MAX_SPEC_NUMBER:e}, found {v}"),
+            ))
         }
     }
 
     fn non_negative(&self, path: impl FnOnce() -> String, v: f64) -> Result<f64> {
-        if v.is_finite() && v >= 0.0 {
+        if v.is_finite() && v >= 0.0 && v <= MAX_SPEC_NUMBER {
             Ok(v)
         } else {
-            Err(self.err(path(), format!("expected a non-negative number, found {v}")))
+            Err(self.err(
+                path(),
+                format!("expected a non-negative number up to {MAX_SPEC_NUMBER:e}, found {v}"),
+            ))
         }
     }
 
@@ -66,6 +77,11 @@ impl Ctx<'_> {
         }
     }
 }
+
+/// The largest magnitude of any number in a spec (m, kg, kg/m³, …): 1e9 holds every ship
+/// (a million-tonne displacement is 1e9 kg) and keeps every product of the hydrostatics and
+/// inertia far from overflow.
+pub const MAX_SPEC_NUMBER: f64 = 1e9;
 
 /// Vessel.js fields that keel knowingly does not read (drawing styles, buttock lines, hull
 /// features that only the drawing uses, descriptive affiliations and capabilities): ignored
@@ -134,12 +150,25 @@ fn hull_dimensions(cx: &Ctx, spec: &ShipSpec) -> Result<HullDimensions> {
             format!("expected a value in [0, 1], found {d}"),
         ));
     }
+    let app = opt("APP", a.app)?;
+    let fpp = opt("FPP", a.fpp)?;
+    if let (Some(ap), Some(fp)) = (app, fpp)
+        && ap >= fp
+    {
+        return Err(Error::spec(
+            cx.file,
+            format!("{p}.APP"),
+            format!(
+                "the aft perpendicular ({ap} m) must lie aft of the fore perpendicular FPP ({fp} m)"
+            ),
+        ));
+    }
     Ok(HullDimensions {
         loa: cx.positive(|| format!("{p}.LOA"), a.loa)?,
         boa: cx.positive(|| format!("{p}.BOA"), a.boa)?,
         depth: cx.positive(|| format!("{p}.Depth"), a.depth)?,
-        app: opt("APP", a.app)?,
-        fpp: opt("FPP", a.fpp)?,
+        app,
+        fpp,
         prismatic_length_ratio: plr,
     })
 }
@@ -496,6 +525,43 @@ fn overlay<'a>(
     }
 }
 
+/// Checks the state keys of one override layer: positions are numbers, `fullness` lies in
+/// [0, 1], `exists` is a boolean (empty strings and null are "not given", as in the layering).
+fn check_layer(cx: &Ctx, layer: &BTreeMap<String, Value>, path: &str) -> Result<()> {
+    for (k, v) in layer {
+        let given = !matches!(v, Value::Null) && v.as_str() != Some("");
+        if !given {
+            continue;
+        }
+        match k.as_str() {
+            "xCentre" | "yCentre" | "zBase" => {
+                if !v
+                    .as_f64()
+                    .is_some_and(|x| x.is_finite() && x.abs() <= MAX_SPEC_NUMBER)
+                {
+                    return Err(cx.err(
+                        format!("{path}.{k}"),
+                        format!("expected a number, found {v}"),
+                    ));
+                }
+            }
+            "fullness" => {
+                cx.fullness(|| format!("{path}.{k}"), v)?;
+            }
+            "exists" => {
+                if !v.is_boolean() {
+                    return Err(cx.err(
+                        format!("{path}.{k}"),
+                        format!("expected true or false, found {v}"),
+                    ));
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 fn objects(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<ShipObject>> {
     let mut bases: HashMap<String, Base> = HashMap::new();
     for (k, b) in spec.base_objects.iter().enumerate() {
@@ -509,6 +575,24 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<ShipObject>> {
     }
     let ov = &spec.design_state.object_overrides;
     let op = "designState.objectOverrides";
+    // Every layer is checked on its own, also where a later layer shadows it.
+    check_layer(cx, &ov.common, &format!("{op}.common"))?;
+    for (name, layers) in [
+        ("baseByID", &ov.base_by_id),
+        ("derivedByGroup", &ov.derived_by_group),
+        ("derivedByID", &ov.derived_by_id),
+    ] {
+        for (k, l) in layers {
+            check_layer(cx, l, &format!("{op}.{name}.{k}"))?;
+        }
+    }
+    for (k, d) in spec.derived_objects.iter().enumerate() {
+        check_layer(
+            cx,
+            &d.reference_state,
+            &format!("derivedObjects[{k}].referenceState"),
+        )?;
+    }
     let ids: Vec<&str> = spec.derived_objects.iter().map(|d| d.id.as_str()).collect();
     for id in ov.derived_by_id.keys() {
         if !ids.contains(&id.as_str()) {
@@ -534,9 +618,23 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<ShipObject>> {
                 &inline
             }
         };
-        let group = match d.affiliations.get("group").or(d.group.as_ref()) {
-            Some(Value::String(s)) => Some(s.clone()),
-            _ => None,
+        let group = match (d.affiliations.get("group"), d.group.as_ref()) {
+            (Some(Value::String(s)), _) | (None, Some(Value::String(s))) => Some(s.clone()),
+            (None, None) | (Some(Value::Null), _) | (None, Some(Value::Null)) => None,
+            (Some(v), _) => {
+                return Err(Error::spec(
+                    cx.file,
+                    format!("{p}.affiliations.group"),
+                    format!("expected a group name (a string), found {v}"),
+                ));
+            }
+            (None, Some(v)) => {
+                return Err(Error::spec(
+                    cx.file,
+                    format!("{p}.group"),
+                    format!("expected a group name (a string), found {v}"),
+                ));
+            }
         };
         // Layers are numbered; their JSON paths are only spelled out for an error message.
         let layer_path = |k: u8| -> String {
@@ -577,12 +675,15 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<ShipObject>> {
         }
         let num = |key: &str| -> Result<f64> {
             match state.get(key) {
-                Some((v, path)) => v.as_f64().filter(|x| x.is_finite()).ok_or_else(|| {
-                    cx.err(
-                        format!("{}.{key}", layer_path(*path)),
-                        format!("expected a number, found {v}"),
-                    )
-                }),
+                Some((v, path)) => v
+                    .as_f64()
+                    .filter(|x| x.is_finite() && x.abs() <= MAX_SPEC_NUMBER)
+                    .ok_or_else(|| {
+                        cx.err(
+                            format!("{}.{key}", layer_path(*path)),
+                            format!("expected a number, found {v}"),
+                        )
+                    }),
                 None => Err(cx.err(
                     format!("{p}.referenceState.{key}"),
                     "missing: an object needs xCentre, yCentre and zBase",

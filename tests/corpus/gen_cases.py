@@ -500,8 +500,9 @@ cli("cli_hydro_kxx_huge", ["hydro", SPEC_BARGE, "--kxx", "1e300", "--kyy", "5", 
 cli("cli_hydro_heel_huge", ["hydro", SPEC_BARGE, "--draft", "2", "--heel-deg", "1e300"],
     ["--heel-deg"])
 cli("cli_hydro_missing_spec", ["hydro", "{tmp}/no_such_spec.json"], ["no_such_spec.json"])
+# --duration is applied as simulation.duration_s: naming that field and the way out is enough.
 cli("cli_run_duration_1e12", ["run", SCENE_DECAY, "--duration", "1e12", "--out", "{out}", "--quiet"],
-    ["--duration"])
+    ["duration_s", "--allow-large"])
 cli("cli_run_set_duration_1e12",
     ["run", SCENE_DECAY, "--set", "simulation.duration_s=1e12", "--out", "{out}", "--quiet"],
     ["simulation.duration_s"])

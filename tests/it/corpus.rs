@@ -173,7 +173,9 @@ fn build_input(case: &Value, ctx: &[(&str, String)]) -> Result<Vec<u8>, String> 
     } else if let Some(r) = case.get("raw") {
         subst(r.as_str().ok_or("raw must be a string")?, ctx).into_bytes()
     } else {
-        let base_rel = case["base"].as_str().ok_or("a spec or scene case needs a base")?;
+        let base_rel = case["base"]
+            .as_str()
+            .ok_or("a spec or scene case needs a base")?;
         let base = repo_root().join(base_rel);
         let base_dir = base.parent().unwrap_or(Path::new("/")).to_path_buf();
         let text = std::fs::read_to_string(&base).map_err(|e| format!("{base_rel}: {e}"))?;
@@ -277,10 +279,20 @@ fn names_of(data: &[u8]) -> BTreeSet<String> {
         return out;
     };
     let mut vals = vec![doc.get("name")];
-    for v in doc.get("vessels").and_then(Value::as_array).into_iter().flatten() {
+    for v in doc
+        .get("vessels")
+        .and_then(Value::as_array)
+        .into_iter()
+        .flatten()
+    {
         vals.push(v.get("id"));
     }
-    for q in doc.get("equipment").and_then(Value::as_array).into_iter().flatten() {
+    for q in doc
+        .get("equipment")
+        .and_then(Value::as_array)
+        .into_iter()
+        .flatten()
+    {
         vals.push(q.get("load").and_then(|l| l.get("id")));
     }
     for v in vals.into_iter().flatten().filter_map(Value::as_str) {
@@ -313,7 +325,10 @@ fn run_case(case: &Value) -> Result<Vec<String>, String> {
     let (out, cwd) = (tmp.join("out"), tmp.join("cwd"));
     std::fs::create_dir(&out).map_err(|e| e.to_string())?;
     std::fs::create_dir(&cwd).map_err(|e| e.to_string())?;
-    let fname = case.get("file").and_then(Value::as_str).unwrap_or("input.json");
+    let fname = case
+        .get("file")
+        .and_then(Value::as_str)
+        .unwrap_or("input.json");
     let fpath = tmp.join(fname);
     let s = |p: &Path| p.display().to_string();
     let ctx = [
@@ -346,7 +361,11 @@ fn run_case(case: &Value) -> Result<Vec<String>, String> {
         .as_array()
         .ok_or("args must be a list")?
         .iter()
-        .map(|a| a.as_str().map(|a| subst(a, &ctx)).ok_or("args must be strings"))
+        .map(|a| {
+            a.as_str()
+                .map(|a| subst(a, &ctx))
+                .ok_or("args must be strings")
+        })
         .collect::<Result<_, _>>()?;
     let want_exit = case["exit"].as_i64().ok_or("exit must be an integer")?;
     let parent = tmp.parent().unwrap_or(Path::new("/")).to_path_buf();
@@ -380,9 +399,15 @@ fn run_case(case: &Value) -> Result<Vec<String>, String> {
     let text = format!("{se}{so}");
     let mut problems = Vec::new();
     if status.code().map(i64::from) != Some(want_exit) {
-        problems.push(format!("exit {status}, expected {want_exit}"));
+        let got = status
+            .code()
+            .map_or_else(|| status.to_string(), |c| c.to_string());
+        problems.push(format!("exit {got}, expected {want_exit}"));
     }
-    for want in case["contains"].as_array().ok_or("contains must be a list")? {
+    for want in case["contains"]
+        .as_array()
+        .ok_or("contains must be a list")?
+    {
         let want = want.as_str().ok_or("contains must be strings")?;
         if !text.contains(want) {
             problems.push(format!("message lacks {want:?}"));
@@ -415,8 +440,14 @@ fn run_case(case: &Value) -> Result<Vec<String>, String> {
         problems.push(format!("created next to the temp dir: {leaked:?}"));
     }
     if !problems.is_empty() {
-        let first = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("(no output)");
-        problems.push(format!("keel said: {}", first.chars().take(300).collect::<String>()));
+        let first = text
+            .lines()
+            .find(|l| !l.trim().is_empty())
+            .unwrap_or("(no output)");
+        problems.push(format!(
+            "keel said: {}",
+            first.chars().take(300).collect::<String>()
+        ));
     }
     Ok(problems)
 }

@@ -3,6 +3,7 @@
 
 mod accuracy;
 mod common;
+mod corpus;
 mod engine;
 mod hydrostatics;
 mod motion;
