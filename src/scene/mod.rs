@@ -499,6 +499,105 @@ pub fn apply_set(doc: &mut Value, assignment: &str) -> Result<()> {
     Ok(())
 }
 
+/// serde cannot say which field of an internally tagged enum (`environment.waves`,
+/// `equipment[i]`) has the wrong type; this re-reads that object as the variant its `type`
+/// names, with path tracking, and returns the error with the field's path.
+fn diagnose_tagged(doc: &Value, e: Error) -> Error {
+    let Error::Spec { file, path, reason } = e else {
+        return e;
+    };
+    let sub = if path == "environment.waves" {
+        doc.get("environment").and_then(|x| x.get("waves"))
+    } else if let Some(i) = path
+        .strip_prefix("equipment[")
+        .and_then(|r| r.strip_suffix(']'))
+        .and_then(|i| i.parse::<usize>().ok())
+    {
+        doc.get("equipment").and_then(|x| x.get(i))
+    } else {
+        None
+    };
+    let Some(Value::Object(obj)) = sub else {
+        return Error::Spec { file, path, reason };
+    };
+    let mut body = obj.clone();
+    let kind = body.remove("type");
+    let text = Value::Object(body).to_string();
+    fn try_as<T: serde::de::DeserializeOwned>(text: &str) -> Option<(String, String)> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        match serde_path_to_error::deserialize::<_, T>(de) {
+            Ok(_) => None,
+            Err(e) => Some((e.path().to_string(), e.into_inner().to_string())),
+        }
+    }
+    #[derive(Deserialize)]
+    #[allow(dead_code)]
+    #[serde(deny_unknown_fields)]
+    struct Regular {
+        amplitude_m: f64,
+        period_s: f64,
+        heading_deg: Option<f64>,
+        phase_deg: Option<f64>,
+    }
+    #[derive(Deserialize)]
+    #[allow(dead_code)]
+    #[serde(deny_unknown_fields)]
+    struct Spectral {
+        hs_m: f64,
+        tp_s: f64,
+        gamma: Option<f64>,
+        heading_deg: Option<f64>,
+        spreading_s: Option<f64>,
+        components: Option<usize>,
+        seed: Option<u64>,
+    }
+    #[derive(Deserialize)]
+    #[allow(dead_code)]
+    #[serde(deny_unknown_fields)]
+    struct AFrame {
+        vessel: String,
+        tip_m: [f64; 3],
+        span_m: Option<f64>,
+        load: LoadSpec,
+        winch: Option<Vec<WinchPoint>>,
+    }
+    let found = match kind.as_ref().and_then(Value::as_str) {
+        Some("regular") => try_as::<Regular>(&text),
+        Some("jonswap") | Some("pierson_moskowitz") => try_as::<Spectral>(&text),
+        Some("a_frame") => try_as::<AFrame>(&text),
+        _ => None,
+    };
+    match found {
+        Some((field, why)) if field != "." => Error::Spec {
+            file,
+            path: format!("{path}.{field}"),
+            reason: crate::spec::strip_position_text(&why),
+        },
+        _ => Error::Spec { file, path, reason },
+    }
+}
+
+/// Adds the `--set` that introduced a field to an error about it.
+fn name_the_set(e: Error, sets: &[String]) -> Error {
+    let Error::Spec { file, path, reason } = e else {
+        return e;
+    };
+    let head = path.split(['.', '[']).next().unwrap_or("");
+    let culprit = sets.iter().find(|s| {
+        let p = s.split('=').next().unwrap_or("");
+        let first = p.split('.').next().unwrap_or("");
+        !first.is_empty() && (first == head || path.contains(first))
+    });
+    match culprit {
+        Some(s) => Error::Spec {
+            file,
+            path: path.clone(),
+            reason: format!("{reason} (from --set {s})"),
+        },
+        None => Error::Spec { file, path, reason },
+    }
+}
+
 /// Paths of a scene that must be objects (see [`crate::spec::require_objects`]).
 pub const SCENE_OBJECTS: [&str; 12] = [
     "environment",
@@ -524,7 +623,9 @@ pub fn load(path: &Path, sets: &[String]) -> Result<Scene> {
         apply_set(&mut doc, s)?;
     }
     crate::spec::require_objects(&doc, &SCENE_OBJECTS, &file)?;
-    let spec: SceneSpec = crate::spec::parse_json(&doc.to_string(), &file)?;
+    let spec: SceneSpec = crate::spec::parse_json(&doc.to_string(), &file)
+        .map_err(|e| diagnose_tagged(&doc, e))
+        .map_err(|e| name_the_set(e, sets))?;
     let scene = Scene {
         spec,
         file,

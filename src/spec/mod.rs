@@ -518,6 +518,11 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Res
     Ok(value)
 }
 
+/// A serde message without its " at line L column C" suffix.
+pub fn strip_position_text(msg: &str) -> String {
+    strip_position(msg)
+}
+
 fn strip_position(msg: &str) -> String {
     match msg.find(" at line ") {
         Some(i) => msg[..i].to_string(),

@@ -59,7 +59,7 @@ impl Ctx<'_> {
     }
 
     fn non_negative(&self, path: impl FnOnce() -> String, v: f64) -> Result<f64> {
-        if v.is_finite() && v >= 0.0 && v <= MAX_SPEC_NUMBER {
+        if v.is_finite() && (0.0..=MAX_SPEC_NUMBER).contains(&v) {
             Ok(v)
         } else {
             Err(self.err(
@@ -111,7 +111,14 @@ pub fn validate(spec: &ShipSpec, file: &str, name: &str) -> Result<Ship> {
     let design = design_parameters(&mut cx, spec, &offsets)?;
     let decks = decks(&mut cx, spec)?;
     let bulkheads = bulkheads(&cx, spec)?;
-    let objects = objects(&mut cx, spec)?;
+    let g = offsets.grid();
+    let bounds = (
+        g.x.first().copied().unwrap_or(0.0),
+        g.x.last().copied().unwrap_or(dims.loa),
+        dims.boa / 2.0,
+        dims.depth,
+    );
+    let objects = objects(&mut cx, spec, bounds)?;
     for path in &spec.ignored {
         let last = path.rsplit('.').next().unwrap_or(path);
         if !VESSELJS_UNUSED.contains(&last) {
@@ -430,6 +437,7 @@ struct Base<'a> {
 }
 
 fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec, path: &str) -> Result<Base<'a>> {
+    check_layer(cx, &b.base_state, &format!("{path}.baseState"))?;
     let w = &b.weight_information;
     let wp = format!("{path}.weightInformation");
     cx.non_negative(|| format!("{wp}.lightweight"), w.lightweight)?;
@@ -480,6 +488,9 @@ fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec, path: &str) -> Result<Bas
         for (k, (f, c)) in m.fullnesses.iter().zip(&m.cgs).enumerate() {
             let fp = format!("{mp}.fullnesses[{k}]");
             cx.finite(|| fp.to_string(), *f)?;
+            if !(0.0..=1.0).contains(f) {
+                return Err(cx.err(fp, format!("a fullness lies in [0, 1], found {f}")));
+            }
             if k > 0 && *f <= m.fullnesses[k - 1] {
                 return Err(cx.err(fp, "fullnesses must increase"));
             }
@@ -533,28 +544,24 @@ fn check_layer(cx: &Ctx, layer: &BTreeMap<String, Value>, path: &str) -> Result<
         if !given {
             continue;
         }
+        let number = v
+            .as_f64()
+            .is_some_and(|x| x.is_finite() && x.abs() <= MAX_SPEC_NUMBER);
         match k.as_str() {
-            "xCentre" | "yCentre" | "zBase" => {
-                if !v
-                    .as_f64()
-                    .is_some_and(|x| x.is_finite() && x.abs() <= MAX_SPEC_NUMBER)
-                {
-                    return Err(cx.err(
-                        format!("{path}.{k}"),
-                        format!("expected a number, found {v}"),
-                    ));
-                }
+            "xCentre" | "yCentre" | "zBase" if !number => {
+                return Err(cx.err(
+                    format!("{path}.{k}"),
+                    format!("expected a number, found {v}"),
+                ));
             }
             "fullness" => {
                 cx.fullness(|| format!("{path}.{k}"), v)?;
             }
-            "exists" => {
-                if !v.is_boolean() {
-                    return Err(cx.err(
-                        format!("{path}.{k}"),
-                        format!("expected true or false, found {v}"),
-                    ));
-                }
+            "exists" if !v.is_boolean() => {
+                return Err(cx.err(
+                    format!("{path}.{k}"),
+                    format!("expected true or false, found {v}"),
+                ));
             }
             _ => {}
         }
@@ -562,7 +569,7 @@ fn check_layer(cx: &Ctx, layer: &BTreeMap<String, Value>, path: &str) -> Result<
     Ok(())
 }
 
-fn objects(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<ShipObject>> {
+fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Result<Vec<ShipObject>> {
     let mut bases: HashMap<String, Base> = HashMap::new();
     for (k, b) in spec.base_objects.iter().enumerate() {
         let base = check_base(cx, b, &format!("baseObjects[{k}]"))?;
@@ -691,6 +698,23 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<ShipObject>> {
             }
         };
         let position = Vector3::new(num("xCentre")?, num("yCentre")?, num("zBase")?);
+        // An object must lie near the hull: within one length of the offsets fore and aft,
+        // one beam to either side, from one depth below the base to 100 m above the deck.
+        let (x0, x1, half, depth) = bounds;
+        let len = x1 - x0;
+        for (key, v, lo, hi) in [
+            ("xCentre", position.x, x0 - len, x1 + len),
+            ("yCentre", position.y, -2.0 * half, 2.0 * half),
+            ("zBase", position.z, -depth, depth + 100.0),
+        ] {
+            if !(lo..=hi).contains(&v) {
+                let layer = state.get(key).map_or(1, |(_, l)| *l);
+                return Err(cx.err(
+                    format!("{}.{key}", layer_path(layer)),
+                    format!("{v} m lies far outside the hull (expected {lo:.1} to {hi:.1} m)"),
+                ));
+            }
+        }
         let fullness = match state.get("fullness") {
             Some((v, path)) => cx.fullness(|| format!("{}.fullness", layer_path(*path)), v)?,
             None => 0.0,

@@ -45,7 +45,7 @@ fn subst_value(v: &Value, ctx: &[(&str, String)]) -> Value {
 
 fn hex(s: &str) -> Result<Vec<u8>, String> {
     let s: String = s.chars().filter(|c| !c.is_whitespace()).collect();
-    if !s.is_ascii() || s.len() % 2 != 0 {
+    if !s.is_ascii() || !s.len().is_multiple_of(2) {
         return Err(format!("odd number of hex digits in {s:?}"));
     }
     (0..s.len())
@@ -149,7 +149,7 @@ fn rewrite_spec_strings(text: &str, base_dir: &Path) -> String {
             continue;
         }
         let body = &value[1..];
-        let Some(end) = body.find(|c| c == '"' || c == '\\') else {
+        let Some(end) = body.find(['"', '\\']) else {
             continue;
         };
         if body.as_bytes()[end] == b'\\' {
