@@ -64,9 +64,17 @@ impl BodyMesh {
 }
 
 /// Buoyancy in still water: ρ g ∇ upwards at the centre of buoyancy of the mesh clipped at z = 0
-/// (signed tetrahedra with apex at the world origin, which lies on the water plane).
+/// (signed tetrahedra with their apex on the water plane).
 pub fn calm_hydrostatics(mesh: &BodyMesh, s: &BodyState, rho: f64, g: f64) -> Wrench {
-    let w = mesh.world(s);
+    // Tetrahedra with their apex on the water plane under the CG (any point of the plane
+    // gives the same volume; one near the hull keeps the triple products free of
+    // cancellation wherever the body is).
+    let apex = Vector3::new(s.position.x, s.position.y, 0.0);
+    let local = BodyState {
+        position: s.position - apex,
+        ..*s
+    };
+    let w = mesh.world(&local);
     let mut vol6 = 0.0;
     let mut mom = Vector3::zeros();
     for t in &mesh.triangles {
@@ -89,7 +97,7 @@ pub fn calm_hydrostatics(mesh: &BodyMesh, s: &BodyState, rho: f64, g: f64) -> Wr
     let force = Vector3::new(0.0, 0.0, rho * g * vol6 / 6.0);
     Wrench {
         force,
-        torque: (cob - s.position).cross(&force),
+        torque: (cob - local.position).cross(&force),
     }
 }
 

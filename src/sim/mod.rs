@@ -144,15 +144,20 @@ pub struct SimWorld {
     pub sea: Sea,
     /// Warnings about the model (under-resolved waves, …), for the summary and the user.
     pub warnings: Vec<String>,
+    /// The floating origin: world position of rapier's origin, m.
+    origin: Vector3<f64>,
     rho: f64,
     g: f64,
     t: f64,
     dt: f64,
 }
 
-fn body_state(rb: &RigidBody) -> BodyState {
+/// The state of a rapier body in the world frame: rapier holds positions (in f32) relative to
+/// the scene's origin `o`, a point near the fleet, so that its resolution does not depend on
+/// where the scene is placed; keel's force models see world positions in f64.
+fn body_state(rb: &RigidBody, o: &Vector3<f64>) -> BodyState {
     BodyState {
-        position: vec_from_glam(rb.translation()),
+        position: vec_from_glam(rb.translation()) + o,
         rotation: rot_from_glam(rb.rotation()),
         linvel: vec_from_glam(rb.linvel()),
         angvel: vec_from_glam(rb.angvel()),
@@ -170,6 +175,14 @@ impl SimWorld {
         g: f64,
         dt: f64,
     ) -> Result<SimWorld> {
+        // The floating origin: the mean horizontal position of the vessels.
+        let origin = if vessels.is_empty() {
+            Vector3::zeros()
+        } else {
+            let n = vessels.len() as f64;
+            let c = vessels.iter().map(|m| m.position).sum::<Vector2<f64>>() / n;
+            Vector3::new(c.x, c.y, 0.0)
+        };
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -(g as f32));
         world.integration_parameters.dt = dt as f32;
@@ -211,7 +224,7 @@ impl SimWorld {
                 rot_to_glam(&frame_q),
             );
             let rb = builder
-                .pose(pose(&s0.position, &s0.rotation))
+                .pose(pose(&(s0.position - origin), &s0.rotation))
                 .additional_mass_properties(props)
                 .gravity_scale((m.mass / total) as f32)
                 .gyroscopic_forces_enabled(false)
@@ -249,7 +262,7 @@ impl SimWorld {
             // The load starts moving with its hanging point (a prescribed ship already moves).
             let vs = match v.model.motion {
                 MotionMode::Prescribed => v.model.prescribed_state(0.0),
-                _ => body_state(&world.bodies[v.handle]),
+                _ => body_state(&world.bodies[v.handle], &origin),
             };
             let r_tip = vs.rotation * l.tip_body;
             let tip = vs.position + r_tip;
@@ -259,7 +272,7 @@ impl SimWorld {
                 * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), l.initial_swing[1]);
             let p = tip + swing * Vector3::new(0.0, 0.0, -len);
             let rb = RigidBodyBuilder::dynamic()
-                .translation(vec_to_glam(&p))
+                .translation(vec_to_glam(&(p - origin)))
                 .linvel(vec_to_glam(&v_tip))
                 .can_sleep(false)
                 .build();
@@ -306,6 +319,7 @@ impl SimWorld {
             loads: sim_loads,
             sea,
             warnings: Vec::new(),
+            origin,
             rho,
             g,
             t: 0.0,
@@ -349,12 +363,12 @@ impl SimWorld {
 
     /// State of vessel i.
     pub fn vessel_state(&self, i: usize) -> BodyState {
-        body_state(&self.world.bodies[self.vessels[i].handle])
+        body_state(&self.world.bodies[self.vessels[i].handle], &self.origin)
     }
 
     /// State of load i.
     pub fn load_state(&self, i: usize) -> BodyState {
-        body_state(&self.world.bodies[self.loads[i].handle])
+        body_state(&self.world.bodies[self.loads[i].handle], &self.origin)
     }
 
     /// World position of load i's rope hanging point, m.
@@ -505,7 +519,7 @@ impl SimWorld {
                 MotionMode::Prescribed => {
                     let s = self.vessels[i].model.prescribed_state(t1);
                     let rb = &mut self.world.bodies[self.vessels[i].handle];
-                    rb.set_next_kinematic_position(pose(&s.position, &s.rotation));
+                    rb.set_next_kinematic_position(pose(&(s.position - self.origin), &s.rotation));
                 }
             }
         }
@@ -519,7 +533,7 @@ impl SimWorld {
         self.t = t1;
         for v in &mut self.vessels {
             let rb = &self.world.bodies[v.handle];
-            let s = body_state(rb);
+            let s = body_state(rb, &self.origin);
             let ok = s
                 .position
                 .iter()
@@ -540,7 +554,7 @@ impl SimWorld {
             v.update_low_frequency(&s, self.dt);
         }
         for l in &mut self.loads {
-            let s = body_state(&self.world.bodies[l.handle]);
+            let s = body_state(&self.world.bodies[l.handle], &self.origin);
             if !s
                 .position
                 .iter()
@@ -559,7 +573,10 @@ impl SimWorld {
             // load is clear of any deck and within 5 cm of the rope's length (a slack rope carries
             // nothing; a load resting on a deck is held by the deck). Summed so that samples give the mean over their interval, which is what a
             // filtered load cell shows (a rigid rope that is paid out catches the load in impulses).
-            let vs = body_state(&self.world.bodies[self.vessels[l.model.vessel].handle]);
+            let vs = body_state(
+                &self.world.bodies[self.vessels[l.model.vessel].handle],
+                &self.origin,
+            );
             let tip = vs.position + vs.rotation * l.model.tip_body;
             let d = tip - s.position;
             let resting = self

@@ -29,7 +29,7 @@ pub fn wave_number(omega: f64, depth: Option<f64>, g: f64) -> f64 {
     }
     let y = k_deep * h;
     if y < 1e-12 {
-        return omega / (g * h).sqrt(); // x ≈ √y, relative error y/6.
+        return omega / (g.sqrt() * h.sqrt()); // x ≈ √y, relative error y/6.
     }
     let f = |x: f64| x * x.tanh() - y;
     let (mut lo, mut hi) = (y.max(y.sqrt()), y + y.sqrt());

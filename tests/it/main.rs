@@ -7,6 +7,7 @@ mod corpus;
 mod engine;
 mod hydrostatics;
 mod motion;
+mod reliability;
 mod ship_cli;
 #[cfg(feature = "viewer")]
 mod viewer;

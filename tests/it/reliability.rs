@@ -1,0 +1,310 @@
+//! Reliability (issue 8): position-independent physics, crash-safe records, writers that refuse
+//! non-finite values, outputs that stay in their folder, a dispersion solver that always
+//! returns, and parsers that never panic on mutated input (property tests).
+
+use std::path::Path;
+use std::process::Command;
+
+use keel::report::output::OutputDir;
+use keel::runner::{build_world, simulate};
+use proptest::prelude::*;
+use serde_json::{Value, json};
+
+use crate::common::repo;
+
+fn keel_cmd() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_keel"));
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+fn write_scene(dir: &Path, v: &Value) -> std::path::PathBuf {
+    let path = dir.join("scene.json");
+    std::fs::write(&path, serde_json::to_string_pretty(v).unwrap()).unwrap();
+    path
+}
+
+fn psv_decay(position: [f64; 2]) -> Value {
+    json!({
+        "name": "shifted",
+        "environment": { "waves": null },
+        "vessels": [ {
+            "id": "v",
+            "spec": repo("specs/vesseljs/PX121.json").display().to_string(),
+            "position_m": position,
+            "initial": { "heave_m": 0.3, "roll_deg": 3.0, "pitch_deg": 1.0 }
+        } ],
+        "simulation": { "dt_s": 0.01, "duration_s": 40 },
+        "output": { "sample_dt_s": 0.1 }
+    })
+}
+
+#[test]
+fn a_scene_far_from_the_origin_moves_exactly_as_at_the_origin() {
+    // rapier holds positions in f32 relative to a floating origin near the fleet, and the
+    // force models work in f64 on world positions: a PSV at (1e5, 1e5) m and at (1e6, 1e6) m
+    // has the same model periods (1e-9 relative) and the same heave, roll and pitch record
+    // (1e-6 relative: the issue's bound) as at the origin.
+    let run = |p: [f64; 2]| {
+        let dir = tempfile::tempdir().unwrap();
+        let path = write_scene(dir.path(), &psv_decay(p));
+        let sc = keel::scene::load(&path, &[]).unwrap();
+        let mut w = build_world(&sc).unwrap();
+        let periods = w.vessel_models().next().unwrap().natural_periods();
+        let (ts, err) = simulate(&mut w, 40.0, 0.1, |_| {});
+        assert!(err.is_none(), "{err:?}");
+        (periods, ts)
+    };
+    let (p0, ts0) = run([0.0, 0.0]);
+    for shift in [1e5, 1e6] {
+        let (p1, ts1) = run([shift, shift]);
+        for k in 0..3 {
+            assert!((p1[k] / p0[k] - 1.0).abs() < 1e-9, "{p1:?} vs {p0:?}");
+        }
+        for c in ["v.heave_m", "v.roll_deg", "v.pitch_deg"] {
+            let a = ts0.column(c).unwrap();
+            let b = ts1.column(c).unwrap();
+            let scale = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let diff = a
+                .iter()
+                .zip(&b)
+                .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
+            assert!(diff <= 1e-6 * scale, "{c} at {shift}: {diff} of {scale}");
+        }
+    }
+}
+
+#[test]
+fn an_interrupted_run_keeps_a_complete_record_marked_interrupted() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = repo("scenes/psv_irregular_seas.json");
+    let out = dir.path().join("out");
+    let mut child = keel_cmd()
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .args(["--duration", "3000", "--quiet"])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait until the run is streaming rows into its staging folder, then send Ctrl-C.
+    let staging = dir.path().join(format!(".out.partial-{}", child.id()));
+    let t0 = std::time::Instant::now();
+    while !staging.join("timeseries.csv").exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let ok = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    let manifest: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert!(
+        manifest["status"]
+            .as_str()
+            .unwrap()
+            .starts_with("interrupted"),
+        "{manifest}"
+    );
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(
+        summary["status"]
+            .as_str()
+            .unwrap()
+            .starts_with("interrupted")
+    );
+    // Every row complete: as many fields as the header.
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let n = lines.next().unwrap().split(',').count();
+    let rows: Vec<&str> = lines.collect();
+    assert!(!rows.is_empty());
+    assert!(rows.iter().all(|r| r.split(',').count() == n));
+    assert!(
+        !staging.exists(),
+        "the staging folder is renamed into place"
+    );
+}
+
+#[test]
+fn a_new_run_replaces_an_earlier_folder_whole_and_a_bad_out_costs_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let lift = repo("scenes/aframe_lift.json");
+    let decay = repo("scenes/barge_free_decay.json");
+    let run = |scene: &Path| {
+        keel_cmd()
+            .args([
+                "run",
+                scene.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .args(["--duration", "2", "--quiet"])
+            .output()
+            .unwrap()
+    };
+    assert!(run(&lift).status.success());
+    assert!(out.join("load_tension.png").exists());
+    assert!(run(&decay).status.success());
+    // Nothing of the earlier run survives beside the new one.
+    assert!(!out.join("load_tension.png").exists());
+    let manifest: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let files: Vec<String> = manifest["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap().to_string())
+        .collect();
+    let mut on_disk: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    on_disk.sort();
+    let mut listed = files.clone();
+    listed.push("manifest.json".into());
+    listed.sort();
+    listed.dedup();
+    assert_eq!(on_disk, listed);
+    // An --out that is a file is refused before the run, with exit 2 naming --out.
+    let file = dir.path().join("a_file");
+    std::fs::write(&file, "x").unwrap();
+    let o = keel_cmd()
+        .args([
+            "run",
+            decay.to_str().unwrap(),
+            "--out",
+            file.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--out"));
+    // No staging folder is left behind by a failed command.
+    let left: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .filter(|n| n.contains("partial"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}
+
+#[test]
+fn writers_refuse_non_finite_values_and_names_outside_the_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut out = OutputDir::create(&dir.path().join("out")).unwrap();
+    for bad in ["../x.csv", "/tmp/x.csv", "a/b.csv", "..", ".", ""] {
+        assert!(out.file(bad).is_err(), "{bad}");
+    }
+    let csv = out.file("t.csv").unwrap();
+    let e = keel::report::write_csv(&csv, &["a", "b"], &[vec![1.0, f64::NAN]]).unwrap_err();
+    assert!(
+        e.to_string().contains("non-finite") && e.to_string().contains('b'),
+        "{e}"
+    );
+    let mut w =
+        keel::runner::TimeseriesWriter::create(&out.file("ts.csv").unwrap(), &["t_s".into()])
+            .unwrap();
+    assert!(w.write(&[f64::INFINITY]).is_err());
+    assert_eq!(e.exit_code(), 1);
+    drop(w);
+    drop(out);
+    // A folder dropped before its commit leaves nothing behind.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+
+    /// The dispersion solver returns for every finite positive input over a wide log range,
+    /// and where the answer is representable it satisfies ω² = g k tanh(k h) to 1e-9.
+    #[test]
+    fn the_dispersion_solver_returns_for_every_finite_positive_input(
+        lw in -300.0f64..300.0, lh in -300.0f64..300.0, lg in -300.0f64..300.0
+    ) {
+        let (omega, h, g) = (10f64.powf(lw), 10f64.powf(lh), 10f64.powf(lg));
+        let k = keel::waves::wave_number(omega, Some(h), g);
+        prop_assert!(k >= 0.0);
+        let lhs = omega * omega;
+        let rhs = g * k * (k * h).tanh();
+        if lhs.is_normal() && rhs.is_normal() && k.is_normal() && (k * h).is_normal()
+            && lhs < 1e300 && lhs > 1e-300
+        {
+            prop_assert!((rhs / lhs - 1.0).abs() < 1e-9, "ω {omega} h {h} g {g}: k {k}");
+        }
+    }
+}
+
+/// A JSON value mutated at one place: a number, a string, null, an array, an object, a huge
+/// or negative number, or the key removed.
+fn mutate(v: &mut Value, path: &[usize], choice: u8) {
+    let replacement = match choice % 8 {
+        0 => json!(null),
+        1 => json!("x"),
+        2 => json!(-1.0),
+        3 => json!(1e300),
+        4 => json!([]),
+        5 => json!({}),
+        6 => json!(0),
+        _ => json!(true),
+    };
+    let Some((&i, rest)) = path.split_first() else {
+        *v = replacement;
+        return;
+    };
+    match v {
+        Value::Object(o) if !o.is_empty() => {
+            let key = o.keys().nth(i % o.len()).unwrap().clone();
+            if rest.is_empty() && choice >= 200 {
+                o.remove(&key);
+            } else {
+                mutate(o.get_mut(&key).unwrap(), rest, choice);
+            }
+        }
+        Value::Array(a) if !a.is_empty() => {
+            let n = a.len();
+            mutate(&mut a[i % n], rest, choice);
+        }
+        other => *other = replacement,
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    /// Mutated specs never panic the parser and validator: they load, or fail with an error
+    /// that names the file.
+    #[test]
+    fn mutated_specs_never_panic(path in prop::collection::vec(0usize..64, 1..6), choice in 0u8..255) {
+        let text = std::fs::read_to_string(repo("specs/vesseljs/barge.json")).unwrap();
+        let mut v: Value = serde_json::from_str(&text).unwrap();
+        mutate(&mut v, &path, choice);
+        let r = keel::spec::validate::ship_from_str(&v.to_string(), "m.json", "m");
+        if let Err(e) = r {
+            prop_assert!(e.to_string().contains("m.json") || e.exit_code() == 2, "{e}");
+        }
+    }
+
+    /// Mutated scenes never panic the scene loader or the world builder.
+    #[test]
+    fn mutated_scenes_never_panic(path in prop::collection::vec(0usize..64, 1..6), choice in 0u8..255) {
+        let text = std::fs::read_to_string(repo("scenes/aframe_lift.json")).unwrap();
+        let mut v: Value = serde_json::from_str(&text).unwrap();
+        v["vessels"][0]["spec"] = json!(repo("specs/vesseljs/PX121.json").display().to_string());
+        mutate(&mut v, &path, choice);
+        let dir = tempfile::tempdir().unwrap();
+        let p = write_scene(dir.path(), &v);
+        if let Ok(sc) = keel::scene::load(&p, &[]) {
+            let _ = build_world(&sc);
+        }
+    }
+}
