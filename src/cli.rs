@@ -946,10 +946,10 @@ pub fn run_scene(args: &RunArgs) -> Result<String> {
                     m.damping_ratio.map_or("-".into(), |z| format!("{z:.4}"))
                 ),
             };
-            text.push_str(&format!(
-                "\n  {id} {mode}: {what} (model period {:.3} s)",
-                m.model_period_s
-            ));
+            let model = m
+                .model_period_s
+                .map_or("none".into(), |p| format!("{p:.3} s"));
+            text.push_str(&format!("\n  {id} {mode}: {what} (model period {model})"));
         }
     }
     for w in &world.warnings {

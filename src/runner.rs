@@ -37,6 +37,9 @@ pub const PANELS_PER_WAVELENGTH: f64 = 3.0;
 /// waves would need more; a scene's `mesh_refinement` can ask for more, up to 16).
 pub const MAX_AUTO_TRIANGLES: usize = 20_000;
 
+/// The largest engine mesh a scene may ask for without `--allow-large`, in triangles.
+pub const MAX_TRIANGLES: usize = 100_000;
+
 /// The largest refinement chosen automatically, whatever the mesh size.
 pub const MAX_AUTO_REFINEMENT: usize = 16;
 
@@ -241,6 +244,18 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
         if let Some(wn) = warning {
             warnings.push(format!("vessel {}: {wn}", v.id));
         }
+        // Triangles grow as r²: refuse a mesh that would take minutes per simulated second.
+        let coarse = crate::hull::HullMesh::from_grid(base_ship.grid(), 1).triangles.len();
+        let estimate = coarse * r * r;
+        if estimate > MAX_TRIANGLES && !sp.simulation.allow_large {
+            return Err(Error::spec(
+                &scene.file,
+                format!("vessels[{i}].mesh_refinement"),
+                format!(
+                    "refinement {r} gives about {estimate} triangles, more than the limit {MAX_TRIANGLES} (--allow-large raises it)"
+                ),
+            ));
+        }
         let ship = if r != base_ship.mesh_refinement {
             base_ship.clone().with_mesh_refinement(r)
         } else {
@@ -347,10 +362,12 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             .position(|v| &v.id == vessel)
             .expect("checked in scene::check");
         let tip = nalgebra::Vector3::new(tip_m[0], tip_m[1], tip_m[2]);
+        // The rope starts at `rope_length_m`; a winch schedule takes over from its first point
+        // (linear from the start length when that point is after t = 0).
         let mut schedule: Vec<(f64, f64)> =
             winch.iter().map(|w| (w.t_s, w.rope_length_m)).collect();
-        if schedule.is_empty() {
-            schedule.push((0.0, load.rope_length_m));
+        if schedule.first().is_none_or(|p| p.0 > 0.0) {
+            schedule.insert(0, (0.0, load.rope_length_m));
         }
         loads.push(LoadModel {
             id: load.id.clone(),
@@ -401,7 +418,7 @@ fn check_dt(scene: &Scene, models: &[VesselModel], loads: &[LoadModel]) -> Resul
             &scene.file,
             "simulation.dt_s",
             format!(
-                "{dt} s is too large for {} of {:.3} s: use at most {:.4} s (1/{} of it)",
+                "{dt} s is too large for {} of {:.4e} s: use at most {:.4e} s (1/{} of it)",
                 shortest.1,
                 shortest.0,
                 shortest.0 / MIN_STEPS_PER_PERIOD,
@@ -699,7 +716,9 @@ pub struct ModeEstimate {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub phase_deg: Option<f64>,
     /// Uncoupled natural period of the model, s.
-    pub model_period_s: f64,
+    /// (Left out for a mode without restoring, whose period is infinite.)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model_period_s: Option<f64>,
 }
 
 /// Wave periods at the end of a regular-wave record over which the steady state is fitted.
@@ -867,7 +886,7 @@ pub fn summarise(scene: &Scene, world: &SimWorld, ts: &TimeSeries, status: &str)
                 amplitude: None,
                 amplitude_per_wave_m: None,
                 phase_deg: None,
-                model_period_s: np[j],
+                model_period_s: np[j].is_finite().then_some(np[j]),
             };
             let range = x.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
             if range < UNEXCITED[j] {

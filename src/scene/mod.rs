@@ -941,7 +941,7 @@ fn check(s: &Scene) -> Result<()> {
             }
         }
         if let Some(r) = v.mesh_refinement
-            && !(1..=16).contains(&r)
+            && !(1..=crate::runner::MAX_AUTO_REFINEMENT).contains(&r)
         {
             return Err(e(
                 format!("{p}.mesh_refinement"),
@@ -1016,6 +1016,18 @@ fn check(s: &Scene) -> Result<()> {
                     limits::MAX_LOAD_SIZE_M,
                 )?;
             }
+        }
+        if let Some(w0) = winch.first()
+            && w0.t_s <= 0.0
+            && (w0.rope_length_m - load.rope_length_m).abs() > 1e-9
+        {
+            return Err(e(
+                format!("{p}.load.rope_length_m"),
+                format!(
+                    "{} m, but the winch schedule starts at t = {} s with {} m: make them agree (or start the schedule later)",
+                    load.rope_length_m, w0.t_s, w0.rope_length_m
+                ),
+            ));
         }
         for (k, w) in winch.iter().enumerate() {
             within(
