@@ -245,7 +245,9 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             warnings.push(format!("vessel {}: {wn}", v.id));
         }
         // Triangles grow as r²: refuse a mesh that would take minutes per simulated second.
-        let coarse = crate::hull::HullMesh::from_grid(base_ship.grid(), 1).triangles.len();
+        let coarse = crate::hull::HullMesh::from_grid(base_ship.grid(), 1)
+            .triangles
+            .len();
         let estimate = coarse * r * r;
         if estimate > MAX_TRIANGLES && !sp.simulation.allow_large {
             return Err(Error::spec(

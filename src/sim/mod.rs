@@ -27,6 +27,31 @@ use crate::forces::{
 use crate::vessel::{Excitation, Hydrostatics, MotionMode, VesselModel};
 use crate::waves::Sea;
 
+/// Collision group of hulls.
+const HULLS: Group = Group::GROUP_1;
+/// Collision group of loads.
+const LOADS: Group = Group::GROUP_2;
+/// Marks a load collider's user data; the low bits hold its carrier's index (a hull's user data
+/// is its vessel index).
+const LOAD_TAG: u128 = 1 << 64;
+
+/// Contact filter: a load does not collide with the hull of the vessel that carries it (its
+/// rope passes the deck edge; it lands on other hulls), for any number of vessels.
+struct CarrierFilter;
+
+impl PhysicsHooks for CarrierFilter {
+    fn filter_contact_pair(&self, c: &PairFilterContext) -> Option<SolverFlags> {
+        let a = c.colliders[c.collider1].user_data;
+        let b = c.colliders[c.collider2].user_data;
+        let carried = |load: u128, hull: u128| load & LOAD_TAG != 0 && load & !LOAD_TAG == hull;
+        if carried(a, b) || carried(b, a) {
+            None
+        } else {
+            Some(SolverFlags::default())
+        }
+    }
+}
+
 /// A load on a rope from a vessel's A-frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadModel {
@@ -236,10 +261,11 @@ impl SimWorld {
                 .map_err(|e| Error::Simulation(format!("vessel {}: hull collider: {e}", m.id)))?
                 .density(0.0)
                 .collision_groups(InteractionGroups::new(
-                    Group::from_bits_truncate(1 << (i % 30)),
+                    HULLS,
                     Group::ALL,
                     InteractionTestMode::And,
                 ))
+                .user_data(i as u128)
                 .build();
             world
                 .colliders
@@ -277,7 +303,6 @@ impl SimWorld {
                 .can_sleep(false)
                 .build();
             let handle = world.bodies.insert(rb);
-            let own = 1u32 << (l.vessel % 30);
             let shape = match l.size {
                 Some(sz) => ColliderBuilder::cuboid(
                     (sz.x / 2.0) as f32,
@@ -286,13 +311,17 @@ impl SimWorld {
                 ),
                 None => ColliderBuilder::ball(l.radius as f32),
             };
+            // Loads meet every hull but their carrier's (the hook below filters that pair) and
+            // never each other.
             let collider = shape
                 .mass(l.mass as f32)
                 .collision_groups(InteractionGroups::new(
-                    Group::from_bits_truncate(1 << 31),
-                    Group::from_bits_truncate(!own & !(1 << 31)),
+                    LOADS,
+                    HULLS,
                     InteractionTestMode::And,
                 ))
+                .user_data(LOAD_TAG | l.vessel as u128)
+                .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS)
                 .build();
             let collider = world
                 .colliders
@@ -529,7 +558,7 @@ impl SimWorld {
                 j.data.set_limits(JointAxis::LinX, [0.0, len]);
             }
         }
-        self.world.step();
+        self.world.step_with_events(&CarrierFilter, &());
         self.t = t1;
         for v in &mut self.vessels {
             let rb = &self.world.bodies[v.handle];

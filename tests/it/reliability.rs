@@ -308,3 +308,44 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_load_lands_on_the_31st_hull_instead_of_passing_through_it() {
+    // Collision groups are not shared modulo 30 any more: vessel 0's load, lowered over
+    // vessel 30's deck, comes to rest on it (above the water) instead of falling through to
+    // the end of its rope (7 m below the water).
+    let barge = repo("specs/vesseljs/barge.json").display().to_string();
+    let mut vessels = vec![json!({ "id": "v0", "spec": barge, "position_m": [0, 0] })];
+    for k in 1..31 {
+        let pos = if k == 30 {
+            json!([0, 40])
+        } else {
+            json!([150 * k, -300])
+        };
+        vessels.push(json!({ "id": format!("v{k}"), "spec": barge, "position_m": pos }));
+    }
+    let v = json!({
+        "name": "many",
+        "environment": { "waves": null },
+        "vessels": vessels,
+        "equipment": [ {
+            "type": "a_frame", "vessel": "v0", "tip_m": [11.25, 40, 15],
+            "load": { "id": "box", "mass_kg": 100, "radius_m": 0.5, "rope_length_m": 5 },
+            "winch": [ { "t_s": 0, "rope_length_m": 5 }, { "t_s": 10, "rope_length_m": 20 } ]
+        } ],
+        "simulation": { "dt_s": 0.01, "duration_s": 20 },
+        "output": { "sample_dt_s": 0.1 }
+    });
+    let dir = tempfile::tempdir().unwrap();
+    let path = write_scene(dir.path(), &v);
+    let sc = keel::scene::load(&path, &[]).unwrap();
+    let mut w = build_world(&sc).unwrap();
+    let (ts, err) = simulate(&mut w, 20.0, 0.1, |_| {});
+    assert!(err.is_none(), "{err:?}");
+    // At t = 12 s the winch has paid out all 20 m: a load that passed through the hull would
+    // hang at about −7 m.
+    let t = ts.column("t_s").unwrap();
+    let k = t.iter().position(|t| *t >= 12.0).unwrap();
+    let z = ts.column("box.z_m").unwrap()[k];
+    assert!(z > 0.0 && z < 3.0, "the load is at z = {z} m");
+}
