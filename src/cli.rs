@@ -885,7 +885,9 @@ pub fn run_scene(args: &RunArgs) -> Result<String> {
     let mut shown = false;
     let header = crate::runner::header(&world);
     let mut csv = crate::runner::TimeseriesWriter::create(&dir.file("timeseries.csv")?, &header)?;
-    let (ts, err) = crate::runner::simulate_streaming(
+    // The record goes to disk and into bounded online statistics, nothing else.
+    let mut stats = crate::runner::record_stats(&world, header.clone(), sim.duration_s);
+    let (rows, err) = crate::runner::simulate_streaming(
         &mut world,
         sim.duration_s,
         scene.spec.output.sample_dt_s,
@@ -896,7 +898,11 @@ pub fn run_scene(args: &RunArgs) -> Result<String> {
             }
             bar.set_position((f * 1000.0) as u64);
         },
-        |row| csv.write(row),
+        |row| {
+            csv.write(row)?;
+            stats.push(row);
+            Ok(())
+        },
         Some(crate::cli::interrupt_flag()),
     );
     bar.finish_and_clear();
@@ -910,7 +916,8 @@ pub fn run_scene(args: &RunArgs) -> Result<String> {
         Some(Error::Interrupted(t)) => format!("interrupted at t = {t:.3} s"),
         Some(e) => format!("error: {e}"),
     };
-    let summary = crate::runner::write_summary_and_plots(&mut dir, &scene, &world, &ts, &status)?;
+    let summary =
+        crate::runner::write_summary_and_plots(&mut dir, &scene, &world, &stats, &status)?;
     dir.commit("run", &status)?;
     match err {
         None => {}
@@ -931,7 +938,7 @@ pub fn run_scene(args: &RunArgs) -> Result<String> {
         summary.duration_s,
         wall,
         summary.duration_s / wall.max(1e-9),
-        ts.rows.len(),
+        rows,
         out.display()
     );
     for (id, v) in &summary.vessels {

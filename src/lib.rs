@@ -22,6 +22,7 @@ pub mod hydrostatics;
 pub mod loading;
 pub mod motion;
 pub mod polygon;
+pub mod record;
 pub mod report;
 pub mod runner;
 pub mod scaling;

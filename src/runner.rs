@@ -11,6 +11,7 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::hydrostatics::floating_condition;
 use crate::loading::LoadingCondition;
+use crate::record::RecordStats;
 use crate::report;
 use crate::report::output::OutputDir;
 use crate::scaling::{ScaleFactors, scale_spec};
@@ -501,19 +502,36 @@ fn row(s: &Sample) -> Vec<f64> {
 }
 
 /// Simulates `duration` seconds, sampling every `sample_dt`; `progress` is called with the
-/// fraction done. On failure, returns what was recorded with the error.
+/// fraction done. The whole record is held in memory (see [`simulate_streaming`] for runs of
+/// any length). On failure, returns what was recorded with the error.
 pub fn simulate(
     world: &mut SimWorld,
     duration: f64,
     sample_dt: f64,
     progress: impl FnMut(f64),
 ) -> (TimeSeries, Option<Error>) {
-    simulate_streaming(world, duration, sample_dt, progress, |_| Ok(()), None)
+    let mut ts = TimeSeries {
+        header: header(world),
+        rows: Vec::new(),
+    };
+    let (_, err) = simulate_streaming(
+        world,
+        duration,
+        sample_dt,
+        progress,
+        |r| {
+            ts.rows.push(r.to_vec());
+            Ok(())
+        },
+        None,
+    );
+    (ts, err)
 }
 
-/// [`simulate`], handing every sample row to `on_row` as it is recorded (a sink that streams
-/// it to disk) and stopping with [`Error::Interrupted`] when `stop` is set. A row with a
-/// non-finite value is never recorded: the run stops with a simulation error instead.
+/// Simulates, handing every sample row (in [`header`]'s order) to `on_row` as it is recorded
+/// and keeping nothing itself, so memory does not grow with the duration; stops with
+/// [`Error::Interrupted`] when `stop` is set. A row with a non-finite value is never handed
+/// on: the run stops with a simulation error instead. Returns the number of rows.
 pub fn simulate_streaming(
     world: &mut SimWorld,
     duration: f64,
@@ -521,62 +539,62 @@ pub fn simulate_streaming(
     mut progress: impl FnMut(f64),
     mut on_row: impl FnMut(&[f64]) -> Result<()>,
     stop: Option<&std::sync::atomic::AtomicBool>,
-) -> (TimeSeries, Option<Error>) {
-    let mut ts = TimeSeries {
-        header: header(world),
-        rows: Vec::new(),
-    };
-    let mut record = |ts: &mut TimeSeries, r: Vec<f64>| -> Result<()> {
+) -> (usize, Option<Error>) {
+    let names = header(world);
+    let mut rows = 0;
+    let mut record = |r: Vec<f64>| -> Result<()> {
         if let Some(k) = r.iter().position(|v| !v.is_finite()) {
             return Err(Error::Simulation(format!(
                 "{} became {} at t = {:.3} s: the model is unstable for this input",
-                ts.header[k], r[k], r[0]
+                names[k], r[k], r[0]
             )));
         }
         on_row(&r)?;
-        ts.rows.push(r);
+        rows += 1;
         Ok(())
     };
-    if let Err(e) = record(&mut ts, row(&world.sample())) {
-        return (ts, Some(e));
+    if let Err(e) = record(row(&world.sample())) {
+        return (0, Some(e));
     }
     let dt = world.dt();
     let steps = (duration / dt).round() as usize;
     let every = ((sample_dt / dt).round() as usize).max(1);
     let calm = world.sea.components.is_empty() && world.load_models().count() == 0;
     let energy0 = energy(world);
+    let mut err = None;
     for k in 1..=steps {
         if stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed)) {
-            return (ts, Some(Error::Interrupted(world.time())));
+            err = Some(Error::Interrupted(world.time()));
+            break;
         }
         if let Err(e) = world.step() {
-            return (ts, Some(e));
+            err = Some(e);
+            break;
         }
         if calm && k % 10 == 0 {
             let e = energy(world);
             if e.0 > 1.5 * energy0.0 + 1e-6 * energy0.1 {
-                return (
-                    ts,
-                    Some(Error::Simulation(format!(
-                        "energy grows with no input at t = {:.3} s (vessels: {}): {:.4e} J against {:.4e} J at the start; check the damping and added mass",
-                        world.time(),
-                        e.2,
-                        e.0,
-                        energy0.0
-                    ))),
-                );
+                err = Some(Error::Simulation(format!(
+                    "energy grows with no input at t = {:.3} s (vessels: {}): {:.4e} J against {:.4e} J at the start; check the damping and added mass",
+                    world.time(),
+                    e.2,
+                    e.0,
+                    energy0.0
+                )));
+                break;
             }
         }
         if k % every == 0
-            && let Err(e) = record(&mut ts, row(&world.sample()))
+            && let Err(e) = record(row(&world.sample()))
         {
-            return (ts, Some(e));
+            err = Some(e);
+            break;
         }
         if k % 100 == 0 {
             progress(k as f64 / steps as f64);
         }
     }
-    (ts, None)
+    (rows, err)
 }
 
 /// Streams `timeseries.csv` row by row (fixed 6-decimal format), flushing every 1000 rows so
@@ -824,28 +842,61 @@ pub fn settling_time(t_end: f64, natural_period: f64) -> f64 {
     (5.0 * natural_period).min(0.5 * t_end).max(0.0)
 }
 
-/// Builds the summary of a record.
+/// The online statistics a summary of this world needs, for a run planned to end at `t_end`
+/// (s): a trailing window of [`STEADY_PERIODS`] wave periods in a regular wave, and the
+/// settling time of every vessel mode channel in an irregular sea.
+pub fn record_stats(world: &SimWorld, header: Vec<String>, t_end: f64) -> RecordStats {
+    let sea = &world.sea;
+    let window = if sea.components.len() == 1 {
+        STEADY_PERIODS * 2.0 * std::f64::consts::PI / sea.components[0].omega
+    } else {
+        0.0
+    };
+    let mut settle = vec![0.0; header.len()];
+    if sea.components.len() > 1 {
+        for m in world.vessel_models() {
+            let np = m.natural_periods();
+            for (j, unit) in ["heave_m", "roll_deg", "pitch_deg"].iter().enumerate() {
+                if let Some(k) = header.iter().position(|h| *h == format!("{}.{unit}", m.id)) {
+                    let p = if np[j].is_finite() { np[j] } else { 0.0 };
+                    settle[k] = settling_time(t_end, p);
+                }
+            }
+        }
+    }
+    RecordStats::new(header, window, settle)
+}
+
+/// Builds the summary of a record held in memory.
 pub fn summarise(scene: &Scene, world: &SimWorld, ts: &TimeSeries, status: &str) -> RunSummary {
+    let t_end = ts.rows.last().map_or(0.0, |r| r[0]);
+    let mut st = record_stats(world, ts.header.clone(), t_end);
+    for r in &ts.rows {
+        st.push(r);
+    }
+    summarise_stats(scene, world, &st, status)
+}
+
+/// Builds the summary from a record's online statistics.
+pub fn summarise_stats(
+    scene: &Scene,
+    world: &SimWorld,
+    st: &RecordStats,
+    status: &str,
+) -> RunSummary {
     let mut channels = BTreeMap::new();
-    for (k, name) in ts.header.iter().enumerate().skip(1) {
-        let col: Vec<f64> = ts.rows.iter().map(|r| r[k]).collect();
-        let (mn, mx) = col
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(*v), b.max(*v))
-            });
-        let mean = col.iter().sum::<f64>() / col.len().max(1) as f64;
+    for (k, name) in st.header.iter().enumerate().skip(1) {
+        let (mn, mx) = (st.min[k], st.max[k]);
         channels.insert(
             name.clone(),
             ChannelStats {
                 min: mn,
                 max: mx,
                 amplitude: 0.5 * (mx - mn),
-                mean,
+                mean: st.mean(k),
             },
         );
     }
-    let t = ts.column("t_s").unwrap_or_default();
     let mut vessels = BTreeMap::new();
     for m in world.vessel_models() {
         let fc = &m.floating;
@@ -870,7 +921,6 @@ pub fn summarise(scene: &Scene, world: &SimWorld, ts: &TimeSeries, status: &str)
         let mut modes = BTreeMap::new();
         let sea = &world.sea;
         let regular = (sea.components.len() == 1).then(|| sea.components[0]);
-        let t_end = t.last().copied().unwrap_or(0.0);
         for (j, (mode, unit)) in [
             ("heave", "heave_m"),
             ("roll", "roll_deg"),
@@ -879,7 +929,7 @@ pub fn summarise(scene: &Scene, world: &SimWorld, ts: &TimeSeries, status: &str)
         .iter()
         .enumerate()
         {
-            let Some(x) = ts.column(&format!("{}.{unit}", m.id)) else {
+            let Some(k) = st.index(&format!("{}.{unit}", m.id)) else {
                 continue;
             };
             let mut est = ModeEstimate {
@@ -890,14 +940,13 @@ pub fn summarise(scene: &Scene, world: &SimWorld, ts: &TimeSeries, status: &str)
                 phase_deg: None,
                 model_period_s: np[j].is_finite().then_some(np[j]),
             };
-            let range = x.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+            let range = st.max[k].abs().max(st.min[k].abs());
             if range < UNEXCITED[j] {
                 continue;
             }
             if let Some(w) = regular {
-                let period = 2.0 * std::f64::consts::PI / w.omega;
-                let t0 = (t_end - STEADY_PERIODS * period).max(0.0);
-                if let Some((amp, ph)) = fit_harmonic(&t, &x, w.omega, t0) {
+                let (t, x) = st.window_column(k);
+                if let Some((amp, ph)) = fit_harmonic(&t, &x, w.omega, f64::NEG_INFINITY) {
                     // Phase of the wave at the vessel's mean position: ζ = a cos(ω t + ψ).
                     let psi = w.theta(m.position.x, m.position.y, 0.0);
                     let rel = (ph - psi + std::f64::consts::PI)
@@ -908,11 +957,10 @@ pub fn summarise(scene: &Scene, world: &SimWorld, ts: &TimeSeries, status: &str)
                     est.phase_deg = Some(rel.to_degrees());
                 }
             } else if !sea.components.is_empty() {
-                est.amplitude = significant_amplitude(&t, &x, settling_time(t_end, np[j]));
+                est.amplitude = st.settled_std(k).map(|s| 2.0 * s);
             } else {
-                let (p, z) = estimate_mode(&t, &x);
-                est.period_s = p;
-                est.damping_ratio = z;
+                est.period_s = st.positive_peaks[k].period();
+                est.damping_ratio = st.positive_peaks[k].damping_ratio();
             }
             modes.insert(mode.to_string(), est);
         }
@@ -930,31 +978,28 @@ pub fn summarise(scene: &Scene, world: &SimWorld, ts: &TimeSeries, status: &str)
     let mut loads = BTreeMap::new();
     let g = scene.spec.environment.gravity_m_s2;
     for l in world.load_models() {
-        let c = |n: &str| ts.column(&format!("{}.{n}", l.id)).unwrap_or_default();
-        let swing = c("swing_deg");
-        let period = |x: Vec<f64>| {
-            let amp = x.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
-            if amp < 1e-3 {
+        let idx = |n: &str| st.index(&format!("{}.{n}", l.id));
+        let period = |n: &str| {
+            let k = idx(n)?;
+            if st.max[k].abs().max(st.min[k].abs()) < 1e-3 {
                 return None;
             }
-            let mean = x.iter().sum::<f64>() / x.len().max(1) as f64;
-            let centred: Vec<f64> = x.iter().map(|v| v - mean).collect();
-            estimate_mode(&t, &centred).0
+            st.all_peaks[k].period()
         };
-        let len = l.rope_length(ts.rows.last().map_or(0.0, |r| r[0]));
+        let len = l.rope_length(st.t_end);
         loads.insert(
             l.id.clone(),
             LoadSummary {
-                max_swing_deg: swing.iter().fold(0.0, |a: f64, v| a.max(*v)),
-                swing_x_period_s: period(c("swing_x_deg")),
-                swing_y_period_s: period(c("swing_y_deg")),
+                max_swing_deg: idx("swing_deg").map_or(0.0, |k| st.max[k].max(0.0)),
+                swing_x_period_s: period("swing_x_deg"),
+                swing_y_period_s: period("swing_y_deg"),
                 pendulum_period_s: 2.0 * std::f64::consts::PI * (len / g).sqrt(),
             },
         );
     }
     RunSummary {
         scene: scene.spec.name.clone(),
-        duration_s: ts.rows.last().map_or(0.0, |r| r[0]),
+        duration_s: st.t_end,
         dt_s: scene.spec.simulation.dt_s,
         status: status.to_string(),
         channels,
@@ -975,21 +1020,17 @@ pub fn write_timeseries(path: &Path, ts: &TimeSeries) -> Result<()> {
 
 fn plot_channels(
     dir: &mut OutputDir,
-    ts: &TimeSeries,
+    st: &RecordStats,
     file: &str,
     title: &str,
     y: &str,
     names: &[String],
 ) -> Result<()> {
-    let t = ts.column("t_s").unwrap_or_default();
     let series: Vec<(&str, Vec<(f64, f64)>)> = names
         .iter()
-        .filter_map(|n| {
-            ts.column(n)
-                .map(|c| (n.as_str(), t.iter().copied().zip(c).collect()))
-        })
+        .filter_map(|n| st.index(n).map(|k| (n.as_str(), st.plot_column(k))))
         .collect();
-    if series.is_empty() || t.len() < 2 {
+    if series.is_empty() || st.plot.len() < 2 {
         return Ok(());
     }
     report::plot::line_plot(&dir.file(file)?, title, "t [s]", y, &series)
@@ -1011,7 +1052,12 @@ pub fn write_outputs(
 ) -> Result<RunSummary> {
     let mut out = OutputDir::create(dir)?;
     write_timeseries(&out.file("timeseries.csv")?, ts)?;
-    let summary = write_summary_and_plots(&mut out, scene, world, ts, status)?;
+    let t_end = ts.rows.last().map_or(0.0, |r| r[0]);
+    let mut st = record_stats(world, ts.header.clone(), t_end);
+    for r in &ts.rows {
+        st.push(r);
+    }
+    let summary = write_summary_and_plots(&mut out, scene, world, &st, status)?;
     out.commit("run", status)?;
     Ok(summary)
 }
@@ -1022,17 +1068,17 @@ pub fn write_summary_and_plots(
     dir: &mut OutputDir,
     scene: &Scene,
     world: &SimWorld,
-    ts: &TimeSeries,
+    st: &RecordStats,
     status: &str,
 ) -> Result<RunSummary> {
-    let summary = summarise(scene, world, ts, status);
+    let summary = summarise_stats(scene, world, st, status);
     let json = serde_json::to_string_pretty(&summary).expect("a summary serialises");
     dir.write_text("summary.json", &json)?;
     for m in world.vessel_models() {
         let id = &m.id;
         plot_channels(
             dir,
-            ts,
+            st,
             &format!("{id}_heave.png"),
             &format!("{id}: heave"),
             "heave [m]",
@@ -1040,7 +1086,7 @@ pub fn write_summary_and_plots(
         )?;
         plot_channels(
             dir,
-            ts,
+            st,
             &format!("{id}_roll_pitch.png"),
             &format!("{id}: roll and pitch"),
             "angle [deg]",
@@ -1051,7 +1097,7 @@ pub fn write_summary_and_plots(
         let id = &l.id;
         plot_channels(
             dir,
-            ts,
+            st,
             &format!("{id}_swing.png"),
             &format!("{id}: swing"),
             "swing [deg]",
@@ -1059,7 +1105,7 @@ pub fn write_summary_and_plots(
         )?;
         plot_channels(
             dir,
-            ts,
+            st,
             &format!("{id}_tension.png"),
             &format!("{id}: rope tension"),
             "tension [N]",

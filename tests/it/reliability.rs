@@ -349,3 +349,33 @@ fn a_load_lands_on_the_31st_hull_instead_of_passing_through_it() {
     let z = ts.column("box.z_m").unwrap()[k];
     assert!(z > 0.0 && z < 3.0, "the load is at z = {z} m");
 }
+
+#[test]
+fn online_record_statistics_stay_bounded_and_match_the_batch_ones() {
+    // A decaying cosine sampled 1e6 times: the plot copy stays within 2 × PLOT_POINTS rows
+    // and the trailing window within its length, whatever the duration; min, max, mean and
+    // the period and damping from the maxima equal the batch estimates (round-off).
+    use keel::record::{PLOT_POINTS, RecordStats};
+    let header = vec!["t_s".to_string(), "x".to_string()];
+    let mut st = RecordStats::new(header, 5.0, vec![0.0, 0.0]);
+    let (mut t_all, mut x_all) = (Vec::new(), Vec::new());
+    for i in 0..1_000_000 {
+        let t = i as f64 * 1e-3;
+        let x = (-0.001 * t).exp() * (2.0 * std::f64::consts::PI * t / 7.0).cos();
+        st.push(&[t, x]);
+        if i % 10 == 0 {
+            t_all.push(t);
+            x_all.push(x);
+        }
+    }
+    assert!(st.plot.len() <= 2 * PLOT_POINTS, "{}", st.plot.len());
+    assert!(st.window.len() <= 5001, "{}", st.window.len());
+    let (p, z) = keel::runner::estimate_mode(&t_all, &x_all);
+    let (p, z) = (p.unwrap(), z.unwrap());
+    let period = st.positive_peaks[1].period().unwrap();
+    let zeta = st.positive_peaks[1].damping_ratio().unwrap();
+    // The batch estimate sees every 10th sample: the parabola refines both to 1e-6.
+    assert!((period / p - 1.0).abs() < 1e-6, "{period} vs {p}");
+    assert!((zeta / z - 1.0).abs() < 1e-4, "{zeta} vs {z}");
+    assert!((period - 7.0).abs() < 1e-3);
+}
