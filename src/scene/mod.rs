@@ -618,21 +618,47 @@ pub const SCENE_OBJECTS: [&str; 12] = [
 pub fn load(path: &Path, sets: &[String]) -> Result<Scene> {
     let file = path.display().to_string();
     let text = crate::spec::read_text(path)?;
-    let mut doc: Value = crate::spec::parse_json(&text, &file)?;
-    for s in sets {
-        apply_set(&mut doc, s)?;
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    Scene::from_json_str(&text, &file, &dir, sets)
+}
+
+impl Scene {
+    /// A scene from JSON text, with `--set` overrides, checked exactly as from a file. `file`
+    /// names it in errors (e.g. `"<memory>"`); spec paths are relative to `dir`.
+    pub fn from_json_str(text: &str, file: &str, dir: &Path, sets: &[String]) -> Result<Scene> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let doc: Value = crate::spec::parse_json(text, file)?;
+        Scene::from_value(doc, file, dir, sets)
     }
-    crate::spec::require_objects(&doc, &SCENE_OBJECTS, &file)?;
-    let spec: SceneSpec = crate::spec::parse_json(&doc.to_string(), &file)
-        .map_err(|e| diagnose_tagged(&doc, e))
-        .map_err(|e| name_the_set(e, sets))?;
-    let scene = Scene {
-        spec,
-        file,
-        dir: path.parent().map(Path::to_path_buf).unwrap_or_default(),
-    };
-    check(&scene)?;
-    Ok(scene)
+
+    /// A scene from a JSON value (e.g. built with `serde_json::json!`), with `--set`
+    /// overrides, checked exactly as from a file.
+    pub fn from_value(mut doc: Value, file: &str, dir: &Path, sets: &[String]) -> Result<Scene> {
+        for s in sets {
+            apply_set(&mut doc, s)?;
+        }
+        crate::spec::require_objects(&doc, &SCENE_OBJECTS, file)?;
+        let spec: SceneSpec = crate::spec::parse_json(&doc.to_string(), file)
+            .map_err(|e| diagnose_tagged(&doc, e))
+            .map_err(|e| name_the_set(e, sets))?;
+        Scene::from_spec(spec, file, dir)
+    }
+
+    /// A scene built in code, checked as one from a file would be.
+    pub fn from_spec(spec: SceneSpec, file: &str, dir: &Path) -> Result<Scene> {
+        let scene = Scene {
+            spec,
+            file: file.to_string(),
+            dir: dir.to_path_buf(),
+        };
+        scene.check()?;
+        Ok(scene)
+    }
+
+    /// Checks every value (ranges, ids, limits), naming the JSON path of the first bad one.
+    pub fn check(&self) -> Result<()> {
+        check(self)
+    }
 }
 
 fn check(s: &Scene) -> Result<()> {

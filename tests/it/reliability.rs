@@ -379,3 +379,28 @@ fn online_record_statistics_stay_bounded_and_match_the_batch_ones() {
     assert!((zeta / z - 1.0).abs() < 1e-4, "{zeta} vs {z}");
     assert!((period - 7.0).abs() < 1e-3);
 }
+
+#[test]
+fn a_scene_from_a_json_value_equals_the_same_scene_read_from_its_file() {
+    // One checking path for files, strings and values: the same spec, and the same errors.
+    let path = repo("scenes/aframe_lift.json");
+    let from_file = keel::scene::load(&path, &["waves.period_s=9".into()]).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let value: Value = serde_json::from_str(&text).unwrap();
+    let dir = path.parent().unwrap();
+    let from_value = keel::scene::Scene::from_value(
+        value.clone(),
+        &path.display().to_string(),
+        dir,
+        &["waves.period_s=9".into()],
+    )
+    .unwrap();
+    assert_eq!(
+        format!("{:?}", from_file.spec),
+        format!("{:?}", from_value.spec)
+    );
+    let mut bad = value;
+    bad["simulation"]["dt_s"] = json!(-1);
+    let e = keel::scene::Scene::from_value(bad, "<memory>", dir, &[]).unwrap_err();
+    assert!(e.to_string().contains("<memory>: simulation.dt_s"), "{e}");
+}
