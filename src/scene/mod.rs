@@ -254,7 +254,8 @@ pub struct VesselSpec {
     /// closed-form motion in the scene's regular wave).
     #[serde(default)]
     pub motion: Option<String>,
-    /// Mesh refinement for the engine (default 2).
+    /// Mesh refinement of the collision mesh and the least of the hydrodynamic mesh (default 1;
+    /// the hydrodynamic mesh is refined for the waves).
     #[serde(default)]
     pub mesh_refinement: Option<usize>,
 }
