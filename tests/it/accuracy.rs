@@ -299,3 +299,32 @@ fn summary_of_a_regular_wave_run_gives_the_steady_state_and_skips_unexcited_mode
     );
     assert!(modes["heave"].period_s.is_some());
 }
+
+#[test]
+fn summary_gives_a_loads_swing_period_in_the_plane_it_swings() {
+    // A 10 m pendulum under a ship held still, released 5° about world x: it swings in the
+    // y–z plane at 2π√(L/g) (× 1.0005 for the amplitude), within 0.5 % (the engine's
+    // pendulum tolerance); the signed y–z swing carries it, the x–z swing stays still.
+    let v = json!({
+        "name": "swing",
+        "environment": { "waves": null },
+        "vessels": [ { "id": "psv", "spec": repo("specs/vesseljs/PX121.json").display().to_string(),
+                       "motion": "fixed" } ],
+        "equipment": [ {
+            "type": "a_frame", "vessel": "psv", "tip_m": [10, 0, 20],
+            "load": { "id": "ball", "mass_kg": 1000, "radius_m": 0.3, "rope_length_m": 10,
+                      "initial_swing_deg": [5, 0] }
+        } ],
+        "simulation": { "dt_s": 0.01, "duration_s": 60 },
+        "output": { "sample_dt_s": 0.02 }
+    });
+    let (sc, ts, w) = run_scene(&v);
+    let s = summarise(&sc, &w, &ts, "ok");
+    let l = &s.loads["ball"];
+    let expected = 2.0 * std::f64::consts::PI * (10.0_f64 / 9.81).sqrt();
+    let p = l.swing_y_period_s.expect("a y–z swing period");
+    assert!((p / expected - 1.0).abs() < 0.005, "{p} vs {expected}");
+    assert!(l.swing_x_period_s.is_none(), "{l:?}");
+    assert!((l.max_swing_deg - 5.0).abs() < 0.1, "{l:?}");
+    assert!((l.pendulum_period_s / expected - 1.0).abs() < 1e-12);
+}
