@@ -339,11 +339,11 @@ pub fn hydro(args: &HydroArgs) -> Result<String> {
     let ship = &l.ship;
     let report = if let Some(t) = args.draft {
         let g = ship.grid();
-        if !(t.is_finite() && t > g.z_bottom() && t <= g.z_top()) {
+        if !(t.is_finite() && t >= g.z_bottom() + 1e-3 && t <= g.z_top()) {
             return Err(Error::input(
                 format!("{}: --draft", args.ship.spec.display()),
                 format!(
-                    "expected a draft within the hull, above its bottom ({} m) and at most the top of its offsets ({} m), found {t}",
+                    "expected a draft within the hull, at least 1 mm above its bottom ({} m) and at most the top of its offsets ({} m), found {t}",
                     g.z_bottom(),
                     g.z_top()
                 ),
@@ -515,10 +515,16 @@ pub fn jensen_ship(
         finite_in(
             "--draft",
             t,
-            t > g.z_bottom() && t <= g.z_top(),
-            "a draft within the hull",
+            t >= g.z_bottom() + 1e-3 && t <= g.z_top(),
+            "a draft within the hull, at least 1 mm above its bottom",
         )?;
-        finite_in("--kg", kg, true, "a finite KG in m")?;
+        let depth = ship.dims.depth;
+        finite_in(
+            "--kg",
+            kg,
+            kg >= -depth && kg <= 10.0 * depth + 100.0,
+            "a KG from one depth below the base to 10 depths + 100 m above it",
+        )?;
         let h = ship.offsets.at_draft(t);
         return Ok((
             JensenShip {
@@ -679,11 +685,16 @@ pub fn rao(args: &RaoArgs) -> Result<String> {
     let damping = finite_in(
         "--roll-damping-pct",
         args.roll_damping_pct,
-        args.roll_damping_pct >= 0.0,
-        "a percentage ≥ 0",
+        (0.0..=1000.0).contains(&args.roll_damping_pct),
+        "a percentage from 0 to 1000",
     )?;
     if let Some(x) = args.at_x {
-        finite_in("--at-x", x, true, "a finite x in m")?;
+        finite_in(
+            "--at-x",
+            x,
+            x.abs() <= 1e4,
+            "an x within ±10 km (ship frame, m)",
+        )?;
     }
     let period = match (args.period, args.sweep) {
         (Some(p), _) => Some(finite_in(
@@ -765,6 +776,16 @@ pub fn rao(args: &RaoArgs) -> Result<String> {
         return Err(Error::input(
             "--periods",
             "expected 0.5 ≤ shortest < longest ≤ 1000 s and a positive step (at most 1e5 periods)",
+        ));
+    }
+    if args.headings.len() > 360 || args.headings.len() * (n_periods(p0, p1, dp)) > 100_000 {
+        return Err(Error::input(
+            "--headings",
+            format!(
+                "{} headings × {} periods is more than 360 headings or 100,000 responses",
+                args.headings.len(),
+                n_periods(p0, p1, dp)
+            ),
         ));
     }
     for h in &args.headings {
@@ -849,6 +870,11 @@ pub fn rao(args: &RaoArgs) -> Result<String> {
         args.headings.len(),
         args.out.display()
     ))
+}
+
+/// Number of periods in a sweep from p0 to p1 by dp.
+fn n_periods(p0: f64, p1: f64, dp: f64) -> usize {
+    ((p1 - p0) / dp).round() as usize + 1
 }
 
 /// The flag a signal handler sets to stop a run cleanly (the binary installs the handler for

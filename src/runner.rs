@@ -41,6 +41,10 @@ pub const MAX_AUTO_TRIANGLES: usize = 20_000;
 /// The largest engine mesh a scene may ask for without `--allow-large`, in triangles.
 pub const MAX_TRIANGLES: usize = 100_000;
 
+/// The largest work per step without `--allow-large`: hull triangles × wave components,
+/// summed over the vessels (about 2 s of computing per simulated second at the limit).
+pub const MAX_STEP_WORK: usize = 2_000_000;
+
 /// The largest refinement chosen automatically, whatever the mesh size.
 pub const MAX_AUTO_REFINEMENT: usize = 16;
 
@@ -365,6 +369,39 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             .position(|v| &v.id == vessel)
             .expect("checked in scene::check");
         let tip = nalgebra::Vector3::new(tip_m[0], tip_m[1], tip_m[2]);
+        {
+            // The hanging point must be near its own hull (ship frame): within a length fore
+            // and aft, a beam to either side, from the base to 100 m above the deck.
+            let m = &models[vi];
+            let (lo, hi) = m.mesh.vertices.iter().fold(
+                (
+                    nalgebra::Vector3::repeat(f64::INFINITY),
+                    nalgebra::Vector3::repeat(f64::NEG_INFINITY),
+                ),
+                |(a, b), v| (a.inf(&(v + m.cg_ship)), b.sup(&(v + m.cg_ship))),
+            );
+            let ext = hi - lo;
+            let ok = tip.x >= lo.x - ext.x
+                && tip.x <= hi.x + ext.x
+                && tip.y.abs() <= ext.y.max(1.0) * 1.5
+                && tip.z >= lo.z
+                && tip.z <= hi.z + 100.0;
+            if !ok {
+                let i = sp
+                    .equipment
+                    .iter()
+                    .position(|e| std::ptr::eq(e, q))
+                    .unwrap_or(0);
+                return Err(Error::spec(
+                    &scene.file,
+                    format!("equipment[{i}].tip_m"),
+                    format!(
+                        "({}, {}, {}) m lies far from vessel {}'s hull (x {:.1}–{:.1} m, z {:.1}–{:.1} m, ship frame)",
+                        tip.x, tip.y, tip.z, vessel, lo.x, hi.x, lo.z, hi.z
+                    ),
+                ));
+            }
+        }
         // The rope starts at `rope_length_m`; a winch schedule takes over from its first point
         // (linear from the start length when that point is after t = 0).
         let mut schedule: Vec<(f64, f64)> =
@@ -389,6 +426,20 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
         });
     }
     check_dt(scene, &models, &loads)?;
+    // The cost of a step grows with triangles × wave components, summed over the vessels.
+    let work: usize = models
+        .iter()
+        .map(|m| m.mesh.triangles.len() * sea.components.len().max(1))
+        .sum();
+    if work > MAX_STEP_WORK && !sp.simulation.allow_large {
+        return Err(Error::spec(
+            &scene.file,
+            "vessels",
+            format!(
+                "{work} triangle-components per step (hull triangles × wave components, summed over the vessels) is more than the limit {MAX_STEP_WORK} (--allow-large raises it)"
+            ),
+        ));
+    }
     let mut world = SimWorld::new(models, &initial, loads, sea, rho, g, sp.simulation.dt_s)?;
     world.warnings = warnings;
     Ok(world)
@@ -829,8 +880,10 @@ pub struct LoadSummary {
     /// Largest swing from the vertical, deg.
     pub max_swing_deg: f64,
     /// Swing period in the world x–z plane from the record, s (when it swings there).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub swing_x_period_s: Option<f64>,
     /// Swing period in the world y–z plane from the record, s.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub swing_y_period_s: Option<f64>,
     /// Pendulum period 2π √(L/g) at the final rope length, s.
     pub pendulum_period_s: f64,

@@ -289,7 +289,12 @@ pub fn jensen(ship: &JensenShip, w: &WaveInput, p: &JensenParams) -> Result<Resp
             * (fb * we.powf(-1.3)).exp()
             * we.powf(fd);
     }
-    let kr = (b44s[1] / b44s[0]).max(0.0).sqrt();
+    // In very long waves the fit underflows to 0 for both boxes: take them as alike.
+    let kr = if b44s[0] > 0.0 {
+        (b44s[1] / b44s[0]).max(0.0).sqrt()
+    } else {
+        1.0
+    };
     let b44_hydro = l * b44s[0] * (delta + kr * kr * (1.0 - delta));
     let c44 = rho * g * ship.cb * l * ship.bwl * t * ship.gmt;
     let b44 = b44_hydro + p.roll_damping_pct / 100.0 * c44 * tn / std::f64::consts::PI;

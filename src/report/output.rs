@@ -50,6 +50,15 @@ impl OutputDir {
                 format!("{} exists and is not a folder", target.display()),
             ));
         }
+        if target.is_dir() && !replaceable(target) {
+            return Err(Error::input(
+                "--out",
+                format!(
+                    "{} holds files that keel did not write (it would replace the whole folder): choose a new or empty folder, or an earlier output folder",
+                    target.display()
+                ),
+            ));
+        }
         let name = target
             .file_name()
             .ok_or_else(|| Error::input("--out", "the path must end in a folder name"))?
@@ -132,6 +141,33 @@ impl OutputDir {
         }
         Ok(self.target.clone())
     }
+}
+
+/// Whether a folder may be replaced by a new output folder: it is empty, or it was written by
+/// keel (it has a `manifest.json`, or holds only plain `.csv`, `.json` and `.png` files, as
+/// output folders did before manifests). Anything else (a scene's own folder, a working
+/// directory, a folder with subfolders) is refused rather than deleted.
+fn replaceable(dir: &Path) -> bool {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return false;
+    };
+    let mut ok = true;
+    let mut manifest = false;
+    for e in entries {
+        let Ok(e) = e else { return false };
+        let name = e.file_name().to_string_lossy().to_string();
+        if name == "manifest.json" {
+            manifest = true;
+        }
+        let plain = e.file_type().is_ok_and(|t| t.is_file());
+        let ext = Path::new(&name)
+            .extension()
+            .map(|x| x.to_string_lossy().to_lowercase());
+        if !plain || !matches!(ext.as_deref(), Some("csv" | "json" | "png")) {
+            ok = false;
+        }
+    }
+    ok || manifest && dir.read_dir().is_ok()
 }
 
 /// Fails with an output error naming the file, column and row when a value is not finite:

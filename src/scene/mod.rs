@@ -746,9 +746,30 @@ fn check(s: &Scene) -> Result<()> {
                     format!("expected ≥ 0, found {amplitude_m}"),
                 ));
             }
-            pos("environment.waves.period_s", *period_s)?;
-            fin("environment.waves.heading_deg".into(), *heading_deg)?;
-            fin("environment.waves.phase_deg".into(), *phase_deg)?;
+            within("environment.waves.period_s".into(), *period_s, 1e-3, 1000.0)?;
+            within(
+                "environment.waves.heading_deg".into(),
+                *heading_deg,
+                -3600.0,
+                3600.0,
+            )?;
+            within(
+                "environment.waves.phase_deg".into(),
+                *phase_deg,
+                -3600.0,
+                3600.0,
+            )?;
+            if let Some(d) = sp.environment.depth_m
+                && 2.0 * amplitude_m > 0.78 * d
+            {
+                return Err(e(
+                    "environment.waves.amplitude_m".into(),
+                    format!(
+                        "a wave height of {} m breaks in {d} m of water (H/d above 0.78)",
+                        2.0 * amplitude_m
+                    ),
+                ));
+            }
             if *period_s < limits::MIN_WAVE_STEPS * dt {
                 return Err(e(
                     "environment.waves.period_s".into(),
@@ -780,8 +801,24 @@ fn check(s: &Scene) -> Result<()> {
         Some(w) => {
             let ir = w.irregular().expect("calm and regular are matched above");
             pos("environment.waves.hs_m", ir.hs_m)?;
-            pos("environment.waves.tp_s", ir.tp_s)?;
-            fin("environment.waves.heading_deg".into(), ir.heading_deg)?;
+            within("environment.waves.tp_s".into(), ir.tp_s, 1e-3, 1000.0)?;
+            within(
+                "environment.waves.heading_deg".into(),
+                ir.heading_deg,
+                -3600.0,
+                3600.0,
+            )?;
+            if let Some(d) = sp.environment.depth_m
+                && ir.hs_m > 0.78 * d
+            {
+                return Err(e(
+                    "environment.waves.hs_m".into(),
+                    format!(
+                        "Hs = {} m breaks in {d} m of water (Hs/d above 0.78)",
+                        ir.hs_m
+                    ),
+                ));
+            }
             if let Some(g) = ir.gamma
                 && !(g.is_finite() && g > 0.0 && g <= limits::MAX_GAMMA)
             {
@@ -866,7 +903,7 @@ fn check(s: &Scene) -> Result<()> {
                 limits::MAX_POSITION_M,
             )?;
         }
-        fin(format!("{p}.heading_deg"), v.heading_deg)?;
+        within(format!("{p}.heading_deg"), v.heading_deg, -3600.0, 3600.0)?;
         if let Some(c) = v.cg_m {
             for (k, x) in c.iter().enumerate() {
                 fin(format!("{p}.cg_m[{k}]"), *x)?;
@@ -881,7 +918,7 @@ fn check(s: &Scene) -> Result<()> {
         within(format!("{p}.initial.heave_m"), ini.heave_m, -100.0, 100.0)?;
         within(format!("{p}.initial.roll_deg"), ini.roll_deg, -89.0, 89.0)?;
         within(format!("{p}.initial.pitch_deg"), ini.pitch_deg, -89.0, 89.0)?;
-        fin(format!("{p}.initial.yaw_deg"), ini.yaw_deg)?;
+        within(format!("{p}.initial.yaw_deg"), ini.yaw_deg, -360.0, 360.0)?;
         for (k, f) in &v.fill {
             if !(0.0..=1.0).contains(f) {
                 return Err(e(
@@ -1010,8 +1047,10 @@ fn check(s: &Scene) -> Result<()> {
                 format!("no vessel has the id \"{vessel}\""),
             ));
         }
+        // The tip is in the ship frame; bounds near any hull (the runner checks it against
+        // its own hull).
         for (k, t) in tip_m.iter().enumerate() {
-            fin(format!("{p}.tip_m[{k}]"), *t)?;
+            within(format!("{p}.tip_m[{k}]"), *t, -1e4, 1e4)?;
         }
         within(format!("{p}.load.mass_kg"), load.mass_kg, 1e-3, 1e8)?;
         within(
@@ -1063,7 +1102,7 @@ fn check(s: &Scene) -> Result<()> {
                 0.1,
                 limits::MAX_ROPE_M,
             )?;
-            fin(format!("{p}.winch[{k}].t_s"), w.t_s)?;
+            within(format!("{p}.winch[{k}].t_s"), w.t_s, 0.0, 1e9)?;
             if k > 0 && w.t_s <= winch[k - 1].t_s {
                 return Err(e(
                     format!("{p}.winch[{k}].t_s"),

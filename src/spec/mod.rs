@@ -281,9 +281,28 @@ pub fn load(path: &std::path::Path) -> Result<ShipSpec> {
     parse(&text, &path.display().to_string())
 }
 
+/// The largest input file read, bytes.
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
+
 /// Reads a text file with an [`Error::Io`] naming it (a UTF-8 byte-order mark is dropped;
 /// bytes that are not UTF-8 are an error naming the file).
 pub fn read_text(path: &std::path::Path) -> Result<String> {
+    // Only regular files up to 64 MiB (a FIFO or /dev/zero would block or fill memory).
+    if let Ok(meta) = std::fs::metadata(path) {
+        let refuse = |why: String| Error::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(std::io::ErrorKind::InvalidInput, why),
+        };
+        if !meta.is_file() {
+            return Err(refuse("not a regular file".into()));
+        }
+        if meta.len() > MAX_INPUT_BYTES {
+            return Err(refuse(format!(
+                "{} bytes is larger than the limit of {MAX_INPUT_BYTES} bytes for an input file",
+                meta.len()
+            )));
+        }
+    }
     let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         source,

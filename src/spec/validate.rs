@@ -83,6 +83,13 @@ impl Ctx<'_> {
 /// inertia far from overflow.
 pub const MAX_SPEC_NUMBER: f64 = 1e9;
 
+/// The largest offsets table (waterlines × stations): 20,000 offsets, far beyond any real
+/// table of offsets, keep the mesh and hydrostatics below a second.
+pub const MAX_OFFSET_CELLS: usize = 20_000;
+
+/// The largest number of derived objects in a spec.
+pub const MAX_OBJECTS: usize = 10_000;
+
 /// Vessel.js fields that keel knowingly does not read (drawing styles, buttock lines, hull
 /// features that only the drawing uses, descriptive affiliations and capabilities): ignored
 /// without a warning. Every other unknown field gets one.
@@ -184,6 +191,14 @@ fn offsets_grid(cx: &Ctx, spec: &ShipSpec, dims: &HullDimensions) -> Result<Offs
     let hb = &spec.structure.hull.half_breadths;
     let p = "structure.hull.halfBreadths";
     let (m, n) = (hb.waterlines.len(), hb.stations.len());
+    if m * n > MAX_OFFSET_CELLS {
+        return Err(cx.err(
+            format!("{p}.table"),
+            format!(
+                "{m} waterlines × {n} stations is more than the limit of {MAX_OFFSET_CELLS} offsets"
+            ),
+        ));
+    }
     if m < 2 {
         return Err(cx.err(
             format!("{p}.waterlines"),
@@ -599,6 +614,15 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
             &d.reference_state,
             &format!("derivedObjects[{k}].referenceState"),
         )?;
+    }
+    if spec.derived_objects.len() > MAX_OBJECTS {
+        return Err(cx.err(
+            "derivedObjects",
+            format!(
+                "{} objects is more than the limit of {MAX_OBJECTS}",
+                spec.derived_objects.len()
+            ),
+        ));
     }
     let ids: Vec<&str> = spec.derived_objects.iter().map(|d| d.id.as_str()).collect();
     for id in ov.derived_by_id.keys() {

@@ -189,6 +189,25 @@ fn a_new_run_replaces_an_earlier_folder_whole_and_a_bad_out_costs_nothing() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--out"));
+    // A folder keel did not write (here a user's notes beside a spec) is refused, not replaced.
+    let mine = dir.path().join("mine");
+    std::fs::create_dir(&mine).unwrap();
+    std::fs::write(mine.join("notes.txt"), "keep me").unwrap();
+    let o = keel_cmd()
+        .args([
+            "run",
+            decay.to_str().unwrap(),
+            "--out",
+            mine.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--out"));
+    assert_eq!(
+        std::fs::read_to_string(mine.join("notes.txt")).unwrap(),
+        "keep me"
+    );
     // No staging folder is left behind by a failed command.
     let left: Vec<_> = std::fs::read_dir(dir.path())
         .unwrap()
@@ -318,7 +337,7 @@ fn a_load_lands_on_the_31st_hull_instead_of_passing_through_it() {
     let mut vessels = vec![json!({ "id": "v0", "spec": barge, "position_m": [0, 0] })];
     for k in 1..31 {
         let pos = if k == 30 {
-            json!([0, 40])
+            json!([0, 11])
         } else {
             json!([150 * k, -300])
         };
@@ -329,7 +348,7 @@ fn a_load_lands_on_the_31st_hull_instead_of_passing_through_it() {
         "environment": { "waves": null },
         "vessels": vessels,
         "equipment": [ {
-            "type": "a_frame", "vessel": "v0", "tip_m": [11.25, 40, 15],
+            "type": "a_frame", "vessel": "v0", "tip_m": [11.25, 9, 15],
             "load": { "id": "box", "mass_kg": 100, "radius_m": 0.5, "rope_length_m": 5 },
             "winch": [ { "t_s": 0, "rope_length_m": 5 }, { "t_s": 10, "rope_length_m": 20 } ]
         } ],
@@ -347,7 +366,14 @@ fn a_load_lands_on_the_31st_hull_instead_of_passing_through_it() {
     let t = ts.column("t_s").unwrap();
     let k = t.iter().position(|t| *t >= 12.0).unwrap();
     let z = ts.column("box.z_m").unwrap()[k];
-    assert!(z > 0.0 && z < 3.0, "the load is at z = {z} m");
+    let zs: Vec<f64> = ts
+        .column("box.z_m")
+        .unwrap()
+        .iter()
+        .step_by(10)
+        .copied()
+        .collect();
+    assert!(z > 0.0 && z < 3.0, "the load is at z = {z} m: {zs:?}");
 }
 
 #[test]
