@@ -222,6 +222,11 @@ pub fn perpendiculars(ship: &Ship) -> (f64, f64) {
     )
 }
 
+/// Largest trim of a reported floating condition, rad (45°).
+pub const MAX_TRIM: f64 = std::f64::consts::FRAC_PI_4;
+/// Largest heel of a reported floating condition, rad (60°; beyond it the hull has capsized).
+pub const MAX_HEEL: f64 = std::f64::consts::PI / 3.0;
+
 /// The floating condition of a ship carrying `weights` in water of density `rho` (kg/m³).
 ///
 /// Errors: [`Error::Physics`] when the ship is too heavy to float, when GMt ≤ 0 upright, or when
@@ -295,7 +300,7 @@ pub fn floating_condition(
         .iter()
         .any(|v| v.z >= zt - 1e-9 && v.y.abs() > 0.0 && below(v));
     let bottom_emerged = mesh.vertices.iter().any(|v| v.z <= zb + 1e-9 && !below(v));
-    Ok(FloatingCondition {
+    let fc = FloatingCondition {
         deck_immersed,
         bottom_emerged,
         mass: weights.mass,
@@ -315,5 +320,19 @@ pub fn floating_condition(
         gmt: bmt + bg_n,
         gml: bml + bg_n,
         even_keel,
-    })
+    };
+    // The free solution can run away for a loading far from any upright state (a hull
+    // standing on end): that is not a floating condition to report.
+    if fc.trim_angle.abs() > MAX_TRIM || fc.heel.abs() > MAX_HEEL {
+        return Err(Error::Physics(format!(
+            "{}: no plausible floating condition: the free equilibrium has {:.1}° of trim and {:.1}° of heel (the loading's CG is at x {:.2}, y {:.2}, z {:.2} m); check the weights and their CGs",
+            ship.name,
+            fc.trim_angle.to_degrees(),
+            fc.heel.to_degrees(),
+            fc.cog.x,
+            fc.cog.y,
+            fc.cog.z
+        )));
+    }
+    Ok(fc)
 }

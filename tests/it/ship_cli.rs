@@ -53,9 +53,16 @@ fn hydro_json_has_the_contract_keys_for_every_public_spec() {
         if code == 1 {
             // Only a physical verdict may refuse a floating condition; say which.
             assert!(
-                err.contains("unstable") || err.contains("too heavy"),
+                err.contains("unstable")
+                    || err.contains("too heavy")
+                    || err.contains("no plausible floating condition"),
                 "{name}: {err}"
             );
+            // feedBarge's CGs (given as if absolute, see its warnings) stand the hull on end:
+            // the free solution has 104° of trim, which is refused rather than reported.
+            if name == "feedBarge" {
+                assert!(err.contains("no plausible floating condition"), "{err}");
+            }
             continue;
         }
         assert_eq!(code, 0, "{name}: {err}");
