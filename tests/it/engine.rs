@@ -583,7 +583,7 @@ fn linear_restoring_gives_the_same_heave_decay_as_the_mesh_for_a_box() {
 }
 
 #[test]
-fn damping_force_is_linear_plus_quadratic_in_body_axes() {
+fn damping_force_is_linear_plus_quadratic_in_the_heading_frame() {
     use keel::forces::{BodyState, damping};
     use nalgebra::{UnitQuaternion, Vector3};
     // Yawed 90°: world +y is body +x (surge).
@@ -602,4 +602,19 @@ fn damping_force_is_linear_plus_quadratic_in_body_axes() {
     assert_relative_eq!(w.force.z, 15.75, max_relative = 1e-12);
     assert!(w.force.x.abs() < 1e-12);
     assert_relative_eq!(w.torque.z, -6.06, max_relative = 1e-12);
+    // Heeled 30° and heaving: the heave damping stays vertical (in body axes −B33 w would
+    // lean with the hull and push it sideways, the cause of a spurious drift in waves).
+    let heeled = BodyState {
+        position: Vector3::zeros(),
+        rotation: UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_6),
+        linvel: Vector3::new(0.0, 0.0, -0.5),
+        angvel: Vector3::zeros(),
+    };
+    let w = damping(&heeled, &lin, &[0.0; 6]);
+    assert_relative_eq!(w.force.z, 15.0, max_relative = 1e-12);
+    assert!(
+        w.force.x.abs() < 1e-12 && w.force.y.abs() < 1e-12,
+        "{:?}",
+        w.force
+    );
 }
