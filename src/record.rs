@@ -21,6 +21,24 @@ pub struct Peak {
     pub x: f64,
 }
 
+/// The maximum at the middle of three samples (t, x), refined by the parabola through them, when
+/// the middle one is a local maximum (greater than the first, not less than the last).
+pub fn peak_of(a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> Option<Peak> {
+    if !(b.1 > a.1 && b.1 >= c.1) {
+        return None;
+    }
+    let den = a.1 - 2.0 * b.1 + c.1;
+    let off = if den != 0.0 {
+        0.5 * (a.1 - c.1) / den
+    } else {
+        0.0
+    };
+    Some(Peak {
+        t: b.0 + off * (c.0 - b.0),
+        x: b.1 - 0.25 * (a.1 - c.1) * off,
+    })
+}
+
 /// The maxima of one channel: how many, the first and the last.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Peaks {
@@ -33,7 +51,8 @@ pub struct Peaks {
 }
 
 impl Peaks {
-    fn push(&mut self, p: Peak) {
+    /// Adds a maximum.
+    pub fn push(&mut self, p: Peak) {
         self.count += 1;
         if self.first.is_none() {
             self.first = Some(p);

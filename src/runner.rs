@@ -15,6 +15,7 @@ use crate::record::RecordStats;
 use crate::report;
 use crate::report::output::OutputDir;
 use crate::scaling::{ScaleFactors, scale_spec};
+use crate::scene::limits::{MAX_STEP_WORK, MAX_TRIANGLES};
 use crate::scene::{EquipmentSpec, Scene, VesselSpec, WavesSpec};
 use crate::ship::Ship;
 use crate::sim::{LoadModel, Sample, SimWorld};
@@ -37,13 +38,6 @@ pub const PANELS_PER_WAVELENGTH: f64 = 3.0;
 /// The largest hydrodynamic mesh chosen automatically, in triangles (a warning says when the
 /// waves would need more; a scene's `mesh_refinement` can ask for more, up to 16).
 pub const MAX_AUTO_TRIANGLES: usize = 20_000;
-
-/// The largest engine mesh a scene may ask for without `--allow-large`, in triangles.
-pub const MAX_TRIANGLES: usize = 100_000;
-
-/// The largest work per step without `--allow-large`: hull triangles × wave components,
-/// summed over the vessels (about 2 s of computing per simulated second at the limit).
-pub const MAX_STEP_WORK: usize = 2_000_000;
 
 /// The largest refinement chosen automatically, whatever the mesh size.
 pub const MAX_AUTO_REFINEMENT: usize = 16;
@@ -724,30 +718,16 @@ fn energy(world: &SimWorld) -> (f64, f64, String) {
 /// Period (s) and damping ratio estimated from the maxima of a record: mean spacing of
 /// successive maxima, and the mean logarithmic decrement between the first and last maximum.
 pub fn estimate_mode(t: &[f64], x: &[f64]) -> (Option<f64>, Option<f64>) {
-    let mut peaks: Vec<(f64, f64)> = Vec::new();
+    let mut peaks = crate::record::Peaks::default();
     for i in 1..x.len().saturating_sub(1) {
-        if x[i] > x[i - 1] && x[i] >= x[i + 1] && x[i] > 0.0 {
-            // Parabola through the three samples.
-            let (a, b, c) = (x[i - 1], x[i], x[i + 1]);
-            let den = a - 2.0 * b + c;
-            let off = if den != 0.0 { 0.5 * (a - c) / den } else { 0.0 };
-            let h = t[i + 1] - t[i];
-            peaks.push((t[i] + off * h, b - 0.25 * (a - c) * off));
+        if x[i] > 0.0
+            && let Some(p) =
+                crate::record::peak_of((t[i - 1], x[i - 1]), (t[i], x[i]), (t[i + 1], x[i + 1]))
+        {
+            peaks.push(p);
         }
     }
-    if peaks.len() < 3 {
-        return (None, None);
-    }
-    let n = peaks.len() - 1;
-    let period = (peaks[n].0 - peaks[0].0) / n as f64;
-    let ratio = peaks[0].1 / peaks[n].1;
-    let zeta = if ratio > 0.0 {
-        let d = ratio.ln() / n as f64;
-        Some(d / (4.0 * std::f64::consts::PI * std::f64::consts::PI + d * d).sqrt())
-    } else {
-        None
-    };
-    (Some(period), zeta)
+    (peaks.period(), peaks.damping_ratio())
 }
 
 /// Statistics of one channel.
@@ -820,22 +800,6 @@ pub fn fit_harmonic(t: &[f64], x: &[f64], omega: f64, t0: f64) -> Option<(f64, f
     let c = m.lu().solve(&r)?;
     let amp = c.y.hypot(c.z);
     Some((amp, (-c.z).atan2(c.y)))
-}
-
-/// Significant amplitude 2σ of the samples with t ≥ t0.
-pub fn significant_amplitude(t: &[f64], x: &[f64], t0: f64) -> Option<f64> {
-    let v: Vec<f64> = t
-        .iter()
-        .zip(x)
-        .filter(|(ti, _)| **ti >= t0)
-        .map(|(_, x)| *x)
-        .collect();
-    if v.len() < 2 {
-        return None;
-    }
-    let mean = v.iter().sum::<f64>() / v.len() as f64;
-    let var = v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64;
-    Some(2.0 * var.sqrt())
 }
 
 /// Per-vessel summary.

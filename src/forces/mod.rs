@@ -101,6 +101,31 @@ pub fn calm_hydrostatics(mesh: &BodyMesh, s: &BodyState, rho: f64, g: f64) -> Wr
     }
 }
 
+/// Calls `f(q, a)` for the three edge-midpoint quadrature points q of every part of a world-frame
+/// mesh below the cut `h` (h ≤ 0 is wet), with a = (area vector)/3, outward: the pressure
+/// quadrature shared by the Froude–Krylov models (exact for a quadratic pressure).
+fn wet_points(
+    w: &[Vector3<f64>],
+    h: &[f64],
+    triangles: &[[u32; 3]],
+    mut f: impl FnMut(Vector3<f64>, Vector3<f64>),
+) {
+    for tri in triangles {
+        let i = [tri[0] as usize, tri[1] as usize, tri[2] as usize];
+        clip_triangle(
+            [w[i[0]], w[i[1]], w[i[2]]],
+            [h[i[0]], h[i[1]], h[i[2]]],
+            |a, b, c| {
+                let third = (b - a).cross(&(c - a)) / 6.0;
+                for q in [(a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0] {
+                    f(q, third);
+                }
+            },
+            |_, _| {},
+        );
+    }
+}
+
 /// Hydrostatic and incident-wave pressure p = −ρ g z + p_d(x, t) integrated over the mesh
 /// clipped at the instantaneous surface η(x, y, t) (the cut is a straight line between vertex
 /// heights: first order within a triangle). Three edge-midpoint points per wet triangle, exact
@@ -118,22 +143,11 @@ pub fn froude_krylov(
     let mut force = Vector3::zeros();
     let mut torque = Vector3::zeros();
     let pressure = |q: &Vector3<f64>| -rho * g * q.z + sea.dynamic_pressure(q, t, rho, g);
-    for tri in &mesh.triangles {
-        let i = [tri[0] as usize, tri[1] as usize, tri[2] as usize];
-        clip_triangle(
-            [w[i[0]], w[i[1]], w[i[2]]],
-            [h[i[0]], h[i[1]], h[i[2]]],
-            |a, b, c| {
-                let area = 0.5 * (b - a).cross(&(c - a));
-                for q in [(a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0] {
-                    let df = -pressure(&q).max(0.0) / 3.0 * area;
-                    force += df;
-                    torque += (q - s.position).cross(&df);
-                }
-            },
-            |_, _| {},
-        );
-    }
+    wet_points(&w, &h, &mesh.triangles, |q, a| {
+        let df = -pressure(&q).max(0.0) * a;
+        force += df;
+        torque += (q - s.position).cross(&df);
+    });
     Wrench { force, torque }
 }
 
@@ -150,26 +164,8 @@ pub fn froude_krylov_linear(
     rho: f64,
     g: f64,
 ) -> Wrench {
-    let w = mesh.world(s);
-    let mut force = Vector3::zeros();
-    let mut torque = Vector3::zeros();
-    for tri in &mesh.triangles {
-        let p = [w[tri[0] as usize], w[tri[1] as usize], w[tri[2] as usize]];
-        clip_triangle(
-            p,
-            [p[0].z, p[1].z, p[2].z],
-            |a, b, c| {
-                let area = 0.5 * (b - a).cross(&(c - a));
-                for q in [(a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0] {
-                    let df = -sea.dynamic_pressure(&q, t, rho, g) / 3.0 * area;
-                    force += df;
-                    torque += (q - s.position).cross(&df);
-                }
-            },
-            |_, _| {},
-        );
-    }
-    Wrench { force, torque }
+    let xy = Vector2::new(s.position.x, s.position.y);
+    FirstOrderFk::new(mesh, s, sea, rho, g).wrench(sea, t, &xy)
 }
 
 /// The first-order Froude–Krylov wrench of every wave component as complex amplitudes at a
@@ -192,29 +188,19 @@ impl FirstOrderFk {
     /// Integrates the phasors of every component over the still-water wetted mesh at `s`.
     pub fn new(mesh: &BodyMesh, s: &BodyState, sea: &Sea, rho: f64, g: f64) -> FirstOrderFk {
         let w = mesh.world(s);
+        let h: Vec<f64> = w.iter().map(|p| p.z).collect();
         let mut amplitudes = vec![[Complex::new(0.0, 0.0); 6]; sea.components.len()];
-        for tri in &mesh.triangles {
-            let p = [w[tri[0] as usize], w[tri[1] as usize], w[tri[2] as usize]];
-            clip_triangle(
-                p,
-                [p[0].z, p[1].z, p[2].z],
-                |a, b, c| {
-                    let area = 0.5 * (b - a).cross(&(c - a));
-                    for q in [(a + b) / 2.0, (b + c) / 2.0, (c + a) / 2.0] {
-                        let n = -area / 3.0;
-                        let m = (q - s.position).cross(&n);
-                        for (amp, wave) in amplitudes.iter_mut().zip(&sea.components) {
-                            let pp = wave.pressure_phasor(&q, rho, g);
-                            for k in 0..3 {
-                                amp[k] += pp * n[k];
-                                amp[k + 3] += pp * m[k];
-                            }
-                        }
-                    }
-                },
-                |_, _| {},
-            );
-        }
+        wet_points(&w, &h, &mesh.triangles, |q, a| {
+            let n = -a;
+            let m = (q - s.position).cross(&n);
+            for (amp, wave) in amplitudes.iter_mut().zip(&sea.components) {
+                let pp = wave.pressure_phasor(&q, rho, g);
+                for k in 0..3 {
+                    amp[k] += pp * n[k];
+                    amp[k + 3] += pp * m[k];
+                }
+            }
+        });
         FirstOrderFk {
             xy: Vector2::new(s.position.x, s.position.y),
             yaw: heading_angle(&s.rotation),

@@ -167,7 +167,7 @@ fn replaceable(dir: &Path) -> bool {
             ok = false;
         }
     }
-    ok || manifest && dir.read_dir().is_ok()
+    ok || manifest
 }
 
 /// Fails with an output error naming the file, column and row when a value is not finite:

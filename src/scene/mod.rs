@@ -383,6 +383,11 @@ pub mod limits {
     pub const MAX_STEEPNESS: f64 = 1.0 / 7.0;
     /// Smallest wave period in time steps.
     pub const MIN_WAVE_STEPS: f64 = 20.0;
+    /// Triangles of one vessel's engine mesh (checked by the runner, which builds it).
+    pub const MAX_TRIANGLES: usize = 100_000;
+    /// Work per step: hull triangles × wave components, summed over the vessels (about 2 s of
+    /// computing per simulated second at the limit; checked by the runner).
+    pub const MAX_STEP_WORK: usize = 2_000_000;
     /// Longest id or scene name, characters.
     pub const MAX_ID_LEN: usize = 64;
 }

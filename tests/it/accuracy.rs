@@ -328,3 +328,49 @@ fn summary_gives_a_loads_swing_period_in_the_plane_it_swings() {
     assert!((l.max_swing_deg - 5.0).abs() < 0.1, "{l:?}");
     assert!((l.pendulum_period_s / expected - 1.0).abs() < 1e-12);
 }
+
+#[test]
+fn first_order_wave_loads_translate_by_a_phase_and_match_the_pressure_integral() {
+    // The cached phasors moved by Δ equal the phasors built at the moved pose (the incident
+    // field is the same up to e^{−ik·Δ}; round-off); and for a 1 cm wave the first-order
+    // force equals the full Froude–Krylov force minus still-water buoyancy within 1 % of its
+    // amplitude (they differ by terms quadratic in the amplitude).
+    use keel::forces::{
+        BodyMesh, BodyState, FirstOrderFk, calm_hydrostatics, froude_krylov, froude_krylov_linear,
+    };
+    use keel::waves::{RegularWave, Sea};
+    use nalgebra::{UnitQuaternion, Vector2, Vector3};
+    let ship = crate::common::box_ship(22.5, 10.0, 4.0).with_mesh_refinement(4);
+    let m = ship.mesh();
+    let cg = Vector3::new(11.25, 0.0, 1.0);
+    let mesh = BodyMesh {
+        vertices: m.vertices.iter().map(|v| v - cg).collect(),
+        triangles: m.triangles.clone(),
+    };
+    let at = |x: f64, y: f64| BodyState {
+        position: Vector3::new(x, y, -1.0),
+        rotation: UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.3),
+        linvel: Vector3::zeros(),
+        angvel: Vector3::zeros(),
+    };
+    let sea = Sea::regular(RegularWave::new(0.01, 5.0, 2.4, 0.7, None, 9.81));
+    let fk0 = FirstOrderFk::new(&mesh, &at(0.0, 0.0), &sea, 1025.0, 9.81);
+    let fk1 = FirstOrderFk::new(&mesh, &at(3.0, -2.0), &sea, 1025.0, 9.81);
+    let buoy = calm_hydrostatics(&mesh, &at(0.0, 0.0), 1025.0, 9.81);
+    let mut amp: f64 = 0.0;
+    let mut worst_shift: f64 = 0.0;
+    let mut worst_full: f64 = 0.0;
+    for k in 0..40 {
+        let t = k as f64 * 0.125;
+        let moved = fk0.wrench(&sea, t, &Vector2::new(3.0, -2.0));
+        let direct = fk1.wrench(&sea, t, &Vector2::new(3.0, -2.0));
+        worst_shift = worst_shift.max((moved.force - direct.force).norm());
+        let lin = froude_krylov_linear(&mesh, &at(0.0, 0.0), &sea, t, 1025.0, 9.81);
+        let full = froude_krylov(&mesh, &at(0.0, 0.0), &sea, t, 1025.0, 9.81);
+        amp = amp.max(lin.force.norm());
+        worst_full = worst_full.max((full.force - buoy.force - lin.force).norm());
+    }
+    assert!(amp > 100.0, "the wave must load the box: {amp} N");
+    assert!(worst_shift < 1e-9 * amp, "{worst_shift} of {amp}");
+    assert!(worst_full < 0.01 * amp, "{worst_full} of {amp}");
+}

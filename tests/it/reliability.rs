@@ -403,7 +403,12 @@ fn online_record_statistics_stay_bounded_and_match_the_batch_ones() {
     // The batch estimate sees every 10th sample: the parabola refines both to 1e-6.
     assert!((period / p - 1.0).abs() < 1e-6, "{period} vs {p}");
     assert!((zeta / z - 1.0).abs() < 1e-4, "{zeta} vs {z}");
+    // Against the signal itself: period 7 s, and a decrement of 0.001 × 7 per period, i.e.
+    // ζ = δ/√(4π² + δ²) (the maxima of e^{−at} cos ωt fall by exactly e^{−aT}).
     assert!((period - 7.0).abs() < 1e-3);
+    let d: f64 = 0.007;
+    let exact = d / (4.0 * std::f64::consts::PI.powi(2) + d * d).sqrt();
+    assert!((zeta / exact - 1.0).abs() < 1e-3, "{zeta} vs {exact}");
 }
 
 #[test]
