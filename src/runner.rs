@@ -228,6 +228,9 @@ pub fn scene_sea(scene: &Scene) -> (Sea, Option<RegularWave>) {
 
 /// Builds the engine's world for a scene.
 pub fn build_world(scene: &Scene) -> Result<SimWorld> {
+    // `Scene::spec` is public and may have been edited since it was loaded (the viewer's
+    // dashboard, a script): every world is built from a checked scene.
+    scene.check()?;
     let sp = &scene.spec;
     let env = &sp.environment;
     let (rho, g) = (env.water_density_kg_m3, env.gravity_m_s2);

@@ -225,6 +225,16 @@ impl Visuals {
     }
 }
 
+/// The length, beam and draft scale of every vessel, as the dashboard shows them.
+fn dashboard_scales(scene: &Scene) -> Vec<[f64; 3]> {
+    scene
+        .spec
+        .vessels
+        .iter()
+        .map(|v| v.scale.map_or([1.0; 3], |s| [s.length, s.beam, s.draft]))
+        .collect()
+}
+
 impl App {
     fn new(scene: Scene, root: &mut SceneNode3d, stl_dirs: Vec<PathBuf>) -> Result<App> {
         let world = build_world(&scene)?;
@@ -238,12 +248,7 @@ impl App {
             }) => Some([*amplitude_m, *period_s, *heading_deg]),
             _ => None,
         };
-        let scales = scene
-            .spec
-            .vessels
-            .iter()
-            .map(|v| v.scale.map_or([1.0; 3], |s| [s.length, s.beam, s.draft]))
-            .collect();
+        let scales = dashboard_scales(&scene);
         let ropes = world.load_models().map(|l| l.rope_length(0.0)).collect();
         Ok(App {
             scene,
@@ -269,6 +274,7 @@ impl App {
 
     /// Applies dashboard changes that need a new world (waves, scales, hulls), rebuilding it.
     fn apply(&mut self, root: &mut SceneNode3d) -> Result<()> {
+        let previous = self.scene.clone();
         let c = &mut self.controls;
         let mut rebuild = c.rebuild || c.reset;
         if c.add_hull {
@@ -308,7 +314,28 @@ impl App {
                 draft: s[2],
             });
         }
-        let world = build_world(&self.scene)?;
+        // An edit the checks refuse (a breaking wave, a too large step for a scaled hull)
+        // keeps the running world and says why.
+        let world = match build_world(&self.scene) {
+            Ok(w) => w,
+            Err(e) => {
+                eprintln!("keel view: change refused: {e}");
+                self.scene = previous;
+                // The dashboard goes back to what runs.
+                let c = &mut self.controls;
+                c.scales = dashboard_scales(&self.scene);
+                if let Some(WavesSpec::Regular {
+                    amplitude_m,
+                    period_s,
+                    heading_deg,
+                    ..
+                }) = &self.scene.spec.environment.waves
+                {
+                    c.wave = Some([*amplitude_m, *period_s, *heading_deg]);
+                }
+                return Ok(());
+            }
+        };
         self.visuals.remove();
         self.visuals = build_visuals(root, &self.scene, &world, &self.stl_dirs)?;
         self.world = world;

@@ -435,3 +435,22 @@ fn a_scene_from_a_json_value_equals_the_same_scene_read_from_its_file() {
     let e = keel::scene::Scene::from_value(bad, "<memory>", dir, &[]).unwrap_err();
     assert!(e.to_string().contains("<memory>: simulation.dt_s"), "{e}");
 }
+
+#[test]
+fn a_scene_edited_after_loading_is_checked_again_before_it_runs() {
+    // The viewer's dashboard and scripts edit `Scene::spec` in place: a breaking wave set
+    // that way is refused by `build_world` with the same path as from a file.
+    let mut sc = keel::scene::load(&repo("scenes/psv_regular_waves.json"), &[]).unwrap();
+    sc.spec.environment.waves = Some(keel::scene::WavesSpec::Regular {
+        amplitude_m: 10.0,
+        period_s: 9.0,
+        heading_deg: 0.0,
+        phase_deg: 0.0,
+    });
+    let e = build_world(&sc).err().expect("a breaking wave is refused");
+    assert!(
+        e.to_string().contains("environment.waves.amplitude_m"),
+        "{e}"
+    );
+    assert_eq!(e.exit_code(), 2);
+}
