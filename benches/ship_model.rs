@@ -5,18 +5,22 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use keel::hydrostatics::{floating_condition, gz_curve};
+use keel::hydrostatics::gz_curve;
 use keel::loading::LoadingCondition;
+use keel::ship_model::ShipModel;
 use keel::spec::validate::ship_from_str;
-use keel::weights::weigh;
 
 fn ship_model(c: &mut Criterion) {
     for name in ["PX121", "barge"] {
         let path = format!("{}/specs/vesseljs/{name}.json", env!("CARGO_MANIFEST_DIR"));
         let text = std::fs::read_to_string(&path).expect("spec present");
-        let ship = ship_from_str(&text, &path, name).expect("valid");
-        let loading = LoadingCondition::design(&ship);
-        let w = weigh(&ship, &loading);
+        let model = ShipModel::new(
+            ship_from_str(&text, &path, name).expect("valid"),
+            keel::ship::DEFAULT_MESH_REFINEMENT,
+        );
+        let ship = &model.ship;
+        let loading = LoadingCondition::design(ship);
+        let w = model.weigh(&loading);
         let draft = ship.design.draft;
         c.bench_function(&format!("{name}/parse_json"), |b| {
             b.iter(|| keel::spec::parse(black_box(&text), &path).expect("valid"))
@@ -38,7 +42,7 @@ fn ship_model(c: &mut Criterion) {
             &format!("{name}/weights_draft_and_stability_even_keel"),
             |b| {
                 b.iter(|| {
-                    let (mass, cg) = keel::weights::mass_and_cg(&ship, &loading);
+                    let (mass, cg) = model.mass_and_cg(&loading);
                     let t = ship
                         .offsets
                         .draft_for_volume(mass / 1025.0)
@@ -49,13 +53,17 @@ fn ship_model(c: &mut Criterion) {
             },
         );
         c.bench_function(&format!("{name}/floating_condition_mesh"), |b| {
-            b.iter(|| floating_condition(&ship, black_box(&w), 1025.0).expect("floats"))
+            b.iter(|| {
+                model
+                    .floating_condition(black_box(&w), 1025.0)
+                    .expect("floats")
+            })
         });
-        let fc = floating_condition(&ship, &w, 1025.0).expect("floats");
+        let fc = model.floating_condition(&w, 1025.0).expect("floats");
         c.bench_function(&format!("{name}/gz_curve_0_90_by_2deg"), |b| {
             b.iter(|| {
                 gz_curve(
-                    ship.mesh(),
+                    &model.mesh,
                     &w.cg,
                     fc.submerged.volume,
                     90f64.to_radians(),

@@ -13,7 +13,7 @@
 //! from the baseline. The world has z up with still water at z = 0. Units are SI throughout
 //! (kg, m, s, rad); degrees and knots appear only at the JSON and CLI boundary.
 
-pub mod cli;
+pub mod analysis;
 pub mod convert;
 pub mod error;
 pub mod forces;
@@ -28,6 +28,7 @@ pub mod runner;
 pub mod scaling;
 pub mod scene;
 pub mod ship;
+pub mod ship_model;
 pub mod sim;
 pub mod spec;
 pub mod units;

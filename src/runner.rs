@@ -9,19 +9,16 @@ use nalgebra::Vector2;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::hydrostatics::floating_condition;
-use crate::loading::LoadingCondition;
 use crate::record::RecordStats;
 use crate::report;
 use crate::report::output::OutputDir;
-use crate::scaling::{ScaleFactors, scale_spec};
+use crate::scaling::ScaleFactors;
 use crate::scene::limits::{MAX_STEP_WORK, MAX_TRIANGLES};
 use crate::scene::{EquipmentSpec, Scene, VesselSpec, WavesSpec};
-use crate::ship::Ship;
+use crate::ship_model::{LoadedShip, ShipModel, ShipOptions};
 use crate::sim::{LoadModel, Sample, SimWorld};
 use crate::vessel::{Excitation, Hydrostatics, MotionMode, VesselInputs, VesselModel};
 use crate::waves::{IrregularSeaParams, RegularWave, Sea, Spectrum};
-use crate::weights::{WeightSummary, weigh};
 
 /// Default mesh refinement of the engine's hulls: the offsets' own cells, fanned into four
 /// triangles (volume-exact at every data waterline; Froude–Krylov pressure is sampled at edge
@@ -79,7 +76,11 @@ fn panel_extent(mesh: &crate::hull::HullMesh) -> f64 {
 /// [`PANELS_PER_WAVELENGTH`] panels per shortest resolved wavelength, at least `base`, at most
 /// [`MAX_AUTO_TRIANGLES`] triangles unless `base` is larger. Returns it and, when the waves need more
 /// than it gives, the warning.
-pub fn hydro_refinement(ship: &Ship, sea: &Sea, base: usize) -> (usize, Option<String>) {
+pub fn hydro_refinement(
+    ship: &crate::ship::Ship,
+    sea: &Sea,
+    base: usize,
+) -> (usize, Option<String>) {
     let Some(lambda) = shortest_resolved_wavelength(sea) else {
         return (base, None);
     };
@@ -102,8 +103,9 @@ pub fn hydro_refinement(ship: &Ship, sea: &Sea, base: usize) -> (usize, Option<S
 /// The smallest ratio of natural period to time step accepted.
 pub const MIN_STEPS_PER_PERIOD: f64 = 20.0;
 
-/// A ship of a scene with its weights (after fills and overrides).
-pub fn scene_ship(scene: &Scene, i: usize) -> Result<(Ship, WeightSummary)> {
+/// A ship of a scene, loaded (after scale, fills and the mass, CG and inertia overrides), with
+/// its mesh at the vessel's base refinement.
+pub fn scene_ship(scene: &Scene, i: usize) -> Result<LoadedShip> {
     let v: &VesselSpec = &scene.spec.vessels[i];
     let path = scene.dir.join(&v.spec);
     let file = path.display().to_string();
@@ -115,30 +117,29 @@ pub fn scene_ship(scene: &Scene, i: usize) -> Result<(Ship, WeightSummary)> {
         ),
         other => other,
     })?;
-    let parsed = match v.scale {
-        Some(s) => scale_spec(
-            &parsed,
-            ScaleFactors {
-                length: s.length,
-                beam: s.beam,
-                draft: s.draft,
-            }
-            .checked()?,
-        ),
-        None => parsed,
+    let opts = ShipOptions {
+        fills: v.fill.iter().map(|(k, f)| (k.clone(), *f)).collect(),
+        scale: v.scale.map_or(ScaleFactors::ONE, |s| ScaleFactors {
+            length: s.length,
+            beam: s.beam,
+            draft: s.draft,
+        }),
+        water_density: scene.spec.environment.water_density_kg_m3,
+        refinement: v.mesh_refinement.unwrap_or(ENGINE_MESH_REFINEMENT),
+        gyration_radii: None,
     };
-    let name = path
-        .file_stem()
-        .map_or("ship".into(), |s| s.to_string_lossy().to_string());
-    let ship = crate::spec::validate::validate(&parsed, &file, &name)?
-        .with_mesh_refinement(v.mesh_refinement.unwrap_or(ENGINE_MESH_REFINEMENT));
-    let mut loading = LoadingCondition::design(&ship);
-    for (k, f) in &v.fill {
-        loading.fill(&ship, k, *f).map_err(|e| {
-            Error::spec(&scene.file, format!("vessels[{i}].fill.{k}"), e.to_string())
-        })?;
-    }
-    let mut w = weigh(&ship, &loading);
+    // A failed fill names the scene field it came from.
+    let mut loaded = LoadedShip::from_spec(&parsed, &file, &crate::spec::file_stem(&path), &opts)
+        .map_err(|e| match &e {
+        Error::Input { what, .. } if what.starts_with("--fill ") => Error::spec(
+            &scene.file,
+            format!("vessels[{i}].fill.{}", &what["--fill ".len()..]),
+            e.to_string(),
+        ),
+        _ => e,
+    })?;
+    let ship = &loaded.model.ship;
+    let w = &mut loaded.weights;
     if let Some(m) = v.mass_kg {
         w.inertia *= m / w.mass;
         w.mass = m;
@@ -174,7 +175,7 @@ pub fn scene_ship(scene: &Scene, i: usize) -> Result<(Ship, WeightSummary)> {
             w.mass * k[2] * k[2],
         ));
     }
-    Ok((ship, w))
+    Ok(loaded)
 }
 
 /// The sea of a scene.
@@ -239,15 +240,16 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
     let mut initial = Vec::new();
     let mut warnings = Vec::new();
     for (i, v) in sp.vessels.iter().enumerate() {
-        let (base_ship, w) = scene_ship(scene, i)?;
+        let loaded = scene_ship(scene, i)?;
+        let (base, w) = (&loaded.model, &loaded.weights);
         // Weights (and so the inertia) come from the ship as loaded; the hydrodynamic mesh is
         // refined for the waves, the collision mesh stays at the base refinement.
-        let (r, warning) = hydro_refinement(&base_ship, &sea, base_ship.mesh_refinement);
+        let (r, warning) = hydro_refinement(&base.ship, &sea, base.refinement);
         if let Some(wn) = warning {
             warnings.push(format!("vessel {}: {wn}", v.id));
         }
         // Triangles grow as r²: refuse a mesh that would take minutes per simulated second.
-        let coarse = crate::hull::HullMesh::from_grid(base_ship.grid(), 1)
+        let coarse = crate::hull::HullMesh::from_grid(base.grid(), 1)
             .triangles
             .len();
         let estimate = coarse * r * r;
@@ -260,12 +262,14 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
                 ),
             ));
         }
-        let ship = if r != base_ship.mesh_refinement {
-            base_ship.clone().with_mesh_refinement(r)
+        let refined;
+        let model: &ShipModel = if r != base.refinement {
+            refined = base.refined(r);
+            &refined
         } else {
-            base_ship.clone()
+            base
         };
-        let fc = floating_condition(&ship, &w, rho)?;
+        let fc = model.floating_condition(w, rho)?;
         if let Some(h) = env.depth_m {
             let deepest = fc.draft_ap.max(fc.draft_fp);
             let wave = sea
@@ -325,24 +329,24 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             rho,
             g,
         };
-        let mut model = VesselModel::new(&ship, &w, &fc, &inputs);
-        if r != base_ship.mesh_refinement {
-            let mesh = base_ship.mesh();
-            model.collision_mesh = crate::forces::BodyMesh {
+        let mut vessel = VesselModel::new(model, w, &fc, &inputs);
+        if r != base.refinement {
+            let mesh = &base.mesh;
+            vessel.collision_mesh = crate::forces::BodyMesh {
                 vertices: mesh.vertices.iter().map(|p| p - w.cg).collect(),
                 triangles: mesh.triangles.clone(),
             };
         }
         if (excitation == Excitation::ClosedForm || motion == MotionMode::Prescribed)
             && regular.is_some()
-            && model.closed_form.is_none()
+            && vessel.closed_form.is_none()
         {
             return Err(Error::Physics(format!(
                 "vessel {}: no closed-form response (GMt = {:.4} m)",
                 v.id, fc.gmt
             )));
         }
-        models.push(model);
+        models.push(vessel);
         let ini = v.initial;
         initial.push([
             ini.heave_m,
@@ -693,6 +697,110 @@ impl TimeseriesWriter {
             reason: e.to_string(),
         })
     }
+}
+
+/// The flag a signal handler sets to stop runs cleanly (the binary installs the handler for
+/// Ctrl-C and SIGTERM; [`run_to_folder`] checks the flag every step).
+pub fn interrupt_flag() -> &'static std::sync::atomic::AtomicBool {
+    static FLAG: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    &FLAG
+}
+
+/// What a completed run reports.
+#[derive(Debug, Clone)]
+pub struct RunOutcome {
+    /// The summary written to `summary.json`.
+    pub summary: RunSummary,
+    /// Samples written.
+    pub rows: usize,
+    /// The output folder.
+    pub out: PathBuf,
+    /// Warnings about the model.
+    pub warnings: Vec<String>,
+}
+
+/// Runs a scene into the output folder `out` (staged, and renamed into place when complete):
+/// `timeseries.csv` streamed as the run goes, then `summary.json`, the plots and the manifest.
+/// `progress` is called with the fraction done; `stop` ends the run with
+/// [`Error::Interrupted`] (the record up to then is kept, marked interrupted). A run that
+/// fails keeps its record too, marked with the error, and returns [`Error::Simulation`].
+pub fn run_to_folder(
+    scene: &Scene,
+    out: &Path,
+    progress: impl FnMut(f64),
+    stop: Option<&std::sync::atomic::AtomicBool>,
+) -> Result<RunOutcome> {
+    // The output folder is checked and staged before any work.
+    let mut dir = OutputDir::create(out)?;
+    let mut world = build_world(scene)?;
+    let sim = scene.spec.simulation;
+    let header = header(&world);
+    let mut csv = TimeseriesWriter::create(&dir.file("timeseries.csv")?, &header)?;
+    // The record goes to disk and into bounded online statistics, nothing else.
+    let mut stats = record_stats(&world, header.clone(), sim.duration_s);
+    let (rows, err) = simulate_streaming(
+        &mut world,
+        sim.duration_s,
+        scene.spec.output.sample_dt_s,
+        progress,
+        |row| {
+            csv.write(row)?;
+            stats.push(row);
+            Ok(())
+        },
+        stop,
+    );
+    csv.flush()?;
+    // An output failure while streaming ends the run with that error and no record.
+    if let Some(e @ Error::Output { .. }) = err {
+        return Err(e);
+    }
+    let status = match &err {
+        None => "ok".to_string(),
+        Some(Error::Interrupted(t)) => format!("interrupted at t = {t:.3} s"),
+        Some(e) => format!("error: {e}"),
+    };
+    let summary = write_summary_and_plots(&mut dir, scene, &world, &stats, &status)?;
+    dir.commit("run", &status)?;
+    match err {
+        None => Ok(RunOutcome {
+            summary,
+            rows,
+            out: out.to_path_buf(),
+            warnings: world.warnings.clone(),
+        }),
+        Some(Error::Interrupted(t)) => Err(Error::Interrupted(t)),
+        Some(e) => Err(Error::Simulation(format!(
+            "{e} (the record up to then is in {})",
+            out.display()
+        ))),
+    }
+}
+
+/// One line per estimated vessel mode of a summary (each starting with a newline): the
+/// steady amplitude and phase in a regular wave, the significant amplitude in an irregular sea,
+/// or the period and damping ratio of a decay, with the model's natural period.
+pub fn describe_modes(summary: &RunSummary) -> String {
+    let mut text = String::new();
+    for (id, v) in &summary.vessels {
+        for (mode, m) in &v.modes {
+            let unit = if mode == "heave" { " m" } else { "°" };
+            let what = match (m.amplitude, m.phase_deg) {
+                (Some(a), Some(p)) => format!("steady amplitude {a:.4}{unit}, phase {p:.1}°"),
+                (Some(a), None) => format!("significant amplitude {a:.4}{unit}"),
+                _ => format!(
+                    "period {}, damping ratio {}",
+                    m.period_s.map_or("-".into(), |p| format!("{p:.3} s")),
+                    m.damping_ratio.map_or("-".into(), |z| format!("{z:.4}"))
+                ),
+            };
+            let model = m
+                .model_period_s
+                .map_or("none".into(), |p| format!("{p:.3} s"));
+            text.push_str(&format!("\n  {id} {mode}: {what} (model period {model})"));
+        }
+    }
+    text
 }
 
 /// Mechanical energy of the free vessels about their equilibria (kinetic + linear restoring),

@@ -1,16 +1,20 @@
 //! The checked ship: hull, structure, objects and design parameters in SI units, built from a
-//! [`ShipSpec`](crate::spec::ShipSpec) by [`validate`](crate::spec::validate::validate).
-
-use std::sync::OnceLock;
+//! [`ShipSpec`](crate::spec::ShipSpec) by [`validate`](crate::spec::validate::validate). A plain
+//! value: what is derived from it (mesh, structural weights) lives in
+//! [`ShipModel`](crate::ship_model::ShipModel).
 
 use nalgebra::Vector3;
 
-use crate::hull::{HullMesh, OffsetGrid};
+use crate::hull::OffsetGrid;
 use crate::hydrostatics::offsets::OffsetHydrostatics;
-use crate::weights::Component;
 
-/// Default mesh refinement used for the hull mesh (sub-cells per cell edge).
+/// Default mesh refinement of the hull mesh of hydrostatics and GZ (sub-cells per offsets cell
+/// edge), and the refinement of the shell that carries the hull steel's inertia.
 pub const DEFAULT_MESH_REFINEMENT: usize = 2;
+
+/// The largest mesh refinement accepted anywhere (command line and scenes); the triangle and
+/// work limits of scenes (`scene::limits`) bound the cost of a run separately.
+pub const MAX_MESH_REFINEMENT: usize = 32;
 
 /// Hull dimensions from `structure.hull.attributes`, m.
 #[derive(Debug, Clone, PartialEq)]
@@ -137,12 +141,6 @@ pub struct Ship {
     pub dims: HullDimensions,
     /// Offsets in metres and their cumulative integrals.
     pub offsets: OffsetHydrostatics,
-    /// Mesh refinement (sub-cells per offsets cell edge).
-    pub mesh_refinement: usize,
-    /// Closed hull mesh (ship frame), built on first use.
-    pub(crate) mesh_cell: OnceLock<HullMesh>,
-    /// Structural weight components (hull, decks, bulkheads), computed on first use.
-    pub(crate) structure_cell: OnceLock<Vec<Component>>,
     /// Design parameters (with documented fallbacks applied).
     pub design: DesignParameters,
     /// Decks.
@@ -159,25 +157,5 @@ impl Ship {
     /// The offsets grid, m.
     pub fn grid(&self) -> &OffsetGrid {
         self.offsets.grid()
-    }
-
-    /// The closed hull mesh in the ship frame (built once, on first use).
-    pub fn mesh(&self) -> &HullMesh {
-        self.mesh_cell
-            .get_or_init(|| HullMesh::from_grid(self.offsets.grid(), self.mesh_refinement))
-    }
-
-    /// The structural weight components, which do not depend on the loading (computed once).
-    pub fn structure(&self) -> &[Component] {
-        self.structure_cell
-            .get_or_init(|| crate::weights::structure(self))
-    }
-
-    /// The same ship with another mesh refinement (≥ 1).
-    pub fn with_mesh_refinement(mut self, refinement: usize) -> Self {
-        self.mesh_refinement = refinement.max(1);
-        self.mesh_cell = OnceLock::new();
-        self.structure_cell = OnceLock::new();
-        self
     }
 }

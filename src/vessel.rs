@@ -16,7 +16,7 @@ use crate::hydrostatics::FloatingCondition;
 use crate::motion::jensen::{JensenParams, JensenShip, WaveInput, jensen};
 use crate::motion::sixdof::box_barge_added_mass;
 use crate::motion::timedomain::ClosedFormMotion;
-use crate::ship::Ship;
+use crate::ship_model::ShipModel;
 use crate::waves::RegularWave;
 use crate::weights::WeightSummary;
 
@@ -178,9 +178,14 @@ pub struct VesselInputs<'a> {
 impl VesselModel {
     /// Builds the model from a ship (mesh at the engine's refinement), its weights and the
     /// floating condition computed on that mesh.
-    pub fn new(ship: &Ship, w: &WeightSummary, fc: &FloatingCondition, inp: &VesselInputs) -> Self {
+    pub fn new(
+        ship: &ShipModel,
+        w: &WeightSummary,
+        fc: &FloatingCondition,
+        inp: &VesselInputs,
+    ) -> Self {
         let (rho, g) = (inp.rho, inp.g);
-        let mesh = ship.mesh();
+        let mesh = &ship.mesh;
         let cg = w.cg;
         let body = BodyMesh {
             vertices: mesh.vertices.iter().map(|v| v - cg).collect(),
@@ -262,7 +267,7 @@ impl VesselModel {
             model.quadratic_damping[j] = inp.quadratic.get(*key).copied().unwrap_or(0.0);
         }
         if let Some(wave) = inp.wave {
-            model.closed_form = model.closed_form_excitation(ship, fc, &wave, rho, g);
+            model.closed_form = model.closed_form_excitation(&ship.ship, fc, &wave, rho, g);
         }
         model
     }
@@ -327,7 +332,7 @@ impl VesselModel {
 
     fn closed_form_excitation(
         &self,
-        ship: &Ship,
+        ship: &crate::ship::Ship,
         fc: &FloatingCondition,
         wave: &RegularWave,
         rho: f64,

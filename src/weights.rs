@@ -19,6 +19,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::hull::HullMesh;
 use crate::loading::LoadingCondition;
 use crate::polygon::{area_properties, clip_rect};
 use crate::ship::{CgRule, Ship, ShipObject};
@@ -106,9 +107,9 @@ pub fn hull_steel(ship: &Ship) -> (f64, Vector3<f64>) {
     (1000.0 * w_t, Vector3::new(x_ap + lcg, 0.0, kg))
 }
 
-fn hull_component(ship: &Ship) -> Component {
+fn hull_component(ship: &Ship, shell: &HullMesh) -> Component {
     let (mass, cg) = hull_steel(ship);
-    let (area, c, second) = ship.mesh().shell_moments();
+    let (area, c, second) = shell.shell_moments();
     let sc = second - area * c * c.transpose();
     let inertia = if area > 0.0 {
         (mass / area) * (Matrix3::identity() * sc.trace() - sc)
@@ -226,9 +227,10 @@ pub fn object_cg_rel(o: &ShipObject, f: f64) -> Vector3<f64> {
     }
 }
 
-/// The structural components (hull, decks, bulkheads), which do not depend on the loading.
-pub fn structure(ship: &Ship) -> Vec<Component> {
-    let mut c = vec![hull_component(ship)];
+/// The structural components (hull, decks, bulkheads), which do not depend on the loading;
+/// `shell` is the hull mesh over which the hull steel is spread for its inertia.
+pub fn structure(ship: &Ship, shell: &HullMesh) -> Vec<Component> {
+    let mut c = vec![hull_component(ship, shell)];
     c.extend(deck_components(ship));
     c.extend(bulkhead_components(ship));
     c
@@ -236,10 +238,14 @@ pub fn structure(ship: &Ship) -> Vec<Component> {
 
 /// Total mass (kg) and centre of gravity (ship frame, m) of a loading condition, without the
 /// component list and inertia of [`weigh`] (the quick path for stability loops).
-pub fn mass_and_cg(ship: &Ship, loading: &LoadingCondition) -> (f64, Vector3<f64>) {
+pub fn mass_and_cg(
+    ship: &Ship,
+    structure: &[Component],
+    loading: &LoadingCondition,
+) -> (f64, Vector3<f64>) {
     let mut m = 0.0;
     let mut mom = Vector3::zeros();
-    for c in ship.structure() {
+    for c in structure {
         m += c.mass;
         mom += c.cg * c.mass;
     }
@@ -254,9 +260,10 @@ pub fn mass_and_cg(ship: &Ship, loading: &LoadingCondition) -> (f64, Vector3<f64
     (m, if m > 0.0 { mom / m } else { mom })
 }
 
-/// The weight summary of a loading condition.
-pub fn weigh(ship: &Ship, loading: &LoadingCondition) -> WeightSummary {
-    let mut comps = ship.structure().to_vec();
+/// The weight summary of a loading condition, from the ship's structural components
+/// ([`structure`]) and its objects.
+pub fn weigh(ship: &Ship, structure: &[Component], loading: &LoadingCondition) -> WeightSummary {
+    let mut comps = structure.to_vec();
     let mut fs_t = 0.0;
     let mut fs_l = 0.0;
     for (o, s) in ship.objects.iter().zip(&loading.states) {

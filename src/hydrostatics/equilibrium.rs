@@ -227,16 +227,17 @@ pub const MAX_TRIM: f64 = std::f64::consts::FRAC_PI_4;
 /// Largest heel of a reported floating condition, rad (60°; beyond it the hull has capsized).
 pub const MAX_HEEL: f64 = std::f64::consts::PI / 3.0;
 
-/// The floating condition of a ship carrying `weights` in water of density `rho` (kg/m³).
+/// The floating condition of a ship carrying `weights` in water of density `rho` (kg/m³), on
+/// its hull mesh `mesh` (ship frame).
 ///
 /// Errors: [`Error::Physics`] when the ship is too heavy to float, when GMt ≤ 0 upright, or when
 /// no equilibrium is found.
 pub fn floating_condition(
     ship: &Ship,
+    mesh: &HullMesh,
     weights: &WeightSummary,
     rho: f64,
 ) -> Result<FloatingCondition> {
-    let mesh = ship.mesh();
     let target = weights.mass / rho;
     let cog = weights.cg;
     let top = ship.grid().z_top();

@@ -9,7 +9,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::hydrostatics::{FloatingCondition, GzCurve, Hydrostatics};
+use crate::hydrostatics::{FloatingCondition, GzCurve, Hydrostatics, Submerged, Waterplane};
 use crate::weights::WeightSummary;
 
 /// The `keel hydro --json` contract: one flat object, SI units with the unit in each key.
@@ -213,6 +213,45 @@ impl HydroReport {
         }
     }
 
+    /// Replaces the even-keel values by those of the hull mesh below `plane` (ship frame) at
+    /// heel and trim (deg): mode `"pose"`.
+    pub fn set_pose(
+        &mut self,
+        heel_deg: f64,
+        trim_deg: f64,
+        plane: &Waterplane,
+        s: &Submerged,
+        rho: f64,
+    ) {
+        let r = self;
+        r.mode = "pose".into();
+        r.heel_deg = heel_deg;
+        r.trim_deg = trim_deg;
+        r.draft_ap_m = plane.z_at(r.x_ap_m, 0.0);
+        r.draft_fp_m = plane.z_at(r.x_fp_m, 0.0);
+        r.trim_m = r.draft_ap_m - r.draft_fp_m;
+        r.volume_m3 = s.volume;
+        r.displacement_kg = rho * s.volume;
+        r.kb_m = s.centroid.z;
+        r.lcb_m = s.centroid.x;
+        r.tcb_m = s.centroid.y;
+        r.awp_m2 = s.awp;
+        r.lcf_m = s.flotation.x;
+        r.i_t_m4 = s.i_t;
+        r.i_l_m4 = s.i_l;
+        r.bmt_m = if s.volume > 0.0 {
+            s.i_t / s.volume
+        } else {
+            0.0
+        };
+        r.bml_m = if s.volume > 0.0 {
+            s.i_l / s.volume
+        } else {
+            0.0
+        };
+        r.wetted_area_m2 = s.wetted_area;
+    }
+
     /// A human-readable table.
     pub fn table(&self) -> String {
         let mut out = String::new();
@@ -359,6 +398,136 @@ impl GzReport {
             displacement_kg: displacement,
         }
     }
+}
+
+/// The `keel rao --json` contract.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct RaoReport {
+    /// Ship name.
+    pub ship: String,
+    /// Wave period, s.
+    pub period_s: f64,
+    /// Relative heading, degrees.
+    pub heading_deg: f64,
+    /// Speed, knots.
+    pub speed_kn: f64,
+    /// Wave amplitude, m.
+    pub amplitude_m: f64,
+    /// Point of the vertical motion, m.
+    pub at_x_m: f64,
+    /// Encounter frequency, rad/s.
+    pub encounter_freq_rad_s: f64,
+    /// Wave number, rad/m.
+    pub wave_number_rad_m: f64,
+    /// Heave amplitude, m.
+    pub heave_amp_m: f64,
+    /// Heave phase relative to the wave at the CG, rad.
+    pub heave_phase_rad: f64,
+    /// Pitch amplitude (bow down), rad.
+    pub pitch_amp_rad: f64,
+    /// Pitch phase, rad.
+    pub pitch_phase_rad: f64,
+    /// Roll amplitude (port up), rad.
+    pub roll_amp_rad: f64,
+    /// Roll phase, rad.
+    pub roll_phase_rad: f64,
+    /// Vertical motion amplitude at at_x, m.
+    pub vertical_amp_m: f64,
+    /// Vertical acceleration amplitude at at_x, m/s².
+    pub vertical_acc_m_s2: f64,
+    /// Wave bending moment amplitude, N·m.
+    pub bending_moment_nm: f64,
+    /// Natural roll period of the model, s.
+    pub roll_period_s: f64,
+    /// Inputs taken from the ship: LWL, BWL, draft, Cb, Cwp, GMt, x_G.
+    pub ship_inputs: std::collections::BTreeMap<String, f64>,
+    /// Fallbacks used.
+    pub notes: Vec<String>,
+}
+
+/// Response curves of `keel rao --sweep`: one [`RaoReport`] per heading and period.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RaoSweep {
+    /// Ship name.
+    pub ship: String,
+    /// Speed, knots.
+    pub speed_kn: f64,
+    /// Wave amplitude, m.
+    pub amplitude_m: f64,
+    /// Headings, degrees.
+    pub headings_deg: Vec<f64>,
+    /// Periods, s.
+    pub periods_s: Vec<f64>,
+    /// `points[heading][period]`.
+    pub points: Vec<Vec<RaoReport>>,
+}
+
+/// Writes `rao.csv` and the heave, pitch and roll plots of a sweep.
+pub fn write_rao_sweep(dir: &mut output::OutputDir, sw: &RaoSweep) -> Result<()> {
+    let amp = sw.amplitude_m.max(1e-12);
+    let mut rows = Vec::new();
+    let mut curves: Vec<[Vec<(f64, f64)>; 3]> = Vec::new();
+    for (h, pts) in sw.headings_deg.iter().zip(&sw.points) {
+        let mut c: [Vec<(f64, f64)>; 3] = Default::default();
+        for (p, r) in sw.periods_s.iter().zip(pts) {
+            rows.push(vec![
+                *p,
+                *h,
+                2.0 * std::f64::consts::PI / p,
+                r.encounter_freq_rad_s,
+                r.heave_amp_m,
+                r.pitch_amp_rad,
+                r.roll_amp_rad,
+                r.vertical_amp_m,
+                r.bending_moment_nm,
+            ]);
+            c[0].push((*p, r.heave_amp_m / amp));
+            c[1].push((*p, r.pitch_amp_rad.to_degrees() / amp));
+            c[2].push((*p, r.roll_amp_rad.to_degrees() / amp));
+        }
+        curves.push(c);
+    }
+    write_csv(
+        &dir.file("rao.csv")?,
+        &[
+            "period_s",
+            "heading_deg",
+            "omega_rad_s",
+            "encounter_freq_rad_s",
+            "heave_amp_m",
+            "pitch_amp_rad",
+            "roll_amp_rad",
+            "vertical_amp_m",
+            "bending_moment_nm",
+        ],
+        &rows,
+    )?;
+    let labels: Vec<String> = sw.headings_deg.iter().map(|h| format!("{h}°")).collect();
+    for (j, (file, what)) in [
+        ("heave.png", "heave [m/m]"),
+        ("pitch.png", "pitch [deg/m]"),
+        ("roll.png", "roll [deg/m]"),
+    ]
+    .iter()
+    .enumerate()
+    {
+        let series: Vec<(&str, Vec<(f64, f64)>)> = labels
+            .iter()
+            .zip(&curves)
+            .map(|(lab, c)| (lab.as_str(), c[j].clone()))
+            .collect();
+        plot::line_plot(
+            &dir.file(file)?,
+            &format!(
+                "{}: {} at {} kn (Jensen et al. 2004)",
+                sw.ship, what, sw.speed_kn
+            ),
+            "wave period [s]",
+            what,
+            &series,
+        )?;
+    }
+    Ok(())
 }
 
 /// Creates a directory (and parents).

@@ -275,6 +275,13 @@ pub fn parse_json_ignored<T: serde::de::DeserializeOwned>(
     }
 }
 
+/// The name keel gives a ship or scene read from `path`: its file stem (`ship` when it has
+/// none).
+pub fn file_stem(path: &std::path::Path) -> String {
+    path.file_stem()
+        .map_or_else(|| "ship".into(), |s| s.to_string_lossy().to_string())
+}
+
 /// Reads and parses a ship specification file.
 pub fn load(path: &std::path::Path) -> Result<ShipSpec> {
     let text = read_text(path)?;

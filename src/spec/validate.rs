@@ -16,8 +16,7 @@ use crate::error::{Error, Result};
 use crate::hull::OffsetGrid;
 use crate::hydrostatics::offsets::OffsetHydrostatics;
 use crate::ship::{
-    Bulkhead, CgRule, DEFAULT_MESH_REFINEMENT, Deck, DesignParameters, HullDimensions, ObjectState,
-    Ship, ShipObject,
+    Bulkhead, CgRule, Deck, DesignParameters, HullDimensions, ObjectState, Ship, ShipObject,
 };
 use crate::units::KNOT;
 
@@ -137,9 +136,6 @@ pub fn validate(spec: &ShipSpec, file: &str, name: &str) -> Result<Ship> {
         name: name.to_string(),
         dims,
         offsets,
-        mesh_refinement: DEFAULT_MESH_REFINEMENT,
-        mesh_cell: std::sync::OnceLock::new(),
-        structure_cell: std::sync::OnceLock::new(),
         design,
         decks,
         bulkheads,
@@ -808,9 +804,5 @@ pub fn ship_from_str(text: &str, file: &str, name: &str) -> Result<Ship> {
 /// Loads and validates a ship specification file.
 pub fn load_ship(path: &std::path::Path) -> Result<Ship> {
     let text = super::read_text(path)?;
-    let name = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_else(|| "ship".into());
-    ship_from_str(&text, &path.display().to_string(), &name)
+    ship_from_str(&text, &path.display().to_string(), &super::file_stem(path))
 }

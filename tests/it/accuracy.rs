@@ -340,8 +340,8 @@ fn first_order_wave_loads_translate_by_a_phase_and_match_the_pressure_integral()
     };
     use keel::waves::{RegularWave, Sea};
     use nalgebra::{UnitQuaternion, Vector2, Vector3};
-    let ship = crate::common::box_ship(22.5, 10.0, 4.0).with_mesh_refinement(4);
-    let m = ship.mesh();
+    let ship = keel::ship_model::ShipModel::new(crate::common::box_ship(22.5, 10.0, 4.0), 4);
+    let m = &ship.mesh;
     let cg = Vector3::new(11.25, 0.0, 1.0);
     let mesh = BodyMesh {
         vertices: m.vertices.iter().map(|v| v - cg).collect(),

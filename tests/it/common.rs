@@ -64,3 +64,8 @@ pub fn box_ship(l: f64, b: f64, d: f64) -> Ship {
     );
     ship_from_str(&text, "<box>", "box").expect("box spec is valid")
 }
+
+/// The model of a ship at the default mesh refinement (mesh and structural weights).
+pub fn model(ship: &Ship) -> keel::ship_model::ShipModel {
+    keel::ship_model::ShipModel::new(ship.clone(), keel::ship::DEFAULT_MESH_REFINEMENT)
+}

@@ -263,12 +263,17 @@ fn a_heavy_load_off_the_centreline_heels_the_ship_as_hydrostatics_predict() {
     let engine = roll.iter().sum::<f64>() / roll.len() as f64;
     // Hydrostatics: the hanging load acts at its suspension point.
     let ship = crate::common::public("barge");
-    let mut wts = keel::weights::weigh(&ship, &keel::loading::LoadingCondition::design(&ship));
-    let fc0 = keel::hydrostatics::floating_condition(&ship, &wts, 1025.0).unwrap();
+    let mut wts =
+        crate::common::model(&ship).weigh(&keel::loading::LoadingCondition::design(&ship));
+    let fc0 = crate::common::model(&ship)
+        .floating_condition(&wts, 1025.0)
+        .unwrap();
     let total = wts.mass + load;
     wts.cg = (wts.cg * wts.mass + nalgebra::Vector3::new(tip[0], tip[1], tip[2]) * load) / total;
     wts.mass = total;
-    let fc = keel::hydrostatics::floating_condition(&ship, &wts, 1025.0).unwrap();
+    let fc = crate::common::model(&ship)
+        .floating_condition(&wts, 1025.0)
+        .unwrap();
     let predicted = (fc.heel - fc0.heel).to_degrees();
     assert!(predicted.abs() > 1.0, "a meaningful heel: {predicted}");
     // f32 physics and a swinging load settled by damping: within 2 %.

@@ -143,9 +143,13 @@ fn mesh_vs_offsets(ship: &keel::ship::Ship, mesh: &HullMesh, t: f64, tol: f64) {
 fn every_public_mesh_is_closed_and_matches_the_offsets_at_data_waterlines() {
     for name in PUBLIC {
         let ship = public(name);
-        assert_eq!(ship.mesh().unmatched_edges(), 0, "{name}: mesh not closed");
+        assert_eq!(
+            crate::common::model(&ship).mesh.unmatched_edges(),
+            0,
+            "{name}: mesh not closed"
+        );
         assert!(
-            ship.mesh().volume_properties().volume > 0.0,
+            crate::common::model(&ship).mesh.volume_properties().volume > 0.0,
             "{name}: mesh not outward"
         );
         let g = ship.grid();
@@ -155,7 +159,7 @@ fn every_public_mesh_is_closed_and_matches_the_offsets_at_data_waterlines() {
         for j in [m / 4, m / 2, m - 1] {
             let t = g.z[j.max(1)];
             if t > g.z_bottom() {
-                mesh_vs_offsets(&ship, ship.mesh(), t, 1e-9);
+                mesh_vs_offsets(&ship, &crate::common::model(&ship).mesh, t, 1e-9);
             }
         }
     }
@@ -182,7 +186,14 @@ fn every_public_mesh_matches_the_offsets_between_data_waterlines() {
 fn box_b_gz(heel_deg: f64) -> f64 {
     let ship = box_ship(22.5, 10.0, 4.0);
     let cog = Vector3::new(11.25, 0.0, 2.0);
-    let c = gz_curve(ship.mesh(), &cog, 450.0, heel_deg.to_radians(), 1).unwrap();
+    let c = gz_curve(
+        &crate::common::model(&ship).mesh,
+        &cog,
+        450.0,
+        heel_deg.to_radians(),
+        1,
+    )
+    .unwrap();
     c.points[1].gz
 }
 
@@ -206,7 +217,14 @@ fn h9_h10_wall_sided_gz_box_b() {
 fn h11_box_a_gz_at_5_degrees() {
     let ship = box_ship(22.5, 10.0, 2.5);
     let cog = Vector3::new(11.25, 0.0, 1.25);
-    let c = gz_curve(ship.mesh(), &cog, 450.0, 5f64.to_radians(), 1).unwrap();
+    let c = gz_curve(
+        &crate::common::model(&ship).mesh,
+        &cog,
+        450.0,
+        5f64.to_radians(),
+        1,
+    )
+    .unwrap();
     assert_relative_eq!(c.points[1].gz, 0.342_750, max_relative = PRINTED);
 }
 
@@ -214,7 +232,14 @@ fn h11_box_a_gz_at_5_degrees() {
 fn gz_curve_of_a_box_has_consistent_criteria() {
     let ship = box_ship(22.5, 10.0, 4.0);
     let cog = Vector3::new(11.25, 0.0, 2.0);
-    let c = gz_curve(ship.mesh(), &cog, 450.0, 90f64.to_radians(), 90).unwrap();
+    let c = gz_curve(
+        &crate::common::model(&ship).mesh,
+        &cog,
+        450.0,
+        90f64.to_radians(),
+        90,
+    )
+    .unwrap();
     let max = c.points.iter().map(|p| p.gz).fold(f64::MIN, f64::max);
     assert_eq!(c.gz_max, max);
     assert!(c.points[0].gz.abs() < 1e-9);
@@ -237,8 +262,10 @@ fn gz_curve_of_a_box_has_consistent_criteria() {
 #[test]
 fn blockcase_against_vesseljs_test() {
     let ship = public("blockCase");
-    let w = keel::weights::weigh(&ship, &keel::loading::LoadingCondition::design(&ship));
-    let fc = keel::hydrostatics::floating_condition(&ship, &w, 1025.0).unwrap();
+    let w = crate::common::model(&ship).weigh(&keel::loading::LoadingCondition::design(&ship));
+    let fc = crate::common::model(&ship)
+        .floating_condition(&w, 1025.0)
+        .unwrap();
     // Displacement and draft: Vessel.js's own test, 282.837 t and 3.322 m.
     assert_relative_eq!(w.mass, 282_836.841_786_863_4, max_relative = 1e-9);
     let even_keel = ship.offsets.draft_for_volume(w.mass / 1025.0).unwrap();
@@ -281,9 +308,11 @@ fn equilibrium_balances_weight_and_lever_on_public_specs() {
         "PX121_sbb",
     ] {
         let ship = public(name);
-        let w = keel::weights::weigh(&ship, &keel::loading::LoadingCondition::design(&ship));
-        let fc = keel::hydrostatics::floating_condition(&ship, &w, 1025.0).unwrap();
-        let s = submerged(ship.mesh(), &fc.plane);
+        let w = crate::common::model(&ship).weigh(&keel::loading::LoadingCondition::design(&ship));
+        let fc = crate::common::model(&ship)
+            .floating_condition(&w, 1025.0)
+            .unwrap();
+        let s = submerged(&crate::common::model(&ship).mesh, &fc.plane);
         assert_relative_eq!(1025.0 * s.volume, w.mass, max_relative = 1e-6);
         // B − G parallel to the waterplane normal: the horizontal lever vanishes.
         let bg = s.centroid - w.cg;
@@ -301,10 +330,12 @@ fn heeling_moment_gives_the_expected_list() {
     // A box with G off the centreline lists to tan φ = −TCG/GMt at small angles; the wall-sided
     // formula gives the exact angle: TCG = GZ(φ) at equilibrium.
     let ship = box_ship(22.5, 10.0, 4.0);
-    let mut w = keel::weights::weigh(&ship, &keel::loading::LoadingCondition::design(&ship));
+    let mut w = crate::common::model(&ship).weigh(&keel::loading::LoadingCondition::design(&ship));
     w.mass = 461_250.0;
     w.cg = Vector3::new(11.25, -0.2, 2.0);
-    let fc = keel::hydrostatics::floating_condition(&ship, &w, 1025.0).unwrap();
+    let fc = crate::common::model(&ship)
+        .floating_condition(&w, 1025.0)
+        .unwrap();
     let gm = 1.0 + 100.0 / 24.0 - 2.0;
     let phi = fc.heel;
     // Righting arm of the wall-sided box equals the transverse offset times cos φ.

@@ -2,7 +2,7 @@
 
 use approx::assert_relative_eq;
 use keel::loading::LoadingCondition;
-use keel::weights::{hull_steel, weigh};
+use keel::weights::hull_steel;
 
 use crate::common::public;
 
@@ -20,7 +20,7 @@ fn w1_parsons_hull_weight_with_kupras_l_over_b() {
 #[test]
 fn w2_barge_total() {
     let ship = public("barge");
-    let w = weigh(&ship, &LoadingCondition::design(&ship));
+    let w = crate::common::model(&ship).weigh(&LoadingCondition::design(&ship));
     assert_relative_eq!(w.mass, 199_548.43, max_relative = 1e-7);
     assert_relative_eq!(w.cg.x, 10.443_67, max_relative = 1e-6);
     // Vessel.js KG 0.70598 m, lowered by the hull's KG change weighted by its mass share.
@@ -34,7 +34,7 @@ fn w2_barge_total() {
 #[test]
 fn w3_barge_draft_and_gm() {
     let ship = public("barge");
-    let w = weigh(&ship, &LoadingCondition::design(&ship));
+    let w = crate::common::model(&ship).weigh(&LoadingCondition::design(&ship));
     let t = ship.offsets.draft_for_volume(w.mass / 1025.0).unwrap();
     assert_relative_eq!(t, 0.865_251, max_relative = 1e-6);
     let h = ship.offsets.at_draft(t);
@@ -48,7 +48,7 @@ fn fill_by_group_and_id_changes_the_weight() {
     let mut l = LoadingCondition::design(&ship);
     l.apply_fills(&ship, &["ballast tanks=0.5".into(), "Tank1=1".into()])
         .unwrap();
-    let w = weigh(&ship, &l);
+    let w = crate::common::model(&ship).weigh(&l);
     let want = 127_798.425_670_745 + 2.0 * 0.5 * 1025.0 * 35.0 + 850.0 * 145.0;
     assert_relative_eq!(w.mass, want, max_relative = 1e-9);
     assert!(l.apply_fills(&ship, &["nothing=0.5".into()]).is_err());
@@ -58,7 +58,7 @@ fn fill_by_group_and_id_changes_the_weight() {
 #[test]
 fn inertia_is_symmetric_positive_and_plausible() {
     let ship = public("PX121");
-    let w = weigh(&ship, &LoadingCondition::design(&ship));
+    let w = crate::common::model(&ship).weigh(&LoadingCondition::design(&ship));
     let i = w.inertia;
     assert!((i - i.transpose()).abs().max() < 1e-6 * i.abs().max());
     let k = w.radii_of_gyration();
@@ -72,8 +72,8 @@ fn quick_mass_and_cg_equal_the_full_weigh() {
     for name in ["PX121", "barge", "gunnerus"] {
         let ship = public(name);
         let l = LoadingCondition::design(&ship);
-        let w = weigh(&ship, &l);
-        let (m, cg) = keel::weights::mass_and_cg(&ship, &l);
+        let w = crate::common::model(&ship).weigh(&l);
+        let (m, cg) = crate::common::model(&ship).mass_and_cg(&l);
         // The same sums in another order: round-off only.
         assert_relative_eq!(m, w.mass, max_relative = 1e-12);
         assert!((cg - w.cg).norm() < 1e-9 * (1.0 + w.cg.norm()));
@@ -87,7 +87,7 @@ fn free_surface_moments_of_partly_filled_box_tanks() {
     let ship = public("barge");
     let mut l = LoadingCondition::design(&ship);
     l.apply_fills(&ship, &["ballast tanks=0.5".into()]).unwrap();
-    let w = weigh(&ship, &l);
+    let w = crate::common::model(&ship).weigh(&l);
     let want = 2.0 * 1025.0 * 10.25 * 9f64.powi(3) / 12.0;
     assert_relative_eq!(w.free_surface_t, want, max_relative = 1e-12);
     assert_relative_eq!(
@@ -95,7 +95,7 @@ fn free_surface_moments_of_partly_filled_box_tanks() {
         2.0 * 1025.0 * 9.0 * 10.25f64.powi(3) / 12.0,
         max_relative = 1e-12
     );
-    let full = weigh(&ship, &LoadingCondition::design(&ship));
+    let full = crate::common::model(&ship).weigh(&LoadingCondition::design(&ship));
     assert_eq!(full.free_surface_t, 0.0);
 }
 
@@ -133,8 +133,8 @@ fn scaling_scales_capacities_lightweights_and_plates() {
             .mass
     };
     let (wa, wb) = (
-        weigh(&a, &LoadingCondition::design(&a)),
-        weigh(&b, &LoadingCondition::design(&b)),
+        crate::common::model(&a).weigh(&LoadingCondition::design(&a)),
+        crate::common::model(&b).weigh(&LoadingCondition::design(&b)),
     );
     assert_relative_eq!(
         deck(&wb),

@@ -1,0 +1,412 @@
+//! The analyses behind `keel hydro`, `keel gz` and `keel rao`, as library functions on a
+//! [`LoadedShip`]: hydrostatics of the floating condition, at an even-keel draft or at a pose;
+//! the GZ curve; the Jensen ship of a loading; an RAO point and an RAO sweep. They check their
+//! arguments (errors name the argument as the command line spells it, e.g. `--draft`), compute,
+//! and return report values; writing and printing is the caller's.
+
+use crate::error::{Error, Result};
+use crate::hydrostatics::{GzCurve, Waterplane, equilibrium, gz_curve, submerged};
+use crate::motion::jensen::{JensenParams, JensenShip, Response, WaveInput, jensen};
+use crate::report::{GzReport, HydroReport, RaoReport, RaoSweep};
+use crate::ship::Ship;
+use crate::ship_model::LoadedShip;
+
+/// `v` when it is finite and `ok`, else an input error naming `what` and the expectation.
+pub fn finite_in(what: &str, v: f64, ok: bool, expect: &str) -> Result<f64> {
+    if v.is_finite() && ok {
+        Ok(v)
+    } else {
+        Err(Error::input(what, format!("expected {expect}, found {v}")))
+    }
+}
+
+/// Checks an even-keel draft (m above the baseline): within the hull, at least 1 mm above its
+/// bottom and at most the top of its offsets; `what` names it in the error.
+pub fn check_draft(ship: &Ship, t: f64, what: &str) -> Result<f64> {
+    let g = ship.grid();
+    if t.is_finite() && t >= g.z_bottom() + 1e-3 && t <= g.z_top() {
+        Ok(t)
+    } else {
+        Err(Error::input(
+            what,
+            format!(
+                "expected a draft within the hull, at least 1 mm above its bottom ({} m) and at most the top of its offsets ({} m), found {t}",
+                g.z_bottom(),
+                g.z_top()
+            ),
+        ))
+    }
+}
+
+/// Hydrostatics of the loading's floating condition (free heel and trim).
+pub fn hydro_floating(l: &LoadedShip) -> Result<HydroReport> {
+    let fc = l.floating_condition()?;
+    Ok(HydroReport::floating(
+        l.model.name(),
+        &fc,
+        &l.weights,
+        l.water_density,
+        &l.ship().warnings,
+    ))
+}
+
+/// A pose of the hull for [`hydro_at_draft`]: heel (starboard down) and trim (bow down), deg.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Pose {
+    /// Heel, degrees, |heel| ≤ 180.
+    pub heel_deg: f64,
+    /// Trim angle, degrees, |trim| < 90.
+    pub trim_deg: f64,
+}
+
+/// Hydrostatics at the even-keel draft `t` (m above the baseline) from the offsets, or, with a
+/// pose, of the hull mesh clipped at the waterplane through the draft at amidships on the
+/// centreline; with a KG (m), GMt and GMl.
+pub fn hydro_at_draft(
+    l: &LoadedShip,
+    t: f64,
+    pose: Option<Pose>,
+    kg: Option<f64>,
+) -> Result<HydroReport> {
+    let ship = l.ship();
+    let rho = l.water_density;
+    let h = ship.offsets.at_draft(t);
+    let (x_ap, x_fp) = equilibrium::perpendiculars(ship);
+    let mut r = HydroReport::at_draft(&ship.name, &h, rho, x_ap, x_fp, &ship.warnings);
+    if let Some(p) = pose {
+        let heel = finite_in("--heel-deg", p.heel_deg, true, "degrees")?;
+        let trim = finite_in("--trim-deg", p.trim_deg, true, "degrees")?;
+        if heel.abs() > 180.0 || trim.abs() >= 90.0 {
+            return Err(Error::input(
+                "--heel-deg/--trim-deg",
+                "expected |heel| ≤ 180° and |trim| < 90°",
+            ));
+        }
+        let x_mid = 0.5 * (x_ap + x_fp);
+        let n = Waterplane::from_angles(heel.to_radians(), trim.to_radians(), 0.0).normal;
+        let plane = Waterplane {
+            normal: n,
+            offset: n.dot(&nalgebra::Vector3::new(x_mid, 0.0, t)),
+        };
+        let s = submerged(&l.model.mesh, &plane);
+        r.set_pose(heel, trim, &plane, &s, rho);
+    }
+    if let Some(kg) = kg {
+        if !kg.is_finite() {
+            return Err(Error::input("--kg", "expected a finite height in m"));
+        }
+        r.kg_m = Some(kg);
+        r.gmt_m = Some(h.kb + h.bmt - kg);
+        r.gml_m = Some(h.kb + h.bml - kg);
+    }
+    Ok(r)
+}
+
+/// The GZ curve at constant displacement with free trim, heeled to `max_heel_deg` in steps of
+/// `step_deg` (at most 18,000 points), and its summary.
+pub fn gz(l: &LoadedShip, max_heel_deg: f64, step_deg: f64) -> Result<(GzReport, GzCurve)> {
+    if !(max_heel_deg > 0.0 && max_heel_deg <= 180.0) {
+        return Err(Error::input(
+            "--max-heel-deg",
+            "expected a value in (0, 180]",
+        ));
+    }
+    // At most 18,000 points (0.01° steps to 180°): every input-driven loop has a bound.
+    if !(step_deg >= 0.01 && step_deg <= max_heel_deg) {
+        return Err(Error::input(
+            "--step-deg",
+            format!(
+                "expected a step from 0.01° to --max-heel-deg ({max_heel_deg}°), found {step_deg}"
+            ),
+        ));
+    }
+    let fc = l.floating_condition()?;
+    let n = (max_heel_deg / step_deg).round().max(1.0) as usize;
+    let curve = gz_curve(
+        &l.model.mesh,
+        &l.weights.cg,
+        fc.submerged.volume,
+        max_heel_deg.to_radians(),
+        n,
+    )?;
+    let rep = GzReport::new(
+        l.model.name(),
+        &curve,
+        fc.gmt,
+        l.water_density * fc.submerged.volume,
+    );
+    Ok((rep, curve))
+}
+
+/// The Jensen inputs of a loaded ship and its mass (kg): from its floating condition, or, with
+/// `even_keel = Some((draft, kg))` (m), at that even-keel draft with that KG.
+pub fn jensen_ship(l: &LoadedShip, even_keel: Option<(f64, f64)>) -> Result<(JensenShip, f64)> {
+    let ship = l.ship();
+    let rho = l.water_density;
+    let delta = ship.dims.prismatic_length_ratio;
+    if let Some((t, kg)) = even_keel {
+        let g = ship.grid();
+        finite_in(
+            "--draft",
+            t,
+            t >= g.z_bottom() + 1e-3 && t <= g.z_top(),
+            "a draft within the hull, at least 1 mm above its bottom",
+        )?;
+        let depth = ship.dims.depth;
+        finite_in(
+            "--kg",
+            kg,
+            kg >= -depth && kg <= 10.0 * depth + 100.0,
+            "a KG from one depth below the base to 10 depths + 100 m above it",
+        )?;
+        let h = ship.offsets.at_draft(t);
+        return Ok((
+            JensenShip {
+                lwl: h.lwl,
+                bwl: h.bwl,
+                draft: t,
+                cb: h.cb,
+                cwp: h.cwp,
+                gmt: h.kb + h.bmt - kg,
+                x_g: h.lcb,
+                delta,
+                kxx: l.explicit_kxx,
+            },
+            rho * h.volume,
+        ));
+    }
+    let fc = l.floating_condition()?;
+    let h = &fc.even_keel;
+    Ok((
+        JensenShip {
+            lwl: h.lwl,
+            bwl: h.bwl,
+            draft: fc.draft_mean,
+            cb: h.cb,
+            cwp: h.cwp,
+            gmt: fc.gmt,
+            x_g: fc.cog.x,
+            delta,
+            kxx: (l.weights.mass > 0.0 && l.weights.inertia[(0, 0)] > 0.0)
+                .then(|| l.weights.gyration_radii()[0]),
+        },
+        fc.mass,
+    ))
+}
+
+/// The settings of an RAO evaluation (`keel rao`'s options, SI but for the named units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RaoSettings {
+    /// Ship speed, knots (0 to 60).
+    pub speed_kn: f64,
+    /// Wave amplitude, m (0 to 100).
+    pub amplitude_m: f64,
+    /// x (ship frame, m) of the point whose vertical motion is reported (`None`: the CG).
+    pub at_x_m: Option<f64>,
+    /// Extra roll damping, percent of critical (0 to 1000).
+    pub roll_damping_pct: f64,
+    /// Jensen's roll exactly as published (k_xx = 0.4 BWL, vanishing long-wave roll).
+    pub published_roll: bool,
+    /// Even-keel draft and KG (m) replacing the loading condition.
+    pub even_keel: Option<(f64, f64)>,
+}
+
+impl Default for RaoSettings {
+    fn default() -> Self {
+        RaoSettings {
+            speed_kn: 0.0,
+            amplitude_m: 1.0,
+            at_x_m: None,
+            roll_damping_pct: 20.0,
+            published_roll: false,
+            even_keel: None,
+        }
+    }
+}
+
+impl RaoSettings {
+    /// Checks every range (the closed forms give finite numbers, and ships exist, for speeds
+    /// of 0–60 kn and amplitudes up to 100 m).
+    pub fn check(&self) -> Result<()> {
+        finite_in(
+            "--speed-kn",
+            self.speed_kn,
+            (0.0..=60.0).contains(&self.speed_kn),
+            "a speed from 0 to 60 kn",
+        )?;
+        finite_in(
+            "--amplitude",
+            self.amplitude_m,
+            (0.0..=100.0).contains(&self.amplitude_m),
+            "an amplitude from 0 to 100 m",
+        )?;
+        finite_in(
+            "--roll-damping-pct",
+            self.roll_damping_pct,
+            (0.0..=1000.0).contains(&self.roll_damping_pct),
+            "a percentage from 0 to 1000",
+        )?;
+        if let Some(x) = self.at_x_m {
+            finite_in(
+                "--at-x",
+                x,
+                x.abs() <= 1e4,
+                "an x within ±10 km (ship frame, m)",
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// A checked wave period, s (0.5 to 1000).
+pub fn check_period(p: f64) -> Result<f64> {
+    finite_in(
+        "--period",
+        p,
+        (0.5..=1000.0).contains(&p),
+        "a period from 0.5 to 1000 s",
+    )
+}
+
+/// A checked relative wave heading, degrees in [0, 360).
+pub fn check_heading(what: &str, h: f64) -> Result<f64> {
+    finite_in(what, h, (0.0..360.0).contains(&h), "degrees in [0, 360)")
+}
+
+/// An RAO calculator: the Jensen ship of a loading with the settings applied.
+#[derive(Debug, Clone)]
+pub struct Rao {
+    /// Ship name.
+    pub name: String,
+    /// The Jensen inputs.
+    pub ship: JensenShip,
+    /// The model parameters.
+    pub params: JensenParams,
+    /// The settings.
+    pub settings: RaoSettings,
+}
+
+impl Rao {
+    /// Checks the settings and builds the Jensen ship of `l`.
+    pub fn new(l: &LoadedShip, settings: RaoSettings) -> Result<Rao> {
+        settings.check()?;
+        let (mut js, _) = jensen_ship(l, settings.even_keel)?;
+        if settings.published_roll {
+            js.kxx = None;
+        }
+        let params = JensenParams {
+            roll_damping_pct: settings.roll_damping_pct,
+            rho: l.water_density,
+            g: crate::units::G,
+            long_wave_roll_limit: !settings.published_roll,
+        };
+        Ok(Rao {
+            name: l.model.name().to_string(),
+            ship: js,
+            params,
+            settings,
+        })
+    }
+
+    /// The response in a regular wave of this period (s) and relative heading (deg).
+    pub fn point(&self, period: f64, heading_deg: f64) -> Result<RaoReport> {
+        let s = &self.settings;
+        let w = WaveInput {
+            omega: 2.0 * std::f64::consts::PI / period,
+            amplitude: s.amplitude_m,
+            heading: heading_deg.to_radians(),
+            speed: s.speed_kn * crate::units::KNOT,
+        };
+        let r = jensen(&self.ship, &w, &self.params)?;
+        Ok(self.report(&r, period, heading_deg))
+    }
+
+    fn report(&self, r: &Response, period: f64, heading: f64) -> RaoReport {
+        let js = &self.ship;
+        let at_x = self.settings.at_x_m.unwrap_or(js.x_g);
+        let v = r.vertical(at_x, js.x_g);
+        let we = r.omega_e.abs();
+        let inputs = [
+            ("lwl_m", js.lwl),
+            ("bwl_m", js.bwl),
+            ("draft_m", js.draft),
+            ("cb", js.cb),
+            ("cwp", js.cwp),
+            ("gmt_m", js.gmt),
+            ("x_g_m", js.x_g),
+        ]
+        .iter()
+        .map(|(k, v)| (k.to_string(), *v))
+        .collect();
+        RaoReport {
+            ship: self.name.clone(),
+            period_s: period,
+            heading_deg: heading,
+            speed_kn: self.settings.speed_kn,
+            amplitude_m: self.settings.amplitude_m,
+            at_x_m: at_x,
+            encounter_freq_rad_s: r.omega_e,
+            wave_number_rad_m: r.k,
+            heave_amp_m: r.heave_amp(),
+            heave_phase_rad: r.heave.arg(),
+            pitch_amp_rad: r.pitch_amp(),
+            pitch_phase_rad: r.pitch.arg(),
+            roll_amp_rad: r.roll_amp(),
+            roll_phase_rad: r.roll.arg(),
+            vertical_amp_m: v.norm(),
+            vertical_acc_m_s2: we * we * v.norm(),
+            bending_moment_nm: r.bending_moment,
+            roll_period_s: r.roll_period,
+            ship_inputs: inputs,
+            notes: r.notes.clone(),
+        }
+    }
+
+    /// Response curves over headings (deg) and periods `[shortest, longest, step]` (s): at
+    /// most 360 headings and 100,000 responses.
+    pub fn sweep(&self, headings: &[f64], periods: &[f64]) -> Result<RaoSweep> {
+        let [p0, p1, dp] = periods[..] else {
+            return Err(Error::input(
+                "--periods",
+                "expected three numbers: shortest,longest,step",
+            ));
+        };
+        if !(p0 >= 0.5 && p1 > p0 && p1 <= 1000.0 && dp > 0.0 && (p1 - p0) / dp < 1e5) {
+            return Err(Error::input(
+                "--periods",
+                "expected 0.5 ≤ shortest < longest ≤ 1000 s and a positive step (at most 1e5 periods)",
+            ));
+        }
+        let n = ((p1 - p0) / dp).round() as usize;
+        if headings.len() > 360 || headings.len() * (n + 1) > 100_000 {
+            return Err(Error::input(
+                "--headings",
+                format!(
+                    "{} headings × {} periods is more than 360 headings or 100,000 responses",
+                    headings.len(),
+                    n + 1
+                ),
+            ));
+        }
+        for h in headings {
+            check_heading("--headings", *h)?;
+        }
+        let periods: Vec<f64> = (0..=n).map(|i| p0 + i as f64 * dp).collect();
+        let mut points = Vec::with_capacity(headings.len());
+        for &h in headings {
+            let mut row = Vec::with_capacity(periods.len());
+            for &p in &periods {
+                row.push(self.point(p, h)?);
+            }
+            points.push(row);
+        }
+        Ok(RaoSweep {
+            ship: self.name.clone(),
+            speed_kn: self.settings.speed_kn,
+            amplitude_m: self.settings.amplitude_m,
+            headings_deg: headings.to_vec(),
+            periods_s: periods,
+            points,
+        })
+    }
+}

@@ -1,0 +1,239 @@
+//! The command line's grammar: clap definitions of every command and option. These names are
+//! contracts (scripts call them); add to them, never rename.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+use keel::units::RHO_SEA;
+
+/// keel: Vessel.js ship specs → hydrostatics, stability, closed-form motions and simulations.
+#[derive(Debug, Parser)]
+#[command(name = "keel", version, about)]
+pub struct Cli {
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Floating condition and hydrostatics of a ship (or hydrostatics at an even-keel draft).
+    Hydro(HydroArgs),
+    /// GZ curve at constant displacement with free trim: CSV, PNG and a summary.
+    Gz(GzArgs),
+    /// Jensen closed-form responses in a regular wave, or response curves (--sweep).
+    ///
+    /// Range of the roll model: its excitation comes from an Ikeda-type roll damping fit
+    /// through the Haskind relation and decays like exp(b ω^−1.3), so as published it vanishes
+    /// in long waves (a 22.5 × 10 m box: roll over wave slope 0.22 at 20 s where a BEM solver
+    /// gives 1.01). It holds for encounter frequencies above about 0.5 rad/s (wave periods
+    /// below about 13 s and 3 natural roll periods); keel holds the excitation at its
+    /// hydrostatic long-wave limit outside that range (--published-roll turns this off).
+    #[command(verbatim_doc_comment)]
+    Rao(RaoArgs),
+    /// Runs a scene headless: time series, summary and plots.
+    Run(RunArgs),
+    /// Shows a scene in 3D (kiss3d), or renders it to PNG (needs the `viewer` feature).
+    View(ViewArgs),
+}
+
+/// `keel view`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct ViewArgs {
+    /// The scene file (JSON).
+    pub scene: PathBuf,
+    /// Render one frame offscreen to this PNG and exit.
+    #[arg(long)]
+    pub screenshot: Option<PathBuf>,
+    /// Simulated time of the screenshot, s.
+    #[arg(long, default_value_t = 0.0)]
+    pub at: f64,
+    /// Write one PNG per frame into this folder and exit.
+    #[arg(long)]
+    pub record: Option<PathBuf>,
+    /// Duration of --record (default 10 s); in a window, close it after this much simulated time
+    /// and report the frame rate.
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Frames per simulated second of --record.
+    #[arg(long, default_value_t = 10.0)]
+    pub fps: f64,
+    /// A folder with the STL files the specs name (repeatable).
+    #[arg(long = "stl-dir")]
+    pub stl_dir: Vec<PathBuf>,
+    /// Width of the window or picture, pixels.
+    #[arg(long, default_value_t = 1024)]
+    pub width: u32,
+    /// Height of the window or picture, pixels.
+    #[arg(long, default_value_t = 640)]
+    pub height: u32,
+    /// Override a scene value, PATH=VALUE (repeatable).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// `keel run`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct RunArgs {
+    /// The scene file (JSON).
+    pub scene: PathBuf,
+    /// Output directory (default `results/<scene name>`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Duration, s (overrides simulation.duration_s).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Override a scene value, PATH=VALUE (repeatable), e.g. waves.period_s=9.
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Lift the work limits (time steps, samples, wave components) on purpose.
+    #[arg(long)]
+    pub allow_large: bool,
+}
+
+/// `keel rao`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct RaoArgs {
+    /// Ship selection.
+    #[command(flatten)]
+    pub ship: ShipArgs,
+    /// Wave period, s.
+    #[arg(long)]
+    pub period: Option<f64>,
+    /// Wave heading relative to the ship, degrees in [0, 360): 180 = head seas, 90 = waves
+    /// travelling towards port.
+    #[arg(long, default_value_t = 180.0)]
+    pub heading: f64,
+    /// Ship speed, knots.
+    #[arg(long, default_value_t = 0.0)]
+    pub speed_kn: f64,
+    /// Wave amplitude, m.
+    #[arg(long, default_value_t = 1.0)]
+    pub amplitude: f64,
+    /// x (ship frame, m) of the point whose vertical motion is reported (default: the CG).
+    #[arg(long)]
+    pub at_x: Option<f64>,
+    /// Even-keel draft, m, replacing the loading condition (with --kg).
+    #[arg(long, allow_hyphen_values = true, requires = "kg")]
+    pub draft: Option<f64>,
+    /// KG, m, with --draft.
+    #[arg(long, allow_hyphen_values = true, requires = "draft")]
+    pub kg: Option<f64>,
+    /// Extra roll damping, percent of critical.
+    #[arg(long, default_value_t = 20.0)]
+    pub roll_damping_pct: f64,
+    /// Jensen's roll exactly as published (and as Vessel.js): k_xx = 0.4 BWL whatever the
+    /// inertia, and a roll excitation that vanishes in long waves. By default keel uses the
+    /// ship's own roll radius of gyration (the weight model's dry k_xx, or --kxx, or the spec's
+    /// kxx) and holds the excitation at its hydrostatic long-wave limit.
+    #[arg(long)]
+    pub published_roll: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Response curves over period and heading, written to --out.
+    #[arg(long)]
+    pub sweep: bool,
+    /// Output directory of --sweep.
+    #[arg(long, default_value = "results/rao")]
+    pub out: PathBuf,
+    /// Headings of the sweep, degrees.
+    #[arg(long, value_delimiter = ',', default_value = "0,45,90,135,180")]
+    pub headings: Vec<f64>,
+    /// Shortest, longest period and step of the sweep, s.
+    #[arg(long, value_delimiter = ',', default_value = "3,25,0.25")]
+    pub periods: Vec<f64>,
+}
+
+/// Options that select and modify the ship.
+#[derive(Debug, Args)]
+pub struct ShipArgs {
+    /// The Vessel.js ship specification (JSON).
+    pub spec: PathBuf,
+    /// Fullness of a derived object or of a group, NAME=FRACTION (repeatable; ids win over groups).
+    #[arg(long = "fill", value_name = "NAME=FRACTION")]
+    pub fill: Vec<String>,
+    /// Scale factor on length (x).
+    #[arg(long, default_value_t = 1.0)]
+    pub scale_length: f64,
+    /// Scale factor on beam (y).
+    #[arg(long, default_value_t = 1.0)]
+    pub scale_beam: f64,
+    /// Scale factor on draft and depth (z).
+    #[arg(long, default_value_t = 1.0)]
+    pub scale_draft: f64,
+    /// Water density, kg/m³.
+    #[arg(long, default_value_t = RHO_SEA)]
+    pub water_density: f64,
+    /// Mesh refinement (sub-cells per offsets cell edge) for the floating condition and GZ.
+    #[arg(long, default_value_t = keel::ship::DEFAULT_MESH_REFINEMENT)]
+    pub refinement: usize,
+    /// Roll radius of gyration about G, m (with --kyy and --kzz: the inertia is m k²; else
+    /// the spec's `calculationParameters.kxx/kyy/kzz`, else the sum over the weight items).
+    #[arg(long)]
+    pub kxx: Option<f64>,
+    /// Pitch radius of gyration about G, m.
+    #[arg(long)]
+    pub kyy: Option<f64>,
+    /// Yaw radius of gyration about G, m.
+    #[arg(long)]
+    pub kzz: Option<f64>,
+}
+
+/// `keel hydro`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct HydroArgs {
+    /// Ship selection.
+    #[command(flatten)]
+    pub ship: ShipArgs,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Hydrostatics at this even-keel draft (m above the baseline) instead of the floating
+    /// condition of the loading.
+    #[arg(long, allow_hyphen_values = true)]
+    pub draft: Option<f64>,
+    /// Also print the weight components (mass and CG of hull, decks, bulkheads and objects).
+    #[arg(long)]
+    pub weights: bool,
+    /// With --draft: heel, degrees (starboard down positive): hydrostatics of the hull mesh at
+    /// that pose, the waterplane passing through the draft at amidships on the centreline.
+    #[arg(long, allow_hyphen_values = true, requires = "draft")]
+    pub heel_deg: Option<f64>,
+    /// With --draft: trim angle, degrees (bow down positive), as --heel-deg.
+    #[arg(long, allow_hyphen_values = true, requires = "draft")]
+    pub trim_deg: Option<f64>,
+    /// With --draft: a KG (m) so that GMt and GMl are given.
+    #[arg(long, allow_hyphen_values = true)]
+    pub kg: Option<f64>,
+}
+
+/// `keel gz`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct GzArgs {
+    /// Ship selection.
+    #[command(flatten)]
+    pub ship: ShipArgs,
+    /// Output directory for gz.csv, gz.png and gz_summary.json.
+    #[arg(long, default_value = "results/gz")]
+    pub out: PathBuf,
+    /// Largest heel, degrees.
+    #[arg(long, default_value_t = 90.0)]
+    pub max_heel_deg: f64,
+    /// Heel step, degrees.
+    #[arg(long, default_value_t = 1.0)]
+    pub step_deg: f64,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,327 @@
+//! The commands: each turns its parsed options into the library's typed values, calls the
+//! library, and formats what to print. No domain computation happens here.
+
+use keel::analysis::{self, Pose, Rao, RaoSettings, finite_in};
+use keel::error::{Error, Result};
+use keel::report::{self, output::OutputDir};
+use keel::runner;
+use keel::scaling::ScaleFactors;
+use keel::ship::MAX_MESH_REFINEMENT;
+use keel::ship_model::{LoadedShip, ShipOptions};
+
+use crate::args::{Command, GzArgs, HydroArgs, RaoArgs, RunArgs, ShipArgs, ViewArgs};
+
+/// Runs a parsed command line and returns what to print.
+pub fn run(command: &Command) -> Result<String> {
+    match command {
+        Command::Hydro(a) => hydro(a),
+        Command::Gz(a) => gz(a),
+        Command::Rao(a) => rao(a),
+        Command::Run(a) => run_scene(a),
+        Command::View(a) => view(a),
+    }
+}
+
+/// The ship options of the command line, checked with the flags' names.
+fn ship_options(args: &ShipArgs) -> Result<ShipOptions> {
+    let scale = ScaleFactors {
+        length: args.scale_length,
+        beam: args.scale_beam,
+        draft: args.scale_draft,
+    }
+    .checked()?;
+    if !(args.water_density.is_finite() && (1.0..=1e5).contains(&args.water_density)) {
+        return Err(Error::input(
+            "--water-density",
+            format!(
+                "expected a density from 1 to 1e5 kg/m³, found {}",
+                args.water_density
+            ),
+        ));
+    }
+    if args.refinement == 0 || args.refinement > MAX_MESH_REFINEMENT {
+        return Err(Error::input(
+            "--refinement",
+            format!("expected an integer from 1 to {MAX_MESH_REFINEMENT}"),
+        ));
+    }
+    let gyration_radii = match (args.kxx, args.kyy, args.kzz) {
+        (None, None, None) => None,
+        (Some(a), Some(b), Some(c)) => {
+            for (v, name) in [(a, "--kxx"), (b, "--kyy"), (c, "--kzz")] {
+                finite_in(
+                    name,
+                    v,
+                    v > 0.0 && v <= 1e3,
+                    "a radius of gyration from 0 to 1000 m",
+                )?;
+            }
+            Some([a, b, c])
+        }
+        _ => {
+            return Err(Error::input(
+                "--kxx",
+                "give all three radii of gyration --kxx, --kyy and --kzz (m) or none",
+            ));
+        }
+    };
+    let mut fills = Vec::new();
+    for f in &args.fill {
+        let (name, value) = f
+            .rsplit_once('=')
+            .ok_or_else(|| Error::input(format!("--fill {f}"), "expected NAME=FRACTION"))?;
+        let v: f64 = value.trim().parse().map_err(|_| {
+            Error::input(
+                format!("--fill {f}"),
+                format!("expected a number, found \"{value}\""),
+            )
+        })?;
+        fills.push((name.trim().to_string(), v));
+    }
+    Ok(ShipOptions {
+        fills,
+        scale,
+        water_density: args.water_density,
+        refinement: args.refinement,
+        gyration_radii,
+    })
+}
+
+/// Loads the ship the options name.
+fn load(args: &ShipArgs) -> Result<LoadedShip> {
+    let opts = ship_options(args)?;
+    LoadedShip::load(&args.spec, &opts)
+}
+
+/// `keel hydro`.
+fn hydro(args: &HydroArgs) -> Result<String> {
+    let l = load(&args.ship)?;
+    let report = if let Some(t) = args.draft {
+        let what = format!("{}: --draft", args.ship.spec.display());
+        let t = analysis::check_draft(l.ship(), t, &what)?;
+        let pose = (args.heel_deg.is_some() || args.trim_deg.is_some()).then(|| Pose {
+            heel_deg: args.heel_deg.unwrap_or(0.0),
+            trim_deg: args.trim_deg.unwrap_or(0.0),
+        });
+        analysis::hydro_at_draft(&l, t, pose, args.kg)?
+    } else {
+        if args.kg.is_some() {
+            return Err(Error::input("--kg", "only valid together with --draft"));
+        }
+        analysis::hydro_floating(&l)?
+    };
+    let mut out = if args.json {
+        serde_json::to_string_pretty(&report).expect("a report serialises")
+    } else {
+        report.table()
+    };
+    if args.weights && !args.json {
+        out.push_str(&report::weights_table(&l.weights));
+    }
+    Ok(out)
+}
+
+/// `keel gz`.
+fn gz(args: &GzArgs) -> Result<String> {
+    // The ranges are checked before the ship is loaded or the folder staged.
+    if !(args.max_heel_deg > 0.0 && args.max_heel_deg <= 180.0) {
+        return Err(Error::input(
+            "--max-heel-deg",
+            "expected a value in (0, 180]",
+        ));
+    }
+    if !(args.step_deg >= 0.01 && args.step_deg <= args.max_heel_deg) {
+        return Err(Error::input(
+            "--step-deg",
+            format!(
+                "expected a step from 0.01° to --max-heel-deg ({}°), found {}",
+                args.max_heel_deg, args.step_deg
+            ),
+        ));
+    }
+    let l = load(&args.ship)?;
+    let mut dir = OutputDir::create(&args.out)?;
+    let (rep, curve) = analysis::gz(&l, args.max_heel_deg, args.step_deg)?;
+    report::write_gz(&mut dir, &rep, &curve)?;
+    dir.commit("gz", "ok")?;
+    let mut out = if args.json {
+        serde_json::to_string_pretty(&rep).expect("a report serialises")
+    } else {
+        format!(
+            "{}: GZ max {:.4} m at {:.1}°, vanishing at {}, area to 30° {:.4} m·rad, to 40° {:.4} m·rad (heel to {})\nwrote {}",
+            rep.ship,
+            rep.gz_max_m,
+            rep.angle_gz_max_deg,
+            rep.angle_vanishing_deg
+                .map_or("beyond the last angle".to_string(), |a| format!("{a:.1}°")),
+            rep.area_30_m_rad,
+            rep.area_40_m_rad,
+            rep.heel_side,
+            args.out.display()
+        )
+    };
+    for w in &l.ship().warnings {
+        out.push_str(&format!("\nwarning: {w}"));
+    }
+    Ok(out)
+}
+
+/// `keel rao`.
+fn rao(args: &RaoArgs) -> Result<String> {
+    let heading = analysis::check_heading("--heading", args.heading)?;
+    let settings = RaoSettings {
+        speed_kn: args.speed_kn,
+        amplitude_m: args.amplitude,
+        at_x_m: args.at_x,
+        roll_damping_pct: args.roll_damping_pct,
+        published_roll: args.published_roll,
+        even_keel: args.draft.zip(args.kg),
+    };
+    settings.check()?;
+    let period = match (args.period, args.sweep) {
+        (Some(p), _) => Some(analysis::check_period(p)?),
+        (None, true) => None,
+        (None, false) => return Err(Error::input("--period", "required (or use --sweep)")),
+    };
+    let l = load(&args.ship)?;
+    let rao = Rao::new(&l, settings)?;
+    let Some(period) = period.filter(|_| !args.sweep) else {
+        let sweep = rao.sweep(&args.headings, &args.periods)?;
+        let mut dir = OutputDir::create(&args.out)?;
+        report::write_rao_sweep(&mut dir, &sweep)?;
+        dir.commit("rao --sweep", "ok")?;
+        return Ok(format!(
+            "{}: {} periods × {} headings written to {}",
+            sweep.ship,
+            sweep.periods_s.len(),
+            sweep.headings_deg.len(),
+            args.out.display()
+        ));
+    };
+    let rep = rao.point(period, heading)?;
+    Ok(if args.json {
+        serde_json::to_string_pretty(&rep).expect("a report serialises")
+    } else {
+        format!(
+            "{}: T = {} s, heading {}°, {} kn, amplitude {} m\n  encounter frequency {:.4} rad/s, k {:.5} rad/m\n  heave {:.4} m, pitch {:.5} rad ({:.3}°), roll {:.5} rad ({:.3}°)\n  vertical motion at x = {:.2} m: {:.4} m, acceleration {:.4} m/s²\n  wave bending moment {:.4} MN·m\n{}",
+            rep.ship,
+            rep.period_s,
+            rep.heading_deg,
+            rep.speed_kn,
+            rep.amplitude_m,
+            rep.encounter_freq_rad_s,
+            rep.wave_number_rad_m,
+            rep.heave_amp_m,
+            rep.pitch_amp_rad,
+            rep.pitch_amp_rad.to_degrees(),
+            rep.roll_amp_rad,
+            rep.roll_amp_rad.to_degrees(),
+            rep.at_x_m,
+            rep.vertical_amp_m,
+            rep.vertical_acc_m_s2,
+            rep.bending_moment_nm / 1e6,
+            rep.notes
+                .iter()
+                .map(|n| format!("  note: {n}\n"))
+                .collect::<String>()
+        )
+    })
+}
+
+/// `keel run`.
+fn run_scene(args: &RunArgs) -> Result<String> {
+    let mut sets = args.set.clone();
+    if let Some(d) = args.duration {
+        finite_in("--duration", d, d > 0.0, "a positive duration in s")?;
+        sets.push(format!("simulation.duration_s={d}"));
+    }
+    if args.allow_large {
+        sets.push("simulation.allow_large=true".into());
+    }
+    let scene = keel::scene::load(&args.scene, &sets)?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| runner::default_out(&scene));
+    let start = std::time::Instant::now();
+    // The bar appears only when a run takes more than a second.
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(1000),
+        indicatif::ProgressDrawTarget::hidden(),
+    );
+    let mut shown = false;
+    let result = runner::run_to_folder(
+        &scene,
+        &out,
+        |f| {
+            if !args.quiet && !shown && start.elapsed().as_secs_f64() > 1.0 {
+                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+                shown = true;
+            }
+            bar.set_position((f * 1000.0) as u64);
+        },
+        Some(runner::interrupt_flag()),
+    );
+    bar.finish_and_clear();
+    let done = result?;
+    let summary = &done.summary;
+    let wall = start.elapsed().as_secs_f64();
+    let mut text = format!(
+        "{}: {:.1} s simulated in {:.2} s ({:.0}× real time), {} samples written to {}",
+        scene.spec.name,
+        summary.duration_s,
+        wall,
+        summary.duration_s / wall.max(1e-9),
+        done.rows,
+        out.display()
+    );
+    text.push_str(&runner::describe_modes(summary));
+    for w in &done.warnings {
+        text.push_str(&format!("\nwarning: {w}"));
+    }
+    Ok(text)
+}
+
+/// `keel view`.
+fn view(args: &ViewArgs) -> Result<String> {
+    finite_in("--at", args.at, args.at >= 0.0, "a time ≥ 0 s")?;
+    if let Some(d) = args.duration {
+        finite_in("--duration", d, d > 0.0, "a positive duration in s")?;
+    }
+    finite_in(
+        "--fps",
+        args.fps,
+        args.fps > 0.0 && args.fps <= 120.0,
+        "1 to 120 frames per second",
+    )?;
+    if args.width < 16 || args.height < 16 || args.width > 8192 || args.height > 8192 {
+        return Err(Error::input(
+            "--width/--height",
+            "expected 16 to 8192 pixels",
+        ));
+    }
+    view_impl(args)
+}
+
+#[cfg(feature = "viewer")]
+fn view_impl(args: &ViewArgs) -> Result<String> {
+    let opts = keel::viewer::ViewOptions {
+        screenshot: args.screenshot.clone(),
+        at: args.at,
+        record: args.record.clone(),
+        duration: args.duration,
+        fps: args.fps,
+        stl_dirs: args.stl_dir.clone(),
+        size: (args.width, args.height),
+        sets: args.set.clone(),
+    };
+    keel::viewer::view(&args.scene, &opts)
+}
+
+#[cfg(not(feature = "viewer"))]
+fn view_impl(_args: &ViewArgs) -> Result<String> {
+    Err(Error::input(
+        "keel view",
+        "this keel was built without the viewer: cargo run --release --features viewer -- view SCENE",
+    ))
+}

@@ -1,0 +1,234 @@
+//! The ship model: a checked [`Ship`] together with what is derived from it once (the hull
+//! mesh at a chosen refinement and the structural weight components), and a ship loaded as a
+//! user asks for it (scaled, filled, with optional radii of gyration): [`LoadedShip`].
+//!
+//! The flow is one way: `Ship` (plain data) → `ShipModel` (mesh, structure) → `LoadedShip`
+//! (loading condition, weights). Nothing is cached behind a reference; a model with another
+//! mesh refinement is a new value ([`ShipModel::refined`]) that keeps the structure, so the
+//! inertia of a ship never depends on which mesh a command integrates pressure on.
+
+use std::path::Path;
+
+use crate::error::{Error, Result};
+use crate::hull::{HullMesh, OffsetGrid};
+use crate::hydrostatics::{FloatingCondition, floating_condition};
+use crate::loading::LoadingCondition;
+use crate::scaling::{ScaleFactors, scale_spec};
+use crate::ship::{DEFAULT_MESH_REFINEMENT, MAX_MESH_REFINEMENT, Ship};
+use crate::spec::{self, ShipSpec, validate::validate};
+use crate::units::RHO_SEA;
+use crate::weights::{self, Component, WeightSummary};
+
+/// Refinement of the hull shell over which the hull steel's mass is spread for its inertia:
+/// fixed, so that the inertia is the same whatever mesh a command uses.
+pub const STRUCTURE_MESH_REFINEMENT: usize = DEFAULT_MESH_REFINEMENT;
+
+/// A ship with its hull mesh and structural weights.
+#[derive(Debug, Clone)]
+pub struct ShipModel {
+    /// The checked ship.
+    pub ship: Ship,
+    /// Closed hull mesh, ship frame, at [`ShipModel::refinement`].
+    pub mesh: HullMesh,
+    /// Mesh refinement (sub-cells per offsets cell edge), 1 to [`MAX_MESH_REFINEMENT`].
+    pub refinement: usize,
+    /// Structural weight components (hull, decks, bulkheads), which do not depend on the loading
+    /// or on `refinement`.
+    pub structure: Vec<Component>,
+}
+
+impl ShipModel {
+    /// Builds the mesh at `refinement` (clamped to 1..=[`MAX_MESH_REFINEMENT`]) and the
+    /// structural weights.
+    pub fn new(ship: Ship, refinement: usize) -> ShipModel {
+        let refinement = refinement.clamp(1, MAX_MESH_REFINEMENT);
+        let mesh = HullMesh::from_grid(ship.grid(), refinement);
+        let structure = if refinement == STRUCTURE_MESH_REFINEMENT {
+            weights::structure(&ship, &mesh)
+        } else {
+            let shell = HullMesh::from_grid(ship.grid(), STRUCTURE_MESH_REFINEMENT);
+            weights::structure(&ship, &shell)
+        };
+        ShipModel {
+            ship,
+            mesh,
+            refinement,
+            structure,
+        }
+    }
+
+    /// The same ship with its mesh at another refinement (the structure is kept).
+    pub fn refined(&self, refinement: usize) -> ShipModel {
+        let refinement = refinement.clamp(1, MAX_MESH_REFINEMENT);
+        ShipModel {
+            ship: self.ship.clone(),
+            mesh: HullMesh::from_grid(self.ship.grid(), refinement),
+            refinement,
+            structure: self.structure.clone(),
+        }
+    }
+
+    /// The ship's name.
+    pub fn name(&self) -> &str {
+        &self.ship.name
+    }
+
+    /// The offsets grid, m.
+    pub fn grid(&self) -> &OffsetGrid {
+        self.ship.grid()
+    }
+
+    /// The weights of a loading condition.
+    pub fn weigh(&self, loading: &LoadingCondition) -> WeightSummary {
+        weights::weigh(&self.ship, &self.structure, loading)
+    }
+
+    /// Mass (kg) and CG (ship frame, m) of a loading condition (the quick path of [`weigh`]).
+    ///
+    /// [`weigh`]: ShipModel::weigh
+    pub fn mass_and_cg(&self, loading: &LoadingCondition) -> (f64, nalgebra::Vector3<f64>) {
+        weights::mass_and_cg(&self.ship, &self.structure, loading)
+    }
+
+    /// The floating condition with these weights in water of density `rho` (kg/m³), on this
+    /// model's mesh.
+    pub fn floating_condition(&self, w: &WeightSummary, rho: f64) -> Result<FloatingCondition> {
+        floating_condition(&self.ship, &self.mesh, w, rho)
+    }
+}
+
+/// How a ship is to be loaded: the options of `keel hydro`, `gz` and `rao` as typed values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShipOptions {
+    /// Fullness per derived-object id or group, applied in order (ids win over groups).
+    pub fills: Vec<(String, f64)>,
+    /// Scale factors on length, beam and draft.
+    pub scale: ScaleFactors,
+    /// Water density, kg/m³.
+    pub water_density: f64,
+    /// Mesh refinement of the hydrostatics mesh.
+    pub refinement: usize,
+    /// Radii of gyration about G (kxx, kyy, kzz), m, replacing the weight model's inertia.
+    pub gyration_radii: Option<[f64; 3]>,
+}
+
+impl Default for ShipOptions {
+    fn default() -> Self {
+        ShipOptions {
+            fills: Vec::new(),
+            scale: ScaleFactors::ONE,
+            water_density: RHO_SEA,
+            refinement: DEFAULT_MESH_REFINEMENT,
+            gyration_radii: None,
+        }
+    }
+}
+
+impl ShipOptions {
+    /// Checks the ranges of every option; errors name the option.
+    pub fn check(&self) -> Result<()> {
+        self.scale.checked()?;
+        let rho = self.water_density;
+        if !(rho.is_finite() && (1.0..=1e5).contains(&rho)) {
+            return Err(Error::input(
+                "water_density",
+                format!("expected a density from 1 to 1e5 kg/m³, found {rho}"),
+            ));
+        }
+        if !(1..=MAX_MESH_REFINEMENT).contains(&self.refinement) {
+            return Err(Error::input(
+                "refinement",
+                format!("expected an integer from 1 to {MAX_MESH_REFINEMENT}"),
+            ));
+        }
+        if let Some(k) = self.gyration_radii {
+            for (v, name) in k.iter().zip(["kxx", "kyy", "kzz"]) {
+                if !(v.is_finite() && *v > 0.0 && *v <= 1e3) {
+                    return Err(Error::input(
+                        name,
+                        format!("expected a radius of gyration from 0 to 1000 m, found {v}"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A ship loaded as asked: its model, loading condition and weights.
+#[derive(Debug, Clone)]
+pub struct LoadedShip {
+    /// The ship model.
+    pub model: ShipModel,
+    /// The loading condition (design state with the fills applied).
+    pub loading: LoadingCondition,
+    /// Its weights (with the radii of gyration applied).
+    pub weights: WeightSummary,
+    /// Roll radius of gyration given explicitly (the spec's `kxx` or the options'), m.
+    pub explicit_kxx: Option<f64>,
+    /// Water density, kg/m³.
+    pub water_density: f64,
+}
+
+impl LoadedShip {
+    /// Scales, validates and loads a parsed spec. `file` names it in errors, `name` is the
+    /// ship's name. A failed fill is an [`Error::Input`] naming `--fill NAME`.
+    pub fn from_spec(
+        spec: &ShipSpec,
+        file: &str,
+        name: &str,
+        opts: &ShipOptions,
+    ) -> Result<LoadedShip> {
+        opts.check()?;
+        let ship = if opts.scale == ScaleFactors::ONE {
+            validate(spec, file, name)?
+        } else {
+            validate(&scale_spec(spec, opts.scale), file, name)?
+        };
+        Self::from_model(ShipModel::new(ship, opts.refinement), opts)
+    }
+
+    /// Loads a model: the design loading condition with the fills applied, its weights, and
+    /// the radii of gyration (the options', else the spec's) applied.
+    pub fn from_model(model: ShipModel, opts: &ShipOptions) -> Result<LoadedShip> {
+        let mut loading = LoadingCondition::design(&model.ship);
+        for (name, f) in &opts.fills {
+            loading.fill(&model.ship, name, *f)?;
+        }
+        let mut weights = model.weigh(&loading);
+        let mut explicit_kxx = model.ship.design.gyration_radii.map(|k| k[0]);
+        if let Some(k) = opts.gyration_radii {
+            explicit_kxx = Some(k[0]);
+            weights.set_gyration_radii(k);
+        }
+        Ok(LoadedShip {
+            model,
+            loading,
+            weights,
+            explicit_kxx,
+            water_density: opts.water_density,
+        })
+    }
+
+    /// Reads, scales, validates and loads a spec file; the ship is named after the file stem.
+    pub fn load(path: &Path, opts: &ShipOptions) -> Result<LoadedShip> {
+        let parsed = spec::load(path)?;
+        Self::from_spec(
+            &parsed,
+            &path.display().to_string(),
+            &spec::file_stem(path),
+            opts,
+        )
+    }
+
+    /// The ship.
+    pub fn ship(&self) -> &Ship {
+        &self.model.ship
+    }
+
+    /// The floating condition of this loading.
+    pub fn floating_condition(&self) -> Result<FloatingCondition> {
+        self.model
+            .floating_condition(&self.weights, self.water_density)
+    }
+}
