@@ -15,7 +15,9 @@
 
 pub mod analysis;
 pub mod convert;
+pub mod engine;
 pub mod error;
+pub mod force_model;
 pub mod forces;
 pub mod hull;
 pub mod hydrostatics;

@@ -16,8 +16,8 @@ use crate::scaling::ScaleFactors;
 use crate::scene::limits::{MAX_STEP_WORK, MAX_TRIANGLES};
 use crate::scene::{EquipmentSpec, Scene, VesselSpec, WavesSpec};
 use crate::ship_model::{LoadedShip, ShipModel, ShipOptions};
-use crate::sim::{LoadModel, Sample, SimWorld};
-use crate::vessel::{Excitation, Hydrostatics, MotionMode, VesselInputs, VesselModel};
+use crate::sim::{LoadModel, Sample, SimWorld, WorldSetup};
+use crate::vessel::{Excitation, MotionMode, VesselInputs, VesselModel};
 use crate::waves::{IrregularSeaParams, RegularWave, Sea, Spectrum};
 
 /// Default mesh refinement of the engine's hulls: the offsets' own cells, fanned into four
@@ -288,19 +288,12 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
                 ));
             }
         }
-        let pick = |o: &Option<String>| o.as_deref().map(str::to_string);
-        let excitation = match pick(&v.excitation).as_deref() {
-            Some("closed_form") => Excitation::ClosedForm,
-            Some("none") => Excitation::None,
-            Some(_) => Excitation::FroudeKrylov,
+        let excitation = match v.excitation {
+            Some(x) => x,
             None if sea.components.is_empty() => Excitation::None,
             None => Excitation::FroudeKrylov,
         };
-        let motion = match pick(&v.motion).as_deref() {
-            Some("fixed") => MotionMode::Fixed,
-            Some("prescribed") => MotionMode::Prescribed,
-            _ => MotionMode::Free,
-        };
+        let motion = v.motion;
         if (excitation == Excitation::ClosedForm || motion == MotionMode::Prescribed)
             && regular.is_none()
             && !sea.components.is_empty()
@@ -311,10 +304,7 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
                 "the closed-form models need a regular wave (or still water)",
             ));
         }
-        let hydrostatics = match pick(&v.hydrostatics).as_deref() {
-            Some("linear") => Hydrostatics::Linear,
-            _ => Hydrostatics::Mesh,
-        };
+        let hydrostatics = v.hydrostatics;
         let inputs = VesselInputs {
             id: &v.id,
             position: Vector2::new(v.position_m[0], v.position_m[1]),
@@ -441,7 +431,16 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             ),
         ));
     }
-    let mut world = SimWorld::new(models, &initial, loads, sea, rho, g, sp.simulation.dt_s)?;
+    let mut world = SimWorld::build(WorldSetup {
+        vessels: models,
+        initial,
+        loads,
+        sea,
+        rho,
+        g,
+        dt: sp.simulation.dt_s,
+        params: sp.simulation.engine,
+    })?;
     world.warnings = warnings;
     Ok(world)
 }
@@ -613,6 +612,7 @@ pub fn simulate_streaming(
     let every = ((sample_dt / dt).round() as usize).max(1);
     let calm = world.sea.components.is_empty() && world.load_models().count() == 0;
     let energy0 = energy(world);
+    let growth = world.params().energy_growth_factor;
     let mut err = None;
     for k in 1..=steps {
         if stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed)) {
@@ -625,7 +625,7 @@ pub fn simulate_streaming(
         }
         if calm && k % 10 == 0 {
             let e = energy(world);
-            if e.0 > 1.5 * energy0.0 + 1e-6 * energy0.1 {
+            if e.0 > growth * energy0.0 + 1e-6 * energy0.1 {
                 err = Some(Error::Simulation(format!(
                     "energy grows with no input at t = {:.3} s (vessels: {}): {:.4e} J against {:.4e} J at the start; check the damping and added mass",
                     world.time(),

@@ -10,6 +10,7 @@
 //! heave, roll and pitch, and a 30 s time constant (m + A)/B in surge, sway and yaw.
 
 use nalgebra::{Complex, Matrix3, UnitQuaternion, Vector2, Vector3};
+use serde::Deserialize;
 
 use crate::forces::{BodyMesh, BodyState, calm_hydrostatics, deviation};
 use crate::hydrostatics::FloatingCondition;
@@ -20,58 +21,189 @@ use crate::ship_model::ShipModel;
 use crate::waves::RegularWave;
 use crate::weights::WeightSummary;
 
-/// Accepted keys of `damping`.
-pub const DAMPING_KEYS: [&str; 12] = [
-    "surge_n_s_m",
-    "sway_n_s_m",
-    "heave_n_s_m",
-    "roll_n_m_s_rad",
-    "pitch_n_m_s_rad",
-    "yaw_n_m_s_rad",
-    "heave_ratio",
-    "roll_ratio",
-    "pitch_ratio",
-    "c_d_m_s",
-    "b44_n_m_s",
-    "b55_n_m_s",
-];
+/// Added-mass overrides (scene `added_mass`), per DOF; `None` keeps the box-barge estimate.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AddedMass {
+    /// Surge, kg.
+    pub surge_kg: Option<f64>,
+    /// Sway, kg.
+    pub sway_kg: Option<f64>,
+    /// Heave, kg.
+    pub heave_kg: Option<f64>,
+    /// Roll, kg·m².
+    pub roll_kg_m2: Option<f64>,
+    /// Pitch, kg·m².
+    pub pitch_kg_m2: Option<f64>,
+    /// Yaw, kg·m².
+    pub yaw_kg_m2: Option<f64>,
+}
 
-/// Accepted keys of `added_mass`, in DOF order.
-pub const ADDED_MASS_KEYS: [&str; 6] = [
-    "surge_kg",
-    "sway_kg",
-    "heave_kg",
-    "roll_kg_m2",
-    "pitch_kg_m2",
-    "yaw_kg_m2",
-];
+impl AddedMass {
+    /// The overrides in DOF order.
+    pub fn by_dof(&self) -> [Option<f64>; 6] {
+        [
+            self.surge_kg,
+            self.sway_kg,
+            self.heave_kg,
+            self.roll_kg_m2,
+            self.pitch_kg_m2,
+            self.yaw_kg_m2,
+        ]
+    }
 
-/// Accepted keys of `quadratic_damping`.
-pub const QUADRATIC_KEYS: [&str; 6] = [
-    "surge_n_s2_m2",
-    "sway_n_s2_m2",
-    "heave_n_s2_m2",
-    "roll_n_m_s2_rad2",
-    "pitch_n_m_s2_rad2",
-    "yaw_n_m_s2_rad2",
-];
+    /// (JSON key, value) of every override given.
+    pub fn entries(&self) -> Vec<(&'static str, f64)> {
+        [
+            "surge_kg",
+            "sway_kg",
+            "heave_kg",
+            "roll_kg_m2",
+            "pitch_kg_m2",
+            "yaw_kg_m2",
+        ]
+        .into_iter()
+        .zip(self.by_dof())
+        .filter_map(|(k, v)| v.map(|v| (k, v)))
+        .collect()
+    }
+}
+
+/// Linear damping (scene `damping`) in any of its forms: coefficients per DOF, fractions of
+/// critical, or the paper's drag velocity and roll/pitch coefficients. An explicit coefficient
+/// wins over a ratio, a ratio over C_D.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Damping {
+    /// Surge, N·s/m.
+    pub surge_n_s_m: Option<f64>,
+    /// Sway, N·s/m.
+    pub sway_n_s_m: Option<f64>,
+    /// Heave, N·s/m.
+    pub heave_n_s_m: Option<f64>,
+    /// Roll, N·m·s/rad.
+    pub roll_n_m_s_rad: Option<f64>,
+    /// Pitch, N·m·s/rad.
+    pub pitch_n_m_s_rad: Option<f64>,
+    /// Yaw, N·m·s/rad.
+    pub yaw_n_m_s_rad: Option<f64>,
+    /// Heave damping as a fraction of critical, B = 2 ζ √(C (M + A)).
+    pub heave_ratio: Option<f64>,
+    /// Roll damping as a fraction of critical.
+    pub roll_ratio: Option<f64>,
+    /// Pitch damping as a fraction of critical.
+    pub pitch_ratio: Option<f64>,
+    /// The paper's drag velocity C_D, m/s: B11 = ρ B T C_D, B22 = ρ L T C_D, B33 = ρ Awp C_D.
+    pub c_d_m_s: Option<f64>,
+    /// The paper's roll coefficient, N·m·s.
+    pub b44_n_m_s: Option<f64>,
+    /// The paper's pitch coefficient, N·m·s.
+    pub b55_n_m_s: Option<f64>,
+}
+
+impl Damping {
+    /// Explicit coefficients in DOF order.
+    pub fn coefficients(&self) -> [Option<f64>; 6] {
+        [
+            self.surge_n_s_m,
+            self.sway_n_s_m,
+            self.heave_n_s_m,
+            self.roll_n_m_s_rad,
+            self.pitch_n_m_s_rad,
+            self.yaw_n_m_s_rad,
+        ]
+    }
+
+    /// (JSON key, value) of every entry given; ratios end in `_ratio`.
+    pub fn entries(&self) -> Vec<(&'static str, f64)> {
+        [
+            ("surge_n_s_m", self.surge_n_s_m),
+            ("sway_n_s_m", self.sway_n_s_m),
+            ("heave_n_s_m", self.heave_n_s_m),
+            ("roll_n_m_s_rad", self.roll_n_m_s_rad),
+            ("pitch_n_m_s_rad", self.pitch_n_m_s_rad),
+            ("yaw_n_m_s_rad", self.yaw_n_m_s_rad),
+            ("heave_ratio", self.heave_ratio),
+            ("roll_ratio", self.roll_ratio),
+            ("pitch_ratio", self.pitch_ratio),
+            ("c_d_m_s", self.c_d_m_s),
+            ("b44_n_m_s", self.b44_n_m_s),
+            ("b55_n_m_s", self.b55_n_m_s),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.map(|v| (k, v)))
+        .collect()
+    }
+}
+
+/// Quadratic damping (scene `quadratic_damping`) per DOF: force −B2 v|v|.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QuadraticDamping {
+    /// Surge, N·s²/m².
+    pub surge_n_s2_m2: Option<f64>,
+    /// Sway, N·s²/m².
+    pub sway_n_s2_m2: Option<f64>,
+    /// Heave, N·s²/m².
+    pub heave_n_s2_m2: Option<f64>,
+    /// Roll, N·m·s²/rad².
+    pub roll_n_m_s2_rad2: Option<f64>,
+    /// Pitch, N·m·s²/rad².
+    pub pitch_n_m_s2_rad2: Option<f64>,
+    /// Yaw, N·m·s²/rad².
+    pub yaw_n_m_s2_rad2: Option<f64>,
+}
+
+impl QuadraticDamping {
+    /// The coefficients in DOF order (0 where not given).
+    pub fn by_dof(&self) -> [f64; 6] {
+        [
+            self.surge_n_s2_m2,
+            self.sway_n_s2_m2,
+            self.heave_n_s2_m2,
+            self.roll_n_m_s2_rad2,
+            self.pitch_n_m_s2_rad2,
+            self.yaw_n_m_s2_rad2,
+        ]
+        .map(|v| v.unwrap_or(0.0))
+    }
+
+    /// (JSON key, value) of every entry given.
+    pub fn entries(&self) -> Vec<(&'static str, f64)> {
+        [
+            ("surge_n_s2_m2", self.surge_n_s2_m2),
+            ("sway_n_s2_m2", self.sway_n_s2_m2),
+            ("heave_n_s2_m2", self.heave_n_s2_m2),
+            ("roll_n_m_s2_rad2", self.roll_n_m_s2_rad2),
+            ("pitch_n_m_s2_rad2", self.pitch_n_m_s2_rad2),
+            ("yaw_n_m_s2_rad2", self.yaw_n_m_s2_rad2),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.map(|v| (k, v)))
+        .collect()
+    }
+}
 
 /// Default damping ratio in heave, roll and pitch.
 pub const DEFAULT_DAMPING_RATIO: f64 = 0.05;
 /// Default time constant of surge, sway and yaw, s.
 pub const DEFAULT_DRIFT_TIME: f64 = 30.0;
 
-/// How buoyancy is computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How buoyancy is computed (scene `hydrostatics`: `"mesh"` or `"linear"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Hydrostatics {
+    #[default]
     /// The clipped mesh (nonlinear).
     Mesh,
     /// The restoring matrix about the equilibrium.
     Linear,
 }
 
-/// How waves push the hull.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How waves push the hull (scene `excitation`: `"froude_krylov"`, `"closed_form"` or
+/// `"none"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Excitation {
     /// Pressure on the instantaneous wetted mesh.
     FroudeKrylov,
@@ -81,9 +213,11 @@ pub enum Excitation {
     None,
 }
 
-/// How the body moves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How the body moves (scene `motion`: `"free"`, `"fixed"` or `"prescribed"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum MotionMode {
+    #[default]
     /// Free (dynamic).
     Free,
     /// Held at its equilibrium.
@@ -154,12 +288,12 @@ pub struct VesselInputs<'a> {
     pub position: Vector2<f64>,
     /// Heading, rad.
     pub heading: f64,
-    /// Added-mass overrides by key.
-    pub added_mass: &'a std::collections::BTreeMap<String, f64>,
-    /// Damping by key.
-    pub damping: &'a std::collections::BTreeMap<String, f64>,
-    /// Quadratic damping by key.
-    pub quadratic: &'a std::collections::BTreeMap<String, f64>,
+    /// Added-mass overrides.
+    pub added_mass: &'a AddedMass,
+    /// Linear damping.
+    pub damping: &'a Damping,
+    /// Quadratic damping.
+    pub quadratic: &'a QuadraticDamping,
     /// Buoyancy model.
     pub hydrostatics: Hydrostatics,
     /// Excitation model.
@@ -218,8 +352,8 @@ impl VesselModel {
         model.restoring = model.restoring_matrix(rho, g);
         let ek = &fc.even_keel;
         let mut a = box_barge_added_mass(ek.lwl, ek.bwl, fc.draft_mean, rho, w.inertia[(0, 0)]);
-        for (k, key) in ADDED_MASS_KEYS.iter().enumerate() {
-            if let Some(v) = inp.added_mass.get(*key) {
+        for (k, v) in inp.added_mass.by_dof().iter().enumerate() {
+            if let Some(v) = v {
                 a[k] = *v;
             }
         }
@@ -242,30 +376,28 @@ impl VesselModel {
             };
         }
         let d = inp.damping;
-        if let Some(cd) = d.get("c_d_m_s") {
+        if let Some(cd) = d.c_d_m_s {
             b[0] = rho * ek.bwl * fc.draft_mean * cd;
             b[1] = rho * ek.lwl * fc.draft_mean * cd;
             b[2] = rho * fc.submerged.awp * cd;
         }
-        for (j, key) in [(2, "heave_ratio"), (3, "roll_ratio"), (4, "pitch_ratio")] {
-            if let Some(z) = d.get(key) {
+        for (j, ratio) in [(2, d.heave_ratio), (3, d.roll_ratio), (4, d.pitch_ratio)] {
+            if let Some(z) = ratio {
                 b[j] = 2.0 * z * (c[j].max(0.0) * m[j]).sqrt();
             }
         }
-        for (j, key) in [(3, "b44_n_m_s"), (4, "b55_n_m_s")] {
-            if let Some(v) = d.get(key) {
-                b[j] = *v;
+        for (j, coefficient) in [(3, d.b44_n_m_s), (4, d.b55_n_m_s)] {
+            if let Some(v) = coefficient {
+                b[j] = v;
             }
         }
-        for (j, key) in DAMPING_KEYS[..6].iter().enumerate() {
-            if let Some(v) = d.get(*key) {
-                b[j] = *v;
+        for (j, coefficient) in d.coefficients().into_iter().enumerate() {
+            if let Some(v) = coefficient {
+                b[j] = v;
             }
         }
         model.damping = b;
-        for (j, key) in QUADRATIC_KEYS.iter().enumerate() {
-            model.quadratic_damping[j] = inp.quadratic.get(*key).copied().unwrap_or(0.0);
-        }
+        model.quadratic_damping = inp.quadratic.by_dof();
         if let Some(wave) = inp.wave {
             model.closed_form = model.closed_form_excitation(&ship.ship, fc, &wave, rho, g);
         }

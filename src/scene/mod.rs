@@ -8,7 +8,10 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use serde_json::Value;
 
+use crate::engine::EngineParams;
 use crate::error::{Error, Result};
+use crate::ship::MAX_MESH_REFINEMENT;
+use crate::vessel::{AddedMass, Damping, Excitation, Hydrostatics, MotionMode, QuadraticDamping};
 
 /// The scene file.
 #[derive(Debug, Clone, Deserialize)]
@@ -237,25 +240,28 @@ pub struct VesselSpec {
     pub initial: InitialSpec,
     /// Added mass per DOF, overriding the box-barge defaults.
     #[serde(default)]
-    pub added_mass: BTreeMap<String, f64>,
+    pub added_mass: AddedMass,
     /// Linear damping per DOF or as ratios of critical.
     #[serde(default)]
-    pub damping: BTreeMap<String, f64>,
+    pub damping: Damping,
     /// Quadratic damping per DOF (`heave_n_s2_m2`, `roll_n_m_s2_rad2`, …).
     #[serde(default)]
-    pub quadratic_damping: BTreeMap<String, f64>,
+    pub quadratic_damping: QuadraticDamping,
     /// `"mesh"` (default) or `"linear"` restoring.
     #[serde(default)]
-    pub hydrostatics: Option<String>,
-    /// `"froude_krylov"` (default in waves), `"closed_form"` or `"none"`.
+    pub hydrostatics: Hydrostatics,
+    /// `"froude_krylov"` (the default in waves), `"closed_form"` or `"none"` (the default in
+    /// still water).
     #[serde(default)]
-    pub excitation: Option<String>,
+    pub excitation: Option<Excitation>,
     /// `"free"` (default), `"fixed"` (held still) or `"prescribed"` (kinematic, following the
     /// closed-form motion in the scene's regular wave).
     #[serde(default)]
-    pub motion: Option<String>,
-    /// Mesh refinement of the collision mesh and the least of the hydrodynamic mesh (default 1;
-    /// the hydrodynamic mesh is refined for the waves).
+    pub motion: MotionMode,
+    /// Mesh refinement of the collision mesh and the least of the hydrodynamic mesh (default
+    /// [`ENGINE_MESH_REFINEMENT`](crate::runner::ENGINE_MESH_REFINEMENT) = 1; the
+    /// hydrodynamic mesh is refined for the waves), 1 to
+    /// [`MAX_MESH_REFINEMENT`](crate::ship::MAX_MESH_REFINEMENT).
     #[serde(default)]
     pub mesh_refinement: Option<usize>,
 }
@@ -359,6 +365,9 @@ pub struct SimulationSpec {
     /// Lift the work limits ([`limits`]) on purpose (`keel run --allow-large`).
     #[serde(default)]
     pub allow_large: bool,
+    /// Engine thresholds and constants (defaults in [`EngineParams`]).
+    #[serde(default)]
+    pub engine: EngineParams,
 }
 
 /// Limits on the work a scene may ask for (raised by `simulation.allow_large` or
@@ -605,7 +614,7 @@ fn name_the_set(e: Error, sets: &[String]) -> Error {
 }
 
 /// Paths of a scene that must be objects (see [`crate::spec::require_objects`]).
-pub const SCENE_OBJECTS: [&str; 12] = [
+pub const SCENE_OBJECTS: [&str; 14] = [
     "environment",
     "environment.waves",
     "simulation",
@@ -615,6 +624,8 @@ pub const SCENE_OBJECTS: [&str; 12] = [
     "vessels[*].scale",
     "vessels[*].added_mass",
     "vessels[*].damping",
+    "vessels[*].quadratic_damping",
+    "simulation.engine",
     "equipment[*]",
     "equipment[*].load",
     "equipment[*].winch[*]",
@@ -708,6 +719,10 @@ fn check(s: &Scene) -> Result<()> {
     pos("output.sample_dt_s", sp.output.sample_dt_s)?;
     let dt = sp.simulation.dt_s;
     within("simulation.dt_s".into(), dt, 1e-5, 1.0)?;
+    sp.simulation
+        .engine
+        .check()
+        .map_err(|(k, r)| e(format!("simulation.engine.{k}"), r))?;
     within(
         "environment.gravity_m_s2".into(),
         sp.environment.gravity_m_s2,
@@ -949,72 +964,24 @@ fn check(s: &Scene) -> Result<()> {
                 }
             }
         }
-        for (group, map) in [
-            ("added_mass", &v.added_mass),
-            ("damping", &v.damping),
-            ("quadratic_damping", &v.quadratic_damping),
+        for (group, entries) in [
+            ("added_mass", v.added_mass.entries()),
+            ("damping", v.damping.entries()),
+            ("quadratic_damping", v.quadratic_damping.entries()),
         ] {
-            for (k, val) in map {
+            for (k, val) in entries {
                 // Negative added mass or damping feeds energy in: refused.
-                nonneg(format!("{p}.{group}.{k}"), *val)?;
+                nonneg(format!("{p}.{group}.{k}"), val)?;
                 let top = if k.ends_with("_ratio") { 10.0 } else { 1e15 };
-                within(format!("{p}.{group}.{k}"), *val, 0.0, top)?;
-            }
-        }
-        for k in v.added_mass.keys() {
-            if !crate::vessel::ADDED_MASS_KEYS.contains(&k.as_str()) {
-                return Err(e(
-                    format!("{p}.added_mass.{k}"),
-                    "unknown key: expected surge_kg, sway_kg, heave_kg, roll_kg_m2, pitch_kg_m2 or yaw_kg_m2".into(),
-                ));
-            }
-        }
-        for k in v.damping.keys() {
-            if !crate::vessel::DAMPING_KEYS.contains(&k.as_str()) {
-                return Err(e(
-                    format!("{p}.damping.{k}"),
-                    format!(
-                        "unknown key: expected one of {}",
-                        crate::vessel::DAMPING_KEYS.join(", ")
-                    ),
-                ));
-            }
-        }
-        for k in v.quadratic_damping.keys() {
-            if !crate::vessel::QUADRATIC_KEYS.contains(&k.as_str()) {
-                return Err(e(
-                    format!("{p}.quadratic_damping.{k}"),
-                    format!(
-                        "unknown key: expected one of {}",
-                        crate::vessel::QUADRATIC_KEYS.join(", ")
-                    ),
-                ));
-            }
-        }
-        for (key, val, options) in [
-            ("hydrostatics", &v.hydrostatics, &["mesh", "linear"][..]),
-            (
-                "excitation",
-                &v.excitation,
-                &["froude_krylov", "closed_form", "none"][..],
-            ),
-            ("motion", &v.motion, &["free", "fixed", "prescribed"][..]),
-        ] {
-            if let Some(x) = val
-                && !options.contains(&x.as_str())
-            {
-                return Err(e(
-                    format!("{p}.{key}"),
-                    format!("expected one of {}, found \"{x}\"", options.join(", ")),
-                ));
+                within(format!("{p}.{group}.{k}"), val, 0.0, top)?;
             }
         }
         if let Some(r) = v.mesh_refinement
-            && !(1..=crate::runner::MAX_AUTO_REFINEMENT).contains(&r)
+            && !(1..=MAX_MESH_REFINEMENT).contains(&r)
         {
             return Err(e(
                 format!("{p}.mesh_refinement"),
-                format!("expected 1 to 16, found {r}"),
+                format!("expected 1 to {MAX_MESH_REFINEMENT}, found {r}"),
             ));
         }
     }

@@ -19,12 +19,11 @@ use nalgebra::{Matrix3, SymmetricEigen, UnitQuaternion, Vector2, Vector3};
 use rapier3d::prelude::*;
 
 use crate::convert::{pose, rot_from_glam, rot_to_glam, vec_from_glam, vec_to_glam};
+use crate::engine::EngineParams;
 use crate::error::{Error, Result};
-use crate::forces::{
-    BodyState, FirstOrderFk, Wrench, calm_hydrostatics, damping, froude_krylov,
-    froude_krylov_linear, heading_angle, heading_frame, linear_restoring,
-};
-use crate::vessel::{Excitation, Hydrostatics, MotionMode, VesselModel};
+use crate::force_model::{ForceContext, ForceModel, standard_models};
+use crate::forces::{BodyState, Wrench};
+use crate::vessel::{MotionMode, VesselModel};
 use crate::waves::Sea;
 
 /// Collision group of hulls.
@@ -92,47 +91,8 @@ impl LoadModel {
 struct SimVessel {
     model: VesselModel,
     handle: RigidBodyHandle,
-    a_iso: f64,
-    prev_linvel: Vector3<f64>,
-    accel: Vector3<f64>,
-    /// Low-frequency horizontal position (m) and yaw (rad): where first-order wave loads act.
-    lf_xy: Vector2<f64>,
-    lf_yaw: f64,
-    /// First-order Froude–Krylov phasors at the low-frequency pose (rebuilt when its yaw moves
-    /// by more than [`FK_REBUILD_YAW`]).
-    fk1: Option<FirstOrderFk>,
-}
-
-/// Change of the low-frequency yaw (rad) after which the first-order wave-load phasors are
-/// rebuilt (0.2°: a phase error below k L/2 · 0.0035, 0.1 % of the load for λ ≥ L).
-pub const FK_REBUILD_YAW: f64 = 0.2 * std::f64::consts::PI / 180.0;
-
-/// Time constant of the low-frequency pose filter, s: first-order (wave-frequency) motions
-/// are filtered out, slow drift and turning are followed.
-pub const LOW_FREQUENCY_TIME_S: f64 = 30.0;
-
-impl SimVessel {
-    /// The reference pose of first-order wave loads: the equilibrium heave, heel and trim at
-    /// the low-frequency horizontal position and yaw, at rest.
-    fn reference_state(&self, m: &VesselModel) -> BodyState {
-        let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.lf_yaw);
-        BodyState {
-            position: Vector3::new(self.lf_xy.x, self.lf_xy.y, m.z_eq),
-            rotation: yaw * m.tilt_eq,
-            linvel: Vector3::zeros(),
-            angvel: Vector3::zeros(),
-        }
-    }
-
-    /// Follows the body's slow motion: a first-order low-pass filter of position and yaw.
-    fn update_low_frequency(&mut self, s: &BodyState, dt: f64) {
-        let a = (dt / LOW_FREQUENCY_TIME_S).min(1.0);
-        self.lf_xy += a * (Vector2::new(s.position.x, s.position.y) - self.lf_xy);
-        let yaw = heading_angle(&s.rotation);
-        let d = (yaw - self.lf_yaw + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
-            - std::f64::consts::PI;
-        self.lf_yaw += a * d;
-    }
+    /// The force models, summed in order (see [`crate::force_model`]).
+    forces: Vec<Box<dyn ForceModel>>,
 }
 
 struct SimLoad {
@@ -175,6 +135,27 @@ pub struct SimWorld {
     g: f64,
     t: f64,
     dt: f64,
+    params: EngineParams,
+}
+
+/// Everything a world is built from.
+pub struct WorldSetup {
+    /// The vessels.
+    pub vessels: Vec<VesselModel>,
+    /// Per vessel: (heave m, roll, pitch, yaw rad) offsets from its equilibrium at t = 0.
+    pub initial: Vec<[f64; 4]>,
+    /// The loads.
+    pub loads: Vec<LoadModel>,
+    /// The sea.
+    pub sea: Sea,
+    /// Water density, kg/m³.
+    pub rho: f64,
+    /// Gravitational acceleration, m/s².
+    pub g: f64,
+    /// Time step, s.
+    pub dt: f64,
+    /// Engine thresholds and constants.
+    pub params: EngineParams,
 }
 
 /// The state of a rapier body in the world frame: rapier holds positions (in f32) relative to
@@ -190,7 +171,8 @@ fn body_state(rb: &RigidBody, o: &Vector3<f64>) -> BodyState {
 }
 
 impl SimWorld {
-    /// Builds the world. `initial[i]` = (heave m, roll, pitch, yaw rad) offsets of vessel i.
+    /// Builds the world with the default [`EngineParams`]. `initial[i]` = (heave m, roll,
+    /// pitch, yaw rad) offsets of vessel i.
     pub fn new(
         vessels: Vec<VesselModel>,
         initial: &[[f64; 4]],
@@ -200,6 +182,40 @@ impl SimWorld {
         g: f64,
         dt: f64,
     ) -> Result<SimWorld> {
+        SimWorld::build(WorldSetup {
+            vessels,
+            initial: initial.to_vec(),
+            loads,
+            sea,
+            rho,
+            g,
+            dt,
+            params: EngineParams::default(),
+        })
+    }
+
+    /// Builds the world; every vessel carries the [`standard_models`] of its model.
+    pub fn build(setup: WorldSetup) -> Result<SimWorld> {
+        let WorldSetup {
+            vessels,
+            initial,
+            loads,
+            sea,
+            rho,
+            g,
+            dt,
+            params,
+        } = setup;
+        if initial.len() != vessels.len() {
+            return Err(Error::input(
+                "initial",
+                format!(
+                    "one initial offset per vessel: {} for {} vessels",
+                    initial.len(),
+                    vessels.len()
+                ),
+            ));
+        }
         // The floating origin: the mean horizontal position of the vessels.
         let origin = if vessels.is_empty() {
             Vector3::zeros()
@@ -217,12 +233,12 @@ impl SimWorld {
             let a_iso = a[2];
             let total = m.mass + a_iso;
             for (j, name) in [(0, "surge"), (1, "sway")] {
-                if (a[j] - a_iso).abs() >= 0.9 * total {
+                if (a[j] - a_iso).abs() >= params.added_mass_bound * total {
                     return Err(Error::input(
                         format!("vessel {}: added_mass", m.id),
                         format!(
-                            "{name} added mass {:.4e} kg differs from heave's {:.4e} kg by more than 0.9 (m + A33): the explicit correction would be unstable",
-                            a[j], a_iso
+                            "{name} added mass {:.4e} kg differs from heave's {:.4e} kg by more than {} (m + A33): the explicit correction would be unstable",
+                            a[j], a_iso, params.added_mass_bound
                         ),
                     ));
                 }
@@ -270,16 +286,11 @@ impl SimWorld {
             world
                 .colliders
                 .insert_with_parent(collider, handle, &mut world.bodies);
-            let lf_yaw = m.heading + initial[i][3];
+            let forces = standard_models(&m, &s0, m.heading + initial[i][3], &params);
             sim_vessels.push(SimVessel {
                 model: m,
                 handle,
-                a_iso,
-                prev_linvel: Vector3::zeros(),
-                accel: Vector3::zeros(),
-                lf_xy: Vector2::new(s0.position.x, s0.position.y),
-                lf_yaw,
-                fk1: None,
+                forces,
             });
         }
         let mut sim_loads = Vec::new();
@@ -353,7 +364,33 @@ impl SimWorld {
             g,
             t: 0.0,
             dt,
+            params,
         })
+    }
+
+    /// Adds a force model to vessel i, summed after its standard models from the next step on
+    /// (see [`crate::force_model`]).
+    pub fn add_force_model(&mut self, i: usize, model: Box<dyn ForceModel>) -> Result<()> {
+        let n = self.vessels.len();
+        let v = self
+            .vessels
+            .get_mut(i)
+            .ok_or_else(|| Error::input("vessel", format!("no vessel {i} (the world has {n})")))?;
+        v.forces.push(model);
+        Ok(())
+    }
+
+    /// Names of the force models of vessel i, in the order they are summed.
+    pub fn force_model_names(&self, i: usize) -> Vec<String> {
+        self.vessels
+            .get(i)
+            .map(|v| v.forces.iter().map(|f| f.name().to_string()).collect())
+            .unwrap_or_default()
+    }
+
+    /// The engine's thresholds and constants.
+    pub fn params(&self) -> &EngineParams {
+        &self.params
     }
 
     /// Simulated time, s.
@@ -421,100 +458,31 @@ impl SimWorld {
         1.0 - (n + 1.0) / (2.0 * n)
     }
 
-    /// The wrench the force models put on vessel i in its current state at time t.
-    pub fn vessel_wrench(&self, i: usize) -> Wrench {
+    /// The wrench the force models put on vessel i in its current state at the current time
+    /// (the models are evaluated, so stateful ones see one more evaluation).
+    pub fn vessel_wrench(&mut self, i: usize) -> Wrench {
         let s = self.vessel_state(i);
         self.wrench_at(i, &s, self.t)
     }
 
-    /// The wrench on vessel i in state `s` at time `t`. Positional and wave forces use the
-    /// state as given; damping its velocities.
-    fn wrench_at(&self, i: usize, s: &BodyState, t: f64) -> Wrench {
-        let v = &self.vessels[i];
-        let m = &v.model;
-        let s = *s;
-        let (rho, g) = (self.rho, self.g);
-        let wave = !self.sea.components.is_empty();
-        let first_order = || match &v.fk1 {
-            Some(fk) => fk.wrench(&self.sea, t, &v.lf_xy),
-            None => froude_krylov_linear(&m.mesh, &v.reference_state(m), &self.sea, t, rho, g),
+    /// The sum of vessel i's force models in state `s` at time `t`, in list order.
+    fn wrench_at(&mut self, i: usize, s: &BodyState, t: f64) -> Wrench {
+        let v = &mut self.vessels[i];
+        let cx = ForceContext {
+            index: i,
+            vessel: &v.model,
+            state: s,
+            t,
+            dt: self.dt,
+            sea: &self.sea,
+            rho: self.rho,
+            g: self.g,
         };
-        let mut w = match (m.hydrostatics, m.excitation, wave) {
-            (Hydrostatics::Mesh, Excitation::FroudeKrylov, true) => {
-                // Vertical force, roll and pitch moments from the pressure on the instantaneous
-                // wetted mesh (weakly nonlinear: parametric effects of the waterplane in waves);
-                // horizontal force and yaw moment from the first-order force on the
-                // low-frequency pose. Without diffraction the model has no physical drift
-                // force, and the nonlinear part's second-order horizontal mean (which points
-                // up-wave for a heaving, pitching hull) would drift and turn the body.
-                let nl = froude_krylov(&m.mesh, &s, &self.sea, t, rho, g);
-                let lin = first_order();
-                Wrench {
-                    force: Vector3::new(lin.force.x, lin.force.y, nl.force.z),
-                    torque: Vector3::new(nl.torque.x, nl.torque.y, lin.torque.z),
-                }
-            }
-            (Hydrostatics::Mesh, _, _) => calm_hydrostatics(&m.mesh, &s, rho, g),
-            (Hydrostatics::Linear, excitation, wave) => {
-                let r =
-                    linear_restoring(&s, &m.restoring, m.mass * g, m.heading, &m.tilt_eq, m.z_eq);
-                if excitation == Excitation::FroudeKrylov && wave {
-                    r + first_order()
-                } else {
-                    r
-                }
-            }
-        };
-        if m.excitation == Excitation::ClosedForm {
-            w = w + m.closed_form_wrench(t);
+        let mut w = Wrench::default();
+        for f in &mut v.forces {
+            w = w + f.wrench(&cx);
         }
-        w = w + damping(&s, &m.damping, &m.quadratic_damping);
-        // Explicit surge/sway added-mass correction in the heading frame (horizontal axes that
-        // follow the yaw), so that heave acceleration of a heeled hull never feeds a sway force.
-        let h = heading_frame(&s.rotation);
-        let a_h = h.inverse() * v.accel;
-        let corr = Vector3::new(
-            -(m.added_mass[0] - v.a_iso) * a_h.x,
-            -(m.added_mass[1] - v.a_iso) * a_h.y,
-            0.0,
-        );
-        w.force += h * corr;
-        // Gyroscopic torque −ω × (I + A_rot) ω, explicit (rapier's own per-substep gyroscopic
-        // correction is switched off: measured, it added energy to free roll and pitch decays,
-        // 0.7 % over 20 periods at dt = 0.0025 s). The explicit torque is perpendicular to ω,
-        // so it does no work.
-        let r = s.rotation.to_rotation_matrix();
-        let om_b = r.inverse() * s.angvel;
-        let i_b = m.inertia
-            + Matrix3::from_diagonal(&Vector3::new(
-                m.added_mass[3],
-                m.added_mass[4],
-                m.added_mass[5],
-            ));
-        w.torque -= r * om_b.cross(&(i_b * om_b));
         w
-    }
-
-    /// Rebuilds vessel i's first-order wave-load phasors when it has waves and none yet, or
-    /// when its low-frequency yaw has turned by more than [`FK_REBUILD_YAW`].
-    fn refresh_first_order(&mut self, i: usize) {
-        if self.sea.components.is_empty() {
-            return;
-        }
-        let v = &self.vessels[i];
-        if v.model.excitation != Excitation::FroudeKrylov {
-            return;
-        }
-        let stale = v.fk1.as_ref().is_none_or(|fk| {
-            (fk.yaw - v.lf_yaw).abs() > FK_REBUILD_YAW
-                || fk.amplitudes.len() != self.sea.components.len()
-        });
-        if stale {
-            let r = v.reference_state(&v.model);
-            let mut fk = FirstOrderFk::new(&v.model.mesh, &r, &self.sea, self.rho, self.g);
-            fk.yaw = v.lf_yaw; // the filter's unwrapped yaw, so that turning through ±π is smooth
-            self.vessels[i].fk1 = Some(fk);
-        }
     }
 
     /// The state of vessel i advanced by `lead` (s) at constant velocity: where the force
@@ -534,7 +502,6 @@ impl SimWorld {
             let mode = self.vessels[i].model.motion;
             match mode {
                 MotionMode::Free => {
-                    self.refresh_first_order(i);
                     let lead = self.force_lead() * self.dt;
                     let s = self.predicted_state(i, lead);
                     let w = self.wrench_at(i, &s, self.t + lead);
@@ -560,7 +527,9 @@ impl SimWorld {
         }
         self.world.step_with_events(&CarrierFilter, &());
         self.t = t1;
-        for v in &mut self.vessels {
+        let max_v = self.params.max_speed_m_s;
+        let max_w = self.params.max_angular_speed_rad_s;
+        for (i, v) in self.vessels.iter_mut().enumerate() {
             let rb = &self.world.bodies[v.handle];
             let s = body_state(rb, &self.origin);
             let ok = s
@@ -569,7 +538,7 @@ impl SimWorld {
                 .chain(s.linvel.iter())
                 .chain(s.angvel.iter())
                 .all(|x| x.is_finite());
-            if !ok || s.linvel.norm() > 100.0 || s.angvel.norm() > 10.0 {
+            if !ok || s.linvel.norm() > max_v || s.angvel.norm() > max_w {
                 return Err(Error::Simulation(format!(
                     "vessel {} diverged at t = {:.3} s (velocity {:.3e} m/s, angular velocity {:.3e} rad/s): the model is unstable for this input",
                     v.model.id,
@@ -578,9 +547,19 @@ impl SimWorld {
                     s.angvel.norm()
                 )));
             }
-            v.accel = (s.linvel - v.prev_linvel) / self.dt;
-            v.prev_linvel = s.linvel;
-            v.update_low_frequency(&s, self.dt);
+            let cx = ForceContext {
+                index: i,
+                vessel: &v.model,
+                state: &s,
+                t: self.t,
+                dt: self.dt,
+                sea: &self.sea,
+                rho: self.rho,
+                g: self.g,
+            };
+            for f in &mut v.forces {
+                f.after_step(&cx);
+            }
         }
         for l in &mut self.loads {
             let s = body_state(&self.world.bodies[l.handle], &self.origin);
@@ -589,7 +568,7 @@ impl SimWorld {
                 .iter()
                 .chain(s.linvel.iter())
                 .all(|x| x.is_finite())
-                || s.linvel.norm() > 200.0
+                || s.linvel.norm() > self.params.max_load_speed_m_s
             {
                 return Err(Error::Simulation(format!(
                     "load {} diverged at t = {:.3} s",
@@ -599,7 +578,7 @@ impl SimWorld {
             let acc = (s.linvel - l.prev_linvel) / self.dt;
             l.prev_linvel = s.linvel;
             // Rope force from the load's momentum balance along the rope, counted only while the
-            // load is clear of any deck and within 5 cm of the rope's length (a slack rope carries
+            // load is clear of any deck and within the slack allowance (5 cm by default) of the rope's length (a slack rope carries
             // nothing; a load resting on a deck is held by the deck). Summed so that samples give the mean over their interval, which is what a
             // filtered load cell shows (a rigid rope that is paid out catches the load in impulses).
             let vs = body_state(
@@ -613,7 +592,8 @@ impl SimWorld {
                 .narrow_phase
                 .contact_pairs_with(l.collider)
                 .any(|p| p.has_any_active_contact());
-            let taut = !resting && d.norm() >= l.model.rope_length(self.t) - 0.05;
+            let taut =
+                !resting && d.norm() >= l.model.rope_length(self.t) - self.params.rope_slack_m;
             let along = if d.norm() > 0.0 {
                 d / d.norm()
             } else {

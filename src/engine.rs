@@ -1,0 +1,83 @@
+//! The engine's parameters: the thresholds and constants of the time-domain engine in one
+//! value, with documented defaults. A scene sets any of them in `simulation.engine`
+//! (`scenes/README.md`); the ranges accepted are in [`EngineParams::check`].
+
+use serde::Deserialize;
+
+/// Thresholds and constants of the engine (SI; the unit is in each name).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EngineParams {
+    /// A vessel moving faster than this has diverged, m/s (default 100: no ship or barge
+    /// moves at 200 knots).
+    pub max_speed_m_s: f64,
+    /// A vessel turning faster than this has diverged, rad/s (default 10: 570°/s).
+    pub max_angular_speed_rad_s: f64,
+    /// A load moving faster than this has diverged, m/s (default 200: above free fall from
+    /// 2 km).
+    pub max_load_speed_m_s: f64,
+    /// A rope counts as taut (and its tension is recorded) while the load is within this of
+    /// the rope's length from its hanging point, m (default 0.05).
+    pub rope_slack_m: f64,
+    /// The explicit surge and sway added-mass correction is stable while
+    /// |A_jj − A33| < m + A33; scenes beyond this fraction of it are refused (default 0.9).
+    pub added_mass_bound: f64,
+    /// In still water with no loads, a run whose mechanical energy grows beyond this factor of
+    /// its initial energy is stopped as unstable (default 1.5).
+    pub energy_growth_factor: f64,
+    /// Time constant of the low-frequency pose filter that first-order wave loads follow, s
+    /// (default 30: wave-frequency motions are filtered out, slow drift and turning followed).
+    pub low_frequency_time_s: f64,
+    /// Change of the low-frequency yaw after which the first-order wave-load phasors are
+    /// rebuilt, deg (default 0.2: a phase error below k L/2 · 0.0035, 0.1 % of the load for
+    /// λ ≥ L).
+    pub fk_rebuild_yaw_deg: f64,
+}
+
+impl Default for EngineParams {
+    fn default() -> Self {
+        EngineParams {
+            max_speed_m_s: 100.0,
+            max_angular_speed_rad_s: 10.0,
+            max_load_speed_m_s: 200.0,
+            rope_slack_m: 0.05,
+            added_mass_bound: 0.9,
+            energy_growth_factor: 1.5,
+            low_frequency_time_s: 30.0,
+            fk_rebuild_yaw_deg: 0.2,
+        }
+    }
+}
+
+impl EngineParams {
+    /// Checks every range; on failure returns the field's name and what was expected.
+    pub fn check(&self) -> std::result::Result<(), (&'static str, String)> {
+        let ranges: [(&'static str, f64, f64, f64); 8] = [
+            ("max_speed_m_s", self.max_speed_m_s, 1e-3, 1e4),
+            (
+                "max_angular_speed_rad_s",
+                self.max_angular_speed_rad_s,
+                1e-3,
+                1e3,
+            ),
+            ("max_load_speed_m_s", self.max_load_speed_m_s, 1e-3, 1e4),
+            ("rope_slack_m", self.rope_slack_m, 0.0, 10.0),
+            // Beyond 0.95 the explicit correction is too close to its stability limit.
+            ("added_mass_bound", self.added_mass_bound, 0.0, 0.95),
+            ("energy_growth_factor", self.energy_growth_factor, 1.0, 1e3),
+            ("low_frequency_time_s", self.low_frequency_time_s, 1.0, 1e4),
+            ("fk_rebuild_yaw_deg", self.fk_rebuild_yaw_deg, 1e-3, 10.0),
+        ];
+        for (name, v, lo, hi) in ranges {
+            if !(v.is_finite() && v >= lo && v <= hi) {
+                return Err((name, format!("expected {lo} to {hi}, found {v}")));
+            }
+        }
+        Ok(())
+    }
+
+    /// [`EngineParams::fk_rebuild_yaw_deg`] in rad.
+    pub fn fk_rebuild_yaw(&self) -> f64 {
+        self.fk_rebuild_yaw_deg.to_radians()
+    }
+}
