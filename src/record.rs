@@ -221,3 +221,10 @@ impl RecordStats {
         self.plot.iter().map(|r| (r[0], r[k])).collect()
     }
 }
+
+impl crate::channel::Sink for RecordStats {
+    fn row(&mut self, row: &[f64]) -> crate::error::Result<()> {
+        self.push(row);
+        Ok(())
+    }
+}

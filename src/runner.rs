@@ -8,15 +8,17 @@ use std::path::{Path, PathBuf};
 use nalgebra::Vector2;
 use serde::Serialize;
 
+use crate::channel::{Channels, LoadQuantity, RowFn, Sink, VesselQuantity};
 use crate::error::{Error, Result};
 use crate::record::RecordStats;
 use crate::report;
 use crate::report::output::OutputDir;
+pub use crate::report::timeseries::TimeseriesWriter;
 use crate::scaling::ScaleFactors;
 use crate::scene::limits::{MAX_STEP_WORK, MAX_TRIANGLES};
 use crate::scene::{EquipmentSpec, Scene, VesselSpec, WavesSpec};
 use crate::ship_model::{LoadedShip, ShipModel, ShipOptions};
-use crate::sim::{LoadModel, Sample, SimWorld, WorldSetup};
+use crate::sim::{LoadModel, SimWorld, WorldSetup};
 use crate::vessel::{Excitation, MotionMode, VesselInputs, VesselModel};
 use crate::waves::{IrregularSeaParams, RegularWave, Sea, Spectrum};
 
@@ -500,56 +502,21 @@ impl TimeSeries {
     }
 }
 
-/// Channel names of a world.
+/// Channel names of a world (the CSV header), from its channel registry.
 pub fn header(world: &SimWorld) -> Vec<String> {
-    let mut h = vec!["t_s".to_string()];
-    for m in world.vessel_models() {
-        for c in ["x_m", "y_m", "heave_m", "roll_deg", "pitch_deg", "yaw_deg"] {
-            h.push(format!("{}.{c}", m.id));
-        }
-    }
-    for l in world.load_models() {
-        for c in [
-            "x_m",
-            "y_m",
-            "z_m",
-            "swing_deg",
-            "tension_n",
-            "rope_length_m",
-            "swing_x_deg",
-            "swing_y_deg",
-        ] {
-            h.push(format!("{}.{c}", l.id));
-        }
-    }
-    h
+    Channels::of_world(world).names()
 }
 
-fn row(s: &Sample) -> Vec<f64> {
-    let mut r = vec![s.t];
-    for v in &s.vessels {
-        r.extend([
-            v[0],
-            v[1],
-            v[2],
-            v[3].to_degrees(),
-            v[4].to_degrees(),
-            v[5].to_degrees(),
-        ]);
+impl Sink for TimeSeries {
+    fn begin(&mut self, channels: &Channels) -> Result<()> {
+        self.header = channels.names();
+        Ok(())
     }
-    for l in &s.loads {
-        r.extend([
-            l[0],
-            l[1],
-            l[2],
-            l[3].to_degrees(),
-            l[4],
-            l[5],
-            l[6].to_degrees(),
-            l[7].to_degrees(),
-        ]);
+
+    fn row(&mut self, row: &[f64]) -> Result<()> {
+        self.rows.push(row.to_vec());
+        Ok(())
     }
-    r
 }
 
 /// Simulates `duration` seconds, sampling every `sample_dt`; `progress` is called with the
@@ -561,21 +528,8 @@ pub fn simulate(
     sample_dt: f64,
     progress: impl FnMut(f64),
 ) -> (TimeSeries, Option<Error>) {
-    let mut ts = TimeSeries {
-        header: header(world),
-        rows: Vec::new(),
-    };
-    let (_, err) = simulate_streaming(
-        world,
-        duration,
-        sample_dt,
-        progress,
-        |r| {
-            ts.rows.push(r.to_vec());
-            Ok(())
-        },
-        None,
-    );
+    let mut ts = TimeSeries::default();
+    let (_, err) = simulate_into(world, duration, sample_dt, progress, &mut [&mut ts], None);
     (ts, err)
 }
 
@@ -587,116 +541,101 @@ pub fn simulate_streaming(
     world: &mut SimWorld,
     duration: f64,
     sample_dt: f64,
-    mut progress: impl FnMut(f64),
-    mut on_row: impl FnMut(&[f64]) -> Result<()>,
+    progress: impl FnMut(f64),
+    on_row: impl FnMut(&[f64]) -> Result<()>,
     stop: Option<&std::sync::atomic::AtomicBool>,
 ) -> (usize, Option<Error>) {
-    let names = header(world);
+    let mut sink = RowFn(on_row);
+    simulate_into(world, duration, sample_dt, progress, &mut [&mut sink], stop)
+}
+
+/// Simulates `duration` seconds, sampling every `sample_dt`, and hands the world's channels
+/// ([`Channels::of_world`]) and then every sample row to each sink in turn (a sink's error
+/// ends the run with that error); `progress` is called with the fraction done; the run stops
+/// with [`Error::Interrupted`] when `stop` is set. A row with a non-finite value is never
+/// handed on: the run stops with a simulation error instead. Every sink is finished, also
+/// after an error. Returns the number of rows and the error that ended the run, if any.
+pub fn simulate_into(
+    world: &mut SimWorld,
+    duration: f64,
+    sample_dt: f64,
+    mut progress: impl FnMut(f64),
+    sinks: &mut [&mut dyn Sink],
+    stop: Option<&std::sync::atomic::AtomicBool>,
+) -> (usize, Option<Error>) {
+    let channels = Channels::of_world(world);
     let mut rows = 0;
-    let mut record = |r: Vec<f64>| -> Result<()> {
+    let mut err = None;
+    for s in sinks.iter_mut() {
+        if let Err(e) = s.begin(&channels) {
+            return (0, Some(e));
+        }
+    }
+    let mut record = |world: &mut SimWorld, sinks: &mut [&mut dyn Sink]| -> Result<()> {
+        let r = channels.row(&world.sample());
         if let Some(k) = r.iter().position(|v| !v.is_finite()) {
             return Err(Error::Simulation(format!(
                 "{} became {} at t = {:.3} s: the model is unstable for this input",
-                names[k], r[k], r[0]
+                channels.list[k].name, r[k], r[0]
             )));
         }
-        on_row(&r)?;
+        for s in sinks.iter_mut() {
+            s.row(&r)?;
+        }
         rows += 1;
         Ok(())
     };
-    if let Err(e) = record(row(&world.sample())) {
-        return (0, Some(e));
-    }
-    let dt = world.dt();
-    let steps = (duration / dt).round() as usize;
-    let every = ((sample_dt / dt).round() as usize).max(1);
-    let calm = world.sea.components.is_empty() && world.load_models().count() == 0;
-    let energy0 = energy(world);
-    let growth = world.params().energy_growth_factor;
-    let mut err = None;
-    for k in 1..=steps {
-        if stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed)) {
-            err = Some(Error::Interrupted(world.time()));
-            break;
-        }
-        if let Err(e) = world.step() {
-            err = Some(e);
-            break;
-        }
-        if calm && k % 10 == 0 {
-            let e = energy(world);
-            if e.0 > growth * energy0.0 + 1e-6 * energy0.1 {
-                err = Some(Error::Simulation(format!(
-                    "energy grows with no input at t = {:.3} s (vessels: {}): {:.4e} J against {:.4e} J at the start; check the damping and added mass",
-                    world.time(),
-                    e.2,
-                    e.0,
-                    energy0.0
-                )));
+    if let Err(e) = record(world, sinks) {
+        err = Some(e);
+    } else {
+        let dt = world.dt();
+        let steps = (duration / dt).round() as usize;
+        let every = ((sample_dt / dt).round() as usize).max(1);
+        let calm = world.sea.components.is_empty() && world.load_models().count() == 0;
+        let energy0 = energy(world);
+        let growth = world.params().energy_growth_factor;
+        for k in 1..=steps {
+            if stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::Relaxed)) {
+                err = Some(Error::Interrupted(world.time()));
                 break;
             }
+            if let Err(e) = world.step() {
+                err = Some(e);
+                break;
+            }
+            if calm && k % 10 == 0 {
+                let e = energy(world);
+                if e.0 > growth * energy0.0 + 1e-6 * energy0.1 {
+                    err = Some(Error::Simulation(format!(
+                        "energy grows with no input at t = {:.3} s (vessels: {}): {:.4e} J against {:.4e} J at the start; check the damping and added mass",
+                        world.time(),
+                        e.2,
+                        e.0,
+                        energy0.0
+                    )));
+                    break;
+                }
+            }
+            if k % every == 0
+                && let Err(e) = record(world, sinks)
+            {
+                err = Some(e);
+                break;
+            }
+            if k % 100 == 0 {
+                progress(k as f64 / steps as f64);
+            }
         }
-        if k % every == 0
-            && let Err(e) = record(row(&world.sample()))
-        {
-            err = Some(e);
-            break;
-        }
-        if k % 100 == 0 {
-            progress(k as f64 / steps as f64);
+    }
+    for s in sinks.iter_mut() {
+        if let Err(e) = s.finish() {
+            // An output failure wins: the record on disk is what it names.
+            if !matches!(err, Some(Error::Output { .. })) {
+                err = Some(e);
+            }
         }
     }
     (rows, err)
-}
-
-/// Streams `timeseries.csv` row by row (fixed 6-decimal format), flushing every 1000 rows so
-/// that a killed run keeps most of its record in the staging folder.
-pub struct TimeseriesWriter {
-    w: csv::Writer<std::fs::File>,
-    path: PathBuf,
-    rows: usize,
-}
-
-impl TimeseriesWriter {
-    /// Creates the file and writes the header.
-    pub fn create(path: &Path, header: &[String]) -> Result<TimeseriesWriter> {
-        let io = |e: csv::Error| Error::Output {
-            what: path.display().to_string(),
-            reason: e.to_string(),
-        };
-        let mut w = csv::Writer::from_path(path).map_err(io)?;
-        w.write_record(header).map_err(io)?;
-        Ok(TimeseriesWriter {
-            w,
-            path: path.to_path_buf(),
-            rows: 0,
-        })
-    }
-
-    /// Writes one row (refusing non-finite values).
-    pub fn write(&mut self, row: &[f64]) -> Result<()> {
-        let what = self.path.display().to_string();
-        crate::report::output::check_finite(&self.path, &[], self.rows + 1, row)?;
-        self.w
-            .write_record(row.iter().map(|v| format!("{v:.6}")))
-            .map_err(|e| Error::Output {
-                what: what.clone(),
-                reason: e.to_string(),
-            })?;
-        self.rows += 1;
-        if self.rows.is_multiple_of(1000) {
-            self.flush()?;
-        }
-        Ok(())
-    }
-
-    /// Flushes what is written to the file.
-    pub fn flush(&mut self) -> Result<()> {
-        self.w.flush().map_err(|e| Error::Output {
-            what: self.path.display().to_string(),
-            reason: e.to_string(),
-        })
-    }
 }
 
 /// The flag a signal handler sets to stop runs cleanly (the binary installs the handler for
@@ -738,19 +677,14 @@ pub fn run_to_folder(
     let mut csv = TimeseriesWriter::create(&dir.file("timeseries.csv")?, &header)?;
     // The record goes to disk and into bounded online statistics, nothing else.
     let mut stats = record_stats(&world, header.clone(), sim.duration_s);
-    let (rows, err) = simulate_streaming(
+    let (rows, err) = simulate_into(
         &mut world,
         sim.duration_s,
         scene.spec.output.sample_dt_s,
         progress,
-        |row| {
-            csv.write(row)?;
-            stats.push(row);
-            Ok(())
-        },
+        &mut [&mut csv, &mut stats],
         stop,
     );
-    csv.flush()?;
     // An output failure while streaming ends the run with that error and no record.
     if let Some(e @ Error::Output { .. }) = err {
         return Err(e);
@@ -784,7 +718,15 @@ pub fn describe_modes(summary: &RunSummary) -> String {
     let mut text = String::new();
     for (id, v) in &summary.vessels {
         for (mode, m) in &v.modes {
-            let unit = if mode == "heave" { " m" } else { "°" };
+            let unit = match MODES
+                .iter()
+                .find(|q| mode_name(**q) == mode)
+                .map(|q| q.suffix_and_unit().1)
+            {
+                Some("deg") => "°".to_string(),
+                Some(u) => format!(" {u}"),
+                None => String::new(),
+            };
             let what = match (m.amplitude, m.phase_deg) {
                 (Some(a), Some(p)) => format!("steady amplitude {a:.4}{unit}, phase {p:.1}°"),
                 (Some(a), None) => format!("significant amplitude {a:.4}{unit}"),
@@ -982,10 +924,12 @@ pub fn record_stats(world: &SimWorld, header: Vec<String>, t_end: f64) -> Record
     };
     let mut settle = vec![0.0; header.len()];
     if sea.components.len() > 1 {
-        for m in world.vessel_models() {
+        let ch = Channels::of_world(world);
+        for (i, m) in world.vessel_models().enumerate() {
             let np = m.natural_periods();
-            for (j, unit) in ["heave_m", "roll_deg", "pitch_deg"].iter().enumerate() {
-                if let Some(k) = header.iter().position(|h| *h == format!("{}.{unit}", m.id)) {
+            for (j, q) in MODES.iter().enumerate() {
+                let Some(c) = ch.vessel(i, *q) else { continue };
+                if let Some(k) = header.iter().position(|h| *h == ch.list[c].name) {
                     let p = if np[j].is_finite() { np[j] } else { 0.0 };
                     settle[k] = settling_time(t_end, p);
                 }
@@ -993,6 +937,25 @@ pub fn record_stats(world: &SimWorld, header: Vec<String>, t_end: f64) -> Record
         }
     }
     RecordStats::new(header, window, settle)
+}
+
+/// The vessel modes a summary estimates (heave, roll, pitch), as channel quantities.
+pub const MODES: [VesselQuantity; 3] = [
+    VesselQuantity::Heave,
+    VesselQuantity::Roll,
+    VesselQuantity::Pitch,
+];
+
+/// The name of a mode in `summary.json` (`heave`, `roll`, `pitch`).
+fn mode_name(q: VesselQuantity) -> &'static str {
+    match q {
+        VesselQuantity::Heave => "heave",
+        VesselQuantity::Roll => "roll",
+        VesselQuantity::Pitch => "pitch",
+        VesselQuantity::X => "x",
+        VesselQuantity::Y => "y",
+        VesselQuantity::Yaw => "yaw",
+    }
 }
 
 /// Builds the summary of a record held in memory.
@@ -1025,8 +988,11 @@ pub fn summarise_stats(
             },
         );
     }
+    let ch = Channels::of_world(world);
+    // The record's column of a registry channel (the record may hold fewer columns).
+    let column = |c: Option<usize>| c.and_then(|c| st.index(&ch.list[c].name));
     let mut vessels = BTreeMap::new();
-    for m in world.vessel_models() {
+    for (vi, m) in world.vessel_models().enumerate() {
         let fc = &m.floating;
         let mut eq = BTreeMap::new();
         eq.insert("draft_m".into(), fc.draft_mean);
@@ -1049,15 +1015,9 @@ pub fn summarise_stats(
         let mut modes = BTreeMap::new();
         let sea = &world.sea;
         let regular = (sea.components.len() == 1).then(|| sea.components[0]);
-        for (j, (mode, unit)) in [
-            ("heave", "heave_m"),
-            ("roll", "roll_deg"),
-            ("pitch", "pitch_deg"),
-        ]
-        .iter()
-        .enumerate()
-        {
-            let Some(k) = st.index(&format!("{}.{unit}", m.id)) else {
+        for (j, q) in MODES.iter().enumerate() {
+            let mode = mode_name(*q);
+            let Some(k) = column(ch.vessel(vi, *q)) else {
                 continue;
             };
             let mut est = ModeEstimate {
@@ -1105,10 +1065,10 @@ pub fn summarise_stats(
     }
     let mut loads = BTreeMap::new();
     let g = scene.spec.environment.gravity_m_s2;
-    for l in world.load_models() {
-        let idx = |n: &str| st.index(&format!("{}.{n}", l.id));
-        let period = |n: &str| {
-            let k = idx(n)?;
+    for (li, l) in world.load_models().enumerate() {
+        let idx = |q: LoadQuantity| column(ch.load(li, q));
+        let period = |q: LoadQuantity| {
+            let k = idx(q)?;
             if st.max[k].abs().max(st.min[k].abs()) < 1e-3 {
                 return None;
             }
@@ -1118,9 +1078,9 @@ pub fn summarise_stats(
         loads.insert(
             l.id.clone(),
             LoadSummary {
-                max_swing_deg: idx("swing_deg").map_or(0.0, |k| st.max[k].max(0.0)),
-                swing_x_period_s: period("swing_x_deg"),
-                swing_y_period_s: period("swing_y_deg"),
+                max_swing_deg: idx(LoadQuantity::Swing).map_or(0.0, |k| st.max[k].max(0.0)),
+                swing_x_period_s: period(LoadQuantity::SwingX),
+                swing_y_period_s: period(LoadQuantity::SwingY),
                 pendulum_period_s: 2.0 * std::f64::consts::PI * (len / g).sqrt(),
             },
         );
@@ -1137,13 +1097,10 @@ pub fn summarise_stats(
     }
 }
 
-/// Writes `timeseries.csv` (fixed 6-decimal format, so identical runs give identical bytes).
+/// Writes `timeseries.csv` of a record held in memory (fixed 6-decimal format, so identical
+/// runs give identical bytes).
 pub fn write_timeseries(path: &Path, ts: &TimeSeries) -> Result<()> {
-    let mut w = TimeseriesWriter::create(path, &ts.header)?;
-    for r in &ts.rows {
-        w.write(r)?;
-    }
-    w.flush()
+    crate::report::timeseries::write_timeseries(path, &ts.header, &ts.rows)
 }
 
 fn plot_channels(
@@ -1152,10 +1109,11 @@ fn plot_channels(
     file: &str,
     title: &str,
     y: &str,
-    names: &[String],
+    names: &[Option<String>],
 ) -> Result<()> {
     let series: Vec<(&str, Vec<(f64, f64)>)> = names
         .iter()
+        .flatten()
         .filter_map(|n| st.index(n).map(|k| (n.as_str(), st.plot_column(k))))
         .collect();
     if series.is_empty() || st.plot.len() < 2 {
@@ -1202,42 +1160,50 @@ pub fn write_summary_and_plots(
     let summary = summarise_stats(scene, world, st, status);
     let json = serde_json::to_string_pretty(&summary).expect("a summary serialises");
     dir.write_text("summary.json", &json)?;
-    for m in world.vessel_models() {
+    let ch = Channels::of_world(world);
+    let name = |c: Option<usize>| c.map(|c| ch.list[c].name.clone());
+    let unit = |c: Option<usize>| c.map_or("", |c| ch.list[c].unit);
+    for (vi, m) in world.vessel_models().enumerate() {
         let id = &m.id;
+        let heave = ch.vessel(vi, VesselQuantity::Heave);
+        let roll = ch.vessel(vi, VesselQuantity::Roll);
+        let pitch = ch.vessel(vi, VesselQuantity::Pitch);
         plot_channels(
             dir,
             st,
             &format!("{id}_heave.png"),
             &format!("{id}: heave"),
-            "heave [m]",
-            &[format!("{id}.heave_m")],
+            &format!("heave [{}]", unit(heave)),
+            &[name(heave)],
         )?;
         plot_channels(
             dir,
             st,
             &format!("{id}_roll_pitch.png"),
             &format!("{id}: roll and pitch"),
-            "angle [deg]",
-            &[format!("{id}.roll_deg"), format!("{id}.pitch_deg")],
+            &format!("angle [{}]", unit(roll)),
+            &[name(roll), name(pitch)],
         )?;
     }
-    for l in world.load_models() {
+    for (li, l) in world.load_models().enumerate() {
         let id = &l.id;
+        let swing = ch.load(li, LoadQuantity::Swing);
+        let tension = ch.load(li, LoadQuantity::Tension);
         plot_channels(
             dir,
             st,
             &format!("{id}_swing.png"),
             &format!("{id}: swing"),
-            "swing [deg]",
-            &[format!("{id}.swing_deg")],
+            &format!("swing [{}]", unit(swing)),
+            &[name(swing)],
         )?;
         plot_channels(
             dir,
             st,
             &format!("{id}_tension.png"),
             &format!("{id}: rope tension"),
-            "tension [N]",
-            &[format!("{id}.tension_n")],
+            &format!("tension [{}]", unit(tension)),
+            &[name(tension)],
         )?;
     }
     Ok(summary)

@@ -1,8 +1,10 @@
 //! Output: the machine-readable reports (JSON contracts), text tables, CSV files and PNG plots.
-//! This is the only library module that writes files.
+//! This is the library's only writer of files: every output goes through it (`output` stages
+//! the folders, `timeseries` streams the record, `plot` draws).
 
 pub mod output;
 pub mod plot;
+pub mod timeseries;
 
 use std::path::Path;
 

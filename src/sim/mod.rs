@@ -108,16 +108,50 @@ struct SimLoad {
     last_tension: f64,
 }
 
-/// What one sample of the world holds, per vessel and per load.
+/// One vessel in a sample (world frame; angles from the equilibrium pose and heading).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VesselSample {
+    /// x of the CG, m.
+    pub x: f64,
+    /// y of the CG, m.
+    pub y: f64,
+    /// Heave from equilibrium, m.
+    pub heave: f64,
+    /// Roll, rad.
+    pub roll: f64,
+    /// Pitch, rad.
+    pub pitch: f64,
+    /// Yaw from the heading, rad.
+    pub yaw: f64,
+}
+
+/// One load in a sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadSample {
+    /// Position, world frame, m.
+    pub position: Vector3<f64>,
+    /// Swing from the vertical, rad.
+    pub swing: f64,
+    /// Rope tension, mean since the previous sample, N.
+    pub tension: f64,
+    /// Rope length, m.
+    pub rope_length: f64,
+    /// Signed swing in the world x–z plane (positive towards +x of the tip), rad.
+    pub swing_x: f64,
+    /// Signed swing in the world y–z plane (positive towards +y of the tip), rad.
+    pub swing_y: f64,
+}
+
+/// What one sample of the world holds, per vessel and per load (the channels of
+/// [`crate::channel`] read it).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sample {
     /// Time, s.
     pub t: f64,
-    /// Per vessel: x, y (m), heave (m), roll, pitch, yaw (rad).
-    pub vessels: Vec<[f64; 6]>,
-    /// Per load: x, y, z (m), swing (rad), tension (N), rope length (m), signed swing in the
-    /// world x–z and y–z planes (rad, positive when the load is towards +x or +y of its tip).
-    pub loads: Vec<[f64; 8]>,
+    /// Per vessel.
+    pub vessels: Vec<VesselSample>,
+    /// Per load.
+    pub loads: Vec<LoadSample>,
 }
 
 /// Many vessels and loads in one rapier world.
@@ -627,7 +661,14 @@ impl SimWorld {
             .map(|i| {
                 let s = self.vessel_state(i);
                 let m = self.vessels[i].model.motions(&s);
-                [s.position.x, s.position.y, m[0], m[1], m[2], m[3]]
+                VesselSample {
+                    x: s.position.x,
+                    y: s.position.y,
+                    heave: m[0],
+                    roll: m[1],
+                    pitch: m[2],
+                    yaw: m[3],
+                }
             })
             .collect();
         let loads = (0..self.loads.len())
@@ -640,16 +681,14 @@ impl SimWorld {
                 } else {
                     0.0
                 };
-                [
-                    s.position.x,
-                    s.position.y,
-                    s.position.z,
+                LoadSample {
+                    position: s.position,
                     swing,
-                    tensions[i],
-                    self.loads[i].model.rope_length(self.t),
-                    d.x.atan2(-d.z),
-                    d.y.atan2(-d.z),
-                ]
+                    tension: tensions[i],
+                    rope_length: self.loads[i].model.rope_length(self.t),
+                    swing_x: d.x.atan2(-d.z),
+                    swing_y: d.y.atan2(-d.z),
+                }
             })
             .collect();
         Sample {
