@@ -17,11 +17,9 @@ fn world(n: usize, waves: serde_json::Value) -> keel::sim::SimWorld {
         "name": "bench", "environment": { "waves": waves }, "vessels": vessels,
         "simulation": { "dt_s": 0.01, "duration_s": 1 }
     });
-    let dir = std::env::temp_dir().join(format!("keel_bench_{n}_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let path = dir.join("scene.json");
-    std::fs::write(&path, scene.to_string()).expect("write scene");
-    let sc = keel::scene::load(&path, &[]).expect("scene");
+    // Built in memory: the spec path is absolute.
+    let sc = keel::scene::Scene::from_value(scene, "<bench>", std::path::Path::new("."), &[])
+        .expect("scene");
     keel::runner::build_world(&sc).expect("world")
 }
 

@@ -591,7 +591,10 @@ pub fn simulate_into(
         let dt = world.dt();
         let steps = (duration / dt).round() as usize;
         let every = ((sample_dt / dt).round() as usize).max(1);
-        let calm = world.sea.components.is_empty() && world.load_models().count() == 0;
+        // Energy must not grow in still water with no loads and no added force models.
+        let calm = world.sea.components.is_empty()
+            && world.load_models().count() == 0
+            && !world.has_custom_forces();
         let energy0 = energy(world);
         let growth = world.params().energy_growth_factor;
         for k in 1..=steps {

@@ -14,7 +14,7 @@ use crate::ship::MAX_MESH_REFINEMENT;
 use crate::vessel::{AddedMass, Damping, Excitation, Hydrostatics, MotionMode, QuadraticDamping};
 
 /// The scene file.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneSpec {
     /// Scene name (the default output folder is `results/<name>`).
@@ -38,7 +38,7 @@ pub struct SceneSpec {
 }
 
 /// `environment`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EnvironmentSpec {
     /// Water density, kg/m³.
@@ -74,7 +74,7 @@ fn default_g() -> f64 {
 }
 
 /// `environment.waves`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum WavesSpec {
     /// Still water.
@@ -207,7 +207,7 @@ fn default_seed() -> u64 {
 }
 
 /// `vessels[i]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VesselSpec {
     /// Identifier (CSV column prefix).
@@ -267,7 +267,7 @@ pub struct VesselSpec {
 }
 
 /// `vessels[i].scale`.
-#[derive(Debug, Clone, Copy, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScaleSpec {
     /// Length factor.
@@ -286,7 +286,7 @@ fn one() -> f64 {
 }
 
 /// `vessels[i].initial`: offsets from equilibrium.
-#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InitialSpec {
     /// Heave, m.
@@ -304,7 +304,7 @@ pub struct InitialSpec {
 }
 
 /// `equipment[i]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum EquipmentSpec {
     /// An A-frame with a load on a rope.
@@ -325,7 +325,7 @@ pub enum EquipmentSpec {
 }
 
 /// A hanging load.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LoadSpec {
     /// Identifier.
@@ -345,7 +345,7 @@ pub struct LoadSpec {
 }
 
 /// One winch schedule point.
-#[derive(Debug, Clone, Copy, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WinchPoint {
     /// Time, s.
@@ -355,7 +355,7 @@ pub struct WinchPoint {
 }
 
 /// `simulation`.
-#[derive(Debug, Clone, Copy, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationSpec {
     /// Time step, s.
@@ -426,7 +426,7 @@ pub fn check_id(s: &str) -> std::result::Result<(), String> {
 }
 
 /// `output`.
-#[derive(Debug, Clone, Copy, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
     /// Sampling interval of the time series, s.
@@ -446,8 +446,55 @@ fn default_sample() -> f64 {
     0.05
 }
 
+impl SceneSpec {
+    /// A scene with no vessels yet, in still deep sea water (`environment`'s defaults), with
+    /// time step `dt_s` and duration `duration_s` (s), sampled every 0.05 s.
+    pub fn new(name: &str, dt_s: f64, duration_s: f64) -> SceneSpec {
+        SceneSpec {
+            name: name.to_string(),
+            description: None,
+            environment: EnvironmentSpec::default(),
+            vessels: Vec::new(),
+            equipment: Vec::new(),
+            simulation: SimulationSpec {
+                dt_s,
+                duration_s,
+                allow_large: false,
+                engine: EngineParams::default(),
+            },
+            output: OutputSpec::default(),
+        }
+    }
+}
+
+impl VesselSpec {
+    /// A vessel `id` from the ship specification `spec` (a path relative to the scene's
+    /// folder), at the origin, heading +x, with every other field at its default.
+    pub fn new(id: &str, spec: &str) -> VesselSpec {
+        VesselSpec {
+            id: id.to_string(),
+            spec: spec.to_string(),
+            position_m: [0.0, 0.0],
+            heading_deg: 0.0,
+            fill: BTreeMap::new(),
+            scale: None,
+            mass_kg: None,
+            cg_m: None,
+            gyration_radii_m: None,
+            initial: InitialSpec::default(),
+            added_mass: AddedMass::default(),
+            damping: Damping::default(),
+            quadratic_damping: QuadraticDamping::default(),
+            hydrostatics: Hydrostatics::default(),
+            excitation: None,
+            motion: MotionMode::default(),
+            mesh_refinement: None,
+        }
+    }
+}
+
 /// A loaded scene: the checked spec and where it came from.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
     /// The scene.
     pub spec: SceneSpec,

@@ -170,6 +170,7 @@ pub struct SimWorld {
     t: f64,
     dt: f64,
     params: EngineParams,
+    custom_forces: bool,
 }
 
 /// Everything a world is built from.
@@ -399,6 +400,7 @@ impl SimWorld {
             t: 0.0,
             dt,
             params,
+            custom_forces: false,
         })
     }
 
@@ -411,7 +413,14 @@ impl SimWorld {
             .get_mut(i)
             .ok_or_else(|| Error::input("vessel", format!("no vessel {i} (the world has {n})")))?;
         v.forces.push(model);
+        self.custom_forces = true;
         Ok(())
+    }
+
+    /// Whether force models were added to the standard ones (they may feed energy in, so the
+    /// still-water energy check of a run is off).
+    pub fn has_custom_forces(&self) -> bool {
+        self.custom_forces
     }
 
     /// Names of the force models of vessel i, in the order they are summed.

@@ -15,15 +15,13 @@ fn barge_path() -> String {
     repo("specs/vesseljs/barge.json").display().to_string()
 }
 
-fn load(dir: &Path, v: &Value) -> Scene {
-    let path = dir.join("scene.json");
-    std::fs::write(&path, serde_json::to_string_pretty(v).unwrap()).unwrap();
-    keel::scene::load(&path, &[]).unwrap()
+/// A scene built in memory (spec paths are absolute).
+fn load(v: &Value) -> Scene {
+    Scene::from_value(v.clone(), "<test>", Path::new("."), &[]).unwrap()
 }
 
 fn run_scene(v: &Value) -> (Scene, TimeSeries, SimWorld) {
-    let dir = tempfile::tempdir().unwrap();
-    let sc = load(dir.path(), v);
+    let sc = load(v);
     let mut w = build_world(&sc).unwrap();
     let sim = sc.spec.simulation;
     let (ts, err) = simulate(&mut w, sim.duration_s, sc.spec.output.sample_dt_s, |_| {});

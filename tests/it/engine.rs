@@ -17,16 +17,20 @@ fn spec_path(name: &str) -> String {
         .to_string()
 }
 
-/// Writes a scene into a temporary folder and loads it.
-fn scene(dir: &Path, v: &Value) -> (Scene, PathBuf) {
+/// A scene built in memory from a JSON value (its spec paths are absolute).
+fn in_memory(v: &Value) -> Scene {
+    Scene::from_value(v.clone(), "<test>", Path::new("."), &[]).unwrap()
+}
+
+/// Writes a scene into a folder (for the command-line tests).
+fn scene_file(dir: &Path, v: &Value) -> PathBuf {
     let path = dir.join("scene.json");
     std::fs::write(&path, serde_json::to_string_pretty(v).unwrap()).unwrap();
-    (keel::scene::load(&path, &[]).unwrap(), path)
+    path
 }
 
 fn run(v: &Value) -> (TimeSeries, keel::sim::SimWorld) {
-    let dir = tempfile::tempdir().unwrap();
-    let (sc, _) = scene(dir.path(), v);
+    let sc = in_memory(v);
     let mut w = build_world(&sc).unwrap();
     let sim = sc.spec.simulation;
     let (ts, err) = simulate(&mut w, sim.duration_s, sc.spec.output.sample_dt_s, |_| {});
@@ -346,8 +350,7 @@ fn froude_krylov_on_a_fixed_box_matches_the_closed_form() {
 
 #[test]
 fn still_water_buoyancy_at_the_equilibrium_pose_balances_the_weight() {
-    let dir = tempfile::tempdir().unwrap();
-    let (sc, _) = scene(dir.path(), &calm_scene("PX121", 1.0));
+    let sc = in_memory(&calm_scene("PX121", 1.0));
     let w = build_world(&sc).unwrap();
     let m = w.vessel_models().next().unwrap();
     let s = m.initial_state(0.0, 0.0, 0.0, 0.0);
@@ -443,7 +446,7 @@ fn a_diverging_run_stops_with_the_time_and_the_body_and_keeps_its_record() {
     // grows every step (negative damping is refused at the boundary now).
     v["vessels"][0]["quadratic_damping"] = json!({ "heave_n_s2_m2": 3.0e10 });
     v["output"]["sample_dt_s"] = json!(0.01);
-    let (_, path) = scene(dir.path(), &v);
+    let path = scene_file(dir.path(), &v);
     let out = dir.path().join("out");
     let (code, _, err) = keel(&[
         "run",
@@ -550,8 +553,7 @@ fn hulls_alongside_collide_through_their_colliders() {
         "simulation": { "dt_s": 0.01, "duration_s": 3 },
         "output": { "sample_dt_s": 0.1 }
     });
-    let dir = tempfile::tempdir().unwrap();
-    let (sc, _) = scene(dir.path(), &v);
+    let sc = in_memory(&v);
     let mut w = build_world(&sc).unwrap();
     let mut touched = 0;
     for _ in 0..300 {

@@ -6,6 +6,7 @@ mod common;
 mod corpus;
 mod engine;
 mod hydrostatics;
+mod library;
 mod motion;
 mod reliability;
 mod ship_cli;
