@@ -261,7 +261,7 @@ pub struct VesselSpec {
     /// Mesh refinement of the collision mesh and the least of the hydrodynamic mesh (default
     /// [`ENGINE_MESH_REFINEMENT`](crate::runner::ENGINE_MESH_REFINEMENT) = 1; the
     /// hydrodynamic mesh is refined for the waves), 1 to
-    /// [`MAX_MESH_REFINEMENT`](crate::ship::MAX_MESH_REFINEMENT).
+    /// [`MAX_MESH_REFINEMENT`].
     #[serde(default)]
     pub mesh_refinement: Option<usize>,
 }

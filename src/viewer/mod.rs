@@ -115,9 +115,14 @@ fn build_visuals(
     sea.enable_backface_culling(false);
     let mut vessels = Vec::new();
     for (i, m) in world.vessel_models().enumerate() {
-        let (ship, w) = scene_ship(scene, i)?;
+        let loaded = scene_ship(scene, i)?;
         let mut node = root.add_group();
-        let parts = vessel_meshes(m, &ship, &w, &stl_search(scene, i, stl_dirs));
+        let parts = vessel_meshes(
+            m,
+            loaded.ship(),
+            &loaded.weights,
+            &stl_search(scene, i, stl_dirs),
+        );
         for (verts, faces, color) in parts {
             if faces.is_empty() {
                 continue;
