@@ -14,6 +14,7 @@
 //! (kg, m, s, rad); degrees and knots appear only at the JSON and CLI boundary.
 
 pub mod analysis;
+pub mod bem;
 pub mod channel;
 pub mod convert;
 pub mod engine;

@@ -2,6 +2,7 @@
 //! against analytic answers, Vessel.js's recorded numbers and published cases.
 
 mod accuracy;
+mod bem;
 mod common;
 mod corpus;
 mod engine;

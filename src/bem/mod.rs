@@ -1,0 +1,400 @@
+//! Frequency-domain hydrodynamics of one body from a BEM solver: a [`HydroDatabase`], its
+//! readers (Capytaine NetCDF in both flavours, WAMIT `.1 .3 .3fk .3sc .hst`) and the radiation
+//! impulse response ([`irf`]).
+//!
+//! **Conventions, normalised on reading** (readers convert on the way in):
+//! - Time: keel's, x(t) = Re[X e^{+iωt}] — the wave ζ = a cos(ωt − k·x − φ) is
+//!   Re[a e^{−iφ} e^{−ik·x} e^{iωt}]. Capytaine writes Re[X e^{−iωt}], so its complex values are
+//!   conjugated; WAMIT already uses e^{+iωt}.
+//! - DOF order surge, sway, heave, roll, pitch, yaw; matrices are [influenced][radiating]
+//!   ([force or moment][motion]); SI units (kg, kg·m, kg·m², N·s/m, …, N/m, N·m/rad).
+//! - Excitation X(ω, β) is the force per metre of wave amplitude, phase-referenced to the
+//!   incident wave's elevation at the database's origin (x = y = 0 of its frame), about the
+//!   reference point; β is the direction the waves travel, from +x towards +y, in radians.
+//! - Frequencies ω are the finite positive ones, increasing; A(0) and A(∞) are kept apart.
+//! - The reference point (rotation centre) is in the database's frame, m.
+//!
+//! **Moving the reference point** from P to Q ([`HydroDatabase::about`]): with r = P − Q, the
+//! motion of P is ξ_P = H ξ_Q with H = [[I, −[r]×], [0, I]], and a force at P is the force
+//! Hᵀ F at Q (the moment gains r × F), so A_Q = Hᵀ A_P H, B_Q = Hᵀ B_P H and X_Q = Hᵀ X_P. The
+//! hydrostatic stiffness is not moved that way (it holds gravity terms of the mass
+//! distribution): a database whose stiffness is used must have its reference point at the CG.
+
+pub mod irf;
+pub mod netcdf;
+pub mod wamit;
+
+use std::path::Path;
+
+use nalgebra::{Complex, Matrix3, Matrix6, Vector3};
+
+use crate::error::{Error, Result};
+
+/// Names of the six degrees of freedom, in keel's order.
+pub const DOF_NAMES: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
+
+/// Complex excitation per DOF (N/m, N·m/m per metre of wave amplitude).
+pub type Excitation6 = [Complex<f64>; 6];
+
+/// Excitation forces on the (ω, β) grid: `[omega index][heading index]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExcitationTable {
+    /// Total excitation (Froude–Krylov plus diffraction).
+    pub total: Vec<Vec<Excitation6>>,
+    /// The Froude–Krylov part, where the file has it.
+    pub froude_krylov: Option<Vec<Vec<Excitation6>>>,
+    /// The diffraction (scattering) part, where the file has it.
+    pub diffraction: Option<Vec<Vec<Excitation6>>>,
+}
+
+/// Hydrodynamic coefficients of one body, in keel's conventions (see the module doc).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HydroDatabase {
+    /// Where it was read from (for messages).
+    pub source: String,
+    /// Finite frequencies, rad/s, increasing.
+    pub omega: Vec<f64>,
+    /// Added mass A(ω) at each frequency.
+    pub added_mass: Vec<Matrix6<f64>>,
+    /// Radiation damping B(ω) at each frequency.
+    pub damping: Vec<Matrix6<f64>>,
+    /// A(0), where present.
+    pub added_mass_zero: Option<Matrix6<f64>>,
+    /// A(∞), where present.
+    pub added_mass_infinite: Option<Matrix6<f64>>,
+    /// Wave headings of the excitation, rad, increasing.
+    pub headings: Vec<f64>,
+    /// Excitation on the (ω, β) grid, where present.
+    pub excitation: Option<ExcitationTable>,
+    /// Hydrostatic stiffness C about the reference point, where given.
+    pub stiffness: Option<Matrix6<f64>>,
+    /// Inertia matrix about the reference point, where given.
+    pub inertia: Option<Matrix6<f64>>,
+    /// Water density, kg/m³.
+    pub rho: f64,
+    /// Gravitational acceleration, m/s².
+    pub g: f64,
+    /// Water depth, m (`None`: deep water).
+    pub depth: Option<f64>,
+    /// Reference point (rotation centre) in the database's frame, m.
+    pub reference_point: Vector3<f64>,
+}
+
+/// Reads a database in any of the three forms and checks it: a NetCDF file (either flavour,
+/// told apart from WAMIT text by its first bytes, `CDF` or `\x89HDF`), or a WAMIT set named by
+/// its `.1` file or its stem (with `wamit` for what WAMIT files do not say).
+pub fn load_with(path: &Path, wamit: &wamit::WamitOptions) -> Result<HydroDatabase> {
+    let db = if is_netcdf(path) {
+        netcdf::read(path)?
+    } else {
+        wamit::read_with(path, wamit)?
+    };
+    db.check()?;
+    Ok(db)
+}
+
+/// [`load_with`] with WAMIT's defaults (ρ = 1025 kg/m³, g = 9.81 m/s², L = 1 m, reference point
+/// at the origin).
+pub fn load(path: &Path) -> Result<HydroDatabase> {
+    load_with(path, &wamit::WamitOptions::default())
+}
+
+/// Whether a file starts as NetCDF-3 (`CDF`) or HDF5 (`\x89HDF`) does.
+fn is_netcdf(path: &Path) -> bool {
+    use std::io::Read;
+    let mut head = [0u8; 4];
+    std::fs::File::open(path)
+        .and_then(|mut f| f.read_exact(&mut head))
+        .is_ok()
+        && (head.starts_with(b"CDF") || head == *b"\x89HDF")
+}
+
+fn lerp6(a: &Excitation6, b: &Excitation6, f: f64) -> Excitation6 {
+    std::array::from_fn(|j| a[j] + (b[j] - a[j]) * f)
+}
+
+/// Index i and fraction f with x between xs[i] and xs[i+1] (clamped to the ends).
+fn bracket(xs: &[f64], x: f64) -> (usize, f64) {
+    if xs.len() < 2 || x <= xs[0] {
+        return (0, 0.0);
+    }
+    let n = xs.len();
+    if x >= xs[n - 1] {
+        return (n - 2, 1.0);
+    }
+    let i = xs.partition_point(|v| *v <= x).saturating_sub(1).min(n - 2);
+    (i, (x - xs[i]) / (xs[i + 1] - xs[i]))
+}
+
+/// The skew matrix [r]× with [r]× v = r × v.
+fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0)
+}
+
+/// The motion transfer H from point Q to P = Q + r: ξ_P = H ξ_Q.
+pub fn transfer(r: &Vector3<f64>) -> Matrix6<f64> {
+    let mut h = Matrix6::identity();
+    h.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew(r)));
+    h
+}
+
+impl HydroDatabase {
+    /// Checks shapes, finiteness, increasing frequencies and headings, symmetry of the
+    /// matrices (to 5 % of √(M_ii M_jj): a BEM solver's matrices are symmetric to its
+    /// discretisation error, about 1 % for the couplings of a coarse mesh), and
+    /// ρ, g; errors name the source and the quantity.
+    pub fn check(&self) -> Result<()> {
+        let e = |what: &str, why: String| Error::spec(&self.source, what, why);
+        if !(self.rho.is_finite() && (1.0..=1e5).contains(&self.rho)) {
+            return Err(e(
+                "rho",
+                format!("expected 1 to 1e5 kg/m³, found {}", self.rho),
+            ));
+        }
+        if !(self.g.is_finite() && (0.1..=100.0).contains(&self.g)) {
+            return Err(e(
+                "g",
+                format!("expected 0.1 to 100 m/s², found {}", self.g),
+            ));
+        }
+        if self.omega.len() < 2 {
+            return Err(e(
+                "omega",
+                format!(
+                    "expected at least two finite frequencies, found {}",
+                    self.omega.len()
+                ),
+            ));
+        }
+        for (i, w) in self.omega.windows(2).enumerate() {
+            if !(w[0].is_finite() && w[1].is_finite() && w[0] > 0.0 && w[1] > w[0]) {
+                return Err(e(
+                    &format!("omega[{}]", i + 1),
+                    format!(
+                        "frequencies must be finite, positive and increasing: {} then {}",
+                        w[0], w[1]
+                    ),
+                ));
+            }
+        }
+        if self.added_mass.len() != self.omega.len() || self.damping.len() != self.omega.len() {
+            return Err(e(
+                "added_mass",
+                format!(
+                    "expected one matrix per frequency ({}), found {} added-mass and {} damping matrices",
+                    self.omega.len(),
+                    self.added_mass.len(),
+                    self.damping.len()
+                ),
+            ));
+        }
+        let matrix = |name: &str, m: &Matrix6<f64>| -> Result<()> {
+            if let Some(k) = m.iter().position(|v| !v.is_finite()) {
+                return Err(e(
+                    name,
+                    format!("non-finite value at [{}][{}]", k % 6, k / 6),
+                ));
+            }
+            let scale = (0..6).map(|i| m[(i, i)].abs()).fold(0.0, f64::max);
+            for i in 0..6 {
+                for j in i + 1..6 {
+                    let s = (m[(i, i)].abs() * m[(j, j)].abs()).sqrt().max(1e-6 * scale);
+                    if (m[(i, j)] - m[(j, i)]).abs() > 0.05 * s + 1e-9 * scale {
+                        return Err(e(
+                            name,
+                            format!(
+                                "not symmetric: [{i}][{j}] = {:.6e} and [{j}][{i}] = {:.6e}",
+                                m[(i, j)],
+                                m[(j, i)]
+                            ),
+                        ));
+                    }
+                }
+            }
+            Ok(())
+        };
+        for (i, (a, b)) in self.added_mass.iter().zip(&self.damping).enumerate() {
+            matrix(&format!("added_mass[omega={}]", self.omega[i]), a)?;
+            matrix(&format!("radiation_damping[omega={}]", self.omega[i]), b)?;
+        }
+        if let Some(a) = &self.added_mass_zero {
+            matrix("added_mass[omega=0]", a)?;
+        }
+        if let Some(a) = &self.added_mass_infinite {
+            matrix("added_mass[omega=inf]", a)?;
+        }
+        if let Some(c) = &self.stiffness {
+            matrix("hydrostatic_stiffness", c)?;
+        }
+        if let Some(x) = &self.excitation {
+            for (i, h) in self.headings.windows(2).enumerate() {
+                if h[1].partial_cmp(&h[0]) != Some(std::cmp::Ordering::Greater) {
+                    return Err(e(
+                        &format!("wave_direction[{}]", i + 1),
+                        "headings must be increasing".into(),
+                    ));
+                }
+            }
+            let tables = [
+                Some(("excitation_force", &x.total)),
+                x.froude_krylov.as_ref().map(|t| ("Froude_Krylov_force", t)),
+                x.diffraction.as_ref().map(|t| ("diffraction_force", t)),
+            ];
+            for (name, t) in tables.into_iter().flatten() {
+                if t.len() != self.omega.len()
+                    || t.iter().any(|row| row.len() != self.headings.len())
+                {
+                    return Err(e(
+                        name,
+                        format!(
+                            "expected {} frequencies × {} headings",
+                            self.omega.len(),
+                            self.headings.len()
+                        ),
+                    ));
+                }
+                for (i, row) in t.iter().enumerate() {
+                    for (k, f) in row.iter().enumerate() {
+                        if f.iter().any(|c| !(c.re.is_finite() && c.im.is_finite())) {
+                            return Err(e(
+                                name,
+                                format!(
+                                    "non-finite value at omega = {} rad/s, heading {}°",
+                                    self.omega[i],
+                                    self.headings[k].to_degrees()
+                                ),
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        if !self.reference_point.iter().all(|v| v.is_finite()) {
+            return Err(e("rotation_center", "non-finite reference point".into()));
+        }
+        Ok(())
+    }
+
+    /// A(ω) and B(ω), linearly interpolated between grid points (held at the ends; below the
+    /// first frequency A goes linearly to A(0) when it is given and B to 0).
+    pub fn at(&self, omega: f64) -> (Matrix6<f64>, Matrix6<f64>) {
+        let w0 = self.omega[0];
+        if omega < w0 {
+            let f = (omega / w0).max(0.0);
+            let a = match &self.added_mass_zero {
+                Some(a0) => a0 + (self.added_mass[0] - a0) * f,
+                None => self.added_mass[0],
+            };
+            return (a, self.damping[0] * f);
+        }
+        let (i, f) = bracket(&self.omega, omega);
+        (
+            self.added_mass[i] + (self.added_mass[i + 1] - self.added_mass[i]) * f,
+            self.damping[i] + (self.damping[i + 1] - self.damping[i]) * f,
+        )
+    }
+
+    /// The excitation at frequency ω (rad/s) and heading β (rad), linearly interpolated in ω
+    /// (held at the ends of the grid) and in β. A database whose headings span at most
+    /// [0, π] is taken to be of a port–starboard symmetric hull: β in (π, 2π) is mirrored
+    /// (β → 2π − β, with sway, roll and yaw changing sign). `None` without excitation data.
+    pub fn excitation_at(&self, omega: f64, beta: f64) -> Option<Excitation6> {
+        let x = self.excitation.as_ref()?;
+        let tau = 2.0 * std::f64::consts::PI;
+        let mut b = beta.rem_euclid(tau);
+        let h = &self.headings;
+        let (lo, hi) = (h[0], h[h.len() - 1]);
+        let half = hi <= std::f64::consts::PI + 1e-9 && lo >= -1e-9;
+        let mut mirror = false;
+        if half && b > std::f64::consts::PI {
+            b = tau - b;
+            mirror = true;
+        } else if !half && b < lo {
+            b += tau;
+        }
+        let (iw, fw) = bracket(&self.omega, omega);
+        let at_w = |k: usize| lerp6(&x.total[iw][k], &x.total[iw + 1][k], fw);
+        let mut f = if h.len() == 1 {
+            at_w(0)
+        } else {
+            let (ib, fb) = bracket(h, b);
+            lerp6(&at_w(ib), &at_w(ib + 1), fb)
+        };
+        if mirror {
+            for j in [1, 3, 5] {
+                f[j] = -f[j];
+            }
+        }
+        Some(f)
+    }
+
+    /// The database about another reference point `q` (database frame, m): A, B, A(0), A(∞)
+    /// and the excitation are moved (see the module doc); the stiffness and inertia are
+    /// dropped unless q is the reference point already.
+    pub fn about(&self, q: &Vector3<f64>) -> HydroDatabase {
+        let r = self.reference_point - q;
+        if r.norm() == 0.0 {
+            return self.clone();
+        }
+        let h = transfer(&r);
+        let ht = h.transpose();
+        let mv = |m: &Matrix6<f64>| ht * m * h;
+        let mx = |t: &Vec<Vec<Excitation6>>| -> Vec<Vec<Excitation6>> {
+            t.iter()
+                .map(|row| {
+                    row.iter()
+                        .map(|f| std::array::from_fn(|i| (0..6).map(|j| f[j] * ht[(i, j)]).sum()))
+                        .collect()
+                })
+                .collect()
+        };
+        HydroDatabase {
+            source: self.source.clone(),
+            omega: self.omega.clone(),
+            added_mass: self.added_mass.iter().map(mv).collect(),
+            damping: self.damping.iter().map(mv).collect(),
+            added_mass_zero: self.added_mass_zero.as_ref().map(mv),
+            added_mass_infinite: self.added_mass_infinite.as_ref().map(mv),
+            headings: self.headings.clone(),
+            excitation: self.excitation.as_ref().map(|x| ExcitationTable {
+                total: mx(&x.total),
+                froude_krylov: x.froude_krylov.as_ref().map(mx),
+                diffraction: x.diffraction.as_ref().map(mx),
+            }),
+            stiffness: None,
+            inertia: None,
+            rho: self.rho,
+            g: self.g,
+            depth: self.depth,
+            reference_point: *q,
+        }
+    }
+
+    /// A(∞): the file's, else the added mass at the highest frequency.
+    pub fn a_infinite(&self) -> Matrix6<f64> {
+        self.added_mass_infinite
+            .unwrap_or_else(|| self.added_mass[self.added_mass.len() - 1])
+    }
+
+    /// Uncoupled natural periods (s) of heave, roll and pitch for a mass matrix `m` (about the
+    /// reference point) and stiffness `c`: T = 2π/ω with ω² = C_jj/(M_jj + A_jj(ω)) solved by
+    /// fixed-point iteration; `None` where C_jj ≤ 0.
+    pub fn natural_periods(&self, m: &Matrix6<f64>, c: &Matrix6<f64>) -> [Option<f64>; 3] {
+        [2, 3, 4].map(|j| {
+            if c[(j, j)] <= 0.0 {
+                return None;
+            }
+            let mut w = (c[(j, j)] / (m[(j, j)] + self.a_infinite()[(j, j)])).sqrt();
+            for _ in 0..200 {
+                let a = self.at(w).0[(j, j)];
+                let next = (c[(j, j)] / (m[(j, j)] + a).max(f64::MIN_POSITIVE)).sqrt();
+                if (next - w).abs() < 1e-12 * w {
+                    w = next;
+                    break;
+                }
+                w = 0.5 * (w + next);
+            }
+            Some(2.0 * std::f64::consts::PI / w)
+        })
+    }
+}

@@ -1,0 +1,339 @@
+//! WAMIT output: `.1` (added mass and damping), `.3` (excitation) with `.3fk` (Froude–Krylov)
+//! and `.3sc` (scattering) when present, and `.hst` (hydrostatic stiffness).
+//!
+//! WAMIT's numbers are non-dimensional with the length ULEN = L: A_ij = Ā ρ L^k and
+//! B_ij = B̄ ρ ω L^k with k = 3, 4 or 5 for 0, 1 or 2 rotational indices; X_i = X̄ ρ g L^m with
+//! m = 2 for forces and 3 for moments (per metre of wave amplitude); C_ij = C̄ ρ g L^m with
+//! m = 2 plus the number of rotational indices. The first column is the period (s): PER < 0
+//! means ω = 0 and PER = 0 means ω = ∞. WAMIT's time convention is e^{+iωt}, keel's. Its files
+//! hold neither ρ, g, L nor the reference point: [`WamitOptions`] gives them (Capytaine's
+//! exporter uses L = 1 and its rotation centre).
+//!
+//! Index order of `.1`: WAMIT writes A_IJ, the force in mode I due to motion J, with J varying
+//! fastest; Capytaine's exporter writes the radiating (motion) DOF in the first column and
+//! varies it fastest. The reader takes the index that varies *slowest* within a period's block
+//! as the influenced (force) DOF, which reads both correctly.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Complex, Matrix6, Vector3};
+
+use super::{Excitation6, ExcitationTable, HydroDatabase};
+use crate::error::{Error, Result};
+
+/// What WAMIT files do not say.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WamitOptions {
+    /// Water density, kg/m³.
+    pub rho: f64,
+    /// Gravitational acceleration, m/s².
+    pub g: f64,
+    /// WAMIT's length scale ULEN, m.
+    pub ulen: f64,
+    /// Reference point of the coefficients in the database frame, m.
+    pub reference_point: Vector3<f64>,
+    /// Water depth, m (`None`: deep water).
+    pub depth: Option<f64>,
+}
+
+impl Default for WamitOptions {
+    fn default() -> Self {
+        WamitOptions {
+            rho: crate::units::RHO_SEA,
+            g: crate::units::G,
+            ulen: 1.0,
+            reference_point: Vector3::zeros(),
+            depth: None,
+        }
+    }
+}
+
+/// The stem of a WAMIT set named by its `.1` file (or any of its files) or by its stem.
+pub fn stem(path: &Path) -> PathBuf {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("1" | "3" | "3fk" | "3sc" | "hst") => path.with_extension(""),
+        _ => path.to_path_buf(),
+    }
+}
+
+fn with_ext(stem: &Path, ext: &str) -> PathBuf {
+    let mut s = stem.as_os_str().to_owned();
+    s.push(".");
+    s.push(ext);
+    PathBuf::from(s)
+}
+
+/// Reads a WAMIT set with the default options (ρ = 1025 kg/m³, g = 9.81 m/s², L = 1 m,
+/// reference point at the origin).
+pub fn read(path: &Path) -> Result<HydroDatabase> {
+    read_with(path, &WamitOptions::default())
+}
+
+/// Rows of numbers of a text file; errors name the file and the line.
+fn rows(path: &Path, min: usize) -> Result<Vec<(usize, Vec<f64>)>> {
+    let text = crate::spec::read_text(path)?;
+    let file = path.display().to_string();
+    let mut out = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let vals: std::result::Result<Vec<f64>, _> =
+            line.split_whitespace().map(str::parse::<f64>).collect();
+        let vals = vals.map_err(|_| {
+            Error::spec(
+                &file,
+                format!("line {}", n + 1),
+                format!("expected numbers, found \"{}\"", line.trim()),
+            )
+        })?;
+        if vals.len() < min || vals.iter().any(|v| !v.is_finite()) {
+            return Err(Error::spec(
+                &file,
+                format!("line {}", n + 1),
+                format!(
+                    "expected at least {min} finite numbers, found \"{}\"",
+                    line.trim()
+                ),
+            ));
+        }
+        out.push((n + 1, vals));
+    }
+    Ok(out)
+}
+
+/// A DOF index 1–6 of a WAMIT line.
+fn dof(file: &str, line: usize, v: f64) -> Result<usize> {
+    if v.fract() == 0.0 && (1.0..=6.0).contains(&v) {
+        Ok(v as usize - 1)
+    } else {
+        Err(Error::spec(
+            file,
+            format!("line {line}"),
+            format!("expected a mode index from 1 to 6, found {v}"),
+        ))
+    }
+}
+
+/// One `.1` entry: (first index, second index, Ā, B̄ when at a finite period).
+type Entry = (usize, usize, f64, Option<f64>);
+
+/// Headings (rad) and the excitation table of one `.3`-type file.
+type HeadingsAndTable = (Vec<f64>, Vec<Vec<Excitation6>>);
+
+fn rotational(i: usize) -> i32 {
+    i32::from(i >= 3)
+}
+
+/// Reads a WAMIT set: `.1` is required; `.3`, `.3fk`, `.3sc`, `.hst` are read when present.
+pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
+    let stem = stem(path);
+    let p1 = with_ext(&stem, "1");
+    let f1 = p1.display().to_string();
+    let (rho, g, l) = (opts.rho, opts.g, opts.ulen);
+    // Blocks per period, in file order: (period, entries (first, second, Ā, B̄)).
+    let mut blocks: Vec<(f64, Vec<Entry>)> = Vec::new();
+    for (n, r) in rows(&p1, 4)? {
+        let (i, j) = (dof(&f1, n, r[1])?, dof(&f1, n, r[2])?);
+        let per = r[0];
+        if per > 0.0 && r.len() < 5 {
+            return Err(Error::spec(
+                &f1,
+                format!("line {n}"),
+                "expected PER I J A B at a finite period",
+            ));
+        }
+        let b = (per > 0.0).then(|| r[4]);
+        match blocks.last_mut() {
+            Some((p, entries)) if *p == per => entries.push((i, j, r[3], b)),
+            _ => {
+                if blocks.iter().any(|(p, _)| *p == per) {
+                    return Err(Error::spec(
+                        &f1,
+                        format!("line {n}"),
+                        format!("period {per} appears in two separate blocks"),
+                    ));
+                }
+                blocks.push((per, vec![(i, j, r[3], b)]));
+            }
+        }
+    }
+    // Which column is the influenced DOF: the one that varies slowest in the blocks.
+    let mut changes = [0usize; 2];
+    for (_, e) in &blocks {
+        for w in e.windows(2) {
+            changes[0] += usize::from(w[0].0 != w[1].0);
+            changes[1] += usize::from(w[0].1 != w[1].1);
+        }
+    }
+    let first_is_influenced = changes[0] <= changes[1];
+    let scale = |i: usize, j: usize| l.powi(3 + rotational(i) + rotational(j));
+    let mut a0 = None;
+    let mut ainf = None;
+    let mut finite: Vec<(f64, Matrix6<f64>, Matrix6<f64>)> = Vec::new();
+    for (per, e) in &blocks {
+        let mut a = Matrix6::zeros();
+        let mut b = Matrix6::zeros();
+        let omega = if *per > 0.0 {
+            2.0 * std::f64::consts::PI / per
+        } else {
+            0.0
+        };
+        for &(p, q, abar, bbar) in e {
+            let (i, j) = if first_is_influenced { (p, q) } else { (q, p) };
+            a[(i, j)] = abar * rho * scale(i, j);
+            if let Some(bb) = bbar {
+                b[(i, j)] = bb * rho * omega * scale(i, j);
+            }
+        }
+        if *per < 0.0 {
+            a0 = Some(a);
+        } else if *per == 0.0 {
+            ainf = Some(a);
+        } else {
+            finite.push((omega, a, b));
+        }
+    }
+    finite.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let omega: Vec<f64> = finite.iter().map(|f| f.0).collect();
+    for w in omega.windows(2) {
+        if w[1] <= w[0] {
+            return Err(Error::spec(
+                &f1,
+                "PER",
+                format!(
+                    "the period {} s appears twice",
+                    2.0 * std::f64::consts::PI / w[0]
+                ),
+            ));
+        }
+    }
+    // Excitation files.
+    let read3 = |ext: &str| -> Result<Option<HeadingsAndTable>> {
+        let p = with_ext(&stem, ext);
+        if !p.exists() {
+            return Ok(None);
+        }
+        let file = p.display().to_string();
+        let mut heads: Vec<f64> = Vec::new();
+        let mut entries = Vec::new();
+        for (n, r) in rows(&p, 7)? {
+            let i = dof(&file, n, r[2])?;
+            if r[0] <= 0.0 {
+                return Err(Error::spec(
+                    &file,
+                    format!("line {n}"),
+                    format!("expected a positive period, found {}", r[0]),
+                ));
+            }
+            let w = 2.0 * std::f64::consts::PI / r[0];
+            let beta = r[1].to_radians();
+            if !heads.iter().any(|h| (h - beta).abs() < 1e-9) {
+                heads.push(beta);
+            }
+            let m = if i < 3 { 2 } else { 3 };
+            let x = Complex::new(r[5], r[6]) * (rho * g * l.powi(m));
+            entries.push((n, w, beta, i, x));
+        }
+        heads.sort_by(f64::total_cmp);
+        let mut table = vec![vec![[Complex::new(0.0, 0.0); 6]; heads.len()]; omega.len()];
+        let mut seen = vec![vec![[false; 6]; heads.len()]; omega.len()];
+        for (n, w, beta, i, x) in entries {
+            let iw = omega
+                .iter()
+                .position(|o| (o - w).abs() <= 1e-6 * o)
+                .ok_or_else(|| {
+                    Error::spec(
+                        &file,
+                        format!("line {n}"),
+                        format!(
+                            "period {:.6} s is not a period of {}",
+                            2.0 * std::f64::consts::PI / w,
+                            f1
+                        ),
+                    )
+                })?;
+            let ib = heads
+                .iter()
+                .position(|h| (h - beta).abs() < 1e-9)
+                .expect("collected above");
+            table[iw][ib][i] = x;
+            seen[iw][ib][i] = true;
+        }
+        for (iw, row) in seen.iter().enumerate() {
+            for (ib, s) in row.iter().enumerate() {
+                if s.iter().any(|v| !v) && s.iter().any(|v| *v) {
+                    return Err(Error::spec(
+                        &file,
+                        "I",
+                        format!(
+                            "missing modes at period {:.6} s, heading {}°",
+                            2.0 * std::f64::consts::PI / omega[iw],
+                            heads[ib].to_degrees()
+                        ),
+                    ));
+                }
+                if s.iter().all(|v| !v) {
+                    return Err(Error::spec(
+                        &file,
+                        "PER",
+                        format!(
+                            "no excitation at period {:.6} s, heading {}°",
+                            2.0 * std::f64::consts::PI / omega[iw],
+                            heads[ib].to_degrees()
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(Some((heads, table)))
+    };
+    let total = read3("3")?;
+    let fk = read3("3fk")?;
+    let sc = read3("3sc")?;
+    let headings = total.as_ref().map(|t| t.0.clone()).unwrap_or_default();
+    for (ext, t) in [("3fk", &fk), ("3sc", &sc)] {
+        if let Some((h, _)) = t
+            && (total.is_none() || *h != headings)
+        {
+            return Err(Error::spec(
+                &with_ext(&stem, ext).display().to_string(),
+                "BETA",
+                "its headings differ from the .3 file's (or there is no .3 file)",
+            ));
+        }
+    }
+    let excitation = total.map(|(_, t)| ExcitationTable {
+        total: t,
+        froude_krylov: fk.map(|x| x.1),
+        diffraction: sc.map(|x| x.1),
+    });
+    let ph = with_ext(&stem, "hst");
+    let stiffness = if ph.exists() {
+        let file = ph.display().to_string();
+        let mut c = Matrix6::zeros();
+        for (n, r) in rows(&ph, 3)? {
+            let (i, j) = (dof(&file, n, r[0])?, dof(&file, n, r[1])?);
+            c[(i, j)] = r[2] * rho * g * l.powi(2 + rotational(i) + rotational(j));
+        }
+        Some(c)
+    } else {
+        None
+    };
+    Ok(HydroDatabase {
+        source: f1,
+        omega,
+        added_mass: finite.iter().map(|f| f.1).collect(),
+        damping: finite.iter().map(|f| f.2).collect(),
+        added_mass_zero: a0,
+        added_mass_infinite: ainf,
+        headings,
+        excitation,
+        stiffness,
+        inertia: None,
+        rho,
+        g,
+        depth: opts.depth,
+        reference_point: opts.reference_point,
+    })
+}
