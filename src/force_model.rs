@@ -9,14 +9,14 @@
 //! to a vessel with `SimWorld::add_force_model`; or, for a model a scene switches on, add it to
 //! [`standard_models`]. No rapier type appears here: models are tested without the engine.
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector2, Vector3};
+use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector2, Vector3, Vector6};
 
 use crate::engine::EngineParams;
 use crate::forces::{
     BodyState, FirstOrderFk, Wrench, calm_hydrostatics, damping, froude_krylov,
     froude_krylov_linear, heading_angle, heading_frame, linear_restoring,
 };
-use crate::vessel::{Excitation, Hydrostatics, VesselModel};
+use crate::vessel::{Excitation, Hydrostatics, Radiation, VesselModel};
 use crate::waves::Sea;
 
 /// What a force model sees when it is evaluated or told of a step.
@@ -73,6 +73,20 @@ pub fn standard_models(
     if vessel.excitation == Excitation::ClosedForm {
         list.push(Box::new(ClosedFormExcitation));
     }
+    if let Some(h) = &vessel.hydro {
+        if vessel.excitation == Excitation::Bem {
+            list.push(Box::new(BemExcitation::new(
+                Vector2::new(initial.position.x, initial.position.y),
+                initial_yaw,
+                params,
+            )));
+        }
+        match &h.radiation {
+            Radiation::Convolution(irf) => list.push(Box::new(RadiationMemory::new(irf.k.len()))),
+            Radiation::StateSpace(sys) => list.push(Box::new(RadiationStateSpace::new(sys))),
+            Radiation::Constant { .. } => list.push(Box::new(ConstantRadiationDamping)),
+        }
+    }
     list.push(Box::new(Damping));
     list.push(Box::new(AddedMassCorrection::new(vessel)));
     list.push(Box::new(Gyroscopic));
@@ -88,16 +102,37 @@ pub fn standard_models(
 /// drift and turn the body.
 #[derive(Debug, Clone)]
 pub struct HydrostaticsAndWaves {
-    /// Low-frequency horizontal position, m: where first-order wave loads act.
-    lf_xy: Vector2<f64>,
-    /// Low-frequency yaw (unwrapped), rad.
-    lf_yaw: f64,
+    /// The low-frequency pose: where first-order wave loads act.
+    lf: LowFrequencyPose,
     /// First-order Froude–Krylov phasors at the low-frequency pose.
     fk1: Option<FirstOrderFk>,
-    /// Time constant of the low-frequency filter, s.
-    lf_time: f64,
     /// Yaw change after which the phasors are rebuilt, rad.
     rebuild_yaw: f64,
+}
+
+/// The slow (low-frequency) horizontal position and yaw of a body: a first-order low-pass
+/// filter of its motion, which first-order wave loads follow (wave-frequency motions are
+/// filtered out, slow drift and turning followed).
+#[derive(Debug, Clone, Copy)]
+pub struct LowFrequencyPose {
+    /// Horizontal position of the CG, m.
+    pub xy: Vector2<f64>,
+    /// Yaw (unwrapped), rad.
+    pub yaw: f64,
+    /// Time constant, s.
+    pub time: f64,
+}
+
+impl LowFrequencyPose {
+    /// Follows the body's state over one step of `dt` (s).
+    pub fn update(&mut self, s: &BodyState, dt: f64) {
+        let a = (dt / self.time).min(1.0);
+        self.xy += a * (Vector2::new(s.position.x, s.position.y) - self.xy);
+        let yaw = heading_angle(&s.rotation);
+        let d = (yaw - self.yaw + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+            - std::f64::consts::PI;
+        self.yaw += a * d;
+    }
 }
 
 impl HydrostaticsAndWaves {
@@ -105,10 +140,12 @@ impl HydrostaticsAndWaves {
     /// (rad).
     pub fn new(xy: Vector2<f64>, yaw: f64, params: &EngineParams) -> Self {
         HydrostaticsAndWaves {
-            lf_xy: xy,
-            lf_yaw: yaw,
+            lf: LowFrequencyPose {
+                xy,
+                yaw,
+                time: params.low_frequency_time_s,
+            },
             fk1: None,
-            lf_time: params.low_frequency_time_s,
             rebuild_yaw: params.fk_rebuild_yaw(),
         }
     }
@@ -116,9 +153,9 @@ impl HydrostaticsAndWaves {
     /// The reference pose of first-order wave loads: the equilibrium heave, heel and trim at
     /// the low-frequency horizontal position and yaw, at rest.
     fn reference_state(&self, m: &VesselModel) -> BodyState {
-        let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.lf_yaw);
+        let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.lf.yaw);
         BodyState {
-            position: Vector3::new(self.lf_xy.x, self.lf_xy.y, m.z_eq),
+            position: Vector3::new(self.lf.xy.x, self.lf.xy.y, m.z_eq),
             rotation: yaw * m.tilt_eq,
             linvel: Vector3::zeros(),
             angvel: Vector3::zeros(),
@@ -132,13 +169,13 @@ impl HydrostaticsAndWaves {
             return;
         }
         let stale = self.fk1.as_ref().is_none_or(|fk| {
-            (fk.yaw - self.lf_yaw).abs() > self.rebuild_yaw
+            (fk.yaw - self.lf.yaw).abs() > self.rebuild_yaw
                 || fk.amplitudes.len() != sea.components.len()
         });
         if stale {
             let r = self.reference_state(m);
             let mut fk = FirstOrderFk::new(&m.mesh, &r, sea, rho, g);
-            fk.yaw = self.lf_yaw; // the filter's unwrapped yaw, so that turning through ±π is smooth
+            fk.yaw = self.lf.yaw; // the filter's unwrapped yaw, so that turning through ±π is smooth
             self.fk1 = Some(fk);
         }
     }
@@ -156,7 +193,7 @@ impl ForceModel for HydrostaticsAndWaves {
         let s = *cx.state;
         let wave = !sea.components.is_empty();
         let first_order = || match &self.fk1 {
-            Some(fk) => fk.wrench(sea, t, &self.lf_xy),
+            Some(fk) => fk.wrench(sea, t, &self.lf.xy),
             None => froude_krylov_linear(&m.mesh, &self.reference_state(m), sea, t, rho, g),
         };
         match (m.hydrostatics, m.excitation, wave) {
@@ -169,7 +206,7 @@ impl ForceModel for HydrostaticsAndWaves {
                 }
             }
             (Hydrostatics::Mesh, _, _) => calm_hydrostatics(&m.mesh, &s, rho, g),
-            (Hydrostatics::Linear, excitation, wave) => {
+            (Hydrostatics::Linear | Hydrostatics::Bem, excitation, wave) => {
                 let r =
                     linear_restoring(&s, &m.restoring, m.mass * g, m.heading, &m.tilt_eq, m.z_eq);
                 if excitation == Excitation::FroudeKrylov && wave {
@@ -181,15 +218,9 @@ impl ForceModel for HydrostaticsAndWaves {
         }
     }
 
-    /// Follows the body's slow motion: a first-order low-pass filter of position and yaw.
+    /// Follows the body's slow motion.
     fn after_step(&mut self, cx: &ForceContext) {
-        let s = cx.state;
-        let a = (cx.dt / self.lf_time).min(1.0);
-        self.lf_xy += a * (Vector2::new(s.position.x, s.position.y) - self.lf_xy);
-        let yaw = heading_angle(&s.rotation);
-        let d = (yaw - self.lf_yaw + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
-            - std::f64::consts::PI;
-        self.lf_yaw += a * d;
+        self.lf.update(cx.state, cx.dt);
     }
 }
 
@@ -222,40 +253,74 @@ impl ForceModel for Damping {
     }
 }
 
-/// The explicit surge/sway added-mass correction −(A_jj − A33) a_j, in the heading frame
-/// (horizontal axes that follow the yaw, so that heave acceleration of a heeled hull never
-/// feeds a sway force), from the previous step's acceleration. (The heave added mass is in the
-/// body's mass; see the `sim` module.)
+/// The part of the added mass rapier cannot hold, applied explicitly from the previous
+/// step's acceleration, in the heading frame (horizontal axes that follow the yaw, so that
+/// heave acceleration of a heeled hull never feeds a sway force): −ΔA a with
+/// ΔA = A − blockdiag(A33 I, A_rot), A33 being in the body's scalar mass and A_rot in its
+/// inertia (see the `sim` module). Without couplings this is −(A_jj − A33) a_j in surge and
+/// sway; a BEM database adds the couplings (surge–pitch, sway–roll, …), which need the
+/// angular acceleration too.
 #[derive(Debug, Clone, Copy)]
 pub struct AddedMassCorrection {
     /// Heave added mass A33, kg (the part already in the body's mass).
     a_iso: f64,
+    /// ΔA, heading frame, when it has more than the surge and sway diagonal.
+    coupled: Option<Matrix6<f64>>,
     /// Velocity at the end of the previous step, m/s.
     prev_linvel: Vector3<f64>,
+    /// Angular velocity at the end of the previous step, rad/s.
+    prev_angvel: Vector3<f64>,
     /// Acceleration over the previous step, m/s².
     accel: Vector3<f64>,
+    /// Angular acceleration over the previous step, rad/s².
+    ang_accel: Vector3<f64>,
+}
+
+/// ΔA = A − blockdiag(A33 I, A_rot) of a vessel (what the explicit correction applies).
+pub fn explicit_added_mass(vessel: &VesselModel) -> Matrix6<f64> {
+    let a = &vessel.added_mass_matrix;
+    let mut d = *a;
+    for k in 0..3 {
+        d[(k, k)] -= a[(2, 2)];
+    }
+    d.fixed_view_mut::<3, 3>(3, 3).fill(0.0);
+    d
 }
 
 impl AddedMassCorrection {
     /// The correction for a vessel, starting at rest.
     pub fn new(vessel: &VesselModel) -> Self {
+        let d = explicit_added_mass(vessel);
+        let only_diagonal = (0..6).all(|i| (0..6).all(|j| d[(i, j)] == 0.0 || (i == j && i < 2)));
         AddedMassCorrection {
             a_iso: vessel.added_mass[2],
+            coupled: (!only_diagonal).then_some(d),
             prev_linvel: Vector3::zeros(),
+            prev_angvel: Vector3::zeros(),
             accel: Vector3::zeros(),
+            ang_accel: Vector3::zeros(),
         }
     }
 }
 
 impl ForceModel for AddedMassCorrection {
     fn name(&self) -> &str {
-        "surge and sway added mass"
+        "added-mass correction"
     }
 
     fn wrench(&mut self, cx: &ForceContext) -> Wrench {
         let m = cx.vessel;
         let h = heading_frame(&cx.state.rotation);
         let a_h = h.inverse() * self.accel;
+        if let Some(d) = &self.coupled {
+            let al_h = h.inverse() * self.ang_accel;
+            let acc = Vector6::new(a_h.x, a_h.y, a_h.z, al_h.x, al_h.y, al_h.z);
+            let f = -(d * acc);
+            return Wrench {
+                force: h * Vector3::new(f[0], f[1], f[2]),
+                torque: h * Vector3::new(f[3], f[4], f[5]),
+            };
+        }
         let corr = Vector3::new(
             -(m.added_mass[0] - self.a_iso) * a_h.x,
             -(m.added_mass[1] - self.a_iso) * a_h.y,
@@ -270,6 +335,260 @@ impl ForceModel for AddedMassCorrection {
     fn after_step(&mut self, cx: &ForceContext) {
         self.accel = (cx.state.linvel - self.prev_linvel) / cx.dt;
         self.prev_linvel = cx.state.linvel;
+        self.ang_accel = (cx.state.angvel - self.prev_angvel) / cx.dt;
+        self.prev_angvel = cx.state.angvel;
+    }
+}
+
+/// Velocities of a body in its heading frame: (v, ω) as one 6-vector.
+fn heading_velocity(s: &BodyState) -> Vector6<f64> {
+    let h = heading_frame(&s.rotation).inverse();
+    let (v, w) = (h * s.linvel, h * s.angvel);
+    Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z)
+}
+
+/// A 6-vector of heading-frame force and moment as a world wrench.
+fn heading_wrench(s: &BodyState, f: &Vector6<f64>) -> Wrench {
+    let h = heading_frame(&s.rotation);
+    Wrench {
+        force: h * Vector3::new(f[0], f[1], f[2]),
+        torque: h * Vector3::new(f[3], f[4], f[5]),
+    }
+}
+
+/// The radiation memory of the Cummins equation, −∫₀ᵗ K(t − τ) ẋ(τ) dτ, by the trapezoidal
+/// rule over the velocity history (heading frame) sampled at the engine's step; the body
+/// was at rest before t = 0.
+#[derive(Debug, Clone)]
+pub struct RadiationMemory {
+    /// Past velocities, a ring: `ring[head]` is the newest.
+    ring: Vec<Vector6<f64>>,
+    head: usize,
+    len: usize,
+    /// The velocity of the current step's start (pushed after the step).
+    current: Vector6<f64>,
+}
+
+impl RadiationMemory {
+    /// A memory for impulse responses of `n` samples (K(0) … K((n − 1) dt)).
+    pub fn new(n: usize) -> Self {
+        RadiationMemory {
+            ring: vec![Vector6::zeros(); n.max(1)],
+            head: 0,
+            len: 0,
+            current: Vector6::zeros(),
+        }
+    }
+}
+
+impl ForceModel for RadiationMemory {
+    fn name(&self) -> &str {
+        "radiation memory"
+    }
+
+    fn wrench(&mut self, cx: &ForceContext) -> Wrench {
+        let Some(h) = &cx.vessel.hydro else {
+            return Wrench::default();
+        };
+        let Radiation::Convolution(irf) = &h.radiation else {
+            return Wrench::default();
+        };
+        let v0 = heading_velocity(cx.state);
+        self.current = v0;
+        let n = irf.k.len();
+        let cap = self.ring.len();
+        let mut f = Vector6::zeros();
+        for &(i, j) in &irf.pairs {
+            let mut acc = 0.5 * irf.k[0][(i, j)] * v0[j];
+            for m in 1..n.min(self.len + 1) {
+                let w = if m == n - 1 { 0.5 } else { 1.0 };
+                let v = &self.ring[(self.head + cap + 1 - m) % cap];
+                acc += w * irf.k[m][(i, j)] * v[j];
+            }
+            f[i] -= acc * irf.dt;
+        }
+        heading_wrench(cx.state, &f)
+    }
+
+    fn after_step(&mut self, _cx: &ForceContext) {
+        let cap = self.ring.len();
+        self.head = (self.head + 1) % cap;
+        self.ring[self.head] = self.current;
+        self.len = (self.len + 1).min(cap);
+    }
+}
+
+/// The radiation force of a fitted state-space system (see [`crate::bem::state_space`]):
+/// O(modes) per step.
+#[derive(Debug, Clone)]
+pub struct RadiationStateSpace {
+    /// Per pair and mode: (i, j, residue, e^{λΔt}, φ₁, φ₂, state).
+    modes: Vec<SsMode>,
+    /// The velocity at the previous step's start.
+    prev: Vector6<f64>,
+    /// The velocity at the current step's start.
+    current: Vector6<f64>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct SsMode {
+    i: usize,
+    j: usize,
+    c: nalgebra::Complex<f64>,
+    e: nalgebra::Complex<f64>,
+    phi1: nalgebra::Complex<f64>,
+    phi2: nalgebra::Complex<f64>,
+    s: nalgebra::Complex<f64>,
+}
+
+impl RadiationStateSpace {
+    /// The model of a fitted system, at rest.
+    pub fn new(sys: &crate::bem::state_space::RadiationSystem) -> Self {
+        let mut modes = Vec::new();
+        for p in &sys.pairs {
+            for (l, c) in p.poles.iter().zip(&p.residues) {
+                let (e, phi1, phi2) = crate::bem::state_space::mode_step(*l, sys.dt);
+                modes.push(SsMode {
+                    i: p.i,
+                    j: p.j,
+                    c: *c,
+                    e,
+                    phi1,
+                    phi2,
+                    s: nalgebra::Complex::new(0.0, 0.0),
+                });
+            }
+        }
+        RadiationStateSpace {
+            modes,
+            prev: Vector6::zeros(),
+            current: Vector6::zeros(),
+        }
+    }
+}
+
+impl ForceModel for RadiationStateSpace {
+    fn name(&self) -> &str {
+        "radiation state space"
+    }
+
+    fn wrench(&mut self, cx: &ForceContext) -> Wrench {
+        let v = heading_velocity(cx.state);
+        self.current = v;
+        let mut f = Vector6::zeros();
+        for m in &self.modes {
+            // The state at this step's start, with the velocity linear over the last step.
+            let s = m.e * m.s + m.phi1 * self.prev[m.j] + m.phi2 * v[m.j];
+            f[m.i] -= (m.c * s).re;
+        }
+        heading_wrench(cx.state, &f)
+    }
+
+    fn after_step(&mut self, _cx: &ForceContext) {
+        let (prev, v) = (self.prev, self.current);
+        for m in &mut self.modes {
+            m.s = m.e * m.s + m.phi1 * prev[m.j] + m.phi2 * v[m.j];
+        }
+        self.prev = v;
+    }
+}
+
+/// Radiation damping B(ω) at one frequency, −B ẋ in the heading frame (the constant model).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ConstantRadiationDamping;
+
+impl ForceModel for ConstantRadiationDamping {
+    fn name(&self) -> &str {
+        "radiation damping at one frequency"
+    }
+
+    fn wrench(&mut self, cx: &ForceContext) -> Wrench {
+        let Some(h) = &cx.vessel.hydro else {
+            return Wrench::default();
+        };
+        let Radiation::Constant { damping, .. } = &h.radiation else {
+            return Wrench::default();
+        };
+        let f = -(damping * heading_velocity(cx.state));
+        heading_wrench(cx.state, &f)
+    }
+}
+
+/// The wave excitation of a BEM database: for every wave component, X(ω, β − ψ) at its
+/// frequency and its heading relative to the vessel, phase-referenced to the wave at the
+/// database's origin; both follow the vessel's low-frequency pose (position and yaw ψ), and
+/// the interpolated X are rebuilt when ψ turns by the rebuild angle.
+#[derive(Debug, Clone)]
+pub struct BemExcitation {
+    lf: LowFrequencyPose,
+    rebuild_yaw: f64,
+    /// (yaw they were built at, X per component about the CG, heading-frame axes).
+    cache: Option<(f64, Vec<crate::bem::Excitation6>)>,
+}
+
+impl BemExcitation {
+    /// The model for a vessel starting at `xy` (m) with heading `yaw` (rad).
+    pub fn new(xy: Vector2<f64>, yaw: f64, params: &EngineParams) -> Self {
+        BemExcitation {
+            lf: LowFrequencyPose {
+                xy,
+                yaw,
+                time: params.low_frequency_time_s,
+            },
+            rebuild_yaw: params.fk_rebuild_yaw(),
+            cache: None,
+        }
+    }
+}
+
+impl ForceModel for BemExcitation {
+    fn name(&self) -> &str {
+        "BEM excitation"
+    }
+
+    fn wrench(&mut self, cx: &ForceContext) -> Wrench {
+        let Some(h) = &cx.vessel.hydro else {
+            return Wrench::default();
+        };
+        let yaw = self.lf.yaw;
+        let stale = self.cache.as_ref().is_none_or(|(y, x)| {
+            (y - yaw).abs() > self.rebuild_yaw || x.len() != cx.sea.components.len()
+        });
+        if stale {
+            let x = cx
+                .sea
+                .components
+                .iter()
+                .map(|w| {
+                    let beta = w.heading - yaw;
+                    h.db.excitation_at(w.omega, beta)
+                        .unwrap_or([nalgebra::Complex::new(0.0, 0.0); 6])
+                })
+                .collect();
+            self.cache = Some((yaw, x));
+        }
+        let (_, xs) = self.cache.as_ref().expect("built above");
+        // The database origin's horizontal position at the low-frequency pose.
+        let d = h.origin_ship - cx.vessel.cg_ship;
+        let (sy, cy) = yaw.sin_cos();
+        let o = self.lf.xy + Vector2::new(cy * d.x - sy * d.y, sy * d.x + cy * d.y);
+        let mut f = Vector6::zeros();
+        for (w, x) in cx.sea.components.iter().zip(xs) {
+            let th = w.theta(o.x, o.y, cx.t);
+            let (s, c) = th.sin_cos();
+            for k in 0..6 {
+                f[k] += w.amplitude * (x[k].re * c - x[k].im * s);
+            }
+        }
+        let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw);
+        Wrench {
+            force: q * Vector3::new(f[0], f[1], f[2]),
+            torque: q * Vector3::new(f[3], f[4], f[5]),
+        }
+    }
+
+    fn after_step(&mut self, cx: &ForceContext) {
+        self.lf.update(cx.state, cx.dt);
     }
 }
 

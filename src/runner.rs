@@ -5,9 +5,10 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use nalgebra::Vector2;
+use nalgebra::{Vector2, Vector3};
 use serde::Serialize;
 
+use crate::bem::wamit::WamitOptions;
 use crate::channel::{Channels, LoadQuantity, RowFn, Sink, VesselQuantity};
 use crate::error::{Error, Result};
 use crate::record::RecordStats;
@@ -16,10 +17,10 @@ use crate::report::output::OutputDir;
 pub use crate::report::timeseries::TimeseriesWriter;
 use crate::scaling::ScaleFactors;
 use crate::scene::limits::{MAX_STEP_WORK, MAX_TRIANGLES};
-use crate::scene::{EquipmentSpec, Scene, VesselSpec, WavesSpec};
+use crate::scene::{EquipmentSpec, HydrodynamicsSpec, RadiationMode, Scene, VesselSpec, WavesSpec};
 use crate::ship_model::{LoadedShip, ShipModel, ShipOptions};
 use crate::sim::{LoadModel, SimWorld, WorldSetup};
-use crate::vessel::{Excitation, MotionMode, VesselInputs, VesselModel};
+use crate::vessel::{Excitation, MotionMode, Radiation, VesselHydro, VesselInputs, VesselModel};
 use crate::waves::{IrregularSeaParams, RegularWave, Sea, Spectrum};
 
 /// Default mesh refinement of the engine's hulls: the offsets' own cells, fanned into four
@@ -290,11 +291,48 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
                 ));
             }
         }
+        let hydro = match &v.hydrodynamics {
+            Some(h) => Some(std::sync::Arc::new(vessel_hydro(
+                scene, i, h, model, w, &fc,
+            )?)),
+            None => None,
+        };
+        let has_bem_excitation = hydro.as_ref().is_some_and(|h| h.db.excitation.is_some());
         let excitation = match v.excitation {
+            Some(Excitation::Bem) if !has_bem_excitation => {
+                return Err(Error::spec(
+                    &scene.file,
+                    format!("vessels[{i}].excitation"),
+                    "\"bem\": the database has no excitation forces",
+                ));
+            }
             Some(x) => x,
             None if sea.components.is_empty() => Excitation::None,
+            None if has_bem_excitation => Excitation::Bem,
             None => Excitation::FroudeKrylov,
         };
+        if let Some(h) = &hydro {
+            let db = &h.db;
+            if (db.rho - rho).abs() > 1e-3 * rho || (db.g - g).abs() > 1e-3 * g {
+                warnings.push(format!(
+                    "vessel {}: the database was computed for ρ = {} kg/m³ and g = {} m/s², the scene has {rho} and {g}",
+                    v.id, db.rho, db.g
+                ));
+            }
+            if excitation == Excitation::Bem
+                && let Some(k) = sea.components.iter().position(|c| {
+                    c.omega > 1.05 * db.omega[db.omega.len() - 1] || c.omega < 0.95 * db.omega[0]
+                })
+            {
+                warnings.push(format!(
+                    "vessel {}: wave component {k} (ω = {:.3} rad/s) is outside the database's frequencies ({:.3}–{:.3} rad/s); its excitation is held at the nearest",
+                    v.id,
+                    sea.components[k].omega,
+                    db.omega[0],
+                    db.omega[db.omega.len() - 1]
+                ));
+            }
+        }
         let motion = v.motion;
         if (excitation == Excitation::ClosedForm || motion == MotionMode::Prescribed)
             && regular.is_none()
@@ -320,6 +358,7 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             wave: regular,
             rho,
             g,
+            hydro,
         };
         let mut vessel = VesselModel::new(model, w, &fc, &inputs);
         if r != base.refinement {
@@ -445,6 +484,103 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
     })?;
     world.warnings = warnings;
     Ok(world)
+}
+
+/// A vessel's BEM hydrodynamics: the database read and moved to the CG, its origin placed in
+/// the ship frame, and the radiation model built.
+fn vessel_hydro(
+    scene: &Scene,
+    i: usize,
+    h: &HydrodynamicsSpec,
+    model: &ShipModel,
+    w: &crate::weights::WeightSummary,
+    fc: &crate::hydrostatics::FloatingCondition,
+) -> Result<VesselHydro> {
+    let path = scene.dir.join(&h.database);
+    let field = format!("vessels[{i}].hydrodynamics");
+    let env = &scene.spec.environment;
+    let opts = WamitOptions {
+        rho: env.water_density_kg_m3,
+        g: env.gravity_m_s2,
+        ulen: h.ulen_m.unwrap_or(1.0),
+        reference_point: h
+            .reference_point_m
+            .map_or(Vector3::zeros(), |p| Vector3::new(p[0], p[1], p[2])),
+        depth: env.depth_m,
+    };
+    let db = crate::bem::load_with(&path, &opts).map_err(|e| match e {
+        Error::Io { source, .. } => Error::spec(
+            &scene.file,
+            format!("{field}.database"),
+            format!("cannot read {}: {source}", path.display()),
+        ),
+        other => other,
+    })?;
+    let origin = match h.origin_m {
+        Some(o) => Vector3::new(o[0], o[1], o[2]),
+        None => {
+            let ek = model.ship.offsets.at_draft(fc.draft_mean);
+            Vector3::new(0.5 * (ek.x_wl_aft + ek.x_wl_fwd), 0.0, fc.draft_mean)
+        }
+    };
+    let cg_db = w.cg - origin;
+    let v = &scene.spec.vessels[i];
+    if v.hydrostatics == crate::vessel::Hydrostatics::Bem {
+        if db.stiffness.is_none() {
+            return Err(Error::spec(
+                &scene.file,
+                format!("vessels[{i}].hydrostatics"),
+                format!("\"bem\": {} has no hydrostatic stiffness", db.source),
+            ));
+        }
+        let off = (db.reference_point - cg_db).norm();
+        if off > 0.01 {
+            return Err(Error::spec(
+                &scene.file,
+                format!("vessels[{i}].hydrostatics"),
+                format!(
+                    "\"bem\": the database's stiffness is about ({:.3}, {:.3}, {:.3}) m, {off:.3} m from the CG (a stiffness cannot be moved; use \"mesh\" or a database about the CG, or set {field}.origin_m)",
+                    db.reference_point.x, db.reference_point.y, db.reference_point.z
+                ),
+            ));
+        }
+    }
+    let db = db.about(&cg_db).with_stiffness_of(&db);
+    let dt = scene.spec.simulation.dt_s;
+    let (radiation, added_mass) = match h.radiation {
+        RadiationMode::Convolution => (
+            Radiation::Convolution(crate::bem::irf::radiation_irf(&db, dt, h.memory_s)),
+            db.a_infinite(),
+        ),
+        RadiationMode::StateSpace => {
+            let irf = crate::bem::irf::radiation_irf(&db, dt, h.memory_s);
+            (
+                Radiation::StateSpace(crate::bem::state_space::RadiationSystem::fit(&irf)),
+                db.a_infinite(),
+            )
+        }
+        RadiationMode::Constant => {
+            let omega = h.omega_rad_s.unwrap_or_else(|| {
+                let c33 = db.stiffness.map_or(
+                    env.water_density_kg_m3 * env.gravity_m_s2 * fc.submerged.awp,
+                    |c| c[(2, 2)],
+                );
+                let mut om = (c33 / (w.mass + db.a_infinite()[(2, 2)])).sqrt();
+                for _ in 0..100 {
+                    om = 0.5 * (om + (c33 / (w.mass + db.at(om).0[(2, 2)])).sqrt());
+                }
+                om
+            });
+            let (a, b) = db.at(omega);
+            (Radiation::Constant { omega, damping: b }, a)
+        }
+    };
+    Ok(VesselHydro {
+        db,
+        origin_ship: origin,
+        radiation,
+        added_mass,
+    })
 }
 
 fn check_dt(scene: &Scene, models: &[VesselModel], loads: &[LoadModel]) -> Result<()> {

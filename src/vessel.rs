@@ -9,9 +9,11 @@
 //! An explicit coefficient wins over a ratio, a ratio over C_D. Defaults: 5 % of critical in
 //! heave, roll and pitch, and a 30 s time constant (m + A)/B in surge, sway and yaw.
 
-use nalgebra::{Complex, Matrix3, UnitQuaternion, Vector2, Vector3};
+use nalgebra::{Complex, Matrix3, Matrix6, UnitQuaternion, Vector2, Vector3};
 use serde::Deserialize;
 
+use crate::bem::HydroDatabase;
+use crate::bem::irf::Irf;
 use crate::forces::{BodyMesh, BodyState, calm_hydrostatics, deviation};
 use crate::hydrostatics::FloatingCondition;
 use crate::motion::jensen::{JensenParams, JensenShip, WaveInput, jensen};
@@ -189,7 +191,7 @@ pub const DEFAULT_DAMPING_RATIO: f64 = 0.05;
 /// Default time constant of surge, sway and yaw, s.
 pub const DEFAULT_DRIFT_TIME: f64 = 30.0;
 
-/// How buoyancy is computed (scene `hydrostatics`: `"mesh"` or `"linear"`).
+/// How buoyancy is computed (scene `hydrostatics`: `"mesh"`, `"linear"` or `"bem"`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Hydrostatics {
@@ -198,10 +200,12 @@ pub enum Hydrostatics {
     Mesh,
     /// The restoring matrix about the equilibrium.
     Linear,
+    /// The hydrostatic stiffness of the vessel's BEM database, about the equilibrium.
+    Bem,
 }
 
-/// How waves push the hull (scene `excitation`: `"froude_krylov"`, `"closed_form"` or
-/// `"none"`).
+/// How waves push the hull (scene `excitation`: `"froude_krylov"`, `"closed_form"`, `"bem"`
+/// or `"none"`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Excitation {
@@ -211,6 +215,9 @@ pub enum Excitation {
     ClosedForm,
     /// None (hydrostatics in still water only).
     None,
+    /// The BEM database's excitation X(ω, β) (Froude–Krylov and diffraction), per wave
+    /// component.
+    Bem,
 }
 
 /// How the body moves (scene `motion`: `"free"`, `"fixed"` or `"prescribed"`).
@@ -253,6 +260,11 @@ pub struct VesselModel {
     pub inertia: Matrix3<f64>,
     /// Diagonal added mass (surge, sway, heave kg; roll, pitch, yaw kg·m²).
     pub added_mass: [f64; 6],
+    /// The full added-mass matrix about the CG, heading-frame axes ([influenced][radiating]);
+    /// its diagonal is `added_mass`.
+    pub added_mass_matrix: Matrix6<f64>,
+    /// Frequency-dependent hydrodynamics from a BEM database, when the scene names one.
+    pub hydro: Option<std::sync::Arc<VesselHydro>>,
     /// Linear damping per DOF.
     pub damping: [f64; 6],
     /// Quadratic damping per DOF.
@@ -279,6 +291,37 @@ pub struct VesselModel {
     pub floating: FloatingCondition,
 }
 
+/// How radiation forces are modelled with a BEM database.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Radiation {
+    /// The Cummins equation: A(∞) in the mass and the convolution of the velocity history with
+    /// the impulse responses.
+    Convolution(Irf),
+    /// A fitted linear system per DOF pair (see [`crate::bem::state_space`]).
+    StateSpace(crate::bem::state_space::RadiationSystem),
+    /// A and B at one frequency (rad/s): the constant-coefficient model.
+    Constant {
+        /// The frequency, rad/s.
+        omega: f64,
+        /// B(ω), about the CG.
+        damping: Matrix6<f64>,
+    },
+}
+
+/// A vessel's BEM hydrodynamics, prepared for the engine: the database moved to the CG.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VesselHydro {
+    /// The database about the CG (its axes are the ship's).
+    pub db: HydroDatabase,
+    /// Where the database's origin (its phase reference) is in the ship frame, m.
+    pub origin_ship: Vector3<f64>,
+    /// The radiation model.
+    pub radiation: Radiation,
+    /// The added mass put in the engine's mass: A(∞) for convolution and state space, A(ω)
+    /// for the constant model.
+    pub added_mass: Matrix6<f64>,
+}
+
 /// Scene-level inputs for one vessel (already checked).
 #[derive(Debug, Clone)]
 pub struct VesselInputs<'a> {
@@ -302,6 +345,8 @@ pub struct VesselInputs<'a> {
     pub motion: MotionMode,
     /// The regular wave of the scene, if any.
     pub wave: Option<RegularWave>,
+    /// BEM hydrodynamics, when the scene names a database.
+    pub hydro: Option<std::sync::Arc<VesselHydro>>,
     /// Water density, kg/m³.
     pub rho: f64,
     /// Gravity, m/s².
@@ -336,6 +381,8 @@ impl VesselModel {
             cg_ship: cg,
             inertia: w.inertia,
             added_mass: [0.0; 6],
+            added_mass_matrix: Matrix6::zeros(),
+            hydro: inp.hydro.clone(),
             damping: [0.0; 6],
             quadratic_damping: [0.0; 6],
             heading: inp.heading,
@@ -352,12 +399,27 @@ impl VesselModel {
         model.restoring = model.restoring_matrix(rho, g);
         let ek = &fc.even_keel;
         let mut a = box_barge_added_mass(ek.lwl, ek.bwl, fc.draft_mean, rho, w.inertia[(0, 0)]);
+        let mut full = None;
+        if let Some(h) = &inp.hydro {
+            a = std::array::from_fn(|k| h.added_mass[(k, k)]);
+            full = Some(0.5 * (h.added_mass + h.added_mass.transpose()));
+            if inp.hydrostatics == Hydrostatics::Bem
+                && let Some(c) = &h.db.stiffness
+            {
+                model.restoring = Matrix3::from_fn(|i, j| c[(i + 2, j + 2)]);
+            }
+        }
         for (k, v) in inp.added_mass.by_dof().iter().enumerate() {
             if let Some(v) = v {
                 a[k] = *v;
             }
         }
         model.added_mass = a;
+        let mut am = full.unwrap_or_else(Matrix6::zeros);
+        for (k, v) in a.iter().enumerate() {
+            am[(k, k)] = *v;
+        }
+        model.added_mass_matrix = am;
         let m = model.mass_diagonal();
         let c = [
             0.0,
@@ -369,7 +431,11 @@ impl VesselModel {
         ];
         let mut b = [0.0; 6];
         for j in 0..6 {
-            b[j] = if c[j] > 0.0 {
+            // With a database, heave, roll and pitch are damped by radiation alone (a scene's
+            // damping is added); surge, sway and yaw keep the drift time constant.
+            b[j] = if inp.hydro.is_some() && c[j] > 0.0 {
+                0.0
+            } else if c[j] > 0.0 {
                 2.0 * DEFAULT_DAMPING_RATIO * (c[j] * m[j]).sqrt()
             } else {
                 m[j] / DEFAULT_DRIFT_TIME

@@ -22,6 +22,7 @@
 
 pub mod irf;
 pub mod netcdf;
+pub mod state_space;
 pub mod wamit;
 
 use std::path::Path;
@@ -368,6 +369,16 @@ impl HydroDatabase {
             depth: self.depth,
             reference_point: *q,
         }
+    }
+
+    /// The same database with `other`'s stiffness and inertia (for a move of the reference
+    /// point that is known to keep them: the stiffness was checked to be about the new point).
+    pub fn with_stiffness_of(mut self, other: &HydroDatabase) -> HydroDatabase {
+        if (self.reference_point - other.reference_point).norm() <= 0.01 {
+            self.stiffness = other.stiffness;
+            self.inertia = other.inertia;
+        }
+        self
     }
 
     /// A(∞): the file's, else the added mass at the highest frequency.

@@ -258,12 +258,61 @@ pub struct VesselSpec {
     /// closed-form motion in the scene's regular wave).
     #[serde(default)]
     pub motion: MotionMode,
+    /// Frequency-dependent hydrodynamics from a BEM database.
+    #[serde(default)]
+    pub hydrodynamics: Option<HydrodynamicsSpec>,
     /// Mesh refinement of the collision mesh and the least of the hydrodynamic mesh (default
     /// [`ENGINE_MESH_REFINEMENT`](crate::runner::ENGINE_MESH_REFINEMENT) = 1; the
     /// hydrodynamic mesh is refined for the waves), 1 to
     /// [`MAX_MESH_REFINEMENT`].
     #[serde(default)]
     pub mesh_refinement: Option<usize>,
+}
+
+/// `vessels[i].hydrodynamics`: a BEM database and how it is used.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HydrodynamicsSpec {
+    /// The database: a Capytaine NetCDF file (either flavour) or a WAMIT set (its `.1` file
+    /// or stem), relative to the scene's folder.
+    pub database: String,
+    /// Radiation model (default convolution).
+    #[serde(default)]
+    pub radiation: RadiationMode,
+    /// Length of the radiation memory, s (default 60).
+    #[serde(default = "default_memory")]
+    pub memory_s: f64,
+    /// Frequency of the constant model, rad/s (default: the heave natural frequency).
+    #[serde(default)]
+    pub omega_rad_s: Option<f64>,
+    /// Where the database's origin is in the ship frame, m (default: the middle of the
+    /// waterline length at the equilibrium draft, on the centreline, at the waterline).
+    #[serde(default)]
+    pub origin_m: Option<[f64; 3]>,
+    /// WAMIT only: the reference point of its coefficients in the database frame, m (default
+    /// the origin).
+    #[serde(default)]
+    pub reference_point_m: Option<[f64; 3]>,
+    /// WAMIT only: its length scale ULEN, m (default 1).
+    #[serde(default)]
+    pub ulen_m: Option<f64>,
+}
+
+fn default_memory() -> f64 {
+    60.0
+}
+
+/// `vessels[i].hydrodynamics.radiation`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RadiationMode {
+    /// The Cummins convolution with the impulse responses.
+    #[default]
+    Convolution,
+    /// A fitted state-space system per DOF pair.
+    StateSpace,
+    /// A(ω) and B(ω) at one frequency.
+    Constant,
 }
 
 /// `vessels[i].scale`.
@@ -488,6 +537,7 @@ impl VesselSpec {
             hydrostatics: Hydrostatics::default(),
             excitation: None,
             motion: MotionMode::default(),
+            hydrodynamics: None,
             mesh_refinement: None,
         }
     }
@@ -661,7 +711,7 @@ fn name_the_set(e: Error, sets: &[String]) -> Error {
 }
 
 /// Paths of a scene that must be objects (see [`crate::spec::require_objects`]).
-pub const SCENE_OBJECTS: [&str; 14] = [
+pub const SCENE_OBJECTS: [&str; 15] = [
     "environment",
     "environment.waves",
     "simulation",
@@ -672,6 +722,7 @@ pub const SCENE_OBJECTS: [&str; 14] = [
     "vessels[*].added_mass",
     "vessels[*].damping",
     "vessels[*].quadratic_damping",
+    "vessels[*].hydrodynamics",
     "simulation.engine",
     "equipment[*]",
     "equipment[*].load",
@@ -1021,6 +1072,54 @@ fn check(s: &Scene) -> Result<()> {
                 nonneg(format!("{p}.{group}.{k}"), val)?;
                 let top = if k.ends_with("_ratio") { 10.0 } else { 1e15 };
                 within(format!("{p}.{group}.{k}"), val, 0.0, top)?;
+            }
+        }
+        match &v.hydrodynamics {
+            Some(h) => {
+                let q = format!("{p}.hydrodynamics");
+                if h.database.trim().is_empty() {
+                    return Err(e(format!("{q}.database"), "expected a file name".into()));
+                }
+                within(format!("{q}.memory_s"), h.memory_s, 1.0, 600.0)?;
+                if h.memory_s / dt > 1e5 && !large {
+                    return Err(e(
+                        format!("{q}.memory_s"),
+                        format!(
+                            "{} s of memory at dt = {dt} s is more than 100,000 samples (--allow-large raises it)",
+                            h.memory_s
+                        ),
+                    ));
+                }
+                if let Some(w) = h.omega_rad_s {
+                    within(format!("{q}.omega_rad_s"), w, 1e-3, 100.0)?;
+                }
+                for (k, p3) in [
+                    ("origin_m", h.origin_m),
+                    ("reference_point_m", h.reference_point_m),
+                ] {
+                    if let Some(x) = p3 {
+                        for (c, v) in x.iter().enumerate() {
+                            within(format!("{q}.{k}[{c}]"), *v, -1e4, 1e4)?;
+                        }
+                    }
+                }
+                if let Some(l) = h.ulen_m {
+                    within(format!("{q}.ulen_m"), l, 1e-3, 1e4)?;
+                }
+            }
+            None => {
+                if v.hydrostatics == Hydrostatics::Bem {
+                    return Err(e(
+                        format!("{p}.hydrostatics"),
+                        "\"bem\" needs a database: add vessels[].hydrodynamics".into(),
+                    ));
+                }
+                if v.excitation == Some(Excitation::Bem) {
+                    return Err(e(
+                        format!("{p}.excitation"),
+                        "\"bem\" needs a database: add vessels[].hydrodynamics".into(),
+                    ));
+                }
             }
         }
         if let Some(r) = v.mesh_refinement

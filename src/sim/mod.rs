@@ -285,8 +285,35 @@ impl SimWorld {
                     RigidBodyBuilder::kinematic_position_based()
                 }
             };
-            // Principal axes of (I + A_rot) in body axes.
-            let it = m.inertia + Matrix3::from_diagonal(&Vector3::new(a[3], a[4], a[5]));
+            // With couplings (a BEM database), the whole explicit part ΔA must keep the
+            // fixed-point iteration of the explicit correction contracting: the spectral
+            // radius of M⁻¹ᐟ² ΔA M⁻¹ᐟ² (M = blockdiag((m + A33) I, I + A_rot)) below the bound.
+            let rot = m.added_mass_matrix.fixed_view::<3, 3>(3, 3).into_owned();
+            let rot = 0.5 * (rot + rot.transpose());
+            let it = m.inertia + rot;
+            let delta = crate::force_model::explicit_added_mass(&m);
+            if m.hydro.is_some() {
+                let mut msqrt = nalgebra::Matrix6::<f64>::zeros();
+                for k in 0..3 {
+                    msqrt[(k, k)] = 1.0 / total.sqrt();
+                }
+                let e = SymmetricEigen::new(it);
+                let inv_sqrt = e.eigenvectors
+                    * Matrix3::from_diagonal(&e.eigenvalues.map(|l| 1.0 / l.max(1e-300).sqrt()))
+                    * e.eigenvectors.transpose();
+                msqrt.fixed_view_mut::<3, 3>(3, 3).copy_from(&inv_sqrt);
+                let sym = 0.5 * (delta + delta.transpose());
+                let rho = SymmetricEigen::new(msqrt * sym * msqrt).eigenvalues.amax();
+                if rho >= params.added_mass_bound {
+                    return Err(Error::input(
+                        format!("vessel {}: hydrodynamics.database", m.id),
+                        format!(
+                            "the added mass rapier cannot hold (couplings and surge/sway beyond heave) is {rho:.3} of the body's mass matrix, more than {}: the explicit correction would be unstable",
+                            params.added_mass_bound
+                        ),
+                    ));
+                }
+            }
             let eig = SymmetricEigen::new(it);
             let mut frame = eig.eigenvectors;
             if frame.determinant() < 0.0 {

@@ -11,7 +11,7 @@ fn wamit() -> HydroDatabase {
         reference_point: Vector3::new(0.0, 0.0, -1.0),
         ..Default::default()
     };
-    bem::wamit::read_with(&repo("tests/data/capytaine/bem/box_case_A.1"), &opts).unwrap()
+    bem::wamit::read_with(&repo("specs/bem/box_case_A.1"), &opts).unwrap()
 }
 
 #[test]
@@ -106,8 +106,8 @@ fn max_rel_diff(a: &HydroDatabase, b: &HydroDatabase) -> f64 {
 
 #[test]
 fn the_three_file_forms_give_the_same_database() {
-    let nc4 = bem::load(&repo("tests/data/capytaine/bem/box_case_A.nc")).unwrap();
-    let nc3 = bem::load(&repo("tests/data/capytaine/bem/box_case_A_nc3.nc")).unwrap();
+    let nc4 = bem::load(&repo("specs/bem/box_case_A.nc")).unwrap();
+    let nc3 = bem::load(&repo("specs/bem/box_case_A_nc3.nc")).unwrap();
     let wam = wamit();
     // The two NetCDF files hold the same float64 numbers.
     assert_eq!(

@@ -278,7 +278,7 @@ fn engine_parameters_come_from_the_scene_and_are_checked() {
 
 /// Modules of the library from the bottom up: a module may use only modules before it
 /// (ARCHITECTURE.md, "Layering"). Files are named by their path under `src/`.
-const LAYERS: [&str; 27] = [
+const LAYERS: [&str; 28] = [
     "units",
     "error",
     "polygon",
@@ -290,6 +290,7 @@ const LAYERS: [&str; 27] = [
     "ship",
     "spec",
     "scaling",
+    "bem",
     "loading",
     "weights",
     "hydrostatics",
