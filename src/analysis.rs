@@ -4,10 +4,11 @@
 //! arguments (errors name the argument as the command line spells it, e.g. `--draft`), compute,
 //! and return report values; writing and printing is the caller's.
 
+use crate::bem::HydroDatabase;
 use crate::error::{Error, Result};
 use crate::hydrostatics::{GzCurve, Waterplane, equilibrium, gz_curve, submerged};
 use crate::motion::jensen::{JensenParams, JensenShip, Response, WaveInput, jensen};
-use crate::report::{GzReport, HydroReport, RaoReport, RaoSweep};
+use crate::report::{BemReport, GzReport, HydroReport, RaoReport, RaoSweep, matrix_rows};
 use crate::ship::Ship;
 use crate::ship_model::LoadedShip;
 
@@ -409,4 +410,78 @@ impl Rao {
             points,
         })
     }
+}
+
+/// The summary of a BEM database (`keel bem`): its grids, limits and stiffness, the natural
+/// periods for a mass matrix (about the reference point: the database's own inertia when it
+/// has one, else `mass`), and with `omega` (rad/s) its matrices and excitation there.
+pub fn bem_report(
+    db: &HydroDatabase,
+    mass: Option<&nalgebra::Matrix6<f64>>,
+    omega: Option<f64>,
+) -> Result<BemReport> {
+    if let Some(w) = omega {
+        finite_in(
+            "--omega",
+            w,
+            w > 0.0 && w <= 100.0,
+            "a frequency from 0 to 100 rad/s",
+        )?;
+    }
+    let m = mass.copied().or(db.inertia);
+    let periods = match (m, db.stiffness) {
+        (Some(m), Some(c)) => {
+            let p = db.natural_periods(&m, &c);
+            Some(
+                ["heave", "roll", "pitch"]
+                    .iter()
+                    .zip(p)
+                    .map(|(k, v)| (k.to_string(), v))
+                    .collect(),
+            )
+        }
+        _ => None,
+    };
+    let mut r = BemReport {
+        database: db.source.clone(),
+        omega_rad_s: db.omega.clone(),
+        headings_deg: db.headings.iter().map(|h| h.to_degrees()).collect(),
+        rho_kg_m3: db.rho,
+        g_m_s2: db.g,
+        water_depth_m: db.depth,
+        reference_point_m: [
+            db.reference_point.x,
+            db.reference_point.y,
+            db.reference_point.z,
+        ],
+        added_mass_zero_frequency: db.added_mass_zero.as_ref().map(matrix_rows),
+        added_mass_infinite_frequency: db.added_mass_infinite.as_ref().map(matrix_rows),
+        hydrostatic_stiffness: db.stiffness.as_ref().map(matrix_rows),
+        natural_periods_s: periods,
+        omega: None,
+        added_mass: None,
+        radiation_damping: None,
+        excitation: None,
+    };
+    if let Some(w) = omega {
+        let (a, b) = db.at(w);
+        r.omega = Some(w);
+        r.added_mass = Some(matrix_rows(&a));
+        r.radiation_damping = Some(matrix_rows(&b));
+        r.excitation = db.excitation.as_ref().map(|_| {
+            db.headings
+                .iter()
+                .map(|h| {
+                    let x = db
+                        .excitation_at(w, *h)
+                        .expect("the database has excitation");
+                    (
+                        format!("{}", (h.to_degrees() * 1e6).round() / 1e6),
+                        x.iter().map(|c| [c.re, c.im]).collect(),
+                    )
+                })
+                .collect()
+        });
+    }
+    Ok(r)
 }

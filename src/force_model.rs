@@ -509,7 +509,7 @@ impl ForceModel for ConstantRadiationDamping {
         let Radiation::Constant { damping, .. } = &h.radiation else {
             return Wrench::default();
         };
-        let f = -(damping * heading_velocity(cx.state));
+        let f = -(**damping * heading_velocity(cx.state));
         heading_wrench(cx.state, &f)
     }
 }

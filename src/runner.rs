@@ -572,7 +572,13 @@ fn vessel_hydro(
                 om
             });
             let (a, b) = db.at(omega);
-            (Radiation::Constant { omega, damping: b }, a)
+            (
+                Radiation::Constant {
+                    omega,
+                    damping: Box::new(b),
+                },
+                a,
+            )
         }
     };
     Ok(VesselHydro {

@@ -304,7 +304,7 @@ pub enum Radiation {
         /// The frequency, rad/s.
         omega: f64,
         /// B(ω), about the CG.
-        damping: Matrix6<f64>,
+        damping: Box<Matrix6<f64>>,
     },
 }
 
@@ -628,6 +628,24 @@ impl VesselModel {
 
     /// Uncoupled natural periods of heave, roll and pitch, s.
     pub fn natural_periods(&self) -> [f64; 3] {
+        if let Some(h) = &self.hydro {
+            // With a database: ω² = C_jj/(M_jj + A_jj(ω)) at the database's A(ω).
+            let i = &self.inertia;
+            let mm = Matrix6::from_diagonal(&nalgebra::Vector6::new(
+                self.mass,
+                self.mass,
+                self.mass,
+                i[(0, 0)],
+                i[(1, 1)],
+                i[(2, 2)],
+            ));
+            let mut c = Matrix6::zeros();
+            c.fixed_view_mut::<3, 3>(2, 2).copy_from(&self.restoring);
+            return h
+                .db
+                .natural_periods(&mm, &c)
+                .map(|p| p.unwrap_or(f64::INFINITY));
+        }
         let m = self.mass_diagonal();
         [2, 3, 4].map(|j| {
             let c = self.restoring[(j - 2, j - 2)];

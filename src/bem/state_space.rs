@@ -84,8 +84,11 @@ impl RadiationSystem {
     }
 }
 
+/// Poles, residues and the relative RMS error of a fit.
+type PronyFit = (Vec<Complex<f64>>, Vec<Complex<f64>>, f64);
+
 /// Samples of K (every `dt`) → poles, residues and the relative RMS error.
-fn fit_pair(k: &[f64], dt: f64) -> (Vec<Complex<f64>>, Vec<Complex<f64>>, f64) {
+fn fit_pair(k: &[f64], dt: f64) -> PronyFit {
     let peak = k.iter().map(|v| v.abs()).fold(0.0, f64::max);
     if peak == 0.0 {
         return (Vec::new(), Vec::new(), 0.0);
@@ -103,7 +106,7 @@ fn fit_pair(k: &[f64], dt: f64) -> (Vec<Complex<f64>>, Vec<Complex<f64>>, f64) {
         .step_by(q)
         .copied()
         .collect();
-    let mut best: Option<(Vec<Complex<f64>>, Vec<Complex<f64>>, f64)> = None;
+    let mut best: Option<PronyFit> = None;
     for p in (2..=16).step_by(2) {
         if y.len() < 3 * p {
             break;
@@ -122,7 +125,7 @@ fn fit_pair(k: &[f64], dt: f64) -> (Vec<Complex<f64>>, Vec<Complex<f64>>, f64) {
 }
 
 /// Prony's method of order p on samples y every h (s).
-fn prony(y: &[f64], p: usize, h: f64) -> Option<(Vec<Complex<f64>>, Vec<Complex<f64>>, f64)> {
+fn prony(y: &[f64], p: usize, h: f64) -> Option<PronyFit> {
     let n = y.len();
     // Linear prediction y[k] = −Σ a_m y[k − m], k = p … n − 1.
     let rows = n - p;

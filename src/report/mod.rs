@@ -532,6 +532,116 @@ pub fn write_rao_sweep(dir: &mut output::OutputDir, sw: &RaoSweep) -> Result<()>
     Ok(())
 }
 
+/// The `keel bem --json` contract: a database's summary, and with `--omega` its matrices at
+/// one frequency. Matrices are 6 × 6 lists [influenced][radiating] in SI units; excitation is
+/// per heading (degrees, as keys) six `[re, im]` pairs per metre of wave amplitude in keel's
+/// time convention x(t) = Re[X e^{+iωt}], phase-referenced to the wave at the database origin.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct BemReport {
+    /// The database file.
+    pub database: String,
+    /// Finite frequencies, rad/s.
+    pub omega_rad_s: Vec<f64>,
+    /// Headings of the excitation, degrees.
+    pub headings_deg: Vec<f64>,
+    /// Water density, kg/m³.
+    pub rho_kg_m3: f64,
+    /// Gravitational acceleration, m/s².
+    pub g_m_s2: f64,
+    /// Water depth, m (null: deep water).
+    pub water_depth_m: Option<f64>,
+    /// Reference point (rotation centre), database frame, m.
+    pub reference_point_m: [f64; 3],
+    /// A(0) (null when the file has none).
+    pub added_mass_zero_frequency: Option<Vec<Vec<f64>>>,
+    /// A(∞) (null when the file has none).
+    pub added_mass_infinite_frequency: Option<Vec<Vec<f64>>>,
+    /// Hydrostatic stiffness C (null when the file has none).
+    pub hydrostatic_stiffness: Option<Vec<Vec<f64>>>,
+    /// Uncoupled natural periods of heave, roll and pitch, s, for the mass used (null when
+    /// no mass or stiffness is known).
+    pub natural_periods_s: Option<std::collections::BTreeMap<String, Option<f64>>>,
+    /// `--omega`: the frequency, rad/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub omega: Option<f64>,
+    /// `--omega`: A(ω), interpolated.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub added_mass: Option<Vec<Vec<f64>>>,
+    /// `--omega`: B(ω), interpolated.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub radiation_damping: Option<Vec<Vec<f64>>>,
+    /// `--omega`: X(ω, β) per heading.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub excitation: Option<std::collections::BTreeMap<String, Vec<[f64; 2]>>>,
+}
+
+/// A 6 × 6 matrix as nested lists, rows first.
+pub fn matrix_rows(m: &nalgebra::Matrix6<f64>) -> Vec<Vec<f64>> {
+    (0..6)
+        .map(|i| (0..6).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+/// Writes `irf.csv` (t_s and one column K_i_j per DOF pair, DOFs numbered 1–6) and `irf.png`
+/// (the diagonal pairs).
+pub fn write_irf(
+    dir: &mut output::OutputDir,
+    name: &str,
+    irf: &crate::bem::irf::Irf,
+) -> Result<()> {
+    let header: Vec<String> = std::iter::once("t_s".to_string())
+        .chain(
+            irf.pairs
+                .iter()
+                .map(|(i, j)| format!("K_{}_{}", i + 1, j + 1)),
+        )
+        .collect();
+    let rows: Vec<Vec<f64>> = irf
+        .k
+        .iter()
+        .enumerate()
+        .map(|(n, k)| {
+            std::iter::once(n as f64 * irf.dt)
+                .chain(irf.pairs.iter().map(|&(i, j)| k[(i, j)]))
+                .collect()
+        })
+        .collect();
+    let h: Vec<&str> = header.iter().map(String::as_str).collect();
+    write_csv(&dir.file("irf.csv")?, &h, &rows)?;
+    let series: Vec<(String, Vec<(f64, f64)>)> = irf
+        .pairs
+        .iter()
+        .filter(|(i, j)| i == j)
+        .map(|&(i, j)| {
+            let peak = irf
+                .k
+                .iter()
+                .map(|k| k[(i, j)].abs())
+                .fold(0.0, f64::max)
+                .max(1e-300);
+            (
+                format!("K{}{}/max", i + 1, j + 1),
+                irf.k
+                    .iter()
+                    .enumerate()
+                    .map(|(n, k)| (n as f64 * irf.dt, k[(i, j)] / peak))
+                    .collect(),
+            )
+        })
+        .collect();
+    let refs: Vec<(&str, Vec<(f64, f64)>)> = series
+        .iter()
+        .map(|(n, v)| (n.as_str(), v.clone()))
+        .collect();
+    plot::line_plot(
+        &dir.file("irf.png")?,
+        &format!("{name}: radiation impulse responses (diagonal, normalised)"),
+        "t [s]",
+        "K(t) / max |K|",
+        &refs,
+    )
+}
+
 /// Creates a directory (and parents).
 pub fn create_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| Error::Output {

@@ -35,6 +35,17 @@ pub enum Command {
     Rao(RaoArgs),
     /// Runs a scene headless: time series, summary and plots.
     Run(RunArgs),
+    /// Reads a BEM database (Capytaine NetCDF-4 or NetCDF-3, or a WAMIT set named by its .1
+    /// file or stem): a summary, the matrices at one frequency, or the radiation impulse
+    /// responses.
+    ///
+    /// Conventions: DOFs surge, sway, heave, roll, pitch, yaw; matrices [influenced][radiating]
+    /// in SI units; complex values in keel's time convention x(t) = Re[X exp(+i omega t)] (the
+    /// conjugate of Capytaine's), excitation per metre of wave amplitude, phase-referenced to
+    /// the wave at the database's origin; headings are the direction the waves travel, from +x
+    /// towards +y, in degrees.
+    #[command(verbatim_doc_comment)]
+    Bem(BemArgs),
     /// Shows a scene in 3D (kiss3d), or renders it to PNG (needs the `viewer` feature).
     View(ViewArgs),
 }
@@ -96,6 +107,52 @@ pub struct RunArgs {
     /// Lift the work limits (time steps, samples, wave components) on purpose.
     #[arg(long)]
     pub allow_large: bool,
+}
+
+/// `keel bem`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct BemArgs {
+    /// The database: a .nc file, or a WAMIT .1 file (its .3, .3fk, .3sc, .hst beside it are
+    /// read too) or stem.
+    pub database: PathBuf,
+    /// Matrices and excitation at this frequency, rad/s (interpolated between grid points).
+    #[arg(long)]
+    pub omega: Option<f64>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the radiation impulse responses (irf.csv, irf.png) to --out.
+    #[arg(long)]
+    pub irf: bool,
+    /// Output directory of --irf.
+    #[arg(long, default_value = "results/bem")]
+    pub out: PathBuf,
+    /// Time step of --irf, s.
+    #[arg(long, default_value_t = 0.01)]
+    pub dt: f64,
+    /// Length of --irf, s.
+    #[arg(long, default_value_t = 60.0)]
+    pub memory: f64,
+    /// Mass for the natural periods, kg (with --gyration-radii; default: the database's
+    /// inertia matrix when it has one).
+    #[arg(long, requires = "gyration_radii")]
+    pub mass_kg: Option<f64>,
+    /// Radii of gyration about the reference point kxx,kyy,kzz, m (with --mass-kg).
+    #[arg(long, value_delimiter = ',', requires = "mass_kg")]
+    pub gyration_radii: Option<Vec<f64>>,
+    /// WAMIT: water density, kg/m³.
+    #[arg(long, default_value_t = RHO_SEA)]
+    pub water_density: f64,
+    /// WAMIT: gravity, m/s².
+    #[arg(long, default_value_t = keel::units::G)]
+    pub gravity: f64,
+    /// WAMIT: the length scale ULEN, m.
+    #[arg(long, default_value_t = 1.0)]
+    pub ulen: f64,
+    /// WAMIT: the reference point x,y,z of the coefficients, m.
+    #[arg(long, value_delimiter = ',')]
+    pub reference_point: Option<Vec<f64>>,
 }
 
 /// `keel rao`.

@@ -9,7 +9,7 @@ use keel::scaling::ScaleFactors;
 use keel::ship::MAX_MESH_REFINEMENT;
 use keel::ship_model::{LoadedShip, ShipOptions};
 
-use crate::args::{Command, GzArgs, HydroArgs, RaoArgs, RunArgs, ShipArgs, ViewArgs};
+use crate::args::{BemArgs, Command, GzArgs, HydroArgs, RaoArgs, RunArgs, ShipArgs, ViewArgs};
 
 /// Runs a parsed command line and returns what to print.
 pub fn run(command: &Command) -> Result<String> {
@@ -18,6 +18,7 @@ pub fn run(command: &Command) -> Result<String> {
         Command::Gz(a) => gz(a),
         Command::Rao(a) => rao(a),
         Command::Run(a) => run_scene(a),
+        Command::Bem(a) => bem(a),
         Command::View(a) => view(a),
     }
 }
@@ -226,6 +227,151 @@ fn rao(args: &RaoArgs) -> Result<String> {
                 .collect::<String>()
         )
     })
+}
+
+/// `keel bem`.
+fn bem(args: &BemArgs) -> Result<String> {
+    let rp = match &args.reference_point {
+        None => nalgebra::Vector3::zeros(),
+        Some(p) if p.len() == 3 && p.iter().all(|v| v.is_finite() && v.abs() <= 1e4) => {
+            nalgebra::Vector3::new(p[0], p[1], p[2])
+        }
+        Some(_) => {
+            return Err(Error::input(
+                "--reference-point",
+                "expected three coordinates x,y,z within ±10 km",
+            ));
+        }
+    };
+    finite_in(
+        "--water-density",
+        args.water_density,
+        (1.0..=1e5).contains(&args.water_density),
+        "a density from 1 to 1e5 kg/m³",
+    )?;
+    finite_in(
+        "--gravity",
+        args.gravity,
+        (0.1..=100.0).contains(&args.gravity),
+        "0.1 to 100 m/s²",
+    )?;
+    finite_in(
+        "--ulen",
+        args.ulen,
+        args.ulen > 0.0 && args.ulen <= 1e4,
+        "a length from 0 to 1e4 m",
+    )?;
+    let mass = match (&args.mass_kg, &args.gyration_radii) {
+        (Some(m), Some(k)) => {
+            finite_in(
+                "--mass-kg",
+                *m,
+                *m > 0.0 && *m <= 1e10,
+                "a mass from 0 to 1e10 kg",
+            )?;
+            if k.len() != 3 || k.iter().any(|v| !(v.is_finite() && *v > 0.0 && *v <= 1e3)) {
+                return Err(Error::input(
+                    "--gyration-radii",
+                    "expected three radii kxx,kyy,kzz from 0 to 1000 m",
+                ));
+            }
+            let d = [
+                *m,
+                *m,
+                *m,
+                m * k[0] * k[0],
+                m * k[1] * k[1],
+                m * k[2] * k[2],
+            ];
+            Some(nalgebra::Matrix6::from_diagonal(
+                &nalgebra::Vector6::from_row_slice(&d),
+            ))
+        }
+        _ => None,
+    };
+    let opts = keel::bem::wamit::WamitOptions {
+        rho: args.water_density,
+        g: args.gravity,
+        ulen: args.ulen,
+        reference_point: rp,
+        depth: None,
+    };
+    let db = keel::bem::load_with(&args.database, &opts)?;
+    let rep = analysis::bem_report(&db, mass.as_ref(), args.omega)?;
+    let mut text = if args.json {
+        serde_json::to_string_pretty(&rep).expect("a report serialises")
+    } else {
+        let row = |m: &Option<Vec<Vec<f64>>>| -> String {
+            m.as_ref().map_or("-".into(), |m| {
+                (0..6)
+                    .map(|i| format!("{:.4e}", m[i][i]))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            })
+        };
+        let mut t = format!(
+            "{}: {} frequencies {:.3}–{:.3} rad/s, headings {:?}°, ρ {} kg/m³, g {} m/s², depth {}, reference point ({}, {}, {}) m\n  A(0) diagonal: {}\n  A(∞) diagonal: {}\n  C diagonal:    {}",
+            rep.database,
+            rep.omega_rad_s.len(),
+            rep.omega_rad_s.first().copied().unwrap_or(0.0),
+            rep.omega_rad_s.last().copied().unwrap_or(0.0),
+            rep.headings_deg,
+            rep.rho_kg_m3,
+            rep.g_m_s2,
+            rep.water_depth_m
+                .map_or("deep".to_string(), |h| format!("{h} m")),
+            rep.reference_point_m[0],
+            rep.reference_point_m[1],
+            rep.reference_point_m[2],
+            row(&rep.added_mass_zero_frequency),
+            row(&rep.added_mass_infinite_frequency),
+            row(&rep.hydrostatic_stiffness),
+        );
+        if let Some(p) = &rep.natural_periods_s {
+            t.push_str("\n  natural periods (uncoupled):");
+            for (k, v) in p {
+                t.push_str(&format!(
+                    " {k} {}",
+                    v.map_or("-".into(), |v| format!("{v:.3} s"))
+                ));
+            }
+        }
+        if let (Some(w), Some(a), Some(b)) = (rep.omega, &rep.added_mass, &rep.radiation_damping) {
+            t.push_str(&format!(
+                "\n  at ω = {w} rad/s: A diagonal {}\n                    B diagonal {}",
+                row(&Some(a.clone())),
+                row(&Some(b.clone()))
+            ));
+        }
+        t
+    };
+    if args.irf {
+        finite_in(
+            "--dt",
+            args.dt,
+            args.dt >= 1e-4 && args.dt <= 1.0,
+            "a step from 1e-4 to 1 s",
+        )?;
+        finite_in(
+            "--memory",
+            args.memory,
+            args.memory >= 1.0 && args.memory <= 600.0 && args.memory / args.dt <= 1e6,
+            "1 to 600 s and at most 1e6 samples",
+        )?;
+        let mut dir = OutputDir::create(&args.out)?;
+        let irf = keel::bem::irf::radiation_irf(&db, args.dt, args.memory);
+        let name = keel::spec::file_stem(&args.database);
+        report::write_irf(&mut dir, &name, &irf)?;
+        dir.commit("bem --irf", "ok")?;
+        if !args.json {
+            text.push_str(&format!(
+                "\n  impulse responses of {} DOF pairs written to {}",
+                irf.pairs.len(),
+                args.out.display()
+            ));
+        }
+    }
+    Ok(text)
 }
 
 /// `keel run`.
