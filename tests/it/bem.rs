@@ -134,3 +134,206 @@ fn the_three_file_forms_give_the_same_database() {
     let d = max_rel_diff(&nc4, &wam);
     assert!(d < 1e-5, "WAMIT against NetCDF: {d:e}");
 }
+
+#[test]
+fn the_impulse_response_of_a_known_damping_matches_its_closed_form() {
+    // B(ω) = ω e^{−ω} has K(t) = (2/π)(1 − t²)/(1 + t²)², sampled like a BEM grid (0.02 rad/s
+    // to 12 rad/s, where B has fallen to 2e-4 of its peak).
+    let omega: Vec<f64> = (1..=600).map(|k| 0.02 * k as f64).collect();
+    let zero = nalgebra::Matrix6::zeros();
+    let damping = omega
+        .iter()
+        .map(|w| {
+            let mut b = zero;
+            b[(2, 2)] = w * (-w).exp();
+            b
+        })
+        .collect();
+    let db = HydroDatabase {
+        source: "<synthetic>".into(),
+        added_mass: vec![zero; omega.len()],
+        omega,
+        damping,
+        added_mass_zero: None,
+        added_mass_infinite: Some(zero),
+        headings: Vec::new(),
+        excitation: None,
+        stiffness: None,
+        inertia: None,
+        rho: 1025.0,
+        g: 9.81,
+        depth: None,
+        reference_point: Vector3::zeros(),
+    };
+    db.check().unwrap();
+    let k = irf::radiation_irf(&db, 0.01, 60.0);
+    assert_eq!(k.pairs, vec![(2, 2)]);
+    let exact = |t: f64| 2.0 / std::f64::consts::PI * (1.0 - t * t) / (1.0 + t * t).powi(2);
+    let mut worst: f64 = 0.0;
+    // Up to 45 s, before the taper of the last quarter of the memory.
+    for (n, m) in k.k.iter().enumerate().take(4500) {
+        let t = n as f64 * 0.01;
+        worst = worst.max((m[(2, 2)] - exact(t)).abs());
+    }
+    // Linear interpolation on a 0.02 rad/s grid: an error of h²/8 · max|B''| ≈ 1e-4.
+    assert!(worst < 1e-3 * exact(0.0), "{worst:e}");
+}
+
+use keel::runner::{build_world, simulate, summarise};
+
+/// The case A box of the shipped decay scene with `sets` applied.
+fn box_scene(sets: &[String]) -> keel::scene::Scene {
+    keel::scene::load(&repo("scenes/bem_box_free_decay.json"), sets).unwrap()
+}
+
+/// Times of the upward zero crossings of a channel after `from` (s).
+fn crossings(ts: &keel::runner::TimeSeries, name: &str, from: f64) -> Vec<f64> {
+    let t = ts.column("t_s").unwrap();
+    let x = ts.column(name).unwrap();
+    (1..t.len())
+        .filter(|&i| t[i] > from && x[i - 1] < 0.0 && x[i] >= 0.0)
+        .map(|i| t[i - 1] + (t[i] - t[i - 1]) * (-x[i - 1]) / (x[i] - x[i - 1]))
+        .collect()
+}
+
+fn mean_period(c: &[f64]) -> f64 {
+    (c[c.len() - 1] - c[0]) / (c.len() - 1) as f64
+}
+
+#[test]
+fn free_decay_of_the_box_with_its_database_has_the_bem_periods() {
+    let db = bem::load(&repo("specs/bem/box_case_A.nc")).unwrap();
+    let m = db.inertia.unwrap();
+    let c = db.stiffness.unwrap();
+    let n = db.natural_periods(&m, &c);
+    let cases = [
+        (
+            "roll",
+            r#"{"roll_deg": 3}"#,
+            "box.roll_deg",
+            3usize,
+            n[1].unwrap(),
+        ),
+        (
+            "pitch",
+            r#"{"pitch_deg": 1}"#,
+            "box.pitch_deg",
+            4,
+            n[2].unwrap(),
+        ),
+    ];
+    for radiation in ["convolution", "state_space"] {
+        for (mode, initial, channel, j, tn) in cases {
+            let sc = box_scene(&[
+                format!("vessels.0.initial={initial}"),
+                format!("vessels.0.hydrodynamics.radiation={radiation}"),
+            ]);
+            let mut w = build_world(&sc).unwrap();
+            let (ts, err) = simulate(&mut w, 30.0, 0.02, |_| {});
+            assert!(err.is_none(), "{err:?}");
+            let wn = 2.0 * std::f64::consts::PI / tn;
+            let (a, b) = db.at(wn);
+            let zeta = b[(j, j)] / (2.0 * (c[(j, j)] * (m[(j, j)] + a[(j, j)])).sqrt());
+            let expected = tn / (1.0 - zeta * zeta).sqrt();
+            let got = mean_period(&crossings(&ts, channel, 0.0));
+            // The issue's bound: 2 %. (Roll couples with sway through A24 and B24.)
+            assert!(
+                (got / expected - 1.0).abs() < 0.02,
+                "{radiation} {mode}: {got:.3} s against {expected:.3} s (T_n {tn:.3} s, ζ {zeta:.3})"
+            );
+        }
+        // Heave: the Cummins solution of this box decays at 4.38 s, 5.6 % short of
+        // T_n/√(1 − ζ²) = 4.64 s, because A33(ω) falls by a third across the band a 14 %
+        // damped decay spans; an independent integration of the same equation
+        // (tests/data/capytaine/cummins_heave_decay.py: spline and trapezoid transforms,
+        // semi-implicit Euler) gives maxima 4.45, 4.39, 4.37, 4.36 s apart. Within 1 %.
+        let sc = box_scene(&[
+            r#"vessels.0.initial={"heave_m": 0.2}"#.to_string(),
+            format!("vessels.0.hydrodynamics.radiation={radiation}"),
+        ]);
+        let mut w = build_world(&sc).unwrap();
+        let (ts, err) = simulate(&mut w, 25.0, 0.02, |_| {});
+        assert!(err.is_none(), "{err:?}");
+        let got = mean_period(&crossings(&ts, "box.heave_m", 2.0));
+        assert!(
+            (got / 4.38 - 1.0).abs() < 0.01,
+            "{radiation} heave: {got:.3} s"
+        );
+    }
+}
+
+/// Steady amplitude per metre of wave (m/m, rad/m) of a mode in a regular wave of frequency ω
+/// and heading β (deg), from the engine.
+fn engine_rao(radiation: &str, omega: f64, beta: f64, mode: &str, roll_damping: f64) -> f64 {
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let sc = box_scene(&[
+        "vessels.0.initial={}".to_string(),
+        format!(
+            r#"environment.waves={{"type": "regular", "amplitude_m": 0.1, "period_s": {period}, "heading_deg": {beta}}}"#
+        ),
+        format!("vessels.0.hydrodynamics.radiation={radiation}"),
+        format!(r#"vessels.0.damping={{"roll_n_m_s_rad": {roll_damping}}}"#),
+    ]);
+    let mut w = build_world(&sc).unwrap();
+    // 40 s for the start to die out, then the fit window of ten periods.
+    let duration = 40.0 + 10.0 * period;
+    let (ts, err) = simulate(&mut w, duration, 0.02, |_| {});
+    assert!(err.is_none(), "{err:?}");
+    let s = summarise(&sc, &w, &ts, "ok");
+    let a = s.vessels["box"].modes[mode].amplitude_per_wave_m.unwrap();
+    if mode == "heave" { a } else { a.to_radians() }
+}
+
+#[test]
+fn regular_wave_responses_match_capytaine_raos() {
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(repo("tests/data/capytaine/box_case_A.json")).unwrap(),
+    )
+    .unwrap();
+    let rao = &json["rao"]["kxx035B_kyy025L"];
+    let grid: Vec<f64> =
+        serde_json::from_value(rao["no_extra_damping"]["omega_rad_s"].clone()).unwrap();
+    let b44 = rao["B44_added_for_10pct_Nms_per_rad"].as_f64().unwrap();
+    let reference = |variant: &str, beta: &str, mode: &str, w: f64| -> f64 {
+        let k = grid.iter().position(|g| (g - w).abs() < 1e-9).unwrap();
+        rao[variant]["by_heading"][beta][mode]["amplitude"][k]
+            .as_f64()
+            .unwrap()
+    };
+    let omegas = [0.6, 0.8, 1.0, 1.2, 1.4, 1.6, 1.8, 2.0];
+    // (mode, heading, Capytaine's variant, extra roll damping)
+    let cases = [
+        ("heave", 90.0, "no_extra_damping", 0.0),
+        ("roll", 90.0, "roll_damping_10pct_critical", b44),
+        ("pitch", 180.0, "no_extra_damping", 0.0),
+    ];
+    let mut jobs: Vec<(&str, f64, (&str, f64, &str, f64))> = Vec::new();
+    for r in ["convolution", "state_space"] {
+        for w in omegas {
+            for c in cases {
+                jobs.push((r, w, c));
+            }
+        }
+    }
+    let check = |&(r, w, (mode, beta, variant, b)): &(&str, f64, (&str, f64, &str, f64))| {
+        let got = engine_rao(r, w, beta, mode, b);
+        let want = reference(variant, &format!("{beta}"), mode, w);
+        let err = (got / want - 1.0).abs();
+        println!("{r} {mode} ω {w}: {:+.2} %", 100.0 * (got / want - 1.0));
+        // The issue's bound: 5 %.
+        (err >= 0.05).then(|| {
+            format!(
+                "{r} {mode} β {beta}° ω {w}: {got:.5} against {want:.5} ({:.1} %)",
+                100.0 * err
+            )
+        })
+    };
+    let half = jobs.len() / 2;
+    let results: Vec<String> = std::thread::scope(|s| {
+        let first = s.spawn(|| jobs[..half].iter().filter_map(check).collect::<Vec<_>>());
+        let mut out: Vec<String> = jobs[half..].iter().filter_map(check).collect();
+        out.extend(first.join().unwrap());
+        out
+    });
+    assert!(results.is_empty(), "{}", results.join("\n"));
+}
