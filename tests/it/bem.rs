@@ -284,6 +284,9 @@ fn engine_rao(radiation: &str, omega: f64, beta: f64, mode: &str, roll_damping: 
     if mode == "heave" { a } else { a.to_radians() }
 }
 
+/// (radiation, ω, (mode, heading, Capytaine's variant, extra roll damping)).
+type Job<'a> = (&'a str, f64, (&'a str, f64, &'a str, f64));
+
 #[test]
 fn regular_wave_responses_match_capytaine_raos() {
     let json: serde_json::Value = serde_json::from_str(
@@ -307,7 +310,7 @@ fn regular_wave_responses_match_capytaine_raos() {
         ("roll", 90.0, "roll_damping_10pct_critical", b44),
         ("pitch", 180.0, "no_extra_damping", 0.0),
     ];
-    let mut jobs: Vec<(&str, f64, (&str, f64, &str, f64))> = Vec::new();
+    let mut jobs: Vec<Job> = Vec::new();
     for r in ["convolution", "state_space"] {
         for w in omegas {
             for c in cases {
@@ -315,7 +318,7 @@ fn regular_wave_responses_match_capytaine_raos() {
             }
         }
     }
-    let check = |&(r, w, (mode, beta, variant, b)): &(&str, f64, (&str, f64, &str, f64))| {
+    let check = |&(r, w, (mode, beta, variant, b)): &Job| {
         let got = engine_rao(r, w, beta, mode, b);
         let want = reference(variant, &format!("{beta}"), mode, w);
         let err = (got / want - 1.0).abs();
