@@ -340,3 +340,136 @@ fn regular_wave_responses_match_capytaine_raos() {
     });
     assert!(results.is_empty(), "{}", results.join("\n"));
 }
+
+#[test]
+fn the_constant_model_is_the_constant_coefficient_engine() {
+    // Radiation "constant" at the heave natural frequency (its default) against the same box
+    // with no database and that A33(ω_n), B33(ω_n) given as scene constants: the heave
+    // decays coincide (the box's heave is uncoupled).
+    let sc = box_scene(&[
+        r#"vessels.0.initial={"heave_m": 0.2}"#.to_string(),
+        "vessels.0.hydrodynamics.radiation=constant".to_string(),
+    ]);
+    let mut w = build_world(&sc).unwrap();
+    let m = w.vessel_models().next().unwrap().clone();
+    let keel::vessel::Radiation::Constant { omega, damping } = &m.hydro.as_ref().unwrap().radiation
+    else {
+        panic!("constant model expected");
+    };
+    let db = bem::load(&repo("specs/bem/box_case_A.nc")).unwrap();
+    let (a, b) = db.at(*omega);
+    assert_eq!(m.added_mass[2], a[(2, 2)]);
+    assert_eq!(damping[(2, 2)], b[(2, 2)]);
+    // ω_n solves ω² (M + A33(ω)) = C33.
+    let c33 = db.stiffness.unwrap()[(2, 2)];
+    assert!((omega * omega * (461250.0 + a[(2, 2)]) / c33 - 1.0).abs() < 1e-6);
+    let (ts, err) = simulate(&mut w, 20.0, 0.02, |_| {});
+    assert!(err.is_none(), "{err:?}");
+    let plain = box_scene(&[
+        r#"vessels.0.initial={"heave_m": 0.2}"#.to_string(),
+        "vessels.0.hydrodynamics=null".to_string(),
+        format!(r#"vessels.0.added_mass={{"heave_kg": {}}}"#, a[(2, 2)]),
+        format!(r#"vessels.0.damping={{"heave_n_s_m": {}}}"#, b[(2, 2)]),
+    ]);
+    let mut w2 = build_world(&plain).unwrap();
+    let (ts2, err) = simulate(&mut w2, 20.0, 0.02, |_| {});
+    assert!(err.is_none(), "{err:?}");
+    let (z1, z2) = (
+        ts.column("box.heave_m").unwrap(),
+        ts2.column("box.heave_m").unwrap(),
+    );
+    let worst = z1
+        .iter()
+        .zip(&z2)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    // f32 states of two engines with differently ordered sums: 1e-4 of the 0.2 m release.
+    assert!(worst < 2e-5, "{worst:e} m");
+    // And the decay period is the constant-coefficient one.
+    let zeta = b[(2, 2)] / (2.0 * (c33 * (461250.0 + a[(2, 2)])).sqrt());
+    let td = 2.0 * std::f64::consts::PI / omega / (1.0 - zeta * zeta).sqrt();
+    let got = mean_period(&crossings(&ts, "box.heave_m", 0.0));
+    assert!((got / td - 1.0).abs() < 0.01, "{got} against {td}");
+}
+
+fn keel_cli(args: &[&str]) -> (i32, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_keel"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
+}
+
+#[test]
+fn bad_databases_exit_2_naming_the_file_and_the_variable() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = repo("specs/bem");
+    let copy_set = |name: &str| -> std::path::PathBuf {
+        for ext in ["1", "3", "3fk", "3sc", "hst"] {
+            std::fs::copy(
+                src.join(format!("box_case_A.{ext}")),
+                dir.path().join(format!("{name}.{ext}")),
+            )
+            .unwrap();
+        }
+        dir.path().join(format!("{name}.1"))
+    };
+    let edit = |p: &std::path::Path, f: &dyn Fn(String) -> String| {
+        let t = std::fs::read_to_string(p).unwrap();
+        std::fs::write(p, f(t)).unwrap();
+    };
+    // A truncated NetCDF-4 file and one of random bytes after a NetCDF magic.
+    let nc = std::fs::read(src.join("box_case_A.nc")).unwrap();
+    let trunc = dir.path().join("trunc.nc");
+    std::fs::write(&trunc, &nc[..nc.len() / 3]).unwrap();
+    let junk = dir.path().join("junk.nc");
+    std::fs::write(&junk, b"CDF\x01not a netcdf file at all").unwrap();
+    // WAMIT: a word where a number belongs, an asymmetric matrix, a repeated period, a .3
+    // period that is not in the .1.
+    let word = copy_set("word");
+    edit(&word, &|t| t.replacen("8.178075e+01", "eighty", 1));
+    let asym = copy_set("asym");
+    edit(&asym, &|t| t.replacen("-3.631557e+02", "-9.631557e+02", 1));
+    let twice = copy_set("twice");
+    edit(&twice, &|t| {
+        let first: Vec<&str> = t.lines().take(36).collect();
+        format!("{t}{}\n", first.join("\n"))
+    });
+    let period = copy_set("period");
+    edit(&period.with_extension("3"), &|t| {
+        t.replacen("2.094395e+00", "2.094999e+00", 1)
+    });
+    let cases: [(&std::path::Path, &[&str]); 6] = [
+        (&trunc, &["trunc.nc"]),
+        (&junk, &["junk.nc"]),
+        (&word, &["word.1", "line 1"]),
+        (&asym, &["asym.1", "added_mass[omega=0]", "not symmetric"]),
+        (&twice, &["twice.1", "line 1513", "period -1"]),
+        (&period, &["period.3", "line 1", "not a period"]),
+    ];
+    for (path, want) in cases {
+        let (code, err) = keel_cli(&["bem", path.to_str().unwrap()]);
+        assert_eq!(code, 2, "{}: {err}", path.display());
+        for w in want {
+            assert!(
+                err.contains(w),
+                "{}: expected {w:?} in {err}",
+                path.display()
+            );
+        }
+    }
+    // A scene naming a database that is not there names the scene field.
+    let (code, err) = keel_cli(&[
+        "run",
+        repo("scenes/bem_box_free_decay.json").to_str().unwrap(),
+        "--set",
+        "vessels.0.hydrodynamics.database=nowhere.nc",
+        "--out",
+        dir.path().join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("vessels[0].hydrodynamics.database"), "{err}");
+}
