@@ -1,6 +1,8 @@
 //! Benchmarks of the engine (issue 4): one engine step for one PSV, 10 and 100 hulls with mesh
 //! hydrostatics at dt = 0.01 s, in still water and in a regular wave (Froude–Krylov). The real-
-//! time factor is 0.01 s divided by the time per step; the triangle counts are printed.
+//! time factor is 0.01 s divided by the time per step; the triangle counts are printed. And the
+//! case A box with its BEM database (issue 16): a step with 60 s of radiation memory by
+//! convolution, by the fitted state-space system, and with the constant model (the baseline).
 
 use std::hint::black_box;
 
@@ -47,9 +49,36 @@ fn engine(c: &mut Criterion) {
     }
 }
 
+/// The case A box with its BEM database (60 s of radiation memory, a regular beam wave),
+/// run for 60 s so that the convolution's history is full.
+fn bem_world(radiation: &str) -> keel::sim::SimWorld {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/bem_box_free_decay.json");
+    let sets = [
+        format!("vessels.0.hydrodynamics.radiation={radiation}"),
+        r#"environment.waves={"type": "regular", "amplitude_m": 0.5, "period_s": 5, "heading_deg": 90}"#
+            .to_string(),
+    ];
+    let sc = keel::scene::load(&path, &sets).expect("scene");
+    let mut w = keel::runner::build_world(&sc).expect("world");
+    for _ in 0..6000 {
+        w.step().expect("steps");
+    }
+    w
+}
+
+fn bem(c: &mut Criterion) {
+    for radiation in ["convolution", "state_space", "constant"] {
+        let mut w = bem_world(radiation);
+        c.bench_function(&format!("step/bem_box_{radiation}"), |b| {
+            b.iter(|| black_box(&mut w).step().expect("steps"))
+        });
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).measurement_time(std::time::Duration::from_secs(3));
-    targets = engine
+    targets = engine, bem
 }
 criterion_main!(benches);

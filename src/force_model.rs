@@ -82,7 +82,7 @@ pub fn standard_models(
             )));
         }
         match &h.radiation {
-            Radiation::Convolution(irf) => list.push(Box::new(RadiationMemory::new(irf.k.len()))),
+            Radiation::Convolution(irf) => list.push(Box::new(RadiationMemory::new(irf))),
             Radiation::StateSpace(sys) => list.push(Box::new(RadiationStateSpace::new(sys))),
             Radiation::Constant { .. } => list.push(Box::new(ConstantRadiationDamping)),
         }
@@ -358,24 +358,42 @@ fn heading_wrench(s: &BodyState, f: &Vector6<f64>) -> Wrench {
 
 /// The radiation memory of the Cummins equation, −∫₀ᵗ K(t − τ) ẋ(τ) dτ, by the trapezoidal
 /// rule over the velocity history (heading frame) sampled at the engine's step; the body
-/// was at rest before t = 0.
+/// was at rest before t = 0. Each DOF pair's weighted kernel and each DOF's history are
+/// contiguous (the history is a doubled ring, newest first), so a step is one dot product per
+/// pair.
 #[derive(Debug, Clone)]
 pub struct RadiationMemory {
-    /// Past velocities, a ring: `ring[head]` is the newest.
-    ring: Vec<Vector6<f64>>,
-    head: usize,
-    len: usize,
+    /// Per pair: (influenced, radiating, 0.5 K(0) Δt, [w_m K(m Δt) Δt for m = 1 … N]).
+    kernels: Vec<(usize, usize, f64, Vec<f64>)>,
+    /// Per DOF, the past velocities newest first from `pos`, stored twice (length 2N).
+    history: [Vec<f64>; 6],
+    pos: usize,
     /// The velocity of the current step's start (pushed after the step).
     current: Vector6<f64>,
 }
 
 impl RadiationMemory {
-    /// A memory for impulse responses of `n` samples (K(0) … K((n − 1) dt)).
-    pub fn new(n: usize) -> Self {
+    /// A memory for sampled impulse responses.
+    pub fn new(irf: &crate::bem::irf::Irf) -> Self {
+        let n = irf.k.len().saturating_sub(1).max(1);
+        let kernels = irf
+            .pairs
+            .iter()
+            .map(|&(i, j)| {
+                let w: Vec<f64> = (1..=n)
+                    .map(|m| {
+                        let k = irf.k.get(m).map_or(0.0, |k| k[(i, j)]);
+                        let trap = if m == n { 0.5 } else { 1.0 };
+                        trap * k * irf.dt
+                    })
+                    .collect();
+                (i, j, 0.5 * irf.k[0][(i, j)] * irf.dt, w)
+            })
+            .collect();
         RadiationMemory {
-            ring: vec![Vector6::zeros(); n.max(1)],
-            head: 0,
-            len: 0,
+            kernels,
+            history: std::array::from_fn(|_| vec![0.0; 2 * n]),
+            pos: 0,
             current: Vector6::zeros(),
         }
     }
@@ -387,34 +405,24 @@ impl ForceModel for RadiationMemory {
     }
 
     fn wrench(&mut self, cx: &ForceContext) -> Wrench {
-        let Some(h) = &cx.vessel.hydro else {
-            return Wrench::default();
-        };
-        let Radiation::Convolution(irf) = &h.radiation else {
-            return Wrench::default();
-        };
         let v0 = heading_velocity(cx.state);
         self.current = v0;
-        let n = irf.k.len();
-        let cap = self.ring.len();
         let mut f = Vector6::zeros();
-        for &(i, j) in &irf.pairs {
-            let mut acc = 0.5 * irf.k[0][(i, j)] * v0[j];
-            for m in 1..n.min(self.len + 1) {
-                let w = if m == n - 1 { 0.5 } else { 1.0 };
-                let v = &self.ring[(self.head + cap + 1 - m) % cap];
-                acc += w * irf.k[m][(i, j)] * v[j];
-            }
-            f[i] -= acc * irf.dt;
+        for (i, j, k0, w) in &self.kernels {
+            let h = &self.history[*j][self.pos..self.pos + w.len()];
+            let past: f64 = w.iter().zip(h).map(|(a, b)| a * b).sum();
+            f[*i] -= k0 * v0[*j] + past;
         }
         heading_wrench(cx.state, &f)
     }
 
     fn after_step(&mut self, _cx: &ForceContext) {
-        let cap = self.ring.len();
-        self.head = (self.head + 1) % cap;
-        self.ring[self.head] = self.current;
-        self.len = (self.len + 1).min(cap);
+        let n = self.history[0].len() / 2;
+        self.pos = (self.pos + n - 1) % n;
+        for (j, h) in self.history.iter_mut().enumerate() {
+            h[self.pos] = self.current[j];
+            h[self.pos + n] = self.current[j];
+        }
     }
 }
 
