@@ -292,9 +292,11 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             }
         }
         let hydro = match &v.hydrodynamics {
-            Some(h) => Some(std::sync::Arc::new(vessel_hydro(
-                scene, i, h, model, w, &fc,
-            )?)),
+            Some(h) => {
+                let (hydro, warning) = vessel_hydro(scene, i, h, model, w, &fc)?;
+                warnings.extend(warning);
+                Some(std::sync::Arc::new(hydro))
+            }
             None => None,
         };
         let has_bem_excitation = hydro.as_ref().is_some_and(|h| h.db.excitation.is_some());
@@ -495,7 +497,7 @@ fn vessel_hydro(
     model: &ShipModel,
     w: &crate::weights::WeightSummary,
     fc: &crate::hydrostatics::FloatingCondition,
-) -> Result<VesselHydro> {
+) -> Result<(VesselHydro, Option<String>)> {
     let path = scene.dir.join(&h.database);
     let field = format!("vessels[{i}].hydrodynamics");
     let env = &scene.spec.environment;
@@ -547,6 +549,7 @@ fn vessel_hydro(
     }
     let db = db.about(&cg_db).with_stiffness_of(&db);
     let dt = scene.spec.simulation.dt_s;
+    let mut fit_warning = None;
     let (radiation, added_mass) = match h.radiation {
         RadiationMode::Convolution => (
             Radiation::Convolution(crate::bem::irf::radiation_irf(&db, dt, h.memory_s)),
@@ -554,10 +557,16 @@ fn vessel_hydro(
         ),
         RadiationMode::StateSpace => {
             let irf = crate::bem::irf::radiation_irf(&db, dt, h.memory_s);
-            (
-                Radiation::StateSpace(crate::bem::state_space::RadiationSystem::fit(&irf)),
-                db.a_infinite(),
-            )
+            let sys = crate::bem::state_space::RadiationSystem::fit(&irf);
+            let worst = sys.worst_error();
+            if worst > 0.05 {
+                fit_warning = Some(format!(
+                    "vessel {}: the state-space fit of the radiation impulse responses has a relative error of {:.1} % (convolution is exact)",
+                    v.id,
+                    100.0 * worst
+                ));
+            }
+            (Radiation::StateSpace(sys), db.a_infinite())
         }
         RadiationMode::Constant => {
             let omega = h.omega_rad_s.unwrap_or_else(|| {
@@ -581,12 +590,15 @@ fn vessel_hydro(
             )
         }
     };
-    Ok(VesselHydro {
-        db,
-        origin_ship: origin,
-        radiation,
-        added_mass,
-    })
+    Ok((
+        VesselHydro {
+            db,
+            origin_ship: origin,
+            radiation,
+            added_mass,
+        },
+        fit_warning,
+    ))
 }
 
 fn check_dt(scene: &Scene, models: &[VesselModel], loads: &[LoadModel]) -> Result<()> {

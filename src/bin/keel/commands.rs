@@ -364,10 +364,13 @@ fn bem(args: &BemArgs) -> Result<String> {
         report::write_irf(&mut dir, &name, &irf)?;
         dir.commit("bem --irf", "ok")?;
         if !args.json {
+            let sys = keel::bem::state_space::RadiationSystem::fit(&irf);
+            let modes: usize = sys.pairs.iter().map(|p| p.poles.len()).sum();
             text.push_str(&format!(
-                "\n  impulse responses of {} DOF pairs written to {}",
+                "\n  impulse responses of {} DOF pairs written to {}\n  state-space fit: {modes} modes, worst relative error {:.2} %",
                 irf.pairs.len(),
-                args.out.display()
+                args.out.display(),
+                100.0 * sys.worst_error()
             ));
         }
     }
