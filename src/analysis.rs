@@ -485,3 +485,41 @@ pub fn bem_report(
     }
     Ok(r)
 }
+
+/// A hull mesh prepared for a BEM solver, with what the solver needs to know.
+#[derive(Debug, Clone)]
+pub struct BemMesh {
+    /// The closed hull mesh in the BEM frame: the ship frame's axes with the origin at the
+    /// mid-length of the waterline, on the centreline, at the mean draft of the floating
+    /// condition (z = 0 is the still waterline).
+    pub mesh: crate::hull::HullMesh,
+    /// Description written beside it (`mesh.json`).
+    pub info: crate::report::BemMeshInfo,
+}
+
+/// The hull mesh of a loaded ship in the frame keel's BEM scenes assume by default (see
+/// [`BemMesh`]), with the CG, mass and inertia to give the solver.
+pub fn bem_mesh(l: &LoadedShip) -> Result<BemMesh> {
+    let fc = l.floating_condition()?;
+    let ek = l.ship().offsets.at_draft(fc.draft_mean);
+    let origin = nalgebra::Vector3::new(0.5 * (ek.x_wl_aft + ek.x_wl_fwd), 0.0, fc.draft_mean);
+    let mut mesh = l.model.mesh.clone();
+    for v in &mut mesh.vertices {
+        *v -= origin;
+    }
+    let cg = l.weights.cg - origin;
+    let i = &l.weights.inertia;
+    Ok(BemMesh {
+        mesh,
+        info: crate::report::BemMeshInfo {
+            ship: l.model.name().to_string(),
+            origin_in_ship_frame_m: [origin.x, origin.y, origin.z],
+            center_of_mass_m: [cg.x, cg.y, cg.z],
+            mass_kg: l.weights.mass,
+            inertia_about_cg_kg_m2: crate::report::matrix3_rows(i),
+            heel_deg: fc.heel.to_degrees(),
+            trim_deg: fc.trim_angle.to_degrees(),
+            note: "Hull mesh in the BEM frame (ship axes, origin mid-waterline on the centreline at the mean draft; z = 0 is the still waterline). Keep only the part below z = 0 for the solver (e.g. Capytaine's mesh.immersed_part()), use center_of_mass_m as the rotation centre, and give a scene the database with hydrodynamics.origin_m = origin_in_ship_frame_m.".into(),
+        },
+    })
+}

@@ -321,6 +321,43 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
                     v.id, db.rho, db.g
                 ));
             }
+            if excitation == Excitation::FroudeKrylov
+                && v.excitation.is_none()
+                && !sea.components.is_empty()
+            {
+                warnings.push(format!(
+                    "vessel {}: the database has no excitation forces; Froude–Krylov on the mesh is used",
+                    v.id
+                ));
+            }
+            let (hlo, hhi) = (
+                db.headings.first().copied().unwrap_or(0.0),
+                db.headings.last().copied().unwrap_or(0.0),
+            );
+            let mirrored = hhi <= std::f64::consts::PI + 1e-9 && hlo >= -1e-9;
+            let covered = |rel: f64| {
+                let tau = 2.0 * std::f64::consts::PI;
+                let mut b = rel.rem_euclid(tau);
+                if mirrored && b > std::f64::consts::PI {
+                    b = tau - b;
+                }
+                (b >= hlo - 1e-6 && b <= hhi + 1e-6)
+                    || (b + tau >= hlo - 1e-6 && b + tau <= hhi + 1e-6)
+            };
+            if excitation == Excitation::Bem
+                && let Some(c) = sea
+                    .components
+                    .iter()
+                    .find(|c| !covered(c.heading - v.heading_deg.to_radians()))
+            {
+                warnings.push(format!(
+                    "vessel {}: waves at {:.1}° to the vessel are outside the database's headings ({:.1}–{:.1}°); their excitation is held at the nearest",
+                    v.id,
+                    (c.heading - v.heading_deg.to_radians()).to_degrees(),
+                    hlo.to_degrees(),
+                    hhi.to_degrees()
+                ));
+            }
             if excitation == Excitation::Bem
                 && let Some(k) = sea.components.iter().position(|c| {
                     c.omega > 1.05 * db.omega[db.omega.len() - 1] || c.omega < 0.95 * db.omega[0]
@@ -525,6 +562,36 @@ fn vessel_hydro(
             Vector3::new(0.5 * (ek.x_wl_aft + ek.x_wl_fwd), 0.0, fc.draft_mean)
         }
     };
+    {
+        // The database's origin must lie near its hull (ship frame): within a length fore
+        // and aft, a beam to either side, a depth below the base and above the deck.
+        let g = model.grid();
+        let (l, b, d) = (
+            model.ship.dims.loa,
+            model.ship.dims.boa,
+            model.ship.dims.depth,
+        );
+        let x0 = g.x.first().copied().unwrap_or(0.0);
+        let x1 = g.x.last().copied().unwrap_or(l);
+        let ok = origin.x >= x0 - l
+            && origin.x <= x1 + l
+            && origin.y.abs() <= b
+            && origin.z >= -d
+            && origin.z <= 2.0 * d;
+        // And the reference point must lie near the CG (within the hull's size).
+        let rp = db.reference_point + origin;
+        let near = (rp - w.cg).norm() <= l.max(b).max(d);
+        if !ok || !near {
+            return Err(Error::spec(
+                &scene.file,
+                format!("{field}.origin_m"),
+                format!(
+                    "the database's origin at ({:.2}, {:.2}, {:.2}) m (ship frame) puts its reference point ({:.2}, {:.2}, {:.2}) m far from the hull or the CG ({:.2}, {:.2}, {:.2}) m",
+                    origin.x, origin.y, origin.z, rp.x, rp.y, rp.z, w.cg.x, w.cg.y, w.cg.z
+                ),
+            ));
+        }
+    }
     let cg_db = w.cg - origin;
     let v = &scene.spec.vessels[i];
     if v.hydrostatics == crate::vessel::Hydrostatics::Bem {
@@ -995,6 +1062,16 @@ pub fn fit_harmonic(t: &[f64], x: &[f64], omega: f64, t0: f64) -> Option<(f64, f
     let mut m = nalgebra::Matrix3::<f64>::zeros();
     let mut r = nalgebra::Vector3::<f64>::zeros();
     let mut n = 0;
+    // A fit needs at least one whole period of samples.
+    let (first, last) = t
+        .iter()
+        .filter(|ti| **ti >= t0)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), ti| {
+            (a.min(*ti), b.max(*ti))
+        });
+    if (last - first).is_nan() || last - first < 2.0 * std::f64::consts::PI / omega {
+        return None;
+    }
     for (ti, xi) in t.iter().zip(x) {
         if *ti < t0 {
             continue;

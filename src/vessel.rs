@@ -260,7 +260,7 @@ pub struct VesselModel {
     pub inertia: Matrix3<f64>,
     /// Diagonal added mass (surge, sway, heave kg; roll, pitch, yaw kg·m²).
     pub added_mass: [f64; 6],
-    /// The full added-mass matrix about the CG, heading-frame axes ([influenced][radiating]);
+    /// The full added-mass matrix about the CG, heading-frame axes (`[influenced][radiating]`);
     /// its diagonal is `added_mass`.
     pub added_mass_matrix: Matrix6<f64>,
     /// Frequency-dependent hydrodynamics from a BEM database, when the scene names one.

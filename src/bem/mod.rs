@@ -6,8 +6,8 @@
 //! - Time: keel's, x(t) = Re[X e^{+iωt}] — the wave ζ = a cos(ωt − k·x − φ) is
 //!   Re[a e^{−iφ} e^{−ik·x} e^{iωt}]. Capytaine writes Re[X e^{−iωt}], so its complex values are
 //!   conjugated; WAMIT already uses e^{+iωt}.
-//! - DOF order surge, sway, heave, roll, pitch, yaw; matrices are [influenced][radiating]
-//!   ([force or moment][motion]); SI units (kg, kg·m, kg·m², N·s/m, …, N/m, N·m/rad).
+//! - DOF order surge, sway, heave, roll, pitch, yaw; matrices are `[influenced][radiating]`
+//!   (`[force or moment][motion]`); SI units (kg, kg·m, kg·m², N·s/m, …, N/m, N·m/rad).
 //! - Excitation X(ω, β) is the force per metre of wave amplitude, phase-referenced to the
 //!   incident wave's elevation at the database's origin (x = y = 0 of its frame), about the
 //!   reference point; β is the direction the waves travel, from +x towards +y, in radians.
@@ -15,7 +15,7 @@
 //! - The reference point (rotation centre) is in the database's frame, m.
 //!
 //! **Moving the reference point** from P to Q ([`HydroDatabase::about`]): with r = P − Q, the
-//! motion of P is ξ_P = H ξ_Q with H = [[I, −[r]×], [0, I]], and a force at P is the force
+//! motion of P is ξ_P = H ξ_Q with `H = [[I, −[r]×], [0, I]]`, and a force at P is the force
 //! Hᵀ F at Q (the moment gains r × F), so A_Q = Hᵀ A_P H, B_Q = Hᵀ B_P H and X_Q = Hᵀ X_P. The
 //! hydrostatic stiffness is not moved that way (it holds gravity terms of the mass
 //! distribution): a database whose stiffness is used must have its reference point at the CG.
@@ -30,6 +30,10 @@ use std::path::Path;
 use nalgebra::{Complex, Matrix3, Matrix6, Vector3};
 
 use crate::error::{Error, Result};
+
+/// Largest magnitude of any coefficient accepted (SI units): beyond every real hull
+/// (a 400 m ship's pitch added inertia is about 1e12 kg·m²).
+pub const MAX_COEFFICIENT: f64 = 1e15;
 
 /// Names of the six degrees of freedom, in keel's order.
 pub const DOF_NAMES: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
@@ -85,6 +89,21 @@ pub struct HydroDatabase {
 /// told apart from WAMIT text by its first bytes, `CDF` or `\x89HDF`), or a WAMIT set named by
 /// its `.1` file or its stem (with `wamit` for what WAMIT files do not say).
 pub fn load_with(path: &Path, wamit: &wamit::WamitOptions) -> Result<HydroDatabase> {
+    let file = path.display().to_string();
+    // Only regular files are opened (a FIFO or a device would block or never end).
+    if let Ok(m) = std::fs::metadata(path)
+        && !m.is_file()
+    {
+        return Err(Error::spec(&file, "file", "expected a regular file"));
+    }
+    let named_nc = path.extension().is_some_and(|e| e == "nc");
+    if named_nc && path.exists() && !is_netcdf(path) {
+        return Err(Error::spec(
+            &file,
+            "file",
+            "not a NetCDF file: expected the CDF (NetCDF-3) or HDF5 (NetCDF-4) signature",
+        ));
+    }
     let db = if is_netcdf(path) {
         netcdf::read(path)?
     } else {
@@ -127,7 +146,7 @@ fn bracket(xs: &[f64], x: f64) -> (usize, f64) {
     (i, (x - xs[i]) / (xs[i + 1] - xs[i]))
 }
 
-/// The skew matrix [r]× with [r]× v = r × v.
+/// The skew matrix `[r]×` with `[r]× v = r × v`.
 fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0)
 }
@@ -196,6 +215,17 @@ impl HydroDatabase {
                     format!("non-finite value at [{}][{}]", k % 6, k / 6),
                 ));
             }
+            if let Some(k) = m.iter().position(|v| v.abs() > MAX_COEFFICIENT) {
+                return Err(e(
+                    name,
+                    format!(
+                        "{:.3e} at [{}][{}] is beyond ±{MAX_COEFFICIENT:e} (SI units expected)",
+                        m[(k % 6, k / 6)],
+                        k % 6,
+                        k / 6
+                    ),
+                ));
+            }
             let scale = (0..6).map(|i| m[(i, i)].abs()).fold(0.0, f64::max);
             for i in 0..6 {
                 for j in i + 1..6 {
@@ -214,9 +244,25 @@ impl HydroDatabase {
             }
             Ok(())
         };
+        let bscale = self
+            .damping
+            .iter()
+            .flat_map(|b| (0..6).map(move |j| b[(j, j)].abs()))
+            .fold(0.0, f64::max);
         for (i, (a, b)) in self.added_mass.iter().zip(&self.damping).enumerate() {
             matrix(&format!("added_mass[omega={}]", self.omega[i]), a)?;
             matrix(&format!("radiation_damping[omega={}]", self.omega[i]), b)?;
+            // Radiation damping takes energy out: its diagonal cannot be negative (beyond
+            // the solver's noise).
+            if let Some(j) = (0..6).find(|&j| b[(j, j)] < -1e-6 * bscale) {
+                return Err(e(
+                    &format!("radiation_damping[omega={}]", self.omega[i]),
+                    format!(
+                        "[{j}][{j}] = {:.6e} is negative: radiation damping must take energy out",
+                        b[(j, j)]
+                    ),
+                ));
+            }
         }
         if let Some(a) = &self.added_mass_zero {
             matrix("added_mass[omega=0]", a)?;
@@ -228,6 +274,16 @@ impl HydroDatabase {
             matrix("hydrostatic_stiffness", c)?;
         }
         if let Some(x) = &self.excitation {
+            if let Some(h) = self
+                .headings
+                .iter()
+                .find(|h| !(h.is_finite() && h.abs() <= 2.0 * std::f64::consts::PI + 1e-9))
+            {
+                return Err(e(
+                    "wave_direction",
+                    format!("expected headings within ±2π rad (±360°), found {h}"),
+                ));
+            }
             for (i, h) in self.headings.windows(2).enumerate() {
                 if h[1].partial_cmp(&h[0]) != Some(std::cmp::Ordering::Greater) {
                     return Err(e(
@@ -256,11 +312,13 @@ impl HydroDatabase {
                 }
                 for (i, row) in t.iter().enumerate() {
                     for (k, f) in row.iter().enumerate() {
-                        if f.iter().any(|c| !(c.re.is_finite() && c.im.is_finite())) {
+                        if f.iter().any(|c| {
+                            !(c.re.is_finite() && c.im.is_finite()) || c.norm() > MAX_COEFFICIENT
+                        }) {
                             return Err(e(
                                 name,
                                 format!(
-                                    "non-finite value at omega = {} rad/s, heading {}°",
+                                    "non-finite or out-of-range (beyond {MAX_COEFFICIENT:e}) value at omega = {} rad/s, heading {}°",
                                     self.omega[i],
                                     self.headings[k].to_degrees()
                                 ),

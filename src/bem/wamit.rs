@@ -136,6 +136,13 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
     for (n, r) in rows(&p1, 4)? {
         let (i, j) = (dof(&f1, n, r[1])?, dof(&f1, n, r[2])?);
         let per = r[0];
+        if per < 0.0 && per != -1.0 {
+            return Err(Error::spec(
+                &f1,
+                format!("line {n}"),
+                format!("expected PER = −1 (ω = 0), 0 (ω = ∞) or a period > 0, found {per}"),
+            ));
+        }
         if per > 0.0 && r.len() < 5 {
             return Err(Error::spec(
                 &f1,
@@ -167,6 +174,33 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
         }
     }
     let first_is_influenced = changes[0] <= changes[1];
+    // Every (I, J) at most once per period, and every diagonal present in each block.
+    for (per, e) in &blocks {
+        let mut seen = [[false; 6]; 6];
+        for &(p, q, _, _) in e {
+            if seen[p][q] {
+                return Err(Error::spec(
+                    &f1,
+                    "I J",
+                    format!("modes {} {} appear twice at period {per}", p + 1, q + 1),
+                ));
+            }
+            seen[p][q] = true;
+        }
+        let active = |k: usize| (0..6).any(|o| seen[k][o] || seen[o][k]);
+        if let Some(k) = (0..6).find(|&k| active(k) && !seen[k][k]) {
+            return Err(Error::spec(
+                &f1,
+                "I J",
+                format!(
+                    "mode {} has no diagonal entry {} {} at period {per}",
+                    k + 1,
+                    k + 1,
+                    k + 1
+                ),
+            ));
+        }
+    }
     let scale = |i: usize, j: usize| l.powi(3 + rotational(i) + rotational(j));
     let mut a0 = None;
     let mut ainf = None;
@@ -312,7 +346,11 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
     let stiffness = if ph.exists() {
         let file = ph.display().to_string();
         let mut c = Matrix6::zeros();
-        for (n, r) in rows(&ph, 3)? {
+        let entries = rows(&ph, 3)?;
+        if entries.is_empty() {
+            return Err(Error::spec(&file, "file", "no stiffness entries"));
+        }
+        for (n, r) in entries {
             let (i, j) = (dof(&file, n, r[0])?, dof(&file, n, r[1])?);
             c[(i, j)] = r[2] * rho * g * l.powi(2 + rotational(i) + rotational(j));
         }

@@ -533,7 +533,7 @@ pub fn write_rao_sweep(dir: &mut output::OutputDir, sw: &RaoSweep) -> Result<()>
 }
 
 /// The `keel bem --json` contract: a database's summary, and with `--omega` its matrices at
-/// one frequency. Matrices are 6 × 6 lists [influenced][radiating] in SI units; excitation is
+/// one frequency. Matrices are 6 × 6 lists `[influenced][radiating]` in SI units; excitation is
 /// per heading (degrees, as keys) six `[re, im]` pairs per metre of wave amplitude in keel's
 /// time convention x(t) = Re[X e^{+iωt}], phase-referenced to the wave at the database origin.
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -573,6 +573,34 @@ pub struct BemReport {
     /// `--omega`: X(ω, β) per heading.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub excitation: Option<std::collections::BTreeMap<String, Vec<[f64; 2]>>>,
+}
+
+/// `mesh.json` beside an exported hull mesh (`keel hydro --mesh-out`).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct BemMeshInfo {
+    /// Ship name.
+    pub ship: String,
+    /// The mesh frame's origin in the ship frame, m.
+    pub origin_in_ship_frame_m: [f64; 3],
+    /// The CG in the mesh frame, m.
+    pub center_of_mass_m: [f64; 3],
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Inertia about the CG, ship axes, kg·m².
+    pub inertia_about_cg_kg_m2: Vec<Vec<f64>>,
+    /// Heel of the floating condition, deg (the mesh is upright: a heeled ship's BEM is not).
+    pub heel_deg: f64,
+    /// Trim of the floating condition, deg.
+    pub trim_deg: f64,
+    /// How to use it.
+    pub note: String,
+}
+
+/// A 3 × 3 matrix as nested lists, rows first.
+pub fn matrix3_rows(m: &nalgebra::Matrix3<f64>) -> Vec<Vec<f64>> {
+    (0..3)
+        .map(|i| (0..3).map(|j| m[(i, j)]).collect())
+        .collect()
 }
 
 /// A 6 × 6 matrix as nested lists, rows first.
@@ -640,6 +668,33 @@ pub fn write_irf(
         "K(t) / max |K|",
         &refs,
     )
+}
+
+/// Writes a hull mesh as binary STL (f32 coordinates; outward normals).
+pub fn write_stl(path: &Path, mesh: &crate::hull::HullMesh) -> Result<()> {
+    let io = |e: std::io::Error| Error::Output {
+        what: path.display().to_string(),
+        reason: e.to_string(),
+    };
+    let tris: Vec<stl_io::Triangle> = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            let p = t.map(|k| mesh.vertices[k as usize]);
+            let n = (p[1] - p[0]).cross(&(p[2] - p[0]));
+            let n = if n.norm() > 0.0 { n.normalize() } else { n };
+            let v = |q: &nalgebra::Vector3<f64>| {
+                stl_io::Vector::new([q.x as f32, q.y as f32, q.z as f32])
+            };
+            stl_io::Triangle {
+                normal: v(&n),
+                vertices: [v(&p[0]), v(&p[1]), v(&p[2])],
+            }
+        })
+        .collect();
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
+    stl_io::write_stl(&mut f, tris.iter()).map_err(io)?;
+    std::io::Write::flush(&mut f).map_err(io)
 }
 
 /// Creates a directory (and parents).

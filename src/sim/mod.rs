@@ -304,7 +304,7 @@ impl SimWorld {
                 msqrt.fixed_view_mut::<3, 3>(3, 3).copy_from(&inv_sqrt);
                 let sym = 0.5 * (delta + delta.transpose());
                 let rho = SymmetricEigen::new(msqrt * sym * msqrt).eigenvalues.amax();
-                if rho >= params.added_mass_bound {
+                if rho.is_nan() || rho >= params.added_mass_bound {
                     return Err(Error::input(
                         format!("vessel {}: hydrodynamics.database", m.id),
                         format!(

@@ -442,7 +442,38 @@ fn bad_databases_exit_2_naming_the_file_and_the_variable() {
     edit(&period.with_extension("3"), &|t| {
         t.replacen("2.094395e+00", "2.094999e+00", 1)
     });
-    let cases: [(&std::path::Path, &[&str]); 6] = [
+    // Beyond any hull, negative damping, a period of −2, an empty ".nc", a folder.
+    let huge = copy_set("huge");
+    edit(&huge, &|t| t.replacen("8.178075e+01", "8.178075e+300", 1));
+    let negb = copy_set("negb");
+    edit(&negb, &|t| {
+        t.lines()
+            .map(|l| {
+                let f: Vec<&str> = l.split_whitespace().collect();
+                if f.len() == 5 && f[0].parse::<f64>().unwrap() > 0.0 && f[1] == "3" && f[2] == "3"
+                {
+                    format!("{} {} {} {} -{}", f[0], f[1], f[2], f[3], f[4])
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    });
+    let minus2 = copy_set("minus2");
+    edit(&minus2, &|t| {
+        t.replacen("-1.000000e+00", "-2.000000e+00", 1)
+    });
+    let empty = dir.path().join("empty.nc");
+    std::fs::write(&empty, b"").unwrap();
+    let folder = dir.path().join("folder.nc");
+    std::fs::create_dir(&folder).unwrap();
+    let cases: [(&std::path::Path, &[&str]); 11] = [
+        (&huge, &["huge.1", "added_mass[omega=0]", "beyond"]),
+        (&negb, &["negb.1", "radiation_damping", "negative"]),
+        (&minus2, &["minus2.1", "line 1", "PER"]),
+        (&empty, &["empty.nc", "not a NetCDF file"]),
+        (&folder, &["folder.nc", "regular file"]),
         (&trunc, &["trunc.nc"]),
         (&junk, &["junk.nc"]),
         (&word, &["word.1", "line 1"]),
@@ -472,4 +503,49 @@ fn bad_databases_exit_2_naming_the_file_and_the_variable() {
     ]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("vessels[0].hydrodynamics.database"), "{err}");
+}
+
+#[test]
+fn the_hull_mesh_exported_for_a_bem_solver_floats_at_its_waterline() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("mesh");
+    let spec = repo("specs/vesseljs/blockCase.json");
+    let (code, err) = keel_cli(&[
+        "hydro",
+        spec.to_str().unwrap(),
+        "--mesh-out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let mut f = std::fs::File::open(out.join("hull.stl")).unwrap();
+    let stl = stl_io::read_stl(&mut f).unwrap();
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("mesh.json")).unwrap()).unwrap();
+    // The part below z = 0 of the exported mesh displaces the ship's mass (blockCase floats
+    // upright with 0.13° of trim, so the level cut at the mean draft differs from the floating
+    // waterplane only by that trim: within 1 % of the volume).
+    let mesh = keel::hull::HullMesh {
+        vertices: stl
+            .vertices
+            .iter()
+            .map(|v| nalgebra::Vector3::new(v.0[0] as f64, v.0[1] as f64, v.0[2] as f64))
+            .collect(),
+        triangles: stl
+            .faces
+            .iter()
+            .map(|f| f.vertices.map(|k| k as u32))
+            .collect(),
+    };
+    let plane = keel::hydrostatics::Waterplane {
+        normal: nalgebra::Vector3::z(),
+        offset: 0.0,
+    };
+    let s = keel::hydrostatics::submerged(&mesh, &plane);
+    let mass = info["mass_kg"].as_f64().unwrap();
+    assert!(info["trim_deg"].as_f64().unwrap().abs() < 1.0);
+    assert!(
+        (1025.0 * s.volume / mass - 1.0).abs() < 0.01,
+        "{} m³ for {mass} kg",
+        s.volume
+    );
 }

@@ -39,7 +39,7 @@ pub enum Command {
     /// file or stem): a summary, the matrices at one frequency, or the radiation impulse
     /// responses.
     ///
-    /// Conventions: DOFs surge, sway, heave, roll, pitch, yaw; matrices [influenced][radiating]
+    /// Conventions: DOFs surge, sway, heave, roll, pitch, yaw; matrices `[influenced][radiating]`
     /// in SI units; complex values in keel's time convention x(t) = Re[X exp(+i omega t)] (the
     /// conjugate of Capytaine's), excitation per metre of wave amplitude, phase-referenced to
     /// the wave at the database's origin; headings are the direction the waves travel, from +x
@@ -272,6 +272,11 @@ pub struct HydroArgs {
     /// With --draft: a KG (m) so that GMt and GMl are given.
     #[arg(long, allow_hyphen_values = true)]
     pub kg: Option<f64>,
+    /// Also write the hull mesh for a BEM solver into this folder (hull.stl in the BEM frame:
+    /// origin mid-waterline at the floating condition's mean draft; mesh.json with its origin,
+    /// the CG, mass and inertia).
+    #[arg(long)]
+    pub mesh_out: Option<PathBuf>,
 }
 
 /// `keel gz`.

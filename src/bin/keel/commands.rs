@@ -119,6 +119,24 @@ fn hydro(args: &HydroArgs) -> Result<String> {
     if args.weights && !args.json {
         out.push_str(&report::weights_table(&l.weights));
     }
+    if let Some(dir) = &args.mesh_out {
+        let m = analysis::bem_mesh(&l)?;
+        let mut d = OutputDir::create(dir)?;
+        report::write_stl(&d.file("hull.stl")?, &m.mesh)?;
+        d.write_text(
+            "mesh.json",
+            &serde_json::to_string_pretty(&m.info).expect("a report serialises"),
+        )?;
+        d.commit("hydro --mesh-out", "ok")?;
+        if !args.json {
+            out.push_str(&format!(
+                "\nhull mesh ({} triangles) for a BEM solver written to {} (origin {:?} m in the ship frame)",
+                m.mesh.triangles.len(),
+                dir.display(),
+                m.info.origin_in_ship_frame_m
+            ));
+        }
+    }
     Ok(out)
 }
 
@@ -355,8 +373,8 @@ fn bem(args: &BemArgs) -> Result<String> {
         finite_in(
             "--memory",
             args.memory,
-            args.memory >= 1.0 && args.memory <= 600.0 && args.memory / args.dt <= 1e6,
-            "1 to 600 s and at most 1e6 samples",
+            args.memory >= 1.0 && args.memory <= 600.0 && args.memory / args.dt <= 1e5,
+            "1 to 600 s and at most 1e5 samples",
         )?;
         let mut dir = OutputDir::create(&args.out)?;
         let irf = keel::bem::irf::radiation_irf(&db, args.dt, args.memory);
