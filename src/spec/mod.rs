@@ -513,10 +513,25 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Res
     let value = parsed.map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
-        if matches!(
+        let syntax = matches!(
             inner.classify(),
             serde_json::error::Category::Syntax | serde_json::error::Category::Eof
-        ) {
+        );
+        // serde reports some type errors (a number where a string enum belongs) as syntax
+        // errors: when the text is valid JSON, it is the value at the path that is wrong.
+        if syntax && serde_json::from_str::<Value>(text).is_ok() {
+            return Error::Spec {
+                file: file.to_string(),
+                path: if path == "." {
+                    "(top level)".into()
+                } else {
+                    path
+                },
+                reason: "a value of the wrong type here (see the documented form, e.g. a string)"
+                    .into(),
+            };
+        }
+        if syntax {
             // Malformed JSON: line and column say more than a path.
             return Error::Json {
                 file: file.to_string(),
