@@ -1106,6 +1106,12 @@ fn check(s: &Scene) -> Result<()> {
                 if let Some(l) = h.ulen_m {
                     within(format!("{q}.ulen_m"), l, 1e-3, 1e4)?;
                 }
+                if let Some((k, _)) = v.added_mass.entries().first() {
+                    return Err(e(
+                        format!("{p}.added_mass.{k}"),
+                        "with a database the added mass is the database's (A(∞), or A(ω) of the constant model): remove vessels[].added_mass".into(),
+                    ));
+                }
             }
             None => {
                 if v.hydrostatics == Hydrostatics::Bem {

@@ -492,6 +492,17 @@ fn bad_databases_exit_2_naming_the_file_and_the_variable() {
             );
         }
     }
+    // Added mass given beside a database is refused (the database's is used).
+    let (code, err) = keel_cli(&[
+        "run",
+        repo("scenes/bem_box_free_decay.json").to_str().unwrap(),
+        "--set",
+        r#"vessels.0.added_mass={"heave_kg": 1e6}"#,
+        "--out",
+        dir.path().join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("vessels[0].added_mass.heave_kg"), "{err}");
     // A scene naming a database that is not there names the scene field.
     let (code, err) = keel_cli(&[
         "run",
