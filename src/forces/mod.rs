@@ -9,6 +9,11 @@
 //!   a reference pose (first order, zero mean).
 //! * [`linear_restoring`]: the restoring matrix about the equilibrium.
 //! * [`damping`]: linear and quadratic per degree of freedom, in the heading frame.
+//! * [`wire`]: the elastic lift wire's tension; [`wave_zone`]: buoyancy, drag and wave inertia
+//!   of a load crossing the free surface (the lift line's models, not yet in the engine).
+
+pub mod wave_zone;
+pub mod wire;
 
 use nalgebra::{Complex, Matrix3, UnitQuaternion, Vector2, Vector3};
 

@@ -8,6 +8,7 @@ mod corpus;
 mod engine;
 mod hydrostatics;
 mod library;
+mod lift;
 mod motion;
 mod reliability;
 mod ship_cli;
