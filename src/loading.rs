@@ -63,17 +63,24 @@ impl LoadingCondition {
     /// Applies `NAME=FRACTION` strings in order (groups and ids as in [`LoadingCondition::fill`]).
     pub fn apply_fills(&mut self, ship: &Ship, fills: &[String]) -> Result<()> {
         for f in fills {
-            let (name, value) = f
-                .rsplit_once('=')
-                .ok_or_else(|| Error::input(format!("--fill {f}"), "expected NAME=FRACTION"))?;
-            let v: f64 = value.trim().parse().map_err(|_| {
-                Error::input(
-                    format!("--fill {f}"),
-                    format!("expected a number, found \"{value}\""),
-                )
-            })?;
-            self.fill(ship, name.trim(), v)?;
+            let (name, v) = parse_fill(f)?;
+            self.fill(ship, &name, v)?;
         }
         Ok(())
     }
+}
+
+/// A `NAME=FRACTION` string (`--fill`) as its name and fraction (the range is checked by
+/// [`LoadingCondition::fill`]).
+pub fn parse_fill(f: &str) -> Result<(String, f64)> {
+    let (name, value) = f
+        .rsplit_once('=')
+        .ok_or_else(|| Error::input(format!("--fill {f}"), "expected NAME=FRACTION"))?;
+    let v: f64 = value.trim().parse().map_err(|_| {
+        Error::input(
+            format!("--fill {f}"),
+            format!("expected a number, found \"{value}\""),
+        )
+    })?;
+    Ok((name.trim().to_string(), v))
 }

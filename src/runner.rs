@@ -637,15 +637,18 @@ fn vessel_hydro(
         }
         RadiationMode::Constant => {
             let omega = h.omega_rad_s.unwrap_or_else(|| {
+                // The heave natural frequency of the database's A33(ω), by the same fixed
+                // point as every BEM natural period.
                 let c33 = db.stiffness.map_or(
                     env.water_density_kg_m3 * env.gravity_m_s2 * fc.submerged.awp,
                     |c| c[(2, 2)],
                 );
-                let mut om = (c33 / (w.mass + db.a_infinite()[(2, 2)])).sqrt();
-                for _ in 0..100 {
-                    om = 0.5 * (om + (c33 / (w.mass + db.at(om).0[(2, 2)])).sqrt());
-                }
-                om
+                let mut m6 = nalgebra::Matrix6::zeros();
+                m6[(2, 2)] = w.mass;
+                let mut c6 = nalgebra::Matrix6::zeros();
+                c6[(2, 2)] = c33;
+                db.natural_periods(&m6, &c6)[0]
+                    .map_or(db.omega[0], |t| 2.0 * std::f64::consts::PI / t)
             });
             let (a, b) = db.at(omega);
             (

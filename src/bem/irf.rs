@@ -149,9 +149,3 @@ pub fn ogilvie(irf: &Irf, a_inf: &Matrix6<f64>, omega: f64) -> (Matrix6<f64>, Ma
     }
     (a_inf - s / omega, c)
 }
-
-/// The same relations for one pair against a known K (a test helper and a check of
-/// synthetic transforms): (2/π) ∫ B cos ωt dω for the piecewise-linear nodes given.
-pub fn transform_nodes(nodes: &[(f64, f64)], t: f64) -> f64 {
-    cosine_transform(nodes, t)
-}

@@ -35,6 +35,12 @@ use crate::error::{Error, Result};
 /// (a 400 m ship's pitch added inertia is about 1e12 kg·m²).
 pub const MAX_COEFFICIENT: f64 = 1e15;
 
+/// Most finite frequencies accepted in a database.
+pub const MAX_FREQUENCIES: usize = 2000;
+
+/// Most headings accepted in a database.
+pub const MAX_HEADINGS: usize = 720;
+
 /// Names of the six degrees of freedom, in keel's order.
 pub const DOF_NAMES: [&str; 6] = ["surge", "sway", "heave", "roll", "pitch", "yaw"];
 
@@ -175,6 +181,18 @@ impl HydroDatabase {
             return Err(e(
                 "g",
                 format!("expected 0.1 to 100 m/s², found {}", self.g),
+            ));
+        }
+        // Bounds on the work an input can ask for: impulse responses cost frequencies × samples
+        // per DOF pair, excitation frequencies × headings per wave component.
+        if self.omega.len() > MAX_FREQUENCIES || self.headings.len() > MAX_HEADINGS {
+            return Err(e(
+                "omega",
+                format!(
+                    "{} frequencies and {} headings: at most {MAX_FREQUENCIES} and {MAX_HEADINGS}",
+                    self.omega.len(),
+                    self.headings.len()
+                ),
             ));
         }
         if self.omega.len() < 2 {

@@ -66,19 +66,11 @@ fn ship_options(args: &ShipArgs) -> Result<ShipOptions> {
             ));
         }
     };
-    let mut fills = Vec::new();
-    for f in &args.fill {
-        let (name, value) = f
-            .rsplit_once('=')
-            .ok_or_else(|| Error::input(format!("--fill {f}"), "expected NAME=FRACTION"))?;
-        let v: f64 = value.trim().parse().map_err(|_| {
-            Error::input(
-                format!("--fill {f}"),
-                format!("expected a number, found \"{value}\""),
-            )
-        })?;
-        fills.push((name.trim().to_string(), v));
-    }
+    let fills = args
+        .fill
+        .iter()
+        .map(|f| keel::loading::parse_fill(f))
+        .collect::<Result<Vec<_>>>()?;
     Ok(ShipOptions {
         fills,
         scale,
