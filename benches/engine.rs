@@ -3,6 +3,9 @@
 //! time factor is 0.01 s divided by the time per step; the triangle counts are printed. And the
 //! case A box with its BEM database (issue 16): a step with 60 s of radiation memory by
 //! convolution, by the fitted state-space system, and with the constant model (the baseline).
+//! And the lift line (issue 11): a step of `psv_splash_zone_lowering` with the module in the
+//! splash zone (elastic wire, winch, wave-zone forces) against the same PX121 in the same sea
+//! with no load (the baseline).
 
 use std::hint::black_box;
 
@@ -76,9 +79,41 @@ fn bem(c: &mut Criterion) {
     }
 }
 
+/// The splash-zone lowering at t = 40 s (the module crossing the surface), with or without
+/// its load.
+fn lift_world(with_load: bool) -> keel::sim::SimWorld {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes/psv_splash_zone_lowering.json");
+    let sets: Vec<String> = if with_load {
+        Vec::new()
+    } else {
+        vec!["equipment=[]".to_string()]
+    };
+    let sc = keel::scene::load(&path, &sets).expect("scene");
+    let mut w = keel::runner::build_world(&sc).expect("world");
+    for _ in 0..4000 {
+        w.step().expect("steps");
+    }
+    w
+}
+
+fn lift(c: &mut Criterion) {
+    for with_load in [false, true] {
+        let mut w = lift_world(with_load);
+        let name = if with_load {
+            "step/splash_zone_lowering"
+        } else {
+            "step/splash_zone_no_load"
+        };
+        c.bench_function(name, |b| {
+            b.iter(|| black_box(&mut w).step().expect("steps"))
+        });
+    }
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).measurement_time(std::time::Duration::from_secs(3));
-    targets = engine, bem
+    targets = engine, bem, lift
 }
 criterion_main!(benches);

@@ -78,19 +78,25 @@ pub enum LoadQuantity {
     Z,
     /// Swing from the vertical, deg.
     Swing,
-    /// Rope tension (mean over the sample interval), N.
+    /// Wire tension (instantaneous: the force of the last step), N.
     Tension,
-    /// Rope length, m.
+    /// Unstretched wire length, m.
     RopeLength,
     /// Signed swing in the world x–z plane, deg.
     SwingX,
     /// Signed swing in the world y–z plane, deg.
     SwingY,
+    /// Wire stretch (negative when slack), m.
+    Stretch,
+    /// Winch line speed (payout positive), m/s.
+    WinchSpeed,
+    /// Submerged fraction of the load's volume.
+    SubmergedFraction,
 }
 
 impl LoadQuantity {
     /// All, in column order.
-    pub const ALL: [LoadQuantity; 8] = [
+    pub const ALL: [LoadQuantity; 11] = [
         LoadQuantity::X,
         LoadQuantity::Y,
         LoadQuantity::Z,
@@ -99,6 +105,9 @@ impl LoadQuantity {
         LoadQuantity::RopeLength,
         LoadQuantity::SwingX,
         LoadQuantity::SwingY,
+        LoadQuantity::Stretch,
+        LoadQuantity::WinchSpeed,
+        LoadQuantity::SubmergedFraction,
     ];
 
     /// Column suffix (after `<id>.`) and unit.
@@ -112,6 +121,9 @@ impl LoadQuantity {
             LoadQuantity::RopeLength => ("rope_length_m", "m"),
             LoadQuantity::SwingX => ("swing_x_deg", "deg"),
             LoadQuantity::SwingY => ("swing_y_deg", "deg"),
+            LoadQuantity::Stretch => ("stretch_m", "m"),
+            LoadQuantity::WinchSpeed => ("winch_speed_m_s", "m/s"),
+            LoadQuantity::SubmergedFraction => ("submerged_fraction", "fraction"),
         }
     }
 
@@ -126,6 +138,9 @@ impl LoadQuantity {
             LoadQuantity::RopeLength => l.rope_length,
             LoadQuantity::SwingX => l.swing_x.to_degrees(),
             LoadQuantity::SwingY => l.swing_y.to_degrees(),
+            LoadQuantity::Stretch => l.stretch,
+            LoadQuantity::WinchSpeed => l.winch_speed,
+            LoadQuantity::SubmergedFraction => l.submerged_fraction,
         }
     }
 }

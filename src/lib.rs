@@ -21,6 +21,7 @@ pub mod engine;
 pub mod error;
 pub mod force_model;
 pub mod forces;
+pub mod hook_load;
 pub mod hull;
 pub mod hydrostatics;
 pub mod loading;

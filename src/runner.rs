@@ -11,13 +11,21 @@ use serde::Serialize;
 use crate::bem::wamit::WamitOptions;
 use crate::channel::{Channels, LoadQuantity, RowFn, Sink, VesselQuantity};
 use crate::error::{Error, Result};
+use crate::forces::wave_zone::LoadHydro;
+use crate::forces::winch::{HeaveCompensation, Winch, WinchProgram, WinchState};
+use crate::forces::wire::ElasticWire;
+use crate::hook_load::HookLoad;
 use crate::record::RecordStats;
 use crate::report;
 use crate::report::output::OutputDir;
 pub use crate::report::timeseries::TimeseriesWriter;
 use crate::scaling::ScaleFactors;
 use crate::scene::limits::{MAX_STEP_WORK, MAX_TRIANGLES};
-use crate::scene::{EquipmentSpec, HydrodynamicsSpec, RadiationMode, Scene, VesselSpec, WavesSpec};
+use crate::scene::{
+    DEFAULT_BRAKE_DECEL_M_S2, DEFAULT_WINCH_ACCEL_M_S2, DEFAULT_WINCH_SPEED_M_S,
+    DEFAULT_WIRE_DAMPING_RATIO, EquipmentSpec, HydrodynamicsSpec, LoadSpec, RadiationMode, Scene,
+    VesselSpec, WavesSpec, WinchControlSpec, WinchPoint, WireSpec,
+};
 use crate::ship_model::{LoadedShip, ShipModel, ShipOptions};
 use crate::sim::{LoadModel, SimWorld, WorldSetup};
 use crate::vessel::{Excitation, MotionMode, Radiation, VesselHydro, VesselInputs, VesselModel};
@@ -432,6 +440,8 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             tip_m,
             load,
             winch,
+            wire,
+            winch_control,
             ..
         } = q;
         let vi = sp
@@ -473,28 +483,21 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
                 ));
             }
         }
-        // The rope starts at `rope_length_m`; a winch schedule takes over from its first point
-        // (linear from the start length when that point is after t = 0).
-        let mut schedule: Vec<(f64, f64)> =
-            winch.iter().map(|w| (w.t_s, w.rope_length_m)).collect();
-        if schedule.first().is_none_or(|p| p.0 > 0.0) {
-            schedule.insert(0, (0.0, load.rope_length_m));
-        }
-        loads.push(LoadModel {
-            id: load.id.clone(),
-            vessel: vi,
-            tip_body: tip - models[vi].cg_ship,
-            mass: load.mass_kg,
-            radius: load.radius_m,
-            size: load
-                .size_m
-                .map(|s| nalgebra::Vector3::new(s[0], s[1], s[2])),
-            rope_schedule: schedule,
-            initial_swing: [
-                load.initial_swing_deg[0].to_radians(),
-                load.initial_swing_deg[1].to_radians(),
-            ],
-        });
+        let qi = sp
+            .equipment
+            .iter()
+            .position(|e| std::ptr::eq(e, q))
+            .unwrap_or(0);
+        loads.push(load_model(
+            scene,
+            qi,
+            vi,
+            tip - models[vi].cg_ship,
+            load,
+            winch,
+            wire,
+            winch_control,
+        )?);
     }
     check_dt(scene, &models, &loads)?;
     // The cost of a step grows with triangles × wave components, summed over the vessels.
@@ -671,6 +674,116 @@ fn vessel_hydro(
     ))
 }
 
+/// The load model of `equipment[qi]`: its wire, winch and what the water sees of it, with the
+/// defaults of `scenes/README.md`.
+#[allow(clippy::too_many_arguments)]
+fn load_model(
+    scene: &Scene,
+    qi: usize,
+    vessel: usize,
+    tip_body: nalgebra::Vector3<f64>,
+    load: &LoadSpec,
+    winch: &[WinchPoint],
+    wire: &Option<WireSpec>,
+    control: &Option<WinchControlSpec>,
+) -> Result<LoadModel> {
+    let env = &scene.spec.environment;
+    let (rho, g) = (env.water_density_kg_m3, env.gravity_m_s2);
+    let p = format!("equipment[{qi}]");
+    // What the water sees: the shape's volume, areas and coefficients unless given.
+    let mut hydro = match load.size_m {
+        Some(sz) => LoadHydro::for_box(sz, 1.0),
+        None => LoadHydro::for_sphere(load.radius_m, 0.5),
+    };
+    if let Some(v) = load.volume_m3 {
+        hydro.volume_m3 = v;
+    }
+    if let Some(cd) = load.drag_coefficient {
+        hydro.drag_coefficient = cd.axes();
+    }
+    if let Some(ca) = load.added_mass_coefficient {
+        hydro.added_mass_coefficient = ca.axes();
+    }
+    if let Some(kg) = load.added_mass_kg {
+        let ref_mass = rho * hydro.added_mass_volume_m3;
+        if ref_mass <= 0.0 {
+            return Err(Error::spec(
+                &scene.file,
+                format!("{p}.load.added_mass_kg"),
+                "a load of zero volume has no added mass".to_string(),
+            ));
+        }
+        hydro.added_mass_coefficient = kg.axes().map(|m| m / ref_mass);
+    }
+    let w = wire.unwrap_or_default();
+    let mut elastic = ElasticWire::for_load(load.mass_kg * g);
+    if let Some(ea) = w.ea_n {
+        elastic.ea_n = ea;
+    }
+    elastic.damping_n_s_m = w.damping_n_s_m.unwrap_or(0.0);
+    elastic.mass_kg_m = w.mass_kg_m.unwrap_or(0.0);
+    // The winch: a length schedule (`winch`) or a speed schedule, within the limits.
+    let c = control.clone().unwrap_or_default();
+    let program = if c.schedule.is_empty() {
+        let mut schedule: Vec<(f64, f64)> =
+            winch.iter().map(|w| (w.t_s, w.rope_length_m)).collect();
+        if schedule.first().is_none_or(|p| p.0 > 0.0) {
+            schedule.insert(0, (0.0, load.rope_length_m));
+        }
+        WinchProgram::Length(schedule)
+    } else {
+        WinchProgram::Speed(c.schedule.iter().map(|p| (p.t_s, p.speed_m_s)).collect())
+    };
+    let max_speed = c.max_speed_m_s.unwrap_or(DEFAULT_WINCH_SPEED_M_S);
+    let mut model = Winch {
+        program,
+        max_speed_m_s: max_speed,
+        max_accel_m_s2: c.max_accel_m_s2.unwrap_or(DEFAULT_WINCH_ACCEL_M_S2),
+        heave_compensation: c.heave_compensation.map(|h| HeaveCompensation {
+            gain: h.gain,
+            max_speed_m_s: h.max_speed_m_s.unwrap_or(max_speed),
+        }),
+        min_length_m: c.min_length_m.unwrap_or(0.1),
+        max_length_m: c.max_length_m.unwrap_or(crate::scene::limits::MAX_ROPE_M),
+        brake_t_s: c.brake_t_s,
+        brake_decel_m_s2: c.brake_decel_m_s2.unwrap_or(DEFAULT_BRAKE_DECEL_M_S2),
+    };
+    if c.min_length_m.is_none() {
+        // The drum stops at the program's shortest length (80 % of it with compensation).
+        let start = WinchState::at(load.rope_length_m);
+        let (lo, _, _) = model.nominal_range(
+            &start,
+            scene.spec.simulation.duration_s,
+            scene.spec.simulation.dt_s.max(1e-3),
+        );
+        let lo = if model.heave_compensation.is_some() {
+            0.8 * lo
+        } else {
+            lo
+        };
+        model.min_length_m = lo.max(0.1);
+    }
+    Ok(LoadModel {
+        id: load.id.clone(),
+        vessel,
+        tip_body,
+        mass: load.mass_kg,
+        radius: load.radius_m,
+        size: load
+            .size_m
+            .map(|s| nalgebra::Vector3::new(s[0], s[1], s[2])),
+        initial_length: load.rope_length_m,
+        winch: model,
+        wire: elastic,
+        wire_damping_ratio: w.damping_ratio.unwrap_or(DEFAULT_WIRE_DAMPING_RATIO),
+        hydro,
+        initial_swing: [
+            load.initial_swing_deg[0].to_radians(),
+            load.initial_swing_deg[1].to_radians(),
+        ],
+    })
+}
+
 fn check_dt(scene: &Scene, models: &[VesselModel], loads: &[LoadModel]) -> Result<()> {
     let dt = scene.spec.simulation.dt_s;
     let g = scene.spec.environment.gravity_m_s2;
@@ -683,14 +796,23 @@ fn check_dt(scene: &Scene, models: &[VesselModel], loads: &[LoadModel]) -> Resul
         }
     }
     for l in loads {
-        let lmin = l
-            .rope_schedule
-            .iter()
-            .map(|p| p.1)
-            .fold(f64::INFINITY, f64::min);
+        // The shortest length the winch reaches: its end stop (the program's shortest length by
+        // default), or the start.
+        let lmin = l.winch.min_length_m.max(0.1).min(l.initial_length);
         let p = 2.0 * std::f64::consts::PI * (lmin / g).sqrt();
         if p < shortest.0 {
             shortest = (p, format!("load {}'s pendulum period", l.id));
+        }
+        // The wire's axial (bouncing) mode with the dry load, the shortest it gets.
+        let p = l.wire.axial_period(l.mass, lmin);
+        if p < shortest.0 {
+            shortest = (
+                p,
+                format!(
+                    "load {}'s axial wire period (EA {:.4e} N at {lmin:.3} m)",
+                    l.id, l.wire.ea_n
+                ),
+            );
         }
     }
     if dt > shortest.0 / MIN_STEPS_PER_PERIOD {
@@ -928,7 +1050,7 @@ pub fn run_to_folder(
             summary,
             rows,
             out: out.to_path_buf(),
-            warnings: world.warnings.clone(),
+            warnings: world.all_warnings(),
         }),
         Some(Error::Interrupted(t)) => Err(Error::Interrupted(t)),
         Some(e) => Err(Error::Simulation(format!(
@@ -1128,11 +1250,17 @@ pub struct RunSummary {
     pub warnings: Vec<String>,
 }
 
-/// Per-load summary.
+/// Per-load summary: the hook-load statistics of every step ([`HookLoad`]) and the swing
+/// periods of the record.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct LoadSummary {
-    /// Largest swing from the vertical, deg.
-    pub max_swing_deg: f64,
+    /// Hook-load statistics (flattened into the load's object).
+    #[serde(flatten)]
+    pub hook: HookLoad,
+    /// Wire axial stiffness EA used, N.
+    pub wire_ea_n: f64,
+    /// Steps at which the safety rope joint held the load (the wire would have parted).
+    pub wire_limit_steps: usize,
     /// Swing period in the world x–z plane from the record, s (when it swings there).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub swing_x_period_s: Option<f64>,
@@ -1311,11 +1439,13 @@ pub fn summarise_stats(
             }
             st.all_peaks[k].period()
         };
-        let len = l.rope_length(st.t_end);
+        let len = world.load_rope_length(li);
         loads.insert(
             l.id.clone(),
             LoadSummary {
-                max_swing_deg: idx(LoadQuantity::Swing).map_or(0.0, |k| st.max[k].max(0.0)),
+                hook: world.hook_load(li).clone(),
+                wire_ea_n: l.wire.ea_n,
+                wire_limit_steps: world.wire_limit_hits(li),
                 swing_x_period_s: period(LoadQuantity::SwingX),
                 swing_y_period_s: period(LoadQuantity::SwingY),
                 pendulum_period_s: 2.0 * std::f64::consts::PI * (len / g).sqrt(),
@@ -1330,7 +1460,7 @@ pub fn summarise_stats(
         channels,
         vessels,
         loads,
-        warnings: world.warnings.clone(),
+        warnings: world.all_warnings(),
     }
 }
 
@@ -1434,14 +1564,26 @@ pub fn write_summary_and_plots(
             &format!("swing [{}]", unit(swing)),
             &[name(swing)],
         )?;
-        plot_channels(
-            dir,
-            st,
-            &format!("{id}_tension.png"),
-            &format!("{id}: rope tension"),
-            &format!("tension [{}]", unit(tension)),
-            &[name(tension)],
-        )?;
+        // The hook load against the static weight and the slack threshold.
+        if let Some(k) = name(tension).and_then(|n| st.index(&n))
+            && st.plot.len() >= 2
+        {
+            let series = st.plot_column(k);
+            let (t0, t1) = (series[0].0, series[series.len() - 1].0);
+            let w = world.hook_load(li).static_tension_n;
+            let slack = crate::hook_load::SLACK_FRACTION * w;
+            report::plot::line_plot(
+                &dir.file(&format!("{id}_tension.png"))?,
+                &format!("{id}: wire tension (DAF {:.2})", world.hook_load(li).daf),
+                "t [s]",
+                &format!("tension [{}]", unit(tension)),
+                &[
+                    ("tension_n", series),
+                    ("static m g", vec![(t0, w), (t1, w)]),
+                    ("slack (10 % of static)", vec![(t0, slack), (t1, slack)]),
+                ],
+            )?;
+        }
     }
     Ok(summary)
 }

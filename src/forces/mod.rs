@@ -9,10 +9,12 @@
 //!   a reference pose (first order, zero mean).
 //! * [`linear_restoring`]: the restoring matrix about the equilibrium.
 //! * [`damping`]: linear and quadratic per degree of freedom, in the heading frame.
-//! * [`wire`]: the elastic lift wire's tension; [`wave_zone`]: buoyancy, drag and wave inertia
-//!   of a load crossing the free surface (the lift line's models, not yet in the engine).
+//! * The lift line: [`wire`], the elastic lift wire's tension; [`winch`], the winch's line
+//!   length and speed within its limits, with heave compensation; [`wave_zone`], buoyancy, drag
+//!   and wave inertia of a load crossing the free surface.
 
 pub mod wave_zone;
+pub mod winch;
 pub mod wire;
 
 use nalgebra::{Complex, Matrix3, UnitQuaternion, Vector2, Vector3};

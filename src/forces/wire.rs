@@ -13,7 +13,7 @@
 pub struct ElasticWire {
     /// Axial stiffness EA, N.
     pub ea_n: f64,
-    /// Axial damping coefficient, N·s/m (on the rate of change of the distance).
+    /// Axial damping coefficient, N·s/m (on the rate of change of the stretch).
     pub damping_n_s_m: f64,
     /// Mass per metre, kg/m (lumped into the load by the engine).
     pub mass_kg_m: f64,
@@ -45,9 +45,9 @@ impl ElasticWire {
     }
 
     /// Tension (N) at a distance `distance` (m) between hanging point and load for an
-    /// unstretched length `length` (m), with the distance changing at `rate` (m/s): EA·s/L +
-    /// c·rate while the stretch s is positive, never negative (a wire does not push), zero when
-    /// slack.
+    /// unstretched length `length` (m), with the stretch changing at `rate` (m/s: the rate of
+    /// the distance less the winch's line speed): EA·s/L + c·rate while the stretch s is
+    /// positive, never negative (a wire does not push), zero when slack.
     pub fn tension(&self, length: f64, distance: f64, rate: f64) -> f64 {
         let stretch = distance - length;
         if stretch <= 0.0 {

@@ -367,10 +367,108 @@ pub enum EquipmentSpec {
         span_m: Option<f64>,
         /// The load.
         load: LoadSpec,
-        /// Rope length schedule: (t_s, rope_length_m) points, linearly interpolated.
+        /// Rope length schedule: (t_s, rope_length_m) points, linearly interpolated, followed
+        /// within the winch's speed and acceleration limits.
         #[serde(default)]
         winch: Vec<WinchPoint>,
+        /// The lift wire (defaults: a steel wire rope sized for the load).
+        #[serde(default)]
+        wire: Option<WireSpec>,
+        /// The winch's limits, speed program, brake and heave compensation.
+        #[serde(default)]
+        winch_control: Option<WinchControlSpec>,
     },
+}
+
+/// A number for every axis, or one per world axis [x, y, z].
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum PerAxis {
+    /// The same on every axis.
+    One(f64),
+    /// Per world axis.
+    Three([f64; 3]),
+}
+
+impl PerAxis {
+    /// The three values.
+    pub fn axes(self) -> [f64; 3] {
+        match self {
+            PerAxis::One(v) => [v; 3],
+            PerAxis::Three(v) => v,
+        }
+    }
+}
+
+/// `equipment[i].wire`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct WireSpec {
+    /// Axial stiffness EA, N (default: a steel wire rope of 5 times the load's weight as
+    /// breaking load, EA ≈ 353 m g).
+    #[serde(default)]
+    pub ea_n: Option<f64>,
+    /// Damping ratio of the axial mode (default 0.02).
+    #[serde(default)]
+    pub damping_ratio: Option<f64>,
+    /// Axial damping coefficient, N·s/m, added to the ratio's (default 0).
+    #[serde(default)]
+    pub damping_n_s_m: Option<f64>,
+    /// Mass per metre, kg/m (lumped into the load; default 0).
+    #[serde(default)]
+    pub mass_kg_m: Option<f64>,
+}
+
+/// `equipment[i].winch_control`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct WinchControlSpec {
+    /// Largest line speed, m/s (default 1.5).
+    #[serde(default)]
+    pub max_speed_m_s: Option<f64>,
+    /// Largest line acceleration, m/s² (default 1.0).
+    #[serde(default)]
+    pub max_accel_m_s2: Option<f64>,
+    /// Commanded line speeds (payout positive), each held from its time to the next.
+    #[serde(default)]
+    pub schedule: Vec<WinchSpeedPoint>,
+    /// Active heave compensation.
+    #[serde(default)]
+    pub heave_compensation: Option<HeaveCompensationSpec>,
+    /// Shortest wire length (the drum's inboard stop), m (default: the shortest of the program,
+    /// 80 % of it with heave compensation).
+    #[serde(default)]
+    pub min_length_m: Option<f64>,
+    /// Longest wire length, m (default 5000).
+    #[serde(default)]
+    pub max_length_m: Option<f64>,
+    /// Time the emergency brake sets, s.
+    #[serde(default)]
+    pub brake_t_s: Option<f64>,
+    /// Deceleration of the emergency brake, m/s² (default 5).
+    #[serde(default)]
+    pub brake_decel_m_s2: Option<f64>,
+}
+
+/// `equipment[i].winch_control.schedule[k]`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WinchSpeedPoint {
+    /// Time, s.
+    pub t_s: f64,
+    /// Line speed from then on, m/s (payout positive).
+    pub speed_m_s: f64,
+}
+
+/// `equipment[i].winch_control.heave_compensation`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HeaveCompensationSpec {
+    /// Fraction of the tip's vertical velocity cancelled, 0–1.
+    pub gain: f64,
+    /// Largest compensation speed, m/s (default: the winch's).
+    #[serde(default)]
+    pub max_speed_m_s: Option<f64>,
 }
 
 /// A hanging load.
@@ -391,6 +489,21 @@ pub struct LoadSpec {
     /// Initial swing (about world x, about world y), degrees.
     #[serde(default)]
     pub initial_swing_deg: [f64; 2],
+    /// Displaced volume when fully submerged, m³ (default: the shape's).
+    #[serde(default)]
+    pub volume_m3: Option<f64>,
+    /// Drag coefficient C_d on the projected area, one or per world axis (default 1.0 for a
+    /// box, 0.5 for a sphere).
+    #[serde(default)]
+    pub drag_coefficient: Option<PerAxis>,
+    /// Added-mass coefficient C_a on the volume, one or per world axis (default from the
+    /// shape: [`crate::forces::wave_zone`]).
+    #[serde(default)]
+    pub added_mass_coefficient: Option<PerAxis>,
+    /// Added mass when fully submerged, kg, one or per world axis (instead of
+    /// `added_mass_coefficient`).
+    #[serde(default)]
+    pub added_mass_kg: Option<PerAxis>,
 }
 
 /// One winch schedule point.
@@ -418,6 +531,15 @@ pub struct SimulationSpec {
     #[serde(default)]
     pub engine: EngineParams,
 }
+
+/// Default largest winch line speed, m/s (a typical offshore lifting winch).
+pub const DEFAULT_WINCH_SPEED_M_S: f64 = 1.5;
+/// Default largest winch line acceleration, m/s².
+pub const DEFAULT_WINCH_ACCEL_M_S2: f64 = 1.0;
+/// Default damping ratio of the wire's axial mode (steel wire rope: 1–5 %).
+pub const DEFAULT_WIRE_DAMPING_RATIO: f64 = 0.02;
+/// Default deceleration of the winch's emergency brake, m/s².
+pub const DEFAULT_BRAKE_DECEL_M_S2: f64 = 5.0;
 
 /// Limits on the work a scene may ask for (raised by `simulation.allow_large` or
 /// `--allow-large`), and the ranges of physical inputs, checked before anything runs.
@@ -672,6 +794,8 @@ fn diagnose_tagged(doc: &Value, e: Error) -> Error {
         span_m: Option<f64>,
         load: LoadSpec,
         winch: Option<Vec<WinchPoint>>,
+        wire: Option<WireSpec>,
+        winch_control: Option<WinchControlSpec>,
     }
     let found = match kind.as_ref().and_then(Value::as_str) {
         Some("regular") => try_as::<Regular>(&text),
@@ -711,7 +835,7 @@ fn name_the_set(e: Error, sets: &[String]) -> Error {
 }
 
 /// Paths of a scene that must be objects (see [`crate::spec::require_objects`]).
-pub const SCENE_OBJECTS: [&str; 15] = [
+pub const SCENE_OBJECTS: [&str; 19] = [
     "environment",
     "environment.waves",
     "simulation",
@@ -727,6 +851,10 @@ pub const SCENE_OBJECTS: [&str; 15] = [
     "equipment[*]",
     "equipment[*].load",
     "equipment[*].winch[*]",
+    "equipment[*].wire",
+    "equipment[*].winch_control",
+    "equipment[*].winch_control.schedule[*]",
+    "equipment[*].winch_control.heave_compensation",
 ];
 
 /// Reads a scene file, applies the overrides and parses it.
@@ -1143,6 +1271,8 @@ fn check(s: &Scene) -> Result<()> {
             load,
             winch,
             tip_m,
+            wire,
+            winch_control,
             ..
         } = q;
         let p = format!("equipment[{i}]");
@@ -1232,6 +1362,108 @@ fn check(s: &Scene) -> Result<()> {
                     format!("{p}.winch[{k}].t_s"),
                     "winch times must increase".into(),
                 ));
+            }
+        }
+        let per_axis = |name: &str, v: Option<PerAxis>, hi: f64| -> Result<()> {
+            match v {
+                Some(PerAxis::One(x)) => within(format!("{p}.load.{name}"), x, 0.0, hi),
+                Some(PerAxis::Three(xs)) => xs
+                    .iter()
+                    .enumerate()
+                    .try_for_each(|(k, x)| within(format!("{p}.load.{name}[{k}]"), *x, 0.0, hi)),
+                None => Ok(()),
+            }
+        };
+        if let Some(v) = load.volume_m3 {
+            within(format!("{p}.load.volume_m3"), v, 0.0, 1e6)?;
+        }
+        // Drag and added-mass coefficients of bluff bodies stay below a few units.
+        per_axis("drag_coefficient", load.drag_coefficient, 10.0)?;
+        per_axis("added_mass_coefficient", load.added_mass_coefficient, 10.0)?;
+        per_axis("added_mass_kg", load.added_mass_kg, 1e9)?;
+        if load.added_mass_coefficient.is_some() && load.added_mass_kg.is_some() {
+            return Err(e(
+                format!("{p}.load.added_mass_kg"),
+                "give added_mass_coefficient or added_mass_kg, not both".into(),
+            ));
+        }
+        if let Some(w) = wire {
+            if let Some(v) = w.ea_n {
+                within(format!("{p}.wire.ea_n"), v, 1e2, 1e13)?;
+            }
+            if let Some(v) = w.damping_ratio {
+                within(format!("{p}.wire.damping_ratio"), v, 0.0, 2.0)?;
+            }
+            if let Some(v) = w.damping_n_s_m {
+                within(format!("{p}.wire.damping_n_s_m"), v, 0.0, 1e10)?;
+            }
+            if let Some(v) = w.mass_kg_m {
+                within(format!("{p}.wire.mass_kg_m"), v, 0.0, 1e4)?;
+            }
+        }
+        if let Some(c) = winch_control {
+            let q = format!("{p}.winch_control");
+            let vmax = c.max_speed_m_s.unwrap_or(DEFAULT_WINCH_SPEED_M_S);
+            if let Some(v) = c.max_speed_m_s {
+                within(format!("{q}.max_speed_m_s"), v, 1e-3, 20.0)?;
+            }
+            if let Some(v) = c.max_accel_m_s2 {
+                within(format!("{q}.max_accel_m_s2"), v, 1e-3, 50.0)?;
+            }
+            if !c.schedule.is_empty() && !winch.is_empty() {
+                return Err(e(
+                    format!("{q}.schedule"),
+                    "give a length schedule (winch) or a speed schedule (winch_control.schedule), not both".into(),
+                ));
+            }
+            for (k, w) in c.schedule.iter().enumerate() {
+                within(format!("{q}.schedule[{k}].t_s"), w.t_s, 0.0, 1e9)?;
+                within(
+                    format!("{q}.schedule[{k}].speed_m_s"),
+                    w.speed_m_s,
+                    -vmax,
+                    vmax,
+                )?;
+                if k > 0 && w.t_s <= c.schedule[k - 1].t_s {
+                    return Err(e(
+                        format!("{q}.schedule[{k}].t_s"),
+                        "schedule times must increase".into(),
+                    ));
+                }
+            }
+            if let Some(h) = c.heave_compensation {
+                within(format!("{q}.heave_compensation.gain"), h.gain, 0.0, 1.0)?;
+                if let Some(v) = h.max_speed_m_s {
+                    within(
+                        format!("{q}.heave_compensation.max_speed_m_s"),
+                        v,
+                        1e-3,
+                        vmax,
+                    )?;
+                }
+            }
+            let lo = c.min_length_m.unwrap_or(0.1);
+            let hi = c.max_length_m.unwrap_or(limits::MAX_ROPE_M);
+            if let Some(v) = c.min_length_m {
+                within(format!("{q}.min_length_m"), v, 0.1, limits::MAX_ROPE_M)?;
+            }
+            if let Some(v) = c.max_length_m {
+                within(format!("{q}.max_length_m"), v, lo, limits::MAX_ROPE_M)?;
+            }
+            if load.rope_length_m < lo || load.rope_length_m > hi {
+                return Err(e(
+                    format!("{p}.load.rope_length_m"),
+                    format!(
+                        "{} m lies outside the winch's lengths {lo} to {hi} m",
+                        load.rope_length_m
+                    ),
+                ));
+            }
+            if let Some(v) = c.brake_t_s {
+                within(format!("{q}.brake_t_s"), v, 0.0, 1e9)?;
+            }
+            if let Some(v) = c.brake_decel_m_s2 {
+                within(format!("{q}.brake_decel_m_s2"), v, 1e-3, 100.0)?;
             }
         }
     }

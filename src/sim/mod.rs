@@ -12,8 +12,17 @@
 //! acceleration in body axes; that feedback is stable while |A_jj − A33| < (m + A33), which is
 //! checked (box barges: about 0.45).
 //!
-//! A load hangs from an A-frame tip on a rapier rope joint (a maximum-distance constraint, slack
-//! when compressed): the rope force acts on both bodies, so the load pulls on the ship.
+//! A load hangs from an A-frame tip on an elastic wire ([`crate::forces::wire`]): an explicit
+//! spring-dashpot between the tip and the load, evaluated every step at the same leading state
+//! as the hull forces, applied to the load and, equal and opposite, to the carrier at the tip
+//! (the load pulls on the ship). Its unstretched length comes from the winch
+//! ([`crate::forces::winch`]), stepped first. A rapier rope joint stays behind the wire as a
+//! safety limit at the stretch of 20 times the load's weight (it never acts on a sound wire;
+//! when it does, the wire would have parted and the run says so). The wave-zone forces
+//! ([`crate::forces::wave_zone`]) act on the load; the heave added mass of its wet part and the
+//! wire's mass are in the load's rapier mass (gravity scaled so the weight stays that of the
+//! load and the wire), the horizontal added mass beyond heave's is explicit. The wire's mass
+//! is lumped into the load (no wire dynamics, no wire drag).
 
 use nalgebra::{Matrix3, SymmetricEigen, UnitQuaternion, Vector2, Vector3};
 use rapier3d::prelude::*;
@@ -22,7 +31,11 @@ use crate::convert::{pose, rot_from_glam, rot_to_glam, vec_from_glam, vec_to_gla
 use crate::engine::EngineParams;
 use crate::error::{Error, Result};
 use crate::force_model::{ForceContext, ForceModel, standard_models};
+use crate::forces::wave_zone::{LoadHydro, wave_zone_force};
+use crate::forces::winch::{Winch, WinchProgram, WinchState};
+use crate::forces::wire::ElasticWire;
 use crate::forces::{BodyState, Wrench};
+use crate::hook_load::{HookLoad, HookSample};
 use crate::vessel::{MotionMode, VesselModel};
 use crate::waves::Sea;
 
@@ -51,7 +64,7 @@ impl PhysicsHooks for CarrierFilter {
     }
 }
 
-/// A load on a rope from a vessel's A-frame.
+/// A load on an elastic wire from a vessel's A-frame, paid out by a winch.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadModel {
     /// Identifier.
@@ -66,25 +79,32 @@ pub struct LoadModel {
     pub radius: f64,
     /// Box size (length, breadth, height), m, for a box-shaped load.
     pub size: Option<Vector3<f64>>,
-    /// Rope length schedule (t, L); a single point means constant length.
-    pub rope_schedule: Vec<(f64, f64)>,
+    /// Unstretched wire length at t = 0, m.
+    pub initial_length: f64,
+    /// The winch and its program.
+    pub winch: Winch,
+    /// The wire (its damping coefficient adds to [`LoadModel::wire_damping_ratio`]'s).
+    pub wire: ElasticWire,
+    /// Damping ratio of the wire's axial mode, on the load's current mass and wire length.
+    pub wire_damping_ratio: f64,
+    /// What the water sees of the load.
+    pub hydro: LoadHydro,
     /// Initial swing angles (about world x, about world y), rad.
     pub initial_swing: [f64; 2],
 }
 
 impl LoadModel {
-    /// Rope length at time t, m (linear between schedule points, held outside).
-    pub fn rope_length(&self, t: f64) -> f64 {
-        let s = &self.rope_schedule;
-        if t <= s[0].0 {
-            return s[0].1;
-        }
-        for w in s.windows(2) {
-            if t <= w[1].0 {
-                return w[0].1 + (w[1].1 - w[0].1) * (t - w[0].0) / (w[1].0 - w[0].0);
-            }
-        }
-        s[s.len() - 1].1
+    /// The weight in air of the load and of a wire of length `length` (m), N.
+    pub fn weight(&self, g: f64, length: f64) -> f64 {
+        (self.mass + self.wire.mass_kg_m * length) * g
+    }
+
+    /// The length of the rapier rope joint kept as a safety limit behind the elastic wire of
+    /// unstretched length `length` (m): the stretch at which the wire would carry 20 times the
+    /// load's weight (far beyond a wire's breaking load), plus `margin` (m).
+    pub fn joint_length(&self, g: f64, length: f64, margin: f64) -> f64 {
+        let stretch = 20.0 * self.weight(g, length) * length / self.wire.ea_n.max(1e-300);
+        length + stretch.max(0.01) + margin
     }
 }
 
@@ -99,13 +119,28 @@ struct SimLoad {
     model: LoadModel,
     handle: RigidBodyHandle,
     collider: ColliderHandle,
-    joint: ImpulseJointHandle,
+    /// The safety rope joint; `None` once the load is released.
+    joint: Option<ImpulseJointHandle>,
+    winch: WinchState,
     prev_linvel: Vector3<f64>,
-    /// Sum of per-step rope forces since the last sample, and their count.
-    tension_sum: f64,
-    tension_steps: usize,
-    /// Rope force of the last step, N.
-    last_tension: f64,
+    /// Acceleration of the load over the last step, m/s².
+    accel: Vector3<f64>,
+    prev_tip_vel: Vector3<f64>,
+    /// Wire tension applied over the last step, N.
+    tension: f64,
+    /// Wire stretch at the last step, m.
+    stretch: f64,
+    /// Submerged fraction at the last step.
+    submerged: f64,
+    /// Force of the wire on the load over the last step (world), N.
+    wire_force: Vector3<f64>,
+    /// Mass added to the load's collider mass in rapier (wire and heave added mass), kg.
+    extra_mass: f64,
+    stats: HookLoad,
+    /// Steps at which the safety rope joint held the load (the wire would have parted).
+    limit_hits: usize,
+    /// Largest lag of the winch behind its length schedule, m.
+    max_lag: f64,
 }
 
 /// One vessel in a sample (world frame; angles from the equilibrium pose and heading).
@@ -132,10 +167,16 @@ pub struct LoadSample {
     pub position: Vector3<f64>,
     /// Swing from the vertical, rad.
     pub swing: f64,
-    /// Rope tension, mean since the previous sample, N.
+    /// Wire tension applied over the last step (instantaneous, not averaged), N.
     pub tension: f64,
-    /// Rope length, m.
+    /// Unstretched wire length, m.
     pub rope_length: f64,
+    /// Wire stretch (distance less unstretched length; negative when slack), m.
+    pub stretch: f64,
+    /// Winch line speed (payout positive), m/s.
+    pub winch_speed: f64,
+    /// Submerged fraction of the load's volume.
+    pub submerged_fraction: f64,
     /// Signed swing in the world x–z plane (positive towards +x of the tip), rad.
     pub swing_x: f64,
     /// Signed swing in the world y–z plane (positive towards +y of the tip), rad.
@@ -358,7 +399,33 @@ impl SimWorld {
         let mut sim_loads = Vec::new();
         for l in loads {
             let v = &sim_vessels[l.vessel];
-            // The load starts moving with its hanging point (a prescribed ship already moves).
+            let id = l.id.clone();
+            let bad = |field: &str, why: String| Error::input(format!("load {id}: {field}"), why);
+            if !(l.wire.ea_n.is_finite() && l.wire.ea_n > 0.0) {
+                return Err(bad(
+                    "wire.ea_n",
+                    format!("expected EA > 0 N, found {}", l.wire.ea_n),
+                ));
+            }
+            // The surge and sway added mass beyond heave's is explicit (as for hulls).
+            let vol = l.hydro.added_mass_volume_m3 * rho;
+            let ca = l.hydro.added_mass_coefficient;
+            let total = l.mass + ca[2] * vol;
+            for k in 0..2 {
+                if ((ca[k] - ca[2]) * vol).abs() >= params.added_mass_bound * total {
+                    return Err(bad(
+                        "added_mass_coefficient",
+                        format!(
+                            "the horizontal added mass {:.4e} kg differs from the vertical {:.4e} kg by more than {} of the mass with added mass: the explicit correction would be unstable",
+                            ca[k] * vol,
+                            ca[2] * vol,
+                            params.added_mass_bound
+                        ),
+                    ));
+                }
+            }
+            // The load starts moving with its hanging point (a prescribed ship already moves),
+            // at the static stretch of its weight less its buoyancy there.
             let vs = match v.model.motion {
                 MotionMode::Prescribed => v.model.prescribed_state(0.0),
                 _ => body_state(&world.bodies[v.handle], &origin),
@@ -366,10 +433,19 @@ impl SimWorld {
             let r_tip = vs.rotation * l.tip_body;
             let tip = vs.position + r_tip;
             let v_tip = vs.linvel + vs.angvel.cross(&r_tip);
-            let len = l.rope_length(0.0);
+            let len = l.initial_length;
             let swing = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), l.initial_swing[0])
                 * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), l.initial_swing[1]);
-            let p = tip + swing * Vector3::new(0.0, 0.0, -len);
+            let down = swing * Vector3::new(0.0, 0.0, -1.0);
+            let k = l.wire.stiffness(len);
+            let mut stretch = l.weight(g, len) / k;
+            for _ in 0..3 {
+                let p = tip + down * (len + stretch);
+                let f = l.hydro.fraction(p.z, sea.elevation(p.x, p.y, 0.0));
+                let net = l.weight(g, len) - rho * g * l.hydro.volume_m3 * f;
+                stretch = (net / k).max(0.0);
+            }
+            let p = tip + down * (len + stretch);
             let rb = RigidBodyBuilder::dynamic()
                 .translation(vec_to_glam(&(p - origin)))
                 .linvel(vec_to_glam(&v_tip))
@@ -399,20 +475,29 @@ impl SimWorld {
             let collider = world
                 .colliders
                 .insert_with_parent(collider, handle, &mut world.bodies);
-            let joint = RopeJointBuilder::new(len as f32)
+            let joint = RopeJointBuilder::new(l.joint_length(g, len, params.rope_slack_m) as f32)
                 .local_anchor1(vec_to_glam(&l.tip_body))
                 .local_anchor2(Vector::ZERO)
                 .build();
             let jh = world.impulse_joints.insert(v.handle, handle, joint, true);
+            let stats = HookLoad::new(l.mass * g);
             sim_loads.push(SimLoad {
+                winch: WinchState::at(len),
                 model: l,
                 handle,
                 collider,
-                joint: jh,
-                prev_linvel: Vector3::zeros(),
-                tension_sum: 0.0,
-                tension_steps: 0,
-                last_tension: 0.0,
+                joint: Some(jh),
+                prev_linvel: v_tip,
+                accel: Vector3::zeros(),
+                prev_tip_vel: v_tip,
+                tension: k * stretch,
+                stretch,
+                submerged: 0.0,
+                wire_force: Vector3::zeros(),
+                extra_mass: 0.0,
+                stats,
+                limit_hits: 0,
+                max_lag: 0.0,
             });
         }
         Ok(SimWorld {
@@ -564,17 +649,130 @@ impl SimWorld {
         s
     }
 
+    /// The state of the carrier of load `i` at `t + lead` (s): predicted at constant velocity
+    /// for a free vessel, from its motion for a prescribed one, as it is for a fixed one.
+    fn carrier_state(&self, i: usize, lead: f64) -> BodyState {
+        let vi = self.loads[i].model.vessel;
+        match self.vessels[vi].model.motion {
+            MotionMode::Free => self.predicted_state(vi, lead),
+            MotionMode::Prescribed => self.vessels[vi].model.prescribed_state(self.t + lead),
+            MotionMode::Fixed => self.vessel_state(vi),
+        }
+    }
+
+    /// Moves load i's winch on by one step and sets the forces on the load for the step; returns
+    /// the force of the wire on the carrier and its point (world), N and m.
+    fn load_step(&mut self, i: usize, lead: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let (t, dt, rho, g) = (self.t, self.dt, self.rho, self.g);
+        let vi = self.loads[i].model.vessel;
+        let now = self.vessel_state(vi);
+        let r_now = now.rotation * self.loads[i].model.tip_body;
+        let tip_vel = now.linvel + now.angvel.cross(&r_now);
+        let cs = self.carrier_state(i, lead);
+        let r_tip = cs.rotation * self.loads[i].model.tip_body;
+        let tip = cs.position + r_tip;
+        let v_tip = cs.linvel + cs.angvel.cross(&r_tip);
+        let mut ls = self.load_state(i);
+        ls.position += ls.linvel * lead;
+        let l = &mut self.loads[i];
+        let old = l.winch;
+        l.winch = l.model.winch.step(&old, t, dt, tip_vel.z);
+        if l.model.winch.heave_compensation.is_none()
+            && !l.model.winch.braking(t)
+            && let Some(target) = l.model.winch.target_length(t + dt)
+        {
+            l.max_lag = l.max_lag.max((target - l.winch.length_m).abs());
+        }
+        let frac = if dt > 0.0 { lead / dt } else { 0.0 };
+        let len = old.length_m + (l.winch.length_m - old.length_m) * frac;
+        let line_speed = (l.winch.length_m - old.length_m) / dt;
+        // The water: submerged fraction against the incident surface, buoyancy, drag and wave
+        // inertia, and the heave added mass of the wet part in the body's mass.
+        let te = t + lead;
+        let p = ls.position;
+        let eta = self.sea.elevation(p.x, p.y, te);
+        let f = l.model.hydro.fraction(p.z, eta);
+        let mut force = Vector3::zeros();
+        let ca = l.model.hydro.added_mass_coefficient;
+        let vol = l.model.hydro.added_mass_volume_m3 * f;
+        if f > 0.0 {
+            let zc = l.model.hydro.wet_centroid(p.z, eta);
+            let q = Vector3::new(p.x, p.y, zc);
+            let u = self.sea.velocity(&q, te);
+            let a = self.sea.acceleration(&q, te);
+            force += wave_zone_force(&l.model.hydro, f, rho, g, &u, &a, &ls.linvel);
+            for k in 0..2 {
+                force[k] -= (ca[k] - ca[2]) * rho * vol * l.accel[k];
+            }
+        }
+        let wire_mass = l.model.wire.mass_kg_m * len;
+        let extra = wire_mass + ca[2] * rho * vol;
+        let m_eff = l.model.mass + extra;
+        // The wire: tension while taut, with the dashpot on the stretch rate.
+        let d = ls.position - tip;
+        let dist = d.norm();
+        let along = if dist > 0.0 { d / dist } else { -Vector3::z() };
+        let rate = (ls.linvel - v_tip).dot(&along) - line_speed;
+        let k = l.model.wire.stiffness(len);
+        let c = l.model.wire.damping_n_s_m + 2.0 * l.model.wire_damping_ratio * (k * m_eff).sqrt();
+        let wire = ElasticWire {
+            damping_n_s_m: c,
+            ..l.model.wire
+        };
+        let released = l.joint.is_none();
+        let tension = if released {
+            0.0
+        } else {
+            wire.tension(len, dist, rate)
+        };
+        l.tension = tension;
+        l.stretch = dist - len;
+        l.submerged = f;
+        l.wire_force = -tension * along;
+        force += l.wire_force;
+        let joint_len = l
+            .model
+            .joint_length(g, l.winch.length_m, self.params.rope_slack_m);
+        let rb = &mut self.world.bodies[l.handle];
+        if (extra - l.extra_mass).abs() > 1e-9 * l.model.mass {
+            l.extra_mass = extra;
+            rb.set_additional_mass(extra as f32, true);
+            rb.set_gravity_scale(((l.model.mass + wire_mass) / m_eff) as f32, true);
+        }
+        rb.reset_forces(false);
+        rb.add_force(vec_to_glam(&force), true);
+        if let Some(j) = l
+            .joint
+            .and_then(|h| self.world.impulse_joints.get_mut(h, true))
+        {
+            j.data.set_limits(JointAxis::LinX, [0.0, joint_len as f32]);
+        }
+        (tension * along, tip)
+    }
+
     /// Advances the world by one time step. Errors name the time and the body when a state
     /// becomes non-finite or runs away.
     pub fn step(&mut self) -> Result<()> {
         let t1 = self.t + self.dt;
-        for i in 0..self.vessels.len() {
-            let mode = self.vessels[i].model.motion;
-            match mode {
+        let lead = self.force_lead() * self.dt;
+        let mut wrenches = vec![Wrench::default(); self.vessels.len()];
+        for (i, w) in wrenches.iter_mut().enumerate() {
+            if self.vessels[i].model.motion == MotionMode::Free {
+                let s = self.predicted_state(i, lead);
+                *w = self.wrench_at(i, &s, self.t + lead);
+            }
+        }
+        // The wires pull on their carriers at the tips (two-way coupling).
+        for i in 0..self.loads.len() {
+            let (f, at) = self.load_step(i, lead);
+            let vi = self.loads[i].model.vessel;
+            let cg = self.predicted_state(vi, lead).position;
+            wrenches[vi].force += f;
+            wrenches[vi].torque += (at - cg).cross(&f);
+        }
+        for (i, w) in wrenches.iter().enumerate() {
+            match self.vessels[i].model.motion {
                 MotionMode::Free => {
-                    let lead = self.force_lead() * self.dt;
-                    let s = self.predicted_state(i, lead);
-                    let w = self.wrench_at(i, &s, self.t + lead);
                     let rb = &mut self.world.bodies[self.vessels[i].handle];
                     rb.reset_forces(false);
                     rb.reset_torques(false);
@@ -587,12 +785,6 @@ impl SimWorld {
                     let rb = &mut self.world.bodies[self.vessels[i].handle];
                     rb.set_next_kinematic_position(pose(&(s.position - self.origin), &s.rotation));
                 }
-            }
-        }
-        for l in &self.loads {
-            let len = l.model.rope_length(t1) as f32;
-            if let Some(j) = self.world.impulse_joints.get_mut(l.joint, true) {
-                j.data.set_limits(JointAxis::LinX, [0.0, len]);
             }
         }
         self.world.step_with_events(&CarrierFilter, &());
@@ -631,8 +823,10 @@ impl SimWorld {
                 f.after_step(&cx);
             }
         }
-        for l in &mut self.loads {
-            let s = body_state(&self.world.bodies[l.handle], &self.origin);
+        for i in 0..self.loads.len() {
+            let s = self.load_state(i);
+            let vs = self.vessel_state(self.loads[i].model.vessel);
+            let l = &mut self.loads[i];
             if !s
                 .position
                 .iter()
@@ -645,54 +839,48 @@ impl SimWorld {
                     l.model.id, self.t
                 )));
             }
-            let acc = (s.linvel - l.prev_linvel) / self.dt;
+            l.accel = (s.linvel - l.prev_linvel) / self.dt;
             l.prev_linvel = s.linvel;
-            // Rope force from the load's momentum balance along the rope, counted only while the
-            // load is clear of any deck and within the slack allowance (5 cm by default) of the rope's length (a slack rope carries
-            // nothing; a load resting on a deck is held by the deck). Summed so that samples give the mean over their interval, which is what a
-            // filtered load cell shows (a rigid rope that is paid out catches the load in impulses).
-            let vs = body_state(
-                &self.world.bodies[self.vessels[l.model.vessel].handle],
-                &self.origin,
-            );
-            let tip = vs.position + vs.rotation * l.model.tip_body;
-            let d = tip - s.position;
-            let resting = self
+            let r_tip = vs.rotation * l.model.tip_body;
+            let tip = vs.position + r_tip;
+            let tip_vel = vs.linvel + vs.angvel.cross(&r_tip);
+            let tip_acc = (tip_vel - l.prev_tip_vel) / self.dt;
+            l.prev_tip_vel = tip_vel;
+            let d = s.position - tip;
+            let dist = d.norm();
+            if l.joint.is_some()
+                && dist
+                    >= l.model
+                        .joint_length(self.g, l.winch.length_m, self.params.rope_slack_m)
+                        - 1e-3
+            {
+                l.limit_hits += 1;
+            }
+            let landed = self
                 .world
                 .narrow_phase
                 .contact_pairs_with(l.collider)
                 .any(|p| p.has_any_active_contact());
-            let taut =
-                !resting && d.norm() >= l.model.rope_length(self.t) - self.params.rope_slack_m;
-            let along = if d.norm() > 0.0 {
-                d / d.norm()
+            let swing = if dist > 0.0 {
+                (-d.z / dist).clamp(-1.0, 1.0).acos()
             } else {
-                Vector3::z()
+                0.0
             };
-            let f = l.model.mass * (acc - Vector3::new(0.0, 0.0, -self.g));
-            l.last_tension = if taut { f.dot(&along) } else { 0.0 };
-            l.tension_sum += l.last_tension;
-            l.tension_steps += 1;
+            l.stats.push(&HookSample {
+                t: self.t,
+                tension: l.tension,
+                landed,
+                swing,
+                tip_velocity: tip_vel,
+                tip_acceleration: tip_acc,
+                reaction: -l.wire_force,
+            });
         }
         Ok(())
     }
 
-    /// The current sample; rope tensions are the means since the previous sample.
+    /// The current sample (wire tensions are those of the last step).
     pub fn sample(&mut self) -> Sample {
-        let tensions: Vec<f64> = self
-            .loads
-            .iter_mut()
-            .map(|l| {
-                let t = if l.tension_steps > 0 {
-                    l.tension_sum / l.tension_steps as f64
-                } else {
-                    0.0
-                };
-                l.tension_sum = 0.0;
-                l.tension_steps = 0;
-                t
-            })
-            .collect();
         let vessels = (0..self.vessels.len())
             .map(|i| {
                 let s = self.vessel_state(i);
@@ -717,11 +905,15 @@ impl SimWorld {
                 } else {
                     0.0
                 };
+                let l = &self.loads[i];
                 LoadSample {
                     position: s.position,
                     swing,
-                    tension: tensions[i],
-                    rope_length: self.loads[i].model.rope_length(self.t),
+                    tension: l.tension,
+                    rope_length: l.winch.length_m,
+                    stretch: d.norm() - l.winch.length_m,
+                    winch_speed: l.winch.speed_m_s,
+                    submerged_fraction: l.submerged,
                     swing_x: d.x.atan2(-d.z),
                     swing_y: d.y.atan2(-d.z),
                 }
@@ -734,15 +926,69 @@ impl SimWorld {
         }
     }
 
-    /// Rope force on load i during the last step, N (instantaneous; samples carry the mean).
-    pub fn load_tension(&self, i: usize) -> f64 {
-        self.loads[i].last_tension
+    /// The warnings of the model and of the run so far: the build's, then a wire that would
+    /// have parted and a winch that lagged its length schedule by more than 5 cm.
+    pub fn all_warnings(&self) -> Vec<String> {
+        let mut out = self.warnings.clone();
+        for l in &self.loads {
+            if l.limit_hits > 0 {
+                out.push(format!(
+                    "load {}: at {} steps the wire stretched to 20 times the load's weight and was held by the safety rope joint: it would have parted (its tension is not recorded there)",
+                    l.model.id, l.limit_hits
+                ));
+            }
+            if l.max_lag > 0.05 {
+                out.push(format!(
+                    "load {}: the winch lagged its length schedule by up to {:.3} m (its limits: {} m/s, {} m/s²)",
+                    l.model.id, l.max_lag, l.model.winch.max_speed_m_s, l.model.winch.max_accel_m_s2
+                ));
+            }
+        }
+        out
     }
 
-    /// Holds load i's rope at a constant length from now on (a winch moved by hand), m.
+    /// Wire tension on load i over the last step, N.
+    pub fn load_tension(&self, i: usize) -> f64 {
+        self.loads[i].tension
+    }
+
+    /// Unstretched wire length of load i now, m.
+    pub fn load_rope_length(&self, i: usize) -> f64 {
+        self.loads[i].winch.length_m
+    }
+
+    /// Winch line speed of load i now (payout positive), m/s.
+    pub fn load_winch_speed(&self, i: usize) -> f64 {
+        self.loads[i].winch.speed_m_s
+    }
+
+    /// The hook-load statistics of load i so far.
+    pub fn hook_load(&self, i: usize) -> &HookLoad {
+        &self.loads[i].stats
+    }
+
+    /// Steps at which the safety rope joint behind load i's wire held the load: the elastic
+    /// wire would have stretched beyond 20 times the load's weight (it would have parted).
+    pub fn wire_limit_hits(&self, i: usize) -> usize {
+        self.loads[i].limit_hits
+    }
+
+    /// Sends load i's winch to a constant length from now on (a winch moved by hand), m; it
+    /// gets there within its speed and acceleration limits.
     pub fn set_rope_length(&mut self, i: usize, length: f64) {
         if let Some(l) = self.loads.get_mut(i) {
-            l.model.rope_schedule = vec![(self.t, length.max(0.1))];
+            let length = length.max(l.model.winch.min_length_m).max(0.1);
+            l.model.winch.program = WinchProgram::Length(vec![(self.t, length)]);
+            l.model.winch.heave_compensation = None;
+        }
+    }
+
+    /// Releases load i from its wire (the hook opens): no tension from now on.
+    pub fn release_load(&mut self, i: usize) {
+        if let Some(l) = self.loads.get_mut(i)
+            && let Some(h) = l.joint.take()
+        {
+            self.world.impulse_joints.remove(h, true);
         }
     }
 

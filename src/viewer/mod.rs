@@ -254,7 +254,7 @@ impl App {
             _ => None,
         };
         let scales = dashboard_scales(&scene);
-        let ropes = world.load_models().map(|l| l.rope_length(0.0)).collect();
+        let ropes = world.load_models().map(|l| l.initial_length).collect();
         Ok(App {
             scene,
             world,
@@ -345,11 +345,7 @@ impl App {
         self.visuals = build_visuals(root, &self.scene, &world, &self.stl_dirs)?;
         self.world = world;
         c.follow = c.follow.min(self.scene.spec.vessels.len() - 1);
-        c.ropes = self
-            .world
-            .load_models()
-            .map(|l| l.rope_length(0.0))
-            .collect();
+        c.ropes = self.world.load_models().map(|l| l.initial_length).collect();
         Ok(())
     }
 
@@ -430,10 +426,11 @@ impl App {
                         .acos()
                         .to_degrees();
                     ui.label(format!(
-                        "{}: swing {:.2}°, rope {:.2} m",
+                        "{}: swing {:.2}°, rope {:.2} m, tension {:.1} kN",
                         l.id,
                         swing,
-                        l.rope_length(w.time())
+                        w.load_rope_length(i),
+                        w.load_tension(i) / 1e3
                     ));
                 }
                 if !interactive {

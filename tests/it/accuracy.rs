@@ -323,7 +323,7 @@ fn summary_gives_a_loads_swing_period_in_the_plane_it_swings() {
     let p = l.swing_y_period_s.expect("a y–z swing period");
     assert!((p / expected - 1.0).abs() < 0.005, "{p} vs {expected}");
     assert!(l.swing_x_period_s.is_none(), "{l:?}");
-    assert!((l.max_swing_deg - 5.0).abs() < 0.1, "{l:?}");
+    assert!((l.hook.max_swing_deg - 5.0).abs() < 0.1, "{l:?}");
     assert!((l.pendulum_period_s / expected - 1.0).abs() < 1e-12);
 }
 

@@ -191,7 +191,11 @@ fn rope_load_under_a_ship_held_still_swings_at_the_pendulum_period() {
     let x: Vec<f64> = col(&ts, "load.x_m").iter().map(|v| v - tip.x).collect();
     let (p, _) = estimate_mode(&col(&ts, "t_s"), &x);
     let theta0 = 3f64.to_radians();
-    let t0 = 2.0 * std::f64::consts::PI * (rope / 9.81f64).sqrt() * (1.0 + theta0 * theta0 / 16.0);
+    // The pendulum's length is the stretched wire's: L (1 + W/EA), 0.28 % longer on the
+    // default wire (EA = 353 W).
+    let stretched = rope * (1.0 + 1.0 / keel::forces::wire::DEFAULT_EA_PER_WEIGHT);
+    let t0 =
+        2.0 * std::f64::consts::PI * (stretched / 9.81f64).sqrt() * (1.0 + theta0 * theta0 / 16.0);
     assert_relative_eq!(p.unwrap(), t0, max_relative = 0.005);
     // The rope carries the weight (mean over the record, 1 % for the swing's centripetal part).
     let tension = col(&ts, "load.tension_n");
@@ -259,7 +263,8 @@ fn a_heavy_load_off_the_centreline_heels_the_ship_as_hydrostatics_predict() {
             "damping": { "heave_ratio": 0.5, "roll_ratio": 0.5, "pitch_ratio": 0.5 } } ],
         "equipment": [ { "type": "a_frame", "vessel": "barge", "tip_m": tip,
             "load": { "id": "load", "mass_kg": load, "radius_m": 0.3, "rope_length_m": 2.0 } } ],
-        "simulation": { "dt_s": 0.01, "duration_s": 60 },
+        // The default wire's axial period on 2 m is 0.15 s: a step of 1/30 of it.
+        "simulation": { "dt_s": 0.005, "duration_s": 60 },
         "output": { "sample_dt_s": 0.05 }
     });
     let (ts, _) = run(&v);

@@ -194,10 +194,12 @@ fn a_custom_sink_receives_every_channel_of_every_sample() {
     let n_v = world.vessel_models().count();
     let n_l = world.load_models().count();
     assert!(n_l >= 1);
-    assert_eq!(names.len(), 1 + 6 * n_v + 8 * n_l);
+    assert_eq!(names.len(), 1 + 6 * n_v + 11 * n_l);
     for c in &channels.list {
         assert!(
-            c.name == "t_s" || c.name.ends_with(&format!("_{}", c.unit.to_lowercase())),
+            c.name == "t_s"
+                || c.name
+                    .ends_with(&format!("_{}", c.unit.to_lowercase().replace('/', "_"))),
             "{}: unit {}",
             c.name,
             c.unit
@@ -278,7 +280,7 @@ fn engine_parameters_come_from_the_scene_and_are_checked() {
 
 /// Modules of the library from the bottom up: a module may use only modules before it
 /// (ARCHITECTURE.md, "Layering"). Files are named by their path under `src/`.
-const LAYERS: [&str; 28] = [
+const LAYERS: [&str; 29] = [
     "units",
     "error",
     "polygon",
@@ -299,6 +301,7 @@ const LAYERS: [&str; 28] = [
     "forces",
     "vessel",
     "force_model",
+    "hook_load",
     "sim",
     "channel",
     "record",

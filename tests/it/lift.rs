@@ -1,8 +1,17 @@
-//! The lift line's force models on their own (issue 11): the elastic wire and the wave-zone
-//! forces, against closed forms.
+//! The lift line (issue 11): the elastic wire, the winch, the wave-zone forces and the
+//! hook-load statistics on their own against closed forms, then in the engine.
 
 use approx::assert_relative_eq;
-use keel::forces::wave_zone::{LoadHydro, submerged_fraction, terminal_velocity, wave_zone_force};
+use keel::forces::winch::{HeaveCompensation, Winch, WinchProgram, WinchState};
+use keel::hook_load::{HookLoad, HookSample};
+use keel::runner::{TimeSeries, build_world, estimate_mode, simulate};
+use keel::scene::Scene;
+use serde_json::{Value, json};
+
+use crate::common::repo;
+use keel::forces::wave_zone::{
+    LoadHydro, LoadShape, submerged_fraction, terminal_velocity, wave_zone_force,
+};
 use keel::forces::wire::{DEFAULT_EA_PER_WEIGHT, ElasticWire};
 use nalgebra::Vector3;
 
@@ -50,7 +59,9 @@ fn the_default_wire_has_the_documented_rope_stiffness() {
 fn cube() -> LoadHydro {
     // A 4 × 4 × 3 m subsea module.
     LoadHydro {
+        shape: LoadShape::Prism,
         volume_m3: 48.0,
+        added_mass_volume_m3: 48.0,
         height_m: 3.0,
         drag_coefficient: [1.0; 3],
         area_m2: [12.0, 12.0, 16.0],
@@ -92,4 +103,470 @@ fn a_load_in_the_wave_zone_feels_buoyancy_drag_and_wave_inertia() {
     assert_relative_eq!(f.x, -0.5 * rho * 12.0, max_relative = 1e-12);
     // A floating load does not sink.
     assert_eq!(terminal_velocity(&h, 40_000.0, rho, g), 0.0);
+}
+
+#[test]
+fn box_added_mass_follows_the_dnv_table() {
+    use keel::forces::wave_zone::box_added_mass_coefficient;
+    // Table values at b/a = 1, 2 and 10 on a² b, the plate limit 0.4547 a/b for a thin box.
+    assert_relative_eq!(
+        box_added_mass_coefficient(1.0, 1.0, 1.0),
+        0.68,
+        max_relative = 1e-12
+    );
+    assert_relative_eq!(
+        box_added_mass_coefficient(4.0, 2.0, 2.0),
+        0.36,
+        max_relative = 1e-12
+    );
+    assert_relative_eq!(
+        box_added_mass_coefficient(10.0, 1.0, 1.0),
+        0.08,
+        max_relative = 1e-12
+    );
+    let thin = box_added_mass_coefficient(0.01, 1.0, 1.0);
+    assert_relative_eq!(thin * 0.01, 0.4547, max_relative = 0.02);
+    // The subsea module: vertical on its 4 × 4 face, 3 m tall.
+    let h = LoadHydro::for_box([4.0, 4.0, 3.0], 1.0);
+    assert_relative_eq!(
+        h.added_mass_coefficient[2],
+        0.68 + 0.4547 / 3.0,
+        max_relative = 1e-9
+    );
+    assert_eq!(h.area_m2, [12.0, 12.0, 16.0]);
+    // A sphere: half immersed is half its volume, the cap formula at a quarter depth.
+    let s = LoadHydro::for_sphere(1.0, 0.5);
+    assert_relative_eq!(s.fraction(0.0, 0.0), 0.5, max_relative = 1e-12);
+    assert_relative_eq!(
+        s.fraction(0.5, 0.0),
+        0.5 * 0.5 * 2.5 / 4.0,
+        max_relative = 1e-12
+    );
+}
+
+fn winch(program: WinchProgram) -> Winch {
+    Winch {
+        program,
+        ..Winch::hold(10.0, 0.5, 0.25)
+    }
+}
+
+#[test]
+fn the_winch_follows_its_program_within_its_limits() {
+    let dt = 0.01;
+    // A length step of 5 m at t = 1 s: reached at the speed limit, never faster, never a jump.
+    let w = winch(WinchProgram::Length(vec![
+        (0.0, 10.0),
+        (1.0, 10.0),
+        (1.0 + 1e-9, 15.0),
+    ]));
+    let mut s = WinchState::at(10.0);
+    let mut t = 0.0;
+    let mut vmax: f64 = 0.0;
+    for _ in 0..3000 {
+        let n = w.step(&s, t, dt, 0.0);
+        assert!(
+            (n.speed_m_s - s.speed_m_s).abs() <= 0.25 * dt + 1e-12,
+            "acceleration limit"
+        );
+        assert!(
+            (n.length_m - s.length_m).abs() <= 0.5 * dt + 1e-12,
+            "speed limit"
+        );
+        vmax = vmax.max(n.speed_m_s);
+        s = n;
+        t += dt;
+    }
+    assert_relative_eq!(vmax, 0.5, max_relative = 1e-9);
+    // On target without overshooting beyond a millimetre.
+    assert!((s.length_m - 15.0).abs() < 1e-3, "{s:?}");
+    // A speed program: pays out at 0.3 m/s, then hauls in at 0.2 m/s; length = ∫ v dt.
+    let w = winch(WinchProgram::Speed(vec![
+        (0.0, 0.3),
+        (10.0, -0.2),
+        (20.0, 0.0),
+    ]));
+    let (lo, hi, end) = w.nominal_range(&WinchState::at(10.0), 30.0, dt);
+    // Ramps at 0.25 m/s²: 0.3 m/s reached in 1.2 s (0.18 m lost), −0.2 from 0.3 in 2 s...
+    assert!(lo >= 10.0 - 1e-12);
+    assert_relative_eq!(hi, 10.0 + 0.3 * 10.0 - 0.18 + 0.18, max_relative = 0.01);
+    assert!(end < hi && end > 10.0);
+    // The brake: stops at its deceleration and holds.
+    let mut w = winch(WinchProgram::Speed(vec![(0.0, 0.5)]));
+    w.brake_t_s = Some(5.0);
+    w.brake_decel_m_s2 = 2.0;
+    let (_, _, end) = w.nominal_range(
+        &WinchState {
+            speed_m_s: 0.5,
+            ..WinchState::at(10.0)
+        },
+        20.0,
+        dt,
+    );
+    assert_relative_eq!(
+        end,
+        10.0 + 0.5 * 5.0 + 0.5 * 0.5 * 0.25,
+        max_relative = 1e-3
+    );
+}
+
+#[test]
+fn heave_compensation_pays_out_with_the_rising_tip() {
+    let mut w = winch(WinchProgram::Length(vec![(0.0, 10.0)]));
+    w.max_speed_m_s = 2.0;
+    w.max_accel_m_s2 = 5.0;
+    w.heave_compensation = Some(HeaveCompensation {
+        gain: 0.9,
+        max_speed_m_s: 1.0,
+    });
+    // With the tip rising at 0.4 m/s the winch pays out at 0.36 m/s; the length it adds is
+    // the compensation's, so the length program does not pull it back.
+    let mut s = WinchState {
+        speed_m_s: 0.36,
+        ..WinchState::at(10.0)
+    };
+    s = w.step(&s, 0.0, 0.01, 0.4);
+    assert_relative_eq!(s.speed_m_s, 0.36, epsilon = 1e-9);
+    assert_relative_eq!(s.compensation_m, 0.0036, epsilon = 1e-9);
+    // Beyond its own limit the compensation saturates (less its slow relaxation).
+    assert_relative_eq!(w.command(&s, 0.0, 5.0), 1.0 - 0.0036 / 30.0, epsilon = 1e-9);
+}
+
+#[test]
+fn hook_load_statistics_count_slack_and_snap_events() {
+    let w = 1000.0;
+    let mut h = HookLoad::new(w);
+    let z = nalgebra::Vector3::zeros();
+    let push = |h: &mut HookLoad, t: f64, tension: f64, landed: bool| {
+        h.push(&HookSample {
+            t,
+            tension,
+            landed,
+            swing: 0.0,
+            tip_velocity: z,
+            tip_acceleration: z,
+            reaction: nalgebra::Vector3::new(0.3 * tension, 0.0, -tension),
+        })
+    };
+    // Hanging, then slack (twice below 10 % with chatter: one event), then a snap of 3 W.
+    for (k, tension) in [
+        1000.0, 1200.0, 50.0, 120.0, 80.0, 400.0, 1500.0, 3000.0, 2000.0, 900.0, 1000.0,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        push(&mut h, k as f64, tension, false);
+    }
+    assert_eq!(h.slack_events, 1);
+    assert_eq!(h.slack_times_s, vec![2.0]);
+    assert_eq!(h.snap_events, 1);
+    assert_eq!(h.snap_times_s, vec![6.0]);
+    assert_eq!(h.snap_tensions_n, vec![3000.0]);
+    assert_eq!(h.max_tension_n, 3000.0);
+    assert_eq!(h.min_tension_n, 50.0);
+    assert_relative_eq!(h.daf, 3.0);
+    assert_relative_eq!(h.max_aframe_vertical_n, 3000.0);
+    assert_relative_eq!(h.max_aframe_horizontal_n, 900.0);
+    // Set down on a deck: the wire goes slack by design, not counted.
+    push(&mut h, 11.0, 0.0, true);
+    push(&mut h, 12.0, 0.0, true);
+    assert_eq!(h.slack_events, 1);
+    assert_eq!(h.min_tension_n, 50.0);
+    assert_eq!(h.landed_t_s, Some(11.0));
+}
+
+// ---------------------------------------------------------------------------------------------
+// The lift line in the engine: a load on the elastic wire from an A-frame, at the shipped
+// scenes' time step (0.01 s).
+
+const G: f64 = 9.81;
+const RHO: f64 = 1025.0;
+
+/// A PX121 held still (or moved by its closed-form motion) with a load on an A-frame 4 m aft
+/// of its stern, 19.9 m above the base; `equipment` is merged into the A-frame's object.
+fn lift_scene(motion: &str, waves: Value, load: Value, extra: Value, duration: f64) -> Value {
+    let mut frame =
+        json!({ "type": "a_frame", "vessel": "psv", "tip_m": [-4.0, 0, 19.9], "load": load });
+    for (k, v) in extra.as_object().unwrap() {
+        frame[k] = v.clone();
+    }
+    json!({
+        "name": "lift",
+        "environment": { "waves": waves },
+        "vessels": [ { "id": "psv", "spec": repo("specs/vesseljs/PX121.json").display().to_string(), "motion": motion } ],
+        "equipment": [ frame ],
+        "simulation": { "dt_s": 0.01, "duration_s": duration },
+        "output": { "sample_dt_s": 0.01 }
+    })
+}
+
+fn run_lift(v: &Value) -> (TimeSeries, keel::sim::SimWorld) {
+    let sc = Scene::from_value(v.clone(), "<test>", std::path::Path::new("."), &[]).unwrap();
+    let mut w = build_world(&sc).unwrap();
+    let (ts, err) = simulate(
+        &mut w,
+        sc.spec.simulation.duration_s,
+        sc.spec.output.sample_dt_s,
+        |_| {},
+    );
+    assert!(err.is_none(), "{err:?}");
+    (ts, w)
+}
+
+/// Values of column `name` for t in [from, to].
+fn span(ts: &TimeSeries, name: &str, from: f64, to: f64) -> Vec<f64> {
+    let t = ts.column("t_s").unwrap();
+    let x = ts
+        .column(name)
+        .unwrap_or_else(|| panic!("no column {name}"));
+    t.iter()
+        .zip(x)
+        .filter(|(t, _)| **t >= from && **t <= to)
+        .map(|(_, x)| x)
+        .collect()
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+fn half_range(v: &[f64]) -> f64 {
+    let lo = v.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    0.5 * (hi - lo)
+}
+
+#[test]
+fn a_load_hanging_at_rest_stretches_the_wire_by_its_weight() {
+    let (m, l, ea, mu) = (5000.0, 8.0, 1.9e7, 1.6);
+    let v = lift_scene(
+        "fixed",
+        Value::Null,
+        json!({ "id": "load", "mass_kg": m, "radius_m": 0.5, "rope_length_m": l }),
+        json!({ "wire": { "ea_n": ea, "mass_kg_m": mu } }),
+        5.0,
+    );
+    let (ts, w) = run_lift(&v);
+    // The wire's own mass is lumped into the load: the tip carries (m + μ L) g.
+    let weight = (m + mu * l) * G;
+    let tension = mean(&span(&ts, "load.tension_n", 3.0, 5.0));
+    let stretch = mean(&span(&ts, "load.stretch_m", 3.0, 5.0));
+    // f32 positions in rapier: 0.1 % of the weight is 49 N, 1 % of the 2 mm stretch 21 µm.
+    assert_relative_eq!(tension, weight, max_relative = 1e-3);
+    assert_relative_eq!(stretch, weight * l / ea, max_relative = 0.01);
+    let hook = w.hook_load(0);
+    assert_relative_eq!(hook.static_tension_n, m * G, max_relative = 1e-12);
+    assert_eq!(hook.slack_events, 0);
+    assert_eq!(hook.snap_events, 0);
+    // At rest the DAF is the wire's weight share, (m + μL)/m.
+    assert_relative_eq!(hook.daf, weight / (m * G), max_relative = 2e-3);
+}
+
+/// The period of the axial mode after the winch pays out a centimetre in a jerk (less than the
+/// static stretch, so the wire stays taut).
+fn axial_period(load: Value, wire: Value, rope: f64) -> (f64, keel::sim::SimWorld) {
+    let v = lift_scene(
+        "fixed",
+        Value::Null,
+        load,
+        json!({ "wire": wire, "winch_control": { "max_speed_m_s": 1.0, "max_accel_m_s2": 50,
+            "min_length_m": rope,
+            "schedule": [ { "t_s": 0.5, "speed_m_s": 0.05 }, { "t_s": 0.7, "speed_m_s": 0.0 } ] } }),
+        6.0,
+    );
+    let (ts, w) = run_lift(&v);
+    let t = span(&ts, "t_s", 1.0, 6.0);
+    let s = span(&ts, "load.stretch_m", 1.0, 6.0);
+    let m = mean(&s);
+    let x: Vec<f64> = s.iter().map(|v| v - m).collect();
+    let (p, _) = estimate_mode(&t, &x);
+    (p.expect("an axial oscillation"), w)
+}
+
+#[test]
+fn the_load_bounces_on_the_wire_at_the_axial_period() {
+    // In air (the load 4 m above the water): 2π √(m/k), k = EA/L at the length after the jerk
+    // (10 m + 1 cm; the static stretch is 2.6 cm).
+    let (m, ea) = (5000.0, 1.9e7);
+    let (p, w) = axial_period(
+        json!({ "id": "load", "mass_kg": m, "radius_m": 0.5, "rope_length_m": 10.0 }),
+        json!({ "ea_n": ea, "damping_ratio": 0.0 }),
+        10.0,
+    );
+    assert!(w.load_state(0).position.z > 1.0);
+    let len = w.load_rope_length(0);
+    assert!((len - 10.01).abs() < 1e-3, "paid out to {len}");
+    let want = 2.0 * std::f64::consts::PI * (m * len / ea).sqrt();
+    // 32 steps per period: the step map's period error is (ω dt)²/24 = 0.16 %; 1 % for the
+    // crossing estimate from 15 periods.
+    assert_relative_eq!(p, want, max_relative = 0.01);
+
+    // Submerged (a 20 t sphere of 1 m radius 26 m down, no drag to keep the mode clean; the
+    // static stretch 15 cm): the mass includes the added mass C_a ρ V = 0.5 ρ (4/3) π.
+    let (m, ea) = (20_000.0, 4e7);
+    let (p, w) = axial_period(
+        json!({ "id": "load", "mass_kg": m, "radius_m": 1.0, "rope_length_m": 40.0, "drag_coefficient": 0.0 }),
+        json!({ "ea_n": ea, "damping_ratio": 0.0 }),
+        40.0,
+    );
+    let s = w.load_state(0);
+    assert!(
+        s.position.z < -20.0,
+        "the sphere is deep: z = {}",
+        s.position.z
+    );
+    let len = w.load_rope_length(0);
+    let added = 0.5 * RHO * 4.0 / 3.0 * std::f64::consts::PI;
+    let want = 2.0 * std::f64::consts::PI * ((m + added) * len / ea).sqrt();
+    // Without the added mass the period would be 5 % shorter.
+    assert_relative_eq!(p, want, max_relative = 0.01);
+}
+
+#[test]
+fn lowering_at_constant_speed_carries_the_weight_without_slack() {
+    let m = 20_000.0;
+    let v = lift_scene(
+        "fixed",
+        Value::Null,
+        json!({ "id": "load", "mass_kg": m, "radius_m": 0.5, "rope_length_m": 5.0 }),
+        json!({ "winch_control": { "schedule": [ { "t_s": 2.0, "speed_m_s": 0.5 } ] } }),
+        20.0,
+    );
+    let (ts, w) = run_lift(&v);
+    // The winch reaches 0.5 m/s at 1 m/s² in 0.5 s; the axial ringing of the start (2 %
+    // damping, 0.3 s period) has decayed by t = 10 s.
+    let speed = span(&ts, "load.winch_speed_m_s", 10.0, 20.0);
+    assert!(speed.iter().all(|v| (v - 0.5).abs() < 1e-9));
+    let tension = span(&ts, "load.tension_n", 10.0, 20.0);
+    for t in &tension {
+        assert_relative_eq!(*t, m * G, max_relative = 0.01);
+    }
+    let len = w.load_rope_length(0);
+    // 5 m + 0.5 m/s × 18 s less the 0.125 m lost to the ramp.
+    assert_relative_eq!(len, 5.0 + 0.5 * 18.0 - 0.125, max_relative = 1e-4);
+    assert_eq!(w.hook_load(0).slack_events, 0);
+    // The load is still in the air (it started 10.7 m above the water).
+    assert!(w.load_state(0).position.z > 1.0);
+}
+
+#[test]
+fn a_submerged_load_carries_its_wet_weight_and_sinks_at_the_terminal_velocity_when_released() {
+    // A 2 m cube of 10 t, 35 m of wire: about 21 m under the surface.
+    let (m, side) = (10_000.0, 2.0);
+    let v = lift_scene(
+        "fixed",
+        Value::Null,
+        json!({ "id": "cube", "mass_kg": m, "radius_m": 1.0, "size_m": [side, side, side], "rope_length_m": 35.0 }),
+        json!({}),
+        6.0,
+    );
+    let sc = Scene::from_value(v.clone(), "<test>", std::path::Path::new("."), &[]).unwrap();
+    let mut w = build_world(&sc).unwrap();
+    for _ in 0..500 {
+        w.step().unwrap();
+    }
+    let z0 = w.load_state(0).position.z;
+    assert!(z0 < -15.0, "deep: {z0}");
+    let vol = side * side * side;
+    // Exact balance of weight, buoyancy and the wire: 0.5 % (f32 positions, 2 % damping).
+    assert_relative_eq!(w.load_tension(0), (m - RHO * vol) * G, max_relative = 0.005);
+    w.release_load(0);
+    for _ in 0..3000 {
+        w.step().unwrap();
+    }
+    let v_end = -w.load_state(0).linvel.z;
+    let h = keel::forces::wave_zone::LoadHydro::for_box([side; 3], 1.0);
+    let vt = terminal_velocity(&h, m, RHO, G);
+    // √(2 (m − ρV) g / (ρ C_d A)) = 2.93 m/s, reached to 0.01 % after 30 s (time constant
+    // about 2.6 s with the added mass); 2 % for the explicit drag at this step.
+    assert_relative_eq!(v_end, vt, max_relative = 0.02);
+    assert_eq!(w.load_tension(0), 0.0);
+}
+
+#[test]
+fn a_slack_wire_snaps_with_the_energy_estimate() {
+    // The winch jerks out 0.5 m in 0.2 s (4 m/s, ramps at 50 m/s²): the load falls free, then
+    // the wire catches it.
+    let (m, l) = (5000.0, 8.0);
+    let v = lift_scene(
+        "fixed",
+        Value::Null,
+        json!({ "id": "load", "mass_kg": m, "radius_m": 0.5, "rope_length_m": l }),
+        json!({ "winch_control": { "max_speed_m_s": 4.0, "max_accel_m_s2": 50,
+            "schedule": [ { "t_s": 1.0, "speed_m_s": 4.0 }, { "t_s": 1.125, "speed_m_s": 0.0 } ] } }),
+        4.0,
+    );
+    let (_, w) = run_lift(&v);
+    let hook = w.hook_load(0).clone();
+    // Snapped at a DAF of about 7, the load bounces and the wire goes slack again: a train of
+    // slack and snap events, each snap weaker (the wire's damping).
+    assert!(hook.slack_events >= 2, "{hook:?}");
+    assert!(
+        hook.snap_events >= 1 && hook.snap_events <= hook.slack_events,
+        "{hook:?}"
+    );
+    assert!(
+        hook.snap_tensions_n.windows(2).all(|w| w[1] < w[0]),
+        "{hook:?}"
+    );
+    let weight = m * G;
+    let ea = keel::forces::wire::DEFAULT_EA_PER_WEIGHT * weight;
+    let len = w.load_rope_length(0);
+    let drop = len - l;
+    // 0.5 m, give or take the step in which the command changes.
+    assert!((drop - 0.5).abs() < 0.03, "paid out {drop}");
+    // Energy: the load falls (drop − static stretch) free and stretches the wire by δ until
+    // ½ k δ² = W (fall + δ), so T = W + √(W² + 2 k W fall).
+    let k = ea / len;
+    let fall = drop - weight * l / ea;
+    let snap = weight + (weight * weight + 2.0 * k * weight * fall).sqrt();
+    // 10 %: the wire's 2 % damping takes about 3 % off the peak, the payout ramps a little.
+    assert_relative_eq!(hook.snap_tensions_n[0], snap, max_relative = 0.1);
+    assert_relative_eq!(hook.max_tension_n, snap, max_relative = 0.1);
+    assert!(hook.daf > 5.0);
+    assert!(hook.slack_times_s[0] > 1.0 && hook.slack_times_s[0] < 1.2);
+}
+
+#[test]
+fn heave_compensation_takes_the_expected_share_out_of_the_load_motion() {
+    // The ship follows its closed-form motion in a regular head sea; the load hangs in air.
+    let waves =
+        json!({ "type": "regular", "amplitude_m": 1.0, "period_s": 9.0, "heading_deg": 180 });
+    let load = json!({ "id": "load", "mass_kg": 5000, "radius_m": 0.5, "rope_length_m": 10.0 });
+    let amp = |gain: f64| {
+        let extra = if gain > 0.0 {
+            json!({ "winch_control": { "max_speed_m_s": 3.0, "max_accel_m_s2": 5.0, "min_length_m": 6.0,
+                "heave_compensation": { "gain": gain } } })
+        } else {
+            json!({})
+        };
+        let (ts, w) = run_lift(&lift_scene(
+            "prescribed",
+            waves.clone(),
+            load.clone(),
+            extra,
+            60.0,
+        ));
+        let z = span(&ts, "load.z_m", 30.0, 60.0);
+        // The tip's own heave over the same window.
+        let t = span(&ts, "t_s", 30.0, 60.0);
+        let m = w.vessel_models().next().unwrap();
+        let tip: Vec<f64> = t
+            .iter()
+            .map(|t| {
+                let s = m.prescribed_state(*t);
+                (s.position + s.rotation * w.load_models().next().unwrap().tip_body).z
+            })
+            .collect();
+        (half_range(&z), half_range(&tip))
+    };
+    let (free, tip) = amp(0.0);
+    // Without compensation the load follows the tip (quasi-static: the axial and pendulum
+    // periods are far from 9 s).
+    assert!(tip > 0.3, "tip heave {tip}");
+    assert_relative_eq!(free, tip, max_relative = 0.05);
+    let gain = 0.8;
+    let (comp, _) = amp(gain);
+    // (1 − gain) of the tip's heave, within 10 %.
+    assert_relative_eq!(comp / free, 1.0 - gain, max_relative = 0.1);
 }
