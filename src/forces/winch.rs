@@ -20,7 +20,7 @@
 //!   emergency brake at `brake_t_s` stops the drum at `brake_decel_m_s2` and holds it to the end
 //!   (compensation off).
 //! * End stops: the length stays within [`Winch::min_length_m`, `Winch::max_length_m`]; the
-//!   drum stops there.
+//!   winch slows down towards them within its acceleration limit and stops there.
 
 /// Time constant of the length-tracking correction, s.
 pub const TRACKING_TIME_S: f64 = 1.0;
@@ -178,9 +178,13 @@ impl Winch {
         } else {
             self.max_accel_m_s2
         };
+        // Never faster towards an end stop than the acceleration limit can stop from.
+        let room_in = (2.0 * accel * (s.length_m - self.min_length_m).max(0.0)).sqrt();
+        let room_out = (2.0 * accel * (self.max_length_m - s.length_m).max(0.0)).sqrt();
         let want = self
             .command(s, t, tip_vz)
-            .clamp(-self.max_speed_m_s, self.max_speed_m_s);
+            .clamp(-self.max_speed_m_s, self.max_speed_m_s)
+            .clamp(-room_in, room_out);
         let dv = (want - s.speed_m_s).clamp(-accel * dt, accel * dt);
         let mut v = s.speed_m_s + dv;
         let mut len = s.length_m + 0.5 * (s.speed_m_s + v) * dt;
