@@ -570,3 +570,88 @@ fn heave_compensation_takes_the_expected_share_out_of_the_load_motion() {
     // (1 − gain) of the tip's heave, within 10 %.
     assert_relative_eq!(comp / free, 1.0 - gain, max_relative = 0.1);
 }
+
+#[test]
+fn the_splash_zone_lowering_writes_the_lift_channels_and_hook_load_statistics() {
+    // The shipped scene, cut at 42 s: the module has entered the water (from 31.6 s).
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("lowering");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_keel"))
+        .args([
+            "run",
+            "scenes/psv_splash_zone_lowering.json",
+            "--duration",
+            "42",
+            "--out",
+        ])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let text = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for c in [
+        "module.x_m",
+        "module.y_m",
+        "module.z_m",
+        "module.swing_deg",
+        "module.tension_n",
+        "module.rope_length_m",
+        "module.stretch_m",
+        "module.winch_speed_m_s",
+        "module.submerged_fraction",
+    ] {
+        assert!(header.contains(&c), "no column {c}");
+    }
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let (t, frac, speed, len) = (
+        col("t_s"),
+        col("module.submerged_fraction"),
+        col("module.winch_speed_m_s"),
+        col("module.rope_length_m"),
+    );
+    // In the air at first, in the water at the end; paying out at 0.5 m/s from 20.5 s on.
+    assert_eq!(rows[0][frac], 0.0);
+    assert!(rows.last().unwrap()[frac] > 0.5);
+    let paying: Vec<&Vec<f64>> = rows.iter().filter(|r| r[t] > 21.0).collect();
+    assert!(paying.iter().all(|r| (r[speed] - 0.5).abs() < 1e-6));
+    // The length never jumps: at most 0.5 m/s × 0.05 s between samples.
+    assert!(
+        rows.windows(2)
+            .all(|w| (w[1][len] - w[0][len]).abs() <= 0.025 + 1e-6)
+    );
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let m = &summary["loads"]["module"];
+    let stat = m["static_tension_n"].as_f64().unwrap();
+    assert_relative_eq!(stat, 50_000.0 * G, max_relative = 1e-12);
+    let max = m["max_tension_n"].as_f64().unwrap();
+    let min = m["min_tension_n"].as_f64().unwrap();
+    assert_relative_eq!(m["daf"].as_f64().unwrap(), max / stat, max_relative = 1e-9);
+    // In the water the wire carries the weight less the buoyancy of up to 15 m³ (and the
+    // wave's pull): the minimum is below the wet weight (50 − 15.4 t) g, the maximum above
+    // the weight (the ship's motion in air).
+    assert!(min < (50_000.0 - RHO * 15.0) * G && min > 0.0, "{m}");
+    assert!(max > stat, "{m}");
+    for k in [
+        "slack_events",
+        "snap_events",
+        "max_swing_deg",
+        "max_tip_speed_m_s",
+        "max_tip_accel_m_s2",
+        "max_aframe_horizontal_n",
+        "max_aframe_vertical_n",
+    ] {
+        assert!(m[k].as_f64().is_some_and(f64::is_finite), "{k}: {m}");
+    }
+    assert!(out.join("module_tension.png").exists());
+}
