@@ -55,6 +55,9 @@ pub enum Error {
     /// A run was stopped by a signal (Ctrl-C, SIGTERM) at this simulated time, s.
     #[error("interrupted at t = {0:.3} s")]
     Interrupted(f64),
+    /// A batch (a sweep) was stopped by a signal; what it says is how far it got.
+    #[error("interrupted: {0}")]
+    BatchInterrupted(String),
     /// A plot or CSV could not be produced.
     #[error("{what}: {reason}")]
     Output {
@@ -89,7 +92,7 @@ impl Error {
             Error::Json { .. } | Error::Spec { .. } | Error::Input { .. } => 2,
             Error::Io { .. } => 2,
             Error::Physics(_) | Error::Simulation(_) | Error::Output { .. } => 1,
-            Error::Interrupted(_) => 130,
+            Error::Interrupted(_) | Error::BatchInterrupted(_) => 130,
         }
     }
 }

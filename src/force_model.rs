@@ -235,7 +235,12 @@ impl ForceModel for ClosedFormExcitation {
     }
 
     fn wrench(&mut self, cx: &ForceContext) -> Wrench {
-        cx.vessel.closed_form_wrench(cx.t)
+        let w = cx.vessel.closed_form_wrench(cx.t);
+        let r = cx.sea.ramp(cx.t);
+        Wrench {
+            force: w.force * r,
+            torque: w.torque * r,
+        }
     }
 }
 
@@ -589,9 +594,10 @@ impl ForceModel for BemExcitation {
             }
         }
         let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw);
+        let r = cx.sea.ramp(cx.t);
         Wrench {
-            force: q * Vector3::new(f[0], f[1], f[2]),
-            torque: q * Vector3::new(f[3], f[4], f[5]),
+            force: q * Vector3::new(f[0], f[1], f[2]) * r,
+            torque: q * Vector3::new(f[3], f[4], f[5]) * r,
         }
     }
 

@@ -77,6 +77,9 @@ pub struct HookLoad {
     /// Time the load first rested on a deck, s.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub landed_t_s: Option<f64>,
+    /// Steps before this time are not counted, s (0: from the start).
+    #[serde(skip)]
+    pub start_t_s: f64,
     #[serde(skip)]
     slack: bool,
     #[serde(skip)]
@@ -104,6 +107,7 @@ impl HookLoad {
             max_aframe_horizontal_n: 0.0,
             max_aframe_vertical_n: 0.0,
             landed_t_s: None,
+            start_t_s: 0.0,
             slack: false,
             in_snap: false,
             hung: false,
@@ -112,6 +116,9 @@ impl HookLoad {
 
     /// Adds one step.
     pub fn push(&mut self, s: &HookSample) {
+        if s.t < self.start_t_s {
+            return;
+        }
         let w = self.static_tension_n;
         self.max_tip_speed_m_s = self.max_tip_speed_m_s.max(s.tip_velocity.norm());
         self.max_tip_accel_m_s2 = self.max_tip_accel_m_s2.max(s.tip_acceleration.norm());

@@ -36,6 +36,7 @@ pub mod ship;
 pub mod ship_model;
 pub mod sim;
 pub mod spec;
+pub mod sweep;
 pub mod units;
 pub mod vessel;
 #[cfg(feature = "viewer")]

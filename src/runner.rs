@@ -191,6 +191,12 @@ pub fn scene_ship(scene: &Scene, i: usize) -> Result<LoadedShip> {
 
 /// The sea of a scene.
 pub fn scene_sea(scene: &Scene) -> (Sea, Option<RegularWave>) {
+    let (mut sea, regular) = scene_waves(scene);
+    sea.ramp_s = scene.spec.simulation.ramp_s;
+    (sea, regular)
+}
+
+fn scene_waves(scene: &Scene) -> (Sea, Option<RegularWave>) {
     let env = &scene.spec.environment;
     let g = env.gravity_m_s2;
     match &env.waves {
@@ -228,12 +234,7 @@ pub fn scene_sea(scene: &Scene) -> (Sea, Option<RegularWave>) {
             p.spreading = ir.spreading_s;
             p.components = ir.components;
             p.depth = env.depth_m;
-            (
-                Sea {
-                    components: p.realise(g),
-                },
-                None,
-            )
+            (Sea::of(p.realise(g)), None)
         }
     }
 }
@@ -696,6 +697,17 @@ fn load_model(
         None => LoadHydro::for_sphere(load.radius_m, 0.5),
     };
     if let Some(v) = load.volume_m3 {
+        // An open frame displaces less than its envelope, never more.
+        if v > hydro.volume_m3 * (1.0 + 1e-9) {
+            return Err(Error::spec(
+                &scene.file,
+                format!("{p}.load.volume_m3"),
+                format!(
+                    "{v} m³ is more than the load's shape holds ({:.4} m³)",
+                    hydro.volume_m3
+                ),
+            ));
+        }
         hydro.volume_m3 = v;
     }
     if let Some(cd) = load.drag_coefficient {
@@ -714,10 +726,54 @@ fn load_model(
             ));
         }
         hydro.added_mass_coefficient = kg.axes().map(|m| m / ref_mass);
+        if hydro.added_mass_coefficient.iter().any(|c| *c > 10.0) {
+            return Err(Error::spec(
+                &scene.file,
+                format!("{p}.load.added_mass_kg"),
+                format!(
+                    "more than 10 times the mass of water the load's shape holds ({ref_mass:.4e} kg)"
+                ),
+            ));
+        }
+    }
+    // The horizontal added mass beyond the vertical is explicit in the engine: bounded.
+    {
+        let vol = rho * hydro.added_mass_volume_m3;
+        let ca = hydro.added_mass_coefficient;
+        let bound = scene.spec.simulation.engine.added_mass_bound;
+        let total = load.mass_kg + ca[2] * vol;
+        if (0..2).any(|k| ((ca[k] - ca[2]) * vol).abs() >= bound * total) {
+            let key = if load.added_mass_kg.is_some() {
+                "added_mass_kg"
+            } else {
+                "added_mass_coefficient"
+            };
+            return Err(Error::spec(
+                &scene.file,
+                format!("{p}.load.{key}"),
+                format!(
+                    "the horizontal added mass ({:.4e}, {:.4e} kg) differs from the vertical ({:.4e} kg) by more than {bound} of the mass with added mass: the engine's explicit correction would be unstable",
+                    ca[0] * vol,
+                    ca[1] * vol,
+                    ca[2] * vol
+                ),
+            ));
+        }
     }
     let w = wire.unwrap_or_default();
     let mut elastic = ElasticWire::for_load(load.mass_kg * g);
     if let Some(ea) = w.ea_n {
+        // A wire stretching by a fifth of its length under the static load is no lift wire.
+        if ea < 5.0 * load.mass_kg * g {
+            return Err(Error::spec(
+                &scene.file,
+                format!("{p}.wire.ea_n"),
+                format!(
+                    "{ea} N is less than 5 times the load's weight ({:.4e} N): the wire would stretch by more than 20 % of its length under the load",
+                    load.mass_kg * g
+                ),
+            ));
+        }
         elastic.ea_n = ea;
     }
     elastic.damping_n_s_m = w.damping_n_s_m.unwrap_or(0.0);
@@ -768,7 +824,12 @@ fn load_model(
         vessel,
         tip_body,
         mass: load.mass_kg,
-        radius: load.radius_m,
+        radius: if load.radius_m > 0.0 {
+            load.radius_m
+        } else {
+            load.size_m
+                .map_or(0.5, |s| 0.5 * s.iter().cloned().fold(0.0, f64::max))
+        },
         size: load
             .size_m
             .map(|s| nalgebra::Vector3::new(s[0], s[1], s[2])),

@@ -226,9 +226,10 @@ impl FirstOrderFk {
                 f[k] += (amp[k] * e).re;
             }
         }
+        let r = sea.ramp(t);
         Wrench {
-            force: Vector3::new(f[0], f[1], f[2]),
-            torque: Vector3::new(f[3], f[4], f[5]),
+            force: Vector3::new(f[0], f[1], f[2]) * r,
+            torque: Vector3::new(f[3], f[4], f[5]) * r,
         }
     }
 }

@@ -140,10 +140,9 @@ impl Winch {
     /// speed within its limit, less the slow relaxation of the compensation length.
     fn compensation(&self, s: &WinchState, t: f64, tip_vz: f64) -> f64 {
         match self.heave_compensation {
-            Some(h) if !self.braking(t) => {
-                (h.gain * tip_vz).clamp(-h.max_speed_m_s, h.max_speed_m_s)
-                    - s.compensation_m / COMPENSATION_DRIFT_S
-            }
+            Some(h) if !self.braking(t) => (h.gain * tip_vz
+                - s.compensation_m / COMPENSATION_DRIFT_S)
+                .clamp(-h.max_speed_m_s, h.max_speed_m_s),
             _ => 0.0,
         }
     }

@@ -185,3 +185,35 @@ pub fn check_finite(what: &Path, header: &[&str], row: usize, values: &[f64]) ->
     }
     Ok(())
 }
+
+/// Writes a file atomically: into a temporary file beside it, then renamed over it, so a
+/// reader (or a resumed run) sees the old file or the new one, never a part.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let name = path
+        .file_name()
+        .ok_or_else(|| output_error(path, "not a file name"))?
+        .to_string_lossy()
+        .to_string();
+    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+    std::fs::write(&tmp, bytes).map_err(|e| output_error(&tmp, e))?;
+    std::fs::rename(&tmp, path).map_err(|e| output_error(path, e))
+}
+
+/// Whether a folder may be used for a sweep's outputs: it does not exist, is empty, or is an
+/// earlier sweep's (a `manifest.json` written by `keel … sweep`).
+pub fn sweep_folder_ok(dir: &Path) -> bool {
+    if !dir.exists() {
+        return true;
+    }
+    let Ok(mut entries) = std::fs::read_dir(dir) else {
+        return false;
+    };
+    if entries.next().is_none() {
+        return true;
+    }
+    std::fs::read_to_string(dir.join("manifest.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v["written_by"].as_str().map(|s| s.ends_with(" sweep")))
+        .unwrap_or(false)
+}

@@ -96,3 +96,49 @@ pub fn line_plot(
     root.present().map_err(|e| err(e.to_string()))?;
     Ok(())
 }
+
+/// Draws a bar chart of labelled values into a PNG.
+pub fn bar_plot(path: &Path, title: &str, y_label: &str, bars: &[(String, f64)]) -> Result<()> {
+    register_font();
+    let err = |e: String| Error::Output {
+        what: path.display().to_string(),
+        reason: e,
+    };
+    if bars.is_empty() || bars.iter().any(|b| !b.1.is_finite()) {
+        return Err(err("no finite bars to plot".into()));
+    }
+    let top = bars.iter().map(|b| b.1).fold(0.0, f64::max).max(1e-9) * 1.1;
+    let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+    let n = bars.len();
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), 0f64..top)
+        .map_err(|e| err(e.to_string()))?;
+    let labels: Vec<String> = bars.iter().map(|b| b.0.clone()).collect();
+    chart
+        .configure_mesh()
+        .x_labels(n)
+        .x_label_formatter(&|x| {
+            let k = x.round();
+            if (x - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < labels.len() {
+                labels[k as usize].clone()
+            } else {
+                String::new()
+            }
+        })
+        .y_desc(y_label)
+        .draw()
+        .map_err(|e| err(e.to_string()))?;
+    chart
+        .draw_series(bars.iter().enumerate().map(|(k, b)| {
+            let x = k as f64;
+            Rectangle::new([(x - 0.35, 0.0), (x + 0.35, b.1)], COLOURS[0].filled())
+        }))
+        .map_err(|e| err(e.to_string()))?;
+    root.present().map_err(|e| err(e.to_string()))?;
+    Ok(())
+}

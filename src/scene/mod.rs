@@ -381,13 +381,31 @@ pub enum EquipmentSpec {
 }
 
 /// A number for every axis, or one per world axis [x, y, z].
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PerAxis {
     /// The same on every axis.
     One(f64),
     /// Per world axis.
     Three([f64; 3]),
+}
+
+impl<'de> Deserialize<'de> for PerAxis {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let v = Value::deserialize(d)?;
+        let bad =
+            || serde::de::Error::custom("expected a number or an array of 3 numbers [x, y, z]");
+        match &v {
+            Value::Number(n) => n.as_f64().map(PerAxis::One).ok_or_else(bad),
+            Value::Array(a) if a.len() == 3 => {
+                let mut out = [0.0; 3];
+                for (k, x) in a.iter().enumerate() {
+                    out[k] = x.as_f64().ok_or_else(bad)?;
+                }
+                Ok(PerAxis::Three(out))
+            }
+            _ => Err(bad()),
+        }
+    }
 }
 
 impl PerAxis {
@@ -426,7 +444,7 @@ pub struct WinchControlSpec {
     /// Largest line speed, m/s (default 1.5).
     #[serde(default)]
     pub max_speed_m_s: Option<f64>,
-    /// Largest line acceleration, m/s² (default 1.0).
+    /// Largest line acceleration, m/s² (default 0.3).
     #[serde(default)]
     pub max_accel_m_s2: Option<f64>,
     /// Commanded line speeds (payout positive), each held from its time to the next.
@@ -479,7 +497,8 @@ pub struct LoadSpec {
     pub id: String,
     /// Mass, kg.
     pub mass_kg: f64,
-    /// Sphere radius, m (the load's shape unless `size_m` is given).
+    /// Sphere radius, m (the load's shape unless `size_m` is given; not needed with it).
+    #[serde(default)]
     pub radius_m: f64,
     /// Box size (length, breadth, height), m: a box-shaped load (a container) instead of a sphere.
     #[serde(default)]
@@ -527,6 +546,10 @@ pub struct SimulationSpec {
     /// Lift the work limits ([`limits`]) on purpose (`keel run --allow-large`).
     #[serde(default)]
     pub allow_large: bool,
+    /// Start-up ramp of the waves, s: every wave quantity (elevation, kinematics, pressure,
+    /// excitation) grows as ½ (1 − cos(π t / ramp_s)) over it (default 0: none).
+    #[serde(default)]
+    pub ramp_s: f64,
     /// Engine thresholds and constants (defaults in [`EngineParams`]).
     #[serde(default)]
     pub engine: EngineParams,
@@ -534,8 +557,9 @@ pub struct SimulationSpec {
 
 /// Default largest winch line speed, m/s (a typical offshore lifting winch).
 pub const DEFAULT_WINCH_SPEED_M_S: f64 = 1.5;
-/// Default largest winch line acceleration, m/s².
-pub const DEFAULT_WINCH_ACCEL_M_S2: f64 = 1.0;
+/// Default largest winch line acceleration, m/s² (an offshore lifting winch: 0.3–0.5; a
+/// faster start jerks the load, its DAF about 1 + 2a/g).
+pub const DEFAULT_WINCH_ACCEL_M_S2: f64 = 0.3;
 /// Default damping ratio of the wire's axial mode (steel wire rope: 1–5 %).
 pub const DEFAULT_WIRE_DAMPING_RATIO: f64 = 0.02;
 /// Default deceleration of the winch's emergency brake, m/s².
@@ -631,6 +655,7 @@ impl SceneSpec {
                 dt_s,
                 duration_s,
                 allow_large: false,
+                ramp_s: 0.0,
                 engine: EngineParams::default(),
             },
             output: OutputSpec::default(),
@@ -942,6 +967,12 @@ fn check(s: &Scene) -> Result<()> {
     check_id(&sp.name).map_err(|r| e("name".into(), r))?;
     pos("simulation.dt_s", sp.simulation.dt_s)?;
     pos("simulation.duration_s", sp.simulation.duration_s)?;
+    within(
+        "simulation.ramp_s".into(),
+        sp.simulation.ramp_s,
+        0.0,
+        sp.simulation.duration_s,
+    )?;
     pos("output.sample_dt_s", sp.output.sample_dt_s)?;
     let dt = sp.simulation.dt_s;
     within("simulation.dt_s".into(), dt, 1e-5, 1.0)?;
@@ -1307,12 +1338,14 @@ fn check(s: &Scene) -> Result<()> {
             within(format!("{p}.tip_m[{k}]"), *t, -1e4, 1e4)?;
         }
         within(format!("{p}.load.mass_kg"), load.mass_kg, 1e-3, 1e8)?;
-        within(
-            format!("{p}.load.radius_m"),
-            load.radius_m,
-            1e-3,
-            limits::MAX_LOAD_SIZE_M,
-        )?;
+        if load.size_m.is_none() || load.radius_m != 0.0 {
+            within(
+                format!("{p}.load.radius_m"),
+                load.radius_m,
+                1e-3,
+                limits::MAX_LOAD_SIZE_M,
+            )?;
+        }
         within(
             format!("{p}.load.rope_length_m"),
             load.rope_length_m,

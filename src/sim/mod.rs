@@ -939,7 +939,7 @@ impl SimWorld {
             }
             if l.max_lag > 0.05 {
                 out.push(format!(
-                    "load {}: the winch lagged its length schedule by up to {:.3} m (its limits: {} m/s, {} m/s²)",
+                    "load {}: the winch lagged its length schedule by up to {:.3} m (its limits: {} m/s, {} m/s², and its end stops)",
                     l.model.id, l.max_lag, l.model.winch.max_speed_m_s, l.model.winch.max_accel_m_s2
                 ));
             }
@@ -965,6 +965,14 @@ impl SimWorld {
     /// The hook-load statistics of load i so far.
     pub fn hook_load(&self, i: usize) -> &HookLoad {
         &self.loads[i].stats
+    }
+
+    /// Counts the hook-load statistics of every load from time `t` (s) on (the steps before it
+    /// are left out: a start-up transient).
+    pub fn set_hook_load_start(&mut self, t: f64) {
+        for l in &mut self.loads {
+            l.stats.start_t_s = t;
+        }
     }
 
     /// Steps at which the safety rope joint behind load i's wire held the load: the elastic

@@ -206,6 +206,9 @@ impl RegularWave {
 pub struct Sea {
     /// The components.
     pub components: Vec<RegularWave>,
+    /// Duration of the start-up ramp, s: every wave quantity is scaled by
+    /// ½ (1 − cos(π t / ramp_s)) for t < ramp_s (0: no ramp).
+    pub ramp_s: f64,
 }
 
 impl Sea {
@@ -218,29 +221,66 @@ impl Sea {
     pub fn regular(w: RegularWave) -> Self {
         Sea {
             components: vec![w],
+            ramp_s: 0.0,
+        }
+    }
+
+    /// An irregular sea of the given components, with no ramp.
+    pub fn of(components: Vec<RegularWave>) -> Self {
+        Sea {
+            components,
+            ramp_s: 0.0,
+        }
+    }
+
+    /// The start-up ramp factor at time t, in [0, 1] (1 after the ramp).
+    pub fn ramp(&self, t: f64) -> f64 {
+        if self.ramp_s <= 0.0 || t >= self.ramp_s {
+            1.0
+        } else if t <= 0.0 {
+            0.0
+        } else {
+            0.5 * (1.0 - (std::f64::consts::PI * t / self.ramp_s).cos())
         }
     }
 
     /// Surface elevation at (x, y), m.
     pub fn elevation(&self, x: f64, y: f64, t: f64) -> f64 {
-        self.components.iter().map(|w| w.elevation(x, y, t)).sum()
+        self.ramp(t)
+            * self
+                .components
+                .iter()
+                .map(|w| w.elevation(x, y, t))
+                .sum::<f64>()
     }
 
     /// Particle velocity at p, m/s.
     pub fn velocity(&self, p: &Vector3<f64>, t: f64) -> Vector3<f64> {
-        self.components.iter().map(|w| w.velocity(p, t)).sum()
+        self.ramp(t)
+            * self
+                .components
+                .iter()
+                .map(|w| w.velocity(p, t))
+                .sum::<Vector3<f64>>()
     }
 
     /// Particle acceleration at p, m/s².
     pub fn acceleration(&self, p: &Vector3<f64>, t: f64) -> Vector3<f64> {
-        self.components.iter().map(|w| w.acceleration(p, t)).sum()
+        self.ramp(t)
+            * self
+                .components
+                .iter()
+                .map(|w| w.acceleration(p, t))
+                .sum::<Vector3<f64>>()
     }
 
     /// Dynamic pressure at p, Pa.
     pub fn dynamic_pressure(&self, p: &Vector3<f64>, t: f64, rho: f64, g: f64) -> f64 {
-        self.components
-            .iter()
-            .map(|w| w.dynamic_pressure(p, t, rho, g))
-            .sum()
+        self.ramp(t)
+            * self
+                .components
+                .iter()
+                .map(|w| w.dynamic_pressure(p, t, rho, g))
+                .sum::<f64>()
     }
 }

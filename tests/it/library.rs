@@ -280,7 +280,7 @@ fn engine_parameters_come_from_the_scene_and_are_checked() {
 
 /// Modules of the library from the bottom up: a module may use only modules before it
 /// (ARCHITECTURE.md, "Layering"). Files are named by their path under `src/`.
-const LAYERS: [&str; 29] = [
+const LAYERS: [&str; 30] = [
     "units",
     "error",
     "polygon",
@@ -309,6 +309,7 @@ const LAYERS: [&str; 29] = [
     "analysis",
     "scene",
     "runner",
+    "sweep",
     "viewer",
 ];
 

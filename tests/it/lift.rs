@@ -228,8 +228,8 @@ fn heave_compensation_pays_out_with_the_rising_tip() {
     s = w.step(&s, 0.0, 0.01, 0.4);
     assert_relative_eq!(s.speed_m_s, 0.36, epsilon = 1e-9);
     assert_relative_eq!(s.compensation_m, 0.0036, epsilon = 1e-9);
-    // Beyond its own limit the compensation saturates (less its slow relaxation).
-    assert_relative_eq!(w.command(&s, 0.0, 5.0), 1.0 - 0.0036 / 30.0, epsilon = 1e-9);
+    // Beyond its own limit the compensation saturates.
+    assert_relative_eq!(w.command(&s, 0.0, 5.0), 1.0, epsilon = 1e-9);
 }
 
 #[test]
@@ -433,7 +433,7 @@ fn lowering_at_constant_speed_carries_the_weight_without_slack() {
         20.0,
     );
     let (ts, w) = run_lift(&v);
-    // The winch reaches 0.5 m/s at 1 m/s² in 0.5 s; the axial ringing of the start (2 %
+    // The winch reaches 0.5 m/s at 0.3 m/s² in 1.67 s; the axial ringing of the start (2 %
     // damping, 0.3 s period) has decayed by t = 10 s.
     let speed = span(&ts, "load.winch_speed_m_s", 10.0, 20.0);
     assert!(speed.iter().all(|v| (v - 0.5).abs() < 1e-9));
@@ -442,8 +442,12 @@ fn lowering_at_constant_speed_carries_the_weight_without_slack() {
         assert_relative_eq!(*t, m * G, max_relative = 0.01);
     }
     let len = w.load_rope_length(0);
-    // 5 m + 0.5 m/s × 18 s less the 0.125 m lost to the ramp.
-    assert_relative_eq!(len, 5.0 + 0.5 * 18.0 - 0.125, max_relative = 1e-4);
+    // 5 m + 0.5 m/s × 18 s less the 0.4167 m lost to the ramp.
+    assert_relative_eq!(
+        len,
+        5.0 + 0.5 * 18.0 - 0.5 * 0.5 * 0.5 / 0.3,
+        max_relative = 1e-4
+    );
     assert_eq!(w.hook_load(0).slack_events, 0);
     // The load is still in the air (it started 10.7 m above the water).
     assert!(w.load_state(0).position.z > 1.0);

@@ -150,9 +150,7 @@ fn irregular_sea_realisation_has_the_spectrum_variance() {
     };
     let mut params = IrregularSeaParams::new(spec, 0.3, 7);
     params.spreading = Some(15.0);
-    let sea = Sea {
-        components: params.realise(9.81),
-    };
+    let sea = Sea::of(params.realise(9.81));
     let m0 = spec.moment(0, 0.05 * spec.omega_peak(), 20.0 * spec.omega_peak());
     let sum: f64 = sea
         .components

@@ -48,6 +48,44 @@ pub enum Command {
     Bem(BemArgs),
     /// Shows a scene in 3D (kiss3d), or renders it to PNG (needs the `viewer` feature).
     View(ViewArgs),
+    /// Runs a scene over a grid of sea states (or a list of cases), judges each run against
+    /// criteria, and reports the operational limits and the workability.
+    ///
+    /// Outputs: cases.csv (a row per case: inputs, each criterion's statistic and pass),
+    /// timing.csv, operability.csv and a plot per heading (the limiting wave height against the
+    /// period), workability.json and workability.png (with a scatter diagram). Results are
+    /// stored per case as they finish: --resume continues an interrupted sweep; --shard I/N
+    /// runs one part of N (e.g. a Slurm array task) and --merge joins the parts.
+    #[command(verbatim_doc_comment)]
+    Sweep(SweepArgs),
+}
+
+/// `keel sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// The sweep file (JSON; format in scenes/README.md). Not with --merge.
+    pub sweep: Option<PathBuf>,
+    /// Output directory.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Workers (default: all cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Skip the cases already done in --out (an interrupted sweep continues).
+    #[arg(long)]
+    pub resume: bool,
+    /// Keep each case's time series, summary and plots in --out/series/case_<k>/.
+    #[arg(long)]
+    pub keep_series: bool,
+    /// Run part I of N (0-based): the cases whose index modulo N is I.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    /// Join the outputs of these sweep folders (the shards) into --out.
+    #[arg(long, num_args = 1.., value_name = "DIR")]
+    pub merge: Vec<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// `keel view`.

@@ -9,7 +9,9 @@ use keel::scaling::ScaleFactors;
 use keel::ship::MAX_MESH_REFINEMENT;
 use keel::ship_model::{LoadedShip, ShipOptions};
 
-use crate::args::{BemArgs, Command, GzArgs, HydroArgs, RaoArgs, RunArgs, ShipArgs, ViewArgs};
+use crate::args::{
+    BemArgs, Command, GzArgs, HydroArgs, RaoArgs, RunArgs, ShipArgs, SweepArgs, ViewArgs,
+};
 
 /// Runs a parsed command line and returns what to print.
 pub fn run(command: &Command) -> Result<String> {
@@ -20,7 +22,102 @@ pub fn run(command: &Command) -> Result<String> {
         Command::Run(a) => run_scene(a),
         Command::Bem(a) => bem(a),
         Command::View(a) => view(a),
+        Command::Sweep(a) => sweep(a),
     }
+}
+
+/// `keel sweep`.
+fn sweep(args: &SweepArgs) -> Result<String> {
+    use keel::sweep::run::{SweepOptions, merge, run_sweep};
+    let start = std::time::Instant::now();
+    let summarise = |o: &keel::sweep::run::SweepOutcome, what: &str| {
+        let passed = o.results.iter().filter(|r| r.pass).count();
+        let failed_runs = o.results.iter().filter(|r| !r.error.is_empty()).count();
+        format!(
+            "{what}: {} cases ({} passed, {} failed, {} runs with errors{}) in {:.1} s, written to {}",
+            o.results.len(),
+            passed,
+            o.results.len() - passed,
+            failed_runs,
+            if o.skipped > 0 {
+                format!(", {} already done", o.skipped)
+            } else {
+                String::new()
+            },
+            start.elapsed().as_secs_f64(),
+            o.out.display()
+        )
+    };
+    if !args.merge.is_empty() {
+        if args.sweep.is_some() || args.shard.is_some() || args.resume {
+            return Err(Error::input(
+                "--merge",
+                "takes only folders and --out (no sweep file, --shard or --resume)",
+            ));
+        }
+        let o = merge(&args.merge, &args.out)?;
+        return Ok(summarise(&o, "merged"));
+    }
+    let file = args
+        .sweep
+        .as_ref()
+        .ok_or_else(|| Error::input("SWEEP", "a sweep file (or --merge DIR…)"))?;
+    let shard = match &args.shard {
+        None => None,
+        Some(s) => {
+            let bad = || {
+                Error::input(
+                    "--shard",
+                    format!("expected I/N with 0 ≤ I < N, found \"{s}\""),
+                )
+            };
+            let (i, n) = s.split_once('/').ok_or_else(bad)?;
+            let (i, n): (usize, usize) = (
+                i.trim().parse().map_err(|_| bad())?,
+                n.trim().parse().map_err(|_| bad())?,
+            );
+            if n == 0 || i >= n || n > 100_000 {
+                return Err(bad());
+            }
+            Some((i, n))
+        }
+    };
+    if let Some(j) = args.jobs
+        && (j == 0 || j > 1024)
+    {
+        return Err(Error::input(
+            "--jobs",
+            format!("expected 1 to 1024 workers, found {j}"),
+        ));
+    }
+    let sweep = keel::sweep::Sweep::load(file)?;
+    let bar = indicatif::ProgressBar::new(sweep.cases.len() as u64);
+    if args.quiet {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    } else if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} cases, {elapsed} elapsed, {eta} left",
+    ) {
+        bar.set_style(style);
+    }
+    let opts = SweepOptions {
+        jobs: args.jobs.unwrap_or(0),
+        resume: args.resume,
+        keep_series: args.keep_series,
+        shard,
+    };
+    let result = run_sweep(
+        &sweep,
+        &args.out,
+        &opts,
+        &|done, total| {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+        },
+        Some(runner::interrupt_flag()),
+    );
+    bar.finish_and_clear();
+    let o = result?;
+    Ok(summarise(&o, &sweep.spec.scene))
 }
 
 /// The ship options of the command line, checked with the flags' names.

@@ -1,0 +1,688 @@
+//! Running a sweep: the cases on a pool of rayon workers, each result stored as soon as it is
+//! done (`cases/<hash>.json`, written atomically, so `--resume` skips what is stored), and the
+//! reports written from the stored results in case order, so they are byte-identical whatever
+//! the number of workers, the shards or the interruptions.
+//!
+//! Output folder: `manifest.json`, `sweep.json` (what was swept: the merge's check),
+//! `cases/`, `cases.csv`, `timing.csv`, `operability.csv` and its plots, `workability.json`
+//! and its plot (with a scatter diagram), `series/case_<k>/` (with `keep_series`).
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use super::judge::{ChannelStats, CriteriaSink, Statistic, margin, passes};
+use super::operability::{self, Judged, LimitRow};
+use super::{Case, Sweep, SweepSpec};
+use crate::channel::{Channels, Sink};
+use crate::error::{Error, Result};
+use crate::report::output::{sweep_folder_ok, write_atomic};
+
+/// How to run a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SweepOptions {
+    /// Workers (0: all cores).
+    pub jobs: usize,
+    /// Skip the cases already stored in the output folder.
+    pub resume: bool,
+    /// Keep each case's time series, summary and plots in `series/case_<k>/`.
+    pub keep_series: bool,
+    /// Run only part `i` of `n` (cases with index % n == i).
+    pub shard: Option<(usize, usize)>,
+}
+
+/// The result of one case (stored as `cases/<hash>.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseResult {
+    /// Case index.
+    pub case: usize,
+    /// Hash of its inputs.
+    pub hash: String,
+    /// Its variables' values.
+    pub values: Vec<(String, Value)>,
+    /// Each criterion's statistic (none when the run failed before it had one).
+    pub statistics: Vec<Option<f64>>,
+    /// Each criterion's pass.
+    pub passes: Vec<bool>,
+    /// All criteria pass and the run succeeded.
+    pub pass: bool,
+    /// The run's error, empty when it succeeded.
+    pub error: String,
+    /// Wall time, s.
+    pub wall_s: f64,
+}
+
+/// What the merge checks and the reports need of the sweep (`sweep.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepRecord {
+    /// Hash of every case's inputs.
+    pub sweep_hash: String,
+    /// The sweep file as parsed.
+    pub spec: SweepSpec,
+    /// The variables.
+    pub variables: Vec<String>,
+    /// Number of cases.
+    pub cases: usize,
+}
+
+impl SweepRecord {
+    fn of(s: &Sweep) -> SweepRecord {
+        SweepRecord {
+            sweep_hash: s.sweep_hash(),
+            spec: s.spec.clone(),
+            variables: s.variables.clone(),
+            cases: s.cases.len(),
+        }
+    }
+}
+
+/// What a sweep did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOutcome {
+    /// The results of the cases run here (or merged), in case order.
+    pub results: Vec<CaseResult>,
+    /// Cases that were already stored (resume).
+    pub skipped: usize,
+    /// The output folder.
+    pub out: PathBuf,
+}
+
+fn out_error(p: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Output {
+        what: p.display().to_string(),
+        reason: e.to_string(),
+    }
+}
+
+/// Runs one case of a sweep (its scene, judged against the criteria); a failed run is a
+/// result with its error. `None` when it was interrupted.
+pub fn run_case(
+    sweep: &Sweep,
+    case: &Case,
+    series: Option<&Path>,
+    stop: Option<&AtomicBool>,
+) -> Option<CaseResult> {
+    let start = std::time::Instant::now();
+    let hash = sweep.case_hash(case);
+    let n = sweep.spec.criteria.len();
+    let mut result = CaseResult {
+        case: case.index,
+        hash,
+        values: case.values.clone(),
+        statistics: vec![None; n],
+        passes: vec![false; n],
+        pass: false,
+        error: String::new(),
+        wall_s: 0.0,
+    };
+    let mut run = || -> Result<Option<()>> {
+        if let Some(why) = &case.invalid {
+            return Err(Error::input("case", format!("not run: {why}")));
+        }
+        let scene = sweep.case_scene(case)?;
+        let mut world = crate::runner::build_world(&scene)?;
+        let ramp = scene.spec.simulation.ramp_s;
+        let channels = Channels::of_world(&world);
+        let mut sink = CriteriaSink::default();
+        let mut which = Vec::new();
+        for c in &sweep.spec.criteria {
+            let stat = Statistic::parse(&c.statistic).expect("checked");
+            let after = c.after_s.unwrap_or(ramp);
+            if stat.is_hook_load() {
+                world.set_hook_load_start(after);
+                which.push(None);
+            } else {
+                let col = channels.by_name(&c.channel).expect("checked");
+                which.push(Some(sink.stats.len()));
+                sink.stats.push(ChannelStats::new(col, after));
+            }
+        }
+        let sim = scene.spec.simulation;
+        let mut ts = crate::runner::TimeSeries::default();
+        let mut sinks: Vec<&mut dyn Sink> = vec![&mut sink];
+        if series.is_some() {
+            sinks.push(&mut ts);
+        }
+        let (_, err) = crate::runner::simulate_into(
+            &mut world,
+            sim.duration_s,
+            scene.spec.output.sample_dt_s,
+            |_| {},
+            &mut sinks,
+            stop,
+        );
+        if matches!(err, Some(Error::Interrupted(_))) {
+            return Ok(None);
+        }
+        if let Some(dir) = series {
+            let status = err
+                .as_ref()
+                .map_or("ok".to_string(), |e| format!("error: {e}"));
+            crate::runner::write_outputs(dir, &scene, &world, &ts, &status)?;
+        }
+        if let Some(e) = err {
+            return Err(e);
+        }
+        let loads: Vec<String> = world.load_models().map(|l| l.id.clone()).collect();
+        for (k, c) in sweep.spec.criteria.iter().enumerate() {
+            let stat = Statistic::parse(&c.statistic).expect("checked");
+            let value = match which[k] {
+                Some(s) => sink.stats[s].value(stat),
+                None => {
+                    let id = c.channel.split('.').next().unwrap_or("");
+                    loads
+                        .iter()
+                        .position(|l| l == id)
+                        .and_then(|i| stat.of_hook_load(world.hook_load(i)))
+                }
+            };
+            result.statistics[k] = value.filter(|v| v.is_finite());
+            result.passes[k] = result.statistics[k].is_some_and(|v| passes(v, c.limit, c.at_least));
+        }
+        Ok(Some(()))
+    };
+    match run() {
+        Ok(None) => return None,
+        Ok(Some(())) => result.pass = result.passes.iter().all(|p| *p),
+        Err(e) => result.error = e.to_string(),
+    }
+    result.wall_s = start.elapsed().as_secs_f64();
+    Some(result)
+}
+
+/// The smallest criterion margin of a result (`None` when the run failed).
+fn smallest_margin(spec: &SweepSpec, r: &CaseResult) -> Option<f64> {
+    if !r.error.is_empty() {
+        return None;
+    }
+    let mut m = f64::INFINITY;
+    for (c, v) in spec.criteria.iter().zip(&r.statistics) {
+        // Counts pass or fail by whole events: their boundary is half an event beyond the
+        // limit, so a passing count has a margin to interpolate on.
+        let counted = Statistic::parse(&c.statistic).is_some_and(Statistic::is_count);
+        let limit = if counted {
+            c.limit + if c.at_least { -0.5 } else { 0.5 }
+        } else {
+            c.limit
+        };
+        m = m.min(v.map_or(f64::NEG_INFINITY, |v| margin(v, limit, c.at_least)));
+    }
+    Some(m)
+}
+
+fn read_store(dir: &Path, hash: &str) -> Option<CaseResult> {
+    let text = std::fs::read_to_string(dir.join("cases").join(format!("{hash}.json"))).ok()?;
+    serde_json::from_str::<CaseResult>(&text)
+        .ok()
+        .filter(|r| r.hash == hash)
+}
+
+fn write_manifest(out: &Path, status: &str) -> Result<()> {
+    let manifest = serde_json::json!({
+        "written_by": format!("keel {} sweep", env!("CARGO_PKG_VERSION")),
+        "status": status,
+    });
+    write_atomic(
+        &out.join("manifest.json"),
+        serde_json::to_string_pretty(&manifest)
+            .expect("a manifest serialises")
+            .as_bytes(),
+    )
+}
+
+fn prepare(out: &Path, resume: bool) -> Result<()> {
+    if out.as_os_str().is_empty() {
+        return Err(Error::input("--out", "an empty path"));
+    }
+    if out.exists() && !out.is_dir() {
+        return Err(Error::input(
+            "--out",
+            format!("{} exists and is not a folder", out.display()),
+        ));
+    }
+    if !sweep_folder_ok(out) {
+        return Err(Error::input(
+            "--out",
+            format!(
+                "{} holds files that keel sweep did not write: choose a new or empty folder, or an earlier sweep's",
+                out.display()
+            ),
+        ));
+    }
+    if out.exists() && !resume {
+        // A new sweep: the earlier one's results go.
+        for e in std::fs::read_dir(out).map_err(|e| out_error(out, e))? {
+            let p = e.map_err(|e| out_error(out, e))?.path();
+            let r = if p.is_dir() {
+                std::fs::remove_dir_all(&p)
+            } else {
+                std::fs::remove_file(&p)
+            };
+            r.map_err(|e| out_error(&p, e))?;
+        }
+    }
+    std::fs::create_dir_all(out.join("cases")).map_err(|e| out_error(out, e))?;
+    write_manifest(out, "running")
+}
+
+/// Runs a sweep (or one shard of it) into `out`, calling `progress(done, total)` as cases
+/// finish; stops cleanly (stored cases kept, the manifest marked) when `stop` is set.
+pub fn run_sweep(
+    sweep: &Sweep,
+    out: &Path,
+    opts: &SweepOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+    stop: Option<&AtomicBool>,
+) -> Result<SweepOutcome> {
+    if let Some((i, n)) = opts.shard
+        && (n == 0 || i >= n)
+    {
+        return Err(Error::input(
+            "--shard",
+            format!("expected I/N with 0 ≤ I < N, found {i}/{n}"),
+        ));
+    }
+    prepare(out, opts.resume)?;
+    let record = SweepRecord::of(sweep);
+    if opts.resume
+        && let Ok(t) = std::fs::read_to_string(out.join("sweep.json"))
+        && let Ok(old) = serde_json::from_str::<SweepRecord>(&t)
+        && old.sweep_hash != record.sweep_hash
+    {
+        return Err(Error::input(
+            "--resume",
+            format!(
+                "{} holds a different sweep (its cases or criteria changed): resume it with its own sweep file, or start afresh without --resume",
+                out.display()
+            ),
+        ));
+    }
+    write_atomic(
+        &out.join("sweep.json"),
+        serde_json::to_string_pretty(&record)
+            .expect("a record serialises")
+            .as_bytes(),
+    )?;
+    let mine: Vec<&Case> = sweep
+        .cases
+        .iter()
+        .filter(|c| opts.shard.is_none_or(|(i, n)| c.index % n == i))
+        .collect();
+    let pending: Vec<&Case> = mine
+        .iter()
+        .copied()
+        .filter(|c| !opts.resume || read_store(out, &sweep.case_hash(c)).is_none())
+        .collect();
+    let skipped = mine.len() - pending.len();
+    let total = mine.len();
+    let done = AtomicUsize::new(skipped);
+    progress(skipped, total);
+    let jobs = if opts.jobs == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        opts.jobs
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| Error::input("--jobs", e.to_string()))?;
+    let failures: Vec<Error> = pool.install(|| {
+        pending
+            .par_iter()
+            .filter_map(|case| {
+                if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+                    return None;
+                }
+                let series = opts
+                    .keep_series
+                    .then(|| out.join("series").join(format!("case_{}", case.index)));
+                let r = run_case(sweep, case, series.as_deref(), stop)?;
+                let text = serde_json::to_string(&r).expect("a result serialises");
+                let path = out.join("cases").join(format!("{}.json", r.hash));
+                if let Err(e) = write_atomic(&path, text.as_bytes()) {
+                    return Some(e);
+                }
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                None
+            })
+            .collect()
+    });
+    if let Some(e) = failures.into_iter().next() {
+        return Err(e);
+    }
+    let results: Vec<CaseResult> = mine
+        .iter()
+        .filter_map(|c| read_store(out, &sweep.case_hash(c)))
+        .collect();
+    let interrupted = results.len() < mine.len();
+    let status = if interrupted {
+        format!(
+            "interrupted: {} of {} cases done",
+            results.len(),
+            mine.len()
+        )
+    } else if let Some((i, n)) = opts.shard {
+        format!("ok: shard {i}/{n}")
+    } else {
+        "ok".to_string()
+    };
+    let whole = opts.shard.is_none() && !interrupted;
+    write_reports(out, &record, &results, whole)?;
+    write_manifest(out, &status)?;
+    if interrupted {
+        return Err(Error::BatchInterrupted(format!(
+            "{} of {} cases done and stored in {}; --resume continues",
+            results.len(),
+            mine.len(),
+            out.display()
+        )));
+    }
+    Ok(SweepOutcome {
+        results,
+        skipped,
+        out: out.to_path_buf(),
+    })
+}
+
+/// Joins the outputs of shards (or any sweep folders of the same sweep) into `out`: the same
+/// files as one local run.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome> {
+    if dirs.is_empty() {
+        return Err(Error::input("--merge", "no folders to merge"));
+    }
+    let mut record: Option<SweepRecord> = None;
+    let mut found: std::collections::BTreeMap<usize, CaseResult> = Default::default();
+    for d in dirs {
+        let path = d.join("sweep.json");
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            Error::input(
+                "--merge",
+                format!("{}: not a sweep folder ({e})", d.display()),
+            )
+        })?;
+        let r: SweepRecord = serde_json::from_str(&text).map_err(|e| {
+            Error::input("--merge", format!("{}: unreadable ({e})", path.display()))
+        })?;
+        if let Some(first) = &record
+            && first.sweep_hash != r.sweep_hash
+        {
+            return Err(Error::input(
+                "--merge",
+                format!(
+                    "{} holds a different sweep from {}",
+                    d.display(),
+                    dirs[0].display()
+                ),
+            ));
+        }
+        let entries = std::fs::read_dir(d.join("cases")).map_err(|e| out_error(d, e))?;
+        for e in entries.flatten() {
+            let Ok(text) = std::fs::read_to_string(e.path()) else {
+                continue;
+            };
+            if let Ok(c) = serde_json::from_str::<CaseResult>(&text)
+                && c.case < r.cases
+            {
+                found.insert(c.case, c);
+            }
+        }
+        record.get_or_insert(r);
+    }
+    let record = record.expect("at least one folder");
+    let missing: Vec<usize> = (0..record.cases)
+        .filter(|k| !found.contains_key(k))
+        .collect();
+    if !missing.is_empty() {
+        return Err(Error::input(
+            "--merge",
+            format!(
+                "{} of {} cases are in none of the folders (first: case {})",
+                missing.len(),
+                record.cases,
+                missing[0]
+            ),
+        ));
+    }
+    let in_place = dirs.iter().any(|d| same_dir(d, out));
+    if !in_place {
+        prepare(out, false)?;
+    }
+    write_atomic(
+        &out.join("sweep.json"),
+        serde_json::to_string_pretty(&record)
+            .expect("a record serialises")
+            .as_bytes(),
+    )?;
+    std::fs::create_dir_all(out.join("cases")).map_err(|e| out_error(out, e))?;
+    let results: Vec<CaseResult> = found.into_values().collect();
+    for r in &results {
+        let text = serde_json::to_string(r).expect("a result serialises");
+        write_atomic(
+            &out.join("cases").join(format!("{}.json", r.hash)),
+            text.as_bytes(),
+        )?;
+    }
+    write_reports(out, &record, &results, true)?;
+    write_manifest(out, "ok")?;
+    Ok(SweepOutcome {
+        results,
+        skipped: 0,
+        out: out.to_path_buf(),
+    })
+}
+
+fn same_dir(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(x), Ok(y)) => x == y,
+        _ => false,
+    }
+}
+
+/// A JSON value as a CSV cell (strings without quotes).
+fn cell(v: &Value) -> String {
+    match v {
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+fn csv_bytes(header: &[String], rows: &[Vec<String>]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let fail = |e: csv::Error| Error::Output {
+        what: "cases.csv".into(),
+        reason: e.to_string(),
+    };
+    w.write_record(header).map_err(fail)?;
+    for r in rows {
+        w.write_record(r).map_err(fail)?;
+    }
+    w.into_inner().map_err(|e| Error::Output {
+        what: "cases.csv".into(),
+        reason: e.to_string(),
+    })
+}
+
+/// Writes `cases.csv` and `timing.csv` of the results and, for a whole sweep, the
+/// operability and workability reports.
+fn write_reports(
+    out: &Path,
+    record: &SweepRecord,
+    results: &[CaseResult],
+    whole: bool,
+) -> Result<()> {
+    let spec = &record.spec;
+    let mut header = vec!["case".to_string()];
+    header.extend(record.variables.iter().cloned());
+    for c in &spec.criteria {
+        header.push(c.name.clone());
+        header.push(format!("{}_pass", c.name));
+    }
+    header.push("pass".into());
+    header.push("error".into());
+    let mut rows = Vec::new();
+    let mut timing = Vec::new();
+    for r in results {
+        let mut row = vec![r.case.to_string()];
+        for v in &record.variables {
+            row.push(
+                r.values
+                    .iter()
+                    .find(|(k, _)| k == v)
+                    .map_or(String::new(), |(_, x)| cell(x)),
+            );
+        }
+        for (k, _) in spec.criteria.iter().enumerate() {
+            row.push(r.statistics[k].map_or(String::new(), |v| v.to_string()));
+            row.push(r.passes[k].to_string());
+        }
+        row.push(r.pass.to_string());
+        row.push(r.error.replace(['\n', '\r'], " "));
+        rows.push(row);
+        timing.push(vec![
+            r.case.to_string(),
+            format!("{:.3}", r.wall_s),
+            r.hash.clone(),
+        ]);
+    }
+    write_atomic(&out.join("cases.csv"), &csv_bytes(&header, &rows)?)?;
+    write_atomic(
+        &out.join("timing.csv"),
+        &csv_bytes(&["case".into(), "wall_s".into(), "hash".into()], &timing)?,
+    )?;
+    if !whole {
+        return Ok(());
+    }
+    let judged: Vec<Judged> = results
+        .iter()
+        .map(|r| Judged {
+            values: r.values.clone(),
+            margin: smallest_margin(spec, r),
+        })
+        .collect();
+    let limits = operability::limits(&record.variables, &judged);
+    if limits.is_empty() {
+        return Ok(());
+    }
+    write_operability(out, record, &limits)?;
+    if let Some(scatter) = &spec.scatter {
+        let (work, outside) = operability::workability(&limits, scatter);
+        let best = work
+            .iter()
+            .max_by(|a, b| a.workability_percent.total_cmp(&b.workability_percent));
+        let json = serde_json::json!({
+            "headings": work,
+            "best_heading_deg": best.and_then(|b| b.heading_deg),
+            "best_workability_percent": best.map(|b| b.workability_percent),
+            "scatter_probability_outside_swept_tp": outside,
+            "rule": "a scatter cell is workable when its Hs is at most the limiting Hs at its Tp (linear between swept periods); cells outside the swept Tp range or above the largest swept Hs count as not workable",
+        });
+        write_atomic(
+            &out.join("workability.json"),
+            serde_json::to_string_pretty(&json)
+                .expect("serialises")
+                .as_bytes(),
+        )?;
+        let bars: Vec<(String, f64)> = work
+            .iter()
+            .map(|w| {
+                (
+                    w.heading_deg.map_or("all".to_string(), |h| format!("{h}°")),
+                    w.workability_percent,
+                )
+            })
+            .collect();
+        crate::report::plot::bar_plot(
+            &out.join("workability.png"),
+            "workability per heading",
+            "workability [%]",
+            &bars,
+        )?;
+    }
+    Ok(())
+}
+
+fn last_segment(path: &str) -> String {
+    path.rsplit('.').next().unwrap_or(path).to_string()
+}
+
+fn write_operability(out: &Path, record: &SweepRecord, limits: &[LimitRow]) -> Result<()> {
+    let vars = &record.variables;
+    let hv = operability::height_variable(vars).expect("limits exist");
+    let pv = operability::period_variable(vars).expect("limits exist");
+    let heading = operability::heading_variable(vars).is_some();
+    let mut header = Vec::new();
+    if heading {
+        header.push("heading_deg".to_string());
+    }
+    let others: Vec<String> = limits
+        .first()
+        .map(|r| r.others.iter().map(|(k, _)| k.clone()).collect())
+        .unwrap_or_default();
+    header.extend(others.iter().cloned());
+    header.push(last_segment(pv));
+    header.push(format!("limiting_{}", last_segment(hv)));
+    header.push("bound".into());
+    let rows: Vec<Vec<String>> = limits
+        .iter()
+        .map(|r| {
+            let mut row = Vec::new();
+            if heading {
+                row.push(r.heading_deg.map_or(String::new(), |h| h.to_string()));
+            }
+            row.extend(r.others.iter().map(|(_, v)| v.clone()));
+            row.push(r.period_s.to_string());
+            row.push(r.limiting.to_string());
+            row.push(r.bound.to_string());
+            row
+        })
+        .collect();
+    write_atomic(&out.join("operability.csv"), &csv_bytes(&header, &rows)?)?;
+    // One plot per heading: the limiting height against the period (a line per combination
+    // of the other variables).
+    let mut headings: Vec<Option<f64>> = Vec::new();
+    for r in limits {
+        if !headings.contains(&r.heading_deg) {
+            headings.push(r.heading_deg);
+        }
+    }
+    for h in headings {
+        let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+        for r in limits.iter().filter(|r| r.heading_deg == h) {
+            let name = if r.others.is_empty() {
+                format!("limiting {}", last_segment(hv))
+            } else {
+                r.others
+                    .iter()
+                    .map(|(k, v)| format!("{}={v}", last_segment(k)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            match series.iter_mut().find(|s| s.0 == name) {
+                Some(s) => s.1.push((r.period_s, r.limiting)),
+                None => series.push((name, vec![(r.period_s, r.limiting)])),
+            }
+        }
+        let file = match h {
+            Some(h) => format!("operability_heading_{h}.png"),
+            None => "operability.png".to_string(),
+        };
+        let refs: Vec<(&str, Vec<(f64, f64)>)> = series
+            .iter()
+            .map(|(n, p)| (n.as_str(), p.clone()))
+            .collect();
+        crate::report::plot::line_plot(
+            &out.join(file),
+            &match h {
+                Some(h) => format!("operational limit, heading {h}°"),
+                None => "operational limit".to_string(),
+            },
+            &format!("{} [s]", last_segment(pv)),
+            &format!("limiting {}", last_segment(hv)),
+            &refs,
+        )?;
+    }
+    Ok(())
+}
