@@ -296,6 +296,15 @@ fn every_scene_loads_and_runs_with_finite_output() {
         if path.extension().and_then(|e| e.to_str()) != Some("json") {
             continue;
         }
+        // Sweep files sit beside the scenes (tests/it/sweep.rs checks them).
+        if path.to_string_lossy().ends_with("_sweep.json") {
+            assert!(
+                keel::sweep::Sweep::load(&path).is_ok(),
+                "{}",
+                path.display()
+            );
+            continue;
+        }
         let sc = keel::scene::load(&path, &[]).unwrap();
         let mut w = build_world(&sc).unwrap();
         let (ts, err) = simulate(

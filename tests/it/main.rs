@@ -12,6 +12,7 @@ mod lift;
 mod motion;
 mod reliability;
 mod ship_cli;
+mod sweep;
 #[cfg(feature = "viewer")]
 mod viewer;
 mod weights;

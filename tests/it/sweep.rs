@@ -1,0 +1,279 @@
+//! Operability sweeps (issue 15): the limiting height against an analytic answer, determinism
+//! across workers, shards and resumption, and bad sweep files.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use approx::assert_relative_eq;
+use keel::sweep::Sweep;
+use keel::sweep::run::{SweepOptions, merge, run_sweep};
+
+use crate::common::repo;
+
+fn heave_sweep() -> Sweep {
+    Sweep::load(&repo("tests/data/sweep/heave_sweep.json")).unwrap()
+}
+
+fn run(sweep: &Sweep, out: &Path, opts: SweepOptions) {
+    run_sweep(sweep, out, &opts, &|_, _| {}, None).unwrap();
+}
+
+fn read(dir: &Path, name: &str) -> String {
+    std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+#[test]
+fn the_limiting_amplitude_of_a_heave_limit_is_the_limit_over_the_rao() {
+    let sweep = heave_sweep();
+    assert_eq!(sweep.cases.len(), 18);
+    let dir = tempfile::tempdir().unwrap();
+    run(
+        &sweep,
+        dir.path(),
+        SweepOptions {
+            jobs: 2,
+            ..Default::default()
+        },
+    );
+    let ops = read(dir.path(), "operability.csv");
+    let mut lines = ops.lines();
+    assert_eq!(lines.next().unwrap(), "period_s,limiting_amplitude_m,bound");
+    let mut checked = 0;
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        let (period, limiting, bound) = (
+            f[0].parse::<f64>().unwrap(),
+            f[1].parse::<f64>().unwrap(),
+            f[2],
+        );
+        // The closed-form heave per metre of amplitude at this period.
+        let case = sweep
+            .cases
+            .iter()
+            .find(|c| c.values[0].1.as_f64() == Some(period))
+            .unwrap();
+        let scene = sweep.case_scene(case).unwrap();
+        let world = keel::runner::build_world(&scene).unwrap();
+        let m = world.vessel_models().next().unwrap();
+        let amp = case.values[1].1.as_f64().unwrap();
+        let rao = m.closed_form.as_ref().unwrap().motion.response.heave_amp() / amp;
+        let want = 0.5 / rao;
+        if bound == "interpolated" {
+            // The heave is linear in the amplitude, so the interpolation of the margin is exact
+            // up to the sampled maximum (0.02 s samples: cos(ω dt/2) > 0.9999): 0.5 %.
+            assert_relative_eq!(limiting, want, max_relative = 0.005);
+            checked += 1;
+        } else {
+            assert!(want > 3.0 || want < 0.25, "{line}: want {want}");
+        }
+    }
+    assert!(checked >= 2, "{ops}");
+    // cases.csv: inputs, statistic, pass, then pass and error; timing apart.
+    let cases = read(dir.path(), "cases.csv");
+    assert!(
+        cases.starts_with("case,waves.period_s,waves.amplitude_m,heave,heave_pass,pass,error\n")
+    );
+    assert_eq!(cases.lines().count(), 19);
+    assert!(read(dir.path(), "timing.csv").starts_with("case,wall_s,hash\n"));
+    assert!(dir.path().join("operability.png").exists());
+}
+
+#[test]
+fn sweeps_are_the_same_on_any_number_of_workers_shards_and_resumptions() {
+    let sweep = heave_sweep();
+    let root = tempfile::tempdir().unwrap();
+    let one = root.path().join("one");
+    let two = root.path().join("two");
+    run(
+        &sweep,
+        &one,
+        SweepOptions {
+            jobs: 1,
+            ..Default::default()
+        },
+    );
+    run(
+        &sweep,
+        &two,
+        SweepOptions {
+            jobs: 2,
+            ..Default::default()
+        },
+    );
+    for f in ["cases.csv", "operability.csv"] {
+        assert_eq!(read(&one, f), read(&two, f), "{f}");
+    }
+    // Three shards, then a merge: the same files as the local run.
+    let shards: Vec<PathBuf> = (0..3)
+        .map(|i| root.path().join(format!("shard{i}")))
+        .collect();
+    for (i, d) in shards.iter().enumerate() {
+        run(
+            &sweep,
+            d,
+            SweepOptions {
+                jobs: 1,
+                shard: Some((i, 3)),
+                ..Default::default()
+            },
+        );
+        assert!(!d.join("operability.csv").exists());
+    }
+    let merged = root.path().join("merged");
+    merge(&shards, &merged).unwrap();
+    for f in ["cases.csv", "operability.csv"] {
+        assert_eq!(read(&one, f), read(&merged, f), "{f}");
+    }
+    // Missing shards are refused.
+    let partial = root.path().join("partial");
+    assert!(merge(&shards[..2], &partial).is_err());
+    // Interrupted after 5 cases, then resumed: the same files, the stored cases not rerun.
+    let resumed = root.path().join("resumed");
+    let stop = AtomicBool::new(false);
+    let e = run_sweep(
+        &sweep,
+        &resumed,
+        &SweepOptions {
+            jobs: 1,
+            ..Default::default()
+        },
+        &|done, _| {
+            if done >= 5 {
+                stop.store(true, Ordering::Relaxed);
+            }
+        },
+        Some(&stop),
+    )
+    .unwrap_err();
+    assert!(matches!(e, keel::error::Error::BatchInterrupted(_)), "{e}");
+    let stored = std::fs::read_dir(resumed.join("cases")).unwrap().count();
+    assert!((5..18).contains(&stored), "{stored} stored");
+    assert!(read(&resumed, "manifest.json").contains("interrupted"));
+    let out = run_sweep(
+        &sweep,
+        &resumed,
+        &SweepOptions {
+            jobs: 2,
+            resume: true,
+            ..Default::default()
+        },
+        &|_, _| {},
+        None,
+    )
+    .unwrap();
+    assert_eq!(out.skipped, stored);
+    for f in ["cases.csv", "operability.csv"] {
+        assert_eq!(read(&one, f), read(&resumed, f), "{f}");
+    }
+}
+
+fn keel(args: &[&str]) -> (i32, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_keel"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
+}
+
+#[test]
+fn bad_sweep_files_exit_2_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let base: serde_json::Value =
+        serde_json::from_str(&read(&repo("tests/data/sweep"), "heave_sweep.json")).unwrap();
+    let scene = repo("tests/data/sweep/heave_scene.json")
+        .display()
+        .to_string();
+    let cases: Vec<(&str, Box<dyn Fn(&mut serde_json::Value)>, &str)> = vec![
+        (
+            "unknown channel",
+            Box::new(|v| v["criteria"][0]["channel"] = "psv.heave_mm".into()),
+            "criteria[0].channel",
+        ),
+        (
+            "unknown statistic",
+            Box::new(|v| v["criteria"][0]["statistic"] = "p99".into()),
+            "criteria[0].statistic",
+        ),
+        (
+            "empty grid",
+            Box::new(|v| v["grid"] = serde_json::json!({})),
+            "grid",
+        ),
+        (
+            "empty values",
+            Box::new(|v| v["grid"]["waves.period_s"] = serde_json::json!([])),
+            "grid.waves.period_s",
+        ),
+        (
+            "a load statistic on a vessel",
+            Box::new(|v| v["criteria"][0]["statistic"] = "daf".into()),
+            "criteria[0].channel",
+        ),
+        (
+            "no criteria",
+            Box::new(|v| v["criteria"] = serde_json::json!([])),
+            "criteria",
+        ),
+        (
+            "wrong path everywhere",
+            Box::new(|v| v["grid"]["waves.amplitude_m"] = serde_json::json!([-1, -2])),
+            "grid",
+        ),
+        (
+            "probabilities",
+            Box::new(|v| {
+                v["grid"] = serde_json::json!({ "waves.tp_s": [7, 10], "waves.hs_m": [0.5, 1] });
+                v["set"] = serde_json::json!([
+                    "environment.waves={\"type\": \"jonswap\", \"hs_m\": 1, \"tp_s\": 8, \"heading_deg\": 180}"
+                ]);
+                v["scatter"] =
+                    serde_json::json!({ "hs_m": [0.5], "tp_s": [8], "probability": [[0.9]] });
+            }),
+            "scatter.probability",
+        ),
+        (
+            "unknown key",
+            Box::new(|v| v["criterion"] = serde_json::json!([])),
+            "criterion",
+        ),
+    ];
+    for (what, edit, field) in cases {
+        let mut v = base.clone();
+        v["scene"] = scene.clone().into();
+        edit(&mut v);
+        let path = dir.path().join("sweep.json");
+        std::fs::write(&path, v.to_string()).unwrap();
+        let out = dir.path().join("out");
+        let (code, err) = keel(&[
+            "sweep",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert_eq!(code, 2, "{what}: {err}");
+        assert!(err.contains(field), "{what}: {err}");
+        assert!(
+            !out.exists(),
+            "{what}: no output folder for a refused sweep"
+        );
+    }
+    // Bad shards and worker counts.
+    let path = repo("tests/data/sweep/heave_sweep.json");
+    for args in [["--shard", "3/3"], ["--shard", "x"], ["--jobs", "0"]] {
+        let out = dir.path().join("out2");
+        let mut a = vec![
+            "sweep",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        a.extend(args);
+        let (code, err) = keel(&a);
+        assert_eq!(code, 2, "{args:?}: {err}");
+    }
+}
