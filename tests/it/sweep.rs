@@ -64,7 +64,7 @@ fn the_limiting_amplitude_of_a_heave_limit_is_the_limit_over_the_rao() {
             assert_relative_eq!(limiting, want, max_relative = 0.005);
             checked += 1;
         } else {
-            assert!(want > 3.0 || want < 0.25, "{line}: want {want}");
+            assert!(!(0.25..=3.0).contains(&want), "{line}: want {want}");
         }
     }
     assert!(checked >= 2, "{ops}");
@@ -187,7 +187,8 @@ fn bad_sweep_files_exit_2_naming_the_field() {
     let scene = repo("tests/data/sweep/heave_scene.json")
         .display()
         .to_string();
-    let cases: Vec<(&str, Box<dyn Fn(&mut serde_json::Value)>, &str)> = vec![
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let cases: Vec<(&str, Edit, &str)> = vec![
         (
             "unknown channel",
             Box::new(|v| v["criteria"][0]["channel"] = "psv.heave_mm".into()),
