@@ -5,7 +5,9 @@
 //! convolution, by the fitted state-space system, and with the constant model (the baseline).
 //! And the lift line (issue 11): a step of `psv_splash_zone_lowering` with the module in the
 //! splash zone (elastic wire, winch, wave-zone forces) against the same PX121 in the same sea
-//! with no load (the baseline).
+//! with no load (the baseline). Measured (2 cores, 2026-12-15): 1.53 ms per step with the
+//! module against 1.78 ms without, medians within each other's noise: the lift line costs
+//! nothing measurable next to the hull's Froude–Krylov loads (6.5× real time at dt 0.01 s).
 
 use std::hint::black_box;
 

@@ -804,3 +804,40 @@ fn j7_px121_design_state() {
         assert_relative_eq!(r.roll_period, tn, max_relative = 1e-4);
     }
 }
+
+#[test]
+fn the_wave_ramp_starts_the_sea_smoothly() {
+    use keel::waves::Sea;
+    let w = RegularWave::new(1.5, 8.0, 0.4, 0.3, None, 9.81);
+    let mut sea = Sea::regular(w);
+    let p = nalgebra::Vector3::new(3.0, -2.0, -1.0);
+    let (x, y) = (3.0, -2.0);
+    let full = |t: f64| {
+        (
+            w.elevation(x, y, t),
+            w.velocity(&p, t),
+            w.dynamic_pressure(&p, t, 1025.0, 9.81),
+        )
+    };
+    sea.ramp_s = 20.0;
+    // ½ (1 − cos(π t / T)): 0 at the start, ½ halfway, 1 from the end on, for every quantity.
+    for (t, r) in [
+        (0.0, 0.0),
+        (5.0, 0.5 * (1.0 - (std::f64::consts::PI / 4.0).cos())),
+        (10.0, 0.5),
+        (20.0, 1.0),
+        (33.0, 1.0),
+    ] {
+        let (e, v, pd) = full(t);
+        assert!((sea.elevation(x, y, t) - r * e).abs() < 1e-12, "t = {t}");
+        assert!((sea.velocity(&p, t) - r * v).norm() < 1e-12, "t = {t}");
+        assert!((sea.acceleration(&p, t) - r * w.acceleration(&p, t)).norm() < 1e-12);
+        assert!(
+            (sea.dynamic_pressure(&p, t, 1025.0, 9.81) - r * pd).abs() < 1e-9,
+            "t = {t}"
+        );
+    }
+    // No ramp: the sea as it is.
+    sea.ramp_s = 0.0;
+    assert_eq!(sea.ramp(0.0), 1.0);
+}
