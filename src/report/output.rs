@@ -199,21 +199,49 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     std::fs::rename(&tmp, path).map_err(|e| output_error(path, e))
 }
 
+/// The files and folders a sweep writes (all a sweep folder may hold).
+pub fn is_sweep_output(name: &str) -> bool {
+    matches!(
+        name,
+        "manifest.json"
+            | "sweep.json"
+            | "cases.csv"
+            | "timing.csv"
+            | "operability.csv"
+            | "operability.png"
+            | "workability.json"
+            | "workability.png"
+            | "cases"
+            | "series"
+    ) || (name.starts_with("operability_heading_") && name.ends_with(".png"))
+        || (name.starts_with('.') && name.contains(".tmp-"))
+}
+
 /// Whether a folder may be used for a sweep's outputs: it does not exist, is empty, or is an
-/// earlier sweep's (a `manifest.json` written by `keel … sweep`).
+/// earlier sweep's (a `manifest.json` written by keel's sweep, and nothing but a sweep's
+/// files).
 pub fn sweep_folder_ok(dir: &Path) -> bool {
     if !dir.exists() {
         return true;
     }
-    let Ok(mut entries) = std::fs::read_dir(dir) else {
+    let Ok(entries) = std::fs::read_dir(dir) else {
         return false;
     };
-    if entries.next().is_none() {
+    let names: Vec<String> = entries
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().to_string())
+        .collect();
+    if names.is_empty() {
         return true;
     }
-    std::fs::read_to_string(dir.join("manifest.json"))
+    let ours = std::fs::read_to_string(dir.join("manifest.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|v| v["written_by"].as_str().map(|s| s.ends_with(" sweep")))
-        .unwrap_or(false)
+        .and_then(|v| {
+            v["written_by"]
+                .as_str()
+                .map(|s| s.starts_with("keel ") && s.ends_with(" sweep"))
+        })
+        .unwrap_or(false);
+    ours && names.iter().all(|n| is_sweep_output(n))
 }

@@ -758,6 +758,29 @@ pub fn apply_set(doc: &mut Value, assignment: &str) -> Result<()> {
     Ok(())
 }
 
+/// The value a `--set` path names in a scene document (resolved as [`apply_set`] does, with
+/// `environment`, `simulation` or `output` understood in front), if there is one.
+pub fn lookup<'a>(doc: &'a Value, path: &str) -> Option<&'a Value> {
+    let mut keys: Vec<&str> = path.trim().split('.').collect();
+    if doc.get(keys[0]).is_none() {
+        for parent in ["environment", "simulation", "output"] {
+            if doc.get(parent).and_then(|p| p.get(keys[0])).is_some() {
+                keys.insert(0, parent);
+                break;
+            }
+        }
+    }
+    let mut cur = doc;
+    for k in keys {
+        cur = match cur {
+            Value::Array(a) => a.get(k.parse::<usize>().ok()?)?,
+            Value::Object(o) => o.get(k)?,
+            _ => return None,
+        };
+    }
+    Some(cur)
+}
+
 /// serde cannot say which field of an internally tagged enum (`environment.waves`,
 /// `equipment[i]`) has the wrong type; this re-reads that object as the variant its `type`
 /// names, with path tracking, and returns the error with the field's path.

@@ -319,7 +319,11 @@ impl SimWorld {
                     ));
                 }
             }
-            let s0 = m.initial_state(initial[i][0], initial[i][1], initial[i][2], initial[i][3]);
+            // A prescribed vessel starts where its motion is at t = 0 (no jump at the first step).
+            let s0 = match m.motion {
+                MotionMode::Prescribed => m.prescribed_state(0.0),
+                _ => m.initial_state(initial[i][0], initial[i][1], initial[i][2], initial[i][3]),
+            };
             let builder = match m.motion {
                 MotionMode::Free => RigidBodyBuilder::dynamic(),
                 MotionMode::Fixed | MotionMode::Prescribed => {

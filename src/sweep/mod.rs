@@ -164,6 +164,9 @@ pub struct Sweep {
     pub scene_path: PathBuf,
     /// The base scene's text (part of every case's hash).
     pub scene_text: String,
+    /// The texts of the files the scene names (ship specs, databases' sizes), part of every
+    /// case's hash so that `--resume` does not reuse results of edited inputs.
+    pub inputs_text: String,
     /// The variables' paths, in order.
     pub variables: Vec<String>,
     /// The cases.
@@ -186,6 +189,7 @@ impl Sweep {
     pub fn from_spec(spec: SweepSpec, file: &str, dir: &Path) -> Result<Sweep> {
         let e = |path: &str, r: String| Error::spec(file, path, r);
         let scene_path = dir.join(&spec.scene);
+        let scene_path = scene_path.canonicalize().unwrap_or(scene_path);
         let scene_text = crate::spec::read_text(&scene_path)
             .map_err(|x| e("scene", format!("cannot read the scene: {x}")))?;
         if let Some(d) = spec.duration_s
@@ -219,10 +223,13 @@ impl Sweep {
             spec,
             scene_path,
             scene_text,
+            inputs_text: String::new(),
             variables,
             cases,
         };
+        sweep.check_variables()?;
         sweep.check_cases()?;
+        sweep.inputs_text = sweep.inputs();
         sweep.check(dir)?;
         Ok(sweep)
     }
@@ -261,7 +268,9 @@ impl Sweep {
     pub fn case_hash(&self, case: &Case) -> String {
         let criteria = serde_json::to_string(&self.spec.criteria).expect("criteria serialise");
         let text = format!(
-            "keel sweep case v1\n{}\n{}\n{}\n{}",
+            "keel sweep case v2\n{}\n{}\n{}\n{}\n{}\n{}",
+            case.index,
+            self.inputs_text,
             self.scene_text,
             self.case_sets(case).join("\n"),
             criteria,
@@ -277,6 +286,79 @@ impl Sweep {
             "{:032x}",
             twox_hash::XxHash3_128::oneshot(all.join(",").as_bytes())
         )
+    }
+
+    /// The texts of the files the first runnable case's scene names (specs; a database by
+    /// its size and modification time).
+    fn inputs(&self) -> String {
+        let Some(scene) = self
+            .cases
+            .iter()
+            .find(|c| c.invalid.is_none())
+            .and_then(|c| self.case_scene(c).ok())
+        else {
+            return String::new();
+        };
+        let mut out = String::new();
+        for v in &scene.spec.vessels {
+            let p = scene.dir.join(&v.spec);
+            out.push_str(&std::fs::read_to_string(&p).unwrap_or_default());
+            if let Some(h) = &v.hydrodynamics {
+                let d = scene.dir.join(&h.database);
+                if let Ok(m) = std::fs::metadata(&d) {
+                    out.push_str(&format!("{} {:?}", m.len(), m.modified().ok()));
+                }
+            }
+        }
+        out
+    }
+
+    /// Every variable must name a value of the base scene (after the sweep's own overrides),
+    /// and all its values must be of that value's JSON type: a typo or a wrong type in one
+    /// case is refused, not turned into a failing row.
+    fn check_variables(&self) -> Result<()> {
+        let mut doc: Value =
+            crate::spec::parse_json(&self.scene_text, &self.scene_path.display().to_string())?;
+        let mut base = self.spec.set.clone();
+        if let Some(d) = self.spec.duration_s {
+            base.push(format!("simulation.duration_s={d}"));
+        }
+        for (k, s) in base.iter().enumerate() {
+            crate::scene::apply_set(&mut doc, s)
+                .map_err(|x| Error::spec(&self.file, format!("set[{k}]"), x.to_string()))?;
+        }
+        for (ci, case) in self.cases.iter().enumerate() {
+            for (k, v) in &case.values {
+                let where_ = if self.spec.grid.is_some() {
+                    format!("grid.{k}")
+                } else {
+                    format!("cases[{ci}].{k}")
+                };
+                let Some(base) = crate::scene::lookup(&doc, k) else {
+                    return Err(Error::spec(
+                        &self.file,
+                        where_,
+                        format!("\"{k}\" names no value of the scene (after the sweep's set)"),
+                    ));
+                };
+                let kind = |v: &Value| match v {
+                    Value::Number(_) => "a number",
+                    Value::String(_) => "a string",
+                    Value::Bool(_) => "a boolean",
+                    Value::Array(_) => "an array",
+                    Value::Object(_) => "an object",
+                    Value::Null => "null",
+                };
+                if kind(base) != kind(v) && !base.is_null() {
+                    return Err(Error::spec(
+                        &self.file,
+                        where_,
+                        format!("expected {} like the scene's {base}, found {v}", kind(base)),
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Loads every case's scene: a case the scene checks refuse (a sea beyond the breaking
@@ -339,6 +421,15 @@ impl Sweep {
         for (i, c) in self.spec.criteria.iter().enumerate() {
             let p = format!("criteria[{i}]");
             crate::scene::check_id(&c.name).map_err(|r| e(format!("{p}.name"), r))?;
+            if matches!(c.name.as_str(), "case" | "pass" | "error") || c.name.ends_with("_pass") {
+                return Err(e(
+                    format!("{p}.name"),
+                    format!(
+                        "\"{}\" would collide with a column of cases.csv (case, pass, error, <name>_pass)",
+                        c.name
+                    ),
+                ));
+            }
             if !names.insert(c.name.clone()) || self.variables.contains(&c.name) {
                 return Err(e(
                     format!("{p}.name"),
@@ -357,7 +448,8 @@ impl Sweep {
             })?;
             if stat.is_hook_load() {
                 let id = c.channel.split('.').next().unwrap_or("");
-                if !load_ids.iter().any(|l| l == id) {
+                let named = c.channel == id || channels.by_name(&c.channel).is_some();
+                if !named || !load_ids.iter().any(|l| l == id) {
                     return Err(e(
                         format!("{p}.channel"),
                         format!(

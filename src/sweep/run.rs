@@ -19,7 +19,7 @@ use super::operability::{self, Judged, LimitRow};
 use super::{Case, Sweep, SweepSpec};
 use crate::channel::{Channels, Sink};
 use crate::error::{Error, Result};
-use crate::report::output::{sweep_folder_ok, write_atomic};
+use crate::report::output::{is_sweep_output, sweep_folder_ok, write_atomic};
 
 /// How to run a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -51,8 +51,16 @@ pub struct CaseResult {
     pub pass: bool,
     /// The run's error, empty when it succeeded.
     pub error: String,
+    /// Whether it ran (false: its scene was refused, e.g. a sea beyond the breaking limit; it
+    /// is left out of the operational limits).
+    #[serde(default = "ran_default")]
+    pub ran: bool,
     /// Wall time, s.
     pub wall_s: f64,
+}
+
+fn ran_default() -> bool {
+    true
 }
 
 /// What the merge checks and the reports need of the sweep (`sweep.json`).
@@ -69,7 +77,8 @@ pub struct SweepRecord {
 }
 
 impl SweepRecord {
-    fn of(s: &Sweep) -> SweepRecord {
+    /// The record of a sweep.
+    pub fn of(s: &Sweep) -> SweepRecord {
         SweepRecord {
             sweep_hash: s.sweep_hash(),
             spec: s.spec.clone(),
@@ -116,6 +125,7 @@ pub fn run_case(
         passes: vec![false; n],
         pass: false,
         error: String::new(),
+        ran: case.invalid.is_none(),
         wall_s: 0.0,
     };
     let mut run = || -> Result<Option<()>> {
@@ -253,9 +263,13 @@ fn prepare(out: &Path, resume: bool) -> Result<()> {
         ));
     }
     if out.exists() && !resume {
-        // A new sweep: the earlier one's results go.
+        // A new sweep: the earlier one's results go (only a sweep's own files are there).
         for e in std::fs::read_dir(out).map_err(|e| out_error(out, e))? {
-            let p = e.map_err(|e| out_error(out, e))?.path();
+            let e = e.map_err(|e| out_error(out, e))?;
+            if !is_sweep_output(&e.file_name().to_string_lossy()) {
+                continue;
+            }
+            let p = e.path();
             let r = if p.is_dir() {
                 std::fs::remove_dir_all(&p)
             } else {
@@ -285,9 +299,9 @@ pub fn run_sweep(
             format!("expected I/N with 0 ≤ I < N, found {i}/{n}"),
         ));
     }
-    prepare(out, opts.resume)?;
     let record = SweepRecord::of(sweep);
     if opts.resume
+        && sweep_folder_ok(out)
         && let Ok(t) = std::fs::read_to_string(out.join("sweep.json"))
         && let Ok(old) = serde_json::from_str::<SweepRecord>(&t)
         && old.sweep_hash != record.sweep_hash
@@ -300,6 +314,7 @@ pub fn run_sweep(
             ),
         ));
     }
+    prepare(out, opts.resume)?;
     write_atomic(
         &out.join("sweep.json"),
         serde_json::to_string_pretty(&record)
@@ -505,14 +520,8 @@ fn csv_bytes(header: &[String], rows: &[Vec<String>]) -> Result<Vec<u8>> {
     })
 }
 
-/// Writes `cases.csv` and `timing.csv` of the results and, for a whole sweep, the
-/// operability and workability reports.
-fn write_reports(
-    out: &Path,
-    record: &SweepRecord,
-    results: &[CaseResult],
-    whole: bool,
-) -> Result<()> {
+/// `cases.csv` of a sweep's results (in case order) and `timing.csv`, as bytes.
+pub fn case_tables(record: &SweepRecord, results: &[CaseResult]) -> Result<(Vec<u8>, Vec<u8>)> {
     let spec = &record.spec;
     let mut header = vec!["case".to_string()];
     header.extend(record.variables.iter().cloned());
@@ -547,16 +556,30 @@ fn write_reports(
             r.hash.clone(),
         ]);
     }
-    write_atomic(&out.join("cases.csv"), &csv_bytes(&header, &rows)?)?;
-    write_atomic(
-        &out.join("timing.csv"),
-        &csv_bytes(&["case".into(), "wall_s".into(), "hash".into()], &timing)?,
-    )?;
+    Ok((
+        csv_bytes(&header, &rows)?,
+        csv_bytes(&["case".into(), "wall_s".into(), "hash".into()], &timing)?,
+    ))
+}
+
+/// Writes `cases.csv` and `timing.csv` of the results and, for a whole sweep, the
+/// operability and workability reports.
+fn write_reports(
+    out: &Path,
+    record: &SweepRecord,
+    results: &[CaseResult],
+    whole: bool,
+) -> Result<()> {
+    let spec = &record.spec;
+    let (cases, timing) = case_tables(record, results)?;
+    write_atomic(&out.join("cases.csv"), &cases)?;
+    write_atomic(&out.join("timing.csv"), &timing)?;
     if !whole {
         return Ok(());
     }
     let judged: Vec<Judged> = results
         .iter()
+        .filter(|r| r.ran)
         .map(|r| Judged {
             values: r.values.clone(),
             margin: smallest_margin(spec, r),

@@ -79,6 +79,34 @@ fn the_limiting_amplitude_of_a_heave_limit_is_the_limit_over_the_rao() {
 }
 
 #[test]
+fn equal_cases_are_separate_rows() {
+    let mut spec: keel::sweep::SweepSpec =
+        serde_json::from_str(&read(&repo("tests/data/sweep"), "heave_sweep.json")).unwrap();
+    spec.grid = None;
+    let case: keel::sweep::Ordered =
+        serde_json::from_value(serde_json::json!({ "waves.amplitude_m": 0.5 })).unwrap();
+    spec.cases = Some(vec![case.clone(), case]);
+    let sweep = Sweep::from_spec(spec, "<test>", &repo("tests/data/sweep")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    run(
+        &sweep,
+        dir.path(),
+        SweepOptions {
+            jobs: 2,
+            ..Default::default()
+        },
+    );
+    let cases = read(dir.path(), "cases.csv");
+    let rows: Vec<&str> = cases.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2, "{cases}");
+    assert!(
+        rows[0].starts_with("0,") && rows[1].starts_with("1,"),
+        "{cases}"
+    );
+    assert_eq!(rows[0][2..], rows[1][2..]);
+}
+
+#[test]
 fn sweeps_are_the_same_on_any_number_of_workers_shards_and_resumptions() {
     let sweep = heave_sweep();
     let root = tempfile::tempdir().unwrap();
@@ -263,6 +291,20 @@ fn bad_sweep_files_exit_2_naming_the_field() {
             "{what}: no output folder for a refused sweep"
         );
     }
+    // A folder with a file keel did not write is refused, and the file is kept.
+    let mine = dir.path().join("mine");
+    std::fs::create_dir_all(&mine).unwrap();
+    std::fs::write(mine.join("notes.txt"), "mine").unwrap();
+    let sweep_file = repo("tests/data/sweep/heave_sweep.json");
+    let (code, err) = keel(&[
+        "sweep",
+        sweep_file.to_str().unwrap(),
+        "--out",
+        mine.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(mine.join("notes.txt").exists());
     // Bad shards and worker counts.
     let path = repo("tests/data/sweep/heave_sweep.json");
     for args in [["--shard", "3/3"], ["--shard", "x"], ["--jobs", "0"]] {
