@@ -54,6 +54,11 @@ fn py_err(e: Error) -> PyErr {
     KeelError::new_err((kind, msg, file, path, time_s, body))
 }
 
+/// A GZ curve for Python: (report JSON, heel deg, GZ m, trim deg).
+type GzArrays = (String, Vec<f64>, Vec<f64>, Vec<f64>);
+/// A run for Python: (column names, units, rows flattened row-major, summary JSON).
+type RunArrays = (Vec<String>, Vec<String>, Vec<f64>, String);
+
 fn json<T: serde::Serialize>(v: &T) -> String {
     serde_json::to_string(v).expect("reports serialise")
 }
@@ -91,12 +96,7 @@ impl Ship {
 
     /// The GZ curve: (report JSON, heel deg, GZ m, trim deg).
     #[pyo3(signature = (max_heel_deg=60.0, step_deg=1.0))]
-    fn gz(
-        &self,
-        py: Python<'_>,
-        max_heel_deg: f64,
-        step_deg: f64,
-    ) -> PyResult<(String, Vec<f64>, Vec<f64>, Vec<f64>)> {
+    fn gz(&self, py: Python<'_>, max_heel_deg: f64, step_deg: f64) -> PyResult<GzArrays> {
         let l = &self.loaded;
         let (rep, curve) = py
             .detach(|| analysis::gz(l, max_heel_deg, step_deg))
@@ -235,7 +235,7 @@ fn run_scene(
     dir: &str,
     mut sets: Vec<String>,
     duration_s: Option<f64>,
-) -> PyResult<(Vec<String>, Vec<String>, Vec<f64>, String)> {
+) -> PyResult<RunArrays> {
     if let Some(d) = duration_s {
         sets.push(format!("simulation.duration_s={d}"));
     }
@@ -350,6 +350,89 @@ impl Simulation {
     }
 }
 
+fn load_sweep(path: &str) -> Result<keel::sweep::Sweep, Error> {
+    keel::sweep::Sweep::load(Path::new(path))
+}
+
+/// Runs a sweep locally on `jobs` threads (0: all cores) into `out` (a temporary folder,
+/// removed after, when None); returns `cases.csv`. The GIL is released.
+#[pyfunction]
+#[pyo3(signature = (path, out=None, jobs=0))]
+fn sweep_run(py: Python<'_>, path: &str, out: Option<PathBuf>, jobs: usize) -> PyResult<String> {
+    let sweep = load_sweep(path).map_err(py_err)?;
+    let (dir, temporary) = match out {
+        Some(d) => (d, false),
+        None => (
+            std::env::temp_dir().join(format!(
+                "keel-sweep-{}-{}",
+                std::process::id(),
+                std::time::SystemTime::now()
+                    .duration_since(std::time::UNIX_EPOCH)
+                    .map_or(0, |d| d.as_nanos())
+            )),
+            true,
+        ),
+    };
+    let opts = keel::sweep::run::SweepOptions {
+        jobs,
+        ..Default::default()
+    };
+    let result = py.detach(|| {
+        keel::sweep::run::run_sweep(&sweep, &dir, &opts, &|_, _| {}, None).and_then(|_| {
+            std::fs::read_to_string(dir.join("cases.csv")).map_err(|e| Error::Output {
+                what: dir.join("cases.csv").display().to_string(),
+                reason: e.to_string(),
+            })
+        })
+    });
+    if temporary {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    result.map_err(py_err)
+}
+
+/// The number of cases of a sweep.
+#[pyfunction]
+fn sweep_cases(path: &str) -> PyResult<usize> {
+    load_sweep(path).map(|s| s.cases.len()).map_err(py_err)
+}
+
+/// Runs case `index` of a sweep (e.g. on a Dask worker); its result as JSON.
+#[pyfunction]
+fn sweep_case(py: Python<'_>, path: &str, index: usize) -> PyResult<String> {
+    let sweep = load_sweep(path).map_err(py_err)?;
+    let case = sweep
+        .cases
+        .get(index)
+        .ok_or_else(|| {
+            py_err(Error::input(
+                "index",
+                format!("no case {index} (the sweep has {})", sweep.cases.len()),
+            ))
+        })?
+        .clone();
+    let r = py
+        .detach(|| keel::sweep::run::run_case(&sweep, &case, None, None))
+        .ok_or_else(|| py_err(Error::BatchInterrupted(format!("case {index}"))))?;
+    Ok(json(&r))
+}
+
+/// `cases.csv` of a sweep from its cases' results (JSON, any order).
+#[pyfunction]
+fn sweep_table(path: &str, results: Vec<String>) -> PyResult<String> {
+    let sweep = load_sweep(path).map_err(py_err)?;
+    let mut rs = Vec::new();
+    for (k, r) in results.iter().enumerate() {
+        let c: keel::sweep::run::CaseResult = serde_json::from_str(r)
+            .map_err(|e| py_err(Error::input(format!("results[{k}]"), e.to_string())))?;
+        rs.push(c);
+    }
+    rs.sort_by_key(|r| r.case);
+    let record = keel::sweep::run::SweepRecord::of(&sweep);
+    let (cases, _) = keel::sweep::run::case_tables(&record, &rs).map_err(py_err)?;
+    Ok(String::from_utf8_lossy(&cases).to_string())
+}
+
 /// The native module.
 #[pymodule]
 fn _keel(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -361,6 +444,10 @@ fn _keel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rao_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(check_scene, m)?)?;
     m.add_function(wrap_pyfunction!(run_scene, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_run, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_cases, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_case, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_table, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
