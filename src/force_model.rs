@@ -53,6 +53,10 @@ pub trait ForceModel: Send {
     /// Called after every step with the new state (`cx.state`) and time; the default does
     /// nothing.
     fn after_step(&mut self, _cx: &ForceContext) {}
+
+    /// Called when the world's sea is replaced: a model that caches anything of the waves
+    /// drops it; the default does nothing.
+    fn sea_changed(&mut self) {}
 }
 
 /// The models a vessel carries, in the order they are summed: hydrostatics and wave
@@ -184,6 +188,10 @@ impl HydrostaticsAndWaves {
 impl ForceModel for HydrostaticsAndWaves {
     fn name(&self) -> &str {
         "hydrostatics and waves"
+    }
+
+    fn sea_changed(&mut self) {
+        self.fk1 = None;
     }
 
     fn wrench(&mut self, cx: &ForceContext) -> Wrench {
@@ -557,6 +565,10 @@ impl BemExcitation {
 impl ForceModel for BemExcitation {
     fn name(&self) -> &str {
         "BEM excitation"
+    }
+
+    fn sea_changed(&mut self) {
+        self.cache = None;
     }
 
     fn wrench(&mut self, cx: &ForceContext) -> Wrench {

@@ -318,7 +318,7 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
                 ));
             }
             Some(x) => x,
-            None if sea.components.is_empty() => Excitation::None,
+            // In still water too, so that waves set later (`SimWorld::set_sea`) excite it.
             None if has_bem_excitation => Excitation::Bem,
             None => Excitation::FroudeKrylov,
         };

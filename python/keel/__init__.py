@@ -260,6 +260,12 @@ class Simulation:
         limits."""
         _call(self._native.set_rope_length, load_id, length_m)
 
+    def set_waves(self, amplitude_m: float, period_s: float = 10.0, heading_deg: float = 180.0,
+                  phase_deg: float = 0.0) -> None:
+        """Replaces the sea with a regular wave from now on (still water when ``amplitude_m``
+        is 0). Refused for prescribed motion and closed-form excitation."""
+        _call(self._native.set_waves, amplitude_m, period_s, heading_deg, phase_deg)
+
 
 def sweep(sweep_file: "os.PathLike[str] | str", client: Any = None, out: Optional[str] = None,
           jobs: int = 0):

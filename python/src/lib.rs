@@ -271,6 +271,7 @@ fn run_scene(
 struct Simulation {
     world: keel::sim::SimWorld,
     channels: keel::channel::Channels,
+    depth: Option<f64>,
 }
 
 #[pymethods]
@@ -280,7 +281,11 @@ impl Simulation {
         let scene = scene_of(text, file, dir, &sets).map_err(py_err)?;
         let world = keel::runner::build_world(&scene).map_err(py_err)?;
         let channels = keel::channel::Channels::of_world(&world);
-        Ok(Simulation { world, channels })
+        Ok(Simulation {
+            world,
+            channels,
+            depth: scene.spec.environment.depth_m,
+        })
     }
 
     /// Advances n steps.
@@ -329,6 +334,58 @@ impl Simulation {
         }
         self.world.set_rope_length(i, length_m);
         Ok(())
+    }
+
+    /// Replaces the sea with a regular wave (amplitude m, period s, heading deg, phase deg), or
+    /// still water when `amplitude_m` is 0.
+    #[pyo3(signature = (amplitude_m, period_s, heading_deg, phase_deg=0.0))]
+    fn set_waves(
+        &mut self,
+        amplitude_m: f64,
+        period_s: f64,
+        heading_deg: f64,
+        phase_deg: f64,
+    ) -> PyResult<()> {
+        let ok = |x: f64| x.is_finite();
+        if !(ok(amplitude_m) && amplitude_m >= 0.0 && amplitude_m <= 100.0) {
+            return Err(py_err(Error::input(
+                "amplitude_m",
+                format!("expected 0 to 100 m, found {amplitude_m}"),
+            )));
+        }
+        if !(ok(period_s) && period_s >= 20.0 * self.world.dt() && period_s <= 1000.0) {
+            return Err(py_err(Error::input(
+                "period_s",
+                format!(
+                    "expected {} to 1000 s (20 time steps), found {period_s}",
+                    20.0 * self.world.dt()
+                ),
+            )));
+        }
+        if !(ok(heading_deg)
+            && ok(phase_deg)
+            && heading_deg.abs() <= 3600.0
+            && phase_deg.abs() <= 3600.0)
+        {
+            return Err(py_err(Error::input(
+                "heading_deg",
+                "expected finite angles within ±3600°",
+            )));
+        }
+        let sea = if amplitude_m == 0.0 {
+            keel::waves::Sea::calm()
+        } else {
+            let w = keel::waves::RegularWave::new(
+                amplitude_m,
+                period_s,
+                heading_deg.to_radians(),
+                phase_deg.to_radians(),
+                self.depth,
+                self.world.gravity(),
+            );
+            keel::waves::Sea::regular(w)
+        };
+        self.world.set_sea(sea).map_err(py_err)
     }
 
     /// Vessel and load ids, and the wire tension of each load now (JSON).

@@ -74,6 +74,24 @@ def test_a_python_controller_changes_the_result():
     assert dz == pytest.approx(paid - 4.0, abs=0.05)
 
 
+def test_waves_set_from_python_move_the_ship():
+    scene = keel.Scene.from_file(os.path.join(ROOT, "scenes", "barge_free_decay.json")).set(
+        "vessels.0.initial", {"heave_m": 0, "roll_deg": 0, "pitch_deg": 0})
+    sim = keel.Simulation(scene)
+    sim.step(200)
+    calm = abs(sim.state()["barge.heave_m"])
+    sim.set_waves(0.5, period_s=6.0, heading_deg=90)
+    heave = []
+    for _ in range(1000):
+        sim.step()
+        heave.append(sim.state()["barge.heave_m"])
+    # Still water keeps it at rest; a 0.5 m beam wave heaves it by a sizeable fraction of that.
+    assert calm < 1e-3
+    assert 0.1 < (max(heave) - min(heave)) / 2 < 1.0
+    with pytest.raises(keel.InputError):
+        sim.set_waves(0.5, period_s=-1)
+
+
 def test_errors_are_exceptions_with_their_fields(tmp_path):
     bad = tmp_path / "bad.json"
     spec = json.load(open(PX121))

@@ -995,6 +995,28 @@ impl SimWorld {
         }
     }
 
+    /// Replaces the sea from now on (a controller changing the weather). Refused when a
+    /// vessel's motion or excitation is the closed form of the scene's own wave (prescribed
+    /// motion, closed-form excitation), which a new sea would not change.
+    pub fn set_sea(&mut self, sea: Sea) -> Result<()> {
+        if let Some(v) = self.vessels.iter().find(|v| {
+            v.model.motion == MotionMode::Prescribed
+                || v.model.excitation == crate::vessel::Excitation::ClosedForm
+        }) {
+            return Err(Error::input(
+                format!("vessel {}", v.model.id),
+                "its motion or excitation is the closed form of the scene's wave: change the scene's waves instead",
+            ));
+        }
+        self.sea = sea;
+        for v in &mut self.vessels {
+            for f in &mut v.forces {
+                f.sea_changed();
+            }
+        }
+        Ok(())
+    }
+
     /// Releases load i from its wire (the hook opens): no tension from now on.
     pub fn release_load(&mut self, i: usize) {
         if let Some(l) = self.loads.get_mut(i)
