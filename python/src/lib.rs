@@ -347,7 +347,7 @@ impl Simulation {
         phase_deg: f64,
     ) -> PyResult<()> {
         let ok = |x: f64| x.is_finite();
-        if !(ok(amplitude_m) && amplitude_m >= 0.0 && amplitude_m <= 100.0) {
+        if !(ok(amplitude_m) && (0.0..=100.0).contains(&amplitude_m)) {
             return Err(py_err(Error::input(
                 "amplitude_m",
                 format!("expected 0 to 100 m, found {amplitude_m}"),
