@@ -207,6 +207,25 @@ impl Winch {
         }
     }
 
+    /// The lag behind a length program that the acceleration limit alone explains, m: the
+    /// largest change of the schedule's speed Δv between segments (from and to rest at its
+    /// ends) costs Δv²/(2a) while the winch speeds up.
+    pub fn expected_lag(&self) -> f64 {
+        let WinchProgram::Length(s) = &self.program else {
+            return 0.0;
+        };
+        let mut speeds = vec![0.0];
+        speeds.extend(s.windows(2).map(|w| (w[1].1 - w[0].1) / (w[1].0 - w[0].0)));
+        speeds.push(0.0);
+        speeds
+            .windows(2)
+            .map(|w| {
+                let dv = (w[1] - w[0]).abs().min(self.max_speed_m_s);
+                dv * dv / (2.0 * self.max_accel_m_s2.max(1e-12))
+            })
+            .fold(0.0, f64::max)
+    }
+
     /// The shortest, the longest and the final length of the program run from `start` over
     /// `duration` (s) at step `dt` with the tip at rest (no compensation), m.
     pub fn nominal_range(&self, start: &WinchState, duration: f64, dt: f64) -> (f64, f64, f64) {

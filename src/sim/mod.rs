@@ -141,6 +141,8 @@ struct SimLoad {
     limit_hits: usize,
     /// Largest lag of the winch behind its length schedule, m.
     max_lag: f64,
+    /// Steps at which the winch stood at an end stop while its program asked for more.
+    end_stop_steps: usize,
 }
 
 /// One vessel in a sample (world frame; angles from the equilibrium pose and heading).
@@ -502,6 +504,7 @@ impl SimWorld {
                 stats,
                 limit_hits: 0,
                 max_lag: 0.0,
+                end_stop_steps: 0,
             });
         }
         Ok(SimWorld {
@@ -681,6 +684,13 @@ impl SimWorld {
         let l = &mut self.loads[i];
         let old = l.winch;
         l.winch = l.model.winch.step(&old, t, dt, tip_vel.z);
+        let asked = l.model.winch.command(&old, t, tip_vel.z);
+        let w = &l.model.winch;
+        if (l.winch.length_m <= w.min_length_m && asked < -1e-6)
+            || (l.winch.length_m >= w.max_length_m && asked > 1e-6)
+        {
+            l.end_stop_steps += 1;
+        }
         if l.model.winch.heave_compensation.is_none()
             && !l.model.winch.braking(t)
             && let Some(target) = l.model.winch.target_length(t + dt)
@@ -931,7 +941,8 @@ impl SimWorld {
     }
 
     /// The warnings of the model and of the run so far: the build's, then a wire that would
-    /// have parted and a winch that lagged its length schedule by more than 5 cm.
+    /// have parted, a winch held at an end stop, and a winch that lagged its length schedule by
+    /// more than 5 cm beyond what its acceleration limit explains.
     pub fn all_warnings(&self) -> Vec<String> {
         let mut out = self.warnings.clone();
         for l in &self.loads {
@@ -941,7 +952,16 @@ impl SimWorld {
                     l.model.id, l.limit_hits
                 ));
             }
-            if l.max_lag > 0.05 {
+            if l.end_stop_steps > 0 {
+                out.push(format!(
+                    "load {}: the winch stood at an end stop ({} to {} m) for {:.1} s while its program asked for more",
+                    l.model.id,
+                    l.model.winch.min_length_m,
+                    l.model.winch.max_length_m,
+                    l.end_stop_steps as f64 * self.dt
+                ));
+            }
+            if l.max_lag > 0.05 + l.model.winch.expected_lag() {
                 out.push(format!(
                     "load {}: the winch lagged its length schedule by up to {:.3} m (its limits: {} m/s, {} m/s², and its end stops)",
                     l.model.id, l.max_lag, l.model.winch.max_speed_m_s, l.model.winch.max_accel_m_s2

@@ -659,3 +659,47 @@ fn the_splash_zone_lowering_writes_the_lift_channels_and_hook_load_statistics() 
     }
     assert!(out.join("module_tension.png").exists());
 }
+
+#[test]
+fn a_winch_held_at_its_end_stop_or_behind_its_schedule_is_reported() {
+    let load = json!({ "id": "load", "mass_kg": 5000, "radius_m": 0.5, "rope_length_m": 5.0 });
+    // Paying out at 0.5 m/s towards an end stop at 6 m: held there for about 7 s of 10.
+    let v = lift_scene(
+        "fixed",
+        Value::Null,
+        load.clone(),
+        json!({ "winch_control": { "max_length_m": 6.0, "schedule": [ { "t_s": 0.0, "speed_m_s": 0.5 } ] } }),
+        10.0,
+    );
+    let (_, w) = run_lift(&v);
+    assert_relative_eq!(w.load_rope_length(0), 6.0, max_relative = 1e-9);
+    let warnings = w.all_warnings();
+    assert!(
+        warnings.iter().any(|m| m.contains("end stop")),
+        "{warnings:?}"
+    );
+    // A length schedule far faster than the winch (10 m in 1 s at 1.5 m/s): it lags, and says so;
+    // a gentle one within its limits does not.
+    let fast = lift_scene(
+        "fixed",
+        Value::Null,
+        load.clone(),
+        json!({ "winch": [ { "t_s": 0.0, "rope_length_m": 5.0 }, { "t_s": 1.0, "rope_length_m": 15.0 } ] }),
+        3.0,
+    );
+    let (_, w) = run_lift(&fast);
+    assert!(
+        w.all_warnings().iter().any(|m| m.contains("lagged")),
+        "{:?}",
+        w.all_warnings()
+    );
+    let gentle = lift_scene(
+        "fixed",
+        Value::Null,
+        load,
+        json!({ "winch": [ { "t_s": 0.0, "rope_length_m": 5.0 }, { "t_s": 10.0, "rope_length_m": 7.0 } ] }),
+        12.0,
+    );
+    let (_, w) = run_lift(&gentle);
+    assert!(w.all_warnings().is_empty(), "{:?}", w.all_warnings());
+}
