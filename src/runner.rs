@@ -736,29 +736,28 @@ fn load_model(
             ));
         }
     }
-    // The horizontal added mass beyond the vertical is explicit in the engine: bounded.
-    {
+    // The horizontal added mass beyond the vertical is explicit in the engine: bounded (the
+    // engine checks the same; here the message names the field).
+    let bound = scene.spec.simulation.engine.added_mass_bound;
+    let ratio = hydro.explicit_added_mass_ratio(load.mass_kg, rho);
+    if ratio >= bound {
+        let key = if load.added_mass_kg.is_some() {
+            "added_mass_kg"
+        } else {
+            "added_mass_coefficient"
+        };
         let vol = rho * hydro.added_mass_volume_m3;
         let ca = hydro.added_mass_coefficient;
-        let bound = scene.spec.simulation.engine.added_mass_bound;
-        let total = load.mass_kg + ca[2] * vol;
-        if (0..2).any(|k| ((ca[k] - ca[2]) * vol).abs() >= bound * total) {
-            let key = if load.added_mass_kg.is_some() {
-                "added_mass_kg"
-            } else {
-                "added_mass_coefficient"
-            };
-            return Err(Error::spec(
-                &scene.file,
-                format!("{p}.load.{key}"),
-                format!(
-                    "the horizontal added mass ({:.4e}, {:.4e} kg) differs from the vertical ({:.4e} kg) by more than {bound} of the mass with added mass: the engine's explicit correction would be unstable",
-                    ca[0] * vol,
-                    ca[1] * vol,
-                    ca[2] * vol
-                ),
-            ));
-        }
+        return Err(Error::spec(
+            &scene.file,
+            format!("{p}.load.{key}"),
+            format!(
+                "the horizontal added mass ({:.4e}, {:.4e} kg) differs from the vertical ({:.4e} kg) by {ratio:.3} of the mass with added mass, more than {bound}: the engine's explicit correction would be unstable",
+                ca[0] * vol,
+                ca[1] * vol,
+                ca[2] * vol
+            ),
+        ));
     }
     let w = wire.unwrap_or_default();
     let mut elastic = ElasticWire::for_load(load.mass_kg * g);

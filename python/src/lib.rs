@@ -59,6 +59,15 @@ type GzArrays = (String, Vec<f64>, Vec<f64>, Vec<f64>);
 /// A run for Python: (column names, units, rows flattened row-major, summary JSON).
 type RunArrays = (Vec<String>, Vec<String>, Vec<f64>, String);
 
+fn rao_settings(speed_kn: f64, amplitude_m: f64, roll_damping_pct: f64) -> RaoSettings {
+    RaoSettings {
+        speed_kn,
+        amplitude_m,
+        roll_damping_pct,
+        ..RaoSettings::default()
+    }
+}
+
 fn json<T: serde::Serialize>(v: &T) -> String {
     serde_json::to_string(v).expect("reports serialise")
 }
@@ -167,12 +176,7 @@ fn rao(
     amplitude_m: f64,
     roll_damping_pct: f64,
 ) -> PyResult<String> {
-    let settings = RaoSettings {
-        speed_kn,
-        amplitude_m,
-        roll_damping_pct,
-        ..RaoSettings::default()
-    };
+    let settings = rao_settings(speed_kn, amplitude_m, roll_damping_pct);
     let h = analysis::check_heading("heading_deg", heading_deg).map_err(py_err)?;
     let p = analysis::check_period(period_s).map_err(py_err)?;
     let r = Rao::new(&ship.loaded, settings).map_err(py_err)?;
@@ -190,12 +194,7 @@ fn rao_sweep(
     amplitude_m: f64,
     roll_damping_pct: f64,
 ) -> PyResult<String> {
-    let settings = RaoSettings {
-        speed_kn,
-        amplitude_m,
-        roll_damping_pct,
-        ..RaoSettings::default()
-    };
+    let settings = rao_settings(speed_kn, amplitude_m, roll_damping_pct);
     let r = Rao::new(&ship.loaded, settings).map_err(py_err)?;
     let s = r.sweep(&headings_deg, &periods_s).map_err(py_err)?;
     Ok(serde_json::json!({
@@ -290,11 +289,16 @@ impl Simulation {
 
     /// Advances n steps.
     #[pyo3(signature = (n=1))]
-    fn step(&mut self, n: usize) -> PyResult<()> {
-        for _ in 0..n {
-            self.world.step().map_err(py_err)?;
-        }
-        Ok(())
+    fn step(&mut self, py: Python<'_>, n: usize) -> PyResult<()> {
+        let world = &mut self.world;
+        // Many steps at once run without the GIL.
+        py.detach(|| -> Result<(), Error> {
+            for _ in 0..n {
+                world.step()?;
+            }
+            Ok(())
+        })
+        .map_err(py_err)
     }
 
     /// Simulated time, s.

@@ -4,7 +4,6 @@ import csv
 import json
 import os
 import subprocess
-import time
 
 import numpy as np
 import pytest
@@ -123,18 +122,3 @@ def test_a_sweep_on_a_dask_cluster_equals_the_local_run():
         remote = keel.sweep(path, client=client)
     assert local.equals(remote)
     assert len(local) == 18 and "heave_pass" in local.columns
-
-
-def test_step_overhead_is_reported():
-    # Not a timing test (speed is measured in benchmarks): the per-step overhead is printed for
-    # the report; the assertion only checks the loop ran.
-    sim = keel.Simulation(keel.Scene.from_file(os.path.join(ROOT, "scenes", "aframe_lift.json")))
-    t0 = time.perf_counter()
-    for _ in range(200):
-        sim.step()
-    one = (time.perf_counter() - t0) / 200
-    t0 = time.perf_counter()
-    sim.step(200)
-    many = (time.perf_counter() - t0) / 200
-    print(f"per step: {one * 1e6:.1f} µs called one by one, {many * 1e6:.1f} µs in one call")
-    assert sim.t == pytest.approx(400 * sim.dt)

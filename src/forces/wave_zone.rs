@@ -108,6 +108,19 @@ impl LoadHydro {
         }
     }
 
+    /// The horizontal added mass beyond the vertical that the engine applies explicitly, as a
+    /// fraction of the load's mass `mass` (kg) with its vertical added mass, fully submerged
+    /// in water of density `rho`: the explicit correction is stable while it stays below 1
+    /// (the engine refuses it beyond `EngineParams::added_mass_bound`).
+    pub fn explicit_added_mass_ratio(&self, mass: f64, rho: f64) -> f64 {
+        let vol = rho * self.added_mass_volume_m3;
+        let ca = self.added_mass_coefficient;
+        let total = mass + ca[2] * vol;
+        (0..2)
+            .map(|k| ((ca[k] - ca[2]) * vol).abs() / total)
+            .fold(0.0, f64::max)
+    }
+
     /// The submerged fraction of the load centred at height `z_center` (m) under a free
     /// surface at `eta` (m), in [0, 1].
     pub fn fraction(&self, z_center: f64, eta: f64) -> f64 {

@@ -128,8 +128,6 @@ struct SimLoad {
     prev_tip_vel: Vector3<f64>,
     /// Wire tension applied over the last step, N.
     tension: f64,
-    /// Wire stretch at the last step, m.
-    stretch: f64,
     /// Submerged fraction at the last step.
     submerged: f64,
     /// Force of the wire on the load over the last step (world), N.
@@ -414,21 +412,15 @@ impl SimWorld {
                 ));
             }
             // The surge and sway added mass beyond heave's is explicit (as for hulls).
-            let vol = l.hydro.added_mass_volume_m3 * rho;
-            let ca = l.hydro.added_mass_coefficient;
-            let total = l.mass + ca[2] * vol;
-            for k in 0..2 {
-                if ((ca[k] - ca[2]) * vol).abs() >= params.added_mass_bound * total {
-                    return Err(bad(
-                        "added_mass_coefficient",
-                        format!(
-                            "the horizontal added mass {:.4e} kg differs from the vertical {:.4e} kg by more than {} of the mass with added mass: the explicit correction would be unstable",
-                            ca[k] * vol,
-                            ca[2] * vol,
-                            params.added_mass_bound
-                        ),
-                    ));
-                }
+            let ratio = l.hydro.explicit_added_mass_ratio(l.mass, rho);
+            if ratio >= params.added_mass_bound {
+                return Err(bad(
+                    "added_mass_coefficient",
+                    format!(
+                        "the horizontal added mass differs from the vertical by {ratio:.3} of the mass with added mass, more than {}: the explicit correction would be unstable",
+                        params.added_mass_bound
+                    ),
+                ));
             }
             // The load starts moving with its hanging point (a prescribed ship already moves),
             // at the static stretch of its weight less its buoyancy there.
@@ -497,7 +489,6 @@ impl SimWorld {
                 accel: Vector3::zeros(),
                 prev_tip_vel: v_tip,
                 tension: k * stretch,
-                stretch,
                 submerged: 0.0,
                 wire_force: Vector3::zeros(),
                 extra_mass: 0.0,
@@ -740,7 +731,6 @@ impl SimWorld {
             wire.tension(len, dist, rate)
         };
         l.tension = tension;
-        l.stretch = dist - len;
         l.submerged = f;
         l.wire_force = -tension * along;
         force += l.wire_force;

@@ -2,7 +2,7 @@
 //! fed with the record's rows), or of a load's hook-load statistics (taken at every step), and
 //! pass or fail against the limit.
 
-use crate::channel::{Channels, Sink};
+use crate::channel::Sink;
 use crate::error::Result;
 use crate::hook_load::HookLoad;
 
@@ -153,10 +153,6 @@ pub struct CriteriaSink {
 }
 
 impl Sink for CriteriaSink {
-    fn begin(&mut self, _channels: &Channels) -> Result<()> {
-        Ok(())
-    }
-
     fn row(&mut self, row: &[f64]) -> Result<()> {
         let t = row[0];
         for s in &mut self.stats {

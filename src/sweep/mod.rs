@@ -164,9 +164,10 @@ pub struct Sweep {
     pub scene_path: PathBuf,
     /// The base scene's text (part of every case's hash).
     pub scene_text: String,
-    /// The texts of the files the scene names (ship specs, databases' sizes), part of every
-    /// case's hash so that `--resume` does not reuse results of edited inputs.
-    pub inputs_text: String,
+    /// Hash of what every case shares (the scene's text, the texts of the files it names, the
+    /// criteria, keel's version), so that `--resume` does not reuse results of edited inputs;
+    /// hashed once.
+    pub base_hash: u128,
     /// The variables' paths, in order.
     pub variables: Vec<String>,
     /// The cases.
@@ -223,14 +224,21 @@ impl Sweep {
             spec,
             scene_path,
             scene_text,
-            inputs_text: String::new(),
+            base_hash: 0,
             variables,
             cases,
         };
         sweep.check_variables()?;
         sweep.check_cases()?;
-        sweep.inputs_text = sweep.inputs();
-        sweep.check(dir)?;
+        let criteria = serde_json::to_string(&sweep.spec.criteria).expect("criteria serialise");
+        let base = format!(
+            "keel sweep v3\n{}\n{}\n{criteria}\n{}",
+            sweep.inputs(),
+            sweep.scene_text,
+            env!("CARGO_PKG_VERSION")
+        );
+        sweep.base_hash = twox_hash::XxHash3_128::oneshot(base.as_bytes());
+        sweep.check()?;
         Ok(sweep)
     }
 
@@ -266,15 +274,11 @@ impl Sweep {
     /// A hash of everything a case's result depends on (the scene's text, the sweep's
     /// overrides, the case's and the criteria), as 32 hex digits: the case store's key.
     pub fn case_hash(&self, case: &Case) -> String {
-        let criteria = serde_json::to_string(&self.spec.criteria).expect("criteria serialise");
         let text = format!(
-            "keel sweep case v2\n{}\n{}\n{}\n{}\n{}\n{}",
+            "{:032x}\n{}\n{}",
+            self.base_hash,
             case.index,
-            self.inputs_text,
-            self.scene_text,
-            self.case_sets(case).join("\n"),
-            criteria,
-            env!("CARGO_PKG_VERSION")
+            self.case_sets(case).join("\n")
         );
         format!("{:032x}", twox_hash::XxHash3_128::oneshot(text.as_bytes()))
     }
@@ -389,7 +393,7 @@ impl Sweep {
         Ok(())
     }
 
-    fn check(&self, _dir: &Path) -> Result<()> {
+    fn check(&self) -> Result<()> {
         let e = |path: String, r: String| Error::spec(&self.file, path, r);
         let mut duration = f64::INFINITY;
         let mut first = None;

@@ -34,6 +34,18 @@ pub struct SweepOptions {
     pub shard: Option<(usize, usize)>,
 }
 
+/// Most workers a sweep runs on.
+pub const MAX_JOBS: usize = 1024;
+
+fn write_record(out: &Path, record: &SweepRecord) -> Result<()> {
+    write_atomic(
+        &out.join("sweep.json"),
+        serde_json::to_string_pretty(record)
+            .expect("a record serialises")
+            .as_bytes(),
+    )
+}
+
 /// The result of one case (stored as `cases/<hash>.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CaseResult {
@@ -299,6 +311,12 @@ pub fn run_sweep(
             format!("expected I/N with 0 ≤ I < N, found {i}/{n}"),
         ));
     }
+    if opts.jobs > MAX_JOBS {
+        return Err(Error::input(
+            "--jobs",
+            format!("expected 1 to {MAX_JOBS} workers, found {}", opts.jobs),
+        ));
+    }
     let record = SweepRecord::of(sweep);
     if opts.resume
         && sweep_folder_ok(out)
@@ -315,12 +333,7 @@ pub fn run_sweep(
         ));
     }
     prepare(out, opts.resume)?;
-    write_atomic(
-        &out.join("sweep.json"),
-        serde_json::to_string_pretty(&record)
-            .expect("a record serialises")
-            .as_bytes(),
-    )?;
+    write_record(out, &record)?;
     let mine: Vec<&Case> = sweep
         .cases
         .iter()
@@ -465,12 +478,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome> {
     if !in_place {
         prepare(out, false)?;
     }
-    write_atomic(
-        &out.join("sweep.json"),
-        serde_json::to_string_pretty(&record)
-            .expect("a record serialises")
-            .as_bytes(),
-    )?;
+    write_record(out, &record)?;
     std::fs::create_dir_all(out.join("cases")).map_err(|e| out_error(out, e))?;
     let results: Vec<CaseResult> = found.into_values().collect();
     for r in &results {

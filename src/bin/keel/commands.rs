@@ -82,12 +82,14 @@ fn sweep(args: &SweepArgs) -> Result<String> {
             Some((i, n))
         }
     };
+    // Checked before the sweep is loaded (the library checks the upper bound too).
+    let max = keel::sweep::run::MAX_JOBS;
     if let Some(j) = args.jobs
-        && (j == 0 || j > 1024)
+        && (j == 0 || j > max)
     {
         return Err(Error::input(
             "--jobs",
-            format!("expected 1 to 1024 workers, found {j}"),
+            format!("expected 1 to {max} workers, found {j}"),
         ));
     }
     let sweep = keel::sweep::Sweep::load(file)?;
