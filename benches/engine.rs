@@ -54,6 +54,22 @@ fn engine(c: &mut Criterion) {
     }
 }
 
+/// `psv_irregular_seas` (40 components) after 20 s, as the scene runs.
+fn irregular(c: &mut Criterion) {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/psv_irregular_seas.json");
+    let sc = keel::scene::load(&path, &[]).expect("scene");
+    let mut w = keel::runner::build_world(&sc).expect("world");
+    let tris: usize = w.vessel_models().map(|m| m.mesh.triangles.len()).sum();
+    eprintln!("psv_irregular_seas: {tris} triangles");
+    for _ in 0..2000 {
+        w.step().expect("steps");
+    }
+    c.bench_function("step/psv_irregular_seas", |b| {
+        b.iter(|| black_box(&mut w).step().expect("steps"))
+    });
+}
+
 /// The case A box with its BEM database (60 s of radiation memory, a regular beam wave),
 /// run for 60 s so that the convolution's history is full.
 fn bem_world(radiation: &str) -> keel::sim::SimWorld {
@@ -116,6 +132,6 @@ fn lift(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).measurement_time(std::time::Duration::from_secs(3));
-    targets = engine, bem, lift
+    targets = engine, irregular, bem, lift
 }
 criterion_main!(benches);

@@ -13,8 +13,8 @@ use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector2, Vector3, Vector6};
 
 use crate::engine::EngineParams;
 use crate::forces::{
-    BodyState, FirstOrderFk, Wrench, calm_hydrostatics, damping, froude_krylov,
-    froude_krylov_linear, heading_angle, heading_frame, linear_restoring,
+    BodyState, FirstOrderFk, Wrench, calm_hydrostatics, damping, froude_krylov_linear,
+    heading_angle, heading_frame, linear_restoring,
 };
 use crate::vessel::{Excitation, Hydrostatics, Radiation, VesselModel};
 use crate::waves::Sea;
@@ -112,6 +112,8 @@ pub struct HydrostaticsAndWaves {
     fk1: Option<FirstOrderFk>,
     /// Yaw change after which the phasors are rebuilt, rad.
     rebuild_yaw: f64,
+    /// The nonlinear Froude–Krylov evaluator of the vessel's mesh (built on first use).
+    fk: Option<crate::forces::froude_krylov::FroudeKrylov>,
 }
 
 /// The slow (low-frequency) horizontal position and yaw of a body: a first-order low-pass
@@ -151,6 +153,7 @@ impl HydrostaticsAndWaves {
             },
             fk1: None,
             rebuild_yaw: params.fk_rebuild_yaw(),
+            fk: None,
         }
     }
 
@@ -200,13 +203,19 @@ impl ForceModel for HydrostaticsAndWaves {
         self.refresh(m, sea, rho, g);
         let s = *cx.state;
         let wave = !sea.components.is_empty();
-        let first_order = || match &self.fk1 {
-            Some(fk) => fk.wrench(sea, t, &self.lf.xy),
-            None => froude_krylov_linear(&m.mesh, &self.reference_state(m), sea, t, rho, g),
+        let reference = self.reference_state(m);
+        let (fk1, lf_xy) = (&self.fk1, self.lf.xy);
+        let first_order = || match fk1 {
+            Some(fk) => fk.wrench(sea, t, &lf_xy),
+            None => froude_krylov_linear(&m.mesh, &reference, sea, t, rho, g),
         };
         match (m.hydrostatics, m.excitation, wave) {
             (Hydrostatics::Mesh, Excitation::FroudeKrylov, true) => {
-                let nl = froude_krylov(&m.mesh, &s, sea, t, rho, g);
+                let fk = match &mut self.fk {
+                    Some(fk) if fk.fits(&m.mesh) => fk,
+                    slot => slot.insert(crate::forces::froude_krylov::FroudeKrylov::new(&m.mesh)),
+                };
+                let nl = fk.wrench(&m.mesh, &s, sea, t, rho, g);
                 let lin = first_order();
                 Wrench {
                     force: Vector3::new(lin.force.x, lin.force.y, nl.force.z),

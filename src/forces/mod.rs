@@ -13,6 +13,7 @@
 //!   length and speed within its limits, with heave compensation; [`wave_zone`], buoyancy, drag
 //!   and wave inertia of a load crossing the free surface.
 
+pub mod froude_krylov;
 pub mod wave_zone;
 pub mod winch;
 pub mod wire;
@@ -136,8 +137,22 @@ fn wet_points(
 /// Hydrostatic and incident-wave pressure p = −ρ g z + p_d(x, t) integrated over the mesh
 /// clipped at the instantaneous surface η(x, y, t) (the cut is a straight line between vertex
 /// heights: first order within a triangle). Three edge-midpoint points per wet triangle, exact
-/// for the quadratic moment of the hydrostatic part.
+/// for the quadratic moment of the hydrostatic part. Evaluated by [`froude_krylov::FroudeKrylov`]
+/// (which a caller stepping the same mesh keeps, to reuse its edges and buffers).
 pub fn froude_krylov(
+    mesh: &BodyMesh,
+    s: &BodyState,
+    sea: &Sea,
+    t: f64,
+    rho: f64,
+    g: f64,
+) -> Wrench {
+    froude_krylov::FroudeKrylov::new(mesh).wrench(mesh, s, sea, t, rho, g)
+}
+
+/// [`froude_krylov`] with the incident field evaluated at every quadrature point: the
+/// reference that the fast evaluation is tested against.
+pub fn froude_krylov_pointwise(
     mesh: &BodyMesh,
     s: &BodyState,
     sea: &Sea,

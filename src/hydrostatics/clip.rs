@@ -72,6 +72,16 @@ pub struct Submerged {
 
 /// Clips the mesh at the waterplane and integrates.
 pub fn submerged(mesh: &HullMesh, plane: &Waterplane) -> Submerged {
+    submerged_parts(mesh, plane, true)
+}
+
+/// [`submerged`] without the wetted area (left at zero: it costs a square root per wet
+/// triangle and the equilibrium iterations do not need it).
+pub(crate) fn submerged_without_area(mesh: &HullMesh, plane: &Waterplane) -> Submerged {
+    submerged_parts(mesh, plane, false)
+}
+
+fn submerged_parts(mesh: &HullMesh, plane: &Waterplane, area: bool) -> Submerged {
     let n = plane.normal;
     let o = n * plane.offset;
     let (el, et) = plane.axes();
@@ -95,7 +105,9 @@ pub fn submerged(mesh: &HullMesh, plane: &Waterplane) -> Submerged {
                 let v = ra.dot(&rb.cross(&rc));
                 vol6 += v;
                 mom += v * (ra + rb + rc);
-                wet += 0.5 * (b - a).cross(&(c - a)).norm();
+                if area {
+                    wet += 0.5 * (b - a).cross(&(c - a)).norm();
+                }
             },
             |p, q| {
                 lid.add(

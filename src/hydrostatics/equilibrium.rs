@@ -13,7 +13,7 @@
 
 use nalgebra::{Matrix2, Vector2, Vector3};
 
-use super::clip::{Submerged, Waterplane, submerged};
+use super::clip::{Submerged, Waterplane, submerged, submerged_without_area};
 use super::offsets::Hydrostatics;
 use crate::error::{Error, Result};
 use crate::hull::HullMesh;
@@ -73,6 +73,37 @@ pub fn offset_for_volume(
     target: f64,
     guess: f64,
 ) -> Option<(f64, Submerged)> {
+    let (d, _) = offset_for_volume_in(mesh, normal, target, guess, closed_volume(mesh))?;
+    Some((d, submerged(mesh, &Waterplane { normal, offset: d })))
+}
+
+/// The volume the closed mesh encloses, m³ (what it displaces wholly immersed, whatever the
+/// waterplane's normal).
+pub(crate) fn closed_volume(mesh: &HullMesh) -> f64 {
+    let top = mesh
+        .vertices
+        .iter()
+        .map(|v| v.z)
+        .fold(f64::NEG_INFINITY, f64::max);
+    submerged_without_area(
+        mesh,
+        &Waterplane {
+            normal: Vector3::z(),
+            offset: top + 1.0,
+        },
+    )
+    .volume
+}
+
+/// [`offset_for_volume`] given the mesh's [`closed_volume`] `full` (m³); the returned
+/// [`Submerged`] has no wetted area.
+pub(crate) fn offset_for_volume_in(
+    mesh: &HullMesh,
+    normal: Vector3<f64>,
+    target: f64,
+    guess: f64,
+    full: f64,
+) -> Option<(f64, Submerged)> {
     let (mut lo, mut hi) = mesh
         .vertices
         .iter()
@@ -80,8 +111,7 @@ pub fn offset_for_volume(
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
             (a.min(s), b.max(s))
         });
-    let full = submerged(mesh, &Waterplane { normal, offset: hi });
-    if target > full.volume || target <= 0.0 {
+    if target > full || target <= 0.0 {
         return None;
     }
     let mut d = if guess > lo && guess < hi {
@@ -89,8 +119,9 @@ pub fn offset_for_volume(
     } else {
         0.5 * (lo + hi)
     };
+    let clip = |offset: f64| submerged_without_area(mesh, &Waterplane { normal, offset });
     for _ in 0..200 {
-        let s = submerged(mesh, &Waterplane { normal, offset: d });
+        let s = clip(d);
         let f = s.volume - target;
         if f.abs() <= 1e-13 * target {
             return Some((d, s));
@@ -105,32 +136,25 @@ pub fn offset_for_volume(
             next = 0.5 * (lo + hi);
         }
         if (next - d).abs() < 1e-14 * (1.0 + d.abs()) {
-            let s = submerged(
-                mesh,
-                &Waterplane {
-                    normal,
-                    offset: next,
-                },
-            );
-            return Some((next, s));
+            return Some((next, clip(next)));
         }
         d = next;
     }
-    let s = submerged(mesh, &Waterplane { normal, offset: d });
-    Some((d, s))
+    Some((d, clip(d)))
 }
 
 /// Lever components ((B − G)·e_t, (B − G)·e_l) and the state at heel/trim, with the offset solved.
+/// `full` is the mesh's [`closed_volume`]; the [`Submerged`] has no wetted area.
 pub(crate) fn levers(
     mesh: &HullMesh,
     cog: &Vector3<f64>,
     target: f64,
-    heel: f64,
-    trim: f64,
+    (heel, trim): (f64, f64),
     guess: f64,
+    full: f64,
 ) -> Option<(Vector2<f64>, f64, Submerged)> {
     let n = Waterplane::from_angles(heel, trim, 0.0).normal;
-    let (d, s) = offset_for_volume(mesh, n, target, guess)?;
+    let (d, s) = offset_for_volume_in(mesh, n, target, guess, full)?;
     let (el, et) = Waterplane {
         normal: n,
         offset: d,
@@ -151,7 +175,8 @@ fn solve_angles(
     free_heel: bool,
 ) -> Option<(f64, f64, f64, Submerged)> {
     let eps = 1e-7;
-    let (mut r, mut dd, mut s) = levers(mesh, cog, target, heel, trim, d)?;
+    let full = closed_volume(mesh);
+    let (mut r, mut dd, mut s) = levers(mesh, cog, target, (heel, trim), d, full)?;
     d = dd;
     for _ in 0..60 {
         let rr = if free_heel { r } else { Vector2::new(0.0, r.y) };
@@ -159,10 +184,10 @@ fn solve_angles(
             return Some((heel, trim, d, s));
         }
         // Finite-difference Jacobian of the levers with respect to (heel, trim).
-        let (rt, _, _) = levers(mesh, cog, target, heel, trim + eps, d)?;
+        let (rt, _, _) = levers(mesh, cog, target, (heel, trim + eps), d, full)?;
         let col_t = (rt - r) / eps;
         let step = if free_heel {
-            let (rh, _, _) = levers(mesh, cog, target, heel + eps, trim, d)?;
+            let (rh, _, _) = levers(mesh, cog, target, (heel + eps, trim), d, full)?;
             let col_h = (rh - r) / eps;
             let jac = Matrix2::from_columns(&[col_h, col_t]);
             match jac.lu().solve(&(-r)) {
@@ -186,7 +211,7 @@ fn solve_angles(
         let mut accepted = false;
         for _ in 0..30 {
             let (h1, t1) = (heel + lambda * step.x, trim + lambda * step.y);
-            if let Some((r1, d1, s1)) = levers(mesh, cog, target, h1, t1, d) {
+            if let Some((r1, d1, s1)) = levers(mesh, cog, target, (h1, t1), d, full) {
                 let rr1 = if free_heel {
                     r1
                 } else {
@@ -275,7 +300,7 @@ pub fn floating_condition(
             s_u.i_t / s_u.volume
         )));
     }
-    let (heel, trim, d, s) = if cog.y.abs() > 0.0 {
+    let (heel, trim, d, _) = if cog.y.abs() > 0.0 {
         let heel0 = (-cog.y / gmt_u).atan();
         solve_angles(mesh, &cog, target, heel0, trim_u, d_u, true)
             .ok_or_else(|| fail("heel and trim"))?
@@ -283,6 +308,7 @@ pub fn floating_condition(
         (0.0, trim_u, d_u, s_u)
     };
     let plane = Waterplane::from_angles(heel, trim, d);
+    let s = submerged(mesh, &plane); // with its wetted area
     let (x_ap, x_fp) = perpendiculars(ship);
     let draft_ap = plane.z_at(x_ap, 0.0);
     let draft_fp = plane.z_at(x_fp, 0.0);

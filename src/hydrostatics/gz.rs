@@ -7,7 +7,7 @@
 
 use nalgebra::Vector3;
 
-use super::equilibrium::levers;
+use super::equilibrium::{closed_volume, levers};
 use crate::error::{Error, Result};
 use crate::hull::HullMesh;
 
@@ -51,36 +51,59 @@ pub fn gz_curve(
     n: usize,
 ) -> Result<GzCurve> {
     let side = if cog.y > 0.0 { -1.0 } else { 1.0 };
-    let mut points = Vec::with_capacity(n + 1);
-    let mut trim = 0.0;
-    let mut d = f64::NAN;
+    let full = closed_volume(mesh);
+    let mut points: Vec<GzPoint> = Vec::with_capacity(n + 1);
+    // The previous angles' trims and waterplane offsets (extrapolated for the next guess) and
+    // the trim slope of the longitudinal lever (carried from angle to angle: a secant method
+    // whose first step already has a good slope).
+    let mut offsets: Vec<f64> = Vec::with_capacity(n + 1);
+    let mut slope = f64::NAN;
     for k in 0..=n {
         let heel = max_heel * k as f64 / n as f64;
         let phi = side * heel;
-        // Newton on trim for the longitudinal lever, the volume solved inside.
-        let eps = 1e-7;
+        let extrapolate = |v: &dyn Fn(usize) -> f64| match k {
+            0 => None,
+            1 => Some(v(0)),
+            _ => Some(2.0 * v(k - 1) - v(k - 2)),
+        };
+        let mut trim = extrapolate(&|j| points[j].trim).unwrap_or(0.0);
+        let d = extrapolate(&|j| offsets[j]).unwrap_or(f64::NAN);
+        let no_plane = || {
+            Error::Physics(format!(
+                "GZ: no waterplane at heel {:.1}°",
+                heel.to_degrees()
+            ))
+        };
+        let (mut r, mut d, _) =
+            levers(mesh, cog, volume, (phi, trim), d, full).ok_or_else(no_plane)?;
         let mut ok = false;
         for _ in 0..50 {
-            let (r, dd, _) = levers(mesh, cog, volume, phi, trim, d).ok_or_else(|| {
-                Error::Physics(format!(
-                    "GZ: no waterplane at heel {:.1}°",
-                    heel.to_degrees()
-                ))
-            })?;
-            d = dd;
             if r.y.abs() < 1e-10 {
                 ok = true;
                 break;
             }
-            let (r2, _, _) = levers(mesh, cog, volume, phi, trim + eps, d)
-                .ok_or_else(|| Error::Physics("GZ: trim derivative failed".into()))?;
-            let slope = (r2.y - r.y) / eps;
-            let mut step = -r.y / slope;
+            if !(slope.is_finite() && slope != 0.0) {
+                let eps = 1e-7;
+                let (r2, _, _) = levers(mesh, cog, volume, (phi, trim + eps), d, full)
+                    .ok_or_else(|| Error::Physics("GZ: trim derivative failed".into()))?;
+                slope = (r2.y - r.y) / eps;
+            }
+            let step = (-r.y / slope).clamp(-0.1, 0.1);
             if !step.is_finite() {
                 break;
             }
-            step = step.clamp(-0.1, 0.1);
+            let (r1, d1, _) =
+                levers(mesh, cog, volume, (phi, trim + step), d, full).ok_or_else(no_plane)?;
+            // The secant through the last two points is the next slope; a step that does not
+            // reduce the lever gets a fresh derivative.
+            let secant = (r1.y - r.y) / step;
+            slope = if r1.y.abs() < r.y.abs() && secant.is_finite() {
+                secant
+            } else {
+                f64::NAN
+            };
             trim += step;
+            (r, d) = (r1, d1);
         }
         if !ok {
             return Err(Error::Physics(format!(
@@ -88,7 +111,7 @@ pub fn gz_curve(
                 heel.to_degrees()
             )));
         }
-        let (r, _, _) = levers(mesh, cog, volume, phi, trim, d).expect("solved just above");
+        offsets.push(d);
         points.push(GzPoint {
             heel,
             gz: -side * r.x,

@@ -614,28 +614,55 @@ impl SimWorld {
     /// The wrench the force models put on vessel i in its current state at the current time
     /// (the models are evaluated, so stateful ones see one more evaluation).
     pub fn vessel_wrench(&mut self, i: usize) -> Wrench {
-        let s = self.vessel_state(i);
-        self.wrench_at(i, &s, self.t)
+        let states: Vec<Option<BodyState>> = (0..self.vessels.len())
+            .map(|j| (j == i).then(|| self.vessel_state(i)))
+            .collect();
+        self.vessel_wrenches(&states, self.t)[i]
     }
 
     /// The sum of vessel i's force models in state `s` at time `t`, in list order.
-    fn wrench_at(&mut self, i: usize, s: &BodyState, t: f64) -> Wrench {
-        let v = &mut self.vessels[i];
-        let cx = ForceContext {
-            index: i,
-            vessel: &v.model,
-            state: s,
-            t,
-            dt: self.dt,
-            sea: &self.sea,
-            rho: self.rho,
-            g: self.g,
+    /// The sum of every free vessel's force models at its state in `states` (`None`: not
+    /// free, no force) at time `t` (s). Vessels are independent here, so with more than one
+    /// free vessel they are evaluated in parallel on rayon's pool; each vessel's sum is the same
+    /// whatever the number of threads (the output is byte-identical).
+    fn vessel_wrenches(&mut self, states: &[Option<BodyState>], t: f64) -> Vec<Wrench> {
+        let (dt, sea, rho, g) = (self.dt, &self.sea, self.rho, self.g);
+        let eval = |(i, (v, s)): (usize, (&mut SimVessel, &Option<BodyState>))| {
+            let Some(s) = s else {
+                return Wrench::default();
+            };
+            let cx = ForceContext {
+                index: i,
+                vessel: &v.model,
+                state: s,
+                t,
+                dt,
+                sea,
+                rho,
+                g,
+            };
+            let mut w = Wrench::default();
+            for f in &mut v.forces {
+                w = w + f.wrench(&cx);
+            }
+            w
         };
-        let mut w = Wrench::default();
-        for f in &mut v.forces {
-            w = w + f.wrench(&cx);
+        if states.iter().flatten().count() > 1 {
+            use rayon::prelude::*;
+            self.vessels
+                .par_iter_mut()
+                .zip(states.par_iter())
+                .enumerate()
+                .map(eval)
+                .collect()
+        } else {
+            self.vessels
+                .iter_mut()
+                .zip(states.iter())
+                .enumerate()
+                .map(eval)
+                .collect()
         }
-        w
     }
 
     /// The state of vessel i advanced by `lead` (s) at constant velocity: where the force
@@ -759,13 +786,13 @@ impl SimWorld {
     pub fn step(&mut self) -> Result<()> {
         let t1 = self.t + self.dt;
         let lead = self.force_lead() * self.dt;
-        let mut wrenches = vec![Wrench::default(); self.vessels.len()];
-        for (i, w) in wrenches.iter_mut().enumerate() {
-            if self.vessels[i].model.motion == MotionMode::Free {
-                let s = self.predicted_state(i, lead);
-                *w = self.wrench_at(i, &s, self.t + lead);
-            }
-        }
+        let states: Vec<Option<BodyState>> = (0..self.vessels.len())
+            .map(|i| {
+                (self.vessels[i].model.motion == MotionMode::Free)
+                    .then(|| self.predicted_state(i, lead))
+            })
+            .collect();
+        let mut wrenches = self.vessel_wrenches(&states, self.t + lead);
         // The wires pull on their carriers at the tips (two-way coupling).
         for i in 0..self.loads.len() {
             let (f, at) = self.load_step(i, lead);

@@ -4,6 +4,7 @@
 //! [`validate`] turns a [`ShipSpec`] into a checked [`Ship`](crate::ship::Ship).
 //! Unknown fields are accepted, ignored and reported (as warnings naming their paths). Masses are kg, lengths m, speeds knots (as in the files).
 
+pub mod structure;
 pub mod validate;
 
 use std::collections::BTreeMap;
@@ -234,9 +235,8 @@ pub struct DerivedObjectSpec {
     pub group: Option<Value>,
 }
 
-/// A reference to a base object.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(untagged)]
+/// A reference to a base object: its id (a string) or the base object itself (an object).
+#[derive(Debug, Clone)]
 pub enum BaseRefSpec {
     /// By id.
     Id(String),
@@ -244,14 +244,45 @@ pub enum BaseRefSpec {
     Inline(Box<BaseObjectSpec>),
 }
 
+impl<'de> Deserialize<'de> for BaseRefSpec {
+    // By the JSON kind, without buffering the value (serde's untagged enums copy every value
+    // into an intermediate tree and try each variant in turn).
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = BaseRefSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a base object id (string) or a base object (object)")
+            }
+            fn visit_str<E: serde::de::Error>(
+                self,
+                v: &str,
+            ) -> std::result::Result<BaseRefSpec, E> {
+                Ok(BaseRefSpec::Id(v.to_string()))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                a: A,
+            ) -> std::result::Result<BaseRefSpec, A::Error> {
+                BaseObjectSpec::deserialize(serde::de::value::MapAccessDeserializer::new(a))
+                    .map(|b| BaseRefSpec::Inline(Box::new(b)))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
 /// Parses a ship specification from JSON text; `file` names the source in errors. Fields keel
 /// does not know are collected in [`ShipSpec::ignored`] (their JSON paths) so that validation
 /// can warn about them.
 pub fn parse(text: &str, file: &str) -> Result<ShipSpec> {
-    let (mut spec, ignored) = parse_json_ignored::<ShipSpec>(text, file)?;
-    if let Ok(v) = serde_json::from_str::<Value>(text) {
-        require_objects(&v, &SPEC_OBJECTS, file)?;
+    if text.trim().is_empty() {
+        return parse_json(text, file);
     }
+    // One structural pass (duplicate keys, arrays where objects belong), then one typed pass
+    // that also collects the ignored fields.
+    structure::check_structure(text, file, &SPEC_OBJECTS)?;
+    let (mut spec, ignored) = typed_ignored::<ShipSpec>(text, file)?;
     spec.ignored = ignored;
     Ok(spec)
 }
@@ -265,6 +296,14 @@ pub fn parse_json_ignored<T: serde::de::DeserializeOwned>(
         return parse_json(text, file).map(|v| (v, Vec::new()));
     }
     check_duplicate_keys(text, file)?;
+    typed_ignored(text, file)
+}
+
+/// The typed parse of a text whose structure is checked, with the ignored fields' paths.
+fn typed_ignored<T: serde::de::DeserializeOwned>(
+    text: &str,
+    file: &str,
+) -> Result<(T, Vec<String>)> {
     let mut ignored = Vec::new();
     let de = &mut serde_json::Deserializer::from_str(text);
     let parsed = serde_ignored::deserialize(&mut *de, |p| ignored.push(p.to_string()));
@@ -405,92 +444,7 @@ pub fn require_objects(v: &Value, patterns: &[&str], file: &str) -> Result<()> {
 /// Refuses a JSON document in which an object has the same key twice (serde_json would keep
 /// the last silently), naming the key's path. Syntax errors are left to the parser proper.
 pub fn check_duplicate_keys(text: &str, file: &str) -> Result<()> {
-    use serde::de::{DeserializeSeed, MapAccess, SeqAccess, Visitor};
-    struct Walk<'a> {
-        path: &'a str,
-        found: &'a std::cell::RefCell<Option<String>>,
-    }
-    impl<'de> DeserializeSeed<'de> for Walk<'_> {
-        type Value = ();
-        fn deserialize<D: serde::Deserializer<'de>>(
-            self,
-            d: D,
-        ) -> std::result::Result<(), D::Error> {
-            d.deserialize_any(self)
-        }
-    }
-    impl<'de> Visitor<'de> for Walk<'_> {
-        type Value = ();
-        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-            f.write_str("any JSON value")
-        }
-        fn visit_bool<E>(self, _: bool) -> std::result::Result<(), E> {
-            Ok(())
-        }
-        fn visit_i64<E>(self, _: i64) -> std::result::Result<(), E> {
-            Ok(())
-        }
-        fn visit_u64<E>(self, _: u64) -> std::result::Result<(), E> {
-            Ok(())
-        }
-        fn visit_f64<E>(self, _: f64) -> std::result::Result<(), E> {
-            Ok(())
-        }
-        fn visit_str<E>(self, _: &str) -> std::result::Result<(), E> {
-            Ok(())
-        }
-        fn visit_unit<E>(self) -> std::result::Result<(), E> {
-            Ok(())
-        }
-        fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> std::result::Result<(), A::Error> {
-            let mut i = 0;
-            loop {
-                let path = format!("{}[{i}]", self.path);
-                let seed = Walk {
-                    path: &path,
-                    found: self.found,
-                };
-                if a.next_element_seed(seed)?.is_none() {
-                    return Ok(());
-                }
-                i += 1;
-            }
-        }
-        fn visit_map<A: MapAccess<'de>>(self, mut a: A) -> std::result::Result<(), A::Error> {
-            let mut keys = std::collections::HashSet::new();
-            while let Some(k) = a.next_key::<String>()? {
-                let path = if self.path.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{}.{k}", self.path)
-                };
-                if !keys.insert(k) && self.found.borrow().is_none() {
-                    *self.found.borrow_mut() = Some(path.clone());
-                }
-                a.next_value_seed(Walk {
-                    path: &path,
-                    found: self.found,
-                })?;
-            }
-            Ok(())
-        }
-    }
-    let found = std::cell::RefCell::new(None);
-    let mut de = serde_json::Deserializer::from_str(text);
-    // A syntax error is reported by the real parse, with its line and column.
-    let _ = Walk {
-        path: "",
-        found: &found,
-    }
-    .deserialize(&mut de);
-    match found.into_inner() {
-        Some(path) => Err(Error::Spec {
-            file: file.to_string(),
-            path,
-            reason: "duplicate key: it appears twice in its object (keep one)".into(),
-        }),
-        None => Ok(()),
-    }
+    structure::check_structure(text, file, &[])
 }
 
 /// Deserialises any JSON document, reporting syntax errors with line and column and type errors

@@ -372,3 +372,113 @@ fn first_order_wave_loads_translate_by_a_phase_and_match_the_pressure_integral()
     assert!(worst_shift < 1e-9 * amp, "{worst_shift} of {amp}");
     assert!(worst_full < 0.01 * amp, "{worst_full} of {amp}");
 }
+
+#[test]
+fn fast_froude_krylov_equals_the_pointwise_quadrature() {
+    // The per-vertex and per-edge evaluation of the incident field (half-phasors multiplied at
+    // edge midpoints) is the same quadrature as evaluating the field at every point: equal to
+    // round-off (1e-9 of the wrench's scale: sums of ~10⁴ terms of ~10⁶ N in f64), for a
+    // heeled, trimmed, heaving PX121 in a 40-component short-crested sea (deep water), in a
+    // finite depth, during the start-up ramp, and far from the origin.
+    use keel::forces::froude_krylov::FroudeKrylov;
+    use keel::forces::{BodyMesh, BodyState, froude_krylov_pointwise};
+    use keel::waves::{IrregularSeaParams, RegularWave, Sea, Spectrum};
+    use nalgebra::{UnitQuaternion, Vector3};
+    let model = keel::ship_model::ShipModel::new(
+        keel::spec::validate::ship_from_str(
+            &std::fs::read_to_string(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/specs/vesseljs/PX121.json"
+            ))
+            .unwrap(),
+            "PX121.json",
+            "PX121",
+        )
+        .unwrap(),
+        2,
+    );
+    let cg = Vector3::new(40.0, 0.0, 6.0);
+    let mesh = BodyMesh {
+        vertices: model.mesh.vertices.iter().map(|v| v - cg).collect(),
+        triangles: model.mesh.triangles.clone(),
+    };
+    let mut params = IrregularSeaParams::new(
+        Spectrum::Jonswap {
+            hs: 3.0,
+            tp: 9.0,
+            gamma: 3.3,
+        },
+        2.8,
+        7,
+    );
+    params.spreading = Some(10.0);
+    params.components = 40;
+    let irregular = Sea::of(params.realise(9.81));
+    let mut ramped = Sea::regular(RegularWave::new(1.5, 7.0, 0.4, 0.3, None, 9.81));
+    ramped.ramp_s = 20.0;
+    let shallow = Sea::regular(RegularWave::new(1.0, 9.0, 1.2, 0.0, Some(15.0), 9.81));
+    // Stepped along a smooth trajectory at the scenes' dt = 0.01 s for 30 s (the vertices'
+    // half-phasors advanced by rotations between exact evaluations every 500 calls): still the
+    // pointwise quadrature to round-off.
+    let mut stepped = FroudeKrylov::new(&mesh);
+    for k in 0..3000 {
+        let t = 0.01 * k as f64;
+        let s = BodyState {
+            position: Vector3::new(0.8 * t, 3.0 * (0.3 * t).sin(), -0.5 + 0.6 * (0.7 * t).sin()),
+            rotation: UnitQuaternion::from_euler_angles(
+                0.1 * (0.6 * t).sin(),
+                0.04 * (0.9 * t).cos(),
+                0.2 + 0.01 * t,
+            ),
+            linvel: Vector3::zeros(),
+            angvel: Vector3::zeros(),
+        };
+        let a = stepped.wrench(&mesh, &s, &irregular, t, 1025.0, 9.81);
+        if k % 97 == 0 {
+            let b = froude_krylov_pointwise(&mesh, &s, &irregular, t, 1025.0, 9.81);
+            let scale = b.force.norm();
+            assert!(
+                (a.force - b.force).norm() < 1e-9 * scale,
+                "t {t}: {a:?} vs {b:?}"
+            );
+            assert!(
+                (a.torque - b.torque).norm() < 1e-9 * scale * 80.0,
+                "t {t}: {a:?} vs {b:?}"
+            );
+        }
+    }
+    let mut fast = FroudeKrylov::new(&mesh);
+    for (sea, x0) in [
+        (&irregular, 0.0),
+        (&ramped, 0.0),
+        (&shallow, 0.0),
+        (&irregular, 1.0e5),
+    ] {
+        for k in 0..12 {
+            let t = 3.7 * k as f64;
+            let s = BodyState {
+                position: Vector3::new(
+                    x0 + 2.0 * k as f64,
+                    -1.0,
+                    6.0 - 6.5 + 0.3 * (k as f64).sin(),
+                ),
+                rotation: UnitQuaternion::from_euler_angles(
+                    0.08 * (k as f64).cos(),
+                    0.03,
+                    0.5 * k as f64,
+                ),
+                linvel: Vector3::zeros(),
+                angvel: Vector3::zeros(),
+            };
+            let a = fast.wrench(&mesh, &s, sea, t, 1025.0, 9.81);
+            let b = froude_krylov_pointwise(&mesh, &s, sea, t, 1025.0, 9.81);
+            let scale = b.force.norm();
+            assert!(scale > 1e6, "the hull floats: {scale} N");
+            assert!((a.force - b.force).norm() < 1e-9 * scale, "{a:?} vs {b:?}");
+            assert!(
+                (a.torque - b.torque).norm() < 1e-9 * scale * 80.0,
+                "{a:?} vs {b:?}"
+            );
+        }
+    }
+}

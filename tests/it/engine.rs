@@ -639,3 +639,43 @@ fn damping_force_is_linear_plus_quadratic_in_the_heading_frame() {
         w.force
     );
 }
+
+#[test]
+fn many_hulls_step_identically_on_one_and_two_threads() {
+    // The free vessels' force models run in parallel (rayon); each vessel's sum does not
+    // depend on the thread count, so the states are bit-identical with 1 and 2 threads.
+    let path = repo("scenes/multibody_regular_waves.json");
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let sc = keel::scene::load(&path, &[]).unwrap();
+            let mut w = build_world(&sc).unwrap();
+            for _ in 0..500 {
+                w.step().unwrap();
+            }
+            let n = w.vessel_models().count();
+            assert!(n >= 3, "{n} vessels");
+            (0..n)
+                .map(|i| {
+                    let s = w.vessel_state(i);
+                    let q = s.rotation.coords;
+                    [
+                        s.position.x,
+                        s.position.y,
+                        s.position.z,
+                        q.x,
+                        q.y,
+                        q.z,
+                        q.w,
+                        s.linvel.z,
+                    ]
+                    .map(f64::to_bits)
+                })
+                .collect::<Vec<_>>()
+        })
+    };
+    assert_eq!(run(1), run(2));
+}
