@@ -71,10 +71,9 @@ pub fn hydro_at_draft(
 ) -> Result<HydroReport> {
     let ship = l.ship();
     let rho = l.water_density;
-    let h = ship.offsets.at_draft(t);
-    let (x_ap, x_fp) = equilibrium::perpendiculars(ship);
-    let mut r = HydroReport::at_draft(&ship.name, &h, rho, x_ap, x_fp, &ship.warnings);
+    let mut r = hydro_at_draft_even_keel(ship, rho, t, kg)?;
     if let Some(p) = pose {
+        let (x_ap, x_fp) = equilibrium::perpendiculars(ship);
         let heel = finite_in("--heel-deg", p.heel_deg, true, "degrees")?;
         let trim = finite_in("--trim-deg", p.trim_deg, true, "degrees")?;
         if heel.abs() > 180.0 || trim.abs() >= 90.0 {
@@ -92,6 +91,21 @@ pub fn hydro_at_draft(
         let s = submerged(&l.model.mesh, &plane);
         r.set_pose(heel, trim, &plane, &s, rho);
     }
+    Ok(r)
+}
+
+/// Even-keel hydrostatics at draft `t` (m above the baseline, checked by [`check_draft`]) in
+/// water of density `rho` (kg/m³) from the offsets alone (no mesh, no weights: what
+/// `keel hydro --draft` needs), with GMt and GMl for a KG of `kg` (m) if given.
+pub fn hydro_at_draft_even_keel(
+    ship: &Ship,
+    rho: f64,
+    t: f64,
+    kg: Option<f64>,
+) -> Result<HydroReport> {
+    let h = ship.offsets.at_draft(t);
+    let (x_ap, x_fp) = equilibrium::perpendiculars(ship);
+    let mut r = HydroReport::at_draft(&ship.name, &h, rho, x_ap, x_fp, &ship.warnings);
     if let Some(kg) = kg {
         if !kg.is_finite() {
             return Err(Error::input("--kg", "expected a finite height in m"));

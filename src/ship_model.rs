@@ -112,6 +112,30 @@ pub struct ShipOptions {
     pub gyration_radii: Option<[f64; 3]>,
 }
 
+impl ShipOptions {
+    /// Checks the options, scales the parsed spec and validates it into a ship (no mesh, no
+    /// weights: what a command on the offsets alone needs). `file` names the spec in errors,
+    /// `name` is the ship's name.
+    pub fn ship(&self, spec: &ShipSpec, file: &str, name: &str) -> Result<Ship> {
+        self.check()?;
+        if self.scale == ScaleFactors::ONE {
+            validate(spec, file, name)
+        } else {
+            validate(&scale_spec(spec, self.scale), file, name)
+        }
+    }
+
+    /// The design loading condition of `ship` with the fills applied (a failed fill is an
+    /// [`Error::Input`] naming `--fill NAME`).
+    pub fn loading(&self, ship: &Ship) -> Result<LoadingCondition> {
+        let mut loading = LoadingCondition::design(ship);
+        for (name, f) in &self.fills {
+            loading.fill(ship, name, *f)?;
+        }
+        Ok(loading)
+    }
+}
+
 impl Default for ShipOptions {
     fn default() -> Self {
         ShipOptions {
@@ -179,22 +203,14 @@ impl LoadedShip {
         name: &str,
         opts: &ShipOptions,
     ) -> Result<LoadedShip> {
-        opts.check()?;
-        let ship = if opts.scale == ScaleFactors::ONE {
-            validate(spec, file, name)?
-        } else {
-            validate(&scale_spec(spec, opts.scale), file, name)?
-        };
+        let ship = opts.ship(spec, file, name)?;
         Self::from_model(ShipModel::new(ship, opts.refinement), opts)
     }
 
     /// Loads a model: the design loading condition with the fills applied, its weights, and
     /// the radii of gyration (the options', else the spec's) applied.
     pub fn from_model(model: ShipModel, opts: &ShipOptions) -> Result<LoadedShip> {
-        let mut loading = LoadingCondition::design(&model.ship);
-        for (name, f) in &opts.fills {
-            loading.fill(&model.ship, name, *f)?;
-        }
+        let loading = opts.loading(&model.ship)?;
         let mut weights = model.weigh(&loading);
         let mut explicit_kxx = model.ship.design.gyration_radii.map(|k| k[0]);
         if let Some(k) = opts.gyration_radii {

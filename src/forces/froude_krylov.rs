@@ -85,7 +85,7 @@ impl FroudeKrylov {
 
     /// The evaluator of a mesh (its edges).
     pub fn new(mesh: &BodyMesh) -> Self {
-        let mut index = std::collections::HashMap::new();
+        let mut index = rustc_hash::FxHashMap::default();
         let mut edges = Vec::new();
         let tri_edges = mesh
             .triangles

@@ -32,7 +32,7 @@ pub struct VolumeProperties {
 }
 
 struct Welder {
-    map: HashMap<[i64; 3], u32>,
+    map: rustc_hash::FxHashMap<[i64; 3], u32>,
     vertices: Vec<Vector3<f64>>,
 }
 
@@ -59,7 +59,7 @@ impl HullMesh {
         let nx = xs.len();
         let nz = zs.len();
         let mut w = Welder {
-            map: HashMap::new(),
+            map: rustc_hash::FxHashMap::default(),
             vertices: Vec::new(),
         };
         let mut tris: Vec<[u32; 3]> = Vec::new();

@@ -306,12 +306,45 @@ fn typed_ignored<T: serde::de::DeserializeOwned>(
 ) -> Result<(T, Vec<String>)> {
     let mut ignored = Vec::new();
     let de = &mut serde_json::Deserializer::from_str(text);
-    let parsed = serde_ignored::deserialize(&mut *de, |p| ignored.push(p.to_string()));
+    let parsed = serde_ignored::deserialize(&mut *de, |p| ignored.push(ignored_path(&p)));
     match parsed.and_then(|v| de.end().map(|_| v)) {
         Ok(v) => Ok((v, ignored)),
         // The slow path says where the error is.
         Err(_) => parse_json(text, file).map(|v| (v, Vec::new())),
     }
+}
+
+/// A path of serde_ignored as its `Display` writes it (`a.b.2.c`, `?` for an option or a
+/// newtype), built from its segments in one string (the `Display` formats recursively, which
+/// costs microseconds a path).
+fn ignored_path(p: &serde_ignored::Path) -> String {
+    use serde_ignored::Path;
+    let mut segs: Vec<&Path> = Vec::new();
+    let mut cur = p;
+    while let Path::Seq { parent, .. }
+    | Path::Map { parent, .. }
+    | Path::Some { parent }
+    | Path::NewtypeStruct { parent }
+    | Path::NewtypeVariant { parent } = cur
+    {
+        segs.push(cur);
+        cur = parent;
+    }
+    if segs.is_empty() {
+        return ".".into();
+    }
+    let mut s = String::new();
+    for (k, seg) in segs.iter().rev().enumerate() {
+        if k > 0 {
+            s.push('.');
+        }
+        match seg {
+            Path::Seq { index, .. } => s.push_str(&index.to_string()),
+            Path::Map { key, .. } => s.push_str(key),
+            _ => s.push('?'),
+        }
+    }
+    s
 }
 
 /// The name keel gives a ship or scene read from `path`: its file stem (`ship` when it has
@@ -522,5 +555,34 @@ fn strip_position(msg: &str) -> String {
     match msg.find(" at line ") {
         Some(i) => msg[..i].to_string(),
         None => msg.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn ignored_paths_are_written_as_serde_ignored_writes_them() {
+        let text = r#"{"a": {"b": [1, {"c": 2}]}, "d": 3}"#;
+        #[derive(serde::Deserialize)]
+        #[allow(dead_code)]
+        struct A {
+            a: Option<B>,
+        }
+        #[derive(serde::Deserialize)]
+        #[allow(dead_code)]
+        struct B {
+            b: (u8, C),
+        }
+        #[derive(serde::Deserialize)]
+        struct C {}
+        let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let _: A = serde_ignored::deserialize(de, |p| {
+            ours.push(super::ignored_path(&p));
+            theirs.push(p.to_string());
+        })
+        .unwrap();
+        assert_eq!(ours.len(), 2);
+        assert_eq!(ours, theirs);
     }
 }

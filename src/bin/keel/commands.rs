@@ -187,6 +187,28 @@ fn load(args: &ShipArgs) -> Result<LoadedShip> {
 
 /// `keel hydro`.
 fn hydro(args: &HydroArgs) -> Result<String> {
+    let posed = args.heel_deg.is_some() || args.trim_deg.is_some();
+    if let (Some(t), false, false, None) = (args.draft, posed, args.weights, &args.mesh_out) {
+        // Even keel at a draft: the offsets alone, no mesh and no weights (the fills are still
+        // checked).
+        let opts = ship_options(&args.ship)?;
+        let path = &args.ship.spec;
+        let parsed = keel::spec::load(path)?;
+        let ship = opts.ship(
+            &parsed,
+            &path.display().to_string(),
+            &keel::spec::file_stem(path),
+        )?;
+        opts.loading(&ship)?;
+        let what = format!("{}: --draft", path.display());
+        let t = analysis::check_draft(&ship, t, &what)?;
+        let report = analysis::hydro_at_draft_even_keel(&ship, opts.water_density, t, args.kg)?;
+        return Ok(if args.json {
+            serde_json::to_string_pretty(&report).expect("a report serialises")
+        } else {
+            report.table()
+        });
+    }
     let l = load(&args.ship)?;
     let report = if let Some(t) = args.draft {
         let what = format!("{}: --draft", args.ship.spec.display());
