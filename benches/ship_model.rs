@@ -1,6 +1,19 @@
 //! Benchmarks of the ship model: spec parsing, hydrostatics at a draft, the equilibrium solve and
-//! a GZ curve, for PX121 and the barge (issue 2). Vessel.js on this machine: ~450 µs to parse
-//! PX121, 130–270 µs for `calculateStability()`, 17–200 µs for `calculateAttributesAtDraft()`.
+//! a GZ curve, for PX121 and the barge (issues 2 and 13).
+//!
+//! Vessel.js compared with (issue 13; Node 20 on this machine, one time window, logging
+//! silenced, medians of repeated runs, cold = first call in a fresh process, warm = after
+//! warm-up; these are the figures quoted in issue 13, not measured by this file):
+//! * `new Ship(JSON.parse(text))` for PX121: 440–810 µs (construction alone 35 µs);
+//! * `calculateAttributesAtDraft()`: 17–200 µs; `calculateStability()`: 130–270 µs;
+//! * the first call from text (`hydro` at a draft): 1.0–1.9 ms.
+//!
+//! keel's counterparts here: `PX121/parse_and_validate`, `PX121/hydro_at_draft_from_text`
+//! (parse, scale, validate, loading, even-keel hydrostatics: the in-process work of
+//! `keel hydro PX121.json --draft T`), `PX121/weights_draft_and_stability_even_keel` and
+//! `PX121/floating_condition_mesh`. The baseline measured in the same run is
+//! `PX121/json_value` (serde_json's untyped parse of the same text, which any reader of the
+//! file must at least match); ratios to it are quoted in the closing note.
 
 use std::hint::black_box;
 
@@ -22,6 +35,18 @@ fn ship_model(c: &mut Criterion) {
         let loading = LoadingCondition::design(ship);
         let w = model.weigh(&loading);
         let draft = ship.design.draft;
+        c.bench_function(&format!("{name}/json_value"), |b| {
+            b.iter(|| serde_json::from_str::<serde_json::Value>(black_box(&text)).expect("json"))
+        });
+        let opts = keel::ship_model::ShipOptions::default();
+        c.bench_function(&format!("{name}/hydro_at_draft_from_text"), |b| {
+            b.iter(|| {
+                let spec = keel::spec::parse(black_box(&text), &path).expect("valid");
+                let ship = opts.ship(&spec, &path, name).expect("valid");
+                opts.loading(&ship).expect("loads");
+                keel::analysis::hydro_at_draft_even_keel(&ship, 1025.0, draft, None).expect("hydro")
+            })
+        });
         c.bench_function(&format!("{name}/parse_json"), |b| {
             b.iter(|| keel::spec::parse(black_box(&text), &path).expect("valid"))
         });

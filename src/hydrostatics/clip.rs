@@ -75,64 +75,226 @@ pub fn submerged(mesh: &HullMesh, plane: &Waterplane) -> Submerged {
     submerged_parts(mesh, plane, true)
 }
 
-/// [`submerged`] without the wetted area (left at zero: it costs a square root per wet
-/// triangle and the equilibrium iterations do not need it).
-pub(crate) fn submerged_without_area(mesh: &HullMesh, plane: &Waterplane) -> Submerged {
-    submerged_parts(mesh, plane, false)
+fn submerged_parts(mesh: &HullMesh, plane: &Waterplane, area: bool) -> Submerged {
+    let mut sums = Sums::new(plane);
+    sums.triangles(mesh, 0..mesh.triangles.len(), area);
+    sums.finish()
 }
 
-fn submerged_parts(mesh: &HullMesh, plane: &Waterplane, area: bool) -> Submerged {
-    let n = plane.normal;
-    let o = n * plane.offset;
-    let (el, et) = plane.axes();
-    let mut vol6 = 0.0;
-    let mut mom = Vector3::zeros();
-    let mut wet = 0.0;
-    // Waterplane polygon integrals over lid edges in (u, v) = ((p−o)·e_l, (p−o)·e_t).
-    let mut lid = EdgeSums::default();
-    for t in 0..mesh.triangles.len() {
-        let p = mesh.corners(t);
-        let h = [
-            n.dot(&p[0]) - plane.offset,
-            n.dot(&p[1]) - plane.offset,
-            n.dot(&p[2]) - plane.offset,
-        ];
-        clip_triangle(
-            p,
-            h,
-            |a, b, c| {
-                let (ra, rb, rc) = (a - o, b - o, c - o);
-                let v = ra.dot(&rb.cross(&rc));
-                vol6 += v;
-                mom += v * (ra + rb + rc);
-                if area {
-                    wet += 0.5 * (b - a).cross(&(c - a)).norm();
-                }
-            },
-            |p, q| {
-                lid.add(
-                    (p - o).dot(&el),
-                    (p - o).dot(&et),
-                    (q - o).dot(&el),
-                    (q - o).dot(&et),
-                )
-            },
-        );
+/// The running integrals of a clip.
+struct Sums {
+    n: Vector3<f64>,
+    offset: f64,
+    o: Vector3<f64>,
+    el: Vector3<f64>,
+    et: Vector3<f64>,
+    vol6: f64,
+    mom: Vector3<f64>,
+    wet: f64,
+    /// Waterplane polygon integrals over lid edges in (u, v) = ((p−o)·e_l, (p−o)·e_t).
+    lid: EdgeSums,
+}
+
+impl Sums {
+    fn new(plane: &Waterplane) -> Self {
+        let (el, et) = plane.axes();
+        Sums {
+            n: plane.normal,
+            offset: plane.offset,
+            o: plane.normal * plane.offset,
+            el,
+            et,
+            vol6: 0.0,
+            mom: Vector3::zeros(),
+            wet: 0.0,
+            lid: EdgeSums::default(),
+        }
     }
-    let volume = vol6 / 6.0;
-    let centroid = if vol6 != 0.0 {
-        o + mom / (4.0 * vol6)
-    } else {
-        o
-    };
-    let wp = lid.properties();
-    Submerged {
-        volume,
-        centroid,
-        wetted_area: wet,
-        awp: wp.area,
-        flotation: o + el * wp.cu + et * wp.cv,
-        i_t: wp.ivv,
-        i_l: wp.iuu,
+
+    /// Clips and integrates triangles `range` of the mesh.
+    fn triangles(&mut self, mesh: &HullMesh, range: std::ops::Range<usize>, area: bool) {
+        let (n, o, el, et) = (self.n, self.o, self.el, self.et);
+        for t in range {
+            let p = mesh.corners(t);
+            let h = [
+                n.dot(&p[0]) - self.offset,
+                n.dot(&p[1]) - self.offset,
+                n.dot(&p[2]) - self.offset,
+            ];
+            let (vol6, mom, wet, lid) =
+                (&mut self.vol6, &mut self.mom, &mut self.wet, &mut self.lid);
+            clip_triangle(
+                p,
+                h,
+                |a, b, c| {
+                    let (ra, rb, rc) = (a - o, b - o, c - o);
+                    let v = ra.dot(&rb.cross(&rc));
+                    *vol6 += v;
+                    *mom += v * (ra + rb + rc);
+                    if area {
+                        *wet += 0.5 * (b - a).cross(&(c - a)).norm();
+                    }
+                },
+                |p, q| {
+                    lid.add(
+                        (p - o).dot(&el),
+                        (p - o).dot(&et),
+                        (q - o).dot(&el),
+                        (q - o).dot(&et),
+                    )
+                },
+            );
+        }
+    }
+
+    fn finish(self) -> Submerged {
+        let o = self.o;
+        let volume = self.vol6 / 6.0;
+        let centroid = if self.vol6 != 0.0 {
+            o + self.mom / (4.0 * self.vol6)
+        } else {
+            o
+        };
+        let wp = self.lid.properties();
+        Submerged {
+            volume,
+            centroid,
+            wetted_area: self.wet,
+            awp: wp.area,
+            flotation: o + self.el * wp.cu + self.et * wp.cv,
+            i_t: wp.ivv,
+            i_l: wp.iuu,
+        }
+    }
+}
+
+/// Triangles per cluster of a [`Clipper`].
+const CLUSTER: usize = 32;
+
+/// A mesh prepared for many clips (the equilibrium and GZ iterations): its triangles in
+/// clusters of consecutive triangles (the mesh's order follows the offsets grid, so they are
+/// compact), each with its bounding box and the integrals that make a wholly submerged
+/// cluster's contribution a closed form in the waterplane origin o. For a wet triangle
+/// (a, b, c), 6 dV = (a−o)·((b−o)×(c−o)) = T − o·N with T = a·(b×c) and N = a×b + b×c + c×a,
+/// and its moment is 6 dV (P − 3o) with P = a + b + c; summed over a cluster these need
+/// Σ T, Σ T P, Σ N, Σ P Nᵀ and the area. Clusters wholly above the plane are skipped, and only
+/// those the plane cuts are clipped triangle by triangle: the same integrals as
+/// [`submerged`] to round-off (tested), at a fraction of the cost.
+#[derive(Debug, Clone)]
+pub struct Clipper<'a> {
+    mesh: &'a HullMesh,
+    clusters: Vec<Cluster>,
+    lo: Vector3<f64>,
+    hi: Vector3<f64>,
+    closed_volume: f64,
+}
+
+#[derive(Debug, Clone)]
+struct Cluster {
+    range: std::ops::Range<usize>,
+    lo: Vector3<f64>,
+    hi: Vector3<f64>,
+    t: f64,
+    tp: Vector3<f64>,
+    n: Vector3<f64>,
+    pn: nalgebra::Matrix3<f64>,
+    area: f64,
+}
+
+/// The extremes of n·p over the box [lo, hi], m.
+fn box_extent(n: &Vector3<f64>, lo: &Vector3<f64>, hi: &Vector3<f64>) -> (f64, f64) {
+    let (mut a, mut b) = (0.0, 0.0);
+    for k in 0..3 {
+        let (x, y) = (n[k] * lo[k], n[k] * hi[k]);
+        a += x.min(y);
+        b += x.max(y);
+    }
+    (a, b)
+}
+
+impl<'a> Clipper<'a> {
+    /// Prepares `mesh` (one pass over its triangles).
+    pub fn new(mesh: &'a HullMesh) -> Self {
+        let nt = mesh.triangles.len();
+        let mut clusters = Vec::with_capacity(nt.div_ceil(CLUSTER));
+        let (mut glo, mut ghi) = (
+            Vector3::repeat(f64::INFINITY),
+            Vector3::repeat(f64::NEG_INFINITY),
+        );
+        let mut t_sum = 0.0;
+        for start in (0..nt).step_by(CLUSTER) {
+            let range = start..(start + CLUSTER).min(nt);
+            let mut c = Cluster {
+                range: range.clone(),
+                lo: Vector3::repeat(f64::INFINITY),
+                hi: Vector3::repeat(f64::NEG_INFINITY),
+                t: 0.0,
+                tp: Vector3::zeros(),
+                n: Vector3::zeros(),
+                pn: nalgebra::Matrix3::zeros(),
+                area: 0.0,
+            };
+            for t in range {
+                let [a, b, cc] = mesh.corners(t);
+                for p in [a, b, cc] {
+                    c.lo = c.lo.inf(&p);
+                    c.hi = c.hi.sup(&p);
+                }
+                let tt = a.dot(&b.cross(&cc));
+                let nn = a.cross(&b) + b.cross(&cc) + cc.cross(&a);
+                let pp = a + b + cc;
+                c.t += tt;
+                c.tp += tt * pp;
+                c.n += nn;
+                c.pn += pp * nn.transpose();
+                c.area += 0.5 * (b - a).cross(&(cc - a)).norm();
+            }
+            glo = glo.inf(&c.lo);
+            ghi = ghi.sup(&c.hi);
+            t_sum += c.t;
+            clusters.push(c);
+        }
+        Clipper {
+            mesh,
+            clusters,
+            lo: glo,
+            hi: ghi,
+            closed_volume: t_sum / 6.0,
+        }
+    }
+
+    /// The volume the closed mesh encloses, m³ (what it displaces wholly immersed, whatever
+    /// the waterplane).
+    pub fn closed_volume(&self) -> f64 {
+        self.closed_volume
+    }
+
+    /// Bounds of n·p over the mesh's bounding box, m (a bracket for a waterplane offset).
+    pub fn extent(&self, n: &Vector3<f64>) -> (f64, f64) {
+        box_extent(n, &self.lo, &self.hi)
+    }
+
+    /// [`submerged`], with the wetted area if `area` (else zero).
+    pub fn submerged(&self, plane: &Waterplane, area: bool) -> Submerged {
+        let mut sums = Sums::new(plane);
+        let o = sums.o;
+        for c in &self.clusters {
+            let (lo, hi) = box_extent(&plane.normal, &c.lo, &c.hi);
+            if lo - plane.offset > 0.0 {
+                continue; // wholly above the water
+            }
+            if hi - plane.offset <= 0.0 {
+                // Wholly under water: the closed form in o.
+                let v = c.t - o.dot(&c.n);
+                sums.vol6 += v;
+                sums.mom += c.tp - 3.0 * o * c.t - c.pn * o + 3.0 * o * o.dot(&c.n);
+                if area {
+                    sums.wet += c.area;
+                }
+                continue;
+            }
+            sums.triangles(self.mesh, c.range.clone(), area);
+        }
+        sums.finish()
     }
 }

@@ -13,7 +13,7 @@
 
 use nalgebra::{Matrix2, Vector2, Vector3};
 
-use super::clip::{Submerged, Waterplane, submerged, submerged_without_area};
+use super::clip::{Clipper, Submerged, Waterplane, submerged};
 use super::offsets::Hydrostatics;
 use crate::error::{Error, Result};
 use crate::hull::HullMesh;
@@ -73,45 +73,19 @@ pub fn offset_for_volume(
     target: f64,
     guess: f64,
 ) -> Option<(f64, Submerged)> {
-    let (d, _) = offset_for_volume_in(mesh, normal, target, guess, closed_volume(mesh))?;
+    let (d, _) = offset_for_volume_in(&Clipper::new(mesh), normal, target, guess)?;
     Some((d, submerged(mesh, &Waterplane { normal, offset: d })))
 }
 
-/// The volume the closed mesh encloses, m³ (what it displaces wholly immersed, whatever the
-/// waterplane's normal).
-pub(crate) fn closed_volume(mesh: &HullMesh) -> f64 {
-    let top = mesh
-        .vertices
-        .iter()
-        .map(|v| v.z)
-        .fold(f64::NEG_INFINITY, f64::max);
-    submerged_without_area(
-        mesh,
-        &Waterplane {
-            normal: Vector3::z(),
-            offset: top + 1.0,
-        },
-    )
-    .volume
-}
-
-/// [`offset_for_volume`] given the mesh's [`closed_volume`] `full` (m³); the returned
-/// [`Submerged`] has no wetted area.
+/// [`offset_for_volume`] on a prepared mesh; the returned [`Submerged`] has no wetted area.
 pub(crate) fn offset_for_volume_in(
-    mesh: &HullMesh,
+    clipper: &Clipper,
     normal: Vector3<f64>,
     target: f64,
     guess: f64,
-    full: f64,
 ) -> Option<(f64, Submerged)> {
-    let (mut lo, mut hi) = mesh
-        .vertices
-        .iter()
-        .map(|v| normal.dot(v))
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), s| {
-            (a.min(s), b.max(s))
-        });
-    if target > full || target <= 0.0 {
+    let (mut lo, mut hi) = clipper.extent(&normal);
+    if target > clipper.closed_volume() || target <= 0.0 {
         return None;
     }
     let mut d = if guess > lo && guess < hi {
@@ -119,7 +93,7 @@ pub(crate) fn offset_for_volume_in(
     } else {
         0.5 * (lo + hi)
     };
-    let clip = |offset: f64| submerged_without_area(mesh, &Waterplane { normal, offset });
+    let clip = |offset: f64| clipper.submerged(&Waterplane { normal, offset }, false);
     for _ in 0..200 {
         let s = clip(d);
         let f = s.volume - target;
@@ -144,17 +118,16 @@ pub(crate) fn offset_for_volume_in(
 }
 
 /// Lever components ((B − G)·e_t, (B − G)·e_l) and the state at heel/trim, with the offset solved.
-/// `full` is the mesh's [`closed_volume`]; the [`Submerged`] has no wetted area.
+/// The [`Submerged`] has no wetted area.
 pub(crate) fn levers(
-    mesh: &HullMesh,
+    clipper: &Clipper,
     cog: &Vector3<f64>,
     target: f64,
     (heel, trim): (f64, f64),
     guess: f64,
-    full: f64,
 ) -> Option<(Vector2<f64>, f64, Submerged)> {
     let n = Waterplane::from_angles(heel, trim, 0.0).normal;
-    let (d, s) = offset_for_volume_in(mesh, n, target, guess, full)?;
+    let (d, s) = offset_for_volume_in(clipper, n, target, guess)?;
     let (el, et) = Waterplane {
         normal: n,
         offset: d,
@@ -175,8 +148,8 @@ fn solve_angles(
     free_heel: bool,
 ) -> Option<(f64, f64, f64, Submerged)> {
     let eps = 1e-7;
-    let full = closed_volume(mesh);
-    let (mut r, mut dd, mut s) = levers(mesh, cog, target, (heel, trim), d, full)?;
+    let clipper = Clipper::new(mesh);
+    let (mut r, mut dd, mut s) = levers(&clipper, cog, target, (heel, trim), d)?;
     d = dd;
     for _ in 0..60 {
         let rr = if free_heel { r } else { Vector2::new(0.0, r.y) };
@@ -184,10 +157,10 @@ fn solve_angles(
             return Some((heel, trim, d, s));
         }
         // Finite-difference Jacobian of the levers with respect to (heel, trim).
-        let (rt, _, _) = levers(mesh, cog, target, (heel, trim + eps), d, full)?;
+        let (rt, _, _) = levers(&clipper, cog, target, (heel, trim + eps), d)?;
         let col_t = (rt - r) / eps;
         let step = if free_heel {
-            let (rh, _, _) = levers(mesh, cog, target, (heel + eps, trim), d, full)?;
+            let (rh, _, _) = levers(&clipper, cog, target, (heel + eps, trim), d)?;
             let col_h = (rh - r) / eps;
             let jac = Matrix2::from_columns(&[col_h, col_t]);
             match jac.lu().solve(&(-r)) {
@@ -211,7 +184,7 @@ fn solve_angles(
         let mut accepted = false;
         for _ in 0..30 {
             let (h1, t1) = (heel + lambda * step.x, trim + lambda * step.y);
-            if let Some((r1, d1, s1)) = levers(mesh, cog, target, (h1, t1), d, full) {
+            if let Some((r1, d1, s1)) = levers(&clipper, cog, target, (h1, t1), d) {
                 let rr1 = if free_heel {
                     r1
                 } else {

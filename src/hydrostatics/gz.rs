@@ -7,7 +7,8 @@
 
 use nalgebra::Vector3;
 
-use super::equilibrium::{closed_volume, levers};
+use super::clip::Clipper;
+use super::equilibrium::levers;
 use crate::error::{Error, Result};
 use crate::hull::HullMesh;
 
@@ -51,7 +52,7 @@ pub fn gz_curve(
     n: usize,
 ) -> Result<GzCurve> {
     let side = if cog.y > 0.0 { -1.0 } else { 1.0 };
-    let full = closed_volume(mesh);
+    let clipper = Clipper::new(mesh);
     let mut points: Vec<GzPoint> = Vec::with_capacity(n + 1);
     // The previous angles' trims and waterplane offsets (extrapolated for the next guess) and
     // the trim slope of the longitudinal lever (carried from angle to angle: a secant method
@@ -75,7 +76,7 @@ pub fn gz_curve(
             ))
         };
         let (mut r, mut d, _) =
-            levers(mesh, cog, volume, (phi, trim), d, full).ok_or_else(no_plane)?;
+            levers(&clipper, cog, volume, (phi, trim), d).ok_or_else(no_plane)?;
         let mut ok = false;
         for _ in 0..50 {
             if r.y.abs() < 1e-10 {
@@ -84,7 +85,7 @@ pub fn gz_curve(
             }
             if !(slope.is_finite() && slope != 0.0) {
                 let eps = 1e-7;
-                let (r2, _, _) = levers(mesh, cog, volume, (phi, trim + eps), d, full)
+                let (r2, _, _) = levers(&clipper, cog, volume, (phi, trim + eps), d)
                     .ok_or_else(|| Error::Physics("GZ: trim derivative failed".into()))?;
                 slope = (r2.y - r.y) / eps;
             }
@@ -93,7 +94,7 @@ pub fn gz_curve(
                 break;
             }
             let (r1, d1, _) =
-                levers(mesh, cog, volume, (phi, trim + step), d, full).ok_or_else(no_plane)?;
+                levers(&clipper, cog, volume, (phi, trim + step), d).ok_or_else(no_plane)?;
             // The secant through the last two points is the next slope; a step that does not
             // reduce the lever gets a fresh derivative.
             let secant = (r1.y - r.y) / step;

@@ -482,3 +482,44 @@ fn fast_froude_krylov_equals_the_pointwise_quadrature() {
         }
     }
 }
+
+#[test]
+fn clusters_in_closed_form_equal_the_triangle_by_triangle_clip() {
+    // A prepared mesh (wholly submerged clusters in closed form, cut ones clipped) gives the
+    // integrals of the plain clip to round-off (1e-10 relative: sums of ~10⁴ terms), at
+    // heels to 90°, trims and offsets from dry to wholly immersed, on PX121 at refinement 2.
+    use keel::hydrostatics::clip::{Clipper, Waterplane, submerged};
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/specs/vesseljs/PX121.json"
+    ))
+    .unwrap();
+    let ship = keel::spec::validate::ship_from_str(&text, "PX121.json", "PX121").unwrap();
+    let mesh = keel::hull::HullMesh::from_grid(ship.grid(), 2);
+    let clipper = Clipper::new(&mesh);
+    let full = submerged(&mesh, &Waterplane::from_angles(0.0, 0.0, 100.0)).volume;
+    assert!((clipper.closed_volume() - full).abs() < 1e-9 * full);
+    let mut checked = 0;
+    for k in 0..40 {
+        let heel = (k as f64 * 2.3).to_radians();
+        let trim = ((k % 7) as f64 - 3.0).to_radians();
+        for offset in [-1.0, 0.5, 3.0, 6.5, 8.0, 30.0] {
+            let plane = Waterplane::from_angles(heel, trim, offset);
+            let a = clipper.submerged(&plane, true);
+            let b = submerged(&mesh, &plane);
+            let tol = 1e-10 * full;
+            assert!((a.volume - b.volume).abs() <= tol, "{a:?} vs {b:?}");
+            if b.volume > 1.0 {
+                assert!(
+                    (a.centroid - b.centroid).norm() <= 1e-9 * 100.0,
+                    "{a:?} vs {b:?}"
+                );
+                checked += 1;
+            }
+            assert!((a.wetted_area - b.wetted_area).abs() <= 1e-10 * b.wetted_area.max(1.0));
+            assert!((a.awp - b.awp).abs() <= 1e-10 * b.awp.max(1.0));
+            assert!((a.i_t - b.i_t).abs() <= 1e-10 * b.i_t.abs().max(1.0));
+        }
+    }
+    assert!(checked > 100, "{checked}");
+}
