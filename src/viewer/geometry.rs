@@ -1,10 +1,10 @@
-//! Meshes for the viewer: the sea grid, the hull split at its equilibrium waterline, decks and
-//! compartments (boxes, or the STL files the spec names, stretched to their boxes).
+//! Meshes for the viewer: the sea grid, the hull with its outline edges, the superstructure,
+//! decks and compartments (boxes, or the STL files the spec names, stretched to their boxes).
 
 use std::path::PathBuf;
 
 use kiss3d::prelude::*;
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 
 use crate::convert::vec_to_glam;
 use crate::ship::Ship;
@@ -14,31 +14,40 @@ use crate::weights::WeightSummary;
 /// A mesh part: vertices, triangles, colour.
 pub type Part = (Vec<Vec3>, Vec<[u32; 3]>, Color);
 
-/// A grid's vertices, triangles and the (x, y) of each vertex.
-pub type Grid = (Vec<Vec3>, Vec<[u32; 3]>, Vec<(f32, f32)>);
+/// A grid's vertices and triangles.
+pub type Grid = (Vec<Vec3>, Vec<[u32; 3]>);
 
-/// An n × n grid over [x0, x1] × [y0, y1] at z = 0, with the (x, y) of each vertex.
-pub fn sea_grid(x0: f64, x1: f64, y0: f64, y1: f64, n: usize) -> Grid {
-    let mut v = Vec::new();
-    let mut xy = Vec::new();
-    for j in 0..=n {
-        for i in 0..=n {
-            let x = (x0 + (x1 - x0) * i as f64 / n as f64) as f32;
-            let y = (y0 + (y1 - y0) * j as f64 / n as f64) as f32;
-            v.push(Vec3::new(x, y, 0.0));
-            xy.push((x, y));
+/// A (2n + 1) × (2n + 1) grid at z = 0 centred on (cx, cy) and reaching `radius` metres along x
+/// and y, its cells growing quadratically away from the centre: about `radius / n²` metres
+/// there, so that waves near the vessels are resolved and the sea still reaches the horizon.
+/// The viewer's shader displaces the vertices by the wave field.
+pub fn sea_grid(cx: f64, cy: f64, radius: f64, n: usize) -> Grid {
+    let m = 2 * n + 1;
+    // Near the centre a linear part keeps the cells from vanishing.
+    let coord = |i: usize| {
+        let s = (i as f64 - n as f64) / n as f64;
+        radius * s * (0.15 + 0.85 * s.abs())
+    };
+    let mut v = Vec::with_capacity(m * m);
+    for j in 0..m {
+        for i in 0..m {
+            v.push(Vec3::new(
+                (cx + coord(i)) as f32,
+                (cy + coord(j)) as f32,
+                0.0,
+            ));
         }
     }
-    let mut f = Vec::new();
-    let w = (n + 1) as u32;
-    for j in 0..n as u32 {
-        for i in 0..n as u32 {
+    let mut f = Vec::with_capacity(2 * (m - 1) * (m - 1));
+    let w = m as u32;
+    for j in 0..w - 1 {
+        for i in 0..w - 1 {
             let a = j * w + i;
             f.push([a, a + 1, a + w + 1]);
             f.push([a, a + w + 1, a + w]);
         }
     }
-    (v, f, xy)
+    (v, f)
 }
 
 fn push_tri(part: &mut Part, a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>) {
@@ -46,35 +55,6 @@ fn push_tri(part: &mut Part, a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>) 
     part.0
         .extend([vec_to_glam(&a), vec_to_glam(&b), vec_to_glam(&c)]);
     part.1.push([n, n + 1, n + 2]);
-}
-
-/// Splits a triangle by the plane n·r = d into the parts below and above.
-fn split(p: [Vector3<f64>; 3], n: &Vector3<f64>, d: f64, below: &mut Part, above: &mut Part) {
-    let h: Vec<f64> = p.iter().map(|v| n.dot(v) - d).collect();
-    let under = h.iter().filter(|x| **x <= 0.0).count();
-    if under == 3 {
-        return push_tri(below, p[0], p[1], p[2]);
-    }
-    if under == 0 {
-        return push_tri(above, p[0], p[1], p[2]);
-    }
-    // Rotate so that vertex 0 is the lone one on its side.
-    let lone_below = under == 1;
-    let k = (0..3)
-        .find(|&k| (h[k] <= 0.0) == lone_below)
-        .expect("a lone vertex");
-    let (a, b, c) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
-    let (ha, hb, hc) = (h[k], h[(k + 1) % 3], h[(k + 2) % 3]);
-    let pab = a + (b - a) * (ha / (ha - hb));
-    let pac = a + (c - a) * (ha / (ha - hc));
-    let (lone, pair) = if lone_below {
-        (below, above)
-    } else {
-        (above, below)
-    };
-    push_tri(lone, a, pab, pac);
-    push_tri(pair, pab, b, c);
-    push_tri(pair, pab, c, pac);
 }
 
 fn cube(part: &mut Part, centre: Vector3<f64>, size: Vector3<f64>) {
@@ -145,29 +125,73 @@ fn stl(part: &mut Part, file: &std::path::Path, centre: Vector3<f64>, size: Vect
     true
 }
 
-/// The parts of a vessel in its body frame (origin at the CG): hull above and below the
-/// equilibrium waterline, decks, and compartments.
+/// The parts of a vessel in its body frame (origin at the CG), m.
+pub struct VesselParts {
+    /// The hull shell (the viewer's shader splits it at the instantaneous surface).
+    pub hull: Part,
+    /// Objects above the hull's depth (deckhouses, cranes): always shown.
+    pub superstructure: Part,
+    /// Decks and the objects within the hull: shown on request.
+    pub compartments: Part,
+    /// Sharp edges of the hull (dihedral angle above 35° or open), drawn as outlines.
+    pub edges: Vec<(Vec3, Vec3)>,
+    /// Number of objects the spec places (those that exist).
+    pub objects: usize,
+}
+
+/// Dry hull (topsides, navy).
+pub const HULL_DRY: Color = Color::new(0.16, 0.22, 0.36, 1.0);
+/// Wetted hull (antifouling red).
+pub const HULL_WET: [f32; 3] = [0.62, 0.1, 0.08];
+const SUPERSTRUCTURE: Color = Color::new(0.97, 0.97, 0.95, 1.0);
+const COMPARTMENTS: Color = Color::new(0.9, 0.72, 0.45, 1.0);
+
+/// The hull's sharp and open edges, body frame.
+fn sharp_edges(m: &VesselModel) -> Vec<(Vec3, Vec3)> {
+    use std::collections::HashMap;
+    let v = &m.mesh.vertices;
+    let mut faces: HashMap<(u32, u32), Vec<Vector3<f64>>> = HashMap::new();
+    for t in &m.mesh.triangles {
+        let (a, b, c) = (v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]);
+        let n = (b - a).cross(&(c - a));
+        let n = if n.norm() > 0.0 { n.normalize() } else { n };
+        for (p, q) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            faces.entry((p.min(q), p.max(q))).or_default().push(n);
+        }
+    }
+    let cos_limit = 35f64.to_radians().cos();
+    let mut out: Vec<(Vec3, Vec3)> = faces
+        .iter()
+        .filter(|(_, ns)| ns.len() != 2 || ns[0].dot(&ns[1]) < cos_limit)
+        .map(|((p, q), _)| (vec_to_glam(&v[*p as usize]), vec_to_glam(&v[*q as usize])))
+        .collect();
+    // A stable order, so that frames do not depend on the hash map's.
+    out.sort_by(|a, b| {
+        (a.0.x, a.0.y, a.0.z, a.1.x)
+            .partial_cmp(&(b.0.x, b.0.y, b.0.z, b.1.x))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    out
+}
+
+/// The parts of a vessel in its body frame (origin at the CG): hull, superstructure,
+/// compartments (decks and the objects within the hull) and the hull's outline edges.
 pub fn vessel_meshes(
     m: &VesselModel,
     ship: &Ship,
     w: &WeightSummary,
     stl_dirs: &[PathBuf],
-) -> Vec<Part> {
-    let mut upper: Part = (Vec::new(), Vec::new(), Color::new(0.85, 0.85, 0.82, 0.55));
-    let mut lower: Part = (Vec::new(), Vec::new(), Color::new(0.72, 0.16, 0.14, 1.0));
-    // The still-water plane in the body frame at equilibrium: world z = 0.
-    let tilt: UnitQuaternion<f64> = m.tilt_eq;
-    let n = tilt.inverse() * Vector3::z();
-    let d = -m.z_eq;
+) -> VesselParts {
+    let mut hull: Part = (Vec::new(), Vec::new(), HULL_DRY);
     for t in &m.mesh.triangles {
-        let p = [
+        push_tri(
+            &mut hull,
             m.mesh.vertices[t[0] as usize],
             m.mesh.vertices[t[1] as usize],
             m.mesh.vertices[t[2] as usize],
-        ];
-        split(p, &n, d, &mut lower, &mut upper);
+        );
     }
-    let mut decks: Part = (Vec::new(), Vec::new(), Color::new(0.55, 0.55, 0.6, 1.0));
+    let mut compartments: Part = (Vec::new(), Vec::new(), COMPARTMENTS);
     let g = ship.grid();
     for dk in &ship.decks {
         let b = g
@@ -183,26 +207,40 @@ pub fn vessel_meshes(
             dk.z_floor + dk.thickness / 2.0,
         ) - w.cg;
         cube(
-            &mut decks,
+            &mut compartments,
             centre,
             Vector3::new(dk.x_fwd - dk.x_aft, breadth, dk.thickness.max(0.05)),
         );
     }
-    let mut boxes: Part = (Vec::new(), Vec::new(), Color::new(0.9, 0.72, 0.45, 1.0));
+    let mut superstructure: Part = (Vec::new(), Vec::new(), SUPERSTRUCTURE);
+    let mut objects = 0;
     for o in &ship.objects {
         let (Some(size), true) = (o.box_dims, o.design_state.exists) else {
             continue;
         };
+        objects += 1;
         let p = o.design_state.position;
+        // Objects standing on or above the hull's depth are superstructure.
+        let part = if p.z >= ship.dims.depth - 0.05 {
+            &mut superstructure
+        } else {
+            &mut compartments
+        };
         let centre = Vector3::new(p.x, p.y, p.z + size.z / 2.0) - w.cg;
         let found = o.file_3d.as_ref().is_some_and(|f| {
             stl_dirs
                 .iter()
-                .any(|dir| stl(&mut boxes, &dir.join(f), centre, size))
+                .any(|dir| stl(part, &dir.join(f), centre, size))
         });
         if !found {
-            cube(&mut boxes, centre, size);
+            cube(part, centre, size);
         }
     }
-    vec![lower, upper, decks, boxes]
+    VesselParts {
+        hull,
+        superstructure,
+        compartments,
+        edges: sharp_edges(m),
+        objects,
+    }
 }

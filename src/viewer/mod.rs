@@ -4,19 +4,23 @@
 //! engine's state and draws it, and changes the scene only through its public controls.
 
 mod geometry;
+mod material;
+mod plots;
 
 use std::path::{Path, PathBuf};
 
 use kiss3d::egui;
 use kiss3d::prelude::*;
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 
 use crate::convert::{pose, vec_to_glam};
 use crate::error::{Error, Result};
 use crate::runner::{build_world, scene_ship};
 use crate::scene::{EquipmentSpec, ScaleSpec, Scene, WavesSpec};
 use crate::sim::SimWorld;
-use geometry::{sea_grid, vessel_meshes};
+use geometry::{HULL_DRY, HULL_WET, Part, sea_grid, vessel_meshes};
+use material::{Frame, MaterialRef, Mode, Pipeline, Shaded, SharedFrame};
+use plots::{History, swing_deg};
 
 /// How to show a scene.
 #[derive(Debug, Clone)]
@@ -40,8 +44,22 @@ pub struct ViewOptions {
     pub sets: Vec<String>,
 }
 
-const SEA: Color = Color::new(0.08, 0.32, 0.55, 1.0);
 const SKY: Color = Color::new(0.78, 0.86, 0.93, 1.0);
+/// The sea's colour where it shows no reflection; its alpha lets the wetted hull show through.
+const SEA: Color = Color::new(0.03, 0.19, 0.33, 0.6);
+const AFRAME: Color = Color::new(0.95, 0.6, 0.1, 1.0);
+const LOAD: Color = Color::new(0.95, 0.85, 0.1, 1.0);
+/// Colour of the deep water seen through the surface, and its depth, m.
+const DEEP: Color = Color::new(0.02, 0.11, 0.2, 1.0);
+const DEEP_PLANE_M: f32 = 30.0;
+const ROPE: Color = Color::new(0.05, 0.05, 0.05, 1.0);
+const OUTLINE: Color = Color::new(0.1, 0.11, 0.13, 1.0);
+/// Shell alpha when the compartments show through it.
+const SHELL_SEE_THROUGH: f32 = 0.38;
+/// Specs with more objects than this start with their compartments hidden.
+const MANY_OBJECTS: usize = 20;
+/// Vertical field of view of the camera, rad.
+const FOV: f32 = std::f32::consts::FRAC_PI_4;
 
 /// What the dashboard can change.
 struct Controls {
@@ -56,21 +74,81 @@ struct Controls {
     reset: bool,
     add_hull: bool,
     remove_hull: bool,
+    /// Show decks and the compartments within the hulls (the shells then see-through).
+    compartments: bool,
+    /// Frame every vessel again (key `f`).
+    frame_all: bool,
 }
 
+/// The viewer's materials, built once (their shaders compile on first use).
+struct Materials {
+    frame: SharedFrame,
+    lit: MaterialRef,
+    shell: MaterialRef,
+    sea: MaterialRef,
+    unlit: MaterialRef,
+}
+
+impl Materials {
+    fn new() -> Materials {
+        let frame: SharedFrame = Rc::new(RefCell::new(Frame::default()));
+        let solid = Pipeline {
+            blend: false,
+            depth_write: true,
+            cull: false,
+        };
+        Materials {
+            lit: Shaded::new(Mode::Lit, solid, [0.0; 3], frame.clone()),
+            unlit: Shaded::new(Mode::Unlit, solid, [0.0; 3], frame.clone()),
+            shell: Shaded::new(
+                Mode::Hull,
+                Pipeline {
+                    blend: true,
+                    depth_write: true,
+                    cull: true,
+                },
+                HULL_WET,
+                frame.clone(),
+            ),
+            sea: Shaded::new(
+                Mode::Sea,
+                Pipeline {
+                    blend: true,
+                    depth_write: false,
+                    cull: false,
+                },
+                [0.0; 3],
+                frame.clone(),
+            ),
+            frame,
+        }
+    }
+}
+
+/// The scene graph of a world. Drawing order is the graph's: opaque parts (superstructure,
+/// compartments, A-frames, loads), then the hull shells (blended, so that the compartments
+/// show through when asked), then the sea (blended, so that the wetted hulls show through).
 struct Visuals {
-    sea: SceneNode3d,
-    sea_xy: Vec<(f32, f32)>,
+    groups: Vec<SceneNode3d>,
     vessels: Vec<SceneNode3d>,
+    compartments: Vec<SceneNode3d>,
+    shells: Vec<SceneNode3d>,
     loads: Vec<SceneNode3d>,
-    ropes: Vec<SceneNode3d>,
+    /// Hull outline edges per vessel, body frame.
+    edges: Vec<Vec<(Vec3, Vec3)>>,
+    /// Radius of each vessel's hull about its CG, m.
+    radii: Vec<f32>,
+    /// Objects each vessel's spec places.
+    objects: Vec<usize>,
 }
 
 struct App {
     scene: Scene,
     world: SimWorld,
     visuals: Visuals,
+    materials: Materials,
     controls: Controls,
+    history: History,
     stl_dirs: Vec<PathBuf>,
     fps_estimate: f64,
 }
@@ -85,56 +163,73 @@ fn stl_search(scene: &Scene, i: usize, extra: &[PathBuf]) -> Vec<PathBuf> {
     dirs
 }
 
+fn mesh_node(parent: &mut SceneNode3d, part: Part, material: &MaterialRef) -> Option<SceneNode3d> {
+    let (verts, faces, color) = part;
+    if faces.is_empty() {
+        return None;
+    }
+    let mesh = Rc::new(RefCell::new(GpuMesh3d::new(
+        verts, faces, None, None, false,
+    )));
+    let mut node = parent.add_mesh(mesh, Vec3::ONE);
+    node.set_material(material.clone())
+        .set_color(color)
+        .set_alpha_mode(AlphaMode::Opaque)
+        .set_casts_shadows(false);
+    Some(node)
+}
+
+/// The sea grid's extent about the vessels, m (fog hides its edge).
+const SEA_RADIUS: f64 = 2000.0;
+/// Cells of the sea grid from its centre to an edge.
+const SEA_CELLS: usize = 48;
+
 fn build_visuals(
     root: &mut SceneNode3d,
     scene: &Scene,
     world: &SimWorld,
+    materials: &Materials,
     stl_dirs: &[PathBuf],
 ) -> Result<Visuals> {
-    // Sea: a grid over the vessels' area with a margin.
-    let mut xs: Vec<f64> = Vec::new();
-    let mut ys: Vec<f64> = Vec::new();
-    for m in world.vessel_models() {
-        xs.push(m.position.x);
-        ys.push(m.position.y);
-    }
-    let (x0, x1) = (
-        xs.iter().cloned().fold(f64::INFINITY, f64::min),
-        xs.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
-    );
-    let (y0, y1) = (
-        ys.iter().cloned().fold(f64::INFINITY, f64::min),
-        ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
-    );
-    let (verts, faces, sea_xy) = sea_grid(x0 - 150.0, x1 + 150.0, y0 - 150.0, y1 + 150.0, 72);
-    let mesh = std::rc::Rc::new(std::cell::RefCell::new(GpuMesh3d::new(
-        verts, faces, None, None, true,
-    )));
-    let mut sea = root.add_mesh(mesh, Vec3::ONE);
-    sea.set_color(SEA);
-    sea.enable_backface_culling(false);
+    let mut opaque = root.add_group();
+    let mut shell_group = root.add_group();
+    let mut sea_group = root.add_group();
     let mut vessels = Vec::new();
+    let mut compartments = Vec::new();
+    let mut shells = Vec::new();
+    let mut edges = Vec::new();
+    let mut radii = Vec::new();
+    let mut objects = Vec::new();
     for (i, m) in world.vessel_models().enumerate() {
         let loaded = scene_ship(scene, i)?;
-        let mut node = root.add_group();
         let parts = vessel_meshes(
             m,
             loaded.ship(),
             &loaded.weights,
             &stl_search(scene, i, stl_dirs),
         );
-        for (verts, faces, color) in parts {
-            if faces.is_empty() {
-                continue;
-            }
-            let mesh = std::rc::Rc::new(std::cell::RefCell::new(GpuMesh3d::new(
-                verts, faces, None, None, false,
-            )));
-            node.add_mesh(mesh, Vec3::ONE)
-                .set_color(color)
-                .enable_backface_culling(false);
+        if std::env::var_os("KEEL_VIEW_PROFILE").is_some() {
+            eprintln!(
+                "{}: hull {} triangles, superstructure {}, compartments {}, {} edges",
+                m.id,
+                parts.hull.1.len(),
+                parts.superstructure.1.len(),
+                parts.compartments.1.len(),
+                parts.edges.len()
+            );
         }
+        let mut node = opaque.add_group();
+        mesh_node(&mut node, parts.superstructure, &materials.lit);
+        let mut inner = node.add_group();
+        mesh_node(&mut inner, parts.compartments, &materials.lit);
+        let mut shell = shell_group.add_group();
+        mesh_node(&mut shell, parts.hull, &materials.shell);
+        radii.push(m.mesh.vertices.iter().map(|v| v.norm()).fold(1.0, f64::max) as f32);
         vessels.push(node);
+        compartments.push(inner);
+        shells.push(shell);
+        edges.push(parts.edges);
+        objects.push(parts.objects);
     }
     // A-frames on their vessels.
     for q in &scene.spec.equipment {
@@ -157,75 +252,123 @@ fn build_visuals(
         let node = &mut vessels[vi];
         for s in [-0.5f32, 0.5] {
             node.add_cylinder(0.35, h)
+                .set_material(materials.lit.clone())
                 .set_rotation(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2))
                 .set_position(vec_to_glam(&tip) + Vec3::new(0.0, s * span, 1.0 - h / 2.0))
-                .set_color(Color::new(0.95, 0.6, 0.1, 1.0));
+                .set_color(AFRAME);
         }
         node.add_cylinder(0.3, span)
+            .set_material(materials.lit.clone())
             .set_position(vec_to_glam(&tip) + Vec3::new(0.0, 0.0, 1.0))
-            .set_color(Color::new(0.95, 0.6, 0.1, 1.0));
+            .set_color(AFRAME);
     }
     let mut loads = Vec::new();
-    let mut ropes = Vec::new();
     for q in &scene.spec.equipment {
         let EquipmentSpec::AFrame { load, .. } = q;
-        let node = match load.size_m {
-            Some(s) => root.add_cube(s[0] as f32, s[1] as f32, s[2] as f32),
-            None => root.add_sphere(load.radius_m as f32),
+        let mut node = match load.size_m {
+            Some(s) => opaque.add_cube(s[0] as f32, s[1] as f32, s[2] as f32),
+            None => opaque.add_sphere(load.radius_m as f32),
         };
-        let mut node = node;
-        node.set_color(Color::new(0.95, 0.85, 0.1, 1.0));
+        node.set_material(materials.lit.clone())
+            .set_color(LOAD)
+            .set_casts_shadows(false);
         loads.push(node);
-        let mut rope = root.add_cylinder(0.06, 1.0);
-        rope.set_color(Color::new(0.1, 0.1, 0.1, 1.0));
-        ropes.push(rope);
     }
+    // The sea about the vessels' mean position.
+    let n = world.vessel_models().count().max(1) as f64;
+    let (cx, cy) = world.vessel_models().fold((0.0, 0.0), |(x, y), m| {
+        (x + m.position.x / n, y + m.position.y / n)
+    });
+    let (verts, faces) = sea_grid(cx, cy, SEA_RADIUS, SEA_CELLS);
+    // Deep water under the translucent surface: an unlit plane, so that the surface blends
+    // over water (and over the wetted hulls) rather than over the sky.
+    let r = SEA_RADIUS as f32;
+    let (x, y) = (cx as f32, cy as f32);
+    let floor = Rc::new(RefCell::new(GpuMesh3d::new(
+        vec![
+            Vec3::new(x - r, y - r, -DEEP_PLANE_M),
+            Vec3::new(x + r, y - r, -DEEP_PLANE_M),
+            Vec3::new(x + r, y + r, -DEEP_PLANE_M),
+            Vec3::new(x - r, y + r, -DEEP_PLANE_M),
+        ],
+        vec![[0, 1, 2], [0, 2, 3]],
+        Some(vec![Vec3::Z; 4]),
+        None,
+        false,
+    )));
+    opaque
+        .add_mesh(floor, Vec3::ONE)
+        .set_material(materials.unlit.clone())
+        .set_color(DEEP)
+        .set_alpha_mode(AlphaMode::Opaque)
+        .set_casts_shadows(false);
+    let normals = vec![Vec3::Z; verts.len()];
+    let mesh = Rc::new(RefCell::new(GpuMesh3d::new(
+        verts,
+        faces,
+        Some(normals),
+        None,
+        false,
+    )));
+    sea_group
+        .add_mesh(mesh, Vec3::ONE)
+        .set_material(materials.sea.clone())
+        .set_color(SEA)
+        .set_alpha_mode(AlphaMode::Opaque)
+        .set_casts_shadows(false);
     Ok(Visuals {
-        sea,
-        sea_xy,
+        groups: vec![opaque, shell_group, sea_group],
         vessels,
+        compartments,
+        shells,
         loads,
-        ropes,
+        edges,
+        radii,
+        objects,
     })
 }
 
 impl Visuals {
     fn remove(&mut self) {
-        self.sea.remove();
-        for n in self
-            .vessels
-            .iter_mut()
-            .chain(self.loads.iter_mut())
-            .chain(self.ropes.iter_mut())
-        {
-            n.remove();
+        for g in &mut self.groups {
+            g.remove();
         }
     }
 
-    fn update(&mut self, world: &SimWorld) {
-        let t = world.time();
-        let sea = &world.sea;
-        let xy = &self.sea_xy;
-        self.sea.modify_vertices(&mut |v: &mut Vec<Vec3>| {
-            for (p, (x, y)) in v.iter_mut().zip(xy) {
-                p.z = sea.elevation(*x as f64, *y as f64, t) as f32;
-            }
-        });
-        self.sea.recompute_normals();
-        for (i, node) in self.vessels.iter_mut().enumerate() {
+    /// Poses every node at the world's state and sets what the controls show.
+    fn update(&mut self, world: &SimWorld, compartments: bool) {
+        for i in 0..self.vessels.len() {
             let s = world.vessel_state(i);
-            node.set_pose(pose(&s.position, &s.rotation));
+            let p = pose(&s.position, &s.rotation);
+            self.vessels[i].set_pose(p);
+            self.shells[i].set_pose(p);
+            self.compartments[i].set_visible(compartments);
+            let mut c = HULL_DRY;
+            c.a = if compartments { SHELL_SEE_THROUGH } else { 1.0 };
+            self.shells[i].set_color_recursive(c);
         }
         for i in 0..self.loads.len() {
             let s = world.load_state(i);
             self.loads[i].set_pose(pose(&s.position, &s.rotation));
-            let tip = world.load_tip(i);
-            let d = tip - s.position;
-            let len = d.norm().max(1e-3);
-            let rot = UnitQuaternion::rotation_between(&Vector3::y(), &(d / len))
-                .unwrap_or_else(UnitQuaternion::identity);
-            self.ropes[i].set_pose(pose(&((tip + s.position) / 2.0), &rot));
-            self.ropes[i].set_local_scale(1.0, len as f32, 1.0);
+        }
+    }
+
+    /// Queues this frame's lines: each rope from its tip to its load, and the hull outlines.
+    /// Lines are drawn before the surfaces they lie on, so they are pulled towards the eye by
+    /// 0.3 % of their distance to stay in front.
+    fn queue_lines(&self, world: &SimWorld, window: &mut Window, eye: Vec3) {
+        let lift = |p: Vec3| p + (eye - p) * 0.003;
+        for i in 0..self.loads.len() {
+            let a = vec_to_glam(&world.load_tip(i));
+            let b = vec_to_glam(&world.load_state(i).position);
+            window.draw_line(lift(a), lift(b), ROPE, 2.5, false);
+        }
+        for (i, edges) in self.edges.iter().enumerate() {
+            let s = world.vessel_state(i);
+            let p = pose(&s.position, &s.rotation);
+            for (a, b) in edges {
+                window.draw_line(lift(p * *a), lift(p * *b), OUTLINE, 1.2, false);
+            }
         }
     }
 }
@@ -243,7 +386,8 @@ fn dashboard_scales(scene: &Scene) -> Vec<[f64; 3]> {
 impl App {
     fn new(scene: Scene, root: &mut SceneNode3d, stl_dirs: Vec<PathBuf>) -> Result<App> {
         let world = build_world(&scene)?;
-        let visuals = build_visuals(root, &scene, &world, &stl_dirs)?;
+        let materials = Materials::new();
+        let visuals = build_visuals(root, &scene, &world, &materials, &stl_dirs)?;
         let wave = match &scene.spec.environment.waves {
             Some(WavesSpec::Regular {
                 amplitude_m,
@@ -255,10 +399,14 @@ impl App {
         };
         let scales = dashboard_scales(&scene);
         let ropes = world.load_models().map(|l| l.initial_length).collect();
+        let compartments = visuals.objects.iter().all(|&n| n <= MANY_OBJECTS);
+        let mut history = History::default();
+        history.record(&world);
         Ok(App {
             scene,
             world,
             visuals,
+            materials,
             controls: Controls {
                 paused: false,
                 step_once: false,
@@ -271,7 +419,10 @@ impl App {
                 reset: false,
                 add_hull: false,
                 remove_hull: false,
+                compartments,
+                frame_all: false,
             },
+            history,
             stl_dirs,
             fps_estimate: 0.0,
         })
@@ -342,21 +493,55 @@ impl App {
             }
         };
         self.visuals.remove();
-        self.visuals = build_visuals(root, &self.scene, &world, &self.stl_dirs)?;
+        self.visuals = build_visuals(root, &self.scene, &world, &self.materials, &self.stl_dirs)?;
         self.world = world;
+        self.history.clear();
+        self.history.record(&self.world);
         c.follow = c.follow.min(self.scene.spec.vessels.len() - 1);
         c.ropes = self.world.load_models().map(|l| l.initial_length).collect();
+        c.frame_all = true;
+        Ok(())
+    }
+
+    /// One step of the world, sampling the plots' history.
+    fn step(&mut self) -> Result<()> {
+        self.world.step()?;
+        self.history.record(&self.world);
         Ok(())
     }
 
     fn advance_to(&mut self, t: f64) -> Result<()> {
         while self.world.time() + 0.5 * self.world.dt() < t {
-            self.world.step()?;
+            self.step()?;
         }
         Ok(())
     }
 
-    /// The dashboard: HUD and controls.
+    /// Poses the scene graph and sets the shader's frame state (waves at the world's time,
+    /// the wave fade about the camera's target).
+    fn update_visuals(&mut self, camera: &OrbitCamera3d) {
+        self.visuals.update(&self.world, self.controls.compartments);
+        let mut f = self.materials.frame.borrow_mut();
+        f.set_sea(&self.world.sea, self.world.time());
+        // Far cells of the sea grid are coarse: the waves fade out from a few of the shortest
+        // wavelengths around where the camera looks.
+        let k_max = self
+            .world
+            .sea
+            .components
+            .iter()
+            .map(|w| w.k)
+            .fold(0.0, f64::max);
+        let fade = if k_max > 0.0 {
+            (4.0 * std::f64::consts::TAU / k_max).clamp(80.0, 700.0) as f32
+        } else {
+            700.0
+        };
+        let at = camera.at();
+        f.fade = [at.x, at.y, fade, 2.5 * fade];
+    }
+
+    /// The dashboard: HUD and controls, and the plots.
     fn dashboard(&mut self, ctx: &egui::Context, interactive: bool) {
         let w = &self.world;
         let c = &mut self.controls;
@@ -401,34 +586,21 @@ impl App {
                     }
                 }
                 ui.separator();
-                let sample = {
-                    let mut v = Vec::new();
-                    for (i, m) in w.vessel_models().enumerate() {
-                        let mo = m.motions(&w.vessel_state(i));
-                        v.push(format!(
-                            "{}: heave {:+.2} m  roll {:+.2}°  pitch {:+.2}°",
-                            m.id,
-                            mo[0],
-                            mo[1].to_degrees(),
-                            mo[2].to_degrees()
-                        ));
-                    }
-                    v
-                };
-                for s in &sample {
-                    ui.label(s);
+                for (i, m) in w.vessel_models().enumerate() {
+                    let mo = m.motions(&w.vessel_state(i));
+                    ui.label(format!(
+                        "{}: heave {:+.2} m  roll {:+.2}°  pitch {:+.2}°",
+                        m.id,
+                        mo[0],
+                        mo[1].to_degrees(),
+                        mo[2].to_degrees()
+                    ));
                 }
                 for (i, l) in w.load_models().enumerate() {
-                    let s = w.load_state(i);
-                    let d = s.position - w.load_tip(i);
-                    let swing = (-d.z / d.norm().max(1e-9))
-                        .clamp(-1.0, 1.0)
-                        .acos()
-                        .to_degrees();
                     ui.label(format!(
                         "{}: swing {:.2}°, rope {:.2} m, tension {:.1} kN",
                         l.id,
-                        swing,
+                        swing_deg(w, i),
                         w.load_rope_length(i),
                         w.load_tension(i) / 1e3
                     ));
@@ -454,6 +626,9 @@ impl App {
                     if ui.button("reset (r)").clicked() {
                         c.reset = true;
                     }
+                    if ui.button("frame all (f)").clicked() {
+                        c.frame_all = true;
+                    }
                 });
                 ui.horizontal(|ui| {
                     if ui.button("slower (-)").clicked() {
@@ -469,13 +644,14 @@ impl App {
                         c.remove_hull = true;
                     }
                 });
+                ui.checkbox(&mut c.compartments, "decks and compartments (c)");
                 let n = c.scales.len();
                 ui.add(
                     egui::Slider::new(&mut c.follow, 0..=n.saturating_sub(1))
-                        .text("follow vessel (f)"),
+                        .text("plotted vessel (v)"),
                 );
                 if let Some(s) = c.scales.get_mut(c.follow) {
-                    ui.label("scale of the followed vessel (re-floated on release)");
+                    ui.label("scale of the plotted vessel (re-floated on release)");
                     let mut changed = false;
                     changed |= ui
                         .add(egui::Slider::new(&mut s[0], 0.5..=2.0).text("length"))
@@ -498,28 +674,54 @@ impl App {
                 }
                 ui.label(format!("{:.1} frames/s", fps));
             });
+        let follow = c.follow.min(w.vessel_models().count().saturating_sub(1));
+        let vessel = w
+            .vessel_models()
+            .nth(follow)
+            .map_or(String::new(), |m| m.id.clone());
+        let loads: Vec<String> = w.load_models().map(|l| l.id.clone()).collect();
+        let history = &self.history;
+        egui::Window::new("plots, last 60 s")
+            .anchor(egui::Align2::RIGHT_BOTTOM, [-8.0, -8.0])
+            .default_width(300.0)
+            .resizable(false)
+            .show(ctx, |ui| {
+                ui.set_width(300.0);
+                history.ui(ui, follow, &vessel, &loads);
+            });
         for (i, r) in rope_changes {
             self.world.set_rope_length(i, r);
         }
     }
 
+    /// The mean position of the vessels (world, m), which the camera follows.
     fn camera_target(&self) -> Vec3 {
-        let i = self.controls.follow.min(self.scene.spec.vessels.len() - 1);
-        vec_to_glam(&self.world.vessel_state(i).position)
+        let n = self.world.vessel_models().count().max(1) as f32;
+        (0..self.world.vessel_models().count())
+            .map(|i| vec_to_glam(&self.world.vessel_state(i).position))
+            .fold(Vec3::ZERO, |a, p| a + p / n)
     }
-}
 
-fn camera_for(app: &App) -> OrbitCamera3d {
-    let at = app.camera_target();
-    let loa = app
-        .world
-        .vessel_models()
-        .map(|m| m.floating.even_keel.lwl)
-        .fold(20.0, f64::max) as f32;
-    let eye = at + Vec3::new(-0.8 * loa, -loa, 0.55 * loa);
-    let mut cam = OrbitCamera3d::new(eye, at);
-    cam.set_up_axis(Vec3::Z);
-    cam
+    /// A camera that frames every vessel: it looks at the middle of their hulls' bounding
+    /// box from the port quarter, far enough for the box's enclosing sphere to fit the
+    /// narrower field of view of a `aspect` (width / height) picture.
+    fn framing_camera(&self, aspect: f32) -> OrbitCamera3d {
+        let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+        for (i, r) in self.visuals.radii.iter().enumerate() {
+            let p = vec_to_glam(&self.world.vessel_state(i).position);
+            lo = lo.min(p - Vec3::splat(*r));
+            hi = hi.max(p + Vec3::splat(*r));
+        }
+        let mut at = 0.5 * (lo + hi);
+        at.z = 0.0;
+        let radius = (0.5 * (hi - lo).truncate().length()).max(10.0);
+        let half = (0.5 * FOV).min((aspect * (0.5 * FOV).tan()).atan());
+        let dist = 0.8 * radius / half.sin();
+        let eye = at + Vec3::new(-0.55, -1.0, 0.5).normalize() * dist;
+        let mut cam = OrbitCamera3d::new_with_frustum(FOV, 0.5, 8000.0, eye, at);
+        cam.set_up_axis(Vec3::Z);
+        cam
+    }
 }
 
 /// Opens the viewer (or renders offscreen) for a scene.
@@ -527,15 +729,75 @@ pub fn view(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
     kiss3d::pollster::block_on(run(scene_path, opts))
 }
 
+/// Rendering settings for speed under a software rasteriser: the viewer's own shader needs
+/// neither shadow maps nor a filmic tonemap.
+fn configure(window: &mut Window) {
+    window.set_background_color(SKY);
+    window.set_shadows_enabled(false);
+    window.set_tonemap(kiss3d::post_processing::Tonemap::None);
+}
+
+/// Whether the device renders on the CPU (Mesa's llvmpipe, lavapipe): then no multisampling.
+fn software_device() -> bool {
+    Context::get().adapter.get_info().device_type == wgpu::DeviceType::Cpu
+}
+
+/// Writes PNGs on a thread of their own, so that encoding overlaps rendering.
+struct PngWriter {
+    tx: Option<std::sync::mpsc::SyncSender<(image25::RgbImage, PathBuf)>>,
+    handle: Option<std::thread::JoinHandle<Result<()>>>,
+}
+
+impl PngWriter {
+    fn new() -> PngWriter {
+        let (tx, rx) = std::sync::mpsc::sync_channel::<(image25::RgbImage, PathBuf)>(2);
+        let handle = std::thread::spawn(move || {
+            for (img, file) in rx {
+                img.save(&file).map_err(|e| Error::Output {
+                    what: file.display().to_string(),
+                    reason: e.to_string(),
+                })?;
+            }
+            Ok(())
+        });
+        PngWriter {
+            tx: Some(tx),
+            handle: Some(handle),
+        }
+    }
+
+    fn send(&mut self, img: image25::RgbImage, file: PathBuf) -> Result<()> {
+        let sent = self
+            .tx
+            .as_ref()
+            .is_some_and(|tx| tx.send((img, file)).is_ok());
+        if sent { Ok(()) } else { self.finish() }
+    }
+
+    /// Waits for every queued PNG and returns the first error.
+    fn finish(&mut self) -> Result<()> {
+        self.tx = None;
+        match self.handle.take() {
+            Some(h) => h.join().unwrap_or_else(|_| {
+                Err(Error::Output {
+                    what: "PNG writer".into(),
+                    reason: "the writer thread panicked".into(),
+                })
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
 async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
+    let started = std::time::Instant::now();
     let scene = crate::scene::load(scene_path, &opts.sets)?;
     let (w, h) = opts.size;
+    let aspect = w as f32 / h.max(1) as f32;
     if opts.screenshot.is_some() || opts.record.is_some() {
         let mut surface = OffscreenSurface::new(w, h).await;
-        surface.set_background_color(SKY);
-        surface.set_ambient(0.45);
+        configure(surface.window_mut());
         let mut root = SceneNode3d::empty();
-        root.add_light(Light::directional(Vec3::new(-0.3, 0.4, -1.0)).with_intensity(2.5));
         let mut app = App::new(scene, &mut root, opts.stl_dirs.clone())?;
         let mut frames = Vec::new();
         match (&opts.screenshot, &opts.record) {
@@ -550,51 +812,90 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
             (None, None) => unreachable!("checked above"),
         }
         let count = frames.len();
-        let start = std::time::Instant::now();
-        let mut first = true;
+        let mut writer = PngWriter::new();
+        let mut first: Option<(f64, std::time::Instant)> = None;
+        let profile = std::env::var_os("KEEL_VIEW_PROFILE").is_some();
         for (t, file) in frames {
+            let t0 = std::time::Instant::now();
             app.advance_to(t)?;
-            app.visuals.update(&app.world);
-            let mut camera = camera_for(&app);
+            let t1 = std::time::Instant::now();
+            let mut camera = app.framing_camera(aspect);
+            app.update_visuals(&camera);
+            app.visuals
+                .queue_lines(&app.world, surface.window_mut(), camera.eye());
             // egui lays a window out on its first frame and shows it from the second.
-            let passes = if first { 2 } else { 1 };
-            first = false;
-            for _ in 0..passes {
+            let passes = if first.is_none() { 2 } else { 1 };
+            for k in 0..passes {
+                if k > 0 {
+                    app.visuals
+                        .queue_lines(&app.world, surface.window_mut(), camera.eye());
+                }
                 surface.draw_ui(|ctx| app.dashboard(ctx, false));
                 surface.render_3d(&mut root, &mut camera).await;
             }
-            surface
-                .snap_image()
-                .save(&file)
-                .map_err(|e| Error::Output {
-                    what: file.display().to_string(),
-                    reason: e.to_string(),
-                })?;
+            let t2 = std::time::Instant::now();
+            writer.send(surface.snap_image(), file)?;
+            if profile {
+                eprintln!(
+                    "frame at t = {t:.2} s: simulation {:.1} ms, render {:.1} ms, read-back {:.1} ms; {}",
+                    (t1 - t0).as_secs_f64() * 1e3,
+                    (t2 - t1).as_secs_f64() * 1e3,
+                    t2.elapsed().as_secs_f64() * 1e3,
+                    surface
+                        .window()
+                        .render_timings()
+                        .map(|r| r.to_string().replace('\n', ";"))
+                        .unwrap_or_default()
+                );
+            }
+            if first.is_none() {
+                first = Some((started.elapsed().as_secs_f64(), std::time::Instant::now()));
+            }
         }
-        let secs = start.elapsed().as_secs_f64();
+        writer.finish()?;
+        let (first_s, after_first) = first.expect("at least one frame");
+        let rest = after_first.elapsed().as_secs_f64();
+        let rate = if count > 1 {
+            format!(", then {:.1} frames/s", (count - 1) as f64 / rest.max(1e-9))
+        } else {
+            String::new()
+        };
         return Ok(format!(
-            "{} frame(s) written ({:.2} s, {:.2} frames/s)",
-            count,
-            secs,
-            count as f64 / secs.max(1e-9)
+            "{count} frame(s) written (first frame after {first_s:.2} s{rate}; {:.2} s in all)",
+            started.elapsed().as_secs_f64()
         ));
     }
-    let mut window = Window::new_with_size(&format!("keel: {}", scene.spec.name), w, h).await;
-    window.set_background_color(SKY);
-    window.set_ambient(0.45);
+    let setup = CanvasSetup {
+        samples: NumSamples::One,
+        ..Default::default()
+    };
+    let mut window =
+        Window::new_with_setup(&format!("keel: {}", scene.spec.name), w, h, setup).await;
+    configure(&mut window);
+    if !software_device() {
+        window.set_samples(NumSamples::Four);
+    }
     let mut root = SceneNode3d::empty();
-    root.add_light(Light::directional(Vec3::new(-0.3, 0.4, -1.0)).with_intensity(2.5));
     let mut app = App::new(scene, &mut root, opts.stl_dirs.clone())?;
-    let mut camera = camera_for(&app);
+    let mut camera = app.framing_camera(aspect);
     let mut last = std::time::Instant::now();
     let mut acc = 0.0;
     let mut followed = app.camera_target();
-    let opened = std::time::Instant::now();
     let mut frames = 0usize;
-    let mut first_frame = None;
+    let mut first: Option<(f64, std::time::Instant, f64)> = None;
+    app.update_visuals(&camera);
+    app.visuals
+        .queue_lines(&app.world, &mut window, camera.eye());
     while window.render_3d(&mut root, &mut camera).await {
         frames += 1;
-        first_frame.get_or_insert_with(|| opened.elapsed().as_secs_f64());
+        if first.is_none() {
+            first = Some((
+                started.elapsed().as_secs_f64(),
+                std::time::Instant::now(),
+                app.world.time(),
+            ));
+            last = std::time::Instant::now();
+        }
         if opts.duration.is_some_and(|d| app.world.time() >= d) {
             break;
         }
@@ -607,7 +908,9 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
                     Key::R => c.reset = true,
                     Key::Equals | Key::Add => c.speed *= 2.0,
                     Key::Minus | Key::Subtract => c.speed /= 2.0,
-                    Key::F => c.follow = (c.follow + 1) % c.scales.len().max(1),
+                    Key::F => c.frame_all = true,
+                    Key::V => c.follow = (c.follow + 1) % c.scales.len().max(1),
+                    Key::C => c.compartments = !c.compartments,
                     _ => continue,
                 }
                 ev.inhibited = true;
@@ -615,32 +918,47 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
         }
         app.apply(&mut root)?;
         let now = std::time::Instant::now();
-        let frame = now.duration_since(last).as_secs_f64().min(0.5);
+        let frame = now.duration_since(last).as_secs_f64();
         last = now;
-        app.fps_estimate = 0.9 * app.fps_estimate + 0.1 / frame.max(1e-3);
+        app.fps_estimate = if app.fps_estimate == 0.0 {
+            1.0 / frame.max(1e-3)
+        } else {
+            0.9 * app.fps_estimate + 0.1 / frame.max(1e-3)
+        };
         let dt = app.world.dt();
         if app.controls.step_once {
-            app.world.step()?;
+            app.step()?;
             app.controls.step_once = false;
         } else if !app.controls.paused {
-            acc += frame * app.controls.speed;
+            // Real time down to 2 frames/s; below that the simulation slows down rather than
+            // jumping ahead by more than half a second a frame.
+            acc += frame.min(0.5) * app.controls.speed;
             while acc >= dt {
-                app.world.step()?;
+                app.step()?;
                 acc -= dt;
             }
         }
-        app.visuals.update(&app.world);
         let target = app.camera_target();
-        camera.set_at(camera.at() + (target - followed));
+        if app.controls.frame_all {
+            camera = app.framing_camera(aspect);
+            app.controls.frame_all = false;
+        } else {
+            camera.set_at(camera.at() + (target - followed));
+        }
         followed = target;
+        app.update_visuals(&camera);
+        app.visuals
+            .queue_lines(&app.world, &mut window, camera.eye());
         window.draw_ui(|ctx| app.dashboard(ctx, true));
     }
-    let wall = opened.elapsed().as_secs_f64();
+    let wall = started.elapsed().as_secs_f64();
+    let (first_s, after_first, t_first) = first.unwrap_or((wall, std::time::Instant::now(), 0.0));
+    let since = after_first.elapsed().as_secs_f64().max(1e-9);
     Ok(format!(
-        "{}: closed at t = {:.2} s after {frames} frames in {wall:.2} s ({:.1} frames/s, first frame after {:.2} s)",
+        "{}: closed at t = {:.2} s after {frames} frames in {wall:.2} s (first frame after {first_s:.2} s, then {:.1} frames/s, simulated {:.2} s per second)",
         app.scene.spec.name,
         app.world.time(),
-        frames as f64 / wall.max(1e-9),
-        first_frame.unwrap_or(0.0)
+        frames.saturating_sub(1) as f64 / since,
+        (app.world.time() - t_first) / since
     ))
 }
