@@ -112,7 +112,7 @@ impl Sums {
     }
 
     /// Clips and integrates triangles `range` of the mesh.
-    fn triangles(&mut self, mesh: &HullMesh, range: std::ops::Range<usize>, area: bool) {
+    fn triangles(&mut self, mesh: &HullMesh, range: impl Iterator<Item = usize>, area: bool) {
         let (n, o, el, et) = (self.n, self.o, self.el, self.et);
         for t in range {
             let p = mesh.corners(t);
@@ -172,8 +172,7 @@ impl Sums {
 const CLUSTER: usize = 32;
 
 /// A mesh prepared for many clips (the equilibrium and GZ iterations): its triangles in
-/// clusters of consecutive triangles (the mesh's order follows the offsets grid, so they are
-/// compact), each with its bounding box and the integrals that make a wholly submerged
+/// compact clusters, each with its bounding box and the integrals that make a wholly submerged
 /// cluster's contribution a closed form in the waterplane origin o. For a wet triangle
 /// (a, b, c), 6 dV = (a−o)·((b−o)×(c−o)) = T − o·N with T = a·(b×c) and N = a×b + b×c + c×a,
 /// and its moment is 6 dV (P − 3o) with P = a + b + c; summed over a cluster these need
@@ -183,6 +182,8 @@ const CLUSTER: usize = 32;
 #[derive(Debug, Clone)]
 pub struct Clipper<'a> {
     mesh: &'a HullMesh,
+    /// The triangles in cluster order; a cluster's `range` indexes this.
+    order: Vec<u32>,
     clusters: Vec<Cluster>,
     lo: Vector3<f64>,
     hi: Vector3<f64>,
@@ -213,19 +214,42 @@ fn box_extent(n: &Vector3<f64>, lo: &Vector3<f64>, hi: &Vector3<f64>) -> (f64, f
 }
 
 impl<'a> Clipper<'a> {
-    /// Prepares `mesh` (one pass over its triangles).
+    /// Prepares `mesh`: its triangles grouped into compact patches (by side, and by their
+    /// centroids in a grid of cells along x and z), [`CLUSTER`] triangles at most per cluster.
     pub fn new(mesh: &'a HullMesh) -> Self {
         let nt = mesh.triangles.len();
-        let mut clusters = Vec::with_capacity(nt.div_ceil(CLUSTER));
         let (mut glo, mut ghi) = (
             Vector3::repeat(f64::INFINITY),
             Vector3::repeat(f64::NEG_INFINITY),
         );
-        let mut t_sum = 0.0;
-        for start in (0..nt).step_by(CLUSTER) {
-            let range = start..(start + CLUSTER).min(nt);
+        for v in &mesh.vertices {
+            glo = glo.inf(v);
+            ghi = ghi.sup(v);
+        }
+        // Cells of about √CLUSTER triangles along each side of a patch of the shell.
+        let cells = ((nt as f64 / CLUSTER as f64).sqrt().ceil()).max(1.0);
+        let span = (ghi - glo).map(|x| x.max(1e-9));
+        let key = |t: usize| {
+            let [a, b, c] = mesh.corners(t);
+            let m = (a + b + c) / 3.0;
+            let cell = |k: usize| (((m[k] - glo[k]) / span[k] * cells) as u64).min(cells as u64);
+            // Side, then x, z and y cells, packed (cells < 2²⁰ for any mesh keel builds).
+            (((m.y > 0.0) as u64) << 60) | (cell(0) << 40) | (cell(2) << 20) | cell(1)
+        };
+        let mut keyed: Vec<(u64, u32)> = (0..nt).map(|t| (key(t), t as u32)).collect();
+        keyed.sort_unstable();
+        let order: Vec<u32> = keyed.iter().map(|k| k.1).collect();
+        let mut clusters = Vec::with_capacity(nt.div_ceil(CLUSTER));
+        let mut start = 0;
+        while start < nt {
+            // A cluster is a run of one cell (split when longer than CLUSTER).
+            let k0 = keyed[start].0;
+            let mut end = start + 1;
+            while end < nt && end - start < CLUSTER && keyed[end].0 == k0 {
+                end += 1;
+            }
             let mut c = Cluster {
-                range: range.clone(),
+                range: start..end,
                 lo: Vector3::repeat(f64::INFINITY),
                 hi: Vector3::repeat(f64::NEG_INFINITY),
                 t: 0.0,
@@ -234,8 +258,8 @@ impl<'a> Clipper<'a> {
                 pn: nalgebra::Matrix3::zeros(),
                 area: 0.0,
             };
-            for t in range {
-                let [a, b, cc] = mesh.corners(t);
+            for &t in &order[start..end] {
+                let [a, b, cc] = mesh.corners(t as usize);
                 for p in [a, b, cc] {
                     c.lo = c.lo.inf(&p);
                     c.hi = c.hi.sup(&p);
@@ -249,17 +273,17 @@ impl<'a> Clipper<'a> {
                 c.pn += pp * nn.transpose();
                 c.area += 0.5 * (b - a).cross(&(cc - a)).norm();
             }
-            glo = glo.inf(&c.lo);
-            ghi = ghi.sup(&c.hi);
-            t_sum += c.t;
             clusters.push(c);
+            start = end;
         }
+        let closed_volume = clusters.iter().map(|c| c.t).sum::<f64>() / 6.0;
         Clipper {
             mesh,
+            order,
             clusters,
             lo: glo,
             hi: ghi,
-            closed_volume: t_sum / 6.0,
+            closed_volume,
         }
     }
 
@@ -293,7 +317,11 @@ impl<'a> Clipper<'a> {
                 }
                 continue;
             }
-            sums.triangles(self.mesh, c.range.clone(), area);
+            sums.triangles(
+                self.mesh,
+                self.order[c.range.clone()].iter().map(|&t| t as usize),
+                area,
+            );
         }
         sums.finish()
     }
