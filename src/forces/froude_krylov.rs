@@ -56,6 +56,10 @@ pub struct FroudeKrylov {
     /// Per edge: the stamp of the step its cut point (node `edge_cut`) was made in.
     edge_stamp: Vec<u32>,
     edge_cut: Vec<u32>,
+    /// Per edge: the dynamic pressure at its midpoint (Pa) and the stamp of the step it is for
+    /// (an edge of a wholly wet triangle, shared by its two triangles).
+    edge_pd: Vec<f64>,
+    pd_stamp: Vec<u32>,
     stamp: u32,
     /// Per block of four components: √(ρ g ζ_a r), the half-phase ϑ/2 at the CG (rad, mod 2π),
     /// k cos θ, k sin θ and k (rad/m), ω (rad/s); padded with zero amplitudes.
@@ -176,11 +180,22 @@ impl FroudeKrylov {
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
             self.edge_stamp.clear();
+            self.pd_stamp.clear();
             self.stamp = 1;
         }
         self.edge_stamp.resize(self.edges.len(), 0);
         self.edge_cut.resize(self.edges.len(), 0);
+        self.pd_stamp.resize(self.edges.len(), 0);
+        self.edge_pd.resize(self.edges.len(), 0.0);
 
+        let field = Field {
+            deep,
+            sea,
+            t,
+            rho,
+            g,
+        };
+        let f = &field;
         let mut acc = Acc {
             force: Vector3::zeros(),
             torque: Vector3::zeros(),
@@ -194,7 +209,19 @@ impl FroudeKrylov {
                 continue;
             }
             if h.iter().all(|&x| x <= 0.0) {
-                self.part(v[0], v[1], v[2], deep, sea, t, rho, g, &mut acc);
+                // Wholly wet: the points are the edges' midpoints, each shared with the
+                // neighbouring triangle.
+                let te = self.tri_edges[ti];
+                let mut pd = [0.0; 3];
+                for k in 0..3 {
+                    let e = te[k] as usize;
+                    if self.pd_stamp[e] != self.stamp {
+                        self.edge_pd[e] = self.midpoint_pressure(v[k], v[(k + 1) % 3], f);
+                        self.pd_stamp[e] = self.stamp;
+                    }
+                    pd[k] = self.edge_pd[e];
+                }
+                self.add_part([v[0], v[1], v[2]], pd, &mut acc);
                 continue;
             }
             // A vertex above every crest in a triangle the surface cuts: its true height sets
@@ -212,14 +239,14 @@ impl FroudeKrylov {
                 let k = (0..3).find(|&k| h[k] <= 0.0).expect("one wet vertex");
                 let pab = self.cut(te[k] as usize, v[k], v[(k + 1) % 3], s);
                 let pac = self.cut(te[(k + 2) % 3] as usize, v[k], v[(k + 2) % 3], s);
-                self.part(v[k], pab, pac, deep, sea, t, rho, g, &mut acc);
+                self.part(v[k], pab, pac, &field, &mut acc);
             } else {
                 let k = (0..3).find(|&k| h[k] > 0.0).expect("one dry vertex");
                 let (o, a, b) = (v[k], v[(k + 1) % 3], v[(k + 2) % 3]);
                 let pbo = self.cut(te[(k + 2) % 3] as usize, b, o, s);
                 let poa = self.cut(te[k] as usize, a, o, s);
-                self.part(a, b, pbo, deep, sea, t, rho, g, &mut acc);
-                self.part(a, pbo, poa, deep, sea, t, rho, g, &mut acc);
+                self.part(a, b, pbo, &field, &mut acc);
+                self.part(a, pbo, poa, &field, &mut acc);
             }
         }
         Wrench {
@@ -312,8 +339,7 @@ impl FroudeKrylov {
             worst_decay = worst_decay.max((self.k[b] * dz).abs());
         }
         let (wp, wd) = (worst_phase.to_array(), worst_decay.to_array());
-        if wp.iter().any(|&x| !(x <= MAX_PHASE_STEP)) || wd.iter().any(|&x| !(x <= MAX_DECAY_STEP))
-        {
+        if !(wp.iter().all(|&x| x <= MAX_PHASE_STEP) && wd.iter().all(|&x| x <= MAX_DECAY_STEP)) {
             return false;
         }
         let one = f64x4::splat(1.0);
@@ -399,16 +425,14 @@ impl FroudeKrylov {
     }
 
     /// The dynamic pressure at the midpoint of nodes `a` and `b`, Pa.
-    fn midpoint_pressure(
-        &self,
-        a: usize,
-        b: usize,
-        deep: bool,
-        sea: &Sea,
-        t: f64,
-        rho: f64,
-        g: f64,
-    ) -> f64 {
+    fn midpoint_pressure(&self, a: usize, b: usize, f: &Field) -> f64 {
+        let Field {
+            deep,
+            sea,
+            t,
+            rho,
+            g,
+        } = *f;
         let (pa, pb) = (self.pos[a], self.pos[b]);
         if !deep {
             return sea.dynamic_pressure(&((pa + pb) / 2.0), t, rho, g);
@@ -444,29 +468,43 @@ impl FroudeKrylov {
 
     /// Adds the pressure on the wet triangle of nodes (a, b, c), outward, by its three
     /// edge-midpoint points.
-    #[allow(clippy::too_many_arguments)]
-    fn part(
-        &self,
-        a: usize,
-        b: usize,
-        c: usize,
-        deep: bool,
-        sea: &Sea,
-        t: f64,
-        rho: f64,
-        g: f64,
-        acc: &mut Acc,
-    ) {
-        let (pa, pb, pc) = (self.pos[a], self.pos[b], self.pos[c]);
-        let third = (pb - pa).cross(&(pc - pa)) / 6.0;
-        for (x, y) in [(a, b), (b, c), (c, a)] {
-            let q = (self.pos[x] + self.pos[y]) / 2.0;
-            let pd = self.midpoint_pressure(x, y, deep, sea, t, rho, g);
-            let df = -(-acc.rho_g * q.z + pd).max(0.0) * third;
-            acc.force += df;
-            acc.torque += (q - acc.cg).cross(&df);
-        }
+    fn part(&self, a: usize, b: usize, c: usize, f: &Field, acc: &mut Acc) {
+        let pd = [
+            self.midpoint_pressure(a, b, f),
+            self.midpoint_pressure(b, c, f),
+            self.midpoint_pressure(c, a, f),
+        ];
+        self.add_part([a, b, c], pd, acc);
     }
+
+    /// Adds the pressure on the wet triangle of nodes `n`, outward, given the dynamic pressure
+    /// at the midpoints of its edges (n0 n1, n1 n2, n2 n0), Pa.
+    fn add_part(&self, n: [usize; 3], pd: [f64; 3], acc: &mut Acc) {
+        let p = [self.pos[n[0]], self.pos[n[1]], self.pos[n[2]]];
+        let third = (p[1] - p[0]).cross(&(p[2] - p[0])) / 6.0;
+        // Σ_k p_k and Σ_k p_k (q_k − G): the force is −(Σ p) a/3 and the torque
+        // −(Σ p (q − G)) × a/3 (one cross product per triangle).
+        let (mut sp, mut spq) = (0.0, Vector3::zeros());
+        for k in 0..3 {
+            let q = (p[k] + p[(k + 1) % 3]) / 2.0;
+            let pr = (-acc.rho_g * q.z + pd[k]).max(0.0);
+            sp += pr;
+            spq += pr * (q - acc.cg);
+        }
+        acc.force -= sp * third;
+        acc.torque -= spq.cross(&third);
+    }
+}
+
+/// The incident field of a call: the sea at time `t` (s), ρ (kg/m³), g (m/s²), and whether every
+/// component is in deep water.
+#[derive(Clone, Copy)]
+struct Field<'a> {
+    deep: bool,
+    sea: &'a Sea,
+    t: f64,
+    rho: f64,
+    g: f64,
 }
 
 /// The running sums of a wrench.
