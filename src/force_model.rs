@@ -13,7 +13,7 @@ use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector2, Vector3, Vector6};
 
 use crate::engine::EngineParams;
 use crate::forces::{
-    BodyState, FirstOrderFk, Wrench, calm_hydrostatics, damping, froude_krylov_linear,
+    BodyState, FirstOrderFk, Wrench, calm_hydrostatics_indexed, damping, froude_krylov_linear,
     heading_angle, heading_frame, linear_restoring,
 };
 use crate::vessel::{Excitation, Hydrostatics, Radiation, VesselModel};
@@ -114,6 +114,8 @@ pub struct HydrostaticsAndWaves {
     rebuild_yaw: f64,
     /// The nonlinear Froude–Krylov evaluator of the vessel's mesh (built on first use).
     fk: Option<crate::forces::froude_krylov::FroudeKrylov>,
+    /// The clusters of the vessel's mesh for still-water buoyancy (built on first use).
+    calm: Option<crate::hydrostatics::clip::ClipIndex>,
 }
 
 /// The slow (low-frequency) horizontal position and yaw of a body: a first-order low-pass
@@ -154,6 +156,7 @@ impl HydrostaticsAndWaves {
             fk1: None,
             rebuild_yaw: params.fk_rebuild_yaw(),
             fk: None,
+            calm: None,
         }
     }
 
@@ -222,7 +225,18 @@ impl ForceModel for HydrostaticsAndWaves {
                     torque: Vector3::new(nl.torque.x, nl.torque.y, lin.torque.z),
                 }
             }
-            (Hydrostatics::Mesh, _, _) => calm_hydrostatics(&m.mesh, &s, rho, g),
+            (Hydrostatics::Mesh, _, _) => {
+                let index = match &mut self.calm {
+                    Some(ix) if ix.triangle_count() == m.mesh.triangles.len() => ix,
+                    slot => slot.insert(crate::hydrostatics::clip::ClipIndex::new(
+                        crate::hydrostatics::clip::Tris {
+                            vertices: &m.mesh.vertices,
+                            triangles: &m.mesh.triangles,
+                        },
+                    )),
+                };
+                calm_hydrostatics_indexed(index, &m.mesh, &s, rho, g)
+            }
             (Hydrostatics::Linear | Hydrostatics::Bem, excitation, wave) => {
                 let r =
                     linear_restoring(&s, &m.restoring, m.mass * g, m.heading, &m.tilt_eq, m.z_eq);

@@ -20,6 +20,7 @@ pub mod wire;
 
 use nalgebra::{Complex, Matrix3, UnitQuaternion, Vector2, Vector3};
 
+use crate::hydrostatics::clip::{ClipIndex, Tris, Waterplane};
 use crate::polygon::clip_triangle;
 use crate::waves::Sea;
 
@@ -106,6 +107,36 @@ pub fn calm_hydrostatics(mesh: &BodyMesh, s: &BodyState, rho: f64, g: f64) -> Wr
     Wrench {
         force,
         torque: (cob - local.position).cross(&force),
+    }
+}
+
+/// [`calm_hydrostatics`] on a mesh with its [`ClipIndex`] (built once for the mesh): the clip
+/// at z = 0 is done in the body frame, at the plane n·v = −z_G with n = Rᵀ e_z, so the mesh is
+/// not transformed and wholly submerged clusters of triangles are added in closed form. The same
+/// integrals to round-off (tested).
+pub fn calm_hydrostatics_indexed(
+    index: &ClipIndex,
+    mesh: &BodyMesh,
+    s: &BodyState,
+    rho: f64,
+    g: f64,
+) -> Wrench {
+    let plane = Waterplane {
+        normal: s.rotation.inverse_transform_vector(&Vector3::z()),
+        offset: -s.position.z,
+    };
+    let tris = Tris {
+        vertices: &mesh.vertices,
+        triangles: &mesh.triangles,
+    };
+    let sub = index.submerged(tris, &plane, false);
+    if sub.volume <= 0.0 {
+        return Wrench::default();
+    }
+    let force = Vector3::new(0.0, 0.0, rho * g * sub.volume);
+    Wrench {
+        force,
+        torque: (s.rotation * sub.centroid).cross(&force),
     }
 }
 

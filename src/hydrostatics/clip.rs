@@ -77,7 +77,7 @@ pub fn submerged(mesh: &HullMesh, plane: &Waterplane) -> Submerged {
 
 fn submerged_parts(mesh: &HullMesh, plane: &Waterplane, area: bool) -> Submerged {
     let mut sums = Sums::new(plane);
-    sums.triangles(mesh, 0..mesh.triangles.len(), area);
+    sums.triangles(Tris::of(mesh), 0..mesh.triangles.len(), area);
     sums.finish()
 }
 
@@ -112,7 +112,7 @@ impl Sums {
     }
 
     /// Clips and integrates triangles `range` of the mesh.
-    fn triangles(&mut self, mesh: &HullMesh, range: impl Iterator<Item = usize>, area: bool) {
+    fn triangles(&mut self, mesh: Tris, range: impl Iterator<Item = usize>, area: bool) {
         let (n, o, el, et) = (self.n, self.o, self.el, self.et);
         for t in range {
             let p = mesh.corners(t);
@@ -181,7 +181,13 @@ const CLUSTER: usize = 32;
 /// [`submerged`] to round-off (tested), at a fraction of the cost.
 #[derive(Debug, Clone)]
 pub struct Clipper<'a> {
-    mesh: &'a HullMesh,
+    mesh: Tris<'a>,
+    index: ClipIndex,
+}
+
+/// The clusters of a [`Clipper`], owned (for a body that keeps them with its mesh).
+#[derive(Debug, Clone)]
+pub struct ClipIndex {
     /// The triangles in cluster order; a cluster's `range` indexes this.
     order: Vec<u32>,
     clusters: Vec<Cluster>,
@@ -213,16 +219,71 @@ fn box_extent(n: &Vector3<f64>, lo: &Vector3<f64>, hi: &Vector3<f64>) -> (f64, f
     (a, b)
 }
 
+/// Vertices and triangles of a closed, outward mesh.
+#[derive(Debug, Clone, Copy)]
+pub struct Tris<'a> {
+    /// Vertices, m.
+    pub vertices: &'a [Vector3<f64>],
+    /// Outward triangles.
+    pub triangles: &'a [[u32; 3]],
+}
+
+impl<'a> Tris<'a> {
+    /// The triangles of a hull mesh.
+    pub fn of(mesh: &'a HullMesh) -> Self {
+        Tris {
+            vertices: &mesh.vertices,
+            triangles: &mesh.triangles,
+        }
+    }
+
+    fn corners(&self, t: usize) -> [Vector3<f64>; 3] {
+        let [a, b, c] = self.triangles[t];
+        [
+            self.vertices[a as usize],
+            self.vertices[b as usize],
+            self.vertices[c as usize],
+        ]
+    }
+}
+
 impl<'a> Clipper<'a> {
+    /// Prepares `mesh` (see [`ClipIndex::new`]).
+    pub fn new(mesh: &'a HullMesh) -> Self {
+        let mesh = Tris::of(mesh);
+        Clipper {
+            mesh,
+            index: ClipIndex::new(mesh),
+        }
+    }
+
+    /// The volume the closed mesh encloses, m³ (what it displaces wholly immersed, whatever
+    /// the waterplane).
+    pub fn closed_volume(&self) -> f64 {
+        self.index.closed_volume
+    }
+
+    /// Bounds of n·p over the mesh's bounding box, m (a bracket for a waterplane offset).
+    pub fn extent(&self, n: &Vector3<f64>) -> (f64, f64) {
+        box_extent(n, &self.index.lo, &self.index.hi)
+    }
+
+    /// [`submerged`], with the wetted area if `area` (else zero).
+    pub fn submerged(&self, plane: &Waterplane, area: bool) -> Submerged {
+        self.index.submerged(self.mesh, plane, area)
+    }
+}
+
+impl ClipIndex {
     /// Prepares `mesh`: its triangles grouped into compact patches (by side, and by their
     /// centroids in a grid of cells along x and z), [`CLUSTER`] triangles at most per cluster.
-    pub fn new(mesh: &'a HullMesh) -> Self {
+    pub fn new(mesh: Tris) -> Self {
         let nt = mesh.triangles.len();
         let (mut glo, mut ghi) = (
             Vector3::repeat(f64::INFINITY),
             Vector3::repeat(f64::NEG_INFINITY),
         );
-        for v in &mesh.vertices {
+        for v in mesh.vertices {
             glo = glo.inf(v);
             ghi = ghi.sup(v);
         }
@@ -277,8 +338,7 @@ impl<'a> Clipper<'a> {
             start = end;
         }
         let closed_volume = clusters.iter().map(|c| c.t).sum::<f64>() / 6.0;
-        Clipper {
-            mesh,
+        ClipIndex {
             order,
             clusters,
             lo: glo,
@@ -287,19 +347,20 @@ impl<'a> Clipper<'a> {
         }
     }
 
-    /// The volume the closed mesh encloses, m³ (what it displaces wholly immersed, whatever
-    /// the waterplane).
+    /// The volume the closed mesh encloses, m³.
     pub fn closed_volume(&self) -> f64 {
         self.closed_volume
     }
 
-    /// Bounds of n·p over the mesh's bounding box, m (a bracket for a waterplane offset).
-    pub fn extent(&self, n: &Vector3<f64>) -> (f64, f64) {
-        box_extent(n, &self.lo, &self.hi)
+    /// The number of triangles of the mesh it was built for.
+    pub fn triangle_count(&self) -> usize {
+        self.order.len()
     }
 
-    /// [`submerged`], with the wetted area if `area` (else zero).
-    pub fn submerged(&self, plane: &Waterplane, area: bool) -> Submerged {
+    /// [`submerged`] of `mesh` (the mesh this index was built for), with the wetted area if
+    /// `area` (else zero).
+    pub fn submerged(&self, mesh: Tris, plane: &Waterplane, area: bool) -> Submerged {
+        debug_assert_eq!(mesh.triangles.len(), self.order.len());
         let mut sums = Sums::new(plane);
         let o = sums.o;
         for c in &self.clusters {
@@ -318,7 +379,7 @@ impl<'a> Clipper<'a> {
                 continue;
             }
             sums.triangles(
-                self.mesh,
+                mesh,
                 self.order[c.range.clone()].iter().map(|&t| t as usize),
                 area,
             );

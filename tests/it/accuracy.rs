@@ -523,3 +523,54 @@ fn clusters_in_closed_form_equal_the_triangle_by_triangle_clip() {
     }
     assert!(checked > 100, "{checked}");
 }
+
+#[test]
+fn indexed_still_water_buoyancy_equals_the_plain_clip() {
+    // Still-water buoyancy from the body-frame clip with closed-form clusters equals the
+    // world-frame clip to round-off (1e-10 of the weight-scale force; the moment within
+    // 1e-10 of force × length), for heaving, heeled, trimmed and turned poses of PX121 far
+    // from the origin and partly or wholly submerged.
+    use keel::forces::{BodyMesh, BodyState, calm_hydrostatics, calm_hydrostatics_indexed};
+    use keel::hydrostatics::clip::{ClipIndex, Tris};
+    use nalgebra::{UnitQuaternion, Vector3};
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/specs/vesseljs/PX121.json"
+    ))
+    .unwrap();
+    let ship = keel::spec::validate::ship_from_str(&text, "PX121.json", "PX121").unwrap();
+    let hull = keel::hull::HullMesh::from_grid(ship.grid(), 1);
+    let cg = Vector3::new(40.0, 0.0, 5.0);
+    let mesh = BodyMesh {
+        vertices: hull.vertices.iter().map(|v| v - cg).collect(),
+        triangles: hull.triangles.clone(),
+    };
+    let index = ClipIndex::new(Tris {
+        vertices: &mesh.vertices,
+        triangles: &mesh.triangles,
+    });
+    for k in 0..60 {
+        let kf = k as f64;
+        let s = BodyState {
+            position: Vector3::new(3.0e4 + kf, -2.0e4, -1.0 + 0.25 * kf * (kf * 0.7).sin()),
+            rotation: UnitQuaternion::from_euler_angles(
+                0.6 * (0.3 * kf).sin(),
+                0.2 * (0.5 * kf).cos(),
+                0.4 * kf,
+            ),
+            linvel: Vector3::zeros(),
+            angvel: Vector3::zeros(),
+        };
+        let a = calm_hydrostatics_indexed(&index, &mesh, &s, 1025.0, 9.81);
+        let b = calm_hydrostatics(&mesh, &s, 1025.0, 9.81);
+        let scale = 1025.0 * 9.81 * index.closed_volume();
+        assert!(
+            (a.force - b.force).norm() <= 1e-10 * scale,
+            "{a:?} vs {b:?}"
+        );
+        assert!(
+            (a.torque - b.torque).norm() <= 1e-10 * scale * 80.0,
+            "{a:?} vs {b:?}"
+        );
+    }
+}
