@@ -139,8 +139,8 @@ pub struct VesselParts {
     pub objects: usize,
 }
 
-/// Dry hull (topsides, navy).
-pub const HULL_DRY: Color = Color::new(0.16, 0.22, 0.36, 1.0);
+/// Dry hull (topsides, charcoal: neither sky nor sea).
+pub const HULL_DRY: Color = Color::new(0.24, 0.25, 0.27, 1.0);
 /// Wetted hull (antifouling red).
 pub const HULL_WET: [f32; 3] = [0.62, 0.1, 0.08];
 const SUPERSTRUCTURE: Color = Color::new(0.97, 0.97, 0.95, 1.0);

@@ -52,7 +52,8 @@ const LOAD: Color = Color::new(0.95, 0.85, 0.1, 1.0);
 /// Colour of the deep water seen through the surface, and its depth, m.
 const DEEP: Color = Color::new(0.02, 0.11, 0.2, 1.0);
 const DEEP_PLANE_M: f32 = 30.0;
-const ROPE: Color = Color::new(0.05, 0.05, 0.05, 1.0);
+/// The rope, bright red so that it shows against sky, sea and hull alike.
+const ROPE: Color = Color::new(0.9, 0.15, 0.1, 1.0);
 const OUTLINE: Color = Color::new(0.1, 0.11, 0.13, 1.0);
 /// Shell alpha when the compartments show through it.
 const SHELL_SEE_THROUGH: f32 = 0.38;
@@ -358,10 +359,19 @@ impl Visuals {
     /// 0.3 % of their distance to stay in front.
     fn queue_lines(&self, world: &SimWorld, window: &mut Window, eye: Vec3) {
         let lift = |p: Vec3| p + (eye - p) * 0.003;
+        if std::env::var_os("KEEL_DEBUG_LINE").is_some() {
+            window.draw_line(
+                Vec3::ZERO,
+                Vec3::new(0.0, 0.0, 60.0),
+                Color::new(1.0, 0.0, 0.0, 1.0),
+                6.0,
+                false,
+            );
+        }
         for i in 0..self.loads.len() {
             let a = vec_to_glam(&world.load_tip(i));
             let b = vec_to_glam(&world.load_state(i).position);
-            window.draw_line(lift(a), lift(b), ROPE, 2.5, false);
+            window.draw_line(lift(a), lift(b), ROPE, 3.0, false);
         }
         for (i, edges) in self.edges.iter().enumerate() {
             let s = world.vessel_state(i);
@@ -681,13 +691,17 @@ impl App {
             .map_or(String::new(), |m| m.id.clone());
         let loads: Vec<String> = w.load_models().map(|l| l.id.clone()).collect();
         let history = &self.history;
+        // The plots take at most about a third of the width and half of the height.
+        let screen = ctx.content_rect();
+        let width = (0.3 * screen.width()).clamp(150.0, 300.0);
+        let plots = 3 + 2 * loads.len();
+        let height = ((0.5 * screen.height() - 30.0) / plots as f32 - 18.0).clamp(14.0, 46.0);
         egui::Window::new("plots, last 60 s")
             .anchor(egui::Align2::RIGHT_BOTTOM, [-8.0, -8.0])
-            .default_width(300.0)
             .resizable(false)
             .show(ctx, |ui| {
-                ui.set_width(300.0);
-                history.ui(ui, follow, &vessel, &loads);
+                ui.set_width(width);
+                history.ui(ui, follow, &vessel, &loads, height);
             });
         for (i, r) in rope_changes {
             self.world.set_rope_length(i, r);
@@ -716,7 +730,11 @@ impl App {
         at.z = 0.0;
         let radius = (0.5 * (hi - lo).truncate().length()).max(10.0);
         let half = (0.5 * FOV).min((aspect * (0.5 * FOV).tan()).atan());
-        let dist = 0.8 * radius / half.sin();
+        let dist = 0.8 * radius / half.sin()
+            * std::env::var("KEEL_DEBUG_ZOOM")
+                .ok()
+                .and_then(|z| z.parse::<f32>().ok())
+                .unwrap_or(1.0);
         let eye = at + Vec3::new(-0.55, -1.0, 0.5).normalize() * dist;
         let mut cam = OrbitCamera3d::new_with_frustum(FOV, 0.5, 8000.0, eye, at);
         cam.set_up_axis(Vec3::Z);

@@ -93,18 +93,15 @@ impl History {
         }
     }
 
-    /// Number of samples held.
-    pub fn len(&self) -> usize {
-        self.samples.len()
-    }
-
-    /// Whether no sample is held.
-    pub fn is_empty(&self) -> bool {
-        self.samples.is_empty()
-    }
-
-    /// Draws the plots of vessel `follow` and of every load.
-    pub fn ui(&self, ui: &mut egui::Ui, follow: usize, vessel: &str, loads: &[String]) {
+    /// Draws the plots of vessel `follow` and of every load, each `height` points high.
+    pub fn ui(
+        &self,
+        ui: &mut egui::Ui,
+        follow: usize,
+        vessel: &str,
+        loads: &[String],
+        height: f32,
+    ) {
         let now = self.samples.back().map_or(0.0, |s| s.t);
         let series = |f: &dyn Fn(&Sample) -> Option<f32>| -> Vec<(f64, f32)> {
             self.samples
@@ -119,21 +116,39 @@ impl History {
         ];
         for (k, (name, unit, span)) in names.iter().enumerate() {
             let pts = series(&|s| s.vessels.get(follow).map(|v| v[k]));
-            plot(ui, &format!("{vessel} {name}"), unit, *span, &pts, now);
+            plot(
+                ui,
+                &format!("{vessel} {name}"),
+                unit,
+                *span,
+                &pts,
+                now,
+                height,
+            );
         }
         for (i, id) in loads.iter().enumerate() {
             let pts = series(&|s| s.loads.get(i).map(|v| v[0]));
-            plot(ui, &format!("{id} tension"), "kN", 1.0, &pts, now);
+            plot(ui, &format!("{id} tension"), "kN", 1.0, &pts, now, height);
             let pts = series(&|s| s.loads.get(i).map(|v| v[1]));
-            plot(ui, &format!("{id} swing"), "°", 0.2, &pts, now);
+            plot(ui, &format!("{id} swing"), "°", 0.2, &pts, now, height);
         }
     }
 }
 
 /// One plot: a title with the latest value, the range of the last [`WINDOW_S`] seconds on the
 /// left, the zero line when in range, and the series as a polyline (x: time, right = now).
-/// `min_span` is the smallest vertical range shown, in the series' unit.
-fn plot(ui: &mut egui::Ui, title: &str, unit: &str, min_span: f32, pts: &[(f64, f32)], now: f64) {
+/// `min_span` is the smallest vertical range shown, in the series' unit; `height` the plot's
+/// height in points.
+#[allow(clippy::too_many_arguments)]
+fn plot(
+    ui: &mut egui::Ui,
+    title: &str,
+    unit: &str,
+    min_span: f32,
+    pts: &[(f64, f32)],
+    now: f64,
+    height: f32,
+) {
     let last = pts.last().map_or(0.0, |p| p.1);
     ui.label(
         egui::RichText::new(format!("{title}: {last:+.2} {unit}"))
@@ -141,7 +156,7 @@ fn plot(ui: &mut egui::Ui, title: &str, unit: &str, min_span: f32, pts: &[(f64, 
             .color(egui::Color32::from_gray(225)),
     );
     let width = ui.available_width().max(120.0);
-    let (rect, _) = ui.allocate_exact_size(egui::vec2(width, 46.0), egui::Sense::hover());
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(width, height), egui::Sense::hover());
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 2.0, egui::Color32::from_gray(18));
     let (mut lo, mut hi) = pts
