@@ -5,19 +5,21 @@
 //! quadrature point of every triangle.
 //!
 //! The trick (deep water): the phase ϑ = ω t − k (x cos θ + y sin θ) − φ is linear in position,
-//! so at the midpoint m of an edge (i, j) it is (ϑ_i + ϑ_j)/2, and the decay e^{k z} there is
-//! e^{k z_i / 2} e^{k z_j / 2} while both ends lie on the same side of z = 0 (the field is held at
-//! its z = 0 value above). With, per vertex and component, the half-phasor
-//! a_i = √(ρ g ζ_a) e^{k min(z_i, 0)/2} e^{i ϑ_i/2}, the dynamic pressure at the midpoint is
-//! p_d(m) = Σ_components Re(a_i a_j): one sine–cosine and one exponential per vertex and
-//! component, then a dot product per edge, identical to the pointwise evaluation up to round-off
-//! (tested). A triangle the surface cuts is split at the points where the cut crosses its edges;
-//! those points get their half-phasors once per cut edge, so every quadrature point of the wet
-//! part is again the midpoint of two points with known half-phasors. A midpoint whose ends
-//! straddle z = 0 takes its decay e^{k min(z, 0)} directly; water of finite depth is evaluated
-//! pointwise. Vertices above the highest possible crest (Σ ζ_a times the ramp) are dry without
-//! evaluation. The components go four at a time through `wide`'s vectorised sine, cosine and
-//! exponential.
+//! so at the midpoint m of an edge (i, j) it is (ϑ_i + ϑ_j)/2, and e^{k z_m} = e^{k z_i/2}
+//! e^{k z_j/2}. With, per vertex and component, the half-phasor
+//! a_i = √(ρ g ζ_a) e^{k z_i/2} e^{i ϑ_i/2}, the dynamic pressure at a midpoint under still
+//! water (z_m ≤ 0) is p_d(m) = Σ_components Re(a_i a_j); above it the field is held at its
+//! z = 0 value, so the decays e^{k z_i/2} e^{k z_j/2} are divided out. That is one sine–cosine
+//! and one exponential per vertex and component, then a dot product per edge, identical to the
+//! pointwise evaluation up to round-off (tested). Between calls a vertex's half-phasor is
+//! advanced by a rotation e^{iδ} and a factor from short series (no transcendental function)
+//! while its phase and decay steps are small, and evaluated afresh every [`SYNC_CALLS`] calls.
+//! A triangle the surface cuts is split at the points where the cut crosses its edges; those
+//! points get their half-phasors once per cut edge, so every quadrature point of the wet part
+//! is again the midpoint of two points with known half-phasors. Water of finite depth is
+//! evaluated pointwise. Vertices above the highest possible crest (Σ ζ_a times the ramp) are
+//! dry without evaluation. The components go four at a time through `wide`'s vectorised sine,
+//! cosine and exponential.
 
 use nalgebra::Vector3;
 use wide::f64x4;
@@ -36,13 +38,13 @@ pub struct FroudeKrylov {
     /// its height above the incident surface (m; +∞ for a vertex above every crest).
     pos: Vec<Vector3<f64>>,
     h: Vec<f64>,
-    /// Scratch, per node and block of four components: the half-phasor √(ρ g ζ_a r) e^{k z_c/2}
-    /// e^{iϑ/2} (real and imaginary parts) and the half-decay e^{k z_c/2}, z_c = min(z, 0).
+    /// Scratch, per node and block of four components: the half-phasor √(ρ g ζ_a r) e^{k z/2}
+    /// e^{iϑ/2} (real and imaginary parts) and the half-decay e^{k z/2}.
     re: Vec<f64x4>,
     im: Vec<f64x4>,
     decay: Vec<f64x4>,
     /// Per vertex, kept between calls: the unit half-phasor e^{iϑ/2} and half-decay
-    /// e^{k z_c/2} per block of components, the position they are for (x, y, z_c/2), and
+    /// e^{k z/2} per block of components, the position they are for (x, y, z/2), and
     /// whether they are current.
     vu_re: Vec<f64x4>,
     vu_im: Vec<f64x4>,
@@ -168,7 +170,7 @@ impl FroudeKrylov {
                 self.vvalid[i] = false;
                 continue; // above every possible crest: dry
             }
-            let now = [p.x, p.y, 0.5 * p.z.min(0.0)];
+            let now = [p.x, p.y, 0.5 * p.z];
             if !(self.vvalid[i] && self.advance(i, &now, dt)) {
                 self.vertex_exact(i, &p, s);
             }
@@ -308,7 +310,7 @@ impl FroudeKrylov {
             f64x4::splat(p.x - s.position.x),
             f64x4::splat(p.y - s.position.y),
         );
-        let zc = f64x4::splat(0.5 * p.z.min(0.0));
+        let zc = f64x4::splat(0.5 * p.z);
         for b in 0..nb {
             let half = self.phase[b] - (self.kx[b] * dx + self.ky[b] * dy) * f64x4::splat(0.5);
             let (sn, cs) = half.sin_cos();
@@ -319,7 +321,7 @@ impl FroudeKrylov {
     }
 
     /// Advances vertex `i`'s unit half-phasors and half-decays from the previous call's
-    /// position to `now` = (x, y, z_c/2) over `dt` (s) by a rotation e^{iδ} and a factor e^{x}
+    /// position to `now` = (x, y, z/2) over `dt` (s) by a rotation e^{iδ} and a factor e^{x}
     /// (short series), if every component's step is small; false (and nothing changed) if not.
     fn advance(&mut self, i: usize, now: &[f64; 3], dt: f64) -> bool {
         let nb = self.amp.len();
@@ -391,7 +393,7 @@ impl FroudeKrylov {
             f64x4::splat(p.x - s.position.x),
             f64x4::splat(p.y - s.position.y),
         );
-        let zc = f64x4::splat(0.5 * p.z.min(0.0));
+        let zc = f64x4::splat(0.5 * p.z);
         for b in 0..nb {
             let half = self.phase[b] - (self.kx[b] * dx + self.ky[b] * dy) * f64x4::splat(0.5);
             let (sn, cs) = half.sin_cos();
@@ -447,20 +449,19 @@ impl FroudeKrylov {
             &self.im[b * nb..(b + 1) * nb],
         );
         let mut sum = f64x4::ZERO;
-        if (pa.z <= 0.0) == (pb.z <= 0.0) {
+        if pa.z + pb.z <= 0.0 {
+            // The midpoint is under still water: the decay there is e^{k z_a/2} e^{k z_b/2}.
             for j in 0..nb {
                 sum += ra[j] * rb[j] - ia[j] * ib[j];
             }
         } else {
-            // The ends straddle z = 0: the decay at the midpoint is e^{k min(z_m, 0)}.
+            // Above: the field is held at its z = 0 value, so the decays are divided out.
             let (da, db) = (
                 &self.decay[a * nb..(a + 1) * nb],
                 &self.decay[b * nb..(b + 1) * nb],
             );
-            let zm = f64x4::splat((0.5 * (pa.z + pb.z)).min(0.0));
             for j in 0..nb {
-                let dd = da[j] * db[j];
-                sum += (ra[j] * rb[j] - ia[j] * ib[j]) / dd * (self.k[j] * zm).exp();
+                sum += (ra[j] * rb[j] - ia[j] * ib[j]) / (da[j] * db[j]);
             }
         }
         sum.reduce_add()
