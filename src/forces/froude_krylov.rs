@@ -303,20 +303,26 @@ impl FroudeKrylov {
         crest
     }
 
-    /// Evaluates vertex `i`'s unit half-phasors and half-decays at the point `p`.
-    fn vertex_exact(&mut self, i: usize, p: &Vector3<f64>, s: &BodyState) {
-        let nb = self.amp.len();
+    /// The unit half-phasor (cos, sin of ϑ/2) and the half-decay e^{k z/2} of block `b` of
+    /// components at the point `p`, evaluated.
+    fn exact_block(&self, b: usize, p: &Vector3<f64>, s: &BodyState) -> (f64x4, f64x4, f64x4) {
         let (dx, dy) = (
             f64x4::splat(p.x - s.position.x),
             f64x4::splat(p.y - s.position.y),
         );
-        let zc = f64x4::splat(0.5 * p.z);
+        let half = self.phase[b] - (self.kx[b] * dx + self.ky[b] * dy) * f64x4::splat(0.5);
+        let (sn, cs) = half.sin_cos();
+        (cs, sn, (self.k[b] * f64x4::splat(0.5 * p.z)).exp())
+    }
+
+    /// Evaluates vertex `i`'s unit half-phasors and half-decays at the point `p`.
+    fn vertex_exact(&mut self, i: usize, p: &Vector3<f64>, s: &BodyState) {
+        let nb = self.amp.len();
         for b in 0..nb {
-            let half = self.phase[b] - (self.kx[b] * dx + self.ky[b] * dy) * f64x4::splat(0.5);
-            let (sn, cs) = half.sin_cos();
+            let (cs, sn, d) = self.exact_block(b, p, s);
             self.vu_re[i * nb + b] = cs;
             self.vu_im[i * nb + b] = sn;
-            self.vdec[i * nb + b] = (self.k[b] * zc).exp();
+            self.vdec[i * nb + b] = d;
         }
     }
 
@@ -389,16 +395,9 @@ impl FroudeKrylov {
     /// Fills node `n`'s half-phasors and half-decays for the point `p`.
     fn node_field(&mut self, n: usize, p: &Vector3<f64>, s: &BodyState) {
         let nb = self.amp.len();
-        let (dx, dy) = (
-            f64x4::splat(p.x - s.position.x),
-            f64x4::splat(p.y - s.position.y),
-        );
-        let zc = f64x4::splat(0.5 * p.z);
         for b in 0..nb {
-            let half = self.phase[b] - (self.kx[b] * dx + self.ky[b] * dy) * f64x4::splat(0.5);
-            let (sn, cs) = half.sin_cos();
+            let (cs, sn, d) = self.exact_block(b, p, s);
             let q = self.amp[b];
-            let d = (self.k[b] * zc).exp();
             self.re[n * nb + b] = q * d * cs;
             self.im[n * nb + b] = q * d * sn;
             self.decay[n * nb + b] = d;
