@@ -163,7 +163,7 @@ pub type MaterialRef = Rc<RefCell<Box<dyn Material3d + 'static>>>;
 
 impl Shaded {
     /// A material of the given mode and pipeline; `wet` is the wetted colour of a hull.
-    pub fn new(mode: Mode, pipe: Pipeline, wet: [f32; 3], frame: SharedFrame) -> MaterialRef {
+    pub fn material(mode: Mode, pipe: Pipeline, wet: [f32; 3], frame: SharedFrame) -> MaterialRef {
         let ctxt = Context::get();
         let layout = ctxt.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("keel_shaded_layout"),

@@ -99,9 +99,9 @@ impl Materials {
             cull: false,
         };
         Materials {
-            lit: Shaded::new(Mode::Lit, solid, [0.0; 3], frame.clone()),
-            unlit: Shaded::new(Mode::Unlit, solid, [0.0; 3], frame.clone()),
-            shell: Shaded::new(
+            lit: Shaded::material(Mode::Lit, solid, [0.0; 3], frame.clone()),
+            unlit: Shaded::material(Mode::Unlit, solid, [0.0; 3], frame.clone()),
+            shell: Shaded::material(
                 Mode::Hull,
                 Pipeline {
                     blend: true,
@@ -111,7 +111,7 @@ impl Materials {
                 HULL_WET,
                 frame.clone(),
             ),
-            sea: Shaded::new(
+            sea: Shaded::material(
                 Mode::Sea,
                 Pipeline {
                     blend: true,
