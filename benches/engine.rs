@@ -1,13 +1,21 @@
-//! Benchmarks of the engine (issue 4): one engine step for one PSV, 10 and 100 hulls with mesh
-//! hydrostatics at dt = 0.01 s, in still water and in a regular wave (Froude–Krylov). The real-
-//! time factor is 0.01 s divided by the time per step; the triangle counts are printed. And the
-//! case A box with its BEM database (issue 16): a step with 60 s of radiation memory by
+//! Benchmarks of the engine (issues 4 and 13): one engine step for one PSV, 10 and 100 hulls with
+//! mesh hydrostatics at dt = 0.01 s, in still water and in a regular wave (Froude–Krylov), and
+//! `psv_irregular_seas` (40 components). The real-time factor is 0.01 s divided by the time per
+//! step; the triangle counts are printed. The baseline measured in the same run is
+//! `step/1_psv_calm` (one hull, still water): wave loads and many hulls are quoted as ratios to
+//! it. The force models of several free vessels run in parallel on rayon's pool (set
+//! `RAYON_NUM_THREADS=1` to measure one core).
+//! And the case A box with its BEM database (issue 16): a step with 60 s of radiation memory by
 //! convolution, by the fitted state-space system, and with the constant model (the baseline).
 //! And the lift line (issue 11): a step of `psv_splash_zone_lowering` with the module in the
 //! splash zone (elastic wire, winch, wave-zone forces) against the same PX121 in the same sea
-//! with no load (the baseline). Measured (2 cores, 2026-12-15): 1.53 ms per step with the
-//! module against 1.78 ms without, medians within each other's noise: the lift line costs
-//! nothing measurable next to the hull's Froude–Krylov loads (6.5× real time at dt 0.01 s).
+//! with no load (the baseline).
+//!
+//! Measured (2 cores, 2026-12-15, medians; before issue 13's work → after): 1_psv_calm
+//! 13.8 → 7.3 µs; 1_psv_waves 85 → 52 µs (7.1× the calm step, 190× real time); 10_psv_waves
+//! 747 → 380 µs; 100_psv_calm 775 → 489 µs; psv_irregular_seas ≈ 1.4 ms → 290 µs (40× the
+//! calm step, 34× real time); splash_zone_lowering 1.53 ms → 246 µs against 259 µs without the
+//! load (the lift line costs nothing measurable).
 
 use std::hint::black_box;
 
