@@ -1,4 +1,4 @@
-//! The weakly nonlinear Froude–Krylov wrench of [`super::froude_krylov`], evaluated fast: the same
+//! The weakly nonlinear Froude–Krylov wrench of [`fn@super::froude_krylov`], evaluated fast: the same
 //! quadrature (three edge-midpoint points per wet part of a triangle, pressure
 //! p = −ρ g z + p_d clamped at zero, the cut at the straight line between vertex heights), with
 //! the incident field evaluated once per vertex and once per edge rather than at every
@@ -13,7 +13,7 @@
 //! and one exponential per vertex and component, then a dot product per edge, identical to the
 //! pointwise evaluation up to round-off (tested). Between calls a vertex's half-phasor is
 //! advanced by a rotation e^{iδ} and a factor from short series (no transcendental function)
-//! while its phase and decay steps are small, and evaluated afresh every [`SYNC_CALLS`] calls.
+//! while its phase and decay steps are small, and evaluated afresh every 500 calls.
 //! A triangle the surface cuts is split at the points where the cut crosses its edges; those
 //! points get their half-phasors once per cut edge, so every quadrature point of the wet part
 //! is again the midpoint of two points with known half-phasors. Water of finite depth is

@@ -3,7 +3,7 @@
 //! here, so every model is tested on its own.
 //!
 //! * [`calm_hydrostatics`]: buoyancy of the hull mesh clipped at z = 0 (exact for still water).
-//! * [`froude_krylov`]: hydrostatic plus incident-wave pressure integrated over the hull mesh
+//! * [`fn@froude_krylov`]: hydrostatic plus incident-wave pressure integrated over the hull mesh
 //!   clipped at the instantaneous surface (weakly nonlinear Froude–Krylov; model book §10.4).
 //! * [`froude_krylov_linear`]: the incident dynamic pressure on the still-water wetted surface at
 //!   a reference pose (first order, zero mean).
@@ -181,7 +181,7 @@ pub fn froude_krylov(
     froude_krylov::FroudeKrylov::new(mesh).wrench(mesh, s, sea, t, rho, g)
 }
 
-/// [`froude_krylov`] with the incident field evaluated at every quadrature point: the
+/// [`fn@froude_krylov`] with the incident field evaluated at every quadrature point: the
 /// reference that the fast evaluation is tested against.
 pub fn froude_krylov_pointwise(
     mesh: &BodyMesh,
@@ -208,7 +208,7 @@ pub fn froude_krylov_pointwise(
 /// still-water wetted surface of the mesh at the reference pose `s` (clipped at z = 0; no
 /// hydrostatic part, no waterline strip). Linear in the wave amplitude, so its mean over a
 /// wave period is zero for every component: it carries no second-order drift force or yaw
-/// moment. Same quadrature as [`froude_krylov`].
+/// moment. Same quadrature as [`fn@froude_krylov`].
 pub fn froude_krylov_linear(
     mesh: &BodyMesh,
     s: &BodyState,

@@ -276,7 +276,7 @@ impl<'a> Clipper<'a> {
 
 impl ClipIndex {
     /// Prepares `mesh`: its triangles grouped into compact patches (by side, and by their
-    /// centroids in a grid of cells along x and z), [`CLUSTER`] triangles at most per cluster.
+    /// centroids in a grid of cells along x and z), 32 triangles at most per cluster.
     pub fn new(mesh: Tris) -> Self {
         let nt = mesh.triangles.len();
         let (mut glo, mut ghi) = (
