@@ -198,6 +198,7 @@ impl ForceModel for HydrostaticsAndWaves {
 
     fn sea_changed(&mut self) {
         self.fk1 = None;
+        self.fk = None;
     }
 
     fn wrench(&mut self, cx: &ForceContext) -> Wrench {

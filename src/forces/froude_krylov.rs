@@ -71,6 +71,8 @@ pub struct FroudeKrylov {
     ky: Vec<f64x4>,
     k: Vec<f64x4>,
     omega: Vec<f64x4>,
+    /// The sea the kept half-phasors are for: per component (ω, k, heading, phase).
+    sea_key: Vec<[f64; 4]>,
 }
 
 /// The largest half-phase step (rad) and half-decay exponent step advanced by a rotation
@@ -149,8 +151,25 @@ impl FroudeKrylov {
         let inv_rho_g = 1.0 / (rho * g);
         // The vertices' half-phasors: advanced by a rotation from the previous call when the
         // phase and decay have moved little, else evaluated.
-        let fresh =
-            self.vvalid.len() != nv || self.vu_re.len() != nv * nb || self.since_sync >= SYNC_CALLS;
+        // Another sea (a component's frequency, wave number, heading or phase changed, not
+        // only the amplitudes or the ramp) makes the kept half-phasors meaningless.
+        let same_sea = self.sea_key.len() == sea.components.len()
+            && self
+                .sea_key
+                .iter()
+                .zip(&sea.components)
+                .all(|(k, w)| *k == [w.omega, w.k, w.heading, w.phase]);
+        if !same_sea {
+            self.sea_key = sea
+                .components
+                .iter()
+                .map(|w| [w.omega, w.k, w.heading, w.phase])
+                .collect();
+        }
+        let fresh = !same_sea
+            || self.vvalid.len() != nv
+            || self.vu_re.len() != nv * nb
+            || self.since_sync >= SYNC_CALLS;
         if fresh {
             self.vvalid.clear();
             self.vvalid.resize(nv, false);
@@ -273,6 +292,7 @@ impl FroudeKrylov {
             &mut self.kx,
             &mut self.ky,
             &mut self.k,
+            &mut self.omega,
         ] {
             a.clear();
         }

@@ -447,6 +447,26 @@ fn fast_froude_krylov_equals_the_pointwise_quadrature() {
             );
         }
     }
+    // The same evaluator handed another sea with as many components (a changed period and
+    // heading) starts afresh instead of advancing the first sea's half-phasors.
+    let other = Sea::regular(RegularWave::new(1.5, 9.5, 2.0, 1.1, None, 9.81));
+    let s0 = BodyState {
+        position: Vector3::new(0.0, 0.0, -0.5),
+        rotation: UnitQuaternion::identity(),
+        linvel: Vector3::zeros(),
+        angvel: Vector3::zeros(),
+    };
+    let mut switched = FroudeKrylov::new(&mesh);
+    for k in 0..20 {
+        let t = 0.01 * k as f64;
+        let sea = if k < 10 { &ramped } else { &other };
+        let a = switched.wrench(&mesh, &s0, sea, 30.0 + t, 1025.0, 9.81);
+        let b = froude_krylov_pointwise(&mesh, &s0, sea, 30.0 + t, 1025.0, 9.81);
+        assert!(
+            (a.force - b.force).norm() < 1e-9 * b.force.norm(),
+            "step {k}: {a:?} vs {b:?}"
+        );
+    }
     let mut fast = FroudeKrylov::new(&mesh);
     for (sea, x0) in [
         (&irregular, 0.0),
