@@ -119,7 +119,7 @@ impl FroudeKrylov {
     }
 
     /// The wrench about the CG, world frame, of the hydrostatic and incident pressure on
-    /// `mesh` (the mesh this evaluator was built for) at state `s` and time `t` (s).
+    /// `mesh` (the mesh this evaluator was built for; another one rebuilds it) at state `s` and time `t` (s).
     pub fn wrench(
         &mut self,
         mesh: &BodyMesh,
@@ -129,7 +129,9 @@ impl FroudeKrylov {
         rho: f64,
         g: f64,
     ) -> Wrench {
-        debug_assert!(self.fits(mesh));
+        if !self.fits(mesh) {
+            *self = FroudeKrylov::new(mesh); // another mesh: its own edges
+        }
         let nv = mesh.vertices.len();
         let ramp = sea.ramp(t);
         let deep = sea

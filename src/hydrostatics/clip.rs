@@ -360,8 +360,12 @@ impl ClipIndex {
     /// [`submerged`] of `mesh` (the mesh this index was built for), with the wetted area if
     /// `area` (else zero).
     pub fn submerged(&self, mesh: Tris, plane: &Waterplane, area: bool) -> Submerged {
-        debug_assert_eq!(mesh.triangles.len(), self.order.len());
         let mut sums = Sums::new(plane);
+        if mesh.triangles.len() != self.order.len() {
+            // Not the mesh it was built for: clip it whole.
+            sums.triangles(mesh, 0..mesh.triangles.len(), area);
+            return sums.finish();
+        }
         let o = sums.o;
         for c in &self.clusters {
             let (lo, hi) = box_extent(&plane.normal, &c.lo, &c.hi);

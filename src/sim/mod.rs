@@ -620,7 +620,6 @@ impl SimWorld {
         self.vessel_wrenches(&states, self.t)[i]
     }
 
-    /// The sum of vessel i's force models in state `s` at time `t`, in list order.
     /// The sum of every free vessel's force models at its state in `states` (`None`: not
     /// free, no force) at time `t` (s). Vessels are independent here, so with more than one
     /// free vessel they are evaluated in parallel on rayon's pool; each vessel's sum is the same
