@@ -12,7 +12,9 @@
 //! - **unlit**: the colour as given.
 //!
 //! Every object carries one uniform block; the wave components (at most [`MAX_COMPONENTS`]) and
-//! the lighting are shared through [`Frame`], which the viewer updates once per frame.
+//! the lighting are shared through [`Frame`], which the viewer updates once per frame. Colours
+//! are lit in linear light and written gamma-encoded (x^(1/2.2)) into the viewer's 8-bit
+//! picture (`render.rs`); each mode is its own shader module.
 //! World frame: z up, still water at z = 0, metres.
 
 use std::any::Any;
@@ -183,7 +185,7 @@ impl Shaded {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let shader = ctxt.create_shader_module(Some("keel_shaded"), &shader_source());
+        let shader = ctxt.create_shader_module(Some("keel_shaded"), &shader_source(mode));
         let pipeline = PipelineCache::new(move |samples| {
             let ctxt = Context::get();
             let layout = |attributes| wgpu::VertexBufferLayout {
@@ -205,7 +207,7 @@ impl Shaded {
                     module: &shader,
                     entry_point: Some("fs_main"),
                     targets: &[Some(wgpu::ColorTargetState {
-                        format: Context::render_format(),
+                        format: Context::get().surface_format,
                         blend: Some(if pipe.blend {
                             wgpu::BlendState::ALPHA_BLENDING
                         } else {
@@ -379,8 +381,15 @@ impl Material3d for Shaded {
     }
 }
 
-fn shader_source() -> String {
-    SHADER.replace("MAX_COMPONENTS", &MAX_COMPONENTS.to_string())
+/// The shader of one mode. The mode is a constant of the module, so that the compiler drops
+/// the other modes' code: a software rasteriser (llvmpipe) executes both sides of a branch
+/// with masks, so an uber-shader would cost every mode's work on every vertex and fragment.
+fn shader_source(mode: Mode) -> String {
+    format!(
+        "const MODE: f32 = {:.1};\n{}",
+        mode.code(),
+        SHADER.replace("MAX_COMPONENTS", &MAX_COMPONENTS.to_string())
+    )
 }
 
 const SHADER: &str = r#"
@@ -428,7 +437,7 @@ fn wave(p: vec2<f32>) -> vec3<f32> {
 @vertex
 fn vs_main(v: VsIn) -> VsOut {
     var o: VsOut;
-    let mode = u.scale_mode.w;
+    let mode = MODE;
     var world = (u.model * vec4<f32>(v.position * u.scale_mode.xyz, 1.0)).xyz;
     var n = (u.model * vec4<f32>(v.normal / u.scale_mode.xyz, 0.0)).xyz;
     o.height = 0.0;
@@ -451,7 +460,7 @@ fn vs_main(v: VsIn) -> VsOut {
 
 @fragment
 fn fs_main(i: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
-    let mode = u.scale_mode.w;
+    let mode = MODE;
     var n = normalize(i.normal);
     if !front && mode < 1.5 {
         n = -n;
@@ -500,6 +509,8 @@ fn fs_main(i: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f3
         lit = col * (amb + (1.0 - amb) * max(dot(n, sun), 0.0));
     }
     let fog = smoothstep(u.eye.w, u.sky.w, dist);
-    return vec4<f32>(mix(lit, u.sky.rgb, fog), a);
+    // The picture is 8-bit and stores the display's gamma.
+    let c = clamp(mix(lit, u.sky.rgb, fog), vec3<f32>(0.0), vec3<f32>(1.0));
+    return vec4<f32>(pow(c, vec3<f32>(1.0 / 2.2)), a);
 }
 "#;

@@ -6,6 +6,7 @@
 mod geometry;
 mod material;
 mod plots;
+mod render;
 
 use std::path::{Path, PathBuf};
 
@@ -21,6 +22,7 @@ use crate::sim::SimWorld;
 use geometry::{HULL_DRY, HULL_WET, Part, sea_grid, vessel_meshes};
 use material::{Frame, MaterialRef, Mode, Pipeline, Shaded, SharedFrame};
 use plots::{History, swing_deg};
+use render::{Lines, Renderer};
 
 /// How to show a scene.
 #[derive(Debug, Clone)]
@@ -355,29 +357,28 @@ impl Visuals {
     }
 
     /// Queues this frame's lines: each rope from its tip to its load, and the hull outlines.
-    /// Lines are drawn before the surfaces they lie on, so they are pulled towards the eye by
-    /// 0.3 % of their distance to stay in front.
-    fn queue_lines(&self, world: &SimWorld, window: &mut Window, eye: Vec3) {
+    /// Lines are drawn before the sea and depth tested against the hulls they lie on, so they
+    /// are pulled towards the eye by 0.3 % of their distance to stay in front.
+    fn queue_lines(&self, world: &SimWorld, lines: &mut Lines, eye: Vec3) {
         let lift = |p: Vec3| p + (eye - p) * 0.003;
         if std::env::var_os("KEEL_DEBUG_LINE").is_some() {
-            window.draw_line(
+            lines.push(
                 Vec3::ZERO,
                 Vec3::new(0.0, 0.0, 60.0),
                 Color::new(1.0, 0.0, 0.0, 1.0),
                 6.0,
-                false,
             );
         }
         for i in 0..self.loads.len() {
             let a = vec_to_glam(&world.load_tip(i));
             let b = vec_to_glam(&world.load_state(i).position);
-            window.draw_line(lift(a), lift(b), ROPE, 3.0, false);
+            lines.push(lift(a), lift(b), ROPE, 3.0);
         }
         for (i, edges) in self.edges.iter().enumerate() {
             let s = world.vessel_state(i);
             let p = pose(&s.position, &s.rotation);
             for (a, b) in edges {
-                window.draw_line(lift(p * *a), lift(p * *b), OUTLINE, 1.2, false);
+                lines.push(lift(p * *a), lift(p * *b), OUTLINE, 1.2);
             }
         }
     }
@@ -747,14 +748,6 @@ pub fn view(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
     kiss3d::pollster::block_on(run(scene_path, opts))
 }
 
-/// Rendering settings for speed under a software rasteriser: the viewer's own shader needs
-/// neither shadow maps nor a filmic tonemap.
-fn configure(window: &mut Window) {
-    window.set_background_color(SKY);
-    window.set_shadows_enabled(false);
-    window.set_tonemap(kiss3d::post_processing::Tonemap::None);
-}
-
 /// Whether the device renders on the CPU (Mesa's llvmpipe, lavapipe): then no multisampling.
 fn software_device() -> bool {
     Context::get().adapter.get_info().device_type == wgpu::DeviceType::Cpu
@@ -812,9 +805,12 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
     let scene = crate::scene::load(scene_path, &opts.sets)?;
     let (w, h) = opts.size;
     let aspect = w as f32 / h.max(1) as f32;
+    let profile = std::env::var_os("KEEL_VIEW_PROFILE").is_some();
     if opts.screenshot.is_some() || opts.record.is_some() {
-        let mut surface = OffscreenSurface::new(w, h).await;
-        configure(surface.window_mut());
+        // The surface provides the device and kiss3d's scene graph; the frames are drawn by
+        // `Renderer` into its own picture.
+        let surface = OffscreenSurface::new(w, h).await;
+        let mut renderer = Renderer::new(1);
         let mut root = SceneNode3d::empty();
         let mut app = App::new(scene, &mut root, opts.stl_dirs.clone())?;
         let mut frames = Vec::new();
@@ -832,7 +828,7 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
         let count = frames.len();
         let mut writer = PngWriter::new();
         let mut first: Option<(f64, std::time::Instant)> = None;
-        let profile = std::env::var_os("KEEL_VIEW_PROFILE").is_some();
+        let scale = surface.window().scale_factor() as f32;
         for (t, file) in frames {
             let t0 = std::time::Instant::now();
             app.advance_to(t)?;
@@ -840,30 +836,30 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
             let mut camera = app.framing_camera(aspect);
             app.update_visuals(&camera);
             app.visuals
-                .queue_lines(&app.world, surface.window_mut(), camera.eye());
-            // egui lays a window out on its first frame and shows it from the second.
+                .queue_lines(&app.world, &mut renderer.lines, camera.eye());
+            let view = renderer.offscreen_view((w, h));
+            let mut layers = app.visuals.groups.clone();
+            // egui lays a window out on its first pass and shows it from the second.
             let passes = if first.is_none() { 2 } else { 1 };
-            for k in 0..passes {
-                if k > 0 {
-                    app.visuals
-                        .queue_lines(&app.world, surface.window_mut(), camera.eye());
-                }
-                surface.draw_ui(|ctx| app.dashboard(ctx, false));
-                surface.render_3d(&mut root, &mut camera).await;
-            }
-            let t2 = std::time::Instant::now();
-            writer.send(surface.snap_image(), file)?;
+            renderer.draw(
+                &view,
+                (w, h),
+                scale,
+                surface.window().canvas(),
+                &mut camera,
+                &mut root,
+                &mut layers,
+                SKY,
+                passes,
+                |ctx| app.dashboard(ctx, false),
+            );
+            writer.send(renderer.read_back(), file)?;
             if profile {
                 eprintln!(
-                    "frame at t = {t:.2} s: simulation {:.1} ms, render {:.1} ms, read-back {:.1} ms; {}",
+                    "frame at t = {t:.2} s: simulation {:.1} ms, {}; {:.1} ms in all",
                     (t1 - t0).as_secs_f64() * 1e3,
-                    (t2 - t1).as_secs_f64() * 1e3,
-                    t2.elapsed().as_secs_f64() * 1e3,
-                    surface
-                        .window()
-                        .render_timings()
-                        .map(|r| r.to_string().replace('\n', ";"))
-                        .unwrap_or_default()
+                    renderer.timings,
+                    t0.elapsed().as_secs_f64() * 1e3,
                 );
             }
             if first.is_none() {
@@ -889,10 +885,7 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
     };
     let mut window =
         Window::new_with_setup(&format!("keel: {}", scene.spec.name), w, h, setup).await;
-    configure(&mut window);
-    if !software_device() {
-        window.set_samples(NumSamples::Four);
-    }
+    let mut renderer = Renderer::new(if software_device() { 1 } else { 4 });
     let mut root = SceneNode3d::empty();
     let mut app = App::new(scene, &mut root, opts.stl_dirs.clone())?;
     let mut camera = app.framing_camera(aspect);
@@ -901,53 +894,59 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
     let mut followed = app.camera_target();
     let mut frames = 0usize;
     let mut first: Option<(f64, std::time::Instant, f64)> = None;
-    app.update_visuals(&camera);
-    app.visuals
-        .queue_lines(&app.world, &mut window, camera.eye());
-    while window.render_3d(&mut root, &mut camera).await {
-        frames += 1;
-        if first.is_none() {
-            first = Some((
-                started.elapsed().as_secs_f64(),
-                std::time::Instant::now(),
-                app.world.time(),
-            ));
-            last = std::time::Instant::now();
-        }
-        if opts.duration.is_some_and(|d| app.world.time() >= d) {
-            break;
-        }
-        for mut ev in window.events().iter() {
-            if let WindowEvent::Key(key, Action::Press, _) = ev.value {
-                let c = &mut app.controls;
-                match key {
-                    Key::Space => c.paused = !c.paused,
-                    Key::N => c.step_once = true,
-                    Key::R => c.reset = true,
-                    Key::Equals | Key::Add => c.speed *= 2.0,
-                    Key::Minus | Key::Subtract => c.speed /= 2.0,
-                    Key::F => c.frame_all = true,
-                    Key::V => c.follow = (c.follow + 1) % c.scales.len().max(1),
-                    Key::C => c.compartments = !c.compartments,
-                    _ => continue,
+    let mut close = false;
+    while !close {
+        window.canvas_mut().poll_events();
+        let scale = window.scale_factor() as f32;
+        for ev in window.events().iter() {
+            let event = ev.value;
+            if event.is_mouse_event() {
+                renderer.ui_event(&event, scale, window.cursor_pos());
+                if renderer.ui_wants_pointer() {
+                    continue;
                 }
-                ev.inhibited = true;
             }
+            match event {
+                WindowEvent::Close | WindowEvent::Key(Key::Escape, Action::Release, _) => {
+                    close = true;
+                }
+                WindowEvent::Key(key, Action::Press, _) => {
+                    let c = &mut app.controls;
+                    match key {
+                        Key::Space => c.paused = !c.paused,
+                        Key::N => c.step_once = true,
+                        Key::R => c.reset = true,
+                        Key::Equals | Key::Add => c.speed *= 2.0,
+                        Key::Minus | Key::Subtract => c.speed /= 2.0,
+                        Key::F => c.frame_all = true,
+                        Key::V => c.follow = (c.follow + 1) % c.scales.len().max(1),
+                        Key::C => c.compartments = !c.compartments,
+                        _ => camera.handle_event(window.canvas(), &event),
+                    }
+                }
+                _ => camera.handle_event(window.canvas(), &event),
+            }
+        }
+        if close || window.should_close() || opts.duration.is_some_and(|d| app.world.time() >= d) {
+            break;
         }
         app.apply(&mut root)?;
         let now = std::time::Instant::now();
         let frame = now.duration_since(last).as_secs_f64();
         last = now;
-        app.fps_estimate = if app.fps_estimate == 0.0 {
-            1.0 / frame.max(1e-3)
-        } else {
-            0.9 * app.fps_estimate + 0.1 / frame.max(1e-3)
-        };
+        if frames > 0 {
+            app.fps_estimate = if app.fps_estimate == 0.0 {
+                1.0 / frame.max(1e-3)
+            } else {
+                0.9 * app.fps_estimate + 0.1 / frame.max(1e-3)
+            };
+        }
+        let t0 = std::time::Instant::now();
         let dt = app.world.dt();
         if app.controls.step_once {
             app.step()?;
             app.controls.step_once = false;
-        } else if !app.controls.paused {
+        } else if !app.controls.paused && frames > 0 {
             // Real time down to 2 frames/s; below that the simulation slows down rather than
             // jumping ahead by more than half a second a frame.
             acc += frame.min(0.5) * app.controls.speed;
@@ -956,6 +955,7 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
                 acc -= dt;
             }
         }
+        let t1 = std::time::Instant::now();
         let target = app.camera_target();
         if app.controls.frame_all {
             camera = app.framing_camera(aspect);
@@ -966,8 +966,48 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
         followed = target;
         app.update_visuals(&camera);
         app.visuals
-            .queue_lines(&app.world, &mut window, camera.eye());
-        window.draw_ui(|ctx| app.dashboard(ctx, true));
+            .queue_lines(&app.world, &mut renderer.lines, camera.eye());
+        // A just-opened window may not be presentable yet: then this frame is skipped.
+        let Some(picture) = window.canvas().get_current_texture() else {
+            continue;
+        };
+        let view = picture
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let size = window.canvas().size();
+        let mut layers = app.visuals.groups.clone();
+        renderer.draw(
+            &view,
+            size,
+            scale,
+            window.canvas(),
+            &mut camera,
+            &mut root,
+            &mut layers,
+            SKY,
+            if frames == 0 { 2 } else { 1 },
+            |ctx| app.dashboard(ctx, true),
+        );
+        let t2 = std::time::Instant::now();
+        window.canvas().present(picture);
+        if profile {
+            eprintln!(
+                "frame {frames} at t = {:.2} s: simulation {:.1} ms, {}, present {:.1} ms",
+                app.world.time(),
+                (t1 - t0).as_secs_f64() * 1e3,
+                renderer.timings,
+                t2.elapsed().as_secs_f64() * 1e3,
+            );
+        }
+        frames += 1;
+        if first.is_none() {
+            first = Some((
+                started.elapsed().as_secs_f64(),
+                std::time::Instant::now(),
+                app.world.time(),
+            ));
+            last = std::time::Instant::now();
+        }
     }
     let wall = started.elapsed().as_secs_f64();
     let (first_s, after_first, t_first) = first.unwrap_or((wall, std::time::Instant::now(), 0.0));
