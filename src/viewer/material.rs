@@ -273,6 +273,13 @@ fn linear(c: [f32; 3]) -> [f32; 3] {
     })
 }
 
+/// A colour as the materials draw it unlit (linear, then gamma-encoded): a picture's
+/// background in the materials' encoding.
+pub fn display(c: Color) -> Color {
+    let [r, g, b] = linear([c.r, c.g, c.b]).map(|x| x.powf(1.0 / 2.2));
+    Color::new(r, g, b, c.a)
+}
+
 fn push_mat4(out: &mut Vec<f32>, m: &Mat4) {
     out.extend_from_slice(&m.to_cols_array());
 }
@@ -494,6 +501,8 @@ fn fs_main(i: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f3
         let glint = g * 0.8;
         lit = mix(diffuse, u.sky.rgb * 0.85, fr * 0.8) + vec3<f32>(glint);
         a = mix(a, 1.0, fr * 0.8);
+        // Far away the sea is fogged into the sky, opaque over the deep water behind it.
+        a = mix(a, 1.0, smoothstep(u.eye.w, u.sky.w, dist));
     } else {
         if mode > 0.5 {
             let h = i.height;

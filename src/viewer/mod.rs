@@ -51,7 +51,8 @@ const SKY: Color = Color::new(0.78, 0.86, 0.93, 1.0);
 const SEA: Color = Color::new(0.03, 0.19, 0.33, 0.6);
 const AFRAME: Color = Color::new(0.95, 0.6, 0.1, 1.0);
 const LOAD: Color = Color::new(0.95, 0.85, 0.1, 1.0);
-/// Colour of the deep water seen through the surface, and its depth, m.
+/// Colour of the deep water seen through the surface (the picture's background below the
+/// horizon), and the depth from which the sky's backdrop rises, m.
 const DEEP: Color = Color::new(0.02, 0.11, 0.2, 1.0);
 const DEEP_PLANE_M: f32 = 30.0;
 /// The rope, bright red so that it shows against sky, sea and hull alike.
@@ -102,7 +103,15 @@ impl Materials {
         };
         Materials {
             lit: Shaded::material(Mode::Lit, solid, [0.0; 3], frame.clone()),
-            unlit: Shaded::material(Mode::Unlit, solid, [0.0; 3], frame.clone()),
+            unlit: Shaded::material(
+                Mode::Unlit,
+                Pipeline {
+                    cull: true,
+                    ..solid
+                },
+                [0.0; 3],
+                frame.clone(),
+            ),
             shell: Shaded::material(
                 Mode::Hull,
                 Pipeline {
@@ -283,26 +292,51 @@ fn build_visuals(
         (x + m.position.x / n, y + m.position.y / n)
     });
     let (verts, faces) = sea_grid(cx, cy, SEA_RADIUS, SEA_CELLS);
-    // Deep water under the translucent surface: an unlit plane, so that the surface blends
-    // over water (and over the wetted hulls) rather than over the sky.
+    // The sky beyond the sea's edge: an unlit box about the sea, open at the bottom and seen
+    // from inside only (its faces culled from outside, so that it never hides the scene).
+    // Below the horizon the picture is cleared to deep water, over which the translucent
+    // surface blends (and over the wetted hulls), rather than over the sky.
     let r = SEA_RADIUS as f32;
-    let (x, y) = (cx as f32, cy as f32);
-    let floor = Rc::new(RefCell::new(GpuMesh3d::new(
-        vec![
-            Vec3::new(x - r, y - r, -DEEP_PLANE_M),
-            Vec3::new(x + r, y - r, -DEEP_PLANE_M),
-            Vec3::new(x + r, y + r, -DEEP_PLANE_M),
-            Vec3::new(x - r, y + r, -DEEP_PLANE_M),
-        ],
-        vec![[0, 1, 2], [0, 2, 3]],
-        Some(vec![Vec3::Z; 4]),
+    let centre = Vec3::new(cx as f32, cy as f32, 0.0);
+    let corner = |i: usize, top: bool| {
+        let (sx, sy) = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)][i % 4];
+        centre + Vec3::new(sx * r, sy * r, if top { r } else { -DEEP_PLANE_M })
+    };
+    let mut sky = Vec::new();
+    for i in 0..4 {
+        let (a, b) = (corner(i, false), corner(i + 1, false));
+        let (c, d) = (corner(i + 1, true), corner(i, true));
+        sky.extend([a, c, b, a, d, c]);
+    }
+    let (a, b, c, d) = (
+        corner(0, true),
+        corner(1, true),
+        corner(2, true),
+        corner(3, true),
+    );
+    sky.extend([a, c, b, a, d, c]);
+    // Every face wound counter-clockwise as seen from the sea's centre.
+    for t in sky.chunks_exact_mut(3) {
+        let n = (t[1] - t[0]).cross(t[2] - t[0]);
+        if n.dot(centre + Vec3::Z * (0.5 * r) - t[0]) < 0.0 {
+            t.swap(1, 2);
+        }
+    }
+    let sky_faces = (0..sky.len() as u32 / 3)
+        .map(|k| [3 * k, 3 * k + 1, 3 * k + 2])
+        .collect();
+    let sky_normals = vec![Vec3::Z; sky.len()];
+    let backdrop = Rc::new(RefCell::new(GpuMesh3d::new(
+        sky,
+        sky_faces,
+        Some(sky_normals),
         None,
         false,
     )));
     opaque
-        .add_mesh(floor, Vec3::ONE)
+        .add_mesh(backdrop, Vec3::ONE)
         .set_material(materials.unlit.clone())
-        .set_color(DEEP)
+        .set_color(SKY)
         .set_alpha_mode(AlphaMode::Opaque)
         .set_casts_shadows(false);
     let normals = vec![Vec3::Z; verts.len()];
@@ -849,7 +883,7 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
                 &mut camera,
                 &mut root,
                 &mut layers,
-                SKY,
+                material::display(DEEP),
                 passes,
                 |ctx| app.dashboard(ctx, false),
             );
