@@ -447,6 +447,38 @@ fn fast_froude_krylov_equals_the_pointwise_quadrature() {
             );
         }
     }
+    // Large, quick motions in a steep regular wave (heave ±2.5 m, roll ±0.35 rad, a turn):
+    // vertices dropped as provably dry come back under the surface, and cut points are taken
+    // from their wet ends by series or evaluated; still the pointwise quadrature, every step
+    // that is checked.
+    let steep = Sea::regular(RegularWave::new(2.0, 7.0, 1.0, 0.4, None, 9.81));
+    let mut rolling = FroudeKrylov::new(&mesh);
+    for k in 0..1500 {
+        let t = 0.01 * k as f64;
+        let s = BodyState {
+            position: Vector3::new(3.0 * t, 0.5 * t, -0.5 + 2.5 * (1.1 * t).sin()),
+            rotation: UnitQuaternion::from_euler_angles(
+                0.35 * (0.9 * t).sin(),
+                0.06 * (1.3 * t).cos(),
+                0.1 * t,
+            ),
+            linvel: Vector3::zeros(),
+            angvel: Vector3::zeros(),
+        };
+        let a = rolling.wrench(&mesh, &s, &steep, t, 1025.0, 9.81);
+        if k % 23 == 0 {
+            let b = froude_krylov_pointwise(&mesh, &s, &steep, t, 1025.0, 9.81);
+            let scale = b.force.norm();
+            assert!(
+                (a.force - b.force).norm() < 1e-9 * scale,
+                "t {t}: {a:?} vs {b:?}"
+            );
+            assert!(
+                (a.torque - b.torque).norm() < 1e-9 * scale * 80.0,
+                "t {t}: {a:?} vs {b:?}"
+            );
+        }
+    }
     // The same evaluator handed another sea with as many components (a changed period and
     // heading) starts afresh instead of advancing the first sea's half-phasors.
     let other = Sea::regular(RegularWave::new(1.5, 9.5, 2.0, 1.1, None, 9.81));
