@@ -863,10 +863,16 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
         let mut writer = PngWriter::new();
         let mut first: Option<(f64, std::time::Instant)> = None;
         let scale = surface.window().scale_factor() as f32;
-        for (t, file) in frames {
+        // Each frame's simulation runs while the previous frame is drawn and read back.
+        let mut ahead = false;
+        let mut sim_ms = 0.0;
+        let mut frames = frames.into_iter().peekable();
+        while let Some((t, file)) = frames.next() {
             let t0 = std::time::Instant::now();
-            app.advance_to(t)?;
-            let t1 = std::time::Instant::now();
+            if !ahead {
+                app.advance_to(t)?;
+                sim_ms = t0.elapsed().as_secs_f64() * 1e3;
+            }
             let mut camera = app.framing_camera(aspect);
             app.update_visuals(&camera);
             app.visuals
@@ -887,15 +893,25 @@ async fn run(scene_path: &Path, opts: &ViewOptions) -> Result<String> {
                 passes,
                 |ctx| app.dashboard(ctx, false),
             );
-            writer.send(renderer.read_back(), file)?;
+            renderer.begin_read_back();
+            let t1 = std::time::Instant::now();
+            ahead = match frames.peek() {
+                Some((next, _)) => {
+                    app.advance_to(*next)?;
+                    true
+                }
+                None => false,
+            };
+            let next_sim_ms = t1.elapsed().as_secs_f64() * 1e3;
+            writer.send(renderer.finish_read_back(), file)?;
             if profile {
                 eprintln!(
-                    "frame at t = {t:.2} s: simulation {:.1} ms, {}; {:.1} ms in all",
-                    (t1 - t0).as_secs_f64() * 1e3,
+                    "frame at t = {t:.2} s: simulation {sim_ms:.1} ms, {}; {:.1} ms in all",
                     renderer.timings,
                     t0.elapsed().as_secs_f64() * 1e3,
                 );
             }
+            sim_ms = next_sim_ms;
             if first.is_none() {
                 first = Some((started.elapsed().as_secs_f64(), std::time::Instant::now()));
             }

@@ -493,8 +493,10 @@ impl Renderer {
         self.offscreen.as_ref().expect("just made").view.clone()
     }
 
-    /// Reads the offscreen picture back as RGB.
-    pub fn read_back(&mut self) -> image25::RgbImage {
+    /// Starts reading the offscreen picture back: the copy is queued behind the frame's
+    /// drawing, so that the caller can work (simulate the next frame) while it is drawn;
+    /// [`Renderer::finish_read_back`] waits for it.
+    pub fn begin_read_back(&mut self) {
         let t0 = std::time::Instant::now();
         let o = self
             .offscreen
@@ -525,9 +527,23 @@ impl Renderer {
             },
         );
         ctxt.submit(std::iter::once(encoder.finish()));
+        o.readback.slice(..).map_async(wgpu::MapMode::Read, |_| {});
+        self.timings.read_back = t0.elapsed().as_secs_f64() * 1e3;
+    }
+
+    /// Waits for the read-back that [`Renderer::begin_read_back`] started and returns the
+    /// picture as RGB.
+    pub fn finish_read_back(&mut self) -> image25::RgbImage {
+        let t0 = std::time::Instant::now();
+        let o = self
+            .offscreen
+            .as_ref()
+            .expect("an offscreen picture was drawn");
+        let (w, h) = o.size;
         let slice = o.readback.slice(..);
-        slice.map_async(wgpu::MapMode::Read, |_| {});
-        let _ = ctxt.device.poll(wgpu::PollType::wait_indefinitely());
+        let _ = Context::get()
+            .device
+            .poll(wgpu::PollType::wait_indefinitely());
         let bgra = matches!(
             self.format,
             wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
@@ -548,7 +564,7 @@ impl Renderer {
             }
         }
         o.readback.unmap();
-        self.timings.read_back = t0.elapsed().as_secs_f64() * 1e3;
+        self.timings.read_back += t0.elapsed().as_secs_f64() * 1e3;
         image25::RgbImage::from_raw(w, h, rgb).expect("w × h × 3 bytes")
     }
 }
