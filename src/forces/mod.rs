@@ -129,14 +129,14 @@ pub fn calm_hydrostatics_indexed(
         vertices: &mesh.vertices,
         triangles: &mesh.triangles,
     };
-    let sub = index.submerged(tris, &plane, false);
-    if sub.volume <= 0.0 {
+    let (volume, centroid) = index.volume_and_centroid(tris, &plane);
+    if volume <= 0.0 {
         return Wrench::default();
     }
-    let force = Vector3::new(0.0, 0.0, rho * g * sub.volume);
+    let force = Vector3::new(0.0, 0.0, rho * g * volume);
     Wrench {
         force,
-        torque: (s.rotation * sub.centroid).cross(&force),
+        torque: (s.rotation * centroid).cross(&force),
     }
 }
 

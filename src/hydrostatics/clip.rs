@@ -77,7 +77,7 @@ pub fn submerged(mesh: &HullMesh, plane: &Waterplane) -> Submerged {
 
 fn submerged_parts(mesh: &HullMesh, plane: &Waterplane, area: bool) -> Submerged {
     let mut sums = Sums::new(plane);
-    sums.triangles(Tris::of(mesh), 0..mesh.triangles.len(), area);
+    sums.triangles(Tris::of(mesh), 0..mesh.triangles.len(), area, true);
     sums.finish()
 }
 
@@ -111,8 +111,15 @@ impl Sums {
         }
     }
 
-    /// Clips and integrates triangles `range` of the mesh.
-    fn triangles(&mut self, mesh: Tris, range: impl Iterator<Item = usize>, area: bool) {
+    /// Clips and integrates triangles `range` of the mesh: volume and moment, the wetted
+    /// area if `area`, the waterplane if `lid`.
+    fn triangles(
+        &mut self,
+        mesh: Tris,
+        range: impl Iterator<Item = usize>,
+        area: bool,
+        lid_too: bool,
+    ) {
         let (n, o, el, et) = (self.n, self.o, self.el, self.et);
         for t in range {
             let p = mesh.corners(t);
@@ -136,12 +143,14 @@ impl Sums {
                     }
                 },
                 |p, q| {
-                    lid.add(
-                        (p - o).dot(&el),
-                        (p - o).dot(&et),
-                        (q - o).dot(&el),
-                        (q - o).dot(&et),
-                    )
+                    if lid_too {
+                        lid.add(
+                            (p - o).dot(&el),
+                            (p - o).dot(&et),
+                            (q - o).dot(&el),
+                            (q - o).dot(&et),
+                        )
+                    }
                 },
             );
         }
@@ -168,8 +177,9 @@ impl Sums {
     }
 }
 
-/// Triangles per cluster of a [`Clipper`].
+/// Triangles per cluster of a [`Clipper`], and per sub-cluster.
 const CLUSTER: usize = 32;
+const SUB: usize = 8;
 
 /// A mesh prepared for many clips (the equilibrium and GZ iterations): its triangles in
 /// compact clusters, each with its bounding box and the integrals that make a wholly submerged
@@ -191,6 +201,8 @@ pub struct ClipIndex {
     /// The triangles in cluster order; a cluster's `range` indexes this.
     order: Vec<u32>,
     clusters: Vec<Cluster>,
+    /// The clusters' sub-clusters (triangles ordered by height within each cluster).
+    subs: Vec<Cluster>,
     lo: Vector3<f64>,
     hi: Vector3<f64>,
     closed_volume: f64,
@@ -198,7 +210,10 @@ pub struct ClipIndex {
 
 #[derive(Debug, Clone)]
 struct Cluster {
+    /// Its triangles (indices into `order`) and, for a cluster, its sub-clusters (indices into
+    /// `subs`; empty for a sub-cluster).
     range: std::ops::Range<usize>,
+    subs: std::ops::Range<usize>,
     lo: Vector3<f64>,
     hi: Vector3<f64>,
     t: f64,
@@ -206,6 +221,42 @@ struct Cluster {
     n: Vector3<f64>,
     pn: nalgebra::Matrix3<f64>,
     area: f64,
+}
+
+/// The bounding box and closed-form sums of triangles `range` of `order`.
+fn cluster_of(
+    mesh: Tris,
+    order: &[u32],
+    range: std::ops::Range<usize>,
+    subs: std::ops::Range<usize>,
+) -> Cluster {
+    let mut c = Cluster {
+        range: range.clone(),
+        subs,
+        lo: Vector3::repeat(f64::INFINITY),
+        hi: Vector3::repeat(f64::NEG_INFINITY),
+        t: 0.0,
+        tp: Vector3::zeros(),
+        n: Vector3::zeros(),
+        pn: nalgebra::Matrix3::zeros(),
+        area: 0.0,
+    };
+    for &t in &order[range] {
+        let [a, b, cc] = mesh.corners(t as usize);
+        for p in [a, b, cc] {
+            c.lo = c.lo.inf(&p);
+            c.hi = c.hi.sup(&p);
+        }
+        let tt = a.dot(&b.cross(&cc));
+        let nn = a.cross(&b) + b.cross(&cc) + cc.cross(&a);
+        let pp = a + b + cc;
+        c.t += tt;
+        c.tp += tt * pp;
+        c.n += nn;
+        c.pn += pp * nn.transpose();
+        c.area += 0.5 * (b - a).cross(&(cc - a)).norm();
+    }
+    c
 }
 
 /// The extremes of n·p over the box [lo, hi], m.
@@ -299,7 +350,8 @@ impl ClipIndex {
         };
         let mut keyed: Vec<(u64, u32)> = (0..nt).map(|t| (key(t), t as u32)).collect();
         keyed.sort_unstable();
-        let order: Vec<u32> = keyed.iter().map(|k| k.1).collect();
+        let mut order: Vec<u32> = keyed.iter().map(|k| k.1).collect();
+        let mut subs = Vec::new();
         let mut clusters = Vec::with_capacity(nt.div_ceil(CLUSTER));
         let mut start = 0;
         while start < nt {
@@ -309,31 +361,21 @@ impl ClipIndex {
             while end < nt && end - start < CLUSTER && keyed[end].0 == k0 {
                 end += 1;
             }
-            let mut c = Cluster {
-                range: start..end,
-                lo: Vector3::repeat(f64::INFINITY),
-                hi: Vector3::repeat(f64::NEG_INFINITY),
-                t: 0.0,
-                tp: Vector3::zeros(),
-                n: Vector3::zeros(),
-                pn: nalgebra::Matrix3::zeros(),
-                area: 0.0,
+            // Sub-clusters of SUB triangles in order of height in the ship (a plane near the
+            // waterline cuts only a few of them).
+            let zc = |t: u32| {
+                let [a, b, c] = mesh.corners(t as usize);
+                a.z + b.z + c.z
             };
-            for &t in &order[start..end] {
-                let [a, b, cc] = mesh.corners(t as usize);
-                for p in [a, b, cc] {
-                    c.lo = c.lo.inf(&p);
-                    c.hi = c.hi.sup(&p);
-                }
-                let tt = a.dot(&b.cross(&cc));
-                let nn = a.cross(&b) + b.cross(&cc) + cc.cross(&a);
-                let pp = a + b + cc;
-                c.t += tt;
-                c.tp += tt * pp;
-                c.n += nn;
-                c.pn += pp * nn.transpose();
-                c.area += 0.5 * (b - a).cross(&(cc - a)).norm();
+            order[start..end].sort_by(|&a, &b| zc(a).total_cmp(&zc(b)));
+            let first = subs.len();
+            let mut s0 = start;
+            while s0 < end {
+                let s1 = (s0 + SUB).min(end);
+                subs.push(cluster_of(mesh, &order, s0..s1, 0..0));
+                s0 = s1;
             }
+            let c = cluster_of(mesh, &order, start..end, first..subs.len());
             clusters.push(c);
             start = end;
         }
@@ -341,10 +383,31 @@ impl ClipIndex {
         ClipIndex {
             order,
             clusters,
+            subs,
             lo: glo,
             hi: ghi,
             closed_volume,
         }
+    }
+
+    /// Adds cluster `c` if it is wholly above the plane (nothing) or wholly under it (the closed
+    /// form); false if the plane cuts its box.
+    fn add_closed(&self, c: &Cluster, plane: &Waterplane, area: bool, sums: &mut Sums) -> bool {
+        let (lo, hi) = box_extent(&plane.normal, &c.lo, &c.hi);
+        if lo - plane.offset > 0.0 {
+            return true; // wholly above the water
+        }
+        if hi - plane.offset > 0.0 {
+            return false;
+        }
+        // Wholly under water: the closed form in o.
+        let o = sums.o;
+        sums.vol6 += c.t - o.dot(&c.n);
+        sums.mom += c.tp - 3.0 * o * c.t - c.pn * o + 3.0 * o * o.dot(&c.n);
+        if area {
+            sums.wet += c.area;
+        }
+        true
     }
 
     /// The volume the closed mesh encloses, m³.
@@ -360,33 +423,39 @@ impl ClipIndex {
     /// [`submerged`] of `mesh` (the mesh this index was built for), with the wetted area if
     /// `area` (else zero).
     pub fn submerged(&self, mesh: Tris, plane: &Waterplane, area: bool) -> Submerged {
+        self.clip(mesh, plane, area, true)
+    }
+
+    /// The submerged volume (m³) and its centroid (body frame, m) of `mesh` (the mesh this
+    /// index was built for) under `plane`: [`Self::submerged`] without the wetted area and the
+    /// waterplane, which a buoyancy force does not need.
+    pub fn volume_and_centroid(&self, mesh: Tris, plane: &Waterplane) -> (f64, Vector3<f64>) {
+        let s = self.clip(mesh, plane, false, false);
+        (s.volume, s.centroid)
+    }
+
+    fn clip(&self, mesh: Tris, plane: &Waterplane, area: bool, lid: bool) -> Submerged {
         let mut sums = Sums::new(plane);
         if mesh.triangles.len() != self.order.len() {
             // Not the mesh it was built for: clip it whole.
-            sums.triangles(mesh, 0..mesh.triangles.len(), area);
+            sums.triangles(mesh, 0..mesh.triangles.len(), area, lid);
             return sums.finish();
         }
-        let o = sums.o;
         for c in &self.clusters {
-            let (lo, hi) = box_extent(&plane.normal, &c.lo, &c.hi);
-            if lo - plane.offset > 0.0 {
-                continue; // wholly above the water
-            }
-            if hi - plane.offset <= 0.0 {
-                // Wholly under water: the closed form in o.
-                let v = c.t - o.dot(&c.n);
-                sums.vol6 += v;
-                sums.mom += c.tp - 3.0 * o * c.t - c.pn * o + 3.0 * o * o.dot(&c.n);
-                if area {
-                    sums.wet += c.area;
-                }
+            if self.add_closed(c, plane, area, &mut sums) {
                 continue;
             }
-            sums.triangles(
-                mesh,
-                self.order[c.range.clone()].iter().map(|&t| t as usize),
-                area,
-            );
+            for sc in &self.subs[c.subs.clone()] {
+                if self.add_closed(sc, plane, area, &mut sums) {
+                    continue;
+                }
+                sums.triangles(
+                    mesh,
+                    self.order[sc.range.clone()].iter().map(|&t| t as usize),
+                    area,
+                    lid,
+                );
+            }
         }
         sums.finish()
     }
