@@ -11,11 +11,15 @@
 //! splash zone (elastic wire, winch, wave-zone forces) against the same PX121 in the same sea
 //! with no load (the baseline).
 //!
-//! Measured (2 cores, 2026-12-15, medians; before issue 13's work → after): 1_psv_calm
-//! 13.8 → 7.3 µs; 1_psv_waves 85 → 52 µs (7.1× the calm step, 190× real time); 10_psv_waves
+//! Measured (2 cores, 2026-12-15, medians). Before issue 13's work → after its first part:
+//! 1_psv_calm 13.8 → 7.3 µs; 1_psv_waves 85 → 52 µs (7.1× the calm step); 10_psv_waves
 //! 747 → 380 µs; 100_psv_calm 775 → 489 µs; psv_irregular_seas ≈ 1.4 ms → 290 µs (40× the
-//! calm step, 34× real time); splash_zone_lowering 1.53 ms → 246 µs against 259 µs without the
-//! load (the lift line costs nothing measurable).
+//! calm step). After its second part (dry certificates, series cut points, body-frame sums),
+//! in a window where the machine ran about 1.7× slow: 1_psv_calm 12.4 µs, 1_psv_waves 53.7 µs
+//! (4.3× the calm step), psv_irregular_seas 336 µs (27× the calm step). Built with
+//! `RUSTFLAGS="-C target-cpu=x86-64-v3"` in a faster window: 1_psv_calm 7.1 µs, 1_psv_waves
+//! 29.7 µs, 10_psv_waves 229 µs, 100_psv_calm 577 µs, psv_irregular_seas 98.7 µs (14× the
+//! calm step, 100× real time).
 
 use std::hint::black_box;
 
