@@ -79,15 +79,14 @@ pub struct FroudeKrylov {
     edge_pr: Vec<f64>,
     stamp: u32,
     /// Per block of four components: √(ρ g ζ_a r) and ρ g ζ_a (unramped), the half-phase ϑ/2
-    /// at the CG (rad, mod 2π), k cos θ / 2, k sin θ / 2 and k / 2 (rad/m), ω (rad/s), and this
-    /// call's rotation e^{iω Δt/2}; padded with zero amplitudes.
+    /// at the CG (rad, mod 2π), k cos θ / 2, k sin θ / 2 and k / 2 (rad/m), and this call's
+    /// rotation e^{iω Δt/2}; padded with zero amplitudes.
     amp: Vec<f64x4>,
     amp2: Vec<f64x4>,
     phase: Vec<f64x4>,
     hkx: Vec<f64x4>,
     hky: Vec<f64x4>,
     hk: Vec<f64x4>,
-    omega: Vec<f64x4>,
     rot_re: Vec<f64x4>,
     rot_im: Vec<f64x4>,
     /// The sea the kept half-phasors and certificates are for: per component (ω, k, heading,
@@ -115,12 +114,6 @@ const MAX_DECAY_STEP: f64 = 0.02;
 /// edge taken by a series (cosine to degree 10, sine to 11, exponential to 11: exact to 2e-16
 /// at 0.25); longer edges are evaluated.
 const MAX_CUT_STEP: f64 = 0.25;
-/// Taylor coefficients of cos (1/4!, 1/6!) and sin (1/3!, 1/5!, 1/7!).
-const C4: f64 = 1.0 / 24.0;
-const C6: f64 = 1.0 / 720.0;
-const S3: f64 = 1.0 / 6.0;
-const S5: f64 = 1.0 / 120.0;
-const S7: f64 = 1.0 / 5040.0;
 /// Calls after which every vertex is evaluated exactly again (bounds the round-off of the
 /// rotations to ~1e-13).
 const SYNC_CALLS: u32 = 500;
@@ -411,7 +404,6 @@ impl FroudeKrylov {
             &mut self.hkx,
             &mut self.hky,
             &mut self.hk,
-            &mut self.omega,
             &mut self.rot_re,
             &mut self.rot_im,
         ] {
@@ -444,9 +436,7 @@ impl FroudeKrylov {
             self.hkx.push(f64x4::new(lane[3]));
             self.hky.push(f64x4::new(lane[4]));
             self.hk.push(f64x4::new(lane[5]));
-            let om = f64x4::new(lane[6]);
-            self.omega.push(om);
-            let (sn, cs) = (om * f64x4::splat(0.5 * dt)).sin_cos();
+            let (sn, cs) = (f64x4::new(lane[6]) * f64x4::splat(0.5 * dt)).sin_cos();
             self.rot_re.push(cs);
             self.rot_im.push(sn);
         }
@@ -485,7 +475,6 @@ impl FroudeKrylov {
     fn advance(&mut self, i: usize, d: (f64, f64, f64)) -> bool {
         let nb = self.amp.len();
         let (dx, dy, dz) = (f64x4::splat(d.0), f64x4::splat(d.1), f64x4::splat(d.2));
-        let one = f64x4::splat(1.0);
         let mut worst_phase = f64x4::ZERO;
         let mut worst_decay = f64x4::ZERO;
         let v = &mut self.vstate[3 * nb * i..3 * nb * (i + 1)];
@@ -498,9 +487,7 @@ impl FroudeKrylov {
             let x = hk[b] * dz;
             worst_phase = worst_phase.max(e.abs());
             worst_decay = worst_decay.max(x.abs());
-            let e2 = e * e;
-            let c = one - e2 * (f64x4::splat(0.5) - e2 * (f64x4::splat(C4) - e2 * C6));
-            let sn = e * (one - e2 * (f64x4::splat(S3) - e2 * (f64x4::splat(S5) - e2 * S7)));
+            let (c, sn) = cos_sin_series(e, 3);
             // e^{i(ω Δt/2 − ε)}.
             let (qr, qi) = (rc[b] * c + rs[b] * sn, rs[b] * c - rc[b] * sn);
             let (a, bb) = (ur[b], ui[b]);
@@ -541,23 +528,12 @@ impl FroudeKrylov {
         let from_a = self.vcall[a] == self.call;
         let d = p - self.pos[a];
         let (dx, dy, dz) = (f64x4::splat(d.x), f64x4::splat(d.y), f64x4::splat(d.z));
-        let one = f64x4::splat(1.0);
         for b in 0..nb {
             let e = self.hkx[b] * dx + self.hky[b] * dy;
             let x = self.hk[b] * dz;
             let worst = e.abs().max(x.abs()).to_array();
             let (cs, sn, dp) = if from_a && worst.iter().all(|&w| w <= MAX_CUT_STEP) {
-                let e2 = e * e;
-                // cos ε = 1 − ε²/2 (1 − ε²/12 (1 − ε²/30 (1 − ε²/56 (1 − ε²/90)))), and
-                // sin ε = ε (1 − ε²/6 (1 − ε²/20 (1 − ε²/42 (1 − ε²/72 (1 − ε²/110))))).
-                let mut c = one - e2 * (1.0 / 90.0);
-                let mut sn = one - e2 * (1.0 / 110.0);
-                for (cd, sd) in [(56.0, 72.0), (30.0, 42.0), (12.0, 20.0)] {
-                    c = one - e2 * (1.0 / cd) * c;
-                    sn = one - e2 * (1.0 / sd) * sn;
-                }
-                let sn = e * (one - e2 * (1.0 / 6.0) * sn);
-                let c = one - e2 * 0.5 * c;
+                let (c, sn) = cos_sin_series(e, 5);
                 let v = &self.vstate[3 * nb * a..3 * nb * (a + 1)];
                 let (ur, ui) = (v[b], v[nb + b]);
                 // The unit half-phasor at p: a's times e^{−iε}.
@@ -656,6 +632,22 @@ impl FroudeKrylov {
         acc.force -= sp * sixth;
         acc.torque -= spq.cross(&sixth);
     }
+}
+
+/// cos ε and sin ε by their Taylor series to degrees 2n and 2n + 1 (Horner in ε²:
+/// cos ε = 1 − ε²/(1·2) (1 − ε²/(3·4) (…)), sin ε = ε (1 − ε²/(2·3) (1 − ε²/(4·5) (…)))),
+/// for small |ε|.
+#[inline(always)]
+fn cos_sin_series(e: f64x4, n: u32) -> (f64x4, f64x4) {
+    let one = f64x4::splat(1.0);
+    let e2 = e * e;
+    let (mut c, mut s) = (one, one);
+    for m in (1..=n).rev() {
+        let m = m as f64;
+        c = one - e2 * (1.0 / ((2.0 * m - 1.0) * 2.0 * m)) * c;
+        s = one - e2 * (1.0 / (2.0 * m * (2.0 * m + 1.0))) * s;
+    }
+    (c, e * s)
 }
 
 /// e^x by its Taylor series to degree `n` (Horner), for small |x|.

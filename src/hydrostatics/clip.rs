@@ -112,7 +112,7 @@ impl Sums {
     }
 
     /// Clips and integrates triangles `range` of the mesh: volume and moment, the wetted
-    /// area if `area`, the waterplane if `lid`.
+    /// area if `area`, the waterplane if `lid_too`.
     fn triangles(
         &mut self,
         mesh: Tris,

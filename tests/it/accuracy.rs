@@ -417,67 +417,83 @@ fn fast_froude_krylov_equals_the_pointwise_quadrature() {
     let mut ramped = Sea::regular(RegularWave::new(1.5, 7.0, 0.4, 0.3, None, 9.81));
     ramped.ramp_s = 20.0;
     let shallow = Sea::regular(RegularWave::new(1.0, 9.0, 1.2, 0.0, Some(15.0), 9.81));
+    // One evaluator stepped along `path` at dt = 0.01 s for `steps` steps, checked against the
+    // pointwise quadrature every `every` steps.
+    // And the hydrodynamic mesh the shipped scene `psv_irregular_seas` steps (coarser, so
+    // longer edges and more cut points evaluated rather than taken by series).
+    let scene = keel::scene::load(
+        std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/scenes/psv_irregular_seas.json"
+        )),
+        &[],
+    )
+    .unwrap();
+    let shipped = keel::runner::build_world(&scene)
+        .unwrap()
+        .vessel_models()
+        .next()
+        .unwrap()
+        .mesh
+        .clone();
+    assert!(shipped.triangles.len() < mesh.triangles.len());
+    let stepped_along = |mesh: &BodyMesh,
+                         sea: &Sea,
+                         path: &dyn Fn(f64) -> BodyState,
+                         steps: usize,
+                         every: usize| {
+        let mut stepped = FroudeKrylov::new(mesh);
+        for k in 0..steps {
+            let t = 0.01 * k as f64;
+            let s = path(t);
+            let a = stepped.wrench(mesh, &s, sea, t, 1025.0, 9.81);
+            if k % every == 0 {
+                let b = froude_krylov_pointwise(mesh, &s, sea, t, 1025.0, 9.81);
+                let scale = b.force.norm();
+                assert!(
+                    (a.force - b.force).norm() < 1e-9 * scale,
+                    "t {t}: {a:?} vs {b:?}"
+                );
+                assert!(
+                    (a.torque - b.torque).norm() < 1e-9 * scale * 80.0,
+                    "t {t}: {a:?} vs {b:?}"
+                );
+            }
+        }
+    };
+    let pose = |position: Vector3<f64>, (roll, pitch, yaw): (f64, f64, f64)| BodyState {
+        position,
+        rotation: UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+        linvel: Vector3::zeros(),
+        angvel: Vector3::zeros(),
+    };
     // Stepped along a smooth trajectory at the scenes' dt = 0.01 s for 30 s (the vertices'
     // half-phasors advanced by rotations between exact evaluations every 500 calls): still the
     // pointwise quadrature to round-off.
-    let mut stepped = FroudeKrylov::new(&mesh);
-    for k in 0..3000 {
-        let t = 0.01 * k as f64;
-        let s = BodyState {
-            position: Vector3::new(0.8 * t, 3.0 * (0.3 * t).sin(), -0.5 + 0.6 * (0.7 * t).sin()),
-            rotation: UnitQuaternion::from_euler_angles(
+    let gentle = |t: f64| {
+        pose(
+            Vector3::new(0.8 * t, 3.0 * (0.3 * t).sin(), -0.5 + 0.6 * (0.7 * t).sin()),
+            (
                 0.1 * (0.6 * t).sin(),
                 0.04 * (0.9 * t).cos(),
                 0.2 + 0.01 * t,
             ),
-            linvel: Vector3::zeros(),
-            angvel: Vector3::zeros(),
-        };
-        let a = stepped.wrench(&mesh, &s, &irregular, t, 1025.0, 9.81);
-        if k % 97 == 0 {
-            let b = froude_krylov_pointwise(&mesh, &s, &irregular, t, 1025.0, 9.81);
-            let scale = b.force.norm();
-            assert!(
-                (a.force - b.force).norm() < 1e-9 * scale,
-                "t {t}: {a:?} vs {b:?}"
-            );
-            assert!(
-                (a.torque - b.torque).norm() < 1e-9 * scale * 80.0,
-                "t {t}: {a:?} vs {b:?}"
-            );
-        }
-    }
+        )
+    };
     // Large, quick motions in a steep regular wave (heave ±2.5 m, roll ±0.35 rad, a turn):
     // vertices dropped as provably dry come back under the surface, and cut points are taken
     // from their wet ends by series or evaluated; still the pointwise quadrature, every step
     // that is checked.
     let steep = Sea::regular(RegularWave::new(2.0, 7.0, 1.0, 0.4, None, 9.81));
-    let mut rolling = FroudeKrylov::new(&mesh);
-    for k in 0..1500 {
-        let t = 0.01 * k as f64;
-        let s = BodyState {
-            position: Vector3::new(3.0 * t, 0.5 * t, -0.5 + 2.5 * (1.1 * t).sin()),
-            rotation: UnitQuaternion::from_euler_angles(
-                0.35 * (0.9 * t).sin(),
-                0.06 * (1.3 * t).cos(),
-                0.1 * t,
-            ),
-            linvel: Vector3::zeros(),
-            angvel: Vector3::zeros(),
-        };
-        let a = rolling.wrench(&mesh, &s, &steep, t, 1025.0, 9.81);
-        if k % 23 == 0 {
-            let b = froude_krylov_pointwise(&mesh, &s, &steep, t, 1025.0, 9.81);
-            let scale = b.force.norm();
-            assert!(
-                (a.force - b.force).norm() < 1e-9 * scale,
-                "t {t}: {a:?} vs {b:?}"
-            );
-            assert!(
-                (a.torque - b.torque).norm() < 1e-9 * scale * 80.0,
-                "t {t}: {a:?} vs {b:?}"
-            );
-        }
+    let violent = |t: f64| {
+        pose(
+            Vector3::new(3.0 * t, 0.5 * t, -0.5 + 2.5 * (1.1 * t).sin()),
+            (0.35 * (0.9 * t).sin(), 0.06 * (1.3 * t).cos(), 0.1 * t),
+        )
+    };
+    for m in [&mesh, &shipped] {
+        stepped_along(m, &irregular, &gentle, 3000, 97);
+        stepped_along(m, &steep, &violent, 1500, 23);
     }
     // The same evaluator handed another sea with as many components (a changed period and
     // heading) starts afresh instead of advancing the first sea's half-phasors.
