@@ -163,23 +163,28 @@ pub struct Shaded {
 /// A material as kiss3d's scene nodes take it.
 pub type MaterialRef = Rc<RefCell<Box<dyn Material3d + 'static>>>;
 
+/// The bind group layout of one uniform buffer at binding 0, seen by `visibility`.
+pub(super) fn uniform_layout(label: &str, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayout {
+    Context::get().create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        }],
+    })
+}
+
 impl Shaded {
     /// A material of the given mode and pipeline; `wet` is the wetted colour of a hull.
     pub fn material(mode: Mode, pipe: Pipeline, wet: [f32; 3], frame: SharedFrame) -> MaterialRef {
         let ctxt = Context::get();
-        let layout = ctxt.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("keel_shaded_layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
+        let layout = uniform_layout("keel_shaded_layout", wgpu::ShaderStages::VERTEX_FRAGMENT);
         let pipeline_layout = ctxt.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("keel_shaded_pipeline_layout"),
             bind_group_layouts: &[Some(&layout)],

@@ -127,19 +127,8 @@ impl Renderer {
         MaterialManager2d::get_global_manager(|_| ());
         let ctxt = Context::get();
         let format = ctxt.surface_format;
-        let line_layout = ctxt.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("keel_lines_layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
+        let line_layout =
+            super::material::uniform_layout("keel_lines_layout", wgpu::ShaderStages::VERTEX);
         let line_uniform = ctxt.create_buffer(&wgpu::BufferDescriptor {
             label: Some("keel_lines_uniform"),
             size: LINE_UNIFORM_BYTES,
