@@ -429,6 +429,8 @@ struct VsOut {
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) height: f32,
+    // The sea's colour and opacity, display gamma (lit per vertex: see `sea_shade`).
+    @location(3) shade: vec4<f32>,
 };
 
 // Elevation and its x, y derivatives of the wave field at p.
@@ -446,6 +448,37 @@ fn wave(p: vec2<f32>) -> vec3<f32> {
     return r;
 }
 
+// The sea at a vertex `world` of unit normal `n`: deep water lit by the sun, the sky reflected
+// by Fresnel, a broad sun sheen, fogged into the sky far away; display gamma. Lit per vertex
+// (the grid's cells are 6 m near the vessels), so that the fragment shader of the largest
+// surface in the picture only interpolates: under a software renderer that halves its cost.
+fn sea_shade(world: vec3<f32>, n: vec3<f32>) -> vec4<f32> {
+    let to_eye = u.eye.xyz - world;
+    let dist = length(to_eye);
+    let v = to_eye / max(dist, 1e-3);
+    let sun = u.sun.xyz;
+    let amb = u.sun.w;
+    let ndv = clamp(dot(n, v), 0.0, 1.0);
+    let m1 = 1.0 - ndv;
+    let m2 = m1 * m1;
+    let fr = 0.02 + 0.98 * m2 * m2 * m1;
+    let diffuse = u.deep.rgb * (amb + (1.0 - amb) * max(dot(n, sun), 0.0));
+    let r = reflect(-v, n);
+    var g = max(dot(r, sun), 0.0);
+    g = g * g;
+    g = g * g;
+    g = g * g;
+    g = g * g;
+    let sheen = g * 0.35;
+    let lit = mix(diffuse, u.sky.rgb * 0.85, fr * 0.8) + vec3<f32>(sheen);
+    var a = mix(u.color.a, 1.0, fr * 0.8);
+    // Far away the sea is fogged into the sky, opaque over the deep water behind it.
+    let fog = smoothstep(u.eye.w, u.sky.w, dist);
+    a = mix(a, 1.0, fog);
+    let c = clamp(mix(lit, u.sky.rgb, fog), vec3<f32>(0.0), vec3<f32>(1.0));
+    return vec4<f32>(pow(c, vec3<f32>(1.0 / 2.2)), a);
+}
+
 @vertex
 fn vs_main(v: VsIn) -> VsOut {
     var o: VsOut;
@@ -461,6 +494,7 @@ fn vs_main(v: VsIn) -> VsOut {
         // Wave slopes are small (ak ≈ 0.05 for 0.8 m, 100 m waves): the shading triples them
         // so that the waves and their direction read at a glance.
         n = vec3<f32>(-3.0 * w.y, -3.0 * w.z, 1.0);
+        o.shade = sea_shade(world, normalize(n));
     } else if mode > 0.5 && mode < 1.5 {
         o.height = world.z - wave(world.xy).x;
     }
@@ -473,13 +507,15 @@ fn vs_main(v: VsIn) -> VsOut {
 @fragment
 fn fs_main(i: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
     let mode = MODE;
+    if mode > 1.5 && mode < 2.5 {
+        return i.shade;
+    }
     var n = normalize(i.normal);
     if !front && mode < 1.5 {
         n = -n;
     }
     let to_eye = u.eye.xyz - i.world;
     let dist = length(to_eye);
-    let v = to_eye / max(dist, 1e-3);
     let sun = u.sun.xyz;
     let amb = u.sun.w;
     var col = u.color.rgb;
@@ -487,27 +523,6 @@ fn fs_main(i: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f3
     var lit: vec3<f32>;
     if mode > 2.5 {
         lit = col;
-    } else if mode > 1.5 {
-        // Sea: deep water lit by the sun, the sky reflected by Fresnel, a sun glint.
-        let ndv = clamp(dot(n, v), 0.0, 1.0);
-        let m1 = 1.0 - ndv;
-        let m2 = m1 * m1;
-        let fr = 0.02 + 0.98 * m2 * m2 * m1;
-        let diffuse = u.deep.rgb * (amb + (1.0 - amb) * max(dot(n, sun), 0.0));
-        let r = reflect(-v, n);
-        var g = max(dot(r, sun), 0.0);
-        g = g * g;
-        g = g * g;
-        g = g * g;
-        g = g * g;
-        g = g * g;
-        g = g * g;
-        g = g * g;
-        let glint = g * 0.8;
-        lit = mix(diffuse, u.sky.rgb * 0.85, fr * 0.8) + vec3<f32>(glint);
-        a = mix(a, 1.0, fr * 0.8);
-        // Far away the sea is fogged into the sky, opaque over the deep water behind it.
-        a = mix(a, 1.0, smoothstep(u.eye.w, u.sky.w, dist));
     } else {
         if mode > 0.5 {
             let h = i.height;

@@ -184,7 +184,7 @@ fn plot(
             egui::Stroke::new(1.0, egui::Color32::from_gray(70)),
         );
     }
-    let line: Vec<egui::Pos2> = pts.iter().map(|&(t, v)| egui::pos2(x(t), y(v))).collect();
+    let line = column_extremes(pts.iter().map(|&(t, v)| egui::pos2(x(t), y(v))), COLUMN_PX);
     if line.len() >= 2 {
         painter.line(line, egui::Stroke::new(1.5, LINE));
     }
@@ -211,4 +211,82 @@ fn plot(
         font,
         grey,
     );
+}
+
+/// Width of the columns a plotted line is thinned to, points.
+const COLUMN_PX: f32 = 2.0;
+
+/// The points of a line (in order of increasing x) thinned to the lowest and the highest point
+/// of each `px`-wide column, in their order along the line: the line's envelope as drawn is
+/// kept (no peak is lost), while a 60 s history of 600 samples on a 300-point-wide plot is
+/// drawn with at most one point per point of width, which halves the dashboard's cost under a
+/// software renderer.
+fn column_extremes(line: impl Iterator<Item = egui::Pos2>, px: f32) -> Vec<egui::Pos2> {
+    let mut out: Vec<egui::Pos2> = Vec::new();
+    // The current column, its lowest and highest points (screen y grows downwards).
+    let mut col: Option<(i64, egui::Pos2, egui::Pos2)> = None;
+    let flush = |out: &mut Vec<egui::Pos2>, (_, a, b): (i64, egui::Pos2, egui::Pos2)| {
+        let (first, second) = if a.x <= b.x { (a, b) } else { (b, a) };
+        out.push(first);
+        if second != first {
+            out.push(second);
+        }
+    };
+    for p in line {
+        let c = (p.x / px).floor() as i64;
+        col = match col {
+            Some((k, lo, hi)) if k == c => Some((
+                k,
+                if p.y > lo.y { p } else { lo },
+                if p.y < hi.y { p } else { hi },
+            )),
+            Some(done) => {
+                flush(&mut out, done);
+                Some((c, p, p))
+            }
+            None => Some((c, p, p)),
+        };
+    }
+    if let Some(done) = col {
+        flush(&mut out, done);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thinning_keeps_every_column_extreme_in_order() {
+        // 600 samples of a fast oscillation with a single spike, over 300 points of width.
+        let pts: Vec<egui::Pos2> = (0..600)
+            .map(|i| {
+                let x = i as f32 * 0.5;
+                let y = 50.0 + 20.0 * (i as f32 * 0.9).sin() + if i == 377 { -45.0 } else { 0.0 };
+                egui::pos2(x, y)
+            })
+            .collect();
+        let thin = column_extremes(pts.iter().copied(), COLUMN_PX);
+        // At most two points per 2-point column: 150 columns.
+        assert!(thin.len() <= 300, "{} points", thin.len());
+        assert!(thin.windows(2).all(|w| w[0].x <= w[1].x), "out of order");
+        // Every column's extremes survive, the spike included.
+        for c in 0..150 {
+            let inside = |p: &&egui::Pos2| (p.x / COLUMN_PX).floor() as i64 == c;
+            let lo = pts
+                .iter()
+                .filter(inside)
+                .map(|p| p.y)
+                .fold(f32::MIN, f32::max);
+            let hi = pts
+                .iter()
+                .filter(inside)
+                .map(|p| p.y)
+                .fold(f32::MAX, f32::min);
+            let kept: Vec<f32> = thin.iter().filter(inside).map(|p| p.y).collect();
+            assert!(kept.contains(&lo) && kept.contains(&hi), "column {c}");
+        }
+        assert!(thin.iter().any(|p| p.y == pts[377].y), "spike lost");
+    }
 }

@@ -192,7 +192,13 @@ impl Renderer {
         drop(ctxt);
         let egui = EguiRenderer::new();
         // No fading in of windows: an offscreen picture is a single pass after the layout.
-        egui.context().all_styles_mut(|s| s.animation_time = 0.0);
+        // No window shadows either: their wide soft edges are blended pixel by pixel, a few
+        // milliseconds a frame under a software renderer.
+        egui.context().all_styles_mut(|s| {
+            s.animation_time = 0.0;
+            s.visuals.window_shadow = egui::Shadow::NONE;
+            s.visuals.popup_shadow = egui::Shadow::NONE;
+        });
         Renderer {
             format,
             samples,
