@@ -117,6 +117,13 @@ pub(crate) fn offset_for_volume_in(
     Some((d, clip(d)))
 }
 
+/// The waterplane offset (m) at heel/trim for a plane through `pivot` (ship frame, m): through
+/// the centre of flotation of a nearby solved plane, the displaced volume changes only to second
+/// order in the change of angle, so the offset solve starting there needs fewer clips.
+pub(crate) fn offset_through(pivot: &Vector3<f64>, (heel, trim): (f64, f64)) -> f64 {
+    Waterplane::from_angles(heel, trim, 0.0).normal.dot(pivot)
+}
+
 /// Lever components ((B − G)·e_t, (B − G)·e_l) and the state at heel/trim, with the offset solved.
 /// The [`Submerged`] has no wetted area.
 pub(crate) fn levers(
@@ -157,10 +164,24 @@ fn solve_angles(
             return Some((heel, trim, d, s));
         }
         // Finite-difference Jacobian of the levers with respect to (heel, trim).
-        let (rt, _, _) = levers(&clipper, cog, target, (heel, trim + eps), d)?;
+        // Perturbed and stepped planes start through the current centre of flotation.
+        let through = |angles| offset_through(&s.flotation, angles);
+        let (rt, _, _) = levers(
+            &clipper,
+            cog,
+            target,
+            (heel, trim + eps),
+            through((heel, trim + eps)),
+        )?;
         let col_t = (rt - r) / eps;
         let step = if free_heel {
-            let (rh, _, _) = levers(&clipper, cog, target, (heel + eps, trim), d)?;
+            let (rh, _, _) = levers(
+                &clipper,
+                cog,
+                target,
+                (heel + eps, trim),
+                through((heel + eps, trim)),
+            )?;
             let col_h = (rh - r) / eps;
             let jac = Matrix2::from_columns(&[col_h, col_t]);
             match jac.lu().solve(&(-r)) {
@@ -184,7 +205,7 @@ fn solve_angles(
         let mut accepted = false;
         for _ in 0..30 {
             let (h1, t1) = (heel + lambda * step.x, trim + lambda * step.y);
-            if let Some((r1, d1, s1)) = levers(&clipper, cog, target, (h1, t1), d) {
+            if let Some((r1, d1, s1)) = levers(&clipper, cog, target, (h1, t1), through((h1, t1))) {
                 let rr1 = if free_heel {
                     r1
                 } else {

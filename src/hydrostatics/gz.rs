@@ -8,7 +8,7 @@
 use nalgebra::Vector3;
 
 use super::clip::Clipper;
-use super::equilibrium::levers;
+use super::equilibrium::{levers, offset_through};
 use crate::error::{Error, Result};
 use crate::hull::HullMesh;
 
@@ -65,7 +65,8 @@ pub fn gz_curve(
         let extrapolate = |v: &dyn Fn(usize) -> f64| match k {
             0 => None,
             1 => Some(v(0)),
-            _ => Some(2.0 * v(k - 1) - v(k - 2)),
+            2 => Some(2.0 * v(k - 1) - v(k - 2)),
+            _ => Some(3.0 * v(k - 1) - 3.0 * v(k - 2) + v(k - 3)),
         };
         let mut trim = extrapolate(&|j| points[j].trim).unwrap_or(0.0);
         let d = extrapolate(&|j| offsets[j]).unwrap_or(f64::NAN);
@@ -75,7 +76,7 @@ pub fn gz_curve(
                 heel.to_degrees()
             ))
         };
-        let (mut r, mut d, _) =
+        let (mut r, mut d, mut s) =
             levers(&clipper, cog, volume, (phi, trim), d).ok_or_else(no_plane)?;
         let mut ok = false;
         for _ in 0..50 {
@@ -85,7 +86,8 @@ pub fn gz_curve(
             }
             if !(slope.is_finite() && slope != 0.0) {
                 let eps = 1e-7;
-                let (r2, _, _) = levers(&clipper, cog, volume, (phi, trim + eps), d)
+                let g = offset_through(&s.flotation, (phi, trim + eps));
+                let (r2, _, _) = levers(&clipper, cog, volume, (phi, trim + eps), g)
                     .ok_or_else(|| Error::Physics("GZ: trim derivative failed".into()))?;
                 slope = (r2.y - r.y) / eps;
             }
@@ -93,8 +95,9 @@ pub fn gz_curve(
             if !step.is_finite() {
                 break;
             }
-            let (r1, d1, _) =
-                levers(&clipper, cog, volume, (phi, trim + step), d).ok_or_else(no_plane)?;
+            let g = offset_through(&s.flotation, (phi, trim + step));
+            let (r1, d1, s1) =
+                levers(&clipper, cog, volume, (phi, trim + step), g).ok_or_else(no_plane)?;
             // The secant through the last two points is the next slope; a step that does not
             // reduce the lever gets a fresh derivative.
             let secant = (r1.y - r.y) / step;
@@ -104,7 +107,7 @@ pub fn gz_curve(
                 f64::NAN
             };
             trim += step;
-            (r, d) = (r1, d1);
+            (r, d, s) = (r1, d1, s1);
         }
         if !ok {
             return Err(Error::Physics(format!(
