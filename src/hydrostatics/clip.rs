@@ -259,6 +259,60 @@ fn cluster_of(
     c
 }
 
+/// The indices of `keys` (each below `buckets`) in order of key, ties in order of index: by
+/// counting when there are at most `max_buckets` buckets (every mesh keel builds), else by a
+/// comparison sort (the same order).
+fn order_by_key(keys: &[u64], buckets: u64, max_buckets: u64) -> Vec<u32> {
+    if buckets > max_buckets {
+        let mut order: Vec<u32> = (0..keys.len() as u32).collect();
+        order.sort_by_key(|&t| keys[t as usize]);
+        return order;
+    }
+    let mut start = vec![0u32; buckets as usize + 1];
+    for &k in keys {
+        start[k as usize + 1] += 1;
+    }
+    for b in 1..start.len() {
+        start[b] += start[b - 1];
+    }
+    let mut order = vec![0u32; keys.len()];
+    for (t, &k) in keys.iter().enumerate() {
+        order[start[k as usize] as usize] = t as u32;
+        start[k as usize] += 1;
+    }
+    order
+}
+
+/// The cluster of triangles `range` of `order` made of the sub-clusters `subs` (which cover
+/// it): their boxes joined and their sums added.
+fn cluster_of_subs(
+    all: &[Cluster],
+    range: std::ops::Range<usize>,
+    subs: std::ops::Range<usize>,
+) -> Cluster {
+    let mut c = Cluster {
+        range,
+        subs: subs.clone(),
+        lo: Vector3::repeat(f64::INFINITY),
+        hi: Vector3::repeat(f64::NEG_INFINITY),
+        t: 0.0,
+        tp: Vector3::zeros(),
+        n: Vector3::zeros(),
+        pn: nalgebra::Matrix3::zeros(),
+        area: 0.0,
+    };
+    for s in &all[subs] {
+        c.lo = c.lo.inf(&s.lo);
+        c.hi = c.hi.sup(&s.hi);
+        c.t += s.t;
+        c.tp += s.tp;
+        c.n += s.n;
+        c.pn += s.pn;
+        c.area += s.area;
+    }
+    c
+}
+
 /// The extremes of n·p over the box [lo, hi], m.
 fn box_extent(n: &Vector3<f64>, lo: &Vector3<f64>, hi: &Vector3<f64>) -> (f64, f64) {
     let (mut a, mut b) = (0.0, 0.0);
@@ -341,33 +395,37 @@ impl ClipIndex {
         // Cells of about √CLUSTER triangles along each side of a patch of the shell.
         let cells = ((nt as f64 / CLUSTER as f64).sqrt().ceil()).max(1.0);
         let span = (ghi - glo).map(|x| x.max(1e-9));
+        // Side, then x, z and y cells, as one dense number.
+        let per = cells as u64 + 1;
         let key = |t: usize| {
             let [a, b, c] = mesh.corners(t);
             let m = (a + b + c) / 3.0;
             let cell = |k: usize| (((m[k] - glo[k]) / span[k] * cells) as u64).min(cells as u64);
-            // Side, then x, z and y cells, packed (cells < 2²⁰ for any mesh keel builds).
-            (((m.y > 0.0) as u64) << 60) | (cell(0) << 40) | (cell(2) << 20) | cell(1)
+            (((m.y > 0.0) as u64 * per + cell(0)) * per + cell(2)) * per + cell(1)
         };
-        let mut keyed: Vec<(u64, u32)> = (0..nt).map(|t| (key(t), t as u32)).collect();
-        keyed.sort_unstable();
-        let mut order: Vec<u32> = keyed.iter().map(|k| k.1).collect();
-        let mut subs = Vec::new();
+        let keys: Vec<u64> = (0..nt).map(key).collect();
+        let mut order = order_by_key(&keys, 2 * per * per * per, 4 * nt as u64 + 1024);
+        let keyed: Vec<u64> = order.iter().map(|&t| keys[t as usize]).collect();
+        // Three times each triangle's centroid height in the ship, for the sub-clusters' order.
+        let zc: Vec<f64> = (0..nt)
+            .map(|t| {
+                let [a, b, c] = mesh.corners(t);
+                a.z + b.z + c.z
+            })
+            .collect();
+        let mut subs = Vec::with_capacity(nt.div_ceil(SUB) + nt.div_ceil(CLUSTER));
         let mut clusters = Vec::with_capacity(nt.div_ceil(CLUSTER));
         let mut start = 0;
         while start < nt {
             // A cluster is a run of one cell (split when longer than CLUSTER).
-            let k0 = keyed[start].0;
+            let k0 = keyed[start];
             let mut end = start + 1;
-            while end < nt && end - start < CLUSTER && keyed[end].0 == k0 {
+            while end < nt && end - start < CLUSTER && keyed[end] == k0 {
                 end += 1;
             }
             // Sub-clusters of SUB triangles in order of height in the ship (a plane near the
             // waterline cuts only a few of them).
-            let zc = |t: u32| {
-                let [a, b, c] = mesh.corners(t as usize);
-                a.z + b.z + c.z
-            };
-            order[start..end].sort_by(|&a, &b| zc(a).total_cmp(&zc(b)));
+            order[start..end].sort_by(|&a, &b| zc[a as usize].total_cmp(&zc[b as usize]));
             let first = subs.len();
             let mut s0 = start;
             while s0 < end {
@@ -375,8 +433,7 @@ impl ClipIndex {
                 subs.push(cluster_of(mesh, &order, s0..s1, 0..0));
                 s0 = s1;
             }
-            let c = cluster_of(mesh, &order, start..end, first..subs.len());
-            clusters.push(c);
+            clusters.push(cluster_of_subs(&subs, start..end, first..subs.len()));
             start = end;
         }
         let closed_volume = clusters.iter().map(|c| c.t).sum::<f64>() / 6.0;
@@ -458,5 +515,31 @@ impl ClipIndex {
             }
         }
         sums.finish()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::order_by_key;
+
+    #[test]
+    fn counting_and_comparison_orders_agree() {
+        // Pseudo-random keys with many ties (a linear congruential sequence, fixed).
+        let mut x = 12345u64;
+        let keys: Vec<u64> = (0..5000)
+            .map(|_| {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (x >> 33) % 700
+            })
+            .collect();
+        let counted = order_by_key(&keys, 700, u64::MAX);
+        let compared = order_by_key(&keys, 700, 0);
+        assert_eq!(counted, compared);
+        assert!(counted.windows(2).all(|w| {
+            let (a, b) = (w[0] as usize, w[1] as usize);
+            keys[a] < keys[b] || (keys[a] == keys[b] && a < b)
+        }));
     }
 }

@@ -146,7 +146,7 @@ pub(crate) fn levers(
 
 /// Solves heel and trim (or trim only when `free_heel` is false) for equilibrium.
 fn solve_angles(
-    mesh: &HullMesh,
+    clipper: &Clipper,
     cog: &Vector3<f64>,
     target: f64,
     mut heel: f64,
@@ -155,8 +155,7 @@ fn solve_angles(
     free_heel: bool,
 ) -> Option<(f64, f64, f64, Submerged)> {
     let eps = 1e-7;
-    let clipper = Clipper::new(mesh);
-    let (mut r, mut dd, mut s) = levers(&clipper, cog, target, (heel, trim), d)?;
+    let (mut r, mut dd, mut s) = levers(clipper, cog, target, (heel, trim), d)?;
     d = dd;
     for _ in 0..60 {
         let rr = if free_heel { r } else { Vector2::new(0.0, r.y) };
@@ -167,7 +166,7 @@ fn solve_angles(
         // Perturbed and stepped planes start through the current centre of flotation.
         let through = |angles| offset_through(&s.flotation, angles);
         let (rt, _, _) = levers(
-            &clipper,
+            clipper,
             cog,
             target,
             (heel, trim + eps),
@@ -176,7 +175,7 @@ fn solve_angles(
         let col_t = (rt - r) / eps;
         let step = if free_heel {
             let (rh, _, _) = levers(
-                &clipper,
+                clipper,
                 cog,
                 target,
                 (heel + eps, trim),
@@ -205,7 +204,7 @@ fn solve_angles(
         let mut accepted = false;
         for _ in 0..30 {
             let (h1, t1) = (heel + lambda * step.x, trim + lambda * step.y);
-            if let Some((r1, d1, s1)) = levers(&clipper, cog, target, (h1, t1), through((h1, t1))) {
+            if let Some((r1, d1, s1)) = levers(clipper, cog, target, (h1, t1), through((h1, t1))) {
                 let rr1 = if free_heel {
                     r1
                 } else {
@@ -280,7 +279,9 @@ pub fn floating_condition(
     } else {
         0.0
     };
-    let (_, trim_u, d_u, s_u) = solve_angles(mesh, &cog, target, 0.0, trim0, t0, false)
+    // One prepared mesh for both solves.
+    let clipper = Clipper::new(mesh);
+    let (_, trim_u, d_u, s_u) = solve_angles(&clipper, &cog, target, 0.0, trim0, t0, false)
         .ok_or_else(|| fail("upright trim"))?;
     let plane_u = Waterplane::from_angles(0.0, trim_u, d_u);
     let gmt_u = s_u.i_t / s_u.volume + (s_u.centroid - cog).dot(&plane_u.normal);
@@ -296,7 +297,7 @@ pub fn floating_condition(
     }
     let (heel, trim, d, _) = if cog.y.abs() > 0.0 {
         let heel0 = (-cog.y / gmt_u).atan();
-        solve_angles(mesh, &cog, target, heel0, trim_u, d_u, true)
+        solve_angles(&clipper, &cog, target, heel0, trim_u, d_u, true)
             .ok_or_else(|| fail("heel and trim"))?
     } else {
         (0.0, trim_u, d_u, s_u)
