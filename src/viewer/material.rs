@@ -469,7 +469,10 @@ fn sea_shade(world: vec3<f32>, n: vec3<f32>) -> vec4<f32> {
     g = g * g;
     g = g * g;
     g = g * g;
-    let sheen = g * 0.35;
+    g = g * g;
+    g = g * g;
+    g = g * g;
+    let sheen = g * 0.8;
     let lit = mix(diffuse, u.sky.rgb * 0.85, fr * 0.8) + vec3<f32>(sheen);
     var a = mix(u.color.a, 1.0, fr * 0.8);
     // Far away the sea is fogged into the sky, opaque over the deep water behind it.
