@@ -449,7 +449,7 @@ fn wave(p: vec2<f32>) -> vec3<f32> {
 }
 
 // The sea at a vertex `world` of unit normal `n`: deep water lit by the sun, the sky reflected
-// by Fresnel, a broad sun sheen, fogged into the sky far away; display gamma. Lit per vertex
+// by Fresnel, a sun glint (its crests show the waves), fogged into the sky far away; display gamma. Lit per vertex
 // (the grid's cells are 6 m near the vessels), so that the fragment shader of the largest
 // surface in the picture only interpolates: under a software renderer that halves its cost.
 fn sea_shade(world: vec3<f32>, n: vec3<f32>) -> vec4<f32> {
@@ -472,8 +472,8 @@ fn sea_shade(world: vec3<f32>, n: vec3<f32>) -> vec4<f32> {
     g = g * g;
     g = g * g;
     g = g * g;
-    let sheen = g * 0.8;
-    let lit = mix(diffuse, u.sky.rgb * 0.85, fr * 0.8) + vec3<f32>(sheen);
+    let glint = g * 0.8;
+    let lit = mix(diffuse, u.sky.rgb * 0.85, fr * 0.8) + vec3<f32>(glint);
     var a = mix(u.color.a, 1.0, fr * 0.8);
     // Far away the sea is fogged into the sky, opaque over the deep water behind it.
     let fog = smoothstep(u.eye.w, u.sky.w, dist);
