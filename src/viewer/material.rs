@@ -449,9 +449,10 @@ fn wave(p: vec2<f32>) -> vec3<f32> {
 }
 
 // The sea at a vertex `world` of unit normal `n`: deep water lit by the sun, the sky reflected
-// by Fresnel, a sun glint (its crests show the waves), fogged into the sky far away; display gamma. Lit per vertex
-// (the grid's cells are 6 m near the vessels), so that the fragment shader of the largest
-// surface in the picture only interpolates: under a software renderer that halves its cost.
+// by Fresnel, a sun glint (its crests show the waves), fogged into the sky far away; display
+// gamma. Lit per vertex (the grid's cells are 6 m near the vessels), so that the fragment shader
+// of the largest surface in the picture only interpolates: under a software renderer that
+// halves its cost.
 fn sea_shade(world: vec3<f32>, n: vec3<f32>) -> vec4<f32> {
     let to_eye = u.eye.xyz - world;
     let dist = length(to_eye);
