@@ -13,13 +13,14 @@
 //! `keel hydro PX121.json --draft T`), `PX121/weights_draft_and_stability_even_keel` and
 //! `PX121/floating_condition_mesh`. The baseline measured in the same run is
 //! `PX121/json_value` (serde_json's untyped parse of the same text, which any reader of the
-//! file must at least match); ratios to it are quoted in the closing note.
+//! file must at least match); ratios to it are quoted below and in README.md.
 //!
 //! Measured 2026-12-15 (medians; `PX121/json_value` 515 µs in the same run): parse and validate
 //! 866 µs, `hydro_at_draft_from_text` 919 µs, `floating_condition_mesh` 517 µs (1.0× the
-//! baseline; 1.8× in a run before the mesh was prepared once per floating condition),
-//! `gz_curve_0_90_by_2deg` 4.14 ms (8.0×; 10.3× before perturbed waterplanes started through
-//! the centre of flotation). Instructions (callgrind, which does not drift with the machine's
+//! baseline; 1.8× in a run earlier that day, before the mesh was prepared once per floating
+//! condition and prepared faster),
+//! `gz_curve_0_90_by_2deg` 4.14 ms (8.0×; 10.3× in that earlier run, before perturbed waterplanes
+//! started through the centre of flotation). Instructions (callgrind, which does not drift with the machine's
 //! speed): floating condition 10.9 M → 5.1 M, GZ curve 59 M → 38 M.
 
 use std::hint::black_box;

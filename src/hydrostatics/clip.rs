@@ -260,9 +260,13 @@ fn cluster_of(
 }
 
 /// The indices of `keys` (each below `buckets`) in order of key, ties in order of index: by
-/// counting when there are at most `max_buckets` buckets (every mesh keel builds), else by a
-/// comparison sort (the same order).
+/// counting when there are at most `max_buckets` buckets, else by a comparison sort (the same
+/// order).
 fn order_by_key(keys: &[u64], buckets: u64, max_buckets: u64) -> Vec<u32> {
+    debug_assert!(
+        keys.iter().all(|&k| k < buckets),
+        "a key beyond the buckets"
+    );
     if buckets > max_buckets {
         let mut order: Vec<u32> = (0..keys.len() as u32).collect();
         order.sort_by_key(|&t| keys[t as usize]);
@@ -404,7 +408,9 @@ impl ClipIndex {
             (((m.y > 0.0) as u64 * per + cell(0)) * per + cell(2)) * per + cell(1)
         };
         let keys: Vec<u64> = (0..nt).map(key).collect();
-        let mut order = order_by_key(&keys, 2 * per * per * per, 4 * nt as u64 + 1024);
+        // Counting needs a bucket per cell: 2 (cells + 1)³ ≈ 2 (nt/32)^1.5, at most 16 per
+        // triangle up to about 2·10⁶ triangles; larger meshes are sorted by comparison.
+        let mut order = order_by_key(&keys, 2 * per * per * per, 16 * nt as u64 + 1024);
         let keyed: Vec<u64> = order.iter().map(|&t| keys[t as usize]).collect();
         // Three times each triangle's centroid height in the ship, for the sub-clusters' order.
         let zc: Vec<f64> = (0..nt)
@@ -413,6 +419,7 @@ impl ClipIndex {
                 a.z + b.z + c.z
             })
             .collect();
+        // A capacity hint (clusters shorter than CLUSTER can make more sub-clusters).
         let mut subs = Vec::with_capacity(nt.div_ceil(SUB) + nt.div_ceil(CLUSTER));
         let mut clusters = Vec::with_capacity(nt.div_ceil(CLUSTER));
         let mut start = 0;

@@ -62,11 +62,24 @@ pub fn gz_curve(
     for k in 0..=n {
         let heel = max_heel * k as f64 / n as f64;
         let phi = side * heel;
+        // The next value from the last ones: by a parabola (error O(h³)) where the curve is
+        // smooth, by a line where the parabola departs from the line by more than the last
+        // change (a kink, e.g. the deck edge entering the water: the line is right again one step
+        // after it, and a wild start could reach another trim branch).
         let extrapolate = |v: &dyn Fn(usize) -> f64| match k {
             0 => None,
             1 => Some(v(0)),
             2 => Some(2.0 * v(k - 1) - v(k - 2)),
-            _ => Some(3.0 * v(k - 1) - 3.0 * v(k - 2) + v(k - 3)),
+            _ => {
+                let line = 2.0 * v(k - 1) - v(k - 2);
+                let parabola = 3.0 * v(k - 1) - 3.0 * v(k - 2) + v(k - 3);
+                let last = (v(k - 1) - v(k - 2)).abs();
+                Some(if (parabola - line).abs() <= last {
+                    parabola
+                } else {
+                    line
+                })
+            }
         };
         let mut trim = extrapolate(&|j| points[j].trim).unwrap_or(0.0);
         let d = extrapolate(&|j| offsets[j]).unwrap_or(f64::NAN);

@@ -18,7 +18,7 @@ pub type Part = (Vec<Vec3>, Vec<[u32; 3]>, Color);
 pub type Grid = (Vec<Vec3>, Vec<[u32; 3]>);
 
 /// A (2n + 1) × (2n + 1) grid at z = 0 centred on (cx, cy) and reaching `radius` metres along x
-/// and y, its cells growing quadratically away from the centre: about `radius / n²` metres
+/// and y, its cells growing quadratically away from the centre: about 0.15 `radius / n` metres
 /// there, so that waves near the vessels are resolved and the sea still reaches the horizon.
 /// The viewer's shader displaces the vertices by the wave field.
 pub fn sea_grid(cx: f64, cy: f64, radius: f64, n: usize) -> Grid {

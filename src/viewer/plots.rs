@@ -184,7 +184,7 @@ fn plot(
             egui::Stroke::new(1.0, egui::Color32::from_gray(70)),
         );
     }
-    let line = column_extremes(pts.iter().map(|&(t, v)| egui::pos2(x(t), y(v))), COLUMN_PX);
+    let line = column_extremes(pts.iter().map(|&(t, v)| egui::pos2(x(t), y(v))), COLUMN_PT);
     if line.len() >= 2 {
         painter.line(line, egui::Stroke::new(1.5, LINE));
     }
@@ -213,27 +213,36 @@ fn plot(
     );
 }
 
-/// Width of the columns a plotted line is thinned to, points.
-const COLUMN_PX: f32 = 2.0;
+/// Width of the columns a plotted line is thinned to, egui points.
+const COLUMN_PT: f32 = 2.0;
 
 /// The points of a line (in order of increasing x) thinned to the lowest and the highest point
-/// of each `px`-wide column, in their order along the line: the line's envelope as drawn is
-/// kept (no peak is lost), while a 60 s history of 600 samples on a 300-point-wide plot is
-/// drawn with at most one point per point of width, which halves the dashboard's cost under a
-/// software renderer.
-fn column_extremes(line: impl Iterator<Item = egui::Pos2>, px: f32) -> Vec<egui::Pos2> {
+/// of each `width`-wide column, in their order along the line, with the line's first and last
+/// points; points that are not finite are left out. The line's envelope as drawn is kept (no
+/// peak is lost) and it still ends at the latest sample, while a 60 s history of 600 samples on
+/// a 300-point-wide plot is drawn with at most one point per point of width, which halves the
+/// dashboard's cost under a software renderer.
+fn column_extremes(line: impl Iterator<Item = egui::Pos2>, width: f32) -> Vec<egui::Pos2> {
+    fn push(out: &mut Vec<egui::Pos2>, p: egui::Pos2) {
+        if out.last() != Some(&p) {
+            out.push(p);
+        }
+    }
+    fn flush(out: &mut Vec<egui::Pos2>, (_, a, b): (i64, egui::Pos2, egui::Pos2)) {
+        let (first, second) = if a.x <= b.x { (a, b) } else { (b, a) };
+        push(out, first);
+        push(out, second);
+    }
     let mut out: Vec<egui::Pos2> = Vec::new();
     // The current column, its lowest and highest points (screen y grows downwards).
     let mut col: Option<(i64, egui::Pos2, egui::Pos2)> = None;
-    let flush = |out: &mut Vec<egui::Pos2>, (_, a, b): (i64, egui::Pos2, egui::Pos2)| {
-        let (first, second) = if a.x <= b.x { (a, b) } else { (b, a) };
-        out.push(first);
-        if second != first {
-            out.push(second);
+    let mut last = None;
+    for p in line.filter(|p| p.x.is_finite() && p.y.is_finite()) {
+        if last.is_none() {
+            push(&mut out, p);
         }
-    };
-    for p in line {
-        let c = (p.x / px).floor() as i64;
+        last = Some(p);
+        let c = (p.x / width).floor() as i64;
         col = match col {
             Some((k, lo, hi)) if k == c => Some((
                 k,
@@ -249,6 +258,9 @@ fn column_extremes(line: impl Iterator<Item = egui::Pos2>, px: f32) -> Vec<egui:
     }
     if let Some(done) = col {
         flush(&mut out, done);
+    }
+    if let Some(p) = last {
+        push(&mut out, p);
     }
     out
 }
@@ -267,13 +279,13 @@ mod tests {
                 egui::pos2(x, y)
             })
             .collect();
-        let thin = column_extremes(pts.iter().copied(), COLUMN_PX);
-        // At most two points per 2-point column: 150 columns.
-        assert!(thin.len() <= 300, "{} points", thin.len());
+        let thin = column_extremes(pts.iter().copied(), COLUMN_PT);
+        // At most two points per 2-point column (150 columns), and the first and last.
+        assert!(thin.len() <= 302, "{} points", thin.len());
         assert!(thin.windows(2).all(|w| w[0].x <= w[1].x), "out of order");
         // Every column's extremes survive, the spike included.
         for c in 0..150 {
-            let inside = |p: &&egui::Pos2| (p.x / COLUMN_PX).floor() as i64 == c;
+            let inside = |p: &&egui::Pos2| (p.x / COLUMN_PT).floor() as i64 == c;
             let lo = pts
                 .iter()
                 .filter(inside)
@@ -288,5 +300,29 @@ mod tests {
             assert!(kept.contains(&lo) && kept.contains(&hi), "column {c}");
         }
         assert!(thin.iter().any(|p| p.y == pts[377].y), "spike lost");
+        // The line still starts and ends where the samples do.
+        assert_eq!(thin.first(), pts.first());
+        assert_eq!(thin.last(), pts.last());
+    }
+
+    #[test]
+    fn thinning_leaves_out_points_that_are_not_finite() {
+        let pts = [
+            egui::pos2(0.1, f32::NAN),
+            egui::pos2(0.2, 5.0),
+            egui::pos2(0.3, 9.0),
+            egui::pos2(f32::INFINITY, 1.0),
+            egui::pos2(0.4, 2.0),
+        ];
+        let thin = column_extremes(pts.iter().copied(), COLUMN_PT);
+        assert_eq!(
+            thin,
+            vec![
+                egui::pos2(0.2, 5.0),
+                egui::pos2(0.3, 9.0),
+                egui::pos2(0.4, 2.0)
+            ]
+        );
+        assert!(column_extremes(std::iter::empty(), COLUMN_PT).is_empty());
     }
 }

@@ -394,3 +394,30 @@ fn scaling_scales_volume_by_each_factor() {
         );
     }
 }
+
+#[test]
+fn gz_curve_steps_match_angles_solved_alone() {
+    // The curve carries its solution from heel to heel (extrapolated starts, a secant slope carried
+    // over); each angle solved on its own from the upright state must give the same free-trim
+    // equilibrium, through the deck edge's immersion and to 90° on a real hull (PX121, whose
+    // trim changes with heel). Both solve the levers to 1e-10 m: 1e-7 m leaves room for the
+    // different iteration paths and the GZ sensitivity to the last trim step.
+    let ship = public("PX121");
+    let model = crate::common::model(&ship);
+    let w = model.weigh(&keel::loading::LoadingCondition::design(&ship));
+    let fc = model.floating_condition(&w, 1025.0).unwrap();
+    let v = fc.submerged.volume;
+    let curve = gz_curve(&model.mesh, &w.cg, v, 90f64.to_radians(), 45).unwrap();
+    for p in curve.points.iter().skip(1).step_by(4) {
+        let alone = gz_curve(&model.mesh, &w.cg, v, p.heel, 1).unwrap().points[1];
+        assert!(
+            (alone.gz - p.gz).abs() < 1e-7 && (alone.trim - p.trim).abs() < 1e-7,
+            "heel {:.0}°: GZ {} m, trim {} rad along the curve; {} m, {} rad alone",
+            p.heel.to_degrees(),
+            p.gz,
+            p.trim,
+            alone.gz,
+            alone.trim
+        );
+    }
+}
