@@ -21,7 +21,7 @@
 //! condition and prepared faster),
 //! `gz_curve_0_90_by_2deg` 4.14 ms (8.0×; 10.3× in that earlier run, before perturbed waterplanes
 //! started through the centre of flotation). Instructions (callgrind, which does not drift with the machine's
-//! speed): floating condition 10.9 M → 5.1 M, GZ curve 59 M → 38 M.
+//! speed): floating condition 10.9 M → 5.1 M, GZ curve 59 M → 39 M.
 
 use std::hint::black_box;
 
