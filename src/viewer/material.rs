@@ -396,15 +396,21 @@ impl Material3d for Shaded {
 /// The shader of one mode. The mode is a constant of the module, so that the compiler drops
 /// the other modes' code: a software rasteriser (llvmpipe) executes both sides of a branch
 /// with masks, so an uber-shader would cost every mode's work on every vertex and fragment.
+/// The sea has entry points of its own, whose vertex shader passes only the position and the
+/// colour on (a software rasteriser interpolates every varying of every fragment).
 fn shader_source(mode: Mode) -> String {
+    let entries = if mode == Mode::Sea { SEA } else { SURFACE };
     format!(
-        "const MODE: f32 = {:.1};\n{}",
+        "const MODE: f32 = {:.1};\n{}{}",
         mode.code(),
-        SHADER.replace("MAX_COMPONENTS", &MAX_COMPONENTS.to_string())
+        COMMON.replace("MAX_COMPONENTS", &MAX_COMPONENTS.to_string()),
+        entries
     )
 }
 
-const SHADER: &str = r#"
+/// What every mode's shader has: the uniforms, the vertex input, the wave field, the sea's
+/// shading.
+const COMMON: &str = r#"
 struct U {
     view_proj: mat4x4<f32>,
     model: mat4x4<f32>,
@@ -424,15 +430,6 @@ struct VsIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
 };
-struct VsOut {
-    @builtin(position) clip: vec4<f32>,
-    @location(0) world: vec3<f32>,
-    @location(1) normal: vec3<f32>,
-    @location(2) height: f32,
-    // The sea's colour and opacity, display gamma (lit per vertex: see `sea_shade`).
-    @location(3) shade: vec4<f32>,
-};
-
 // Elevation and its x, y derivatives of the wave field at p.
 fn wave(p: vec2<f32>) -> vec3<f32> {
     var r = vec3<f32>(0.0, 0.0, 0.0);
@@ -483,23 +480,56 @@ fn sea_shade(world: vec3<f32>, n: vec3<f32>) -> vec4<f32> {
     return vec4<f32>(pow(c, vec3<f32>(1.0 / 2.2)), a);
 }
 
+"#;
+
+/// The sea's entry points: the grid displaced by the wave field and lit per vertex.
+const SEA: &str = r#"
+struct SeaOut {
+    @builtin(position) clip: vec4<f32>,
+    // Colour and opacity, display gamma.
+    @location(0) shade: vec4<f32>,
+};
+
+@vertex
+fn vs_main(v: VsIn) -> SeaOut {
+    var o: SeaOut;
+    var world = (u.model * vec4<f32>(v.position * u.scale_mode.xyz, 1.0)).xyz;
+    let r = length(world.xy - u.fade.xy);
+    let f = 1.0 - smoothstep(u.fade.z, u.fade.w, r);
+    let w = wave(world.xy) * f;
+    world.z = world.z + w.x;
+    // Wave slopes are small (ak ≈ 0.05 for 0.8 m, 100 m waves): the shading triples them so that
+    // the waves and their direction read at a glance.
+    let n = vec3<f32>(-3.0 * w.y, -3.0 * w.z, 1.0);
+    o.shade = sea_shade(world, normalize(n));
+    o.clip = u.view_proj * vec4<f32>(world, 1.0);
+    return o;
+}
+
+@fragment
+fn fs_main(i: SeaOut) -> @location(0) vec4<f32> {
+    return i.shade;
+}
+"#;
+
+/// The entry points of every other mode: lit (two-sided), hull (split at the surface, the
+/// waterline drawn) and unlit surfaces.
+const SURFACE: &str = r#"
+struct VsOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) height: f32,
+};
+
 @vertex
 fn vs_main(v: VsIn) -> VsOut {
     var o: VsOut;
     let mode = MODE;
-    var world = (u.model * vec4<f32>(v.position * u.scale_mode.xyz, 1.0)).xyz;
-    var n = (u.model * vec4<f32>(v.normal / u.scale_mode.xyz, 0.0)).xyz;
+    let world = (u.model * vec4<f32>(v.position * u.scale_mode.xyz, 1.0)).xyz;
+    let n = (u.model * vec4<f32>(v.normal / u.scale_mode.xyz, 0.0)).xyz;
     o.height = 0.0;
-    if mode > 1.5 && mode < 2.5 {
-        let r = length(world.xy - u.fade.xy);
-        let f = 1.0 - smoothstep(u.fade.z, u.fade.w, r);
-        let w = wave(world.xy) * f;
-        world.z = world.z + w.x;
-        // Wave slopes are small (ak ≈ 0.05 for 0.8 m, 100 m waves): the shading triples them
-        // so that the waves and their direction read at a glance.
-        n = vec3<f32>(-3.0 * w.y, -3.0 * w.z, 1.0);
-        o.shade = sea_shade(world, normalize(n));
-    } else if mode > 0.5 && mode < 1.5 {
+    if mode > 0.5 && mode < 1.5 {
         o.height = world.z - wave(world.xy).x;
     }
     o.world = world;
@@ -511,9 +541,6 @@ fn vs_main(v: VsIn) -> VsOut {
 @fragment
 fn fs_main(i: VsOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
     let mode = MODE;
-    if mode > 1.5 && mode < 2.5 {
-        return i.shade;
-    }
     var n = normalize(i.normal);
     if !front && mode < 1.5 {
         n = -n;

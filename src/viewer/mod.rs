@@ -770,7 +770,7 @@ impl App {
                 .ok()
                 .and_then(|z| z.parse::<f32>().ok())
                 .unwrap_or(1.0);
-        let eye = at + Vec3::new(-0.55, -1.0, 0.75).normalize() * dist;
+        let eye = at + Vec3::new(-0.9, -0.8, 0.75).normalize() * dist;
         let mut cam = OrbitCamera3d::new_with_frustum(FOV, 0.5, 8000.0, eye, at);
         cam.set_up_axis(Vec3::Z);
         cam

@@ -1,7 +1,7 @@
 //! The viewer, headless: screenshots of a wave scene are not blank, show the sea and the hull
 //! where the camera looks, change with time (issue 5), show the hull's topsides standing above
-//! the sea and the dashboard's plots (issue 14); and the offscreen frame rate, measured and
-//! reported (issue 14). Built with `--features viewer`.
+//! the sea and the dashboard's plots, and the lift's rope and load in the default view (issue
+//! 14); and the offscreen frame rate, measured and reported (issue 14). Built with `--features viewer`.
 
 use std::process::Command;
 
@@ -168,4 +168,42 @@ fn offscreen_frame_rate_is_measured() {
         assert!(rate >= 2.0, "{scene}: {rate} frames/s");
         std::fs::remove_dir_all(&frames).unwrap();
     }
+}
+
+/// The lift scene's default view shows the rope (the viewer's ROPE red, 0.9 0.15 0.1, drawn
+/// unlit in display gamma) and the load hanging from the A-frame, not hidden behind its legs.
+#[test]
+fn the_default_view_shows_the_rope_and_the_load() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("lift.png");
+    let (w, h) = (W.to_string(), H.to_string());
+    keel(&[
+        "scenes/aframe_lift.json",
+        "--screenshot",
+        file.to_str().unwrap(),
+        "--at",
+        "2",
+        "--width",
+        &w,
+        "--height",
+        &h,
+    ]);
+    let img = image::open(&file).unwrap().to_rgb8();
+    // Bright red, which nothing else in the picture is (the wetted hull is a dark red seen
+    // through the sea); a 3-pixel line about 4 m long spans tens of pixels at this size.
+    let rope = img
+        .pixels()
+        .filter(|p| p[0] > 170 && (p[1] as i32) < 110 && (p[2] as i32) < 110)
+        .count();
+    // The load: its yellow (0.95 0.85 0.1), lit; the A-frame's orange has much less green.
+    let load = img
+        .pixels()
+        .filter(|p| {
+            p[0] > 150 && p[1] > 130 && (p[2] as i32) < 100 && p[0] as i32 - p[1] as i32 <= 25
+        })
+        .count();
+    // Measured: 29 rope and 20 load pixels; 10 and 6 with the earlier camera, from which the
+    // A-frame's near leg hid both.
+    assert!(rope > 20, "rope pixels: {rope}");
+    assert!(load > 12, "load pixels: {load}");
 }
