@@ -223,24 +223,26 @@ struct Cluster {
     area: f64,
 }
 
-/// The bounding box and closed-form sums of triangles `range` of `order`.
-fn cluster_of(
-    mesh: Tris,
-    order: &[u32],
-    range: std::ops::Range<usize>,
-    subs: std::ops::Range<usize>,
-) -> Cluster {
-    let mut c = Cluster {
-        range: range.clone(),
-        subs,
-        lo: Vector3::repeat(f64::INFINITY),
-        hi: Vector3::repeat(f64::NEG_INFINITY),
-        t: 0.0,
-        tp: Vector3::zeros(),
-        n: Vector3::zeros(),
-        pn: nalgebra::Matrix3::zeros(),
-        area: 0.0,
-    };
+impl Cluster {
+    /// Triangles `range` and sub-clusters `subs`, with an empty box and zero sums.
+    fn empty(range: std::ops::Range<usize>, subs: std::ops::Range<usize>) -> Cluster {
+        Cluster {
+            range,
+            subs,
+            lo: Vector3::repeat(f64::INFINITY),
+            hi: Vector3::repeat(f64::NEG_INFINITY),
+            t: 0.0,
+            tp: Vector3::zeros(),
+            n: Vector3::zeros(),
+            pn: nalgebra::Matrix3::zeros(),
+            area: 0.0,
+        }
+    }
+}
+
+/// The sub-cluster of triangles `range` of `order`: their bounding box and closed-form sums.
+fn sub_cluster_of(mesh: Tris, order: &[u32], range: std::ops::Range<usize>) -> Cluster {
+    let mut c = Cluster::empty(range.clone(), 0..0);
     for &t in &order[range] {
         let [a, b, cc] = mesh.corners(t as usize);
         for p in [a, b, cc] {
@@ -294,17 +296,7 @@ fn cluster_of_subs(
     range: std::ops::Range<usize>,
     subs: std::ops::Range<usize>,
 ) -> Cluster {
-    let mut c = Cluster {
-        range,
-        subs: subs.clone(),
-        lo: Vector3::repeat(f64::INFINITY),
-        hi: Vector3::repeat(f64::NEG_INFINITY),
-        t: 0.0,
-        tp: Vector3::zeros(),
-        n: Vector3::zeros(),
-        pn: nalgebra::Matrix3::zeros(),
-        area: 0.0,
-    };
+    let mut c = Cluster::empty(range, subs.clone());
     for s in &all[subs] {
         c.lo = c.lo.inf(&s.lo);
         c.hi = c.hi.sup(&s.hi);
@@ -437,7 +429,7 @@ impl ClipIndex {
             let mut s0 = start;
             while s0 < end {
                 let s1 = (s0 + SUB).min(end);
-                subs.push(cluster_of(mesh, &order, s0..s1, 0..0));
+                subs.push(sub_cluster_of(mesh, &order, s0..s1));
                 s0 = s1;
             }
             clusters.push(cluster_of_subs(&subs, start..end, first..subs.len()));

@@ -151,12 +151,11 @@ fn solve_angles(
     target: f64,
     mut heel: f64,
     mut trim: f64,
-    mut d: f64,
+    guess: f64,
     free_heel: bool,
 ) -> Option<(f64, f64, f64, Submerged)> {
     let eps = 1e-7;
-    let (mut r, mut dd, mut s) = levers(clipper, cog, target, (heel, trim), d)?;
-    d = dd;
+    let (mut r, mut d, mut s) = levers(clipper, cog, target, (heel, trim), guess)?;
     for _ in 0..60 {
         let rr = if free_heel { r } else { Vector2::new(0.0, r.y) };
         if rr.amax() < LEVER_TOL {
@@ -214,7 +213,7 @@ fn solve_angles(
                     heel = h1;
                     trim = t1;
                     r = r1;
-                    dd = d1;
+                    d = d1;
                     s = s1;
                     accepted = true;
                     break;
@@ -225,7 +224,6 @@ fn solve_angles(
         if !accepted {
             return None;
         }
-        d = dd;
     }
     let rr = if free_heel { r } else { Vector2::new(0.0, r.y) };
     (rr.amax() < 1e-6).then_some((heel, trim, d, s))

@@ -23,10 +23,11 @@ fn keel(args: &[&str]) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
-fn shot(at: &str, file: &std::path::Path) {
+/// A W × H screenshot of `scene` at time `at` (s) into `file`.
+fn shot(scene: &str, at: &str, file: &std::path::Path) {
     let (w, h) = (W.to_string(), H.to_string());
     keel(&[
-        "scenes/psv_regular_waves.json",
+        scene,
         "--screenshot",
         file.to_str().unwrap(),
         "--at",
@@ -60,8 +61,8 @@ fn is_topside(p: &image::Rgb<u8>) -> bool {
 fn screenshots_show_sea_and_hull_and_move_with_the_waves() {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a.png"), dir.path().join("b.png"));
-    shot("2", &a);
-    shot("4.5", &b);
+    shot("scenes/psv_regular_waves.json", "2", &a);
+    shot("scenes/psv_regular_waves.json", "4.5", &b);
     let ia = image::open(&a).unwrap().to_rgb8();
     let ib = image::open(&b).unwrap().to_rgb8();
     assert_eq!(ia.dimensions(), (W, H));
@@ -176,18 +177,7 @@ fn offscreen_frame_rate_is_measured() {
 fn the_default_view_shows_the_rope_and_the_load() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("lift.png");
-    let (w, h) = (W.to_string(), H.to_string());
-    keel(&[
-        "scenes/aframe_lift.json",
-        "--screenshot",
-        file.to_str().unwrap(),
-        "--at",
-        "2",
-        "--width",
-        &w,
-        "--height",
-        &h,
-    ]);
+    shot("scenes/aframe_lift.json", "2", &file);
     let img = image::open(&file).unwrap().to_rgb8();
     // Bright red, which nothing else in the picture is (the wetted hull is a dark red seen
     // through the sea); a 3-pixel line about 4 m long spans tens of pixels at this size.
