@@ -7,10 +7,8 @@
 //! so their masses scale with plate area. Vessel.js's `scaleShipSpec` misses the design
 //! parameters, lightweights and CG mappings (model book bug 16).
 
-use serde_json::Value;
-
 use crate::error::{Error, Result};
-use crate::spec::ShipSpec;
+use crate::spec::{Field, Keyed, ShipSpec};
 
 /// Scale factors along x (length), y (beam) and z (draft and depth).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,14 +51,14 @@ impl ScaleFactors {
     }
 }
 
-fn scale_value(v: &mut Value, f: f64) {
-    if let Some(x) = v.as_f64() {
-        *v = serde_json::json!(x * f);
+fn scale_value(v: &mut Field<'_>, f: f64) {
+    if let Field::Number(x) = v {
+        *x *= f;
     }
 }
 
 /// Returns a copy of the spec scaled by `s`.
-pub fn scale_spec(spec: &ShipSpec, s: ScaleFactors) -> ShipSpec {
+pub fn scale_spec<'a>(spec: &ShipSpec<'a>, s: ScaleFactors) -> ShipSpec<'a> {
     let mut out = spec.clone();
     let (sl, sb, sd) = (s.length, s.beam, s.draft);
     let a = &mut out.structure.hull.attributes;
@@ -129,7 +127,7 @@ pub fn scale_spec(spec: &ShipSpec, s: ScaleFactors) -> ShipSpec {
     out
 }
 
-fn scale_state(state: &mut std::collections::BTreeMap<String, Value>, s: ScaleFactors) {
+fn scale_state(state: &mut Keyed<'_, Field<'_>>, s: ScaleFactors) {
     for (key, f) in [
         ("xCentre", s.length),
         ("yCentre", s.beam),

@@ -4,12 +4,16 @@
 //! [`validate`] turns a [`ShipSpec`] into a checked [`Ship`](crate::ship::Ship).
 //! Unknown fields are accepted, ignored and reported (as warnings naming their paths). Masses are kg, lengths m, speeds knots (as in the files).
 
+pub mod checked;
+pub mod field;
 pub mod structure;
 pub mod validate;
 
-use std::collections::BTreeMap;
+use std::borrow::Cow;
 
 use serde::Deserialize;
+
+pub use field::{Field, Keyed};
 use serde_json::Value;
 
 use crate::error::{Error, Result};
@@ -17,21 +21,25 @@ use crate::error::{Error, Result};
 /// A whole ship specification file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(rename_all = "camelCase")]
-pub struct ShipSpec {
-    /// Free-form attributes (ignored by the physics).
-    #[serde(default)]
-    pub attributes: Value,
+pub struct ShipSpec<'a> {
+    /// Free-form attributes (ignored by the physics; only their kind is kept).
+    #[serde(default, borrow)]
+    pub attributes: Field<'a>,
     /// The design loading state.
-    pub design_state: DesignStateSpec,
+    #[serde(borrow)]
+    pub design_state: DesignStateSpec<'a>,
     /// Hull, decks and bulkheads.
-    pub structure: StructureSpec,
+    #[serde(borrow)]
+    pub structure: StructureSpec<'a>,
     /// Object templates (tanks, equipment, compartments).
-    #[serde(default)]
-    pub base_objects: Vec<BaseObjectSpec>,
+    #[serde(default, borrow)]
+    pub base_objects: Vec<BaseObjectSpec<'a>>,
     /// Object instances placed in the ship.
-    #[serde(default)]
-    pub derived_objects: Vec<DerivedObjectSpec>,
-    /// JSON paths of fields in the file that keel does not read (filled by [`parse`]).
+    #[serde(default, borrow)]
+    pub derived_objects: Vec<DerivedObjectSpec<'a>>,
+    /// JSON paths of fields in the file that keel does not read (filled by [`parse`]), except
+    /// Vessel.js's fields that keel knowingly leaves unread
+    /// ([`VESSELJS_UNUSED`](validate::VESSELJS_UNUSED)).
     #[serde(skip)]
     pub ignored: Vec<String>,
 }
@@ -39,45 +47,45 @@ pub struct ShipSpec {
 /// `designState`: calculation parameters and object overrides.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(rename_all = "camelCase")]
-pub struct DesignStateSpec {
+pub struct DesignStateSpec<'a> {
     /// `LWL_design`, `Draft_design`, `Cb_design`, `speed` (kn), `K`, …; values may be numbers or
     /// empty strings in public specs, so they are read as JSON values and checked later.
-    #[serde(default)]
-    pub calculation_parameters: BTreeMap<String, Value>,
+    #[serde(default, borrow)]
+    pub calculation_parameters: Keyed<'a, Field<'a>>,
     /// Object state overrides.
-    #[serde(default)]
-    pub object_overrides: ObjectOverridesSpec,
+    #[serde(default, borrow)]
+    pub object_overrides: ObjectOverridesSpec<'a>,
 }
 
 /// `designState.objectOverrides`: four layers applied in this order.
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(rename_all = "camelCase")]
-pub struct ObjectOverridesSpec {
+pub struct ObjectOverridesSpec<'a> {
     /// Applies to every derived object.
-    #[serde(default)]
-    pub common: BTreeMap<String, Value>,
+    #[serde(default, borrow)]
+    pub common: Keyed<'a, Field<'a>>,
     /// Applies to derived objects of a base object id.
-    #[serde(default, rename = "baseByID")]
-    pub base_by_id: BTreeMap<String, BTreeMap<String, Value>>,
+    #[serde(default, borrow, rename = "baseByID")]
+    pub base_by_id: Keyed<'a, Keyed<'a, Field<'a>>>,
     /// Applies to derived objects whose `affiliations.group` matches.
-    #[serde(default)]
-    pub derived_by_group: BTreeMap<String, BTreeMap<String, Value>>,
+    #[serde(default, borrow)]
+    pub derived_by_group: Keyed<'a, Keyed<'a, Field<'a>>>,
     /// Applies to one derived object.
-    #[serde(default, rename = "derivedByID")]
-    pub derived_by_id: BTreeMap<String, BTreeMap<String, Value>>,
+    #[serde(default, borrow, rename = "derivedByID")]
+    pub derived_by_id: Keyed<'a, Keyed<'a, Field<'a>>>,
 }
 
 /// `structure`.
 #[derive(Debug, Clone, Deserialize)]
-pub struct StructureSpec {
+pub struct StructureSpec<'a> {
     /// The hull.
     pub hull: HullSpec,
     /// Decks by name.
-    #[serde(default)]
-    pub decks: BTreeMap<String, DeckSpec>,
+    #[serde(default, borrow)]
+    pub decks: Keyed<'a, DeckSpec>,
     /// Transverse bulkheads by name.
-    #[serde(default)]
-    pub bulkheads: BTreeMap<String, BulkheadSpec>,
+    #[serde(default, borrow)]
+    pub bulkheads: Keyed<'a, BulkheadSpec>,
 }
 
 /// `structure.hull`.
@@ -160,20 +168,21 @@ pub struct BulkheadSpec {
 /// A base object (template).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(rename_all = "camelCase")]
-pub struct BaseObjectSpec {
+pub struct BaseObjectSpec<'a> {
     /// Identifier.
-    pub id: String,
+    #[serde(borrow)]
+    pub id: Cow<'a, str>,
     /// Bounding box.
     #[serde(default)]
     pub box_dimensions: Option<BoxDimensionsSpec>,
     /// Weight data.
     pub weight_information: WeightInformationSpec,
     /// Default state (`fullness`, …).
-    #[serde(default)]
-    pub base_state: BTreeMap<String, Value>,
+    #[serde(default, borrow)]
+    pub base_state: Keyed<'a, Field<'a>>,
     /// STL file name (visual only).
-    #[serde(default, rename = "file3D")]
-    pub file_3d: Option<String>,
+    #[serde(default, borrow, rename = "file3D")]
+    pub file_3d: Option<Cow<'a, str>>,
 }
 
 /// `boxDimensions`, m.
@@ -219,51 +228,59 @@ pub struct FullnessCgMappingSpec {
 /// A derived object (instance).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(rename_all = "camelCase")]
-pub struct DerivedObjectSpec {
+pub struct DerivedObjectSpec<'a> {
     /// Identifier.
-    pub id: String,
+    #[serde(borrow)]
+    pub id: Cow<'a, str>,
     /// A base object id, or an inline base object.
-    pub base_object: BaseRefSpec,
+    #[serde(borrow)]
+    pub base_object: BaseRefSpec<'a>,
     /// Placement and state: `xCentre`, `yCentre`, `zBase` (m), optionally `fullness`, `exists`.
-    #[serde(default)]
-    pub reference_state: BTreeMap<String, Value>,
+    #[serde(default, borrow)]
+    pub reference_state: Keyed<'a, Field<'a>>,
     /// `group` is what `derivedByGroup` and `--fill` match.
-    #[serde(default)]
-    pub affiliations: BTreeMap<String, Value>,
+    #[serde(default, borrow)]
+    pub affiliations: Keyed<'a, Field<'a>>,
     /// Top-level group (used when `affiliations.group` is absent).
-    #[serde(default)]
-    pub group: Option<Value>,
+    #[serde(default, borrow)]
+    pub group: Option<Field<'a>>,
 }
 
 /// A reference to a base object: its id (a string) or the base object itself (an object).
 #[derive(Debug, Clone)]
-pub enum BaseRefSpec {
+pub enum BaseRefSpec<'a> {
     /// By id.
-    Id(String),
+    Id(Cow<'a, str>),
     /// Inline.
-    Inline(Box<BaseObjectSpec>),
+    Inline(Box<BaseObjectSpec<'a>>),
 }
 
-impl<'de> Deserialize<'de> for BaseRefSpec {
+impl<'de: 'a, 'a> Deserialize<'de> for BaseRefSpec<'a> {
     // By the JSON kind, without buffering the value (serde's untagged enums copy every value
     // into an intermediate tree and try each variant in turn).
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
         struct V;
         impl<'de> serde::de::Visitor<'de> for V {
-            type Value = BaseRefSpec;
+            type Value = BaseRefSpec<'de>;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
                 f.write_str("a base object id (string) or a base object (object)")
+            }
+            fn visit_borrowed_str<E: serde::de::Error>(
+                self,
+                v: &'de str,
+            ) -> std::result::Result<BaseRefSpec<'de>, E> {
+                Ok(BaseRefSpec::Id(Cow::Borrowed(v)))
             }
             fn visit_str<E: serde::de::Error>(
                 self,
                 v: &str,
-            ) -> std::result::Result<BaseRefSpec, E> {
-                Ok(BaseRefSpec::Id(v.to_string()))
+            ) -> std::result::Result<BaseRefSpec<'de>, E> {
+                Ok(BaseRefSpec::Id(Cow::Owned(v.to_string())))
             }
             fn visit_map<A: serde::de::MapAccess<'de>>(
                 self,
                 a: A,
-            ) -> std::result::Result<BaseRefSpec, A::Error> {
+            ) -> std::result::Result<BaseRefSpec<'de>, A::Error> {
                 BaseObjectSpec::deserialize(serde::de::value::MapAccessDeserializer::new(a))
                     .map(|b| BaseRefSpec::Inline(Box::new(b)))
             }
@@ -272,79 +289,96 @@ impl<'de> Deserialize<'de> for BaseRefSpec {
     }
 }
 
+fn owned(s: Cow<'_, str>) -> Cow<'static, str> {
+    Cow::Owned(s.into_owned())
+}
+
+fn owned_layer(l: Keyed<'_, Field<'_>>) -> Keyed<'static, Field<'static>> {
+    l.into_owned(Field::into_owned)
+}
+
+impl ShipSpec<'_> {
+    /// The same spec owning all its text (to keep it beyond the text it was parsed from).
+    pub fn into_owned(self) -> ShipSpec<'static> {
+        let ov = self.design_state.object_overrides;
+        ShipSpec {
+            attributes: self.attributes.into_owned(),
+            design_state: DesignStateSpec {
+                calculation_parameters: owned_layer(self.design_state.calculation_parameters),
+                object_overrides: ObjectOverridesSpec {
+                    common: owned_layer(ov.common),
+                    base_by_id: ov.base_by_id.into_owned(owned_layer),
+                    derived_by_group: ov.derived_by_group.into_owned(owned_layer),
+                    derived_by_id: ov.derived_by_id.into_owned(owned_layer),
+                },
+            },
+            structure: StructureSpec {
+                hull: self.structure.hull,
+                decks: self.structure.decks.into_owned(|d| d),
+                bulkheads: self.structure.bulkheads.into_owned(|b| b),
+            },
+            base_objects: self
+                .base_objects
+                .into_iter()
+                .map(BaseObjectSpec::into_owned)
+                .collect(),
+            derived_objects: self
+                .derived_objects
+                .into_iter()
+                .map(|d| DerivedObjectSpec {
+                    id: owned(d.id),
+                    base_object: match d.base_object {
+                        BaseRefSpec::Id(id) => BaseRefSpec::Id(owned(id)),
+                        BaseRefSpec::Inline(b) => BaseRefSpec::Inline(Box::new(b.into_owned())),
+                    },
+                    reference_state: owned_layer(d.reference_state),
+                    affiliations: owned_layer(d.affiliations),
+                    group: d.group.map(Field::into_owned),
+                })
+                .collect(),
+            ignored: self.ignored,
+        }
+    }
+}
+
+impl BaseObjectSpec<'_> {
+    /// The same base object owning its text.
+    pub fn into_owned(self) -> BaseObjectSpec<'static> {
+        BaseObjectSpec {
+            id: owned(self.id),
+            box_dimensions: self.box_dimensions,
+            weight_information: self.weight_information,
+            base_state: owned_layer(self.base_state),
+            file_3d: self.file_3d.map(owned),
+        }
+    }
+}
+
 /// Parses a ship specification from JSON text; `file` names the source in errors. Fields keel
 /// does not know are collected in [`ShipSpec::ignored`] (their JSON paths) so that validation
 /// can warn about them.
-pub fn parse(text: &str, file: &str) -> Result<ShipSpec> {
+pub fn parse<'a>(text: &'a str, file: &str) -> Result<ShipSpec<'a>> {
     if text.trim().is_empty() {
-        return parse_json(text, file);
+        return Err(empty_file(file));
     }
-    // One structural pass (duplicate keys, arrays where objects belong), then one typed pass
-    // that also collects the ignored fields.
-    structure::check_structure(text, file, &SPEC_OBJECTS)?;
-    let (mut spec, ignored) = typed_ignored::<ShipSpec>(text, file)?;
+    // One pass: the typed parse that also refuses repeated keys and arrays where objects
+    // belong, and collects the ignored fields.
+    let (mut spec, ignored) =
+        checked::from_str_quiet::<ShipSpec>(text, file, &validate::VESSELJS_UNUSED)?;
     spec.ignored = ignored;
     Ok(spec)
 }
 
-/// Like [`parse_json`], also returning the JSON paths of the fields that were ignored.
+/// Like [`parse_json`], also returning the JSON paths of the fields that were ignored (see
+/// [`checked`]).
 pub fn parse_json_ignored<T: serde::de::DeserializeOwned>(
     text: &str,
     file: &str,
 ) -> Result<(T, Vec<String>)> {
     if text.trim().is_empty() {
-        return parse_json(text, file).map(|v| (v, Vec::new()));
+        return Err(empty_file(file));
     }
-    check_duplicate_keys(text, file)?;
-    typed_ignored(text, file)
-}
-
-/// The typed parse of a text whose structure is checked, with the ignored fields' paths.
-fn typed_ignored<T: serde::de::DeserializeOwned>(
-    text: &str,
-    file: &str,
-) -> Result<(T, Vec<String>)> {
-    let mut ignored = Vec::new();
-    let de = &mut serde_json::Deserializer::from_str(text);
-    let parsed = serde_ignored::deserialize(&mut *de, |p| ignored.push(ignored_path(&p)));
-    match parsed.and_then(|v| de.end().map(|_| v)) {
-        Ok(v) => Ok((v, ignored)),
-        // The slow path says where the error is.
-        Err(_) => parse_json(text, file).map(|v| (v, Vec::new())),
-    }
-}
-
-/// A path of serde_ignored as its `Display` writes it (`a.b.2.c`, `?` for an option or a
-/// newtype), built from its segments in one string (the `Display` formats recursively, which
-/// costs microseconds a path).
-fn ignored_path(p: &serde_ignored::Path) -> String {
-    use serde_ignored::Path;
-    let mut segs: Vec<&Path> = Vec::new();
-    let mut cur = p;
-    while let Path::Seq { parent, .. }
-    | Path::Map { parent, .. }
-    | Path::Some { parent }
-    | Path::NewtypeStruct { parent }
-    | Path::NewtypeVariant { parent } = cur
-    {
-        segs.push(cur);
-        cur = parent;
-    }
-    if segs.is_empty() {
-        return ".".into();
-    }
-    let mut s = String::new();
-    for (k, seg) in segs.iter().rev().enumerate() {
-        if k > 0 {
-            s.push('.');
-        }
-        match seg {
-            Path::Seq { index, .. } => s.push_str(&index.to_string()),
-            Path::Map { key, .. } => s.push_str(key),
-            _ => s.push('?'),
-        }
-    }
-    s
+    checked::from_str(text, file)
 }
 
 /// The name keel gives a ship or scene read from `path`: its file stem (`ship` when it has
@@ -355,9 +389,9 @@ pub fn file_stem(path: &std::path::Path) -> String {
 }
 
 /// Reads and parses a ship specification file.
-pub fn load(path: &std::path::Path) -> Result<ShipSpec> {
+pub fn load(path: &std::path::Path) -> Result<ShipSpec<'static>> {
     let text = read_text(path)?;
-    parse(&text, &path.display().to_string())
+    parse(&text, &path.display().to_string()).map(ShipSpec::into_owned)
 }
 
 /// The largest input file read, bytes.
@@ -391,29 +425,6 @@ pub fn read_text(path: &std::path::Path) -> Result<String> {
         None => text,
     })
 }
-
-/// Paths of a ship spec that must be JSON objects when present (serde would also accept an array
-/// for a struct, filling its fields by position, or an empty array as all defaults, and so drop
-/// part of a loading without a word). `*` is any key, `[*]` any element.
-pub const SPEC_OBJECTS: [&str; 17] = [
-    "designState",
-    "designState.calculationParameters",
-    "designState.objectOverrides",
-    "designState.objectOverrides.common",
-    "designState.objectOverrides.baseByID",
-    "designState.objectOverrides.baseByID.*",
-    "designState.objectOverrides.derivedByGroup",
-    "designState.objectOverrides.derivedByGroup.*",
-    "designState.objectOverrides.derivedByID",
-    "designState.objectOverrides.derivedByID.*",
-    "structure",
-    "structure.hull",
-    "structure.hull.attributes",
-    "structure.hull.halfBreadths",
-    "structure.decks.*",
-    "structure.bulkheads.*",
-    "derivedObjects[*].affiliations",
-];
 
 /// Checks that every path matching one of `patterns` holds an object (or null), naming the
 /// first that does not.
@@ -484,11 +495,7 @@ pub fn check_duplicate_keys(text: &str, file: &str) -> Result<()> {
 /// with the JSON path of the offending field.
 pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Result<T> {
     if text.trim().is_empty() {
-        return Err(Error::Spec {
-            file: file.to_string(),
-            path: "(top level)".into(),
-            reason: "the file is empty: expected a JSON object".into(),
-        });
+        return Err(empty_file(file));
     }
     check_duplicate_keys(text, file)?;
     // Fast path; on failure parse again with path tracking to say where.
@@ -546,6 +553,15 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Res
     Ok(value)
 }
 
+/// The error for a file with nothing but white space.
+fn empty_file(file: &str) -> Error {
+    Error::Spec {
+        file: file.to_string(),
+        path: "(top level)".into(),
+        reason: "the file is empty: expected a JSON object".into(),
+    }
+}
+
 /// A serde message without its " at line L column C" suffix.
 pub fn strip_position_text(msg: &str) -> String {
     strip_position(msg)
@@ -555,34 +571,5 @@ fn strip_position(msg: &str) -> String {
     match msg.find(" at line ") {
         Some(i) => msg[..i].to_string(),
         None => msg.to_string(),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn ignored_paths_are_written_as_serde_ignored_writes_them() {
-        let text = r#"{"a": {"b": [1, {"c": 2}]}, "d": 3}"#;
-        #[derive(serde::Deserialize)]
-        #[allow(dead_code)]
-        struct A {
-            a: Option<B>,
-        }
-        #[derive(serde::Deserialize)]
-        #[allow(dead_code)]
-        struct B {
-            b: (u8, C),
-        }
-        #[derive(serde::Deserialize)]
-        struct C {}
-        let (mut ours, mut theirs) = (Vec::new(), Vec::new());
-        let de = &mut serde_json::Deserializer::from_str(text);
-        let _: A = serde_ignored::deserialize(de, |p| {
-            ours.push(super::ignored_path(&p));
-            theirs.push(p.to_string());
-        })
-        .unwrap();
-        assert_eq!(ours.len(), 2);
-        assert_eq!(ours, theirs);
     }
 }

@@ -6,12 +6,11 @@
 //! authoritative even when the base state lacks it (Vessel.js silently drops such overrides,
 //! bug 14), and fullness must lie in [0, 1] (bug 15).
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{HashMap, HashSet};
 
 use nalgebra::Vector3;
-use serde_json::Value;
 
-use super::{BaseObjectSpec, BaseRefSpec, ShipSpec};
+use super::{BaseObjectSpec, BaseRefSpec, Field, Keyed, ShipSpec};
 use crate::error::{Error, Result};
 use crate::hull::OffsetGrid;
 use crate::hydrostatics::offsets::OffsetHydrostatics;
@@ -68,7 +67,7 @@ impl Ctx<'_> {
         }
     }
 
-    fn fullness(&self, path: impl FnOnce() -> String, v: &Value) -> Result<f64> {
+    fn fullness(&self, path: impl FnOnce() -> String, v: &Field) -> Result<f64> {
         match v.as_f64() {
             Some(f) if (0.0..=1.0).contains(&f) => Ok(f),
             Some(f) => Err(self.err(path(), format!("fullness must lie in [0, 1], found {f}"))),
@@ -288,14 +287,12 @@ fn offsets_grid(cx: &Ctx, spec: &ShipSpec, dims: &HullDimensions) -> Result<Offs
 /// Reads an optional number from `calculationParameters`; empty strings and null count as
 /// missing (public specs use ""), other strings are errors.
 fn param(cx: &Ctx, spec: &ShipSpec, key: &str) -> Result<Option<f64>> {
-    let path = format!("designState.calculationParameters.{key}");
+    let path = || format!("designState.calculationParameters.{key}");
     match spec.design_state.calculation_parameters.get(key) {
-        None | Some(Value::Null) => Ok(None),
-        Some(Value::String(s)) if s.trim().is_empty() => Ok(None),
-        Some(Value::Number(x)) => Ok(Some(
-            cx.finite(|| path.to_string(), x.as_f64().unwrap_or(f64::NAN))?,
-        )),
-        Some(v) => Err(cx.err(path, format!("expected a number, found {v}"))),
+        None => Ok(None),
+        Some(v) if v.is_unset() => Ok(None),
+        Some(Field::Number(x)) => Ok(Some(cx.finite(path, *x)?)),
+        Some(v) => Err(cx.err(path(), format!("expected a number, found {v}"))),
     }
 }
 
@@ -396,7 +393,7 @@ fn design_parameters(
 
 fn decks(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<Deck>> {
     let mut out = Vec::new();
-    for (name, d) in &spec.structure.decks {
+    for (name, d) in spec.structure.decks.iter() {
         let p = format!("structure.decks.{name}");
         let (mut x_aft, mut x_fwd) = (
             cx.finite(|| format!("{p}.xAft"), d.x_aft)?,
@@ -410,7 +407,7 @@ fn decks(cx: &mut Ctx, spec: &ShipSpec) -> Result<Vec<Deck>> {
             std::mem::swap(&mut x_aft, &mut x_fwd);
         }
         out.push(Deck {
-            name: name.clone(),
+            name: name.to_string(),
             z_floor: cx.finite(|| format!("{p}.zFloor"), d.z_floor)?,
             thickness: cx.non_negative(|| format!("{p}.thickness"), d.thickness)?,
             x_aft,
@@ -430,7 +427,7 @@ fn bulkheads(cx: &Ctx, spec: &ShipSpec) -> Result<Vec<Bulkhead>> {
         .map(|(name, b)| {
             let p = format!("structure.bulkheads.{name}");
             Ok(Bulkhead {
-                name: name.clone(),
+                name: name.to_string(),
                 x_aft: cx.finite(|| format!("{p}.xAft"), b.x_aft)?,
                 thickness: cx.non_negative(|| format!("{p}.thickness"), b.thickness)?,
                 density: cx.non_negative(|| format!("{p}.density"), b.density)?,
@@ -441,16 +438,33 @@ fn bulkheads(cx: &Ctx, spec: &ShipSpec) -> Result<Vec<Bulkhead>> {
 
 /// A base object after checking, with the path it came from.
 struct Base<'a> {
-    spec: &'a BaseObjectSpec,
-    path: String,
+    spec: &'a BaseObjectSpec<'a>,
+    path: BasePath,
     cg: CgRule,
     box_dims: Option<Vector3<f64>>,
 }
 
-fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec, path: &str) -> Result<Base<'a>> {
-    check_layer(cx, &b.base_state, &format!("{path}.baseState"))?;
+/// Where a base object is: `baseObjects[k]`, or inline as `derivedObjects[k].baseObject`
+/// (spelled out only when a message needs it).
+#[derive(Clone, Copy)]
+enum BasePath {
+    Listed(usize),
+    Inline(usize),
+}
+
+impl std::fmt::Display for BasePath {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match self {
+            BasePath::Listed(k) => write!(f, "baseObjects[{k}]"),
+            BasePath::Inline(k) => write!(f, "derivedObjects[{k}].baseObject"),
+        }
+    }
+}
+
+fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec<'a>, path: BasePath) -> Result<Base<'a>> {
+    check_layer(cx, &b.base_state, || format!("{path}.baseState"))?;
     let w = &b.weight_information;
-    let wp = format!("{path}.weightInformation");
+    let wp = WeightPath(path);
     cx.non_negative(|| format!("{wp}.lightweight"), w.lightweight)?;
     if let Some(v) = w.content_density {
         cx.non_negative(|| format!("{wp}.contentDensity"), v)?;
@@ -467,7 +481,7 @@ fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec, path: &str) -> Result<Bas
         )),
     };
     let cg = if let Some(m) = &w.fullness_cg_mapping {
-        let mp = format!("{wp}.fullnessCGMapping");
+        let mp = MappingPath(path);
         if m.fullnesses.is_empty() && m.cgs.len() == 1 {
             // Gunnerus has such mappings: one CG and no fullness; it can only mean a fixed CG.
             let c = m.cgs[0];
@@ -480,14 +494,14 @@ fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec, path: &str) -> Result<Bas
             ));
             return Ok(Base {
                 spec: b,
-                path: path.to_string(),
+                path,
                 cg: CgRule::Fixed(Vector3::new(c[0], c[1], c[2])),
                 box_dims,
             });
         }
         if m.fullnesses.is_empty() || m.fullnesses.len() != m.cgs.len() {
             return Err(cx.err(
-                &mp,
+                mp.to_string(),
                 format!(
                     "expected as many cgs as fullnesses (at least one), found {} and {}",
                     m.cgs.len(),
@@ -495,15 +509,15 @@ fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec, path: &str) -> Result<Bas
                 ),
             ));
         }
-        let mut pts = Vec::new();
+        let mut pts = Vec::with_capacity(m.fullnesses.len());
         for (k, (f, c)) in m.fullnesses.iter().zip(&m.cgs).enumerate() {
-            let fp = format!("{mp}.fullnesses[{k}]");
-            cx.finite(|| fp.to_string(), *f)?;
+            let fp = || format!("{mp}.fullnesses[{k}]");
+            cx.finite(fp, *f)?;
             if !(0.0..=1.0).contains(f) {
-                return Err(cx.err(fp, format!("a fullness lies in [0, 1], found {f}")));
+                return Err(cx.err(fp(), format!("a fullness lies in [0, 1], found {f}")));
             }
             if k > 0 && *f <= m.fullnesses[k - 1] {
-                return Err(cx.err(fp, "fullnesses must increase"));
+                return Err(cx.err(fp(), "fullnesses must increase"));
             }
             for (a, v) in c.iter().enumerate() {
                 cx.finite(|| format!("{mp}.cgs[{k}][{a}]"), *v)?;
@@ -521,56 +535,91 @@ fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec, path: &str) -> Result<Bas
     };
     Ok(Base {
         spec: b,
-        path: path.to_string(),
+        path,
         cg,
         box_dims,
     })
 }
 
-/// One state value and the number of the layer it came from (see `layer_path`).
-type Layered<'a> = BTreeMap<&'a str, (&'a Value, u8)>;
+/// `….weightInformation` of a base object.
+#[derive(Clone, Copy)]
+struct WeightPath(BasePath);
+
+impl std::fmt::Display for WeightPath {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "{}.weightInformation", self.0)
+    }
+}
+
+/// `….weightInformation.fullnessCGMapping` of a base object.
+#[derive(Clone, Copy)]
+struct MappingPath(BasePath);
+
+impl std::fmt::Display for MappingPath {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "{}.weightInformation.fullnessCGMapping", self.0)
+    }
+}
+
+/// The state values of an object: each key once, with its value and the number of the layer
+/// it came from (see `layer_path`). A handful of keys: a list beats a tree.
+#[derive(Default)]
+struct Layered<'a>(Vec<(&'a str, &'a Field<'a>, u8)>);
+
+impl<'a> Layered<'a> {
+    fn get(&self, key: &str) -> Option<(&'a Field<'a>, u8)> {
+        self.0.iter().find(|e| e.0 == key).map(|e| (e.1, e.2))
+    }
+
+    fn set(&mut self, key: &'a str, v: &'a Field<'a>, layer: u8) {
+        match self.0.iter_mut().find(|e| e.0 == key) {
+            Some(e) => *e = (key, v, layer),
+            None => self.0.push((key, v, layer)),
+        }
+    }
+}
 
 /// Overlays one layer of state values. Empty strings (how public specs leave a value unset) and
-/// nulls are skipped and listed in `empty` as "layer:key" for a warning.
+/// nulls are skipped and listed in `empty` (layer, key) for a warning.
 fn overlay<'a>(
     state: &mut Layered<'a>,
-    empty: &mut Vec<String>,
-    layer: &'a BTreeMap<String, Value>,
+    empty: &mut Vec<(u8, &'a str)>,
+    layer: &'a Keyed<'a, Field<'a>>,
     k: u8,
 ) {
-    for (key, v) in layer {
-        if matches!(v, Value::String(s) if s.trim().is_empty()) || v.is_null() {
-            empty.push(format!("{k}:{key}"));
+    for (key, v) in layer.iter() {
+        if v.is_unset() {
+            empty.push((k, key));
             continue;
         }
-        state.insert(key.as_str(), (v, k));
+        state.set(key, v, k);
     }
 }
 
 /// Checks the state keys of one override layer: positions are numbers, `fullness` lies in
 /// [0, 1], `exists` is a boolean (empty strings and null are "not given", as in the layering).
-fn check_layer(cx: &Ctx, layer: &BTreeMap<String, Value>, path: &str) -> Result<()> {
-    for (k, v) in layer {
-        let given = !matches!(v, Value::Null) && v.as_str() != Some("");
+fn check_layer(cx: &Ctx, layer: &Keyed<Field>, path: impl Fn() -> String) -> Result<()> {
+    for (k, v) in layer.iter() {
+        let given = !v.is_null() && v.as_str() != Some("");
         if !given {
             continue;
         }
         let number = v
             .as_f64()
             .is_some_and(|x| x.is_finite() && x.abs() <= MAX_SPEC_NUMBER);
-        match k.as_str() {
+        match k {
             "xCentre" | "yCentre" | "zBase" if !number => {
                 return Err(cx.err(
-                    format!("{path}.{k}"),
+                    format!("{}.{k}", path()),
                     format!("expected a number, found {v}"),
                 ));
             }
             "fullness" => {
-                cx.fullness(|| format!("{path}.{k}"), v)?;
+                cx.fullness(|| format!("{}.{k}", path()), v)?;
             }
-            "exists" if !v.is_boolean() => {
+            "exists" if !matches!(v, Field::Bool(_)) => {
                 return Err(cx.err(
-                    format!("{path}.{k}"),
+                    format!("{}.{k}", path()),
                     format!("expected true or false, found {v}"),
                 ));
             }
@@ -581,10 +630,10 @@ fn check_layer(cx: &Ctx, layer: &BTreeMap<String, Value>, path: &str) -> Result<
 }
 
 fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Result<Vec<ShipObject>> {
-    let mut bases: HashMap<String, Base> = HashMap::new();
+    let mut bases: HashMap<&str, Base> = HashMap::with_capacity(spec.base_objects.len());
     for (k, b) in spec.base_objects.iter().enumerate() {
-        let base = check_base(cx, b, &format!("baseObjects[{k}]"))?;
-        if bases.insert(b.id.clone(), base).is_some() {
+        let base = check_base(cx, b, BasePath::Listed(k))?;
+        if bases.insert(&b.id, base).is_some() {
             cx.warnings.push(format!(
                 "{}: baseObjects[{k}].id: duplicate id \"{}\": the later one is used",
                 cx.file, b.id
@@ -594,22 +643,20 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
     let ov = &spec.design_state.object_overrides;
     let op = "designState.objectOverrides";
     // Every layer is checked on its own, also where a later layer shadows it.
-    check_layer(cx, &ov.common, &format!("{op}.common"))?;
+    check_layer(cx, &ov.common, || format!("{op}.common"))?;
     for (name, layers) in [
         ("baseByID", &ov.base_by_id),
         ("derivedByGroup", &ov.derived_by_group),
         ("derivedByID", &ov.derived_by_id),
     ] {
-        for (k, l) in layers {
-            check_layer(cx, l, &format!("{op}.{name}.{k}"))?;
+        for (k, l) in layers.iter() {
+            check_layer(cx, l, || format!("{op}.{name}.{k}"))?;
         }
     }
     for (k, d) in spec.derived_objects.iter().enumerate() {
-        check_layer(
-            cx,
-            &d.reference_state,
-            &format!("derivedObjects[{k}].referenceState"),
-        )?;
+        check_layer(cx, &d.reference_state, || {
+            format!("derivedObjects[{k}].referenceState")
+        })?;
     }
     if spec.derived_objects.len() > MAX_OBJECTS {
         return Err(cx.err(
@@ -620,34 +667,39 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
             ),
         ));
     }
-    let ids: Vec<&str> = spec.derived_objects.iter().map(|d| d.id.as_str()).collect();
+    let ids: HashSet<&str> = if ov.derived_by_id.is_empty() {
+        HashSet::new()
+    } else {
+        spec.derived_objects.iter().map(|d| d.id.as_ref()).collect()
+    };
     for id in ov.derived_by_id.keys() {
-        if !ids.contains(&id.as_str()) {
+        if !ids.contains(id) {
             cx.warnings.push(format!(
                 "{}: {op}.derivedByID.{id}: no derived object has this id; the override is unused",
                 cx.file
             ));
         }
     }
-    let mut out: Vec<ShipObject> = Vec::new();
+    let mut out: Vec<ShipObject> = Vec::with_capacity(spec.derived_objects.len());
+    let mut placed: HashSet<&str> = HashSet::with_capacity(spec.derived_objects.len());
     for (k, d) in spec.derived_objects.iter().enumerate() {
-        let p = format!("derivedObjects[{k}]");
+        let p = DerivedPath(k);
         let inline;
         let base = match &d.base_object {
-            BaseRefSpec::Id(id) => bases.get(id).ok_or_else(|| {
+            BaseRefSpec::Id(id) => bases.get(id.as_ref()).ok_or_else(|| {
                 cx.err(
                     format!("{p}.baseObject"),
                     format!("unknown base object \"{id}\""),
                 )
             })?,
             BaseRefSpec::Inline(b) => {
-                inline = check_base(cx, b, &format!("{p}.baseObject"))?;
+                inline = check_base(cx, b, BasePath::Inline(k))?;
                 &inline
             }
         };
         let group = match (d.affiliations.get("group"), d.group.as_ref()) {
-            (Some(Value::String(s)), _) | (None, Some(Value::String(s))) => Some(s.clone()),
-            (None, None) | (Some(Value::Null), _) | (None, Some(Value::Null)) => None,
+            (Some(Field::Str(s)), _) | (None, Some(Field::Str(s))) => Some(s.to_string()),
+            (None, None) | (Some(Field::Null), _) | (None, Some(Field::Null)) => None,
             (Some(v), _) => {
                 return Err(Error::spec(
                     cx.file,
@@ -674,8 +726,8 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
                 _ => format!("{op}.derivedByID.{}", d.id),
             }
         };
-        let mut state: Layered = BTreeMap::new();
-        let mut empty: Vec<String> = Vec::new();
+        let mut state = Layered::default();
+        let mut empty: Vec<(u8, &str)> = Vec::new();
         overlay(&mut state, &mut empty, &base.spec.base_state, 0);
         overlay(&mut state, &mut empty, &d.reference_state, 1);
         overlay(&mut state, &mut empty, &ov.common, 2);
@@ -690,12 +742,8 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
         if let Some(l) = ov.derived_by_id.get(&d.id) {
             overlay(&mut state, &mut empty, l, 5);
         }
-        for (k, key) in empty.iter().map(|e| e.split_once(':').expect("layer:key")) {
-            let w = format!(
-                "{}: {}.{key}: empty value ignored",
-                cx.file,
-                layer_path(k.parse().unwrap_or(5))
-            );
+        for &(k, key) in &empty {
+            let w = format!("{}: {}.{key}: empty value ignored", cx.file, layer_path(k));
             if !cx.warnings.contains(&w) {
                 cx.warnings.push(w);
             }
@@ -707,7 +755,7 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
                     .filter(|x| x.is_finite() && x.abs() <= MAX_SPEC_NUMBER)
                     .ok_or_else(|| {
                         cx.err(
-                            format!("{}.{key}", layer_path(*path)),
+                            format!("{}.{key}", layer_path(path)),
                             format!("expected a number, found {v}"),
                         )
                     }),
@@ -728,7 +776,7 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
             ("zBase", position.z, -depth, depth + 100.0),
         ] {
             if !(lo..=hi).contains(&v) {
-                let layer = state.get(key).map_or(1, |(_, l)| *l);
+                let layer = state.get(key).map_or(1, |(_, l)| l);
                 return Err(cx.err(
                     format!("{}.{key}", layer_path(layer)),
                     format!("{v} m lies far outside the hull (expected {lo:.1} to {hi:.1} m)"),
@@ -736,30 +784,30 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
             }
         }
         let fullness = match state.get("fullness") {
-            Some((v, path)) => cx.fullness(|| format!("{}.fullness", layer_path(*path)), v)?,
+            Some((v, path)) => cx.fullness(|| format!("{}.fullness", layer_path(path)), v)?,
             None => 0.0,
         };
         let exists = match state.get("exists") {
             None => true,
-            Some((Value::Bool(b), _)) => *b,
+            Some((Field::Bool(b), _)) => *b,
             Some((v, path)) => {
                 return Err(cx.err(
-                    format!("{}.exists", layer_path(*path)),
+                    format!("{}.exists", layer_path(path)),
                     format!("expected true or false, found {v}"),
                 ));
             }
         };
         if let Some(dims) = base.box_dims {
-            let rel = match &base.cg {
-                CgRule::Fixed(c) => vec![*c],
-                CgRule::Mapping(pts) => pts.iter().map(|p| p.1).collect(),
-            };
-            let outside = rel.iter().any(|c| {
+            let off = |c: &Vector3<f64>| {
                 c.x.abs() > dims.x / 2.0 + 1e-6
                     || c.y.abs() > dims.y / 2.0 + 1e-6
                     || c.z < -1e-6
                     || c.z > dims.z + 1e-6
-            });
+            };
+            let outside = match &base.cg {
+                CgRule::Fixed(c) => off(c),
+                CgRule::Mapping(pts) => pts.iter().any(|p| off(&p.1)),
+            };
             if outside {
                 cx.warnings.push(format!(
                     "{}: {}.weightInformation: the CG relative to (xCentre, yCentre, zBase) lies outside the object's box, as if given in absolute coordinates (used as relative, as Vessel.js does)",
@@ -768,7 +816,9 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
             }
         }
         let w = &base.spec.weight_information;
-        if let Some(prev) = out.iter().position(|o| o.id == d.id) {
+        if !placed.insert(d.id.as_ref())
+            && let Some(prev) = out.iter().position(|o| o.id == d.id.as_ref())
+        {
             cx.warnings.push(format!(
                 "{}: {p}.id: duplicate id \"{}\": the later one is used",
                 cx.file, d.id
@@ -776,15 +826,15 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
             out.remove(prev);
         }
         out.push(ShipObject {
-            id: d.id.clone(),
-            base_id: base.spec.id.clone(),
+            id: d.id.to_string(),
+            base_id: base.spec.id.to_string(),
             group,
             box_dims: base.box_dims,
             lightweight: w.lightweight,
             content_density: w.content_density.unwrap_or(0.0),
             volume_capacity: w.volume_capacity.unwrap_or(0.0),
             cg: base.cg.clone(),
-            file_3d: base.spec.file_3d.clone(),
+            file_3d: base.spec.file_3d.as_deref().map(str::to_string),
             design_state: ObjectState {
                 position,
                 fullness,
@@ -793,6 +843,16 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
         });
     }
     Ok(out)
+}
+
+/// `derivedObjects[k]`, spelled out only when a message needs it.
+#[derive(Clone, Copy)]
+struct DerivedPath(usize);
+
+impl std::fmt::Display for DerivedPath {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "derivedObjects[{}]", self.0)
+    }
 }
 
 /// Parses, validates and names a ship from JSON text.
