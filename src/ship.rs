@@ -91,7 +91,8 @@ pub struct Bulkhead {
 pub enum CgRule {
     /// CG relative to (xCentre, yCentre, zBase) as a piecewise-linear function of fullness:
     /// (fullness, relative CG in m), fullness ascending.
-    Mapping(Vec<(f64, Vector3<f64>)>),
+    /// Shared by the objects of one base object.
+    Mapping(std::sync::Arc<[(f64, Vector3<f64>)]>),
     /// A fixed relative CG, m.
     Fixed(Vector3<f64>),
 }
@@ -112,8 +113,8 @@ pub struct ObjectState {
 pub struct ShipObject {
     /// Derived object id.
     pub id: String,
-    /// Base object id.
-    pub base_id: String,
+    /// Base object id (shared by the objects of one base object).
+    pub base_id: std::sync::Arc<str>,
     /// `affiliations.group` (or the top-level `group`).
     pub group: Option<String>,
     /// Box dimensions (length, breadth, height), m.
@@ -126,8 +127,8 @@ pub struct ShipObject {
     pub volume_capacity: f64,
     /// CG rule.
     pub cg: CgRule,
-    /// STL file named by the base object (visual only).
-    pub file_3d: Option<String>,
+    /// STL file named by the base object (visual only; shared by its objects).
+    pub file_3d: Option<std::sync::Arc<str>>,
     /// State in the design loading condition (after all overrides).
     pub design_state: ObjectState,
 }

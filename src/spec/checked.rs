@@ -3,11 +3,12 @@
 //!
 //! [`from_str`] deserialises any `T` through a thin adapter around serde_json's deserializer.
 //! On the way it
-//! * refuses a key repeated in its object (serde would keep the last one without a word),
-//!   also inside values that are skipped;
+//! * refuses a key repeated in an object read as a map or a JSON value (serde would keep the
+//!   last one without a word; serde itself refuses a struct's field given twice);
 //! * reads every struct from a JSON object only (serde would fill a struct from an array by
 //!   position, or an empty array as all defaults);
-//! * collects the JSON paths of fields `T` does not read (`a.b[2].c`);
+//! * collects the JSON paths of fields `T` does not read (`a.b[2].c`), whose contents it
+//!   skips unread;
 //! * on an error names the JSON path of the deepest value that failed, or the line and column
 //!   of malformed JSON.
 //!
@@ -36,8 +37,8 @@ pub fn from_str<'de, T: Deserialize<'de>>(text: &'de str, file: &str) -> Result<
     from_str_quiet(text, file, &[])
 }
 
-/// Like [`from_str`], leaving out of the ignored paths the fields named in `quiet` (fields
-/// known to be of no use, which need no warning).
+/// Like [`from_str`], leaving out of the ignored paths the fields named in `quiet` and every
+/// field inside them (fields known to be of no use, which need no warning).
 pub fn from_str_quiet<'de, T: Deserialize<'de>>(
     text: &'de str,
     file: &str,
@@ -74,8 +75,6 @@ struct Ctx<'de> {
     keys: Vec<Cow<'de, str>>,
     /// The key just read, until its value is read.
     key: Option<Cow<'de, str>>,
-    /// How many skipped values are open (their contents are not reported as ignored).
-    skipping: usize,
     /// Names of fields left out of `ignored`.
     quiet: &'de [&'de str],
     ignored: Vec<String>,
@@ -106,18 +105,23 @@ impl<'de> Ctx<'de> {
     }
 
     /// Replaces the innermost path segment (that of the array or object being read).
+    #[inline]
     fn set_last(&mut self, seg: Seg<'de>) {
         if let Some(last) = self.path.last_mut() {
             *last = seg;
         }
     }
 
-    /// Whether the value being read is a field named in `quiet`.
+    /// Whether the value being read is, or lies inside, a field named in `quiet` (the field
+    /// itself first: that is where a quiet field is most often met).
     fn is_quiet(&self) -> bool {
-        match self.path.last() {
-            Some(Seg::Key(k)) => self.quiet.contains(&k.as_ref()),
-            _ => false,
+        if self.quiet.is_empty() {
+            return false;
         }
+        self.path
+            .iter()
+            .rev()
+            .any(|s| matches!(s, Seg::Key(k) if self.quiet.contains(&k.as_ref())))
     }
 
     fn note_failure(&mut self) {
@@ -206,6 +210,7 @@ fn visit<'b, 'de, V>(cx: &'b mut Ctx<'de>, inner: V) -> Visit<'b, 'de, V> {
 
 macro_rules! forward_plain {
     ($($method:ident),*) => {$(
+        #[inline]
         fn $method<V: Visitor<'de>>(self, visitor: V) -> std::result::Result<V::Value, D::Error> {
             self.de.$method(visit(self.cx, visitor))
         }
@@ -214,6 +219,7 @@ macro_rules! forward_plain {
 
 macro_rules! forward_scalar {
     ($($method:ident),*) => {$(
+        #[inline]
         fn $method<V: Visitor<'de>>(self, visitor: V) -> std::result::Result<V::Value, D::Error> {
             self.de.$method(visitor)
         }
@@ -249,6 +255,7 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for Wrap<'_, 'de, D> {
         deserialize_identifier
     );
 
+    #[inline]
     fn deserialize_unit_struct<V: Visitor<'de>>(
         self,
         name: &'static str,
@@ -258,6 +265,7 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for Wrap<'_, 'de, D> {
             .deserialize_unit_struct(name, visit(self.cx, visitor))
     }
 
+    #[inline]
     fn deserialize_newtype_struct<V: Visitor<'de>>(
         self,
         name: &'static str,
@@ -267,6 +275,7 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for Wrap<'_, 'de, D> {
             .deserialize_newtype_struct(name, visit(self.cx, visitor))
     }
 
+    #[inline]
     fn deserialize_tuple<V: Visitor<'de>>(
         self,
         len: usize,
@@ -275,6 +284,7 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for Wrap<'_, 'de, D> {
         self.de.deserialize_tuple(len, visit(self.cx, visitor))
     }
 
+    #[inline]
     fn deserialize_tuple_struct<V: Visitor<'de>>(
         self,
         name: &'static str,
@@ -285,6 +295,7 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for Wrap<'_, 'de, D> {
             .deserialize_tuple_struct(name, len, visit(self.cx, visitor))
     }
 
+    #[inline]
     fn deserialize_map<V: Visitor<'de>>(
         self,
         visitor: V,
@@ -297,6 +308,7 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for Wrap<'_, 'de, D> {
     }
 
     /// A struct is read from an object only.
+    #[inline]
     fn deserialize_struct<V: Visitor<'de>>(
         self,
         _name: &'static str,
@@ -310,6 +322,7 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for Wrap<'_, 'de, D> {
         })
     }
 
+    #[inline]
     fn deserialize_enum<V: Visitor<'de>>(
         self,
         name: &'static str,
@@ -320,21 +333,19 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for Wrap<'_, 'de, D> {
             .deserialize_enum(name, variants, visit(self.cx, visitor))
     }
 
-    /// A field the target does not read: its path is recorded (not those of its contents),
-    /// and its contents are still walked for repeated keys.
+    /// A field the target does not read: its path is recorded, and its contents are skipped
+    /// unread (serde_json still checks their syntax; a repeated key in them changes nothing).
     fn deserialize_ignored_any<V: Visitor<'de>>(
         self,
         visitor: V,
     ) -> std::result::Result<V::Value, D::Error> {
-        if self.cx.skipping == 0 && !self.cx.is_quiet() {
+        if !self.cx.is_quiet() {
             self.cx.ignored.push(self.cx.path_string());
         }
-        self.cx.skipping += 1;
-        let r = self.de.deserialize_any(visit(&mut *self.cx, visitor));
-        self.cx.skipping -= 1;
-        r
+        self.de.deserialize_ignored_any(visitor)
     }
 
+    #[inline]
     fn is_human_readable(&self) -> bool {
         self.de.is_human_readable()
     }
@@ -348,6 +359,7 @@ struct Seed<'a, 'de, S> {
 
 impl<'de, S: DeserializeSeed<'de>> DeserializeSeed<'de> for Seed<'_, 'de, S> {
     type Value = S::Value;
+    #[inline]
     fn deserialize<D: Deserializer<'de>>(self, de: D) -> std::result::Result<S::Value, D::Error> {
         self.inner.deserialize(Wrap { de, cx: self.cx })
     }
@@ -355,6 +367,7 @@ impl<'de, S: DeserializeSeed<'de>> DeserializeSeed<'de> for Seed<'_, 'de, S> {
 
 macro_rules! forward_visits {
     ($($method:ident($ty:ty)),*) => {$(
+        #[inline]
         fn $method<E: de::Error>(self, v: $ty) -> std::result::Result<Self::Value, E> {
             self.inner.$method(v)
         }
@@ -364,6 +377,7 @@ macro_rules! forward_visits {
 impl<'de, V: Visitor<'de>> Visitor<'de> for Visit<'_, 'de, V> {
     type Value = V::Value;
 
+    #[inline]
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
         if self.shape != Shape::Any {
             f.write_str("a JSON object")
@@ -395,18 +409,22 @@ impl<'de, V: Visitor<'de>> Visitor<'de> for Visit<'_, 'de, V> {
         visit_byte_buf(Vec<u8>)
     );
 
+    #[inline]
     fn visit_none<E: de::Error>(self) -> std::result::Result<V::Value, E> {
         self.inner.visit_none()
     }
 
+    #[inline]
     fn visit_unit<E: de::Error>(self) -> std::result::Result<V::Value, E> {
         self.inner.visit_unit()
     }
 
+    #[inline]
     fn visit_some<D: Deserializer<'de>>(self, de: D) -> std::result::Result<V::Value, D::Error> {
         self.inner.visit_some(Wrap { de, cx: self.cx })
     }
 
+    #[inline]
     fn visit_newtype_struct<D: Deserializer<'de>>(
         self,
         de: D,
@@ -414,6 +432,7 @@ impl<'de, V: Visitor<'de>> Visitor<'de> for Visit<'_, 'de, V> {
         self.inner.visit_newtype_struct(Wrap { de, cx: self.cx })
     }
 
+    #[inline]
     fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> std::result::Result<V::Value, A::Error> {
         // One path segment for the whole array, set to each element's index in turn.
         self.cx.path.push(Seg::Index(0));
@@ -427,6 +446,7 @@ impl<'de, V: Visitor<'de>> Visitor<'de> for Visit<'_, 'de, V> {
         r
     }
 
+    #[inline]
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> std::result::Result<V::Value, A::Error> {
         // One path segment for the whole object, set to each key in turn.
         let start = self.cx.keys.len();
@@ -444,6 +464,7 @@ impl<'de, V: Visitor<'de>> Visitor<'de> for Visit<'_, 'de, V> {
         r
     }
 
+    #[inline]
     fn visit_enum<A: EnumAccess<'de>>(self, data: A) -> std::result::Result<V::Value, A::Error> {
         self.inner.visit_enum(Enum { data, cx: self.cx })
     }
@@ -459,6 +480,7 @@ struct Seq<'a, 'de, A> {
 impl<'de, A: SeqAccess<'de>> SeqAccess<'de> for Seq<'_, 'de, A> {
     type Error = A::Error;
 
+    #[inline]
     fn next_element_seed<T: DeserializeSeed<'de>>(
         &mut self,
         seed: T,
@@ -475,6 +497,7 @@ impl<'de, A: SeqAccess<'de>> SeqAccess<'de> for Seq<'_, 'de, A> {
         r
     }
 
+    #[inline]
     fn size_hint(&self) -> Option<usize> {
         self.seq.size_hint()
     }
@@ -497,6 +520,7 @@ impl<'de, A: MapAccess<'de>> Map<'_, 'de, A> {
     /// Records `key`; whether the object had it already.
     // The key is kept as it is (a `Cow` borrowed from the text is copied for free).
     #[allow(clippy::ptr_arg)]
+    #[inline]
     fn repeated(&mut self, key: &Cow<'de, str>) -> bool {
         if let Some(set) = &mut self.set {
             return !set.insert(key.clone());
@@ -516,6 +540,7 @@ impl<'de, A: MapAccess<'de>> Map<'_, 'de, A> {
 impl<'de, A: MapAccess<'de>> MapAccess<'de> for Map<'_, 'de, A> {
     type Error = A::Error;
 
+    #[inline]
     fn next_key_seed<K: DeserializeSeed<'de>>(
         &mut self,
         seed: K,
@@ -544,6 +569,7 @@ impl<'de, A: MapAccess<'de>> MapAccess<'de> for Map<'_, 'de, A> {
         Ok(Some(key))
     }
 
+    #[inline]
     fn next_value_seed<T: DeserializeSeed<'de>>(
         &mut self,
         seed: T,
@@ -558,6 +584,7 @@ impl<'de, A: MapAccess<'de>> MapAccess<'de> for Map<'_, 'de, A> {
         r
     }
 
+    #[inline]
     fn size_hint(&self) -> Option<usize> {
         self.map.size_hint()
     }
@@ -571,6 +598,7 @@ struct KeySeed<'a, 'de, S> {
 
 impl<'de, S: DeserializeSeed<'de>> DeserializeSeed<'de> for KeySeed<'_, 'de, S> {
     type Value = S::Value;
+    #[inline]
     fn deserialize<D: Deserializer<'de>>(self, de: D) -> std::result::Result<S::Value, D::Error> {
         self.inner.deserialize(KeyDe { de, cx: self.cx })
     }
@@ -584,6 +612,7 @@ struct KeyDe<'a, 'de, D> {
 
 macro_rules! forward_key {
     ($($method:ident),*) => {$(
+        #[inline]
         fn $method<V: Visitor<'de>>(self, visitor: V) -> std::result::Result<V::Value, D::Error> {
             self.de.$method(KeyVisit { inner: visitor, cx: self.cx })
         }
@@ -621,6 +650,7 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for KeyDe<'_, 'de, D> {
         deserialize_ignored_any
     );
 
+    #[inline]
     fn deserialize_unit_struct<V: Visitor<'de>>(
         self,
         name: &'static str,
@@ -635,6 +665,7 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for KeyDe<'_, 'de, D> {
         )
     }
 
+    #[inline]
     fn deserialize_newtype_struct<V: Visitor<'de>>(
         self,
         name: &'static str,
@@ -649,6 +680,7 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for KeyDe<'_, 'de, D> {
         )
     }
 
+    #[inline]
     fn deserialize_tuple<V: Visitor<'de>>(
         self,
         len: usize,
@@ -663,6 +695,7 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for KeyDe<'_, 'de, D> {
         )
     }
 
+    #[inline]
     fn deserialize_tuple_struct<V: Visitor<'de>>(
         self,
         name: &'static str,
@@ -679,6 +712,7 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for KeyDe<'_, 'de, D> {
         )
     }
 
+    #[inline]
     fn deserialize_struct<V: Visitor<'de>>(
         self,
         name: &'static str,
@@ -695,6 +729,7 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for KeyDe<'_, 'de, D> {
         )
     }
 
+    #[inline]
     fn deserialize_enum<V: Visitor<'de>>(
         self,
         name: &'static str,
@@ -711,6 +746,7 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for KeyDe<'_, 'de, D> {
         )
     }
 
+    #[inline]
     fn is_human_readable(&self) -> bool {
         self.de.is_human_readable()
     }
@@ -724,6 +760,7 @@ struct KeyVisit<'a, 'de, V> {
 
 macro_rules! key_from_display {
     ($($method:ident($ty:ty)),*) => {$(
+        #[inline]
         fn $method<E: de::Error>(self, v: $ty) -> std::result::Result<Self::Value, E> {
             self.cx.key = Some(Cow::Owned(v.to_string()));
             self.inner.$method(v)
@@ -734,15 +771,18 @@ macro_rules! key_from_display {
 impl<'de, V: Visitor<'de>> Visitor<'de> for KeyVisit<'_, 'de, V> {
     type Value = V::Value;
 
+    #[inline]
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
         self.inner.expecting(f)
     }
 
+    #[inline]
     fn visit_borrowed_str<E: de::Error>(self, v: &'de str) -> std::result::Result<V::Value, E> {
         self.cx.key = Some(Cow::Borrowed(v));
         self.inner.visit_borrowed_str(v)
     }
 
+    #[inline]
     fn visit_string<E: de::Error>(self, v: String) -> std::result::Result<V::Value, E> {
         self.cx.key = Some(Cow::Owned(v.clone()));
         self.inner.visit_string(v)
@@ -766,33 +806,40 @@ impl<'de, V: Visitor<'de>> Visitor<'de> for KeyVisit<'_, 'de, V> {
         visit_char(char)
     );
 
+    #[inline]
     fn visit_bytes<E: de::Error>(self, v: &[u8]) -> std::result::Result<V::Value, E> {
         self.cx.key = Some(Cow::Owned(String::from_utf8_lossy(v).into_owned()));
         self.inner.visit_bytes(v)
     }
 
+    #[inline]
     fn visit_borrowed_bytes<E: de::Error>(self, v: &'de [u8]) -> std::result::Result<V::Value, E> {
         self.cx.key = Some(String::from_utf8_lossy(v));
         self.inner.visit_borrowed_bytes(v)
     }
 
+    #[inline]
     fn visit_byte_buf<E: de::Error>(self, v: Vec<u8>) -> std::result::Result<V::Value, E> {
         self.cx.key = Some(Cow::Owned(String::from_utf8_lossy(&v).into_owned()));
         self.inner.visit_byte_buf(v)
     }
 
+    #[inline]
     fn visit_none<E: de::Error>(self) -> std::result::Result<V::Value, E> {
         self.inner.visit_none()
     }
 
+    #[inline]
     fn visit_unit<E: de::Error>(self) -> std::result::Result<V::Value, E> {
         self.inner.visit_unit()
     }
 
+    #[inline]
     fn visit_some<D: Deserializer<'de>>(self, de: D) -> std::result::Result<V::Value, D::Error> {
         self.inner.visit_some(KeyDe { de, cx: self.cx })
     }
 
+    #[inline]
     fn visit_newtype_struct<D: Deserializer<'de>>(
         self,
         de: D,
@@ -800,14 +847,17 @@ impl<'de, V: Visitor<'de>> Visitor<'de> for KeyVisit<'_, 'de, V> {
         self.inner.visit_newtype_struct(KeyDe { de, cx: self.cx })
     }
 
+    #[inline]
     fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> std::result::Result<V::Value, A::Error> {
         self.inner.visit_seq(seq)
     }
 
+    #[inline]
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> std::result::Result<V::Value, A::Error> {
         self.inner.visit_map(map)
     }
 
+    #[inline]
     fn visit_enum<A: EnumAccess<'de>>(self, data: A) -> std::result::Result<V::Value, A::Error> {
         self.inner.visit_enum(data)
     }
@@ -823,6 +873,7 @@ impl<'a, 'de, A: EnumAccess<'de>> EnumAccess<'de> for Enum<'a, 'de, A> {
     type Error = A::Error;
     type Variant = Variant<'a, 'de, A::Variant>;
 
+    #[inline]
     fn variant_seed<S: DeserializeSeed<'de>>(
         self,
         seed: S,
@@ -846,10 +897,12 @@ struct Variant<'a, 'de, A> {
 impl<'de, A: VariantAccess<'de>> VariantAccess<'de> for Variant<'_, 'de, A> {
     type Error = A::Error;
 
+    #[inline]
     fn unit_variant(self) -> std::result::Result<(), A::Error> {
         self.variant.unit_variant()
     }
 
+    #[inline]
     fn newtype_variant_seed<S: DeserializeSeed<'de>>(
         self,
         seed: S,
@@ -860,6 +913,7 @@ impl<'de, A: VariantAccess<'de>> VariantAccess<'de> for Variant<'_, 'de, A> {
         })
     }
 
+    #[inline]
     fn tuple_variant<V: Visitor<'de>>(
         self,
         len: usize,
@@ -868,6 +922,7 @@ impl<'de, A: VariantAccess<'de>> VariantAccess<'de> for Variant<'_, 'de, A> {
         self.variant.tuple_variant(len, visit(self.cx, visitor))
     }
 
+    #[inline]
     fn struct_variant<V: Visitor<'de>>(
         self,
         fields: &'static [&'static str],
@@ -930,10 +985,11 @@ mod tests {
 
     #[test]
     fn ignored_fields_are_listed_by_path_except_quiet_ones() {
-        let text = r#"{"a": {"x": 1, "y": {"deep": [1, 2]}}, "list": [{"x": 2}, {"z": 3, "style": {}}],
-            "style": {"color": "red"}, "top": null}"#;
+        let text = r#"{"a": {"x": 1, "y": {"deep": [1, 2]}}, "list": [{"x": 2}, {"z": 3, "style": {"q": 1}}],
+            "style": {"color": "red"}, "top": null, "skipped": {"q": 1, "q": 1}}"#;
         let (o, ignored) = parse(text).unwrap();
-        assert_eq!(ignored, ["a.y", "list[1].z", "top"]);
+        // A repeated key inside a skipped field changes nothing and is let through.
+        assert_eq!(ignored, ["a.y", "list[1].z", "top", "skipped"]);
         assert_eq!(o.list.len(), 2);
     }
 
@@ -947,7 +1003,6 @@ mod tests {
                 "list[1].tags.t",
             ),
             (r#"{"v": {"p": {"q": 1, "q": 1}}}"#, "v.p.q"),
-            (r#"{"skipped": {"q": 1, "q": 1}}"#, "skipped.q"),
             // A key spelled with an escape is the same key.
             (r#"{"m": {"k": 1, "\u006b": 2}}"#, "m.k"),
         ] {

@@ -240,8 +240,17 @@ pub struct DerivedObjectSpec<'a> {
     pub reference_state: Keyed<'a, Field<'a>>,
     /// `group` is what `derivedByGroup` and `--fill` match.
     #[serde(default, borrow)]
-    pub affiliations: Keyed<'a, Field<'a>>,
+    pub affiliations: AffiliationsSpec<'a>,
     /// Top-level group (used when `affiliations.group` is absent).
+    #[serde(default, borrow)]
+    pub group: Option<Field<'a>>,
+}
+
+/// `affiliations` of a derived object: keel reads its `group` only (the other keys, such as
+/// `Deck` and `SFI`, are descriptive).
+#[derive(Debug, Clone, Default, Deserialize)]
+pub struct AffiliationsSpec<'a> {
+    /// The group name (a string) that `derivedByGroup` and `--fill` match.
     #[serde(default, borrow)]
     pub group: Option<Field<'a>>,
 }
@@ -332,7 +341,9 @@ impl ShipSpec<'_> {
                         BaseRefSpec::Inline(b) => BaseRefSpec::Inline(Box::new(b.into_owned())),
                     },
                     reference_state: owned_layer(d.reference_state),
-                    affiliations: owned_layer(d.affiliations),
+                    affiliations: AffiliationsSpec {
+                        group: d.affiliations.group.map(Field::into_owned),
+                    },
                     group: d.group.map(Field::into_owned),
                 })
                 .collect(),

@@ -6,7 +6,8 @@
 //! authoritative even when the base state lacks it (Vessel.js silently drops such overrides,
 //! bug 14), and fullness must lie in [0, 1] (bug 15).
 
-use std::collections::{HashMap, HashSet};
+use foldhash::HashMap;
+use std::sync::Arc;
 
 use nalgebra::Vector3;
 
@@ -439,6 +440,9 @@ fn bulkheads(cx: &Ctx, spec: &ShipSpec) -> Result<Vec<Bulkhead>> {
 /// A base object after checking, with the path it came from.
 struct Base<'a> {
     spec: &'a BaseObjectSpec<'a>,
+    /// The id and STL file name as the ship's objects keep them (one copy per base object).
+    id: Arc<str>,
+    file_3d: Option<Arc<str>>,
     path: BasePath,
     cg: CgRule,
     box_dims: Option<Vector3<f64>>,
@@ -494,6 +498,8 @@ fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec<'a>, path: BasePath) -> Re
             ));
             return Ok(Base {
                 spec: b,
+                id: Arc::from(b.id.as_ref()),
+                file_3d: b.file_3d.as_deref().map(Arc::from),
                 path,
                 cg: CgRule::Fixed(Vector3::new(c[0], c[1], c[2])),
                 box_dims,
@@ -524,7 +530,7 @@ fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec<'a>, path: BasePath) -> Re
             }
             pts.push((*f, Vector3::new(c[0], c[1], c[2])));
         }
-        CgRule::Mapping(pts)
+        CgRule::Mapping(pts.into())
     } else if let Some(c) = w.cg {
         for (a, v) in c.iter().enumerate() {
             cx.finite(|| format!("{wp}.cg[{a}]"), *v)?;
@@ -535,6 +541,8 @@ fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec<'a>, path: BasePath) -> Re
     };
     Ok(Base {
         spec: b,
+        id: Arc::from(b.id.as_ref()),
+        file_3d: b.file_3d.as_deref().map(Arc::from),
         path,
         cg,
         box_dims,
@@ -630,7 +638,8 @@ fn check_layer(cx: &Ctx, layer: &Keyed<Field>, path: impl Fn() -> String) -> Res
 }
 
 fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Result<Vec<ShipObject>> {
-    let mut bases: HashMap<&str, Base> = HashMap::with_capacity(spec.base_objects.len());
+    let mut bases: HashMap<&str, Base> =
+        HashMap::with_capacity_and_hasher(spec.base_objects.len(), Default::default());
     for (k, b) in spec.base_objects.iter().enumerate() {
         let base = check_base(cx, b, BasePath::Listed(k))?;
         if bases.insert(&b.id, base).is_some() {
@@ -667,21 +676,16 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
             ),
         ));
     }
-    let ids: HashSet<&str> = if ov.derived_by_id.is_empty() {
-        HashSet::new()
-    } else {
-        spec.derived_objects.iter().map(|d| d.id.as_ref()).collect()
-    };
-    for id in ov.derived_by_id.keys() {
-        if !ids.contains(id) {
-            cx.warnings.push(format!(
-                "{}: {op}.derivedByID.{id}: no derived object has this id; the override is unused",
-                cx.file
-            ));
-        }
-    }
-    let mut out: Vec<ShipObject> = Vec::with_capacity(spec.derived_objects.len());
-    let mut placed: HashSet<&str> = HashSet::with_capacity(spec.derived_objects.len());
+    // The warnings of unused derivedByID overrides go here, once every id is known.
+    let unused_at = cx.warnings.len();
+    // Objects by id; of a repeated id, the later object replaces the earlier (which leaves a
+    // hole in `out`).
+    let mut out: Vec<Option<ShipObject>> = Vec::with_capacity(spec.derived_objects.len());
+    let mut placed: HashMap<&str, usize> =
+        HashMap::with_capacity_and_hasher(spec.derived_objects.len(), Default::default());
+    // Reused from object to object.
+    let mut state = Layered::default();
+    let mut empty: Vec<(u8, &str)> = Vec::new();
     for (k, d) in spec.derived_objects.iter().enumerate() {
         let p = DerivedPath(k);
         let inline;
@@ -697,7 +701,7 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
                 &inline
             }
         };
-        let group = match (d.affiliations.get("group"), d.group.as_ref()) {
+        let group = match (d.affiliations.group.as_ref(), d.group.as_ref()) {
             (Some(Field::Str(s)), _) | (None, Some(Field::Str(s))) => Some(s.to_string()),
             (None, None) | (Some(Field::Null), _) | (None, Some(Field::Null)) => None,
             (Some(v), _) => {
@@ -726,8 +730,8 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
                 _ => format!("{op}.derivedByID.{}", d.id),
             }
         };
-        let mut state = Layered::default();
-        let mut empty: Vec<(u8, &str)> = Vec::new();
+        state.0.clear();
+        empty.clear();
         overlay(&mut state, &mut empty, &base.spec.base_state, 0);
         overlay(&mut state, &mut empty, &d.reference_state, 1);
         overlay(&mut state, &mut empty, &ov.common, 2);
@@ -816,33 +820,43 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
             }
         }
         let w = &base.spec.weight_information;
-        if !placed.insert(d.id.as_ref())
-            && let Some(prev) = out.iter().position(|o| o.id == d.id.as_ref())
-        {
+        if let Some(prev) = placed.insert(d.id.as_ref(), out.len()) {
             cx.warnings.push(format!(
                 "{}: {p}.id: duplicate id \"{}\": the later one is used",
                 cx.file, d.id
             ));
-            out.remove(prev);
+            out[prev] = None;
         }
-        out.push(ShipObject {
+        out.push(Some(ShipObject {
             id: d.id.to_string(),
-            base_id: base.spec.id.to_string(),
+            base_id: base.id.clone(),
             group,
             box_dims: base.box_dims,
             lightweight: w.lightweight,
             content_density: w.content_density.unwrap_or(0.0),
             volume_capacity: w.volume_capacity.unwrap_or(0.0),
             cg: base.cg.clone(),
-            file_3d: base.spec.file_3d.as_deref().map(str::to_string),
+            file_3d: base.file_3d.clone(),
             design_state: ObjectState {
                 position,
                 fullness,
                 exists,
             },
-        });
+        }));
     }
-    Ok(out)
+    let unused: Vec<String> = ov
+        .derived_by_id
+        .keys()
+        .filter(|id| !placed.contains_key(id))
+        .map(|id| {
+            format!(
+                "{}: {op}.derivedByID.{id}: no derived object has this id; the override is unused",
+                cx.file
+            )
+        })
+        .collect();
+    cx.warnings.splice(unused_at..unused_at, unused);
+    Ok(out.into_iter().flatten().collect())
 }
 
 /// `derivedObjects[k]`, spelled out only when a message needs it.

@@ -227,7 +227,7 @@ pub fn vessel_meshes(
             &mut compartments
         };
         let centre = Vector3::new(p.x, p.y, p.z + size.z / 2.0) - w.cg;
-        let found = o.file_3d.as_ref().is_some_and(|f| {
+        let found = o.file_3d.as_deref().is_some_and(|f| {
             stl_dirs
                 .iter()
                 .any(|dir| stl(part, &dir.join(f), centre, size))
