@@ -8,7 +8,7 @@
 //! parameters, lightweights and CG mappings (model book bug 16).
 
 use crate::error::{Error, Result};
-use crate::spec::{Field, Keyed, ShipSpec};
+use crate::spec::{Field, ShipSpec, StateSpec};
 
 /// Scale factors along x (length), y (beam) and z (draft and depth).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -127,13 +127,13 @@ pub fn scale_spec<'a>(spec: &ShipSpec<'a>, s: ScaleFactors) -> ShipSpec<'a> {
     out
 }
 
-fn scale_state(state: &mut Keyed<'_, Field<'_>>, s: ScaleFactors) {
-    for (key, f) in [
-        ("xCentre", s.length),
-        ("yCentre", s.beam),
-        ("zBase", s.draft),
+fn scale_state(state: &mut StateSpec<'_>, s: ScaleFactors) {
+    for (v, f) in [
+        (&mut state.x_centre, s.length),
+        (&mut state.y_centre, s.beam),
+        (&mut state.z_base, s.draft),
     ] {
-        if let Some(v) = state.get_mut(key) {
+        if let Some(v) = v {
             scale_value(v, f);
         }
     }

@@ -457,8 +457,15 @@ impl<'de, V: Visitor<'de>> Visitor<'de> for Visit<'_, 'de, V> {
             start,
             set: None,
             check: self.shape != Shape::Struct,
+            keyed: false,
         };
         let r = self.inner.visit_map(&mut m);
+        // Refused between a key and its value (a struct's field given twice): the key is the
+        // place. Refused after the last entry (a missing field): the object is, which the
+        // caller records.
+        if r.is_err() && m.keyed {
+            m.cx.note_failure();
+        }
         m.cx.keys.truncate(start);
         m.cx.path.pop();
         r
@@ -514,6 +521,8 @@ struct Map<'a, 'de, A> {
     set: Option<HashSet<Cow<'de, str>>>,
     /// Whether keys are checked for repeats.
     check: bool,
+    /// Whether a key has been read and its value not yet.
+    keyed: bool,
 }
 
 impl<'de, A: MapAccess<'de>> Map<'_, 'de, A> {
@@ -552,7 +561,10 @@ impl<'de, A: MapAccess<'de>> MapAccess<'de> for Map<'_, 'de, A> {
         });
         let key = match r {
             Ok(Some(k)) => k,
-            Ok(None) => return Ok(None),
+            Ok(None) => {
+                self.keyed = false;
+                return Ok(None);
+            }
             Err(e) => {
                 self.cx.note_failure();
                 return Err(e);
@@ -566,6 +578,7 @@ impl<'de, A: MapAccess<'de>> MapAccess<'de> for Map<'_, 'de, A> {
             self.cx.duplicate = Some(self.cx.path_string());
             return Err(de::Error::custom("duplicate key"));
         }
+        self.keyed = true;
         Ok(Some(key))
     }
 
@@ -574,6 +587,7 @@ impl<'de, A: MapAccess<'de>> MapAccess<'de> for Map<'_, 'de, A> {
         &mut self,
         seed: T,
     ) -> std::result::Result<T::Value, A::Error> {
+        self.keyed = false;
         let r = self.map.next_value_seed(Seed {
             inner: seed,
             cx: &mut *self.cx,
@@ -1015,9 +1029,9 @@ mod tests {
         many.push("\"k7\": 0".into());
         let text = format!("{{\"m\": {{{}}}}}", many.join(", "));
         assert_eq!(spec_error(&text).0, "m.k7");
-        // A struct's own field given twice is refused by serde, at the struct's path.
+        // A struct's own field given twice is refused by serde; the path names it.
         let (p, reason) = spec_error(r#"{"a": {"x": 1, "x": 2}}"#);
-        assert_eq!(p, "a");
+        assert_eq!(p, "a.x");
         assert!(reason.contains("duplicate field `x`"), "{reason}");
     }
 
@@ -1034,6 +1048,19 @@ mod tests {
 
     #[test]
     fn a_wrong_value_is_named_by_its_deepest_path_and_bad_json_by_line() {
+        // A missing field is the object's.
+        #[derive(Debug, Deserialize)]
+        #[allow(dead_code)]
+        struct Need {
+            need: f64,
+        }
+        match from_str_quiet::<Need>(r#"{"other": 1}"#, "t.json", &[]) {
+            Err(Error::Spec { path, reason, .. }) => {
+                assert_eq!(path, "(top level)");
+                assert!(reason.contains("missing field `need`"), "{reason}");
+            }
+            other => panic!("expected a spec error, got {other:?}"),
+        }
         let (p, reason) = spec_error(r#"{"list": [{"x": 1}, {"tags": {"a": 1, "b": "two"}}]}"#);
         assert_eq!(p, "list[1].tags.b");
         assert!(reason.contains("invalid type"), "{reason}");
@@ -1069,6 +1096,33 @@ mod tests {
         assert_eq!(format!("{}", o.m.get("b").unwrap()), "\"esc\\\"aped\"");
         assert_eq!(format!("{}", Field::Number(1e300)), "1e+300");
         assert_eq!(format!("{}", Field::Number(3.0)), "3");
+    }
+
+    #[test]
+    fn a_state_key_keel_does_not_read_is_reported() {
+        // A misspelt key of a reference state (Vessel.js would carry it along unread).
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/specs/vesseljs/barge.json");
+        let text = std::fs::read_to_string(path).unwrap().replacen(
+            "\"zBase\": 0.4",
+            "\"zBase\": 0.4, \"zbase\": 9",
+            1,
+        );
+        let spec = crate::spec::parse(&text, path).unwrap();
+        assert!(
+            spec.ignored
+                .iter()
+                .any(|p| p.ends_with("].referenceState.zbase")),
+            "{:?}",
+            spec.ignored
+        );
+        let ship = crate::spec::validate::validate(&spec, path, "barge").unwrap();
+        assert!(
+            ship.warnings
+                .iter()
+                .any(|w| w.contains("referenceState.zbase: not a field keel reads")),
+            "{:?}",
+            ship.warnings
+        );
     }
 
     #[test]

@@ -5,7 +5,8 @@
 use std::borrow::Cow;
 use std::fmt;
 
-use serde::de::{self, Deserialize, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, Visitor};
+use serde::Deserialize;
+use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, Visitor};
 
 /// One JSON value whose kind is checked after parsing. Strings are borrowed from the text
 /// (copied only when they hold escapes); arrays and objects are only named, not kept.
@@ -263,5 +264,90 @@ impl<'de: 'a, 'a, T: Deserialize<'de>> Deserialize<'de> for Keyed<'a, T> {
             }
         }
         d.deserialize_map(V(std::marker::PhantomData))
+    }
+}
+
+/// The state values keel reads from a base state, a reference state or an override layer, in
+/// the order they are checked: `exists`, `fullness`, `xCentre`, `yCentre`, `zBase` (other keys
+/// are ignored and reported like any unknown field). A value given as `null` is kept as
+/// [`Field::Null`] (public specs leave values unset that way, or as `""`).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+pub struct StateSpec<'a> {
+    /// Whether the object is on board (a boolean).
+    #[serde(default, borrow, deserialize_with = "present")]
+    pub exists: Option<Field<'a>>,
+    /// Filled fraction, in [0, 1].
+    #[serde(default, borrow, deserialize_with = "present")]
+    pub fullness: Option<Field<'a>>,
+    /// Box centre in x, m.
+    #[serde(default, borrow, rename = "xCentre", deserialize_with = "present")]
+    pub x_centre: Option<Field<'a>>,
+    /// Box centre in y, m.
+    #[serde(default, borrow, rename = "yCentre", deserialize_with = "present")]
+    pub y_centre: Option<Field<'a>>,
+    /// Box bottom in z, m.
+    #[serde(default, borrow, rename = "zBase", deserialize_with = "present")]
+    pub z_base: Option<Field<'a>>,
+}
+
+/// A value that is present, `null` included.
+fn present<'de: 'a, 'a, D: Deserializer<'de>>(d: D) -> Result<Option<Field<'a>>, D::Error> {
+    Field::deserialize(d).map(Some)
+}
+
+impl<'a> StateSpec<'a> {
+    /// The keys, in the order of [`StateSpec::values`].
+    pub const KEYS: [&'static str; 5] = ["exists", "fullness", "xCentre", "yCentre", "zBase"];
+    /// Index of `exists` in [`StateSpec::KEYS`].
+    pub const EXISTS: usize = 0;
+    /// Index of `fullness`.
+    pub const FULLNESS: usize = 1;
+    /// Index of `xCentre`.
+    pub const X_CENTRE: usize = 2;
+    /// Index of `yCentre`.
+    pub const Y_CENTRE: usize = 3;
+    /// Index of `zBase`.
+    pub const Z_BASE: usize = 4;
+
+    /// The values by index (see [`StateSpec::KEYS`]).
+    pub fn values(&self) -> [Option<&Field<'a>>; 5] {
+        [
+            self.exists.as_ref(),
+            self.fullness.as_ref(),
+            self.x_centre.as_ref(),
+            self.y_centre.as_ref(),
+            self.z_base.as_ref(),
+        ]
+    }
+
+    /// The given values with their keys, in the order of [`StateSpec::KEYS`].
+    pub fn iter(&self) -> impl Iterator<Item = (usize, &'static str, &Field<'a>)> {
+        self.values()
+            .into_iter()
+            .enumerate()
+            .filter_map(|(i, v)| v.map(|v| (i, Self::KEYS[i], v)))
+    }
+
+    /// The values to change, by index.
+    pub fn values_mut(&mut self) -> [&mut Option<Field<'a>>; 5] {
+        [
+            &mut self.exists,
+            &mut self.fullness,
+            &mut self.x_centre,
+            &mut self.y_centre,
+            &mut self.z_base,
+        ]
+    }
+
+    /// The same state owning its text.
+    pub fn into_owned(self) -> StateSpec<'static> {
+        let own = |v: Option<Field<'a>>| v.map(Field::into_owned);
+        StateSpec {
+            exists: own(self.exists),
+            fullness: own(self.fullness),
+            x_centre: own(self.x_centre),
+            y_centre: own(self.y_centre),
+            z_base: own(self.z_base),
+        }
     }
 }

@@ -13,7 +13,7 @@ use std::borrow::Cow;
 
 use serde::Deserialize;
 
-pub use field::{Field, Keyed};
+pub use field::{Field, Keyed, StateSpec};
 use serde_json::Value;
 
 use crate::error::{Error, Result};
@@ -63,16 +63,16 @@ pub struct DesignStateSpec<'a> {
 pub struct ObjectOverridesSpec<'a> {
     /// Applies to every derived object.
     #[serde(default, borrow)]
-    pub common: Keyed<'a, Field<'a>>,
+    pub common: StateSpec<'a>,
     /// Applies to derived objects of a base object id.
     #[serde(default, borrow, rename = "baseByID")]
-    pub base_by_id: Keyed<'a, Keyed<'a, Field<'a>>>,
+    pub base_by_id: Keyed<'a, StateSpec<'a>>,
     /// Applies to derived objects whose `affiliations.group` matches.
     #[serde(default, borrow)]
-    pub derived_by_group: Keyed<'a, Keyed<'a, Field<'a>>>,
+    pub derived_by_group: Keyed<'a, StateSpec<'a>>,
     /// Applies to one derived object.
     #[serde(default, borrow, rename = "derivedByID")]
-    pub derived_by_id: Keyed<'a, Keyed<'a, Field<'a>>>,
+    pub derived_by_id: Keyed<'a, StateSpec<'a>>,
 }
 
 /// `structure`.
@@ -179,7 +179,7 @@ pub struct BaseObjectSpec<'a> {
     pub weight_information: WeightInformationSpec,
     /// Default state (`fullness`, …).
     #[serde(default, borrow)]
-    pub base_state: Keyed<'a, Field<'a>>,
+    pub base_state: StateSpec<'a>,
     /// STL file name (visual only).
     #[serde(default, borrow, rename = "file3D")]
     pub file_3d: Option<Cow<'a, str>>,
@@ -237,7 +237,7 @@ pub struct DerivedObjectSpec<'a> {
     pub base_object: BaseRefSpec<'a>,
     /// Placement and state: `xCentre`, `yCentre`, `zBase` (m), optionally `fullness`, `exists`.
     #[serde(default, borrow)]
-    pub reference_state: Keyed<'a, Field<'a>>,
+    pub reference_state: StateSpec<'a>,
     /// `group` is what `derivedByGroup` and `--fill` match.
     #[serde(default, borrow)]
     pub affiliations: AffiliationsSpec<'a>,
@@ -315,10 +315,10 @@ impl ShipSpec<'_> {
             design_state: DesignStateSpec {
                 calculation_parameters: owned_layer(self.design_state.calculation_parameters),
                 object_overrides: ObjectOverridesSpec {
-                    common: owned_layer(ov.common),
-                    base_by_id: ov.base_by_id.into_owned(owned_layer),
-                    derived_by_group: ov.derived_by_group.into_owned(owned_layer),
-                    derived_by_id: ov.derived_by_id.into_owned(owned_layer),
+                    common: ov.common.into_owned(),
+                    base_by_id: ov.base_by_id.into_owned(StateSpec::into_owned),
+                    derived_by_group: ov.derived_by_group.into_owned(StateSpec::into_owned),
+                    derived_by_id: ov.derived_by_id.into_owned(StateSpec::into_owned),
                 },
             },
             structure: StructureSpec {
@@ -340,7 +340,7 @@ impl ShipSpec<'_> {
                         BaseRefSpec::Id(id) => BaseRefSpec::Id(owned(id)),
                         BaseRefSpec::Inline(b) => BaseRefSpec::Inline(Box::new(b.into_owned())),
                     },
-                    reference_state: owned_layer(d.reference_state),
+                    reference_state: d.reference_state.into_owned(),
                     affiliations: AffiliationsSpec {
                         group: d.affiliations.group.map(Field::into_owned),
                     },
@@ -359,7 +359,7 @@ impl BaseObjectSpec<'_> {
             id: owned(self.id),
             box_dimensions: self.box_dimensions,
             weight_information: self.weight_information,
-            base_state: owned_layer(self.base_state),
+            base_state: self.base_state.into_owned(),
             file_3d: self.file_3d.map(owned),
         }
     }

@@ -11,7 +11,7 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 
-use super::{BaseObjectSpec, BaseRefSpec, Field, Keyed, ShipSpec};
+use super::{BaseObjectSpec, BaseRefSpec, Field, ShipSpec, StateSpec};
 use crate::error::{Error, Result};
 use crate::hull::OffsetGrid;
 use crate::hydrostatics::offsets::OffsetHydrostatics;
@@ -569,21 +569,14 @@ impl std::fmt::Display for MappingPath {
     }
 }
 
-/// The state values of an object: each key once, with its value and the number of the layer
-/// it came from (see `layer_path`). A handful of keys: a list beats a tree.
+/// The state values of an object: each key (by its index in [`StateSpec::KEYS`]) with its
+/// value and the number of the layer it came from (see `layer_path`).
 #[derive(Default)]
-struct Layered<'a>(Vec<(&'a str, &'a Field<'a>, u8)>);
+struct Layered<'a>([Option<(&'a Field<'a>, u8)>; 5]);
 
 impl<'a> Layered<'a> {
-    fn get(&self, key: &str) -> Option<(&'a Field<'a>, u8)> {
-        self.0.iter().find(|e| e.0 == key).map(|e| (e.1, e.2))
-    }
-
-    fn set(&mut self, key: &'a str, v: &'a Field<'a>, layer: u8) {
-        match self.0.iter_mut().find(|e| e.0 == key) {
-            Some(e) => *e = (key, v, layer),
-            None => self.0.push((key, v, layer)),
-        }
+    fn get(&self, key: usize) -> Option<(&'a Field<'a>, u8)> {
+        self.0[key]
     }
 }
 
@@ -591,23 +584,23 @@ impl<'a> Layered<'a> {
 /// nulls are skipped and listed in `empty` (layer, key) for a warning.
 fn overlay<'a>(
     state: &mut Layered<'a>,
-    empty: &mut Vec<(u8, &'a str)>,
-    layer: &'a Keyed<'a, Field<'a>>,
+    empty: &mut Vec<(u8, &'static str)>,
+    layer: &'a StateSpec<'a>,
     k: u8,
 ) {
-    for (key, v) in layer.iter() {
+    for (i, key, v) in layer.iter() {
         if v.is_unset() {
             empty.push((k, key));
             continue;
         }
-        state.set(key, v, k);
+        state.0[i] = Some((v, k));
     }
 }
 
 /// Checks the state keys of one override layer: positions are numbers, `fullness` lies in
 /// [0, 1], `exists` is a boolean (empty strings and null are "not given", as in the layering).
-fn check_layer(cx: &Ctx, layer: &Keyed<Field>, path: impl Fn() -> String) -> Result<()> {
-    for (k, v) in layer.iter() {
+fn check_layer(cx: &Ctx, layer: &StateSpec, path: impl Fn() -> String) -> Result<()> {
+    for (_, k, v) in layer.iter() {
         let given = !v.is_null() && v.as_str() != Some("");
         if !given {
             continue;
@@ -684,7 +677,6 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
     let mut placed: HashMap<&str, usize> =
         HashMap::with_capacity_and_hasher(spec.derived_objects.len(), Default::default());
     // Reused from object to object.
-    let mut state = Layered::default();
     let mut empty: Vec<(u8, &str)> = Vec::new();
     for (k, d) in spec.derived_objects.iter().enumerate() {
         let p = DerivedPath(k);
@@ -730,7 +722,7 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
                 _ => format!("{op}.derivedByID.{}", d.id),
             }
         };
-        state.0.clear();
+        let mut state = Layered::default();
         empty.clear();
         overlay(&mut state, &mut empty, &base.spec.base_state, 0);
         overlay(&mut state, &mut empty, &d.reference_state, 1);
@@ -752,8 +744,9 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
                 cx.warnings.push(w);
             }
         }
-        let num = |key: &str| -> Result<f64> {
-            match state.get(key) {
+        let num = |i: usize| -> Result<f64> {
+            let key = StateSpec::KEYS[i];
+            match state.get(i) {
                 Some((v, path)) => v
                     .as_f64()
                     .filter(|x| x.is_finite() && x.abs() <= MAX_SPEC_NUMBER)
@@ -769,29 +762,34 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
                 )),
             }
         };
-        let position = Vector3::new(num("xCentre")?, num("yCentre")?, num("zBase")?);
+        let position = Vector3::new(
+            num(StateSpec::X_CENTRE)?,
+            num(StateSpec::Y_CENTRE)?,
+            num(StateSpec::Z_BASE)?,
+        );
         // An object must lie near the hull: within one length of the offsets fore and aft,
         // one beam to either side, from one depth below the base to 100 m above the deck.
         let (x0, x1, half, depth) = bounds;
         let len = x1 - x0;
-        for (key, v, lo, hi) in [
-            ("xCentre", position.x, x0 - len, x1 + len),
-            ("yCentre", position.y, -2.0 * half, 2.0 * half),
-            ("zBase", position.z, -depth, depth + 100.0),
+        for (i, v, lo, hi) in [
+            (StateSpec::X_CENTRE, position.x, x0 - len, x1 + len),
+            (StateSpec::Y_CENTRE, position.y, -2.0 * half, 2.0 * half),
+            (StateSpec::Z_BASE, position.z, -depth, depth + 100.0),
         ] {
             if !(lo..=hi).contains(&v) {
-                let layer = state.get(key).map_or(1, |(_, l)| l);
+                let key = StateSpec::KEYS[i];
+                let layer = state.get(i).map_or(1, |(_, l)| l);
                 return Err(cx.err(
                     format!("{}.{key}", layer_path(layer)),
                     format!("{v} m lies far outside the hull (expected {lo:.1} to {hi:.1} m)"),
                 ));
             }
         }
-        let fullness = match state.get("fullness") {
+        let fullness = match state.get(StateSpec::FULLNESS) {
             Some((v, path)) => cx.fullness(|| format!("{}.fullness", layer_path(path)), v)?,
             None => 0.0,
         };
-        let exists = match state.get("exists") {
+        let exists = match state.get(StateSpec::EXISTS) {
             None => true,
             Some((Field::Bool(b), _)) => *b,
             Some((v, path)) => {
