@@ -120,7 +120,7 @@ pub fn scene_ship(scene: &Scene, i: usize) -> Result<LoadedShip> {
     let v: &VesselSpec = &scene.spec.vessels[i];
     let path = scene.dir.join(&v.spec);
     let file = path.display().to_string();
-    let parsed = crate::spec::load(&path).map_err(|e| match e {
+    let text = crate::spec::read_text(&path).map_err(|e| match e {
         Error::Io { source, .. } => Error::spec(
             &scene.file,
             format!("vessels[{i}].spec"),
@@ -128,6 +128,7 @@ pub fn scene_ship(scene: &Scene, i: usize) -> Result<LoadedShip> {
         ),
         other => other,
     })?;
+    let parsed = crate::spec::parse(&text, &file)?;
     let opts = ShipOptions {
         fills: v.fill.iter().map(|(k, f)| (k.clone(), *f)).collect(),
         scale: v.scale.map_or(ScaleFactors::ONE, |s| ScaleFactors {

@@ -228,13 +228,10 @@ impl LoadedShip {
 
     /// Reads, scales, validates and loads a spec file; the ship is named after the file stem.
     pub fn load(path: &Path, opts: &ShipOptions) -> Result<LoadedShip> {
-        let parsed = spec::load(path)?;
-        Self::from_spec(
-            &parsed,
-            &path.display().to_string(),
-            &spec::file_stem(path),
-            opts,
-        )
+        let text = spec::read_text(path)?;
+        let file = path.display().to_string();
+        let parsed = spec::parse(&text, &file)?;
+        Self::from_spec(&parsed, &file, &spec::file_stem(path), opts)
     }
 
     /// The ship.

@@ -193,12 +193,11 @@ fn hydro(args: &HydroArgs) -> Result<String> {
         // checked).
         let opts = ship_options(&args.ship)?;
         let path = &args.ship.spec;
-        let parsed = keel::spec::load(path)?;
-        let ship = opts.ship(
-            &parsed,
-            &path.display().to_string(),
-            &keel::spec::file_stem(path),
-        )?;
+        // The spec borrows its strings from the text, which lives as long as it is needed.
+        let text = keel::spec::read_text(path)?;
+        let file = path.display().to_string();
+        let parsed = keel::spec::parse(&text, &file)?;
+        let ship = opts.ship(&parsed, &file, &keel::spec::file_stem(path))?;
         opts.loading(&ship)?;
         let what = format!("{}: --draft", path.display());
         let t = analysis::check_draft(&ship, t, &what)?;
