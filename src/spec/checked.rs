@@ -3,12 +3,13 @@
 //!
 //! [`from_str`] deserialises any `T` through a thin adapter around serde_json's deserializer.
 //! On the way it
-//! * refuses a key repeated in an object read as a map or a JSON value (serde would keep the
-//!   last one without a word; serde itself refuses a struct's field given twice);
+//! * refuses a key repeated in its object (serde would keep the last one of a map without a
+//!   word, and read an unknown field twice; it refuses a struct's own field given twice
+//!   itself), also inside values that are skipped;
 //! * reads every struct from a JSON object only (serde would fill a struct from an array by
 //!   position, or an empty array as all defaults);
-//! * collects the JSON paths of fields `T` does not read (`a.b[2].c`), whose contents it
-//!   skips unread;
+//! * collects the JSON paths of fields `T` does not read (`a.b[2].c`; their contents are
+//!   walked, not listed);
 //! * on an error names the JSON path of the deepest value that failed, or the line and column
 //!   of malformed JSON.
 //!
@@ -37,8 +38,8 @@ pub fn from_str<'de, T: Deserialize<'de>>(text: &'de str, file: &str) -> Result<
     from_str_quiet(text, file, &[])
 }
 
-/// Like [`from_str`], leaving out of the ignored paths the fields named in `quiet` and every
-/// field inside them (fields known to be of no use, which need no warning).
+/// Like [`from_str`], leaving out of the ignored paths the fields named in `quiet` (fields
+/// known to be of no use, which need no warning).
 pub fn from_str_quiet<'de, T: Deserialize<'de>>(
     text: &'de str,
     file: &str,
@@ -60,6 +61,15 @@ pub fn from_str_quiet<'de, T: Deserialize<'de>>(
     }
 }
 
+/// An open object: where its keys start in `Ctx::keys`, and a set of them once there are more
+/// than [`LINEAR_KEYS`].
+struct Frame<'de> {
+    start: usize,
+    set: Option<HashSet<Cow<'de, str>>>,
+    /// Read as a struct (only its unread keys are recorded).
+    is_struct: bool,
+}
+
 /// One segment of a JSON path.
 enum Seg<'de> {
     Key(Cow<'de, str>),
@@ -71,8 +81,12 @@ enum Seg<'de> {
 struct Ctx<'de> {
     /// The path of the value being read.
     path: Vec<Seg<'de>>,
-    /// The keys of every open object, outermost first.
+    /// The keys of every open object, outermost first (see [`Frame`]).
     keys: Vec<Cow<'de, str>>,
+    /// The open objects, outermost first.
+    frames: Vec<Frame<'de>>,
+    /// How many skipped values are open (their contents are walked, not reported).
+    skipping: usize,
     /// The key just read, until its value is read.
     key: Option<Cow<'de, str>>,
     /// Names of fields left out of `ignored`.
@@ -112,16 +126,31 @@ impl<'de> Ctx<'de> {
         }
     }
 
-    /// Whether the value being read is, or lies inside, a field named in `quiet` (the field
-    /// itself first: that is where a quiet field is most often met).
+    /// Whether the value being read is a field named in `quiet`.
     fn is_quiet(&self) -> bool {
-        if self.quiet.is_empty() {
+        matches!(self.path.last(), Some(Seg::Key(k)) if self.quiet.contains(&k.as_ref()))
+    }
+
+    /// Records `key` in the innermost open object; whether the object had it already.
+    // The key is kept as it is (a `Cow` borrowed from the text is copied for free).
+    #[allow(clippy::ptr_arg)]
+    #[inline]
+    fn repeated(&mut self, key: &Cow<'de, str>) -> bool {
+        let Some(frame) = self.frames.last_mut() else {
             return false;
+        };
+        if let Some(set) = &mut frame.set {
+            return !set.insert(key.clone());
         }
-        self.path
-            .iter()
-            .rev()
-            .any(|s| matches!(s, Seg::Key(k) if self.quiet.contains(&k.as_ref())))
+        let keys = &mut self.keys;
+        if keys[frame.start..].contains(key) {
+            return true;
+        }
+        keys.push(key.clone());
+        if keys.len() - frame.start > LINEAR_KEYS {
+            frame.set = Some(keys.drain(frame.start..).collect());
+        }
+        false
     }
 
     fn note_failure(&mut self) {
@@ -333,16 +362,36 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for Wrap<'_, 'de, D> {
             .deserialize_enum(name, variants, visit(self.cx, visitor))
     }
 
-    /// A field the target does not read: its path is recorded, and its contents are skipped
-    /// unread (serde_json still checks their syntax; a repeated key in them changes nothing).
+    /// A field the target does not read: its path is recorded (not those of its contents),
+    /// it may not be given twice in its object, and its contents are walked like any value
+    /// (repeated keys, numbers out of range and nesting too deep are refused as elsewhere).
+    /// A quiet field (known to be of no use, such as Vessel.js's drawing styles) is skipped
+    /// by serde_json unread: only its syntax is checked.
     fn deserialize_ignored_any<V: Visitor<'de>>(
         self,
         visitor: V,
     ) -> std::result::Result<V::Value, D::Error> {
-        if !self.cx.is_quiet() {
+        if self.cx.skipping == 0 {
+            let key = match self.cx.path.last() {
+                Some(Seg::Key(k)) => Some(k.clone()),
+                _ => None,
+            };
+            if let Some(k) = key
+                && self.cx.frames.last().is_some_and(|f| f.is_struct)
+                && self.cx.repeated(&k)
+            {
+                self.cx.duplicate = Some(self.cx.path_string());
+                return Err(de::Error::custom("duplicate key"));
+            }
+            if self.cx.is_quiet() {
+                return self.de.deserialize_ignored_any(visitor);
+            }
             self.cx.ignored.push(self.cx.path_string());
         }
-        self.de.deserialize_ignored_any(visitor)
+        self.cx.skipping += 1;
+        let r = self.de.deserialize_any(visit(&mut *self.cx, visitor));
+        self.cx.skipping -= 1;
+        r
     }
 
     #[inline]
@@ -449,13 +498,15 @@ impl<'de, V: Visitor<'de>> Visitor<'de> for Visit<'_, 'de, V> {
     #[inline]
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> std::result::Result<V::Value, A::Error> {
         // One path segment for the whole object, set to each key in turn.
-        let start = self.cx.keys.len();
         self.cx.path.push(Seg::Index(0));
+        self.cx.frames.push(Frame {
+            start: self.cx.keys.len(),
+            set: None,
+            is_struct: self.shape == Shape::Struct,
+        });
         let mut m = Map {
             map,
             cx: self.cx,
-            start,
-            set: None,
             check: self.shape != Shape::Struct,
             keyed: false,
         };
@@ -466,7 +517,9 @@ impl<'de, V: Visitor<'de>> Visitor<'de> for Visit<'_, 'de, V> {
         if r.is_err() && m.keyed {
             m.cx.note_failure();
         }
-        m.cx.keys.truncate(start);
+        if let Some(f) = m.cx.frames.pop() {
+            m.cx.keys.truncate(f.start);
+        }
         m.cx.path.pop();
         r
     }
@@ -515,35 +568,11 @@ impl<'de, A: SeqAccess<'de>> SeqAccess<'de> for Seq<'_, 'de, A> {
 struct Map<'a, 'de, A> {
     map: A,
     cx: &'a mut Ctx<'de>,
-    /// Where this object's keys start in `cx.keys`.
-    start: usize,
-    /// The keys, once there are more than [`LINEAR_KEYS`].
-    set: Option<HashSet<Cow<'de, str>>>,
-    /// Whether keys are checked for repeats.
+    /// Whether keys are checked for repeats as they are read (for a struct, only the keys it
+    /// does not read are, when they are skipped: serde refuses a field of its own given twice).
     check: bool,
     /// Whether a key has been read and its value not yet.
     keyed: bool,
-}
-
-impl<'de, A: MapAccess<'de>> Map<'_, 'de, A> {
-    /// Records `key`; whether the object had it already.
-    // The key is kept as it is (a `Cow` borrowed from the text is copied for free).
-    #[allow(clippy::ptr_arg)]
-    #[inline]
-    fn repeated(&mut self, key: &Cow<'de, str>) -> bool {
-        if let Some(set) = &mut self.set {
-            return !set.insert(key.clone());
-        }
-        let keys = &mut self.cx.keys;
-        if keys[self.start..].contains(key) {
-            return true;
-        }
-        keys.push(key.clone());
-        if keys.len() - self.start > LINEAR_KEYS {
-            self.set = Some(keys.drain(self.start..).collect());
-        }
-        false
-    }
 }
 
 impl<'de, A: MapAccess<'de>> MapAccess<'de> for Map<'_, 'de, A> {
@@ -571,7 +600,7 @@ impl<'de, A: MapAccess<'de>> MapAccess<'de> for Map<'_, 'de, A> {
             }
         };
         let name = self.cx.key.take();
-        let repeated = self.check && name.as_ref().is_some_and(|n| self.repeated(n));
+        let repeated = self.check && name.as_ref().is_some_and(|n| self.cx.repeated(n));
         self.cx
             .set_last(Seg::Key(name.unwrap_or(Cow::Borrowed("?"))));
         if repeated {
@@ -1000,10 +1029,9 @@ mod tests {
     #[test]
     fn ignored_fields_are_listed_by_path_except_quiet_ones() {
         let text = r#"{"a": {"x": 1, "y": {"deep": [1, 2]}}, "list": [{"x": 2}, {"z": 3, "style": {"q": 1}}],
-            "style": {"color": "red"}, "top": null, "skipped": {"q": 1, "q": 1}}"#;
+            "style": {"color": "red"}, "top": null}"#;
         let (o, ignored) = parse(text).unwrap();
-        // A repeated key inside a skipped field changes nothing and is let through.
-        assert_eq!(ignored, ["a.y", "list[1].z", "top", "skipped"]);
+        assert_eq!(ignored, ["a.y", "list[1].z", "top"]);
         assert_eq!(o.list.len(), 2);
     }
 
@@ -1017,6 +1045,13 @@ mod tests {
                 "list[1].tags.t",
             ),
             (r#"{"v": {"p": {"q": 1, "q": 1}}}"#, "v.p.q"),
+            (r#"{"skipped": {"q": 1, "q": 1}}"#, "skipped.q"),
+            (r#"{"skipped": [[{"q": 1, "q": 1}]]}"#, "skipped[0][0].q"),
+            // A key the struct does not read, given twice.
+            (r#"{"zz": 1, "a": {}, "zz": 2}"#, "zz"),
+            (r#"{"style": 1, "style": 2}"#, "style"),
+            // Inside a value kept only by its kind.
+            (r#"{"m": {"k": {"p": 1, "p": 2}}}"#, "m.k.p"),
             // A key spelled with an escape is the same key.
             (r#"{"m": {"k": 1, "\u006b": 2}}"#, "m.k"),
         ] {
@@ -1123,6 +1158,73 @@ mod tests {
             "{:?}",
             ship.warnings
         );
+    }
+
+    /// barge.json with `edit` applied (a text replacement), parsed and validated.
+    fn barge_with(from: &str, to: &str) -> crate::error::Result<(Vec<String>, crate::ship::Ship)> {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/specs/vesseljs/barge.json");
+        let text = std::fs::read_to_string(path).unwrap();
+        assert!(text.contains(from), "{from}");
+        let text = text.replacen(from, to, 1);
+        let spec = crate::spec::parse(&text, path)?;
+        let ship = crate::spec::validate::validate(&spec, path, "barge")?;
+        Ok((spec.ignored, ship))
+    }
+
+    #[test]
+    fn values_kept_by_kind_are_read_through_not_listed() {
+        // Free-form attributes: their contents are no fields keel skips.
+        let (ignored, _) = barge_with(
+            r#""attributes": {},"#,
+            r#""attributes": {"note": [1, {"a": 2}]},"#,
+        )
+        .unwrap();
+        assert!(ignored.is_empty(), "{ignored:?}");
+        // … but are checked as any JSON value.
+        for to in [
+            r#""attributes": {"a": {"b": 1, "b": 2}},"#,
+            r#""attributes": {"x": 1e400},"#,
+        ] {
+            assert!(barge_with(r#""attributes": {},"#, to).is_err(), "{to}");
+        }
+        let deep = format!(r#""attributes": {}{}, "#, "[".repeat(200), "]".repeat(200));
+        assert!(barge_with(r#""attributes": {},"#, &deep).is_err());
+        // So are fields keel does not read.
+        let deep = format!(
+            r#""attributes": {{}}, "unread": {}{},"#,
+            "[".repeat(200),
+            "]".repeat(200)
+        );
+        assert!(barge_with(r#""attributes": {},"#, &deep).is_err());
+    }
+
+    #[test]
+    fn a_null_group_in_affiliations_is_no_group() {
+        // The top-level group is only for objects whose affiliations give none.
+        let (_, ship) = barge_with("\"group\": \"cargo tanks\",", "\"group\": null,").unwrap();
+        let (_, top) = barge_with(
+            "\"group\": \"cargo tanks\",",
+            "\"group\": null, \"x\": 0}, \"group\": \"cargo tanks\", \"y\": {",
+        )
+        .unwrap();
+        assert_eq!(ship.objects[0].group, None);
+        assert_eq!(top.objects[0].group, None);
+        let (_, top) = barge_with(
+            "\"group\": \"cargo tanks\",",
+            "\"x\": 0}, \"group\": \"cargo tanks\", \"y\": {",
+        )
+        .unwrap();
+        assert_eq!(top.objects[0].group.as_deref(), Some("cargo tanks"));
+    }
+
+    #[test]
+    fn a_deck_named_like_a_quiet_field_keeps_its_warnings() {
+        let (ignored, _) = barge_with(
+            "\"BallastTop\": {",
+            "\"style\": {\"zFloor\": 0.4, \"thickness\": 0.01, \"xAft\": 0, \"xFwd\": 1, \"breadth\": 1, \"density\": 1, \"colour\": 1}, \"BallastTop\": {",
+        )
+        .unwrap();
+        assert_eq!(ignored, ["structure.decks.style.colour"]);
     }
 
     #[test]

@@ -6,7 +6,7 @@ use std::borrow::Cow;
 use std::fmt;
 
 use serde::Deserialize;
-use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, Visitor};
+use serde::de::{self, DeserializeSeed, Deserializer, MapAccess, Visitor};
 
 /// One JSON value whose kind is checked after parsing. Strings are borrowed from the text
 /// (copied only when they hold escapes); arrays and objects are only named, not kept.
@@ -128,15 +128,67 @@ impl<'de: 'a, 'a> Deserialize<'de> for Field<'a> {
                 Field::deserialize(d)
             }
             fn visit_seq<A: de::SeqAccess<'de>>(self, mut a: A) -> Result<Field<'de>, A::Error> {
-                while a.next_element::<IgnoredAny>()?.is_some() {}
+                while a.next_element::<Any>()?.is_some() {}
                 Ok(Field::Array)
             }
             fn visit_map<A: MapAccess<'de>>(self, mut a: A) -> Result<Field<'de>, A::Error> {
-                while a.next_entry::<IgnoredAny, IgnoredAny>()?.is_some() {}
+                while a.next_entry::<Any, Any>()?.is_some() {}
                 Ok(Field::Object)
             }
         }
         d.deserialize_any(V)
+    }
+}
+
+/// Any JSON value, read through and dropped. Unlike serde's `IgnoredAny` it is read, not
+/// skipped: [`checked`](super::checked) checks its contents as any value's and does not list
+/// it among the fields left unread.
+pub(crate) struct Any;
+
+impl<'de> Deserialize<'de> for Any {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(AnyVisitor)
+    }
+}
+
+struct AnyVisitor;
+
+impl<'de> Visitor<'de> for AnyVisitor {
+    type Value = Any;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("any JSON value")
+    }
+    fn visit_bool<E: de::Error>(self, _: bool) -> Result<Any, E> {
+        Ok(Any)
+    }
+    fn visit_i64<E: de::Error>(self, _: i64) -> Result<Any, E> {
+        Ok(Any)
+    }
+    fn visit_u64<E: de::Error>(self, _: u64) -> Result<Any, E> {
+        Ok(Any)
+    }
+    fn visit_f64<E: de::Error>(self, _: f64) -> Result<Any, E> {
+        Ok(Any)
+    }
+    fn visit_str<E: de::Error>(self, _: &str) -> Result<Any, E> {
+        Ok(Any)
+    }
+    fn visit_unit<E: de::Error>(self) -> Result<Any, E> {
+        Ok(Any)
+    }
+    fn visit_none<E: de::Error>(self) -> Result<Any, E> {
+        Ok(Any)
+    }
+    fn visit_some<D: Deserializer<'de>>(self, d: D) -> Result<Any, D::Error> {
+        Any::deserialize(d)
+    }
+    fn visit_seq<A: de::SeqAccess<'de>>(self, mut a: A) -> Result<Any, A::Error> {
+        while a.next_element::<Any>()?.is_some() {}
+        Ok(Any)
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut a: A) -> Result<Any, A::Error> {
+        while a.next_entry::<Any, Any>()?.is_some() {}
+        Ok(Any)
     }
 }
 

@@ -247,12 +247,39 @@ pub struct DerivedObjectSpec<'a> {
 }
 
 /// `affiliations` of a derived object: keel reads its `group` only (the other keys, such as
-/// `Deck` and `SFI`, are descriptive).
-#[derive(Debug, Clone, Default, Deserialize)]
+/// `Deck` and `SFI`, are descriptive: read, checked as any JSON value, not kept).
+#[derive(Debug, Clone, Default)]
 pub struct AffiliationsSpec<'a> {
-    /// The group name (a string) that `derivedByGroup` and `--fill` match.
-    #[serde(default, borrow)]
+    /// The group name (a string) that `derivedByGroup` and `--fill` match; a `null` group is
+    /// `Some(Field::Null)`: no group (the top-level `group` is then not used).
     pub group: Option<Field<'a>>,
+}
+
+impl<'de: 'a, 'a> Deserialize<'de> for AffiliationsSpec<'a> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = AffiliationsSpec<'de>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("an object")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut a: A,
+            ) -> std::result::Result<AffiliationsSpec<'de>, A::Error> {
+                let mut group = None;
+                while let Some(k) = a.next_key_seed(field::CowStr)? {
+                    if k == "group" {
+                        group = Some(a.next_value::<Field>()?);
+                    } else {
+                        a.next_value::<field::Any>()?;
+                    }
+                }
+                Ok(AffiliationsSpec { group })
+            }
+        }
+        d.deserialize_map(V)
+    }
 }
 
 /// A reference to a base object: its id (a string) or the base object itself (an object).

@@ -515,7 +515,6 @@ fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec<'a>, path: BasePath) -> Re
                 ),
             ));
         }
-        let mut pts = Vec::with_capacity(m.fullnesses.len());
         for (k, (f, c)) in m.fullnesses.iter().zip(&m.cgs).enumerate() {
             let fp = || format!("{mp}.fullnesses[{k}]");
             cx.finite(fp, *f)?;
@@ -528,9 +527,15 @@ fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec<'a>, path: BasePath) -> Re
             for (a, v) in c.iter().enumerate() {
                 cx.finite(|| format!("{mp}.cgs[{k}][{a}]"), *v)?;
             }
-            pts.push((*f, Vector3::new(c[0], c[1], c[2])));
         }
-        CgRule::Mapping(pts.into())
+        // Checked: collected straight into the shared list (one allocation).
+        CgRule::Mapping(
+            m.fullnesses
+                .iter()
+                .zip(&m.cgs)
+                .map(|(f, c)| (*f, Vector3::new(c[0], c[1], c[2])))
+                .collect(),
+        )
     } else if let Some(c) = w.cg {
         for (a, v) in c.iter().enumerate() {
             cx.finite(|| format!("{wp}.cg[{a}]"), *v)?;
