@@ -22,6 +22,16 @@
 //! `gz_curve_0_90_by_2deg` 4.14 ms (8.0×; 10.3× in that earlier run, before perturbed waterplanes
 //! started through the centre of flotation). Instructions (callgrind, which does not drift with the machine's
 //! speed): floating condition 10.9 M → 5.1 M, GZ curve 59 M → 39 M.
+//!
+//! Measured later on 2026-12-15, after the spec parse became one typed pass borrowing its strings
+//! (`PX121/json_value` 442 µs in the same run): parse and validate 253 µs (0.57× the baseline,
+//! against 1.68× before: 2.9×), parse alone 201 µs, validate 49 µs, `hydro_at_draft_from_text`
+//! 290 µs, `floating_condition_mesh` 399 µs, `gz_curve_0_90_by_2deg` 3.52 ms. The previous
+//! build's bench binary run alternately with this one (three rounds each): parse and validate
+//! 755–1029 µs against 267–398 µs. Instructions for parse and validate: 8.48 M → 2.83 M
+//! (3.0×). Against Vessel.js's figures above, `hydro_at_draft_from_text` is 3.5–7× faster than
+//! its first call from text and 1.6–3.7× faster than its warm parse, construction and
+//! `calculateAttributesAtDraft`.
 
 use std::hint::black_box;
 
