@@ -380,17 +380,6 @@ impl<'a> StateSpec<'a> {
             .filter_map(|(i, v)| v.map(|v| (i, Self::KEYS[i], v)))
     }
 
-    /// The values to change, by index.
-    pub fn values_mut(&mut self) -> [&mut Option<Field<'a>>; 5] {
-        [
-            &mut self.exists,
-            &mut self.fullness,
-            &mut self.x_centre,
-            &mut self.y_centre,
-            &mut self.z_base,
-        ]
-    }
-
     /// The same state owning its text.
     pub fn into_owned(self) -> StateSpec<'static> {
         let own = |v: Option<Field<'a>>| v.map(Field::into_owned);

@@ -6,7 +6,6 @@
 
 pub mod checked;
 pub mod field;
-pub mod structure;
 pub mod validate;
 
 use std::borrow::Cow;
@@ -524,9 +523,10 @@ pub fn require_objects(v: &Value, patterns: &[&str], file: &str) -> Result<()> {
 }
 
 /// Refuses a JSON document in which an object has the same key twice (serde_json would keep
-/// the last silently), naming the key's path. Syntax errors are left to the parser proper.
+/// the last silently), naming the key's path; malformed JSON is refused with its line and
+/// column.
 pub fn check_duplicate_keys(text: &str, file: &str) -> Result<()> {
-    structure::check_structure(text, file, &[])
+    checked::from_str::<field::Any>(text, file).map(|_| ())
 }
 
 /// Deserialises any JSON document, reporting syntax errors with line and column and type errors
