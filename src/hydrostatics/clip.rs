@@ -156,6 +156,83 @@ impl Sums {
         }
     }
 
+    /// [`Sums::triangles`] over the triangles `tris` in straight-line code: the corners taken
+    /// from the waterplane origin o (so a height is n·(p − o)), the cases told by a mask of
+    /// the wet corners, with the wetted area if `AREA` and the waterplane if `LID`. The same
+    /// sub-triangles and cut edges, in the same orientation, as [`clip_triangle`].
+    #[inline]
+    fn leaf<const AREA: bool, const LID: bool>(&mut self, mesh: Tris, tris: &[u32]) {
+        let (n, o) = (self.n, self.o);
+        for &t in tris {
+            let [i, j, k] = mesh.triangles[t as usize];
+            let a = mesh.vertices[i as usize] - o;
+            let b = mesh.vertices[j as usize] - o;
+            let c = mesh.vertices[k as usize] - o;
+            let (ha, hb, hc) = (n.dot(&a), n.dot(&b), n.dot(&c));
+            let mask = (ha <= 0.0) as u8 | ((hb <= 0.0) as u8) << 1 | ((hc <= 0.0) as u8) << 2;
+            match mask {
+                0 => {}
+                7 => self.wet_triangle::<AREA>(a, b, c),
+                1 | 2 | 4 => {
+                    // One wet corner, put first.
+                    let (a, b, c, ha, hb, hc) = match mask {
+                        1 => (a, b, c, ha, hb, hc),
+                        2 => (b, c, a, hb, hc, ha),
+                        _ => (c, a, b, hc, ha, hb),
+                    };
+                    let pab = a + (b - a) * (ha / (ha - hb));
+                    let pac = a + (c - a) * (ha / (ha - hc));
+                    self.wet_triangle::<AREA>(a, pab, pac);
+                    if LID {
+                        self.lid_edge(&pac, &pab);
+                    }
+                }
+                _ => {
+                    // One dry corner d, put first.
+                    let (d, a, b, hd, ha, hb) = match mask {
+                        6 => (a, b, c, ha, hb, hc),
+                        5 => (b, c, a, hb, hc, ha),
+                        _ => (c, a, b, hc, ha, hb),
+                    };
+                    let pbd = b + (d - b) * (hb / (hb - hd));
+                    let pda = d + (a - d) * (hd / (hd - ha));
+                    self.wet_triangle::<AREA>(a, b, pbd);
+                    self.wet_triangle::<AREA>(a, pbd, pda);
+                    if LID {
+                        self.lid_edge(&pda, &pbd);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Adds the wet triangle (a, b, c), corners from o.
+    #[inline(always)]
+    fn wet_triangle<const AREA: bool>(
+        &mut self,
+        a: Vector3<f64>,
+        b: Vector3<f64>,
+        c: Vector3<f64>,
+    ) {
+        let v = a.dot(&b.cross(&c));
+        self.vol6 += v;
+        self.mom += v * (a + b + c);
+        if AREA {
+            self.wet += 0.5 * (b - a).cross(&(c - a)).norm();
+        }
+    }
+
+    /// Adds the lid edge p → q, ends from o.
+    #[inline(always)]
+    fn lid_edge(&mut self, p: &Vector3<f64>, q: &Vector3<f64>) {
+        self.lid.add(
+            p.dot(&self.el),
+            p.dot(&self.et),
+            q.dot(&self.el),
+            q.dot(&self.et),
+        );
+    }
+
     fn finish(self) -> Submerged {
         let o = self.o;
         let volume = self.vol6 / 6.0;
@@ -177,45 +254,54 @@ impl Sums {
     }
 }
 
-/// Triangles per cluster of a [`Clipper`], and per sub-cluster.
-const CLUSTER: usize = 32;
-const SUB: usize = 8;
+/// The most triangles in a leaf of a [`ClipIndex`]'s tree.
+const LEAF: usize = 4;
 
-/// A mesh prepared for many clips (the equilibrium and GZ iterations): its triangles in
-/// compact clusters, each with its bounding box and the integrals that make a wholly submerged
-/// cluster's contribution a closed form in the waterplane origin o. For a wet triangle
-/// (a, b, c), 6 dV = (a−o)·((b−o)×(c−o)) = T − o·N with T = a·(b×c) and N = a×b + b×c + c×a,
-/// and its moment is 6 dV (P − 3o) with P = a + b + c; summed over a cluster these need
-/// Σ T, Σ T P, Σ N, Σ P Nᵀ and the area. Clusters wholly above the plane are skipped, and only
-/// those the plane cuts are clipped triangle by triangle: the same integrals as
-/// [`submerged`] to round-off (tested), at a fraction of the cost.
+/// A mesh prepared for many clips (the equilibrium and GZ iterations, a body's buoyancy at
+/// every step): a bounding-box tree over its triangles whose every node also holds the
+/// integrals that make a wholly submerged node's contribution a closed form in the waterplane
+/// origin o. For a wet triangle (a, b, c), 6 dV = (a−o)·((b−o)×(c−o)) = T − o·N with
+/// T = a·(b×c) and N = a×b + b×c + c×a, and its moment is 6 dV (P − 3o) with P = a + b + c;
+/// summed over a node these need Σ T, Σ T P, Σ N, Σ P Nᵀ and the area, and being linear in
+/// them, the nodes' sums are added first and o applied once. Nodes wholly above the plane are
+/// skipped, and only the leaves the plane cuts are clipped triangle by triangle: the same
+/// integrals as [`submerged`] to round-off (tested), at a fraction of the cost.
 #[derive(Debug, Clone)]
 pub struct Clipper<'a> {
     mesh: Tris<'a>,
     index: ClipIndex,
 }
 
-/// The clusters of a [`Clipper`], owned (for a body that keeps them with its mesh).
+/// The tree of a [`Clipper`], owned (for a body that keeps it with its mesh).
 #[derive(Debug, Clone)]
 pub struct ClipIndex {
-    /// The triangles in cluster order; a cluster's `range` indexes this.
+    /// The triangles in leaf order; a leaf's `first..first + count` indexes this.
     order: Vec<u32>,
-    clusters: Vec<Cluster>,
-    /// The clusters' sub-clusters (triangles ordered by height within each cluster).
-    subs: Vec<Cluster>,
+    /// The nodes in depth-first order (a node's first child follows it).
+    nodes: Vec<Node>,
+    /// The nodes' closed-form sums (same indices as `nodes`).
+    sums: Vec<NodeSums>,
     lo: Vector3<f64>,
     hi: Vector3<f64>,
     closed_volume: f64,
 }
 
-#[derive(Debug, Clone)]
-struct Cluster {
-    /// Its triangles (indices into `order`) and, for a cluster, its sub-clusters (indices into
-    /// `subs`; empty for a sub-cluster).
-    range: std::ops::Range<usize>,
-    subs: std::ops::Range<usize>,
-    lo: Vector3<f64>,
-    hi: Vector3<f64>,
+/// A node's bounding box and place in the tree.
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    /// Centre and half-extents of the box, m.
+    centre: Vector3<f64>,
+    half: Vector3<f64>,
+    /// The node after this one's subtree.
+    skip: u32,
+    /// A leaf's triangles in `order` (count 0: not a leaf).
+    first: u32,
+    count: u32,
+}
+
+/// The closed-form sums of a node's triangles (see [`Clipper`]).
+#[derive(Debug, Clone, Copy)]
+struct NodeSums {
     t: f64,
     tp: Vector3<f64>,
     n: Vector3<f64>,
@@ -223,90 +309,101 @@ struct Cluster {
     area: f64,
 }
 
-impl Cluster {
-    /// Triangles `range` and sub-clusters `subs`, with an empty box and zero sums.
-    fn empty(range: std::ops::Range<usize>, subs: std::ops::Range<usize>) -> Cluster {
-        Cluster {
-            range,
-            subs,
-            lo: Vector3::repeat(f64::INFINITY),
-            hi: Vector3::repeat(f64::NEG_INFINITY),
-            t: 0.0,
-            tp: Vector3::zeros(),
-            n: Vector3::zeros(),
-            pn: nalgebra::Matrix3::zeros(),
-            area: 0.0,
+impl NodeSums {
+    const ZERO: NodeSums = NodeSums {
+        t: 0.0,
+        tp: Vector3::new(0.0, 0.0, 0.0),
+        n: Vector3::new(0.0, 0.0, 0.0),
+        pn: nalgebra::Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        area: 0.0,
+    };
+
+    /// The sums of the triangle (a, b, c).
+    fn of([a, b, c]: [Vector3<f64>; 3]) -> NodeSums {
+        let t = a.dot(&b.cross(&c));
+        let n = a.cross(&b) + b.cross(&c) + c.cross(&a);
+        let p = a + b + c;
+        NodeSums {
+            t,
+            tp: t * p,
+            n,
+            pn: p * n.transpose(),
+            area: 0.5 * (b - a).cross(&(c - a)).norm(),
         }
+    }
+
+    #[inline]
+    fn add(&mut self, o: &NodeSums) {
+        self.t += o.t;
+        self.tp += o.tp;
+        self.n += o.n;
+        self.pn += o.pn;
+        self.area += o.area;
     }
 }
 
-/// The sub-cluster of triangles `range` of `order`: their bounding box and closed-form sums.
-fn sub_cluster_of(mesh: Tris, order: &[u32], range: std::ops::Range<usize>) -> Cluster {
-    let mut c = Cluster::empty(range.clone(), 0..0);
-    for &t in &order[range] {
-        let [a, b, cc] = mesh.corners(t as usize);
-        for p in [a, b, cc] {
-            c.lo = c.lo.inf(&p);
-            c.hi = c.hi.sup(&p);
-        }
-        let tt = a.dot(&b.cross(&cc));
-        let nn = a.cross(&b) + b.cross(&cc) + cc.cross(&a);
-        let pp = a + b + cc;
-        c.t += tt;
-        c.tp += tt * pp;
-        c.n += nn;
-        c.pn += pp * nn.transpose();
-        c.area += 0.5 * (b - a).cross(&(cc - a)).norm();
-    }
-    c
-}
-
-/// The indices of `keys` (each below `buckets`) in order of key, ties in order of index: by
-/// counting when there are at most `max_buckets` buckets, else by a comparison sort (the same
-/// order).
-fn order_by_key(keys: &[u64], buckets: u64, max_buckets: u64) -> Vec<u32> {
-    debug_assert!(
-        keys.iter().all(|&k| k < buckets),
-        "a key beyond the buckets"
+/// Builds the subtree of the triangles `order[range]` (reordered in place) in depth-first
+/// order: splits at the median centroid along the axis where the centroids spread most,
+/// down to leaves of at most [`LEAF`] triangles. Returns the subtree's sums.
+fn build_node(
+    mesh: Tris,
+    centroids: &[Vector3<f64>],
+    order: &mut [u32],
+    first: usize,
+    nodes: &mut Vec<Node>,
+    sums: &mut Vec<NodeSums>,
+) -> NodeSums {
+    let at = nodes.len();
+    let (mut lo, mut hi) = (
+        Vector3::repeat(f64::INFINITY),
+        Vector3::repeat(f64::NEG_INFINITY),
     );
-    if buckets > max_buckets {
-        let mut order: Vec<u32> = (0..keys.len() as u32).collect();
-        order.sort_by_key(|&t| keys[t as usize]);
-        return order;
+    let (mut clo, mut chi) = (lo, hi);
+    for &t in order.iter() {
+        for p in mesh.corners(t as usize) {
+            lo = lo.inf(&p);
+            hi = hi.sup(&p);
+        }
+        let m = centroids[t as usize];
+        clo = clo.inf(&m);
+        chi = chi.sup(&m);
     }
-    let mut start = vec![0u32; buckets as usize + 1];
-    for &k in keys {
-        start[k as usize + 1] += 1;
+    let leaf = order.len() <= LEAF;
+    nodes.push(Node {
+        centre: (lo + hi) / 2.0,
+        half: (hi - lo) / 2.0,
+        skip: 0,
+        first: first as u32,
+        count: if leaf { order.len() as u32 } else { 0 },
+    });
+    sums.push(NodeSums::ZERO);
+    let mut total = NodeSums::ZERO;
+    if leaf {
+        for &t in order.iter() {
+            total.add(&NodeSums::of(mesh.corners(t as usize)));
+        }
+    } else {
+        let axis = (chi - clo).imax();
+        let mid = order.len() / 2;
+        order.select_nth_unstable_by(mid, |&a, &b| {
+            centroids[a as usize][axis]
+                .total_cmp(&centroids[b as usize][axis])
+                .then(a.cmp(&b))
+        });
+        let (left, right) = order.split_at_mut(mid);
+        total = build_node(mesh, centroids, left, first, nodes, sums);
+        total.add(&build_node(
+            mesh,
+            centroids,
+            right,
+            first + mid,
+            nodes,
+            sums,
+        ));
     }
-    for b in 1..start.len() {
-        start[b] += start[b - 1];
-    }
-    let mut order = vec![0u32; keys.len()];
-    for (t, &k) in keys.iter().enumerate() {
-        order[start[k as usize] as usize] = t as u32;
-        start[k as usize] += 1;
-    }
-    order
-}
-
-/// The cluster of triangles `range` of `order` made of the sub-clusters `subs` (which cover
-/// it): their boxes joined and their sums added.
-fn cluster_of_subs(
-    all: &[Cluster],
-    range: std::ops::Range<usize>,
-    subs: std::ops::Range<usize>,
-) -> Cluster {
-    let mut c = Cluster::empty(range, subs.clone());
-    for s in &all[subs] {
-        c.lo = c.lo.inf(&s.lo);
-        c.hi = c.hi.sup(&s.hi);
-        c.t += s.t;
-        c.tp += s.tp;
-        c.n += s.n;
-        c.pn += s.pn;
-        c.area += s.area;
-    }
-    c
+    nodes[at].skip = nodes.len() as u32;
+    sums[at] = total;
+    total
 }
 
 /// The extremes of n·p over the box [lo, hi], m.
@@ -376,8 +473,8 @@ impl<'a> Clipper<'a> {
 }
 
 impl ClipIndex {
-    /// Prepares `mesh`: its triangles grouped into compact patches (by side, and by their
-    /// centroids in a grid of cells along x and z), 32 triangles at most per cluster.
+    /// Prepares `mesh`: a tree of bounding boxes over its triangles (median splits of their
+    /// centroids, leaves of at most four triangles) with each node's closed-form sums.
     pub fn new(mesh: Tris) -> Self {
         let nt = mesh.triangles.len();
         let (mut glo, mut ghi) = (
@@ -388,82 +485,28 @@ impl ClipIndex {
             glo = glo.inf(v);
             ghi = ghi.sup(v);
         }
-        // Cells of about √CLUSTER triangles along each side of a patch of the shell.
-        let cells = ((nt as f64 / CLUSTER as f64).sqrt().ceil()).max(1.0);
-        let span = (ghi - glo).map(|x| x.max(1e-9));
-        // Side, then x, z and y cells, as one dense number.
-        let per = cells as u64 + 1;
-        let key = |t: usize| {
-            let [a, b, c] = mesh.corners(t);
-            let m = (a + b + c) / 3.0;
-            let cell = |k: usize| (((m[k] - glo[k]) / span[k] * cells) as u64).min(cells as u64);
-            (((m.y > 0.0) as u64 * per + cell(0)) * per + cell(2)) * per + cell(1)
-        };
-        let keys: Vec<u64> = (0..nt).map(key).collect();
-        // Counting needs a bucket per cell: 2 (cells + 1)³ ≈ 2 (nt/32)^1.5, at most 16 per
-        // triangle up to about 2·10⁶ triangles; larger meshes are sorted by comparison.
-        let mut order = order_by_key(&keys, 2 * per * per * per, 16 * nt as u64 + 1024);
-        let keyed: Vec<u64> = order.iter().map(|&t| keys[t as usize]).collect();
-        // Three times each triangle's centroid height in the ship, for the sub-clusters' order.
-        let zc: Vec<f64> = (0..nt)
+        let centroids: Vec<Vector3<f64>> = (0..nt)
             .map(|t| {
                 let [a, b, c] = mesh.corners(t);
-                a.z + b.z + c.z
+                (a + b + c) / 3.0
             })
             .collect();
-        // A capacity hint (clusters shorter than CLUSTER can make more sub-clusters).
-        let mut subs = Vec::with_capacity(nt.div_ceil(SUB) + nt.div_ceil(CLUSTER));
-        let mut clusters = Vec::with_capacity(nt.div_ceil(CLUSTER));
-        let mut start = 0;
-        while start < nt {
-            // A cluster is a run of one cell (split when longer than CLUSTER).
-            let k0 = keyed[start];
-            let mut end = start + 1;
-            while end < nt && end - start < CLUSTER && keyed[end] == k0 {
-                end += 1;
-            }
-            // Sub-clusters of SUB triangles in order of height in the ship (a plane near the
-            // waterline cuts only a few of them).
-            order[start..end].sort_by(|&a, &b| zc[a as usize].total_cmp(&zc[b as usize]));
-            let first = subs.len();
-            let mut s0 = start;
-            while s0 < end {
-                let s1 = (s0 + SUB).min(end);
-                subs.push(sub_cluster_of(mesh, &order, s0..s1));
-                s0 = s1;
-            }
-            clusters.push(cluster_of_subs(&subs, start..end, first..subs.len()));
-            start = end;
-        }
-        let closed_volume = clusters.iter().map(|c| c.t).sum::<f64>() / 6.0;
+        let mut order: Vec<u32> = (0..nt as u32).collect();
+        let mut nodes = Vec::with_capacity(2 * nt.div_ceil(LEAF));
+        let mut sums = Vec::with_capacity(2 * nt.div_ceil(LEAF));
+        let closed_volume = if nt == 0 {
+            0.0
+        } else {
+            build_node(mesh, &centroids, &mut order, 0, &mut nodes, &mut sums).t / 6.0
+        };
         ClipIndex {
             order,
-            clusters,
-            subs,
+            nodes,
+            sums,
             lo: glo,
             hi: ghi,
             closed_volume,
         }
-    }
-
-    /// Adds cluster `c` if it is wholly above the plane (nothing) or wholly under it (the closed
-    /// form); false if the plane cuts its box.
-    fn add_closed(&self, c: &Cluster, plane: &Waterplane, area: bool, sums: &mut Sums) -> bool {
-        let (lo, hi) = box_extent(&plane.normal, &c.lo, &c.hi);
-        if lo - plane.offset > 0.0 {
-            return true; // wholly above the water
-        }
-        if hi - plane.offset > 0.0 {
-            return false;
-        }
-        // Wholly under water: the closed form in o.
-        let o = sums.o;
-        sums.vol6 += c.t - o.dot(&c.n);
-        sums.mom += c.tp - 3.0 * o * c.t - c.pn * o + 3.0 * o * o.dot(&c.n);
-        if area {
-            sums.wet += c.area;
-        }
-        true
     }
 
     /// The volume the closed mesh encloses, m³.
@@ -491,54 +534,56 @@ impl ClipIndex {
     }
 
     fn clip(&self, mesh: Tris, plane: &Waterplane, area: bool, lid: bool) -> Submerged {
-        let mut sums = Sums::new(plane);
         if mesh.triangles.len() != self.order.len() {
             // Not the mesh it was built for: clip it whole.
+            let mut sums = Sums::new(plane);
             sums.triangles(mesh, 0..mesh.triangles.len(), area, lid);
             return sums.finish();
         }
-        for c in &self.clusters {
-            if self.add_closed(c, plane, area, &mut sums) {
-                continue;
-            }
-            for sc in &self.subs[c.subs.clone()] {
-                if self.add_closed(sc, plane, area, &mut sums) {
-                    continue;
-                }
-                sums.triangles(
-                    mesh,
-                    self.order[sc.range.clone()].iter().map(|&t| t as usize),
-                    area,
-                    lid,
-                );
+        match (area, lid) {
+            (false, false) => self.clip_tree::<false, false>(mesh, plane),
+            (true, false) => self.clip_tree::<true, false>(mesh, plane),
+            (false, true) => self.clip_tree::<false, true>(mesh, plane),
+            (true, true) => self.clip_tree::<true, true>(mesh, plane),
+        }
+    }
+
+    /// [`Self::clip`] down the tree, with the wetted area if `AREA` and the waterplane if `LID`.
+    fn clip_tree<const AREA: bool, const LID: bool>(
+        &self,
+        mesh: Tris,
+        plane: &Waterplane,
+    ) -> Submerged {
+        let mut sums = Sums::new(plane);
+        let (n, d) = (plane.normal, plane.offset);
+        let na = n.abs();
+        let mut wet = NodeSums::ZERO;
+        let mut i = 0;
+        while let Some(node) = self.nodes.get(i) {
+            let mid = n.dot(&node.centre) - d;
+            let r = na.dot(&node.half);
+            if mid - r > 0.0 {
+                // Wholly above the water.
+                i = node.skip as usize;
+            } else if mid + r <= 0.0 {
+                // Wholly under water: its sums, for the closed form.
+                wet.add(&self.sums[i]);
+                i = node.skip as usize;
+            } else if node.count > 0 {
+                let (a, b) = (node.first as usize, (node.first + node.count) as usize);
+                sums.leaf::<AREA, LID>(mesh, &self.order[a..b]);
+                i = node.skip as usize;
+            } else {
+                i += 1;
             }
         }
+        // The closed form in o of everything wholly under water.
+        let o = sums.o;
+        sums.vol6 += wet.t - o.dot(&wet.n);
+        sums.mom += wet.tp - 3.0 * o * wet.t - wet.pn * o + 3.0 * o * o.dot(&wet.n);
+        if AREA {
+            sums.wet += wet.area;
+        }
         sums.finish()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::order_by_key;
-
-    #[test]
-    fn counting_and_comparison_orders_agree() {
-        // Pseudo-random keys with many ties (a linear congruential sequence, fixed).
-        let mut x = 12345u64;
-        let keys: Vec<u64> = (0..5000)
-            .map(|_| {
-                x = x
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (x >> 33) % 700
-            })
-            .collect();
-        let counted = order_by_key(&keys, 700, u64::MAX);
-        let compared = order_by_key(&keys, 700, 0);
-        assert_eq!(counted, compared);
-        assert!(counted.windows(2).all(|w| {
-            let (a, b) = (w[0] as usize, w[1] as usize);
-            keys[a] < keys[b] || (keys[a] == keys[b] && a < b)
-        }));
     }
 }
