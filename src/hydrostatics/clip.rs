@@ -206,6 +206,17 @@ impl Sums {
         }
     }
 
+    /// Adds the closed form in o of the sums `wet` of wholly wet triangles (see [`Clipper`]),
+    /// with their area if `AREA`.
+    fn closed_form<const AREA: bool>(&mut self, wet: &Cluster) {
+        let o = self.o;
+        self.vol6 += wet.t - o.dot(&wet.n);
+        self.mom += wet.tp - 3.0 * o * wet.t - wet.pn * o + 3.0 * o * o.dot(&wet.n);
+        if AREA {
+            self.wet += wet.area;
+        }
+    }
+
     /// Adds the wet triangle (a, b, c), corners from o.
     #[inline(always)]
     fn wet_triangle<const AREA: bool>(
@@ -254,54 +265,51 @@ impl Sums {
     }
 }
 
-/// The most triangles in a leaf of a [`ClipIndex`]'s tree.
-const LEAF: usize = 4;
+/// Triangles per cluster of a [`Clipper`], and per sub-cluster.
+const CLUSTER: usize = 32;
+const SUB: usize = 2;
 
-/// A mesh prepared for many clips (the equilibrium and GZ iterations, a body's buoyancy at
-/// every step): a bounding-box tree over its triangles whose every node also holds the
-/// integrals that make a wholly submerged node's contribution a closed form in the waterplane
-/// origin o. For a wet triangle (a, b, c), 6 dV = (a−o)·((b−o)×(c−o)) = T − o·N with
-/// T = a·(b×c) and N = a×b + b×c + c×a, and its moment is 6 dV (P − 3o) with P = a + b + c;
-/// summed over a node these need Σ T, Σ T P, Σ N, Σ P Nᵀ and the area, and being linear in
-/// them, the nodes' sums are added first and o applied once. Nodes wholly above the plane are
-/// skipped, and only the leaves the plane cuts are clipped triangle by triangle: the same
-/// integrals as [`submerged`] to round-off (tested), at a fraction of the cost.
+/// A mesh prepared for many clips (the equilibrium and GZ iterations): its triangles in
+/// compact clusters, each with its bounding box and the integrals that make a wholly submerged
+/// cluster's contribution a closed form in the waterplane origin o. For a wet triangle
+/// (a, b, c), 6 dV = (a−o)·((b−o)×(c−o)) = T − o·N with T = a·(b×c) and N = a×b + b×c + c×a,
+/// and its moment is 6 dV (P − 3o) with P = a + b + c; summed over a cluster these need
+/// Σ T, Σ T P, Σ N, Σ P Nᵀ and the area, and being linear in them, the sums of the wholly
+/// submerged clusters are added first and o applied once. Clusters wholly above the plane are
+/// skipped; in those the plane cuts, sub-clusters of two triangles (in order of height) are
+/// tried the same way, and only the sub-clusters the plane cuts are clipped triangle by
+/// triangle: the same integrals as [`submerged`] to round-off (tested), at a fraction of the
+/// cost.
 #[derive(Debug, Clone)]
 pub struct Clipper<'a> {
     mesh: Tris<'a>,
     index: ClipIndex,
 }
 
-/// The tree of a [`Clipper`], owned (for a body that keeps it with its mesh).
+/// The clusters of a [`Clipper`], owned (for a body that keeps them with its mesh).
 #[derive(Debug, Clone)]
 pub struct ClipIndex {
-    /// The triangles in leaf order; a leaf's `first..first + count` indexes this.
+    /// The triangles in cluster order; a cluster's `range` indexes this.
     order: Vec<u32>,
-    /// The nodes in depth-first order (a node's first child follows it).
-    nodes: Vec<Node>,
-    /// The nodes' closed-form sums (same indices as `nodes`).
-    sums: Vec<NodeSums>,
+    clusters: Vec<Cluster>,
+    /// The clusters' sub-clusters (triangles ordered by height within each cluster).
+    subs: Vec<Cluster>,
     lo: Vector3<f64>,
     hi: Vector3<f64>,
     closed_volume: f64,
 }
 
-/// A node's bounding box and place in the tree.
-#[derive(Debug, Clone, Copy)]
-struct Node {
-    /// Centre and half-extents of the box, m.
+#[derive(Debug, Clone)]
+struct Cluster {
+    /// Its triangles (indices into `order`) and, for a cluster, its sub-clusters (indices into
+    /// `subs`; empty for a sub-cluster).
+    range: std::ops::Range<usize>,
+    subs: std::ops::Range<usize>,
+    lo: Vector3<f64>,
+    hi: Vector3<f64>,
+    /// Centre and half-extents of the box [lo, hi], m.
     centre: Vector3<f64>,
     half: Vector3<f64>,
-    /// The node after this one's subtree.
-    skip: u32,
-    /// A leaf's triangles in `order` (count 0: not a leaf).
-    first: u32,
-    count: u32,
-}
-
-/// The closed-form sums of a node's triangles (see [`Clipper`]).
-#[derive(Debug, Clone, Copy)]
-struct NodeSums {
     t: f64,
     tp: Vector3<f64>,
     n: Vector3<f64>,
@@ -309,101 +317,99 @@ struct NodeSums {
     area: f64,
 }
 
-impl NodeSums {
-    const ZERO: NodeSums = NodeSums {
-        t: 0.0,
-        tp: Vector3::new(0.0, 0.0, 0.0),
-        n: Vector3::new(0.0, 0.0, 0.0),
-        pn: nalgebra::Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
-        area: 0.0,
-    };
-
-    /// The sums of the triangle (a, b, c).
-    fn of([a, b, c]: [Vector3<f64>; 3]) -> NodeSums {
-        let t = a.dot(&b.cross(&c));
-        let n = a.cross(&b) + b.cross(&c) + c.cross(&a);
-        let p = a + b + c;
-        NodeSums {
-            t,
-            tp: t * p,
-            n,
-            pn: p * n.transpose(),
-            area: 0.5 * (b - a).cross(&(c - a)).norm(),
-        }
+impl Cluster {
+    /// With its centre and half-extents set from its box.
+    fn boxed(mut self) -> Cluster {
+        self.centre = (self.lo + self.hi) / 2.0;
+        self.half = (self.hi - self.lo) / 2.0;
+        self
     }
 
-    #[inline]
-    fn add(&mut self, o: &NodeSums) {
-        self.t += o.t;
-        self.tp += o.tp;
-        self.n += o.n;
-        self.pn += o.pn;
-        self.area += o.area;
+    /// Triangles `range` and sub-clusters `subs`, with an empty box and zero sums.
+    fn empty(range: std::ops::Range<usize>, subs: std::ops::Range<usize>) -> Cluster {
+        Cluster {
+            range,
+            subs,
+            lo: Vector3::repeat(f64::INFINITY),
+            hi: Vector3::repeat(f64::NEG_INFINITY),
+            centre: Vector3::zeros(),
+            half: Vector3::zeros(),
+            t: 0.0,
+            tp: Vector3::zeros(),
+            n: Vector3::zeros(),
+            pn: nalgebra::Matrix3::zeros(),
+            area: 0.0,
+        }
     }
 }
 
-/// Builds the subtree of the triangles `order[range]` (reordered in place) in depth-first
-/// order: splits at the median centroid along the axis where the centroids spread most,
-/// down to leaves of at most [`LEAF`] triangles. Returns the subtree's sums.
-fn build_node(
-    mesh: Tris,
-    centroids: &[Vector3<f64>],
-    order: &mut [u32],
-    first: usize,
-    nodes: &mut Vec<Node>,
-    sums: &mut Vec<NodeSums>,
-) -> NodeSums {
-    let at = nodes.len();
-    let (mut lo, mut hi) = (
-        Vector3::repeat(f64::INFINITY),
-        Vector3::repeat(f64::NEG_INFINITY),
+/// The sub-cluster of triangles `range` of `order`: their bounding box and closed-form sums.
+fn sub_cluster_of(mesh: Tris, order: &[u32], range: std::ops::Range<usize>) -> Cluster {
+    let mut c = Cluster::empty(range.clone(), 0..0);
+    for &t in &order[range] {
+        let [a, b, cc] = mesh.corners(t as usize);
+        for p in [a, b, cc] {
+            c.lo = c.lo.inf(&p);
+            c.hi = c.hi.sup(&p);
+        }
+        let tt = a.dot(&b.cross(&cc));
+        let nn = a.cross(&b) + b.cross(&cc) + cc.cross(&a);
+        let pp = a + b + cc;
+        c.t += tt;
+        c.tp += tt * pp;
+        c.n += nn;
+        c.pn += pp * nn.transpose();
+        c.area += 0.5 * (b - a).cross(&(cc - a)).norm();
+    }
+    c.boxed()
+}
+
+/// The indices of `keys` (each below `buckets`) in order of key, ties in order of index: by
+/// counting when there are at most `max_buckets` buckets, else by a comparison sort (the same
+/// order).
+fn order_by_key(keys: &[u64], buckets: u64, max_buckets: u64) -> Vec<u32> {
+    debug_assert!(
+        keys.iter().all(|&k| k < buckets),
+        "a key beyond the buckets"
     );
-    let (mut clo, mut chi) = (lo, hi);
-    for &t in order.iter() {
-        for p in mesh.corners(t as usize) {
-            lo = lo.inf(&p);
-            hi = hi.sup(&p);
-        }
-        let m = centroids[t as usize];
-        clo = clo.inf(&m);
-        chi = chi.sup(&m);
+    if buckets > max_buckets {
+        let mut order: Vec<u32> = (0..keys.len() as u32).collect();
+        order.sort_by_key(|&t| keys[t as usize]);
+        return order;
     }
-    let leaf = order.len() <= LEAF;
-    nodes.push(Node {
-        centre: (lo + hi) / 2.0,
-        half: (hi - lo) / 2.0,
-        skip: 0,
-        first: first as u32,
-        count: if leaf { order.len() as u32 } else { 0 },
-    });
-    sums.push(NodeSums::ZERO);
-    let mut total = NodeSums::ZERO;
-    if leaf {
-        for &t in order.iter() {
-            total.add(&NodeSums::of(mesh.corners(t as usize)));
-        }
-    } else {
-        let axis = (chi - clo).imax();
-        let mid = order.len() / 2;
-        order.select_nth_unstable_by(mid, |&a, &b| {
-            centroids[a as usize][axis]
-                .total_cmp(&centroids[b as usize][axis])
-                .then(a.cmp(&b))
-        });
-        let (left, right) = order.split_at_mut(mid);
-        total = build_node(mesh, centroids, left, first, nodes, sums);
-        total.add(&build_node(
-            mesh,
-            centroids,
-            right,
-            first + mid,
-            nodes,
-            sums,
-        ));
+    let mut start = vec![0u32; buckets as usize + 1];
+    for &k in keys {
+        start[k as usize + 1] += 1;
     }
-    nodes[at].skip = nodes.len() as u32;
-    sums[at] = total;
-    total
+    for b in 1..start.len() {
+        start[b] += start[b - 1];
+    }
+    let mut order = vec![0u32; keys.len()];
+    for (t, &k) in keys.iter().enumerate() {
+        order[start[k as usize] as usize] = t as u32;
+        start[k as usize] += 1;
+    }
+    order
+}
+
+/// The cluster of triangles `range` of `order` made of the sub-clusters `subs` (which cover
+/// it): their boxes joined and their sums added.
+fn cluster_of_subs(
+    all: &[Cluster],
+    range: std::ops::Range<usize>,
+    subs: std::ops::Range<usize>,
+) -> Cluster {
+    let mut c = Cluster::empty(range, subs.clone());
+    for s in &all[subs] {
+        c.lo = c.lo.inf(&s.lo);
+        c.hi = c.hi.sup(&s.hi);
+        c.t += s.t;
+        c.tp += s.tp;
+        c.n += s.n;
+        c.pn += s.pn;
+        c.area += s.area;
+    }
+    c.boxed()
 }
 
 /// The extremes of n·p over the box [lo, hi], m.
@@ -473,8 +479,8 @@ impl<'a> Clipper<'a> {
 }
 
 impl ClipIndex {
-    /// Prepares `mesh`: a tree of bounding boxes over its triangles (median splits of their
-    /// centroids, leaves of at most four triangles) with each node's closed-form sums.
+    /// Prepares `mesh`: its triangles grouped into compact patches (by side, and by their
+    /// centroids in a grid of cells along x and z), 32 triangles at most per cluster.
     pub fn new(mesh: Tris) -> Self {
         let nt = mesh.triangles.len();
         let (mut glo, mut ghi) = (
@@ -485,28 +491,89 @@ impl ClipIndex {
             glo = glo.inf(v);
             ghi = ghi.sup(v);
         }
-        let centroids: Vec<Vector3<f64>> = (0..nt)
+        // Cells of about √CLUSTER triangles along each side of a patch of the shell.
+        let cells = ((nt as f64 / CLUSTER as f64).sqrt().ceil()).max(1.0);
+        let span = (ghi - glo).map(|x| x.max(1e-9));
+        // Side, then x and z cells, as one dense number (a cell on the side of a hull is a
+        // patch of its shell; a cell of the bottom, a strip across it).
+        let per = cells as u64 + 1;
+        let key = |t: usize| {
+            let [a, b, c] = mesh.corners(t);
+            let m = (a + b + c) / 3.0;
+            let cell = |k: usize| (((m[k] - glo[k]) / span[k] * cells) as u64).min(cells as u64);
+            ((m.y > 0.0) as u64 * per + cell(0)) * per + cell(2)
+        };
+        let keys: Vec<u64> = (0..nt).map(key).collect();
+        // Counting needs a bucket per cell: 2 (cells + 1)² ≈ 2 nt/32 + 4 √(nt/32) + 2, fewer
+        // than 16 per triangle (the comparison sort is the fallback for a larger count).
+        let mut order = order_by_key(&keys, 2 * per * per, 16 * nt as u64 + 1024);
+        let keyed: Vec<u64> = order.iter().map(|&t| keys[t as usize]).collect();
+        // Three times each triangle's centroid height in the ship, for the sub-clusters' order.
+        let zc: Vec<f64> = (0..nt)
             .map(|t| {
                 let [a, b, c] = mesh.corners(t);
-                (a + b + c) / 3.0
+                a.z + b.z + c.z
             })
             .collect();
-        let mut order: Vec<u32> = (0..nt as u32).collect();
-        let mut nodes = Vec::with_capacity(2 * nt.div_ceil(LEAF));
-        let mut sums = Vec::with_capacity(2 * nt.div_ceil(LEAF));
-        let closed_volume = if nt == 0 {
-            0.0
-        } else {
-            build_node(mesh, &centroids, &mut order, 0, &mut nodes, &mut sums).t / 6.0
-        };
+        // A capacity hint (clusters shorter than CLUSTER can make more sub-clusters).
+        let mut subs = Vec::with_capacity(nt.div_ceil(SUB) + nt.div_ceil(CLUSTER));
+        let mut clusters = Vec::with_capacity(nt.div_ceil(CLUSTER));
+        let mut start = 0;
+        while start < nt {
+            // A cluster is a run of one cell (split when longer than CLUSTER).
+            let k0 = keyed[start];
+            let mut end = start + 1;
+            while end < nt && end - start < CLUSTER && keyed[end] == k0 {
+                end += 1;
+            }
+            // Sub-clusters of SUB triangles in order of height in the ship (a plane near the
+            // waterline cuts only a few of them).
+            order[start..end].sort_by(|&a, &b| zc[a as usize].total_cmp(&zc[b as usize]));
+            let first = subs.len();
+            let mut s0 = start;
+            while s0 < end {
+                let s1 = (s0 + SUB).min(end);
+                subs.push(sub_cluster_of(mesh, &order, s0..s1));
+                s0 = s1;
+            }
+            clusters.push(cluster_of_subs(&subs, start..end, first..subs.len()));
+            start = end;
+        }
+        let closed_volume = clusters.iter().map(|c| c.t).sum::<f64>() / 6.0;
         ClipIndex {
             order,
-            nodes,
-            sums,
+            clusters,
+            subs,
             lo: glo,
             hi: ghi,
             closed_volume,
         }
+    }
+
+    /// Adds cluster `c`'s sums to `wet` if it is wholly under the plane (for the closed form),
+    /// nothing if it is wholly above; false if the plane cuts its box.
+    #[inline]
+    fn add_closed(
+        c: &Cluster,
+        n: &Vector3<f64>,
+        na: &Vector3<f64>,
+        d: f64,
+        wet: &mut Cluster,
+    ) -> bool {
+        let mid = n.dot(&c.centre) - d;
+        let r = na.dot(&c.half);
+        if mid - r > 0.0 {
+            return true; // wholly above the water
+        }
+        if mid + r > 0.0 {
+            return false;
+        }
+        wet.t += c.t;
+        wet.tp += c.tp;
+        wet.n += c.n;
+        wet.pn += c.pn;
+        wet.area += c.area;
+        true
     }
 
     /// The volume the closed mesh encloses, m³.
@@ -541,15 +608,17 @@ impl ClipIndex {
             return sums.finish();
         }
         match (area, lid) {
-            (false, false) => self.clip_tree::<false, false>(mesh, plane),
-            (true, false) => self.clip_tree::<true, false>(mesh, plane),
-            (false, true) => self.clip_tree::<false, true>(mesh, plane),
-            (true, true) => self.clip_tree::<true, true>(mesh, plane),
+            (false, false) => self.clip_clusters::<false, false>(mesh, plane),
+            (true, false) => self.clip_clusters::<true, false>(mesh, plane),
+            (false, true) => self.clip_clusters::<false, true>(mesh, plane),
+            (true, true) => self.clip_clusters::<true, true>(mesh, plane),
         }
     }
 
-    /// [`Self::clip`] down the tree, with the wetted area if `AREA` and the waterplane if `LID`.
-    fn clip_tree<const AREA: bool, const LID: bool>(
+    /// [`Self::clip`] by clusters, with the wetted area if `AREA` and the waterplane if `LID`:
+    /// the sums of the clusters and sub-clusters wholly under water are added first and o
+    /// applied once (the closed form is linear in them).
+    fn clip_clusters<const AREA: bool, const LID: bool>(
         &self,
         mesh: Tris,
         plane: &Waterplane,
@@ -557,33 +626,45 @@ impl ClipIndex {
         let mut sums = Sums::new(plane);
         let (n, d) = (plane.normal, plane.offset);
         let na = n.abs();
-        let mut wet = NodeSums::ZERO;
-        let mut i = 0;
-        while let Some(node) = self.nodes.get(i) {
-            let mid = n.dot(&node.centre) - d;
-            let r = na.dot(&node.half);
-            if mid - r > 0.0 {
-                // Wholly above the water.
-                i = node.skip as usize;
-            } else if mid + r <= 0.0 {
-                // Wholly under water: its sums, for the closed form.
-                wet.add(&self.sums[i]);
-                i = node.skip as usize;
-            } else if node.count > 0 {
-                let (a, b) = (node.first as usize, (node.first + node.count) as usize);
-                sums.leaf::<AREA, LID>(mesh, &self.order[a..b]);
-                i = node.skip as usize;
-            } else {
-                i += 1;
+        let mut wet = Cluster::empty(0..0, 0..0);
+        for c in &self.clusters {
+            if Self::add_closed(c, &n, &na, d, &mut wet) {
+                continue;
+            }
+            for sc in &self.subs[c.subs.clone()] {
+                if Self::add_closed(sc, &n, &na, d, &mut wet) {
+                    continue;
+                }
+                sums.leaf::<AREA, LID>(mesh, &self.order[sc.range.clone()]);
             }
         }
-        // The closed form in o of everything wholly under water.
-        let o = sums.o;
-        sums.vol6 += wet.t - o.dot(&wet.n);
-        sums.mom += wet.tp - 3.0 * o * wet.t - wet.pn * o + 3.0 * o * o.dot(&wet.n);
-        if AREA {
-            sums.wet += wet.area;
-        }
+        sums.closed_form::<AREA>(&wet);
         sums.finish()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::order_by_key;
+
+    #[test]
+    fn counting_and_comparison_orders_agree() {
+        // Pseudo-random keys with many ties (a linear congruential sequence, fixed).
+        let mut x = 12345u64;
+        let keys: Vec<u64> = (0..5000)
+            .map(|_| {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (x >> 33) % 700
+            })
+            .collect();
+        let counted = order_by_key(&keys, 700, u64::MAX);
+        let compared = order_by_key(&keys, 700, 0);
+        assert_eq!(counted, compared);
+        assert!(counted.windows(2).all(|w| {
+            let (a, b) = (w[0] as usize, w[1] as usize);
+            keys[a] < keys[b] || (keys[a] == keys[b] && a < b)
+        }));
     }
 }
