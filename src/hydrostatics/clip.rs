@@ -208,7 +208,7 @@ impl Sums {
 
     /// Adds the closed form in o of the sums `wet` of wholly wet triangles (see [`Clipper`]),
     /// with their area if `AREA`.
-    fn closed_form<const AREA: bool>(&mut self, wet: &Cluster) {
+    fn closed_form<const AREA: bool>(&mut self, wet: &ClusterSums) {
         let o = self.o;
         self.vol6 += wet.t - o.dot(&wet.n);
         self.mom += wet.tp - 3.0 * o * wet.t - wet.pn * o + 3.0 * o * o.dot(&wet.n);
@@ -289,27 +289,48 @@ pub struct Clipper<'a> {
 /// The clusters of a [`Clipper`], owned (for a body that keeps them with its mesh).
 #[derive(Debug, Clone)]
 pub struct ClipIndex {
-    /// The triangles in cluster order; a cluster's `range` indexes this.
+    /// The triangles in cluster order; a sub-cluster's span indexes this.
     order: Vec<u32>,
-    clusters: Vec<Cluster>,
+    /// The clusters; a cluster's span indexes `subs`.
+    clusters: Level,
     /// The clusters' sub-clusters (triangles ordered by height within each cluster).
-    subs: Vec<Cluster>,
+    subs: Level,
     lo: Vector3<f64>,
     hi: Vector3<f64>,
     closed_volume: f64,
 }
 
-#[derive(Debug, Clone)]
-struct Cluster {
-    /// Its triangles (indices into `order`) and, for a cluster, its sub-clusters (indices into
-    /// `subs`; empty for a sub-cluster).
-    range: std::ops::Range<usize>,
-    subs: std::ops::Range<usize>,
-    lo: Vector3<f64>,
-    hi: Vector3<f64>,
-    /// Centre and half-extents of the box [lo, hi], m.
+/// The clusters (or sub-clusters) of a [`ClipIndex`] in the arrays a clip reads: the boxes,
+/// which every clip tests, apart from the sums, which only a wholly wet one needs.
+#[derive(Debug, Clone, Default)]
+struct Level {
+    boxes: Vec<Bounds>,
+    /// What each covers: a cluster's sub-clusters, a sub-cluster's triangles in `order`.
+    spans: Vec<[u32; 2]>,
+    sums: Vec<ClusterSums>,
+}
+
+impl Level {
+    fn push(&mut self, c: &Cluster, span: std::ops::Range<usize>) {
+        self.boxes.push(Bounds {
+            centre: (c.lo + c.hi) / 2.0,
+            half: (c.hi - c.lo) / 2.0,
+        });
+        self.spans.push([span.start as u32, span.end as u32]);
+        self.sums.push(c.sums);
+    }
+}
+
+/// A bounding box by its centre and half-extents, m.
+#[derive(Debug, Clone, Copy)]
+struct Bounds {
     centre: Vector3<f64>,
     half: Vector3<f64>,
+}
+
+/// The closed-form sums of some triangles (see [`Clipper`]).
+#[derive(Debug, Clone, Copy)]
+struct ClusterSums {
     t: f64,
     tp: Vector3<f64>,
     n: Vector3<f64>,
@@ -317,35 +338,47 @@ struct Cluster {
     area: f64,
 }
 
-impl Cluster {
-    /// With its centre and half-extents set from its box.
-    fn boxed(mut self) -> Cluster {
-        self.centre = (self.lo + self.hi) / 2.0;
-        self.half = (self.hi - self.lo) / 2.0;
-        self
-    }
+impl ClusterSums {
+    const ZERO: ClusterSums = ClusterSums {
+        t: 0.0,
+        tp: Vector3::new(0.0, 0.0, 0.0),
+        n: Vector3::new(0.0, 0.0, 0.0),
+        pn: nalgebra::Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        area: 0.0,
+    };
 
-    /// Triangles `range` and sub-clusters `subs`, with an empty box and zero sums.
-    fn empty(range: std::ops::Range<usize>, subs: std::ops::Range<usize>) -> Cluster {
+    #[inline]
+    fn add(&mut self, o: &ClusterSums) {
+        self.t += o.t;
+        self.tp += o.tp;
+        self.n += o.n;
+        self.pn += o.pn;
+        self.area += o.area;
+    }
+}
+
+/// A cluster while the index is built: its box and sums.
+#[derive(Debug, Clone)]
+struct Cluster {
+    lo: Vector3<f64>,
+    hi: Vector3<f64>,
+    sums: ClusterSums,
+}
+
+impl Cluster {
+    /// An empty box and zero sums.
+    fn empty() -> Cluster {
         Cluster {
-            range,
-            subs,
             lo: Vector3::repeat(f64::INFINITY),
             hi: Vector3::repeat(f64::NEG_INFINITY),
-            centre: Vector3::zeros(),
-            half: Vector3::zeros(),
-            t: 0.0,
-            tp: Vector3::zeros(),
-            n: Vector3::zeros(),
-            pn: nalgebra::Matrix3::zeros(),
-            area: 0.0,
+            sums: ClusterSums::ZERO,
         }
     }
 }
 
 /// The sub-cluster of triangles `range` of `order`: their bounding box and closed-form sums.
 fn sub_cluster_of(mesh: Tris, order: &[u32], range: std::ops::Range<usize>) -> Cluster {
-    let mut c = Cluster::empty(range.clone(), 0..0);
+    let mut c = Cluster::empty();
     for &t in &order[range] {
         let [a, b, cc] = mesh.corners(t as usize);
         for p in [a, b, cc] {
@@ -355,13 +388,15 @@ fn sub_cluster_of(mesh: Tris, order: &[u32], range: std::ops::Range<usize>) -> C
         let tt = a.dot(&b.cross(&cc));
         let nn = a.cross(&b) + b.cross(&cc) + cc.cross(&a);
         let pp = a + b + cc;
-        c.t += tt;
-        c.tp += tt * pp;
-        c.n += nn;
-        c.pn += pp * nn.transpose();
-        c.area += 0.5 * (b - a).cross(&(cc - a)).norm();
+        c.sums.add(&ClusterSums {
+            t: tt,
+            tp: tt * pp,
+            n: nn,
+            pn: pp * nn.transpose(),
+            area: 0.5 * (b - a).cross(&(cc - a)).norm(),
+        });
     }
-    c.boxed()
+    c
 }
 
 /// The indices of `keys` (each below `buckets`) in order of key, ties in order of index: by
@@ -390,26 +425,6 @@ fn order_by_key(keys: &[u64], buckets: u64, max_buckets: u64) -> Vec<u32> {
         start[k as usize] += 1;
     }
     order
-}
-
-/// The cluster of triangles `range` of `order` made of the sub-clusters `subs` (which cover
-/// it): their boxes joined and their sums added.
-fn cluster_of_subs(
-    all: &[Cluster],
-    range: std::ops::Range<usize>,
-    subs: std::ops::Range<usize>,
-) -> Cluster {
-    let mut c = Cluster::empty(range, subs.clone());
-    for s in &all[subs] {
-        c.lo = c.lo.inf(&s.lo);
-        c.hi = c.hi.sup(&s.hi);
-        c.t += s.t;
-        c.tp += s.tp;
-        c.n += s.n;
-        c.pn += s.pn;
-        c.area += s.area;
-    }
-    c.boxed()
 }
 
 /// The extremes of n·p over the box [lo, hi], m.
@@ -516,8 +531,7 @@ impl ClipIndex {
             })
             .collect();
         // A capacity hint (clusters shorter than CLUSTER can make more sub-clusters).
-        let mut subs = Vec::with_capacity(nt.div_ceil(SUB) + nt.div_ceil(CLUSTER));
-        let mut clusters = Vec::with_capacity(nt.div_ceil(CLUSTER));
+        let (mut subs, mut clusters) = (Level::default(), Level::default());
         let mut start = 0;
         while start < nt {
             // A cluster is a run of one cell (split when longer than CLUSTER).
@@ -529,17 +543,22 @@ impl ClipIndex {
             // Sub-clusters of SUB triangles in order of height in the ship (a plane near the
             // waterline cuts only a few of them).
             order[start..end].sort_by(|&a, &b| zc[a as usize].total_cmp(&zc[b as usize]));
-            let first = subs.len();
+            let first = subs.boxes.len();
+            let mut cluster = Cluster::empty();
             let mut s0 = start;
             while s0 < end {
                 let s1 = (s0 + SUB).min(end);
-                subs.push(sub_cluster_of(mesh, &order, s0..s1));
+                let sub = sub_cluster_of(mesh, &order, s0..s1);
+                cluster.lo = cluster.lo.inf(&sub.lo);
+                cluster.hi = cluster.hi.sup(&sub.hi);
+                cluster.sums.add(&sub.sums);
+                subs.push(&sub, s0..s1);
                 s0 = s1;
             }
-            clusters.push(cluster_of_subs(&subs, start..end, first..subs.len()));
+            clusters.push(&cluster, first..subs.boxes.len());
             start = end;
         }
-        let closed_volume = clusters.iter().map(|c| c.t).sum::<f64>() / 6.0;
+        let closed_volume = clusters.sums.iter().map(|c| c.t).sum::<f64>() / 6.0;
         ClipIndex {
             order,
             clusters,
@@ -550,29 +569,28 @@ impl ClipIndex {
         }
     }
 
-    /// Adds cluster `c`'s sums to `wet` if it is wholly under the plane (for the closed form),
-    /// nothing if it is wholly above; false if the plane cuts its box.
+    /// Adds the sums of (sub-)cluster `k` of `level` to `wet` if it is wholly under the plane
+    /// n·r = d (for the closed form), nothing if it is wholly above (`na` = |n| by component);
+    /// false if the plane cuts its box.
     #[inline]
     fn add_closed(
-        c: &Cluster,
+        level: &Level,
+        k: usize,
         n: &Vector3<f64>,
         na: &Vector3<f64>,
         d: f64,
-        wet: &mut Cluster,
+        wet: &mut ClusterSums,
     ) -> bool {
-        let mid = n.dot(&c.centre) - d;
-        let r = na.dot(&c.half);
+        let b = &level.boxes[k];
+        let mid = n.dot(&b.centre) - d;
+        let r = na.dot(&b.half);
         if mid - r > 0.0 {
             return true; // wholly above the water
         }
         if mid + r > 0.0 {
             return false;
         }
-        wet.t += c.t;
-        wet.tp += c.tp;
-        wet.n += c.n;
-        wet.pn += c.pn;
-        wet.area += c.area;
+        wet.add(&level.sums[k]);
         true
     }
 
@@ -626,16 +644,17 @@ impl ClipIndex {
         let mut sums = Sums::new(plane);
         let (n, d) = (plane.normal, plane.offset);
         let na = n.abs();
-        let mut wet = Cluster::empty(0..0, 0..0);
-        for c in &self.clusters {
-            if Self::add_closed(c, &n, &na, d, &mut wet) {
+        let mut wet = ClusterSums::ZERO;
+        for (c, &[s0, s1]) in self.clusters.spans.iter().enumerate() {
+            if Self::add_closed(&self.clusters, c, &n, &na, d, &mut wet) {
                 continue;
             }
-            for sc in &self.subs[c.subs.clone()] {
-                if Self::add_closed(sc, &n, &na, d, &mut wet) {
+            for sc in s0 as usize..s1 as usize {
+                if Self::add_closed(&self.subs, sc, &n, &na, d, &mut wet) {
                     continue;
                 }
-                sums.leaf::<AREA, LID>(mesh, &self.order[sc.range.clone()]);
+                let [t0, t1] = self.subs.spans[sc];
+                sums.leaf::<AREA, LID>(mesh, &self.order[t0 as usize..t1 as usize]);
             }
         }
         sums.closed_form::<AREA>(&wet);
