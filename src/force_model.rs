@@ -13,7 +13,7 @@ use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector2, Vector3, Vector6};
 
 use crate::engine::EngineParams;
 use crate::forces::{
-    BodyState, FirstOrderFk, Wrench, calm_hydrostatics_indexed, damping, froude_krylov_linear,
+    BodyState, FirstOrderFk, Wrench, calm_hydrostatics_memo, damping, froude_krylov_linear,
     heading_angle, heading_frame, linear_restoring,
 };
 use crate::vessel::{Excitation, Hydrostatics, Radiation, VesselModel};
@@ -114,8 +114,12 @@ pub struct HydrostaticsAndWaves {
     rebuild_yaw: f64,
     /// The nonlinear Froude–Krylov evaluator of the vessel's mesh (built on first use).
     fk: Option<crate::forces::froude_krylov::FroudeKrylov>,
-    /// The clusters of the vessel's mesh for still-water buoyancy (built on first use).
-    calm: Option<crate::hydrostatics::clip::ClipIndex>,
+    /// The clusters of the vessel's mesh for still-water buoyancy (built on first use), and
+    /// what the last clip found wholly under water.
+    calm: Option<(
+        crate::hydrostatics::clip::ClipIndex,
+        crate::hydrostatics::clip::WetMemo,
+    )>,
 }
 
 /// The slow (low-frequency) horizontal position and yaw of a body: a first-order low-pass
@@ -227,16 +231,14 @@ impl ForceModel for HydrostaticsAndWaves {
                 }
             }
             (Hydrostatics::Mesh, _, _) => {
-                let index = match &mut self.calm {
-                    Some(ix) if ix.triangle_count() == m.mesh.triangles.len() => ix,
-                    slot => slot.insert(crate::hydrostatics::clip::ClipIndex::new(
-                        crate::hydrostatics::clip::Tris {
-                            vertices: &m.mesh.vertices,
-                            triangles: &m.mesh.triangles,
-                        },
+                let (index, memo) = match &mut self.calm {
+                    Some(c) if c.0.triangle_count() == m.mesh.triangles.len() => c,
+                    slot => slot.insert((
+                        crate::hydrostatics::clip::ClipIndex::new(m.mesh.tris()),
+                        Default::default(),
                     )),
                 };
-                calm_hydrostatics_indexed(index, &m.mesh, &s, rho, g)
+                calm_hydrostatics_memo(index, memo, &m.mesh, &s, rho, g)
             }
             (Hydrostatics::Linear | Hydrostatics::Bem, excitation, wave) => {
                 let r =

@@ -20,7 +20,7 @@ pub mod wire;
 
 use nalgebra::{Complex, Matrix3, UnitQuaternion, Vector2, Vector3};
 
-use crate::hydrostatics::clip::{ClipIndex, Tris, Waterplane};
+use crate::hydrostatics::clip::{ClipIndex, Tris, Waterplane, WetMemo};
 use crate::polygon::clip_triangle;
 use crate::waves::Sea;
 
@@ -66,6 +66,14 @@ pub struct BodyMesh {
 }
 
 impl BodyMesh {
+    /// Its vertices and triangles, for a clip.
+    pub fn tris(&self) -> Tris<'_> {
+        Tris {
+            vertices: &self.vertices,
+            triangles: &self.triangles,
+        }
+    }
+
     fn world(&self, s: &BodyState) -> Vec<Vector3<f64>> {
         let r = s.rotation.to_rotation_matrix();
         self.vertices.iter().map(|v| r * v + s.position).collect()
@@ -121,15 +129,36 @@ pub fn calm_hydrostatics_indexed(
     rho: f64,
     g: f64,
 ) -> Wrench {
-    let plane = Waterplane {
+    let (volume, centroid) = index.volume_and_centroid(mesh.tris(), &body_waterplane(s));
+    buoyancy(volume, &centroid, s, rho, g)
+}
+
+/// [`calm_hydrostatics_indexed`] with the [`WetMemo`] a body stepped in time keeps: the sums
+/// of the clusters found wholly under water are read again only when that set changes. The
+/// same wrench, bit for bit.
+pub fn calm_hydrostatics_memo(
+    index: &ClipIndex,
+    memo: &mut WetMemo,
+    mesh: &BodyMesh,
+    s: &BodyState,
+    rho: f64,
+    g: f64,
+) -> Wrench {
+    let (volume, centroid) = index.volume_and_centroid_memo(mesh.tris(), &body_waterplane(s), memo);
+    buoyancy(volume, &centroid, s, rho, g)
+}
+
+/// Still water z = 0 seen from a body in state `s`: n·v = −z_G with n = Rᵀ e_z.
+fn body_waterplane(s: &BodyState) -> Waterplane {
+    Waterplane {
         normal: s.rotation.inverse_transform_vector(&Vector3::z()),
         offset: -s.position.z,
-    };
-    let tris = Tris {
-        vertices: &mesh.vertices,
-        triangles: &mesh.triangles,
-    };
-    let (volume, centroid) = index.volume_and_centroid(tris, &plane);
+    }
+}
+
+/// The buoyancy of `volume` (m³) with its centroid at `centroid` (body frame, m) on a body
+/// in state `s`: the force up, its moment about the body origin (world frame).
+fn buoyancy(volume: f64, centroid: &Vector3<f64>, s: &BodyState, rho: f64, g: f64) -> Wrench {
     if volume <= 0.0 {
         return Wrench::default();
     }

@@ -156,18 +156,15 @@ impl Sums {
         }
     }
 
-    /// [`Sums::triangles`] over the triangles `tris` in straight-line code: the corners taken
+    /// [`Sums::triangles`] over the triangles with corners `tris` in straight-line code: the corners taken
     /// from the waterplane origin o (so a height is n·(p − o)), the cases told by a mask of
     /// the wet corners, with the wetted area if `AREA` and the waterplane if `LID`. The same
     /// sub-triangles and cut edges, in the same orientation, as [`clip_triangle`].
     #[inline]
-    fn leaf<const AREA: bool, const LID: bool>(&mut self, mesh: Tris, tris: &[u32]) {
+    fn leaf<const AREA: bool, const LID: bool>(&mut self, tris: &[[Vector3<f64>; 3]]) {
         let (n, o) = (self.n, self.o);
-        for &t in tris {
-            let [i, j, k] = mesh.triangles[t as usize];
-            let a = mesh.vertices[i as usize] - o;
-            let b = mesh.vertices[j as usize] - o;
-            let c = mesh.vertices[k as usize] - o;
+        for [a, b, c] in tris {
+            let (a, b, c) = (a - o, b - o, c - o);
             let (ha, hb, hc) = (n.dot(&a), n.dot(&b), n.dot(&c));
             let mask = (ha <= 0.0) as u8 | ((hb <= 0.0) as u8) << 1 | ((hc <= 0.0) as u8) << 2;
             match mask {
@@ -289,8 +286,9 @@ pub struct Clipper<'a> {
 /// The clusters of a [`Clipper`], owned (for a body that keeps them with its mesh).
 #[derive(Debug, Clone)]
 pub struct ClipIndex {
-    /// The triangles in cluster order; a sub-cluster's span indexes this.
-    order: Vec<u32>,
+    /// The corners of the triangles in cluster order (a sub-cluster's span indexes this), m:
+    /// the triangles a clip cuts are read in a row.
+    corners: Vec<[Vector3<f64>; 3]>,
     /// The clusters; a cluster's span indexes `subs`.
     clusters: Level,
     /// The clusters' sub-clusters (triangles ordered by height within each cluster).
@@ -329,7 +327,7 @@ struct Bounds {
 }
 
 /// The closed-form sums of some triangles (see [`Clipper`]).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 struct ClusterSums {
     t: f64,
     tp: Vector3<f64>,
@@ -560,7 +558,7 @@ impl ClipIndex {
         }
         let closed_volume = clusters.sums.iter().map(|c| c.t).sum::<f64>() / 6.0;
         ClipIndex {
-            order,
+            corners: order.iter().map(|&t| mesh.corners(t as usize)).collect(),
             clusters,
             subs,
             lo: glo,
@@ -569,29 +567,20 @@ impl ClipIndex {
         }
     }
 
-    /// Adds the sums of (sub-)cluster `k` of `level` to `wet` if it is wholly under the plane
-    /// n·r = d (for the closed form), nothing if it is wholly above (`na` = |n| by component);
-    /// false if the plane cuts its box.
+    /// Where (sub-)cluster `k` of `level` lies against the plane n·r = d (`na` = |n| by
+    /// component).
     #[inline]
-    fn add_closed(
-        level: &Level,
-        k: usize,
-        n: &Vector3<f64>,
-        na: &Vector3<f64>,
-        d: f64,
-        wet: &mut ClusterSums,
-    ) -> bool {
+    fn side(level: &Level, k: usize, n: &Vector3<f64>, na: &Vector3<f64>, d: f64) -> Side {
         let b = &level.boxes[k];
         let mid = n.dot(&b.centre) - d;
         let r = na.dot(&b.half);
         if mid - r > 0.0 {
-            return true; // wholly above the water
+            Side::Dry
+        } else if mid + r > 0.0 {
+            Side::Cut
+        } else {
+            Side::Wet
         }
-        if mid + r > 0.0 {
-            return false;
-        }
-        wet.add(&level.sums[k]);
-        true
     }
 
     /// The volume the closed mesh encloses, m³.
@@ -601,7 +590,7 @@ impl ClipIndex {
 
     /// The number of triangles of the mesh it was built for.
     pub fn triangle_count(&self) -> usize {
-        self.order.len()
+        self.corners.len()
     }
 
     /// [`submerged`] of `mesh` (the mesh this index was built for), with the wetted area if
@@ -618,48 +607,157 @@ impl ClipIndex {
         (s.volume, s.centroid)
     }
 
+    /// [`Self::volume_and_centroid`] remembering in `memo` which clusters were wholly under
+    /// water: a body clipped at every step mostly finds the same ones again, and then their
+    /// sums are not read again. The same result, bit for bit, as with a fresh memo.
+    pub fn volume_and_centroid_memo(
+        &self,
+        mesh: Tris,
+        plane: &Waterplane,
+        memo: &mut WetMemo,
+    ) -> (f64, Vector3<f64>) {
+        if mesh.triangles.len() != self.corners.len() {
+            return self.volume_and_centroid(mesh, plane);
+        }
+        let s = self.clip_clusters::<false, false>(plane, Some(memo));
+        (s.volume, s.centroid)
+    }
+
     fn clip(&self, mesh: Tris, plane: &Waterplane, area: bool, lid: bool) -> Submerged {
-        if mesh.triangles.len() != self.order.len() {
+        if mesh.triangles.len() != self.corners.len() {
             // Not the mesh it was built for: clip it whole.
             let mut sums = Sums::new(plane);
             sums.triangles(mesh, 0..mesh.triangles.len(), area, lid);
             return sums.finish();
         }
         match (area, lid) {
-            (false, false) => self.clip_clusters::<false, false>(mesh, plane),
-            (true, false) => self.clip_clusters::<true, false>(mesh, plane),
-            (false, true) => self.clip_clusters::<false, true>(mesh, plane),
-            (true, true) => self.clip_clusters::<true, true>(mesh, plane),
+            (false, false) => self.clip_clusters::<false, false>(plane, None),
+            (true, false) => self.clip_clusters::<true, false>(plane, None),
+            (false, true) => self.clip_clusters::<false, true>(plane, None),
+            (true, true) => self.clip_clusters::<true, true>(plane, None),
         }
     }
 
     /// [`Self::clip`] by clusters, with the wetted area if `AREA` and the waterplane if `LID`:
     /// the sums of the clusters and sub-clusters wholly under water are added first and o
-    /// applied once (the closed form is linear in them).
+    /// applied once (the closed form is linear in them). With a memo, the wholly wet ones are
+    /// marked first and their sums added (clusters, then sub-clusters, each in order) only if
+    /// they are not the memo's.
     fn clip_clusters<const AREA: bool, const LID: bool>(
         &self,
-        mesh: Tris,
         plane: &Waterplane,
+        mut memo: Option<&mut WetMemo>,
     ) -> Submerged {
         let mut sums = Sums::new(plane);
         let (n, d) = (plane.normal, plane.offset);
         let na = n.abs();
         let mut wet = ClusterSums::ZERO;
+        if let Some(m) = memo.as_deref_mut() {
+            m.start(self.clusters.boxes.len(), self.subs.boxes.len());
+        }
         for (c, &[s0, s1]) in self.clusters.spans.iter().enumerate() {
-            if Self::add_closed(&self.clusters, c, &n, &na, d, &mut wet) {
-                continue;
-            }
-            for sc in s0 as usize..s1 as usize {
-                if Self::add_closed(&self.subs, sc, &n, &na, d, &mut wet) {
+            match Self::side(&self.clusters, c, &n, &na, d) {
+                Side::Dry => continue,
+                Side::Wet => {
+                    match memo.as_deref_mut() {
+                        Some(m) => mark(&mut m.now.0, c),
+                        None => wet.add(&self.clusters.sums[c]),
+                    }
                     continue;
                 }
-                let [t0, t1] = self.subs.spans[sc];
-                sums.leaf::<AREA, LID>(mesh, &self.order[t0 as usize..t1 as usize]);
+                Side::Cut => {}
             }
+            for sc in s0 as usize..s1 as usize {
+                match Self::side(&self.subs, sc, &n, &na, d) {
+                    Side::Dry => {}
+                    Side::Wet => match memo.as_deref_mut() {
+                        Some(m) => mark(&mut m.now.1, sc),
+                        None => wet.add(&self.subs.sums[sc]),
+                    },
+                    Side::Cut => {
+                        let [t0, t1] = self.subs.spans[sc];
+                        sums.leaf::<AREA, LID>(&self.corners[t0 as usize..t1 as usize]);
+                    }
+                }
+            }
+        }
+        if let Some(m) = memo {
+            if !m.known || m.now != m.last {
+                let mut total = ClusterSums::ZERO;
+                for (bits, level) in [(&m.now.0, &self.clusters), (&m.now.1, &self.subs)] {
+                    for k in marked(bits) {
+                        total.add(&level.sums[k]);
+                    }
+                }
+                m.sums = total;
+                m.known = true;
+                std::mem::swap(&mut m.now, &mut m.last);
+            }
+            wet = m.sums;
         }
         sums.closed_form::<AREA>(&wet);
         sums.finish()
     }
+}
+
+/// Where a box lies against a waterplane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Side {
+    /// Wholly above it.
+    Dry,
+    /// Wholly under it.
+    Wet,
+    /// Cut by it.
+    Cut,
+}
+
+/// What a clip through a [`ClipIndex`] found wholly under water (its clusters and
+/// sub-clusters, as bit sets) and those triangles' sums, for the next clip of the same body
+/// (see [`ClipIndex::volume_and_centroid_memo`]). Start with the default.
+#[derive(Debug, Clone, Default)]
+pub struct WetMemo {
+    /// The wholly wet clusters and sub-clusters found by the current clip.
+    now: (Vec<u64>, Vec<u64>),
+    /// Those found by the clip whose sums are `sums`.
+    last: (Vec<u64>, Vec<u64>),
+    sums: ClusterSums,
+    /// Whether `last` and `sums` are set.
+    known: bool,
+}
+
+impl WetMemo {
+    /// Clears the current marks for an index of `clusters` clusters and `subs` sub-clusters
+    /// (forgetting the last clip if the sizes differ).
+    fn start(&mut self, clusters: usize, subs: usize) {
+        let (wc, ws) = (clusters.div_ceil(64), subs.div_ceil(64));
+        if self.last.0.len() != wc || self.last.1.len() != ws {
+            self.known = false;
+        }
+        self.now.0.clear();
+        self.now.0.resize(wc, 0);
+        self.now.1.clear();
+        self.now.1.resize(ws, 0);
+    }
+}
+
+/// Sets bit `k` of `bits`.
+#[inline]
+fn mark(bits: &mut [u64], k: usize) {
+    bits[k / 64] |= 1 << (k % 64);
+}
+
+/// The set bits of `bits`, in order.
+fn marked(bits: &[u64]) -> impl Iterator<Item = usize> + '_ {
+    bits.iter().enumerate().flat_map(|(w, &word)| {
+        let mut rest = word;
+        std::iter::from_fn(move || {
+            (rest != 0).then(|| {
+                let b = rest.trailing_zeros() as usize;
+                rest &= rest - 1;
+                w * 64 + b
+            })
+        })
+    })
 }
 
 #[cfg(test)]

@@ -593,6 +593,78 @@ fn clusters_in_closed_form_equal_the_triangle_by_triangle_clip() {
 }
 
 #[test]
+fn remembered_wet_clusters_give_the_fresh_clip_bit_for_bit() {
+    // A body's still-water buoyancy with the memo of the last clip's wholly wet clusters equals
+    // the clip without it exactly (the same sums in the same order, so 0 difference), over a
+    // path that keeps the wet set for many steps, changes it, returns to an earlier pose and
+    // leaves the water: a stale memo would show as a difference.
+    use keel::forces::{BodyMesh, BodyState, calm_hydrostatics, calm_hydrostatics_memo};
+    use keel::hydrostatics::clip::{ClipIndex, WetMemo};
+    use nalgebra::{UnitQuaternion, Vector3};
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/specs/vesseljs/PX121.json"
+    ))
+    .unwrap();
+    let ship = keel::spec::validate::ship_from_str(&text, "PX121.json", "PX121").unwrap();
+    let hull = keel::hull::HullMesh::from_grid(ship.grid(), 1);
+    let cg = Vector3::new(40.0, 0.0, 5.0);
+    let mesh = BodyMesh {
+        vertices: hull.vertices.iter().map(|v| v - cg).collect(),
+        triangles: hull.triangles.clone(),
+    };
+    let index = ClipIndex::new(mesh.tris());
+    let mut memo = WetMemo::default();
+    let pose = |t: f64| BodyState {
+        position: Vector3::new(
+            5.0,
+            -3.0,
+            -0.5 + 0.8 * (0.9 * t).sin() + if t > 40.0 { 30.0 } else { 0.0 },
+        ),
+        rotation: UnitQuaternion::from_euler_angles(
+            0.25 * (0.7 * t).sin(),
+            0.05 * (0.4 * t).cos(),
+            0.1 * t,
+        ),
+        linvel: Vector3::zeros(),
+        angvel: Vector3::zeros(),
+    };
+    for k in 0..4200 {
+        // 0.01 s steps, then a jump back to t = 0 and out of the water (t > 40 s).
+        let t = if k < 3000 {
+            k as f64 * 0.01
+        } else if k < 3100 {
+            (k - 3000) as f64 * 0.01
+        } else {
+            41.0 + (k - 3100) as f64 * 0.01
+        };
+        let s = pose(t);
+        let a = calm_hydrostatics_memo(&index, &mut memo, &mesh, &s, 1025.0, 9.81);
+        let b = keel::forces::calm_hydrostatics_indexed(&index, &mesh, &s, 1025.0, 9.81);
+        let fresh =
+            calm_hydrostatics_memo(&index, &mut WetMemo::default(), &mesh, &s, 1025.0, 9.81);
+        assert_eq!(a.force, fresh.force, "step {k}");
+        assert_eq!(a.torque, fresh.torque, "step {k}");
+        // And the clip without a memo (other summation order): round-off.
+        let scale = 1025.0 * 9.81 * index.closed_volume();
+        assert!((a.force - b.force).norm() <= 1e-10 * scale, "step {k}");
+        assert!(
+            (a.torque - b.torque).norm() <= 1e-10 * scale * 80.0,
+            "step {k}"
+        );
+        if k % 97 == 0 {
+            let c = calm_hydrostatics(&mesh, &s, 1025.0, 9.81);
+            assert!((a.force - c.force).norm() <= 1e-10 * scale, "step {k}");
+        }
+        if t > 40.0 {
+            assert_eq!(a.force, Vector3::zeros(), "out of the water at step {k}");
+        } else {
+            assert!(a.force.z > 0.1 * scale, "afloat at step {k}");
+        }
+    }
+}
+
+#[test]
 fn indexed_still_water_buoyancy_equals_the_plain_clip() {
     // Still-water buoyancy from the body-frame clip with closed-form clusters equals the
     // world-frame clip to round-off (1e-10 of the weight-scale force; the moment within
