@@ -135,7 +135,8 @@ pub fn calm_hydrostatics_indexed(
 
 /// [`calm_hydrostatics_indexed`] with the [`WetMemo`] a body stepped in time keeps: the sums
 /// of the clusters found wholly under water are read again only when that set changes. The
-/// same wrench, bit for bit.
+/// same wrench, bit for bit, as with a fresh memo (and to round-off as without one: the wet
+/// sums are added in another order).
 pub fn calm_hydrostatics_memo(
     index: &ClipIndex,
     memo: &mut WetMemo,

@@ -97,6 +97,11 @@ struct Sums {
 
 impl Sums {
     fn new(plane: &Waterplane) -> Self {
+        debug_assert!(
+            (plane.normal.norm() - 1.0).abs() < 1e-9,
+            "a waterplane's normal is a unit vector: {:?}",
+            plane.normal
+        );
         let (el, et) = plane.axes();
         Sums {
             n: plane.normal,
@@ -156,10 +161,11 @@ impl Sums {
         }
     }
 
-    /// [`Sums::triangles`] over the triangles with corners `tris` in straight-line code: the corners taken
-    /// from the waterplane origin o (so a height is n·(p − o)), the cases told by a mask of
-    /// the wet corners, with the wetted area if `AREA` and the waterplane if `LID`. The same
-    /// sub-triangles and cut edges, in the same orientation, as [`clip_triangle`].
+    /// [`Sums::triangles`] over the triangles with corners `tris` in straight-line code: the
+    /// corners taken from the waterplane origin o (so a height is n·(p − o)), the cases told by
+    /// a mask of the wet corners, with the wetted area if `AREA` and the waterplane if `LID`.
+    /// The same sub-triangles and cut edges, in the same orientation, as [`clip_triangle`]'s
+    /// (to round-off: the corners are measured from o).
     #[inline]
     fn leaf<const AREA: bool, const LID: bool>(&mut self, tris: &[[Vector3<f64>; 3]]) {
         let (n, o) = (self.n, self.o);
@@ -286,6 +292,9 @@ pub struct Clipper<'a> {
 /// The clusters of a [`Clipper`], owned (for a body that keeps them with its mesh).
 #[derive(Debug, Clone)]
 pub struct ClipIndex {
+    /// This index's number among those built in the process (a clone keeps it: the same
+    /// clusters), which a [`WetMemo`] checks.
+    id: u64,
     /// The corners of the triangles in cluster order (a sub-cluster's span indexes this), m:
     /// the triangles a clip cuts are read in a row.
     corners: Vec<[Vector3<f64>; 3]>,
@@ -303,7 +312,7 @@ pub struct ClipIndex {
 #[derive(Debug, Clone, Default)]
 struct Level {
     boxes: Vec<Bounds>,
-    /// What each covers: a cluster's sub-clusters, a sub-cluster's triangles in `order`.
+    /// What each covers: a cluster's sub-clusters, a sub-cluster's triangles in `corners`.
     spans: Vec<[u32; 2]>,
     sums: Vec<ClusterSums>,
 }
@@ -528,7 +537,6 @@ impl ClipIndex {
                 a.z + b.z + c.z
             })
             .collect();
-        // A capacity hint (clusters shorter than CLUSTER can make more sub-clusters).
         let (mut subs, mut clusters) = (Level::default(), Level::default());
         let mut start = 0;
         while start < nt {
@@ -557,7 +565,9 @@ impl ClipIndex {
             start = end;
         }
         let closed_volume = clusters.sums.iter().map(|c| c.t).sum::<f64>() / 6.0;
+        static BUILT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
         ClipIndex {
+            id: BUILT.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             corners: order.iter().map(|&t| mesh.corners(t as usize)).collect(),
             clusters,
             subs,
@@ -653,7 +663,7 @@ impl ClipIndex {
         let na = n.abs();
         let mut wet = ClusterSums::ZERO;
         if let Some(m) = memo.as_deref_mut() {
-            m.start(self.clusters.boxes.len(), self.subs.boxes.len());
+            m.start(self);
         }
         for (c, &[s0, s1]) in self.clusters.spans.iter().enumerate() {
             match Self::side(&self.clusters, c, &n, &na, d) {
@@ -682,7 +692,7 @@ impl ClipIndex {
             }
         }
         if let Some(m) = memo {
-            if !m.known || m.now != m.last {
+            if m.known != Some(self.id) || m.now != m.last {
                 let mut total = ClusterSums::ZERO;
                 for (bits, level) in [(&m.now.0, &self.clusters), (&m.now.1, &self.subs)] {
                     for k in marked(bits) {
@@ -690,7 +700,7 @@ impl ClipIndex {
                     }
                 }
                 m.sums = total;
-                m.known = true;
+                m.known = Some(self.id);
                 std::mem::swap(&mut m.now, &mut m.last);
             }
             wet = m.sums;
@@ -721,18 +731,18 @@ pub struct WetMemo {
     /// Those found by the clip whose sums are `sums`.
     last: (Vec<u64>, Vec<u64>),
     sums: ClusterSums,
-    /// Whether `last` and `sums` are set.
-    known: bool,
+    /// The index (its number) `last` and `sums` are for, if any.
+    known: Option<u64>,
 }
 
 impl WetMemo {
-    /// Clears the current marks for an index of `clusters` clusters and `subs` sub-clusters
-    /// (forgetting the last clip if the sizes differ).
-    fn start(&mut self, clusters: usize, subs: usize) {
-        let (wc, ws) = (clusters.div_ceil(64), subs.div_ceil(64));
-        if self.last.0.len() != wc || self.last.1.len() != ws {
-            self.known = false;
-        }
+    /// Clears the current marks for a clip through `index` (the last clip's are kept, with the
+    /// number of the index they were found in).
+    fn start(&mut self, index: &ClipIndex) {
+        let (wc, ws) = (
+            index.clusters.boxes.len().div_ceil(64),
+            index.subs.boxes.len().div_ceil(64),
+        );
         self.now.0.clear();
         self.now.0.resize(wc, 0);
         self.now.1.clear();
@@ -762,7 +772,83 @@ fn marked(bits: &[u64]) -> impl Iterator<Item = usize> + '_ {
 
 #[cfg(test)]
 mod tests {
-    use super::order_by_key;
+    use super::{ClipIndex, Tris, Waterplane, WetMemo, order_by_key};
+    use nalgebra::Vector3;
+
+    /// The cube [0, s]³ as 12 outward triangles.
+    fn cube(s: f64) -> (Vec<Vector3<f64>>, Vec<[u32; 3]>) {
+        let v = (0..8)
+            .map(|i| Vector3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * s)
+            .collect();
+        let t = vec![
+            [0, 2, 1],
+            [1, 2, 3],
+            [4, 5, 6],
+            [5, 7, 6],
+            [0, 1, 4],
+            [1, 5, 4],
+            [2, 6, 3],
+            [3, 6, 7],
+            [0, 4, 2],
+            [2, 4, 6],
+            [1, 3, 5],
+            [3, 7, 5],
+        ];
+        (v, t)
+    }
+
+    #[test]
+    fn a_memo_is_not_taken_for_another_index() {
+        // Two cubes of the same topology (so the same clusters and, wholly immersed, the same
+        // wet set) through one memo: each gets its own volume (1 and 8 m³, exact to 1e-12).
+        let (va, ta) = cube(1.0);
+        let (vb, tb) = cube(2.0);
+        let a = ClipIndex::new(Tris {
+            vertices: &va,
+            triangles: &ta,
+        });
+        let b = ClipIndex::new(Tris {
+            vertices: &vb,
+            triangles: &tb,
+        });
+        let deep = Waterplane::from_angles(0.0, 0.0, 100.0);
+        let mut memo = WetMemo::default();
+        for _ in 0..2 {
+            let (v1, _) = a.volume_and_centroid_memo(
+                Tris {
+                    vertices: &va,
+                    triangles: &ta,
+                },
+                &deep,
+                &mut memo,
+            );
+            let (v8, c8) = b.volume_and_centroid_memo(
+                Tris {
+                    vertices: &vb,
+                    triangles: &tb,
+                },
+                &deep,
+                &mut memo,
+            );
+            assert!((v1 - 1.0).abs() < 1e-12, "{v1}");
+            assert!((v8 - 8.0).abs() < 1e-12, "{v8}");
+            assert!((c8 - Vector3::repeat(1.0)).norm() < 1e-12, "{c8}");
+        }
+        // Half immersed, through the same memo: 0.5 m³ with its centroid at z = 0.25 m.
+        let half = Waterplane::from_angles(0.0, 0.0, 0.5);
+        let (vh, ch) = a.volume_and_centroid_memo(
+            Tris {
+                vertices: &va,
+                triangles: &ta,
+            },
+            &half,
+            &mut memo,
+        );
+        assert!(
+            (vh - 0.5).abs() < 1e-12 && (ch.z - 0.25).abs() < 1e-12,
+            "{vh} {ch}"
+        );
+    }
 
     #[test]
     fn counting_and_comparison_orders_agree() {

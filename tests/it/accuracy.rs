@@ -587,6 +587,14 @@ fn clusters_in_closed_form_equal_the_triangle_by_triangle_clip() {
             assert!((a.wetted_area - b.wetted_area).abs() <= 1e-10 * b.wetted_area.max(1.0));
             assert!((a.awp - b.awp).abs() <= 1e-10 * b.awp.max(1.0));
             assert!((a.i_t - b.i_t).abs() <= 1e-10 * b.i_t.abs().max(1.0));
+            assert!((a.i_l - b.i_l).abs() <= 1e-10 * b.i_l.abs().max(1.0));
+            if b.awp > 1.0 {
+                // The centre of flotation, where there is a waterplane (1e-9 of the 100 m scale).
+                assert!(
+                    (a.flotation - b.flotation).norm() <= 1e-9 * 100.0,
+                    "{a:?} vs {b:?}"
+                );
+            }
         }
     }
     assert!(checked > 100, "{checked}");
