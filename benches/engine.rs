@@ -20,6 +20,15 @@
 //! `RUSTFLAGS="-C target-cpu=x86-64-v3"` in a faster window: 1_psv_calm 7.1 µs, 1_psv_waves
 //! 29.7 µs, 10_psv_waves 229 µs, 100_psv_calm 577 µs, psv_irregular_seas 98.7 µs (14× the
 //! calm step, 100× real time).
+//! After its third part (still-water clip: clusters by side, x and z with sub-clusters of two,
+//! the wet sums added once, cut triangles read in a row, the wet set remembered between steps),
+//! instructions per step (callgrind, one thread): 1_psv_calm 68.9 k → 48.5 k, 100_psv_calm
+//! 5.21 M → 3.18 M. The previous build's bench binary run alternately with this one (two rounds
+//! each): 1_psv_calm 9.9 and 7.6 → 5.9 and 5.3 µs, 10_psv_calm 63 and 60 → 46 and 46 µs,
+//! 100_psv_calm 593 and 563 → 412 and 395 µs. A full run in a fast window (portable build):
+//! 1_psv_calm 5.18 µs, 10_psv_calm 38.3 µs, 100_psv_calm 364 µs (27× real time; 70× the calm
+//! step for 100 hulls), 1_psv_waves 29.8 µs (5.8× the calm step), 10_psv_waves 183 µs (55×
+//! real time), psv_irregular_seas 129 µs (25× the calm step, 78× real time).
 
 use std::hint::black_box;
 

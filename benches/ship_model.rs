@@ -32,6 +32,12 @@
 //! (3.0×). Against Vessel.js's figures above, `hydro_at_draft_from_text` is 3.5–7× faster than
 //! its first call from text and 1.6–3.7× faster than its warm parse, construction and
 //! `calculateAttributesAtDraft`.
+//!
+//! Measured later still, after the clip's clusters changed (by side, x and z, sub-clusters of
+//! two, the wet sums added once, cut triangles read in a row; `PX121/json_value` 433 µs in the
+//! same run): `floating_condition_mesh` 371 µs (0.86× the baseline), `gz_curve_0_90_by_2deg`
+//! 2.71 ms (6.3×), parse and validate 275 µs, `hydro_at_draft_from_text` 263 µs. Instructions
+//! (callgrind): floating condition 5.07 M → 4.18 M, GZ curve 39.1 M → 26.0 M.
 
 use std::hint::black_box;
 
