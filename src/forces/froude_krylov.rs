@@ -560,13 +560,21 @@ impl FroudeKrylov {
             return self.edge_cut[e] as usize;
         }
         let (ha, hb) = (self.h[a], self.h[b]);
-        let p = self.pos[a] + (self.pos[b] - self.pos[a]) * (ha / (ha - hb));
+        let along = ha / (ha - hb);
+        let p = self.pos[a] + (self.pos[b] - self.pos[a]) * along;
         let n = self.pos.len();
         self.pos.push(p);
         self.h.push(0.0);
         let nb = self.amp.len();
         self.node.resize((n + 1) * 3 * nb, f64x4::ZERO);
-        self.node_at(n, a, &p, s);
+        // From the nearer end evaluated in this call (both are, in a cut triangle): the step is
+        // then at most half the edge, so the series serve edges twice as long.
+        let from = if along > 0.5 && self.vcall[b] == self.call {
+            b
+        } else {
+            a
+        };
+        self.node_at(n, from, &p, s);
         self.edge_stamp[e] = self.stamp;
         self.edge_cut[e] = n as u32;
         n
