@@ -722,3 +722,51 @@ fn indexed_still_water_buoyancy_equals_the_plain_clip() {
         );
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 200, ..Default::default() })]
+
+    /// On PX121's mesh with every vertex moved at random (up to 0.4 m: other hull shapes, some
+    /// folded) and at a random plane (any normal, offsets from dry to wholly immersed), the
+    /// prepared mesh's clip (clusters in closed form, cut triangles in straight-line code)
+    /// equals the plain triangle-by-triangle clip: volume and wetted area to 1e-10 of the
+    /// hull's scale (round-off of ~10⁴ terms), centroid to 1e-9 of 100 m, waterplane area and
+    /// moments to 1e-9 relative (their lid edges are short cut segments).
+    #[test]
+    fn the_prepared_clip_equals_the_plain_one_on_other_meshes(
+        seed in 0u64..u64::MAX, nx in -1.0f64..1.0, ny in -1.0f64..1.0, nz in -1.0f64..1.0,
+        offset in -30.0f64..30.0,
+    ) {
+        use keel::hydrostatics::clip::{Clipper, Waterplane, submerged};
+        let text = std::fs::read_to_string(repo("specs/vesseljs/PX121.json")).unwrap();
+        let ship = keel::spec::validate::ship_from_str(&text, "PX121.json", "PX121").unwrap();
+        let mut mesh = keel::hull::HullMesh::from_grid(ship.grid(), 1);
+        let mut x = seed | 1;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for v in &mut mesh.vertices {
+            *v += nalgebra::Vector3::new(next(), next(), next()) * 0.8;
+        }
+        let n = nalgebra::Vector3::new(nx, ny, nz);
+        proptest::prop_assume!(n.norm() > 0.1);
+        // Through the hull's middle, then shifted: the offsets span dry to immersed.
+        let n = n.normalize();
+        let plane = Waterplane { normal: n, offset: n.dot(&nalgebra::Vector3::new(40.0, 0.0, 5.0)) + offset };
+        let clipper = Clipper::new(&mesh);
+        let a = clipper.submerged(&plane, true);
+        let b = submerged(&mesh, &plane);
+        let full = submerged(&mesh, &Waterplane::from_angles(0.0, 0.0, 1e3)).volume;
+        proptest::prop_assert!((a.volume - b.volume).abs() <= 1e-10 * full, "{a:?} vs {b:?}");
+        proptest::prop_assert!((a.wetted_area - b.wetted_area).abs() <= 1e-10 * b.wetted_area.max(100.0));
+        if b.volume > 1.0 {
+            proptest::prop_assert!((a.centroid - b.centroid).norm() <= 1e-7, "{a:?} vs {b:?}");
+        }
+        for (p, q) in [(a.awp, b.awp), (a.i_t, b.i_t), (a.i_l, b.i_l)] {
+            proptest::prop_assert!((p - q).abs() <= 1e-9 * q.abs().max(1.0), "{a:?} vs {b:?}");
+        }
+    }
+}
