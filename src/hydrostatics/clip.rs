@@ -176,6 +176,8 @@ impl Sums {
             match mask {
                 0 => {}
                 7 => self.wet_triangle::<AREA>(a, b, c),
+                // The two cut cases rotate their corners apart: one match that rotates the
+                // lone corner first and then branches costs a still-water step 4 % more.
                 1 | 2 | 4 => {
                     // One wet corner, put first.
                     let (a, b, c, ha, hb, hc) = match mask {

@@ -1136,21 +1136,13 @@ mod tests {
     #[test]
     fn a_state_key_keel_does_not_read_is_reported() {
         // A misspelt key of a reference state (Vessel.js would carry it along unread).
-        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/specs/vesseljs/barge.json");
-        let text = std::fs::read_to_string(path).unwrap().replacen(
-            "\"zBase\": 0.4",
-            "\"zBase\": 0.4, \"zbase\": 9",
-            1,
-        );
-        let spec = crate::spec::parse(&text, path).unwrap();
+        let (ignored, ship) = barge_with("\"zBase\": 0.4", "\"zBase\": 0.4, \"zbase\": 9").unwrap();
         assert!(
-            spec.ignored
+            ignored
                 .iter()
                 .any(|p| p.ends_with("].referenceState.zbase")),
-            "{:?}",
-            spec.ignored
+            "{ignored:?}"
         );
-        let ship = crate::spec::validate::validate(&spec, path, "barge").unwrap();
         assert!(
             ship.warnings
                 .iter()
@@ -1160,7 +1152,8 @@ mod tests {
         );
     }
 
-    /// barge.json with `edit` applied (a text replacement), parsed and validated.
+    /// barge.json with its first `from` replaced by `to`, parsed and validated: the paths of
+    /// the fields keel does not read, and the ship.
     fn barge_with(from: &str, to: &str) -> crate::error::Result<(Vec<String>, crate::ship::Ship)> {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/specs/vesseljs/barge.json");
         let text = std::fs::read_to_string(path).unwrap();

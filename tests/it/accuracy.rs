@@ -557,12 +557,7 @@ fn clusters_in_closed_form_equal_the_triangle_by_triangle_clip() {
     // integrals of the plain clip to round-off (1e-10 relative: sums of ~10⁴ terms), at
     // heels to 90°, trims and offsets from dry to wholly immersed, on PX121 at refinement 2.
     use keel::hydrostatics::clip::{Clipper, Waterplane, submerged};
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/specs/vesseljs/PX121.json"
-    ))
-    .unwrap();
-    let ship = keel::spec::validate::ship_from_str(&text, "PX121.json", "PX121").unwrap();
+    let ship = crate::common::public("PX121");
     let mesh = keel::hull::HullMesh::from_grid(ship.grid(), 2);
     let clipper = Clipper::new(&mesh);
     let full = submerged(&mesh, &Waterplane::from_angles(0.0, 0.0, 100.0)).volume;
@@ -600,27 +595,26 @@ fn clusters_in_closed_form_equal_the_triangle_by_triangle_clip() {
     assert!(checked > 100, "{checked}");
 }
 
+/// PX121's hull mesh (refinement 1) about a CG at (40, 0, 5) m: a body's mesh.
+fn px121_body_mesh() -> keel::forces::BodyMesh {
+    let hull = keel::hull::HullMesh::from_grid(crate::common::public("PX121").grid(), 1);
+    let cg = nalgebra::Vector3::new(40.0, 0.0, 5.0);
+    keel::forces::BodyMesh {
+        vertices: hull.vertices.iter().map(|v| v - cg).collect(),
+        triangles: hull.triangles.clone(),
+    }
+}
+
 #[test]
 fn remembered_wet_clusters_give_the_fresh_clip_bit_for_bit() {
     // A body's still-water buoyancy with the memo of the last clip's wholly wet clusters equals
     // the clip without it exactly (the same sums in the same order, so 0 difference), over a
     // path that keeps the wet set for many steps, changes it, returns to an earlier pose and
     // leaves the water: a stale memo would show as a difference.
-    use keel::forces::{BodyMesh, BodyState, calm_hydrostatics, calm_hydrostatics_memo};
+    use keel::forces::{BodyState, calm_hydrostatics, calm_hydrostatics_memo};
     use keel::hydrostatics::clip::{ClipIndex, WetMemo};
     use nalgebra::{UnitQuaternion, Vector3};
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/specs/vesseljs/PX121.json"
-    ))
-    .unwrap();
-    let ship = keel::spec::validate::ship_from_str(&text, "PX121.json", "PX121").unwrap();
-    let hull = keel::hull::HullMesh::from_grid(ship.grid(), 1);
-    let cg = Vector3::new(40.0, 0.0, 5.0);
-    let mesh = BodyMesh {
-        vertices: hull.vertices.iter().map(|v| v - cg).collect(),
-        triangles: hull.triangles.clone(),
-    };
+    let mesh = px121_body_mesh();
     let index = ClipIndex::new(mesh.tris());
     let mut memo = WetMemo::default();
     let pose = |t: f64| BodyState {
@@ -678,25 +672,11 @@ fn indexed_still_water_buoyancy_equals_the_plain_clip() {
     // world-frame clip to round-off (1e-10 of the weight-scale force; the moment within
     // 1e-10 of force × length), for heaving, heeled, trimmed and turned poses of PX121 far
     // from the origin and partly or wholly submerged.
-    use keel::forces::{BodyMesh, BodyState, calm_hydrostatics, calm_hydrostatics_indexed};
-    use keel::hydrostatics::clip::{ClipIndex, Tris};
+    use keel::forces::{BodyState, calm_hydrostatics, calm_hydrostatics_indexed};
+    use keel::hydrostatics::clip::ClipIndex;
     use nalgebra::{UnitQuaternion, Vector3};
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/specs/vesseljs/PX121.json"
-    ))
-    .unwrap();
-    let ship = keel::spec::validate::ship_from_str(&text, "PX121.json", "PX121").unwrap();
-    let hull = keel::hull::HullMesh::from_grid(ship.grid(), 1);
-    let cg = Vector3::new(40.0, 0.0, 5.0);
-    let mesh = BodyMesh {
-        vertices: hull.vertices.iter().map(|v| v - cg).collect(),
-        triangles: hull.triangles.clone(),
-    };
-    let index = ClipIndex::new(Tris {
-        vertices: &mesh.vertices,
-        triangles: &mesh.triangles,
-    });
+    let mesh = px121_body_mesh();
+    let index = ClipIndex::new(mesh.tris());
     for k in 0..60 {
         let kf = k as f64;
         let s = BodyState {
@@ -738,8 +718,7 @@ proptest::proptest! {
         offset in -30.0f64..30.0,
     ) {
         use keel::hydrostatics::clip::{Clipper, Waterplane, submerged};
-        let text = std::fs::read_to_string(repo("specs/vesseljs/PX121.json")).unwrap();
-        let ship = keel::spec::validate::ship_from_str(&text, "PX121.json", "PX121").unwrap();
+        let ship = crate::common::public("PX121");
         let mut mesh = keel::hull::HullMesh::from_grid(ship.grid(), 1);
         let mut x = seed | 1;
         let mut next = || {
