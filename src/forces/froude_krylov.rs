@@ -14,22 +14,29 @@
 //! pointwise evaluation up to round-off (tested).
 //!
 //! What keeps a step cheap:
-//! * Between calls a vertex's half-phasor is advanced, not evaluated: by the rotation
+//! * The vertices are kept in chunks of four, sorted by height in the body frame, and each
+//!   component is evaluated for a chunk at once (`wide`'s four-lane arithmetic): a regular wave
+//!   fills the lanes as well as a sea of many components.
+//! * Between calls a chunk's half-phasors are advanced, not evaluated: by the rotation
 //!   e^{iω Δt/2} of each component (evaluated once per call) times a short series for the
-//!   rotation and decay of the vertex's own small displacement. Every 500 calls every vertex is
-//!   evaluated afresh.
-//! * A vertex that is provably dry is not evaluated at all. Its certificate is the elevation
-//!   where it was last evaluated: the incident elevation can rise no faster than Σ ζ_a ω in
-//!   time and Σ ζ_a k along the surface, so a vertex above that bound is above the surface.
-//!   A vertex is only dropped when it stays provably dry for a while (one wave-rise of
-//!   [`HORIZON_S`]), so that vertices at the waterline are not evaluated afresh every step.
+//!   rotation and decay of each vertex's own small displacement. Every 500 calls every vertex
+//!   is evaluated afresh.
+//! * A chunk whose vertices are all provably dry is not evaluated at all. A vertex's
+//!   certificate is the elevation where it was last evaluated: the incident elevation can rise
+//!   no faster than Σ ζ_a ω in time and Σ ζ_a k along the surface, so a vertex above that bound
+//!   is above the surface. A chunk is only dropped when it stays provably dry for a while (one
+//!   wave-rise of [`HORIZON_S`]), so that chunks at the waterline are not evaluated afresh
+//!   every step. A dropped chunk next to a wet vertex is evaluated after all (its true heights
+//!   set the cut).
+//! * Wholly wet triangles are summed by edges: the pressure at an edge's midpoint acts on the
+//!   two triangles that share it, so each edge with both ends wet adds its pressure times the
+//!   sum of their area vectors (and that sum's moment), prepared once in the body frame and
+//!   rotated to the world once. The triangles the surface cuts (found from the edges with one
+//!   end wet) take back their share of those sums and are clipped one by one.
 //! * A triangle the surface cuts is split at the points where the cut crosses its edges; those
-//!   points get their half-phasors once per cut edge, from the wet end's by a short series
+//!   points get their half-phasors once per cut edge, from the nearer end's by a short series
 //!   when the edge is short against the wave length, so every quadrature point of the wet part
 //!   is again the midpoint of two points with known half-phasors.
-//! * The geometry of wholly wet triangles (area vectors, edge midpoints) is prepared once in
-//!   the body frame; their pressures are summed there and rotated to the world once.
-//! * The components go four at a time through `wide`'s vectorised arithmetic.
 //!
 //! Water of finite depth is evaluated pointwise.
 
@@ -39,34 +46,58 @@ use wide::f64x4;
 use super::{BodyMesh, BodyState, Wrench};
 use crate::waves::Sea;
 
-/// The mesh's edges and the scratch space of the evaluation, built once per mesh.
+/// No triangle (an edge on the mesh's boundary has one).
+const NONE: u32 = u32::MAX;
+
+/// The mesh's chunks and edges and the scratch space of the evaluation, built once per mesh.
+///
+/// Nodes are numbered in the evaluator's own order: the vertices sorted by height (padded to
+/// a multiple of four by repeating the last), then this call's cut points.
 #[derive(Debug, Clone, Default)]
 pub struct FroudeKrylov {
     /// The number of vertices of the mesh this was built for.
     vertex_count: usize,
-    /// Per triangle, its edges (v0 v1, v1 v2, v2 v0) as indices into `edges`.
+    /// Body-frame positions (relative to the CG, m) of the sorted vertices, per chunk of four.
+    bx: Vec<f64x4>,
+    by: Vec<f64x4>,
+    bz: Vec<f64x4>,
+    /// The triangles, by sorted vertices, and per triangle its edges (v0 v1, v1 v2, v2 v0) as
+    /// indices into `edges`.
+    tris: Vec<[u32; 3]>,
     tri_edges: Vec<[u32; 3]>,
     /// Per triangle, a/6 in the body frame (a the outward area vector, m²).
     tri_sixth: Vec<Vector3<f64>>,
-    /// Per edge, its two vertices.
+    /// Per edge, its two vertices and the (one or two) triangles that share it.
     edges: Vec<[u32; 2]>,
-    /// Per edge, its midpoint in the body frame (relative to the CG), m.
+    edge_tris: Vec<[u32; 2]>,
+    /// The triangles with an edge that holds no slot for them (on an edge of three or more
+    /// triangles): not in that edge's sums, so summed one by one.
+    loose: Vec<u32>,
+    /// Per edge, its midpoint m in the body frame (relative to the CG), m.
     edge_mid: Vec<Vector3<f64>>,
-    /// Scratch, per node (the vertices, then this step's cut points): world position (m), and
-    /// its height above the incident surface (m; +∞ for a vertex not evaluated: provably dry).
-    pos: Vec<Vector3<f64>>,
+    /// Per edge, the sum W of a/6 of its triangles (m²) and m × W (m³), body frame.
+    edge_w: Vec<[f64; 6]>,
+    /// Scratch, per chunk: world positions of the vertices, m.
+    px: Vec<f64x4>,
+    py: Vec<f64x4>,
+    pz: Vec<f64x4>,
+    /// Scratch: this call's cut points (world, m).
+    cut_pos: Vec<Vector3<f64>>,
+    /// Scratch, per node: its height above the incident surface (m; +∞ for a vertex not
+    /// evaluated: provably dry).
     h: Vec<f64>,
-    /// Scratch, per node, 3 × (blocks of four components): the half-phasors
-    /// √(ρ g ζ_a r) e^{k z/2} e^{iϑ/2} (real parts, then imaginary parts), then the half-decays
+    /// Scratch, per node: its world height (m).
+    zn: Vec<f64>,
+    /// Scratch, per node and block of four components, three vectors: the half-phasors
+    /// √(ρ g ζ_a r) e^{k z/2} e^{iϑ/2} (real parts, imaginary parts) and the half-decays
     /// e^{k z/2}.
     node: Vec<f64x4>,
-    /// Per vertex, kept between calls, 3 × (blocks): the unit half-phasors e^{iϑ/2} (real,
-    /// imaginary) and the half-decays e^{k z/2}; and the call they were evaluated in.
-    vstate: Vec<f64x4>,
-    vcall: Vec<u32>,
-    /// Per vertex, its dry certificate: where (world x, y, z; m) and when (s) it was last
-    /// evaluated, and the unramped incident elevation there then (m); `None` before.
-    vcert: Vec<Option<Cert>>,
+    /// Per chunk and component, kept between calls: the unit half-phasors e^{iϑ/2} (real,
+    /// imaginary) and the half-decays e^{k z/2} of its four vertices; the call they were
+    /// evaluated in; and its dry certificate.
+    st: Vec<f64x4>,
+    ccall: Vec<u32>,
+    cert: Vec<Option<Cert>>,
     /// The number of this call (0: none yet), the time of the previous call (s), and the calls
     /// since every vertex was evaluated exactly.
     call: u32,
@@ -77,47 +108,84 @@ pub struct FroudeKrylov {
     edge_cut: Vec<u32>,
     /// Scratch, per edge with both ends wet: the pressure at its midpoint (Pa, clamped at zero).
     edge_pr: Vec<f64>,
+    /// Per triangle: the stamp of the step it was found cut in; and this step's cut triangles.
+    tri_stamp: Vec<u32>,
+    cut_tris: Vec<u32>,
     stamp: u32,
-    /// Per block of four components: √(ρ g ζ_a r) and ρ g ζ_a (unramped), the half-phase ϑ/2
-    /// at the CG (rad, mod 2π), k cos θ / 2, k sin θ / 2 and k / 2 (rad/m), and this call's
-    /// rotation e^{iω Δt/2}; padded with zero amplitudes.
+    /// Per component: its constants in this call, and the same in all four lanes.
+    comp: Vec<Component>,
+    lanes: Vec<Lanes>,
+    /// Per block of four components: √(ρ g ζ_a r), the half-phase ϑ/2 at the CG (rad, mod 2π),
+    /// k cos θ / 2, k sin θ / 2 and k / 2 (rad/m); padded with zero amplitudes.
     amp: Vec<f64x4>,
-    amp2: Vec<f64x4>,
     phase: Vec<f64x4>,
     hkx: Vec<f64x4>,
     hky: Vec<f64x4>,
     hk: Vec<f64x4>,
-    rot_re: Vec<f64x4>,
-    rot_im: Vec<f64x4>,
     /// The sea the kept half-phasors and certificates are for: per component (ω, k, heading,
     /// phase, amplitude).
     sea_key: Vec<[f64; 5]>,
 }
 
-/// Where and when a vertex was last evaluated, and the unramped elevation there then.
+/// A wave component's constants in a call: √(ρ g ζ_a r) and ρ g ζ_a (unramped), the half-phase
+/// ϑ/2 at the CG (rad, mod 2π), k cos θ / 2, k sin θ / 2 and k / 2 (rad/m), and the rotation
+/// e^{iω Δt/2} since the previous call.
+#[derive(Debug, Clone, Copy, Default)]
+struct Component {
+    q: f64,
+    q2: f64,
+    phase: f64,
+    hkx: f64,
+    hky: f64,
+    hk: f64,
+    rot_re: f64,
+    rot_im: f64,
+}
+
+/// A [`Component`]'s constants in all four lanes (to act on a chunk of vertices).
+#[derive(Debug, Clone, Copy)]
+struct Lanes {
+    q: f64x4,
+    q2: f64x4,
+    phase: f64x4,
+    hkx: f64x4,
+    hky: f64x4,
+    hk: f64x4,
+    rot_re: f64x4,
+    rot_im: f64x4,
+}
+
+/// Where and when a chunk's vertices were last evaluated (world x, y, z; m; and s), and the
+/// unramped incident elevation there then (m).
 #[derive(Debug, Clone, Copy)]
 struct Cert {
-    x: f64,
-    y: f64,
-    z: f64,
+    x: f64x4,
+    y: f64x4,
+    z: f64x4,
     t: f64,
-    eta: f64,
+    eta: f64x4,
 }
 
 /// The largest step of a vertex's own half-phase and half-decay exponent (its displacement
-/// since the previous call, times k/2) advanced by a series rather than evaluated: the series
-/// below are then exact to 1e-15 (cosine to degree 6 at 0.05: δ⁸/8!; sine to degree 7) and
-/// 3e-16 (exponential to degree 6 at 0.02: x⁷/7!).
-const MAX_PHASE_STEP: f64 = 0.05;
-const MAX_DECAY_STEP: f64 = 0.02;
-/// The largest half-phase and half-decay exponent between a cut point and the wet end of its
-/// edge taken by a series (cosine to degree 10, sine to 11, exponential to 11: exact to 2e-16
-/// at 0.25); longer edges are evaluated.
-const MAX_CUT_STEP: f64 = 0.25;
+/// since the previous call, times k/2), and of those between a cut point and the end of its
+/// edge, taken by a series rather than evaluated (the series are then of degree 12 or 13; see
+/// [`COS_SIN_REACH`] and [`EXP_REACH`]); larger steps are evaluated.
+const MAX_PHASE_STEP: f64 = 0.43;
+const MAX_DECAY_STEP: f64 = 0.43;
+const MAX_CUT_STEP: f64 = 0.43;
+/// Where the Taylor series of cos and sin to degrees 2n and 2n + 1 (n = 1, 2, …) are exact to
+/// 1e-16: the first neglected term of the cosine, ε^{2n+2}/(2n+2)!, is 1e-16 at these |ε|
+/// (rounded down); the sine's is smaller.
+const COS_SIN_REACH: [f64; 6] = [2.2e-4, 6.4e-3, 0.0376, 0.113, 0.245, 0.435];
+/// Where the Taylor series of e^x to degree m (m = 2, 3, …) is exact to 1e-16: its first
+/// neglected term, x^{m+1}/(m+1)!, is 1e-16 at these |x| (rounded down).
+const EXP_REACH: [f64; 12] = [
+    8.4e-6, 2.2e-4, 1.64e-3, 6.4e-3, 0.0175, 0.0376, 0.0691, 0.113, 0.172, 0.245, 0.333, 0.435,
+];
 /// Calls after which every vertex is evaluated exactly again (bounds the round-off of the
 /// rotations to ~1e-13).
 const SYNC_CALLS: u32 = 500;
-/// A vertex evaluated in the previous call is dropped only if it stays provably dry for this
+/// A chunk evaluated in the previous call is dropped only if it stays provably dry for this
 /// long (s) where it stands; below that it is kept (dropping and re-evaluating it would cost
 /// more than advancing it).
 pub const HORIZON_S: f64 = 0.3;
@@ -126,48 +194,113 @@ impl FroudeKrylov {
     /// Whether this evaluator was built for `mesh` (the same vertex and triangle counts; the
     /// mesh of a vessel does not change while it lives).
     pub fn fits(&self, mesh: &BodyMesh) -> bool {
-        self.tri_edges.len() == mesh.triangles.len() && self.vertex_count == mesh.vertices.len()
+        self.tris.len() == mesh.triangles.len() && self.vertex_count == mesh.vertices.len()
     }
 
-    /// The evaluator of a mesh (its edges and body-frame geometry).
+    /// The evaluator of a mesh (its chunks, edges and body-frame geometry).
     pub fn new(mesh: &BodyMesh) -> Self {
-        let mut index = rustc_hash::FxHashMap::default();
-        let mut edges = Vec::new();
-        let tri_edges = mesh
+        let v = &mesh.vertices;
+        let nv = v.len();
+        // Sorted by height, then along the hull: a chunk's vertices are near one another, so
+        // chunks are mostly wholly dry or wholly wet, and an edge's ends are near in memory.
+        let mut order: Vec<u32> = (0..nv as u32).collect();
+        order.sort_by(|&a, &b| {
+            let (p, q) = (v[a as usize], v[b as usize]);
+            p.z.total_cmp(&q.z)
+                .then(p.x.total_cmp(&q.x))
+                .then(p.y.total_cmp(&q.y))
+        });
+        let mut rank = vec![0u32; nv];
+        for (i, &o) in order.iter().enumerate() {
+            rank[o as usize] = i as u32;
+        }
+        let nc = nv.div_ceil(4);
+        let lane = |i: usize, f: fn(&Vector3<f64>) -> f64| {
+            order
+                .get(i)
+                .or(order.last())
+                .map_or(0.0, |&o| f(&v[o as usize]))
+        };
+        let chunk = |f: fn(&Vector3<f64>) -> f64| -> Vec<f64x4> {
+            (0..nc)
+                .map(|c| f64x4::new([0, 1, 2, 3].map(|j| lane(4 * c + j, f))))
+                .collect()
+        };
+        let (bx, by, bz) = (chunk(|p| p.x), chunk(|p| p.y), chunk(|p| p.z));
+        let tris: Vec<[u32; 3]> = mesh
             .triangles
             .iter()
-            .map(|t| {
+            .map(|t| t.map(|i| rank[i as usize]))
+            .collect();
+        let mut index = rustc_hash::FxHashMap::default();
+        let mut edges: Vec<[u32; 2]> = Vec::new();
+        let mut edge_tris: Vec<[u32; 2]> = Vec::new();
+        let tri_edges = tris
+            .iter()
+            .enumerate()
+            .map(|(ti, t)| {
                 let mut e = [0u32; 3];
                 for k in 0..3 {
                     let (a, b) = (t[k], t[(k + 1) % 3]);
                     let key = (a.min(b), a.max(b));
                     e[k] = *index.entry(key).or_insert_with(|| {
                         edges.push([key.0, key.1]);
+                        edge_tris.push([NONE, NONE]);
                         (edges.len() - 1) as u32
                     });
+                    let slot = &mut edge_tris[e[k] as usize];
+                    // A third triangle on one edge (a non-manifold mesh) gets no slot.
+                    if let Some(s) = slot.iter_mut().find(|s| **s == NONE) {
+                        *s = ti as u32;
+                    }
                 }
                 e
             })
-            .collect();
-        let v = &mesh.vertices;
-        let tri_sixth = mesh
-            .triangles
+            .collect::<Vec<_>>();
+        let at = |i: u32| v[order[i as usize] as usize];
+        let tri_sixth: Vec<Vector3<f64>> = tris
             .iter()
             .map(|t| {
-                let p = [v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]];
+                let p = [at(t[0]), at(t[1]), at(t[2])];
                 (p[1] - p[0]).cross(&(p[2] - p[0])) / 6.0
             })
             .collect();
-        let edge_mid = edges
+        let edge_mid: Vec<Vector3<f64>> =
+            edges.iter().map(|e| (at(e[0]) + at(e[1])) / 2.0).collect();
+        let edge_w = edges
             .iter()
-            .map(|e: &[u32; 2]| (v[e[0] as usize] + v[e[1] as usize]) / 2.0)
+            .enumerate()
+            .map(|(e, _)| {
+                let w: Vector3<f64> = edge_tris[e]
+                    .iter()
+                    .filter(|&&t| t != NONE)
+                    .map(|&t| tri_sixth[t as usize])
+                    .sum();
+                let c = edge_mid[e].cross(&w);
+                [w.x, w.y, w.z, c.x, c.y, c.z]
+            })
+            .collect();
+        // Triangles an edge holds no slot for (a non-manifold mesh): summed one by one.
+        let loose = (0..tris.len() as u32)
+            .filter(|&t| {
+                tri_edges[t as usize]
+                    .iter()
+                    .any(|&e| !edge_tris[e as usize].contains(&t))
+            })
             .collect();
         FroudeKrylov {
-            vertex_count: v.len(),
+            vertex_count: nv,
+            bx,
+            by,
+            bz,
+            tris,
             tri_edges,
             tri_sixth,
             edges,
+            edge_tris,
             edge_mid,
+            edge_w,
+            loose,
             ..Default::default()
         }
     }
@@ -185,9 +318,10 @@ impl FroudeKrylov {
         g: f64,
     ) -> Wrench {
         if !self.fits(mesh) {
-            *self = FroudeKrylov::new(mesh); // another mesh: its own edges
+            *self = FroudeKrylov::new(mesh); // another mesh: its own chunks and edges
         }
-        let nv = mesh.vertices.len();
+        let nc = self.bx.len();
+        let nvp = 4 * nc;
         let ramp = sea.ramp(t);
         let deep = sea
             .components
@@ -211,59 +345,94 @@ impl FroudeKrylov {
         let dt = t - self.t_prev;
         self.t_prev = t;
         let bounds = self.set_components(sea, s, t, rho, g, ramp, dt);
-        let nb = self.amp.len();
+        let (nb, ncomp) = (self.amp.len(), self.comp.len());
+        // World positions of the vertices, chunk by chunk.
         let r = s.rotation.to_rotation_matrix();
-        self.pos.clear();
-        self.pos
-            .extend(mesh.vertices.iter().map(|v| r * v + s.position));
+        let m = r.matrix();
+        let e = |i: usize, j: usize| f64x4::splat(m[(i, j)]);
+        let (r00, r01, r02) = (e(0, 0), e(0, 1), e(0, 2));
+        let (r10, r11, r12) = (e(1, 0), e(1, 1), e(1, 2));
+        let (r20, r21, r22) = (e(2, 0), e(2, 1), e(2, 2));
+        let (ox, oy, oz) = (
+            f64x4::splat(s.position.x),
+            f64x4::splat(s.position.y),
+            f64x4::splat(s.position.z),
+        );
+        for v in [&mut self.px, &mut self.py, &mut self.pz] {
+            v.clear();
+        }
+        for c in 0..nc {
+            let (x, y, z) = (self.bx[c], self.by[c], self.bz[c]);
+            self.px.push(r00 * x + r01 * y + r02 * z + ox);
+            self.py.push(r10 * x + r11 * y + r12 * z + oy);
+            self.pz.push(r20 * x + r21 * y + r22 * z + oz);
+        }
+        self.cut_pos.clear();
+        self.zn.clear();
+        self.zn.extend(self.pz.iter().flat_map(|z| z.to_array()));
         self.h.clear();
-        self.h.resize(nv, f64::INFINITY);
+        self.h.resize(nvp, f64::INFINITY);
         self.node.clear();
-        self.node.resize(nv * 3 * nb, f64x4::ZERO);
+        self.node.resize(nvp * 3 * nb, f64x4::ZERO);
         let fresh = !same_sea
-            || self.vcall.len() != nv
-            || self.vstate.len() != nv * 3 * nb
+            || self.ccall.len() != nc
+            || self.st.len() != nc * 3 * ncomp
             || self.since_sync >= SYNC_CALLS;
         if fresh {
-            self.vstate.clear();
-            self.vstate.resize(nv * 3 * nb, f64x4::ZERO);
-            self.vcall.clear();
-            self.vcall.resize(nv, 0);
-            self.vcert.clear();
-            self.vcert.resize(nv, None);
+            self.st.clear();
+            self.st.resize(nc * 3 * ncomp, f64x4::ZERO);
+            self.ccall.clear();
+            self.ccall.resize(nc, 0);
+            self.cert.clear();
+            self.cert.resize(nc, None);
             self.since_sync = 0;
         }
         self.since_sync += 1;
         self.call = self.call.wrapping_add(1).max(1);
         if self.call == 1 {
-            self.vcall.iter_mut().for_each(|c| *c = 0);
+            self.ccall.iter_mut().for_each(|c| *c = 0);
         }
         let prev_call = self.call.wrapping_sub(1);
         let inv_rho_g = 1.0 / (rho * g);
-        for i in 0..nv {
-            let p = self.pos[i];
-            let was = self.vcall[i] == prev_call && prev_call != 0;
-            if p.z > bounds.crest {
+        let sc = Scales {
+            r_rg: ramp * inv_rho_g,
+            inv_rho_g,
+        };
+        let (crest, keep) = (
+            f64x4::splat(bounds.crest),
+            f64x4::splat(bounds.rate_t * HORIZON_S),
+        );
+        for c in 0..nc {
+            let z = self.pz[c];
+            let was = self.ccall[c] == prev_call && prev_call != 0;
+            if z.simd_gt(crest).all() {
                 continue; // above every possible crest: dry
             }
-            if let Some(c) = self.vcert[i] {
+            if let Some(k) = self.cert[c] {
                 // The highest the unramped surface can be here now.
-                let lift = bounds.rate_t * (t - c.t).abs()
-                    + bounds.rate_x * ((p.x - c.x).powi(2) + (p.y - c.y).powi(2)).sqrt();
-                let keep = if was { bounds.rate_t * HORIZON_S } else { 0.0 };
-                if p.z > ramp * (c.eta + lift + keep).min(bounds.crest_u) + 1e-9 {
+                let (dx, dy) = (self.px[c] - k.x, self.py[c] - k.y);
+                let lift = f64x4::splat(bounds.rate_t * (t - k.t).abs())
+                    + f64x4::splat(bounds.rate_x) * (dx * dx + dy * dy).sqrt();
+                let keep = if was { keep } else { f64x4::ZERO };
+                let top = f64x4::splat(ramp)
+                    * (k.eta + lift + keep).min(f64x4::splat(bounds.crest_u))
+                    + f64x4::splat(1e-9);
+                if z.simd_gt(top).all() {
                     continue; // provably dry
                 }
             }
-            self.h[i] = self.evaluate(i, was, s, t, ramp * inv_rho_g, inv_rho_g);
+            self.evaluate(c, was, s, t, sc);
         }
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
             self.edge_stamp.clear();
+            self.tri_stamp.clear();
             self.stamp = 1;
         }
         self.edge_stamp.resize(self.edges.len(), 0);
         self.edge_cut.resize(self.edges.len(), 0);
+        self.tri_stamp.resize(self.tris.len(), 0);
+        self.edge_pr.resize(self.edges.len(), 0.0);
 
         let field = Field {
             deep,
@@ -274,114 +443,219 @@ impl FroudeKrylov {
         };
         let f = &field;
         let rho_g = rho * g;
-        // Wholly wet triangles are summed in the body frame (about the CG), cut ones in the
-        // world frame.
-        let (mut fb, mut tb) = (Vector3::zeros(), Vector3::zeros());
+        // Every edge with both ends wet adds its midpoint's pressure times its triangles' area
+        // vectors (and their moment), body frame; an edge with one end wet marks its triangles
+        // as cut. A chunk not evaluated (provably dry) next to a wet vertex is evaluated now:
+        // its true heights set where the cut crosses. Should one of its vertices be wet after
+        // all (a certificate beaten by round-off), edges already passed may have missed it, so
+        // the pass is made again.
+        let sums = loop {
+            let mut sums = [0.0f64; 6];
+            self.cut_tris.clear();
+            let mut again = false;
+            for e in 0..self.edges.len() {
+                let [a, b] = self.edges[e].map(|i| i as usize);
+                let (mut ha, mut hb) = (self.h[a], self.h[b]);
+                if ha <= 0.0 && hb == f64::INFINITY {
+                    again |= self.resolve(b, prev_call, s, t, sc);
+                    hb = self.h[b];
+                } else if hb <= 0.0 && ha == f64::INFINITY {
+                    again |= self.resolve(a, prev_call, s, t, sc);
+                    ha = self.h[a];
+                }
+                let (wa, wb) = (ha <= 0.0, hb <= 0.0);
+                if wa && wb {
+                    let pd = if deep {
+                        self.deep_pressure(a, b)
+                    } else {
+                        self.midpoint_pressure(a, b, f)
+                    };
+                    let zm = 0.5 * (self.zn[a] + self.zn[b]);
+                    let pr = (-rho_g * zm + pd).max(0.0);
+                    self.edge_pr[e] = pr;
+                    let w = &self.edge_w[e];
+                    for k in 0..6 {
+                        sums[k] += pr * w[k];
+                    }
+                } else if wa != wb {
+                    for ti in self.edge_tris[e] {
+                        if ti != NONE && self.tri_stamp[ti as usize] != self.stamp {
+                            self.tri_stamp[ti as usize] = self.stamp;
+                            self.cut_tris.push(ti);
+                        }
+                    }
+                }
+            }
+            if !again {
+                break sums;
+            }
+            // Triangles marked in this pass are found again in the next.
+            self.tri_stamp.iter_mut().for_each(|s| *s = 0);
+        };
+        let mut fb = -Vector3::new(sums[0], sums[1], sums[2]);
+        let mut tb = -Vector3::new(sums[3], sums[4], sums[5]);
+        // Triangles on an edge of three or more: their shares of edges that do not hold them.
+        for li in 0..self.loose.len() {
+            let ti = self.loose[li] as usize;
+            let v = self.tris[ti].map(|i| i as usize);
+            let h = v.map(|i| self.h[i]);
+            if h.iter().all(|&x| x <= 0.0) {
+                let sixth = self.tri_sixth[ti];
+                for e in self.tri_edges[ti].map(|e| e as usize) {
+                    if !self.edge_tris[e].contains(&(ti as u32)) {
+                        let pr = self.edge_pr[e];
+                        fb -= pr * sixth;
+                        tb -= pr * self.edge_mid[e].cross(&sixth);
+                    }
+                }
+            } else if h.iter().any(|&x| x <= 0.0) && self.tri_stamp[ti] != self.stamp {
+                self.tri_stamp[ti] = self.stamp;
+                self.cut_tris.push(ti as u32);
+            }
+        }
+        // The cut triangles: their shares of the sums of their wet edges taken back, their wet
+        // parts clipped (world frame).
         let mut acc = Acc {
             force: Vector3::zeros(),
             torque: Vector3::zeros(),
             cg: s.position,
             rho_g,
         };
-        // The pressure at the midpoint of every edge with both ends wet, for the wholly wet
-        // triangles (each edge shared by two).
-        let mut edge_pr = std::mem::take(&mut self.edge_pr);
-        edge_pr.resize(self.edges.len(), 0.0);
-        for (e, pr) in self.edges.iter().zip(edge_pr.iter_mut()) {
-            let (a, b) = (e[0] as usize, e[1] as usize);
-            if self.h[a] <= 0.0 && self.h[b] <= 0.0 {
-                let pd = self.midpoint_pressure(a, b, f);
-                let zm = 0.5 * (self.pos[a].z + self.pos[b].z);
-                *pr = (-rho_g * zm + pd).max(0.0);
-            }
-        }
-        for (ti, tri) in mesh.triangles.iter().enumerate() {
-            let v = [tri[0] as usize, tri[1] as usize, tri[2] as usize];
-            let mut h = [self.h[v[0]], self.h[v[1]], self.h[v[2]]];
-            if h.iter().all(|&x| x > 0.0) {
-                continue;
-            }
+        let cut_tris = std::mem::take(&mut self.cut_tris);
+        for &ti in &cut_tris {
+            let ti = ti as usize;
+            let v = self.tris[ti].map(|i| i as usize);
+            let h = v.map(|i| self.h[i]);
             let te = self.tri_edges[ti];
-            if h.iter().all(|&x| x <= 0.0) {
-                // Wholly wet: the points are the edges' midpoints, each shared with the
-                // neighbouring triangle.
-                let mut sp = 0.0;
-                let mut spq = Vector3::zeros();
-                for e in te {
-                    let pr = edge_pr[e as usize];
-                    sp += pr;
-                    spq += pr * self.edge_mid[e as usize];
-                }
-                let sixth = self.tri_sixth[ti];
-                fb -= sp * sixth;
-                tb -= spq.cross(&sixth);
-                continue;
-            }
-            // A vertex not evaluated (provably dry) in a triangle the surface cuts: evaluated
-            // now, its true height sets where the cut crosses its edges.
+            let sixth = self.tri_sixth[ti];
             for k in 0..3 {
-                if h[k] == f64::INFINITY {
-                    h[k] = self.evaluate(v[k], false, s, t, ramp * inv_rho_g, inv_rho_g);
-                    self.h[v[k]] = h[k];
+                let e = te[k] as usize;
+                if h[k] <= 0.0 && h[(k + 1) % 3] <= 0.0 && self.edge_tris[e].contains(&(ti as u32))
+                {
+                    let pr = self.edge_pr[e];
+                    fb += pr * sixth;
+                    tb += pr * self.edge_mid[e].cross(&sixth);
                 }
             }
             let wet = h.iter().filter(|&&x| x <= 0.0).count();
-            if wet == 0 {
-                continue;
-            }
-            if wet == 3 {
-                // Wet after all (only if a certificate was beaten by round-off).
-                self.part(v[0], v[1], v[2], &field, &mut acc);
-            } else if wet == 1 {
+            if wet == 1 {
                 let k = (0..3).find(|&k| h[k] <= 0.0).expect("one wet vertex");
                 let pab = self.cut(te[k] as usize, v[k], v[(k + 1) % 3], s);
                 let pac = self.cut(te[(k + 2) % 3] as usize, v[k], v[(k + 2) % 3], s);
-                self.part(v[k], pab, pac, &field, &mut acc);
-            } else {
+                self.part(v[k], pab, pac, f, &mut acc);
+            } else if wet == 2 {
                 let k = (0..3).find(|&k| h[k] > 0.0).expect("one dry vertex");
                 let (o, a, b) = (v[k], v[(k + 1) % 3], v[(k + 2) % 3]);
                 let pbo = self.cut(te[(k + 2) % 3] as usize, b, o, s);
                 let poa = self.cut(te[k] as usize, a, o, s);
-                self.part(a, b, pbo, &field, &mut acc);
-                self.part(a, pbo, poa, &field, &mut acc);
+                self.part(a, b, pbo, f, &mut acc);
+                self.part(a, pbo, poa, f, &mut acc);
             }
         }
-        self.edge_pr = edge_pr;
+        self.cut_tris = cut_tris;
         Wrench {
             force: acc.force + r * fb,
             torque: acc.torque + r * tb,
         }
     }
 
-    /// Evaluates vertex `i` (advanced if it was evaluated in the previous call, `was`, else
-    /// afresh), fills its node and renews its certificate; returns its height above the
-    /// incident surface, m. `r_rg` is ramp/(ρ g) and `inv_rho_g` 1/(ρ g), m/Pa.
-    fn evaluate(
-        &mut self,
-        i: usize,
-        was: bool,
-        s: &BodyState,
-        t: f64,
-        r_rg: f64,
-        inv_rho_g: f64,
-    ) -> f64 {
-        let p = self.pos[i];
-        let moved = self.vcert[i]
-            .filter(|_| was)
-            .map(|c| (p.x - c.x, p.y - c.y, p.z - c.z));
-        if !moved.is_some_and(|d| self.advance(i, d)) {
-            self.vertex_exact(i, &p, s);
+    /// The world position of node `i` (a vertex, or a cut point of this call), m.
+    #[inline]
+    fn pos(&self, i: usize) -> Vector3<f64> {
+        let nvp = 4 * self.px.len();
+        if i < nvp {
+            let (c, j) = (i / 4, i % 4);
+            Vector3::new(
+                self.px[c].as_array()[j],
+                self.py[c].as_array()[j],
+                self.pz[c].as_array()[j],
+            )
+        } else {
+            self.cut_pos[i - nvp]
         }
-        let eta = self.node_from_unit(i);
-        self.vcall[i] = self.call;
-        self.vcert[i] = Some(Cert {
-            x: p.x,
-            y: p.y,
-            z: p.z,
+    }
+
+    /// Evaluates the chunk of vertex `i`, which was dropped as provably dry (advanced if it was
+    /// evaluated in call `prev_call`, the previous one, else afresh); true if one of its
+    /// vertices is wet after all.
+    fn resolve(&mut self, i: usize, prev_call: u32, s: &BodyState, t: f64, sc: Scales) -> bool {
+        let c = i / 4;
+        let was = self.ccall[c] == prev_call && prev_call != 0;
+        self.evaluate(c, was, s, t, sc);
+        self.h[4 * c..4 * c + 4].iter().any(|&h| h <= 0.0)
+    }
+
+    /// Evaluates chunk `c` (advanced if it was evaluated in the previous call, `was`, else
+    /// afresh): its vertices' unit half-phasors, nodes, heights above the incident surface
+    /// and certificate.
+    fn evaluate(&mut self, c: usize, was: bool, s: &BodyState, t: f64, sc: Scales) {
+        let (nb, ncomp) = (self.amp.len(), self.lanes.len());
+        let (x, y, z) = (self.px[c], self.py[c], self.pz[c]);
+        let (rx, ry) = (
+            x - f64x4::splat(s.position.x),
+            y - f64x4::splat(s.position.y),
+        );
+        let moved = self.cert[c]
+            .filter(|_| was)
+            .map(|k| (x - k.x, y - k.y, z - k.z));
+        let mut eta = f64x4::ZERO;
+        let st = &mut self.st[3 * ncomp * c..3 * ncomp * (c + 1)];
+        for (b, (ks, us)) in self.lanes.chunks(4).zip(st.chunks_mut(12)).enumerate() {
+            let mut re = [f64x4::ZERO; 4];
+            let mut im = [f64x4::ZERO; 4];
+            let mut de = [f64x4::ONE; 4];
+            for (l, (k, u)) in ks.iter().zip(us.chunks_exact_mut(3)).enumerate() {
+                let advanced = moved.is_some_and(|(dx, dy, dz)| {
+                    let e = k.hkx * dx + k.hky * dy;
+                    let xz = k.hk * dz;
+                    let (we, wx) = (widest(e), widest(xz));
+                    if !(we <= MAX_PHASE_STEP && wx <= MAX_DECAY_STEP) {
+                        return false;
+                    }
+                    let (cs, sn) = cos_sin_within(e, we);
+                    // e^{i(ω Δt/2 − ε)}.
+                    let (qr, qi) = (k.rot_re * cs + k.rot_im * sn, k.rot_im * cs - k.rot_re * sn);
+                    let (a, bb) = (u[0], u[1]);
+                    u[0] = a * qr - bb * qi;
+                    u[1] = a * qi + bb * qr;
+                    u[2] *= exp_within(xz, wx);
+                    true
+                });
+                if !advanced {
+                    let (sn, cs) = (k.phase - (k.hkx * rx + k.hky * ry)).sin_cos();
+                    u[0] = cs;
+                    u[1] = sn;
+                    u[2] = (k.hk * z).exp();
+                }
+                let (cs, sn, d) = (u[0], u[1], u[2]);
+                // ρ g ζ_a cos ϑ = ρ g ζ_a (cos² − sin²)(ϑ/2).
+                eta += k.q2 * (cs * cs - sn * sn);
+                let qd = k.q * d;
+                re[l] = qd * cs;
+                im[l] = qd * sn;
+                de[l] = d;
+            }
+            // Lanes are vertices above, components in the nodes.
+            let (re, im, de) = (
+                f64x4::transpose(re),
+                f64x4::transpose(im),
+                f64x4::transpose(de),
+            );
+            for j in 0..4 {
+                let at = 3 * ((4 * c + j) * nb + b);
+                self.node[at..at + 3].copy_from_slice(&[re[j], im[j], de[j]]);
+            }
+        }
+        let h = z - eta * f64x4::splat(sc.r_rg);
+        self.h[4 * c..4 * c + 4].copy_from_slice(h.as_array());
+        self.ccall[c] = self.call;
+        self.cert[c] = Some(Cert {
+            x,
+            y,
+            z,
             t,
-            eta: eta * inv_rho_g,
+            eta: eta * f64x4::splat(sc.inv_rho_g),
         });
-        p.z - eta * r_rg
     }
 
     /// The per-component constants of this call (`dt` s after the previous one); returns the
@@ -399,46 +673,61 @@ impl FroudeKrylov {
     ) -> Bounds {
         for a in [
             &mut self.amp,
-            &mut self.amp2,
             &mut self.phase,
             &mut self.hkx,
             &mut self.hky,
             &mut self.hk,
-            &mut self.rot_re,
-            &mut self.rot_im,
         ] {
             a.clear();
         }
+        self.comp.clear();
         let mut b = Bounds::default();
-        for chunk in sea.components.chunks(4) {
-            let mut lane = [[0.0; 4]; 7];
-            for (j, w) in chunk.iter().enumerate() {
-                let (c, sn) = w.direction();
-                lane[0][j] = (rho * g * w.amplitude * ramp).sqrt();
-                lane[1][j] = rho * g * w.amplitude;
+        for w in &sea.components {
+            let (c, sn) = w.direction();
+            let (rs, rc) = (0.5 * w.omega * dt).sin_cos();
+            self.comp.push(Component {
+                q: (rho * g * w.amplitude * ramp).sqrt(),
+                q2: rho * g * w.amplitude,
                 // The half-angle ϑ/2 at the CG, reduced mod 2π: e^{iϑ/2} is then one function
                 // of position and time (a reduction of ϑ mod 2π would flip its sign), so the
                 // half-phasors evaluated now and those advanced from earlier calls agree.
-                lane[2][j] = (0.5 * w.theta(s.position.x, s.position.y, t))
-                    .rem_euclid(std::f64::consts::TAU);
-                lane[3][j] = 0.5 * w.k * c;
-                lane[4][j] = 0.5 * w.k * sn;
-                lane[5][j] = 0.5 * w.k;
-                lane[6][j] = w.omega;
-                let a = w.amplitude.abs();
-                b.crest_u += a;
-                b.rate_t += a * w.omega.abs();
-                b.rate_x += a * w.k.abs();
-            }
-            self.amp.push(f64x4::new(lane[0]));
-            self.amp2.push(f64x4::new(lane[1]));
-            self.phase.push(f64x4::new(lane[2]));
-            self.hkx.push(f64x4::new(lane[3]));
-            self.hky.push(f64x4::new(lane[4]));
-            self.hk.push(f64x4::new(lane[5]));
-            let (sn, cs) = (f64x4::new(lane[6]) * f64x4::splat(0.5 * dt)).sin_cos();
-            self.rot_re.push(cs);
-            self.rot_im.push(sn);
+                phase: (0.5 * w.theta(s.position.x, s.position.y, t))
+                    .rem_euclid(std::f64::consts::TAU),
+                hkx: 0.5 * w.k * c,
+                hky: 0.5 * w.k * sn,
+                hk: 0.5 * w.k,
+                rot_re: rc,
+                rot_im: rs,
+            });
+            let a = w.amplitude.abs();
+            b.crest_u += a;
+            b.rate_t += a * w.omega.abs();
+            b.rate_x += a * w.k.abs();
+        }
+        self.lanes.clear();
+        self.lanes.extend(self.comp.iter().map(|k| Lanes {
+            q: f64x4::splat(k.q),
+            q2: f64x4::splat(k.q2),
+            phase: f64x4::splat(k.phase),
+            hkx: f64x4::splat(k.hkx),
+            hky: f64x4::splat(k.hky),
+            hk: f64x4::splat(k.hk),
+            rot_re: f64x4::splat(k.rot_re),
+            rot_im: f64x4::splat(k.rot_im),
+        }));
+        for chunk in self.comp.chunks(4) {
+            let lane = |f: fn(&Component) -> f64| {
+                let mut l = [0.0; 4];
+                for (j, k) in chunk.iter().enumerate() {
+                    l[j] = f(k);
+                }
+                f64x4::new(l)
+            };
+            self.amp.push(lane(|k| k.q));
+            self.phase.push(lane(|k| k.phase));
+            self.hkx.push(lane(|k| k.hkx));
+            self.hky.push(lane(|k| k.hky));
+            self.hk.push(lane(|k| k.hk));
         }
         b.crest = b.crest_u * ramp;
         b
@@ -456,67 +745,23 @@ impl FroudeKrylov {
         (cs, sn, (self.hk[b] * f64x4::splat(p.z)).exp())
     }
 
-    /// Evaluates vertex `i`'s unit half-phasors and half-decays at the point `p`.
-    fn vertex_exact(&mut self, i: usize, p: &Vector3<f64>, s: &BodyState) {
-        let nb = self.amp.len();
-        for b in 0..nb {
-            let (cs, sn, d) = self.exact_block(b, p, s);
-            let v = &mut self.vstate[3 * nb * i..3 * nb * (i + 1)];
-            v[b] = cs;
-            v[nb + b] = sn;
-            v[2 * nb + b] = d;
+    /// The unit half-phasors (real, imaginary) and half-decays of vertex `a` for block `b` of
+    /// components (lanes are components).
+    fn unit_block(&self, a: usize, b: usize) -> (f64x4, f64x4, f64x4) {
+        let ncomp = self.comp.len();
+        let (c, j) = (a / 4, a % 4);
+        // Padding lanes: no amplitude, no decay (a decay of zero would divide zero by zero above
+        // still water).
+        let mut u = [[0.0; 4], [0.0; 4], [1.0; 4]];
+        let from = 4 * b;
+        let to = (from + 4).min(ncomp);
+        let st = &self.st[3 * (c * ncomp + from)..3 * (c * ncomp + to)];
+        for (l, s) in st.chunks_exact(3).enumerate() {
+            for (uk, sk) in u.iter_mut().zip(s) {
+                uk[l] = sk.as_array()[j];
+            }
         }
-    }
-
-    /// Advances vertex `i`'s unit half-phasors and half-decays, evaluated in the previous call,
-    /// by this call's rotations and by its own displacement `d` (world, m) since: a rotation
-    /// and a decay factor from short series. False if a step is too large for the series (the
-    /// vertex is then to be evaluated).
-    fn advance(&mut self, i: usize, d: (f64, f64, f64)) -> bool {
-        let nb = self.amp.len();
-        let (dx, dy, dz) = (f64x4::splat(d.0), f64x4::splat(d.1), f64x4::splat(d.2));
-        let mut worst_phase = f64x4::ZERO;
-        let mut worst_decay = f64x4::ZERO;
-        let v = &mut self.vstate[3 * nb * i..3 * nb * (i + 1)];
-        let (ur, rest) = v.split_at_mut(nb);
-        let (ui, dec) = rest.split_at_mut(nb);
-        let (hkx, hky, hk) = (&self.hkx[..nb], &self.hky[..nb], &self.hk[..nb]);
-        let (rc, rs) = (&self.rot_re[..nb], &self.rot_im[..nb]);
-        for b in 0..nb {
-            let e = hkx[b] * dx + hky[b] * dy;
-            let x = hk[b] * dz;
-            worst_phase = worst_phase.max(e.abs());
-            worst_decay = worst_decay.max(x.abs());
-            let (c, sn) = cos_sin_series(e, 3);
-            // e^{i(ω Δt/2 − ε)}.
-            let (qr, qi) = (rc[b] * c + rs[b] * sn, rs[b] * c - rc[b] * sn);
-            let (a, bb) = (ur[b], ui[b]);
-            ur[b] = a * qr - bb * qi;
-            ui[b] = a * qi + bb * qr;
-            dec[b] *= exp_series(x, 6);
-        }
-        let (wp, wd) = (worst_phase.to_array(), worst_decay.to_array());
-        wp.iter().all(|&x| x <= MAX_PHASE_STEP) && wd.iter().all(|&x| x <= MAX_DECAY_STEP)
-    }
-
-    /// Fills node `i`'s half-phasors from vertex `i`'s unit half-phasors and half-decays;
-    /// returns ρ g η_u there (η_u the unramped incident elevation, Pa).
-    fn node_from_unit(&mut self, i: usize) -> f64 {
-        let nb = self.amp.len();
-        let mut eta = f64x4::ZERO;
-        let v = &self.vstate[3 * nb * i..3 * nb * (i + 1)];
-        let n = &mut self.node[3 * nb * i..3 * nb * (i + 1)];
-        let (q, q2u) = (&self.amp[..nb], &self.amp2[..nb]);
-        for b in 0..nb {
-            let (cs, sn, d) = (v[b], v[nb + b], v[2 * nb + b]);
-            // ρ g ζ_a cos ϑ = ρ g ζ_a (cos² − sin²)(ϑ/2).
-            eta += q2u[b] * (cs * cs - sn * sn);
-            let qd = q[b] * d;
-            n[b] = qd * cs;
-            n[nb + b] = qd * sn;
-            n[2 * nb + b] = d;
-        }
-        eta.reduce_add()
+        (f64x4::new(u[0]), f64x4::new(u[1]), f64x4::new(u[2]))
     }
 
     /// Fills node `n` at `p` from the evaluated vertex `a`: per block of components, its unit
@@ -525,31 +770,24 @@ impl FroudeKrylov {
     /// `a` was not evaluated in this call).
     fn node_at(&mut self, n: usize, a: usize, p: &Vector3<f64>, s: &BodyState) {
         let nb = self.amp.len();
-        let from_a = self.vcall[a] == self.call;
-        let d = p - self.pos[a];
+        let from_a = self.ccall[a / 4] == self.call;
+        let d = p - self.pos(a);
         let (dx, dy, dz) = (f64x4::splat(d.x), f64x4::splat(d.y), f64x4::splat(d.z));
         for b in 0..nb {
             let e = self.hkx[b] * dx + self.hky[b] * dy;
             let x = self.hk[b] * dz;
-            let worst = e.abs().max(x.abs()).to_array();
-            let (cs, sn, dp) = if from_a && worst.iter().all(|&w| w <= MAX_CUT_STEP) {
-                let (c, sn) = cos_sin_series(e, 5);
-                let v = &self.vstate[3 * nb * a..3 * nb * (a + 1)];
-                let (ur, ui) = (v[b], v[nb + b]);
+            let (we, wx) = (widest(e), widest(x));
+            let (cs, sn, dp) = if from_a && we <= MAX_CUT_STEP && wx <= MAX_CUT_STEP {
+                let (c, sn) = cos_sin_within(e, we);
+                let (ur, ui, ud) = self.unit_block(a, b);
                 // The unit half-phasor at p: a's times e^{−iε}.
-                (
-                    ur * c + ui * sn,
-                    ui * c - ur * sn,
-                    v[2 * nb + b] * exp_series(x, 11),
-                )
+                (ur * c + ui * sn, ui * c - ur * sn, ud * exp_within(x, wx))
             } else {
                 self.exact_block(b, p, s)
             };
             let qd = self.amp[b] * dp;
-            let m = &mut self.node[3 * nb * n..3 * nb * (n + 1)];
-            m[b] = qd * cs;
-            m[nb + b] = qd * sn;
-            m[2 * nb + b] = dp;
+            let at = 3 * (n * nb + b);
+            self.node[at..at + 3].copy_from_slice(&[qd * cs, qd * sn, dp]);
         }
     }
 
@@ -561,15 +799,17 @@ impl FroudeKrylov {
         }
         let (ha, hb) = (self.h[a], self.h[b]);
         let along = ha / (ha - hb);
-        let p = self.pos[a] + (self.pos[b] - self.pos[a]) * along;
-        let n = self.pos.len();
-        self.pos.push(p);
+        let (pa, pb) = (self.pos(a), self.pos(b));
+        let p = pa + (pb - pa) * along;
+        let n = 4 * self.px.len() + self.cut_pos.len();
+        self.cut_pos.push(p);
+        self.zn.push(p.z);
         self.h.push(0.0);
         let nb = self.amp.len();
         self.node.resize((n + 1) * 3 * nb, f64x4::ZERO);
         // From the nearer end evaluated in this call (both are, in a cut triangle): the step is
         // then at most half the edge, so the series serve edges twice as long.
-        let from = if along > 0.5 && self.vcall[b] == self.call {
+        let from = if along > 0.5 && self.ccall[b / 4] == self.call {
             b
         } else {
             a
@@ -583,36 +823,31 @@ impl FroudeKrylov {
     /// The dynamic pressure at the midpoint of nodes `a` and `b`, Pa.
     #[inline]
     fn midpoint_pressure(&self, a: usize, b: usize, f: &Field) -> f64 {
-        let Field {
-            deep,
-            sea,
-            t,
-            rho,
-            g,
-        } = *f;
-        let (pa, pb) = (self.pos[a], self.pos[b]);
-        if !deep {
-            return sea.dynamic_pressure(&((pa + pb) / 2.0), t, rho, g);
+        if f.deep {
+            self.deep_pressure(a, b)
+        } else {
+            let m = (self.pos(a) + self.pos(b)) / 2.0;
+            f.sea.dynamic_pressure(&m, f.t, f.rho, f.g)
         }
+    }
+
+    /// The dynamic pressure at the midpoint of nodes `a` and `b` in deep water, from their
+    /// half-phasors, Pa.
+    #[inline]
+    fn deep_pressure(&self, a: usize, b: usize) -> f64 {
         let nb = self.amp.len();
-        let (na, nbb) = (
-            &self.node[3 * nb * a..3 * nb * (a + 1)],
-            &self.node[3 * nb * b..3 * nb * (b + 1)],
-        );
-        let (ra, rest) = na.split_at(nb);
-        let (ia, da) = rest.split_at(nb);
-        let (rb, rest) = nbb.split_at(nb);
-        let (ib, db) = rest.split_at(nb);
+        let na = self.node[3 * nb * a..3 * nb * (a + 1)].chunks_exact(3);
+        let nbb = self.node[3 * nb * b..3 * nb * (b + 1)].chunks_exact(3);
         let mut sum = f64x4::ZERO;
-        if pa.z + pb.z <= 0.0 {
+        if self.zn[a] + self.zn[b] <= 0.0 {
             // The midpoint is under still water: the decay there is e^{k z_a/2} e^{k z_b/2}.
-            for j in 0..nb {
-                sum += ra[j] * rb[j] - ia[j] * ib[j];
+            for (x, y) in na.zip(nbb) {
+                sum += x[0] * y[0] - x[1] * y[1];
             }
         } else {
             // Above: the field is held at its z = 0 value, so the decays are divided out.
-            for j in 0..nb {
-                sum += (ra[j] * rb[j] - ia[j] * ib[j]) / (da[j] * db[j]);
+            for (x, y) in na.zip(nbb) {
+                sum += (x[0] * y[0] - x[1] * y[1]) / (x[2] * y[2]);
             }
         }
         sum.reduce_add()
@@ -626,7 +861,7 @@ impl FroudeKrylov {
             self.midpoint_pressure(b, c, f),
             self.midpoint_pressure(c, a, f),
         ];
-        let p = [self.pos[a], self.pos[b], self.pos[c]];
+        let p = [self.pos(a), self.pos(b), self.pos(c)];
         let sixth = (p[1] - p[0]).cross(&(p[2] - p[0])) / 6.0;
         // Σ_k p_k and Σ_k p_k (q_k − G): the force is −(Σ p) a/6·… and the torque
         // −(Σ p (q − G)) × a/6 (one cross product per triangle).
@@ -642,15 +877,64 @@ impl FroudeKrylov {
     }
 }
 
-/// cos ε and sin ε by their Taylor series to degrees 2n and 2n + 1 (Horner in ε²:
+/// ramp/(ρ g) and 1/(ρ g), m/Pa: unramped elevations times ρ g to heights.
+#[derive(Debug, Clone, Copy)]
+struct Scales {
+    r_rg: f64,
+    inv_rho_g: f64,
+}
+
+/// The largest |lane|.
+#[inline(always)]
+fn widest(x: f64x4) -> f64 {
+    let a = x.abs().to_array();
+    let m = |p: f64, q: f64| if p > q { p } else { q };
+    m(m(a[0], a[1]), m(a[2], a[3]))
+}
+
+/// cos ε and sin ε by their Taylor series of the least degree exact to 1e-16 where
+/// |ε| ≤ `widest` (at most the last of [`COS_SIN_REACH`]).
+#[inline(always)]
+fn cos_sin_within(e: f64x4, widest: f64) -> (f64x4, f64x4) {
+    match COS_SIN_REACH.iter().position(|&r| widest <= r) {
+        Some(0) => cos_sin_series::<1>(e),
+        Some(1) => cos_sin_series::<2>(e),
+        Some(2) => cos_sin_series::<3>(e),
+        Some(3) => cos_sin_series::<4>(e),
+        Some(4) => cos_sin_series::<5>(e),
+        _ => cos_sin_series::<6>(e),
+    }
+}
+
+/// e^x by its Taylor series of the least degree exact to 1e-16 where |x| ≤ `widest` (at most
+/// the last of [`EXP_REACH`]).
+#[inline(always)]
+fn exp_within(x: f64x4, widest: f64) -> f64x4 {
+    match EXP_REACH.iter().position(|&r| widest <= r) {
+        Some(0) => exp_series::<2>(x),
+        Some(1) => exp_series::<3>(x),
+        Some(2) => exp_series::<4>(x),
+        Some(3) => exp_series::<5>(x),
+        Some(4) => exp_series::<6>(x),
+        Some(5) => exp_series::<7>(x),
+        Some(6) => exp_series::<8>(x),
+        Some(7) => exp_series::<9>(x),
+        Some(8) => exp_series::<10>(x),
+        Some(9) => exp_series::<11>(x),
+        Some(10) => exp_series::<12>(x),
+        _ => exp_series::<13>(x),
+    }
+}
+
+/// cos ε and sin ε by their Taylor series to degrees 2N and 2N + 1 (Horner in ε²:
 /// cos ε = 1 − ε²/(1·2) (1 − ε²/(3·4) (…)), sin ε = ε (1 − ε²/(2·3) (1 − ε²/(4·5) (…)))),
 /// for small |ε|.
 #[inline(always)]
-fn cos_sin_series(e: f64x4, n: u32) -> (f64x4, f64x4) {
+fn cos_sin_series<const N: u32>(e: f64x4) -> (f64x4, f64x4) {
     let one = f64x4::splat(1.0);
     let e2 = e * e;
     let (mut c, mut s) = (one, one);
-    for m in (1..=n).rev() {
+    for m in (1..=N).rev() {
         let m = m as f64;
         c = one - e2 * (1.0 / ((2.0 * m - 1.0) * 2.0 * m)) * c;
         s = one - e2 * (1.0 / (2.0 * m * (2.0 * m + 1.0))) * s;
@@ -658,12 +942,12 @@ fn cos_sin_series(e: f64x4, n: u32) -> (f64x4, f64x4) {
     (c, e * s)
 }
 
-/// e^x by its Taylor series to degree `n` (Horner), for small |x|.
+/// e^x by its Taylor series to degree `N` (Horner), for small |x|.
 #[inline(always)]
-fn exp_series(x: f64x4, n: u32) -> f64x4 {
+fn exp_series<const N: u32>(x: f64x4) -> f64x4 {
     let one = f64x4::splat(1.0);
     let mut e = one;
-    for m in (1..=n).rev() {
+    for m in (1..=N).rev() {
         e = one + x * (1.0 / m as f64) * e;
     }
     e
@@ -697,4 +981,83 @@ struct Acc {
     torque: Vector3<f64>,
     cg: Vector3<f64>,
     rho_g: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    use super::FroudeKrylov;
+    use crate::forces::{BodyMesh, BodyState, froude_krylov_pointwise};
+    use crate::waves::{RegularWave, Sea};
+
+    /// A closed 20 × 8 × 6 m box about its centre, outward, and a fin: a plate on its bottom
+    /// starboard edge, so that edge has three triangles (a mesh that is not a manifold).
+    fn box_with_fin() -> BodyMesh {
+        let (l, b, d) = (10.0, 4.0, 3.0);
+        let vertices: Vec<Vector3<f64>> = (0..8)
+            .map(|i| {
+                Vector3::new(
+                    if i & 1 == 0 { -l } else { l },
+                    if i & 2 == 0 { -b } else { b },
+                    if i & 4 == 0 { -d } else { d },
+                )
+            })
+            .chain([Vector3::new(0.0, -b - 3.0, -d - 1.0)])
+            .collect();
+        let faces = [
+            [0, 1, 3, 2],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 3, 7, 6],
+            [0, 2, 6, 4],
+            [1, 3, 7, 5],
+        ];
+        let mut triangles = Vec::new();
+        for f in faces {
+            for t in [[f[0], f[1], f[2]], [f[0], f[2], f[3]]] {
+                let p = t.map(|i: u32| vertices[i as usize]);
+                let n = (p[1] - p[0]).cross(&(p[2] - p[0]));
+                let outward = n.dot(&(p[0] + p[1] + p[2])) > 0.0;
+                triangles.push(if outward { t } else { [t[0], t[2], t[1]] });
+            }
+        }
+        triangles.push([0, 1, 8]);
+        BodyMesh {
+            vertices,
+            triangles,
+        }
+    }
+
+    #[test]
+    fn a_mesh_with_an_edge_of_three_triangles_gets_the_pointwise_wrench() {
+        // The fin's share of its edge is not in that edge's sums (the edge holds two): it is
+        // summed on its own. Equal to the pointwise quadrature to round-off (1e-10 of the
+        // force: sums of a few hundred terms), with the fin wholly wet, cut, and dry, in a
+        // regular wave. Fails when the fin's share is dropped (its force is ~1e5 N of ~4e6 N).
+        let mesh = box_with_fin();
+        let sea = Sea::regular(RegularWave::new(1.0, 6.0, 0.7, 0.2, None, 9.81));
+        let mut fast = FroudeKrylov::new(&mesh);
+        for k in 0..40 {
+            let t = 0.37 * k as f64;
+            let s = BodyState {
+                position: Vector3::new(0.5 * k as f64, 0.0, 1.5 - 0.2 * k as f64),
+                rotation: UnitQuaternion::from_euler_angles(0.6 * (0.3 * t).sin(), 0.05, 0.1),
+                linvel: Vector3::zeros(),
+                angvel: Vector3::zeros(),
+            };
+            let a = fast.wrench(&mesh, &s, &sea, t, 1025.0, 9.81);
+            let b = froude_krylov_pointwise(&mesh, &s, &sea, t, 1025.0, 9.81);
+            let scale = b.force.norm();
+            assert!(scale > 1e6, "the box floats: {scale} N");
+            assert!(
+                (a.force - b.force).norm() < 1e-10 * scale,
+                "{k}: {a:?} vs {b:?}"
+            );
+            assert!(
+                (a.torque - b.torque).norm() < 1e-10 * scale * 10.0,
+                "{k}: {a:?} vs {b:?}"
+            );
+        }
+    }
 }
