@@ -106,6 +106,9 @@ pub struct FroudeKrylov {
     /// Per edge: the stamp of the step its cut point (node `edge_cut`) was made in.
     edge_stamp: Vec<u32>,
     edge_cut: Vec<u32>,
+    /// Per cut edge: the pressure at the midpoint of its wet end and its cut point (Pa, clamped
+    /// at zero), a quadrature point of both its triangles.
+    edge_cut_pr: Vec<f64>,
     /// Scratch, per edge with both ends wet: the pressure at its midpoint (Pa, clamped at zero).
     edge_pr: Vec<f64>,
     /// Per triangle: the stamp of the step it was found cut in; and this step's cut triangles.
@@ -431,6 +434,7 @@ impl FroudeKrylov {
         }
         self.edge_stamp.resize(self.edges.len(), 0);
         self.edge_cut.resize(self.edges.len(), 0);
+        self.edge_cut_pr.resize(self.edges.len(), 0.0);
         self.tri_stamp.resize(self.tris.len(), 0);
         self.edge_pr.resize(self.edges.len(), 0.0);
 
@@ -471,7 +475,7 @@ impl FroudeKrylov {
                         self.midpoint_pressure(a, b, f)
                     };
                     let zm = 0.5 * (self.zn[a] + self.zn[b]);
-                    let pr = (-rho_g * zm + pd).max(0.0);
+                    let pr = (-rho_g * zm + pd).max(0.0); // as `pressure`
                     self.edge_pr[e] = pr;
                     let w = &self.edge_w[e];
                     for k in 0..6 {
@@ -519,7 +523,6 @@ impl FroudeKrylov {
             force: Vector3::zeros(),
             torque: Vector3::zeros(),
             cg: s.position,
-            rho_g,
         };
         let cut_tris = std::mem::take(&mut self.cut_tris);
         for &ti in &cut_tris {
@@ -540,16 +543,27 @@ impl FroudeKrylov {
             let wet = h.iter().filter(|&&x| x <= 0.0).count();
             if wet == 1 {
                 let k = (0..3).find(|&k| h[k] <= 0.0).expect("one wet vertex");
-                let pab = self.cut(te[k] as usize, v[k], v[(k + 1) % 3], s);
-                let pac = self.cut(te[(k + 2) % 3] as usize, v[k], v[(k + 2) % 3], s);
-                self.part(v[k], pab, pac, f, &mut acc);
+                let (eb, ec) = (te[k] as usize, te[(k + 2) % 3] as usize);
+                let pab = self.cut(eb, v[k], v[(k + 1) % 3], s, f);
+                let pac = self.cut(ec, v[k], v[(k + 2) % 3], s, f);
+                let pr = [
+                    self.edge_cut_pr[eb],
+                    self.pressure(pab, pac, f),
+                    self.edge_cut_pr[ec],
+                ];
+                self.part(v[k], pab, pac, pr, &mut acc);
             } else if wet == 2 {
                 let k = (0..3).find(|&k| h[k] > 0.0).expect("one dry vertex");
                 let (o, a, b) = (v[k], v[(k + 1) % 3], v[(k + 2) % 3]);
-                let pbo = self.cut(te[(k + 2) % 3] as usize, b, o, s);
-                let poa = self.cut(te[k] as usize, a, o, s);
-                self.part(a, b, pbo, f, &mut acc);
-                self.part(a, pbo, poa, f, &mut acc);
+                let (ebo, eoa) = (te[(k + 2) % 3] as usize, te[k] as usize);
+                let pbo = self.cut(ebo, b, o, s, f);
+                let poa = self.cut(eoa, a, o, s, f);
+                // The midpoint of a and pbo is a quadrature point of both parts.
+                let x = self.pressure(a, pbo, f);
+                let ab = self.edge_pr[te[(k + 1) % 3] as usize];
+                self.part(a, b, pbo, [ab, self.edge_cut_pr[ebo], x], &mut acc);
+                let pr = [x, self.pressure(pbo, poa, f), self.edge_cut_pr[eoa]];
+                self.part(a, pbo, poa, pr, &mut acc);
             }
         }
         self.cut_tris = cut_tris;
@@ -792,8 +806,8 @@ impl FroudeKrylov {
     }
 
     /// The node where the surface cuts edge `e` between the wet vertex `a` and the dry vertex
-    /// `b` (made once per step and edge).
-    fn cut(&mut self, e: usize, a: usize, b: usize, s: &BodyState) -> usize {
+    /// `b` (made once per step and edge, with the pressure at its midpoint with `a`).
+    fn cut(&mut self, e: usize, a: usize, b: usize, s: &BodyState, f: &Field) -> usize {
         if self.edge_stamp[e] == self.stamp {
             return self.edge_cut[e] as usize;
         }
@@ -815,6 +829,7 @@ impl FroudeKrylov {
             a
         };
         self.node_at(n, from, &p, s);
+        self.edge_cut_pr[e] = self.pressure(a, n, f);
         self.edge_stamp[e] = self.stamp;
         self.edge_cut[e] = n as u32;
         n
@@ -853,14 +868,18 @@ impl FroudeKrylov {
         sum.reduce_add()
     }
 
+    /// The pressure at the midpoint of nodes `a` and `b`, hydrostatic and dynamic, clamped at
+    /// zero, Pa.
+    #[inline]
+    fn pressure(&self, a: usize, b: usize, f: &Field) -> f64 {
+        let zm = 0.5 * (self.zn[a] + self.zn[b]);
+        (-f.rho * f.g * zm + self.midpoint_pressure(a, b, f)).max(0.0)
+    }
+
     /// Adds the pressure on the wet triangle of nodes (a, b, c), outward, by its three
-    /// edge-midpoint points (world frame).
-    fn part(&self, a: usize, b: usize, c: usize, f: &Field, acc: &mut Acc) {
-        let pd = [
-            self.midpoint_pressure(a, b, f),
-            self.midpoint_pressure(b, c, f),
-            self.midpoint_pressure(c, a, f),
-        ];
+    /// edge-midpoint points (world frame), with `pr` the pressures there (Pa; at the midpoints
+    /// of a b, b c and c a).
+    fn part(&self, a: usize, b: usize, c: usize, pr: [f64; 3], acc: &mut Acc) {
         let p = [self.pos(a), self.pos(b), self.pos(c)];
         let sixth = (p[1] - p[0]).cross(&(p[2] - p[0])) / 6.0;
         // Σ_k p_k and Σ_k p_k (q_k − G): the force is −(Σ p) a/6·… and the torque
@@ -868,9 +887,8 @@ impl FroudeKrylov {
         let (mut sp, mut spq) = (0.0, Vector3::zeros());
         for k in 0..3 {
             let q = (p[k] + p[(k + 1) % 3]) / 2.0;
-            let pr = (-acc.rho_g * q.z + pd[k]).max(0.0);
-            sp += pr;
-            spq += pr * (q - acc.cg);
+            sp += pr[k];
+            spq += pr[k] * (q - acc.cg);
         }
         acc.force -= sp * sixth;
         acc.torque -= spq.cross(&sixth);
@@ -980,7 +998,6 @@ struct Acc {
     force: Vector3<f64>,
     torque: Vector3<f64>,
     cg: Vector3<f64>,
-    rho_g: f64,
 }
 
 #[cfg(test)]
