@@ -114,12 +114,9 @@ pub struct HydrostaticsAndWaves {
     rebuild_yaw: f64,
     /// The nonlinear Froude–Krylov evaluator of the vessel's mesh (built on first use).
     fk: Option<crate::forces::froude_krylov::FroudeKrylov>,
-    /// The clusters of the vessel's mesh for still-water buoyancy (built on first use), and
-    /// what the last clip found wholly under water.
-    calm: Option<(
-        crate::hydrostatics::clip::ClipIndex,
-        crate::hydrostatics::clip::WetMemo,
-    )>,
+    /// What the last still-water clip found wholly under water (the clusters are the
+    /// vessel's, shared: `VesselModel::prepared`).
+    calm: crate::hydrostatics::clip::WetMemo,
 }
 
 /// The slow (low-frequency) horizontal position and yaw of a body: a first-order low-pass
@@ -160,7 +157,7 @@ impl HydrostaticsAndWaves {
             fk1: None,
             rebuild_yaw: params.fk_rebuild_yaw(),
             fk: None,
-            calm: None,
+            calm: Default::default(),
         }
     }
 
@@ -221,7 +218,15 @@ impl ForceModel for HydrostaticsAndWaves {
             (Hydrostatics::Mesh, Excitation::FroudeKrylov, true) => {
                 let fk = match &mut self.fk {
                     Some(fk) if fk.fits(&m.mesh) => fk,
-                    slot => slot.insert(crate::forces::froude_krylov::FroudeKrylov::new(&m.mesh)),
+                    slot => {
+                        let geo = m.prepared.fk_geometry(&m.mesh);
+                        let fk = if geo.fits(&m.mesh) {
+                            crate::forces::froude_krylov::FroudeKrylov::with_geometry(geo)
+                        } else {
+                            crate::forces::froude_krylov::FroudeKrylov::new(&m.mesh)
+                        };
+                        slot.insert(fk)
+                    }
                 };
                 let nl = fk.wrench(&m.mesh, &s, sea, t, rho, g);
                 let lin = first_order();
@@ -231,14 +236,8 @@ impl ForceModel for HydrostaticsAndWaves {
                 }
             }
             (Hydrostatics::Mesh, _, _) => {
-                let (index, memo) = match &mut self.calm {
-                    Some(c) if c.0.triangle_count() == m.mesh.triangles.len() => c,
-                    slot => slot.insert((
-                        crate::hydrostatics::clip::ClipIndex::new(m.mesh.tris()),
-                        Default::default(),
-                    )),
-                };
-                calm_hydrostatics_memo(index, memo, &m.mesh, &s, rho, g)
+                let index = m.prepared.clip_index(&m.mesh);
+                calm_hydrostatics_memo(index, &mut self.calm, &m.mesh, &s, rho, g)
             }
             (Hydrostatics::Linear | Hydrostatics::Bem, excitation, wave) => {
                 let r =

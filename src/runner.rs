@@ -249,7 +249,7 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
     let env = &sp.environment;
     let (rho, g) = (env.water_density_kg_m3, env.gravity_m_s2);
     let (sea, regular) = scene_sea(scene);
-    let mut models = Vec::new();
+    let mut models: Vec<VesselModel> = Vec::new();
     let mut initial = Vec::new();
     let mut warnings = Vec::new();
     for (i, v) in sp.vessels.iter().enumerate() {
@@ -425,6 +425,10 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
                 "vessel {}: no closed-form response (GMt = {:.4} m)",
                 v.id, fc.gmt
             )));
+        }
+        // Vessels of one design share what is prepared for their mesh.
+        if let Some(same) = models.iter().find(|o| o.mesh == vessel.mesh) {
+            vessel.prepared = same.prepared.clone();
         }
         models.push(vessel);
         let ini = v.initial;

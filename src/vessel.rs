@@ -289,6 +289,36 @@ pub struct VesselModel {
     pub closed_form: Option<ClosedFormExcitation>,
     /// The floating condition the vessel starts from.
     pub floating: FloatingCondition,
+    /// What is prepared once for `mesh` and only read after: shared by every vessel of a world
+    /// with the same mesh (a fleet of one design reads one copy, which stays in cache).
+    pub prepared: std::sync::Arc<PreparedMesh>,
+}
+
+/// What is prepared once for a vessel's hydrodynamic mesh, on first use: the clusters of the
+/// still-water clip and the geometry of the Froude–Krylov evaluation. It belongs to the mesh
+/// it was first asked for with (a vessel's mesh does not change while it lives).
+#[derive(Debug, Default)]
+pub struct PreparedMesh {
+    clip: std::sync::OnceLock<crate::hydrostatics::clip::ClipIndex>,
+    fk: std::sync::OnceLock<std::sync::Arc<crate::forces::froude_krylov::Geometry>>,
+}
+
+impl PreparedMesh {
+    /// The clusters of `mesh` for the still-water clip (built on the first call).
+    pub fn clip_index(&self, mesh: &BodyMesh) -> &crate::hydrostatics::clip::ClipIndex {
+        self.clip
+            .get_or_init(|| crate::hydrostatics::clip::ClipIndex::new(mesh.tris()))
+    }
+
+    /// The geometry of `mesh` for the Froude–Krylov evaluation (built on the first call).
+    pub fn fk_geometry(
+        &self,
+        mesh: &BodyMesh,
+    ) -> std::sync::Arc<crate::forces::froude_krylov::Geometry> {
+        self.fk
+            .get_or_init(|| std::sync::Arc::new(crate::forces::froude_krylov::Geometry::new(mesh)))
+            .clone()
+    }
 }
 
 /// How radiation forces are modelled with a BEM database.
@@ -395,6 +425,7 @@ impl VesselModel {
             motion: inp.motion,
             closed_form: None,
             floating: fc.clone(),
+            prepared: Default::default(),
         };
         model.restoring = model.restoring_matrix(rho, g);
         let ek = &fc.even_keel;

@@ -49,12 +49,13 @@ use crate::waves::Sea;
 /// No triangle (an edge on the mesh's boundary has one).
 const NONE: u32 = u32::MAX;
 
-/// The mesh's chunks and edges and the scratch space of the evaluation, built once per mesh.
+/// The read-only geometry of a mesh for [`FroudeKrylov`]: its chunks, triangles and edges,
+/// built once and shared by every body with that mesh.
 ///
 /// Nodes are numbered in the evaluator's own order: the vertices sorted by height (padded to
-/// a multiple of four by repeating the last), then this call's cut points.
+/// a multiple of four by repeating the last), then a call's cut points.
 #[derive(Debug, Clone, Default)]
-pub struct FroudeKrylov {
+pub struct Geometry {
     /// The number of vertices of the mesh this was built for.
     vertex_count: usize,
     /// Body-frame positions (relative to the CG, m) of the sorted vertices, per chunk of four.
@@ -77,6 +78,14 @@ pub struct FroudeKrylov {
     edge_mid: Vec<Vector3<f64>>,
     /// Per edge, the sum W of a/6 of its triangles (m²) and m × W (m³), body frame.
     edge_w: Vec<[f64; 6]>,
+}
+
+/// The Froude–Krylov evaluator of one body: its mesh's [`Geometry`] (shared) and the state it
+/// keeps between calls (half-phasors, certificates) and its scratch space.
+#[derive(Debug, Clone, Default)]
+pub struct FroudeKrylov {
+    /// The mesh's geometry.
+    geo: std::sync::Arc<Geometry>,
     /// Scratch, per chunk: world positions of the vertices, m.
     px: Vec<f64x4>,
     py: Vec<f64x4>,
@@ -197,10 +206,26 @@ impl FroudeKrylov {
     /// Whether this evaluator was built for `mesh` (the same vertex and triangle counts; the
     /// mesh of a vessel does not change while it lives).
     pub fn fits(&self, mesh: &BodyMesh) -> bool {
-        self.tris.len() == mesh.triangles.len() && self.vertex_count == mesh.vertices.len()
+        self.geo.fits(mesh)
     }
 
-    /// The evaluator of a mesh (its chunks, edges and body-frame geometry).
+    /// The evaluator of a mesh (its chunks, edges and body-frame geometry built for it).
+    pub fn new(mesh: &BodyMesh) -> Self {
+        Self::with_geometry(std::sync::Arc::new(Geometry::new(mesh)))
+    }
+
+    /// The evaluator of a mesh whose geometry is built (and may be shared with other bodies).
+    pub fn with_geometry(geo: std::sync::Arc<Geometry>) -> Self {
+        FroudeKrylov {
+            geo,
+            ..Default::default()
+        }
+    }
+}
+
+impl Geometry {
+    /// The geometry of a mesh: its vertices in chunks of four sorted by height, its
+    /// triangles and edges, and their area vectors and midpoints in the body frame.
     pub fn new(mesh: &BodyMesh) -> Self {
         let v = &mesh.vertices;
         let nv = v.len();
@@ -291,7 +316,7 @@ impl FroudeKrylov {
                     .any(|&e| !edge_tris[e as usize].contains(&t))
             })
             .collect();
-        FroudeKrylov {
+        Geometry {
             vertex_count: nv,
             bx,
             by,
@@ -304,10 +329,17 @@ impl FroudeKrylov {
             edge_mid,
             edge_w,
             loose,
-            ..Default::default()
         }
     }
 
+    /// Whether this is the geometry of `mesh` (the same vertex and triangle counts; the mesh of
+    /// a vessel does not change while it lives).
+    pub fn fits(&self, mesh: &BodyMesh) -> bool {
+        self.tris.len() == mesh.triangles.len() && self.vertex_count == mesh.vertices.len()
+    }
+}
+
+impl FroudeKrylov {
     /// The wrench about the CG, world frame, of the hydrostatic and incident pressure on
     /// `mesh` (the mesh this evaluator was built for; another one rebuilds it) at state `s`
     /// and time `t` (s).
@@ -323,7 +355,8 @@ impl FroudeKrylov {
         if !self.fits(mesh) {
             *self = FroudeKrylov::new(mesh); // another mesh: its own chunks and edges
         }
-        let nc = self.bx.len();
+        let geo = std::sync::Arc::clone(&self.geo);
+        let nc = geo.bx.len();
         let nvp = 4 * nc;
         let ramp = sea.ramp(t);
         let deep = sea
@@ -365,7 +398,7 @@ impl FroudeKrylov {
             v.clear();
         }
         for c in 0..nc {
-            let (x, y, z) = (self.bx[c], self.by[c], self.bz[c]);
+            let (x, y, z) = (geo.bx[c], geo.by[c], geo.bz[c]);
             self.px.push(r00 * x + r01 * y + r02 * z + ox);
             self.py.push(r10 * x + r11 * y + r12 * z + oy);
             self.pz.push(r20 * x + r21 * y + r22 * z + oz);
@@ -432,11 +465,11 @@ impl FroudeKrylov {
             self.tri_stamp.clear();
             self.stamp = 1;
         }
-        self.edge_stamp.resize(self.edges.len(), 0);
-        self.edge_cut.resize(self.edges.len(), 0);
-        self.edge_cut_pr.resize(self.edges.len(), 0.0);
-        self.tri_stamp.resize(self.tris.len(), 0);
-        self.edge_pr.resize(self.edges.len(), 0.0);
+        self.edge_stamp.resize(geo.edges.len(), 0);
+        self.edge_cut.resize(geo.edges.len(), 0);
+        self.edge_cut_pr.resize(geo.edges.len(), 0.0);
+        self.tri_stamp.resize(geo.tris.len(), 0);
+        self.edge_pr.resize(geo.edges.len(), 0.0);
 
         let field = Field {
             deep,
@@ -457,8 +490,8 @@ impl FroudeKrylov {
             let mut sums = [0.0f64; 6];
             self.cut_tris.clear();
             let mut again = false;
-            for e in 0..self.edges.len() {
-                let [a, b] = self.edges[e].map(|i| i as usize);
+            for e in 0..geo.edges.len() {
+                let [a, b] = geo.edges[e].map(|i| i as usize);
                 let (mut ha, mut hb) = (self.h[a], self.h[b]);
                 if ha <= 0.0 && hb == f64::INFINITY {
                     again |= self.resolve(b, prev_call, s, t, sc);
@@ -477,12 +510,12 @@ impl FroudeKrylov {
                     let zm = 0.5 * (self.zn[a] + self.zn[b]);
                     let pr = (-rho_g * zm + pd).max(0.0); // as `pressure`
                     self.edge_pr[e] = pr;
-                    let w = &self.edge_w[e];
+                    let w = &geo.edge_w[e];
                     for k in 0..6 {
                         sums[k] += pr * w[k];
                     }
                 } else if wa != wb {
-                    for ti in self.edge_tris[e] {
+                    for ti in geo.edge_tris[e] {
                         if ti != NONE && self.tri_stamp[ti as usize] != self.stamp {
                             self.tri_stamp[ti as usize] = self.stamp;
                             self.cut_tris.push(ti);
@@ -499,17 +532,17 @@ impl FroudeKrylov {
         let mut fb = -Vector3::new(sums[0], sums[1], sums[2]);
         let mut tb = -Vector3::new(sums[3], sums[4], sums[5]);
         // Triangles on an edge of three or more: their shares of edges that do not hold them.
-        for li in 0..self.loose.len() {
-            let ti = self.loose[li] as usize;
-            let v = self.tris[ti].map(|i| i as usize);
+        for li in 0..geo.loose.len() {
+            let ti = geo.loose[li] as usize;
+            let v = geo.tris[ti].map(|i| i as usize);
             let h = v.map(|i| self.h[i]);
             if h.iter().all(|&x| x <= 0.0) {
-                let sixth = self.tri_sixth[ti];
-                for e in self.tri_edges[ti].map(|e| e as usize) {
-                    if !self.edge_tris[e].contains(&(ti as u32)) {
+                let sixth = geo.tri_sixth[ti];
+                for e in geo.tri_edges[ti].map(|e| e as usize) {
+                    if !geo.edge_tris[e].contains(&(ti as u32)) {
                         let pr = self.edge_pr[e];
                         fb -= pr * sixth;
-                        tb -= pr * self.edge_mid[e].cross(&sixth);
+                        tb -= pr * geo.edge_mid[e].cross(&sixth);
                     }
                 }
             } else if h.iter().any(|&x| x <= 0.0) && self.tri_stamp[ti] != self.stamp {
@@ -527,17 +560,16 @@ impl FroudeKrylov {
         let cut_tris = std::mem::take(&mut self.cut_tris);
         for &ti in &cut_tris {
             let ti = ti as usize;
-            let v = self.tris[ti].map(|i| i as usize);
+            let v = geo.tris[ti].map(|i| i as usize);
             let h = v.map(|i| self.h[i]);
-            let te = self.tri_edges[ti];
-            let sixth = self.tri_sixth[ti];
+            let te = geo.tri_edges[ti];
+            let sixth = geo.tri_sixth[ti];
             for k in 0..3 {
                 let e = te[k] as usize;
-                if h[k] <= 0.0 && h[(k + 1) % 3] <= 0.0 && self.edge_tris[e].contains(&(ti as u32))
-                {
+                if h[k] <= 0.0 && h[(k + 1) % 3] <= 0.0 && geo.edge_tris[e].contains(&(ti as u32)) {
                     let pr = self.edge_pr[e];
                     fb += pr * sixth;
-                    tb += pr * self.edge_mid[e].cross(&sixth);
+                    tb += pr * geo.edge_mid[e].cross(&sixth);
                 }
             }
             let wet = h.iter().filter(|&&x| x <= 0.0).count();

@@ -679,3 +679,53 @@ fn many_hulls_step_identically_on_one_and_two_threads() {
     };
     assert_eq!(run(1), run(2));
 }
+
+#[test]
+fn vessels_of_one_design_share_their_prepared_mesh_and_keep_their_own_state() {
+    // Two PX121s share what is prepared for their mesh (the clip's clusters, the
+    // Froude–Krylov geometry); the barge has its own. Each keeps its own state: the heaved
+    // PX121 among the others moves as it does alone, in still water and in a regular wave,
+    // to 1e-4 m (the engine integrates in single precision, whose step at 300 m is 3e-5 m, and
+    // its order of bodies differs between the two worlds).
+    for waves in [
+        Value::Null,
+        json!({ "type": "regular", "amplitude_m": 1.0, "period_s": 8.0, "heading_deg": 150 }),
+    ] {
+        let vessel = |id: &str, spec: &str, x: f64, heave: f64| {
+            json!({ "id": id, "spec": spec_path(spec), "position_m": [x, 0.0],
+                    "initial": { "heave_m": heave } })
+        };
+        let scene = |vessels: Vec<Value>| {
+            json!({ "name": "fleet", "environment": { "waves": waves }, "vessels": vessels,
+                    "simulation": { "dt_s": 0.01, "duration_s": 1 } })
+        };
+        let fleet = in_memory(&scene(vec![
+            vessel("a", "PX121", 0.0, 0.0),
+            vessel("barge", "barge", 150.0, 0.0),
+            vessel("b", "PX121", 300.0, 0.3),
+        ]));
+        let alone = in_memory(&scene(vec![vessel("b", "PX121", 300.0, 0.3)]));
+        let (mut w, mut w1) = (build_world(&fleet).unwrap(), build_world(&alone).unwrap());
+        let m: Vec<_> = w.vessel_models().collect();
+        assert!(std::sync::Arc::ptr_eq(&m[0].prepared, &m[2].prepared));
+        assert!(!std::sync::Arc::ptr_eq(&m[0].prepared, &m[1].prepared));
+        for _ in 0..300 {
+            w.step().unwrap();
+            w1.step().unwrap();
+        }
+        let (s, s1) = (w.vessel_state(2), w1.vessel_state(0));
+        assert!(
+            (s.position - s1.position).norm() < 1e-4,
+            "{:?} vs {:?}",
+            s.position,
+            s1.position
+        );
+        // And it moved: the heave decays from 0.3 m (the other PX121 stays near rest).
+        let rest = w.vessel_state(0).position.z;
+        assert!(
+            (s.position.z - rest).abs() > 0.01,
+            "{} vs {rest}",
+            s.position.z
+        );
+    }
+}
