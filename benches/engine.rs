@@ -29,6 +29,19 @@
 //! 1_psv_calm 5.18 µs, 10_psv_calm 38.3 µs, 100_psv_calm 364 µs (27× real time; 70× the calm
 //! step for 100 hulls), 1_psv_waves 29.8 µs (5.8× the calm step), 10_psv_waves 183 µs (55×
 //! real time), psv_irregular_seas 129 µs (25× the calm step, 78× real time).
+//! After its fourth part (2026-12-16: Froude–Krylov vertices in chunks of four sorted by
+//! height with each component evaluated for a chunk at once, wholly wet triangles summed by
+//! edges, series of the least degree exact to 1e-16, shared quadrature points of cut triangles
+//! taken once; vessels of one design sharing what is prepared for their mesh), instructions
+//! per step (callgrind, one thread): 1_psv_waves 437 k → 291 k, psv_irregular_seas
+//! 1.449 M → 1.386 M, 1_psv_calm unchanged (48.6 k). The previous build's binary run
+//! alternately with this one (steps of the same scenes): 100 calm PSVs 552, 504, 532 → 428,
+//! 428, 405 µs (the shared clusters stay in cache); 10 PSVs in waves, eight rounds each,
+//! median 316 → 292 µs against the build before the sharing, and 549, 420 → 369, 320 µs
+//! against the session's start. A full run in a slow window (1_psv_calm 10.6 µs, about twice
+//! the fast window's): 1_psv_waves 45.3 µs (4.3× the calm step, was 5.8×), 10_psv_waves 370 µs,
+//! 100_psv_calm 426 µs (40× the calm step, was 70×), psv_irregular_seas 245 µs (23×, was 25×);
+//! real time in that window 221×, 27×, 23× and 41×.
 
 use std::hint::black_box;
 

@@ -97,7 +97,10 @@ pub fn clip_triangle(
             cut(pac, pab);
         }
         _ => {
-            let k = (0..3).find(|&k| h[k] > 0.0).expect("one dry vertex");
+            // (A height that is not a number counts as dry, as in the count of wet ones.)
+            let k = (0..3)
+                .find(|&k| h[k] > 0.0 || h[k].is_nan())
+                .expect("one dry vertex");
             let (o, a, b) = (p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
             let (ho, ha, hb) = (h[k], h[(k + 1) % 3], h[(k + 2) % 3]);
             let pbo = b + (o - b) * (hb / (hb - ho));

@@ -428,7 +428,7 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
         }
         // Vessels of one design share what is prepared for their mesh.
         if let Some(same) = models.iter().find(|o| o.mesh == vessel.mesh) {
-            vessel.prepared = same.prepared.clone();
+            vessel.prepared = same.prepared.share();
         }
         models.push(vessel);
         let ini = v.initial;

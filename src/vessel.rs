@@ -290,8 +290,40 @@ pub struct VesselModel {
     /// The floating condition the vessel starts from.
     pub floating: FloatingCondition,
     /// What is prepared once for `mesh` and only read after: shared by every vessel of a world
-    /// with the same mesh (a fleet of one design reads one copy, which stays in cache).
-    pub prepared: std::sync::Arc<PreparedMesh>,
+    /// with the same mesh (a fleet of one design reads one copy, which stays in cache). A clone
+    /// of the model starts its own (its mesh may be changed); [`Prepared::share`] shares it.
+    pub prepared: Prepared,
+}
+
+/// A vessel's handle on what is prepared for its mesh. Cloning it gives an empty one (so a
+/// cloned model whose mesh is then changed does not read the original's); [`Prepared::share`]
+/// gives another handle on the same.
+#[derive(Debug, Default)]
+pub struct Prepared(std::sync::Arc<PreparedMesh>);
+
+impl Clone for Prepared {
+    fn clone(&self) -> Self {
+        Prepared::default()
+    }
+}
+
+impl Prepared {
+    /// Another handle on the same prepared mesh (for a vessel with the same mesh).
+    pub fn share(&self) -> Prepared {
+        Prepared(std::sync::Arc::clone(&self.0))
+    }
+
+    /// Whether two handles are on the same prepared mesh.
+    pub fn same(&self, other: &Prepared) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+impl std::ops::Deref for Prepared {
+    type Target = PreparedMesh;
+    fn deref(&self) -> &PreparedMesh {
+        &self.0
+    }
 }
 
 /// What is prepared once for a vessel's hydrodynamic mesh, on first use: the clusters of the

@@ -20,7 +20,7 @@
 //! * Between calls a chunk's half-phasors are advanced, not evaluated: by the rotation
 //!   e^{iω Δt/2} of each component (evaluated once per call) times a short series for the
 //!   rotation and decay of each vertex's own small displacement. Every 500 calls every vertex
-//!   is evaluated afresh.
+//!   evaluated is evaluated afresh.
 //! * A chunk whose vertices are all provably dry is not evaluated at all. A vertex's
 //!   certificate is the elevation where it was last evaluated: the incident elevation can rise
 //!   no faster than Σ ζ_a ω in time and Σ ζ_a k along the surface, so a vertex above that bound
@@ -66,7 +66,8 @@ pub struct Geometry {
     /// indices into `edges`.
     tris: Vec<[u32; 3]>,
     tri_edges: Vec<[u32; 3]>,
-    /// Per triangle, a/6 in the body frame (a the outward area vector, m²).
+    /// Per triangle, (p₁ − p₀) × (p₂ − p₀)/6 = a/3 in the body frame (a the outward area
+    /// vector, m²): a third of the force of a unit pressure, one per quadrature point.
     tri_sixth: Vec<Vector3<f64>>,
     /// Per edge, its two vertices and the (one or two) triangles that share it.
     edges: Vec<[u32; 2]>,
@@ -76,7 +77,7 @@ pub struct Geometry {
     loose: Vec<u32>,
     /// Per edge, its midpoint m in the body frame (relative to the CG), m.
     edge_mid: Vec<Vector3<f64>>,
-    /// Per edge, the sum W of a/6 of its triangles (m²) and m × W (m³), body frame.
+    /// Per edge, the sum W of a/3 of its triangles (m²) and m × W (m³), body frame.
     edge_w: Vec<[f64; 6]>,
 }
 
@@ -585,7 +586,10 @@ impl FroudeKrylov {
                 ];
                 self.part(v[k], pab, pac, pr, &mut acc);
             } else if wet == 2 {
-                let k = (0..3).find(|&k| h[k] > 0.0).expect("one dry vertex");
+                // (A height that is not a number counts as dry, as in the count above.)
+                let k = (0..3)
+                    .find(|&k| h[k] > 0.0 || h[k].is_nan())
+                    .expect("one dry vertex");
                 let (o, a, b) = (v[k], v[(k + 1) % 3], v[(k + 2) % 3]);
                 let (ebo, eoa) = (te[(k + 2) % 3] as usize, te[k] as usize);
                 let pbo = self.cut(ebo, b, o, s, f);

@@ -707,8 +707,10 @@ fn vessels_of_one_design_share_their_prepared_mesh_and_keep_their_own_state() {
         let alone = in_memory(&scene(vec![vessel("b", "PX121", 300.0, 0.3)]));
         let (mut w, mut w1) = (build_world(&fleet).unwrap(), build_world(&alone).unwrap());
         let m: Vec<_> = w.vessel_models().collect();
-        assert!(std::sync::Arc::ptr_eq(&m[0].prepared, &m[2].prepared));
-        assert!(!std::sync::Arc::ptr_eq(&m[0].prepared, &m[1].prepared));
+        assert!(m[0].prepared.same(&m[2].prepared));
+        assert!(!m[0].prepared.same(&m[1].prepared));
+        // A clone starts its own (its mesh may be changed).
+        assert!(!m[0].clone().prepared.same(&m[0].prepared));
         for _ in 0..300 {
             w.step().unwrap();
             w1.step().unwrap();
