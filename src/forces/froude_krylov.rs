@@ -125,8 +125,7 @@ pub struct FroudeKrylov {
     tri_stamp: Vec<u32>,
     cut_tris: Vec<u32>,
     stamp: u32,
-    /// Per component: its constants in this call, and the same in all four lanes.
-    comp: Vec<Component>,
+    /// Per component: its constants in this call, in all four lanes.
     lanes: Vec<Lanes>,
     /// Per block of four components: √(ρ g ζ_a r), the half-phase ϑ/2 at the CG (rad, mod 2π),
     /// k cos θ / 2, k sin θ / 2 and k / 2 (rad/m); padded with zero amplitudes.
@@ -140,22 +139,10 @@ pub struct FroudeKrylov {
     sea_key: Vec<[f64; 5]>,
 }
 
-/// A wave component's constants in a call: √(ρ g ζ_a r) and ρ g ζ_a (unramped), the half-phase
-/// ϑ/2 at the CG (rad, mod 2π), k cos θ / 2, k sin θ / 2 and k / 2 (rad/m), and the rotation
-/// e^{iω Δt/2} since the previous call.
-#[derive(Debug, Clone, Copy, Default)]
-struct Component {
-    q: f64,
-    q2: f64,
-    phase: f64,
-    hkx: f64,
-    hky: f64,
-    hk: f64,
-    rot_re: f64,
-    rot_im: f64,
-}
-
-/// A [`Component`]'s constants in all four lanes (to act on a chunk of vertices).
+/// A wave component's constants in a call, in all four lanes (to act on a chunk of vertices):
+/// √(ρ g ζ_a r) and ρ g ζ_a (unramped), the half-phase ϑ/2 at the CG (rad, mod 2π),
+/// k cos θ / 2, k sin θ / 2 and k / 2 (rad/m), and the rotation e^{iω Δt/2} since the previous
+/// call.
 #[derive(Debug, Clone, Copy)]
 struct Lanes {
     q: f64x4,
@@ -382,7 +369,7 @@ impl FroudeKrylov {
         let dt = t - self.t_prev;
         self.t_prev = t;
         let bounds = self.set_components(sea, s, t, rho, g, ramp, dt);
-        let (nb, ncomp) = (self.amp.len(), self.comp.len());
+        let (nb, ncomp) = (self.amp.len(), self.lanes.len());
         // World positions of the vertices, chunk by chunk.
         let r = s.rotation.to_rotation_matrix();
         let m = r.matrix();
@@ -441,7 +428,7 @@ impl FroudeKrylov {
         );
         for c in 0..nc {
             let z = self.pz[c];
-            let was = self.ccall[c] == prev_call && prev_call != 0;
+            let was = self.evaluated_in(c, prev_call);
             if z.simd_gt(crest).all() {
                 continue; // above every possible crest: dry
             }
@@ -478,9 +465,9 @@ impl FroudeKrylov {
             t,
             rho,
             g,
+            rho_g: rho * g,
         };
         let f = &field;
-        let rho_g = rho * g;
         // Every edge with both ends wet adds its midpoint's pressure times its triangles' area
         // vectors (and their moment), body frame; an edge with one end wet marks its triangles
         // as cut. A chunk not evaluated (provably dry) next to a wet vertex is evaluated now:
@@ -503,13 +490,7 @@ impl FroudeKrylov {
                 }
                 let (wa, wb) = (ha <= 0.0, hb <= 0.0);
                 if wa && wb {
-                    let pd = if deep {
-                        self.deep_pressure(a, b)
-                    } else {
-                        self.midpoint_pressure(a, b, f)
-                    };
-                    let zm = 0.5 * (self.zn[a] + self.zn[b]);
-                    let pr = (-rho_g * zm + pd).max(0.0); // as `pressure`
+                    let pr = self.pressure(a, b, f);
                     self.edge_pr[e] = pr;
                     let w = &geo.edge_w[e];
                     for k in 0..6 {
@@ -625,12 +606,18 @@ impl FroudeKrylov {
         }
     }
 
+    /// Whether chunk `c` was evaluated in call `call` (0: none).
+    #[inline]
+    fn evaluated_in(&self, c: usize, call: u32) -> bool {
+        call != 0 && self.ccall[c] == call
+    }
+
     /// Evaluates the chunk of vertex `i`, which was dropped as provably dry (advanced if it was
     /// evaluated in call `prev_call`, the previous one, else afresh); true if one of its
     /// vertices is wet after all.
     fn resolve(&mut self, i: usize, prev_call: u32, s: &BodyState, t: f64, sc: Scales) -> bool {
         let c = i / 4;
-        let was = self.ccall[c] == prev_call && prev_call != 0;
+        let was = self.evaluated_in(c, prev_call);
         self.evaluate(c, was, s, t, sc);
         self.h[4 * c..4 * c + 4].iter().any(|&h| h <= 0.0)
     }
@@ -730,46 +717,39 @@ impl FroudeKrylov {
         ] {
             a.clear();
         }
-        self.comp.clear();
+        self.lanes.clear();
         let mut b = Bounds::default();
         for w in &sea.components {
             let (c, sn) = w.direction();
             let (rs, rc) = (0.5 * w.omega * dt).sin_cos();
-            self.comp.push(Component {
-                q: (rho * g * w.amplitude * ramp).sqrt(),
-                q2: rho * g * w.amplitude,
+            let splat = f64x4::splat;
+            self.lanes.push(Lanes {
+                q: splat((rho * g * w.amplitude * ramp).sqrt()),
+                q2: splat(rho * g * w.amplitude),
                 // The half-angle ϑ/2 at the CG, reduced mod 2π: e^{iϑ/2} is then one function
                 // of position and time (a reduction of ϑ mod 2π would flip its sign), so the
                 // half-phasors evaluated now and those advanced from earlier calls agree.
-                phase: (0.5 * w.theta(s.position.x, s.position.y, t))
-                    .rem_euclid(std::f64::consts::TAU),
-                hkx: 0.5 * w.k * c,
-                hky: 0.5 * w.k * sn,
-                hk: 0.5 * w.k,
-                rot_re: rc,
-                rot_im: rs,
+                phase: splat(
+                    (0.5 * w.theta(s.position.x, s.position.y, t))
+                        .rem_euclid(std::f64::consts::TAU),
+                ),
+                hkx: splat(0.5 * w.k * c),
+                hky: splat(0.5 * w.k * sn),
+                hk: splat(0.5 * w.k),
+                rot_re: splat(rc),
+                rot_im: splat(rs),
             });
             let a = w.amplitude.abs();
             b.crest_u += a;
             b.rate_t += a * w.omega.abs();
             b.rate_x += a * w.k.abs();
         }
-        self.lanes.clear();
-        self.lanes.extend(self.comp.iter().map(|k| Lanes {
-            q: f64x4::splat(k.q),
-            q2: f64x4::splat(k.q2),
-            phase: f64x4::splat(k.phase),
-            hkx: f64x4::splat(k.hkx),
-            hky: f64x4::splat(k.hky),
-            hk: f64x4::splat(k.hk),
-            rot_re: f64x4::splat(k.rot_re),
-            rot_im: f64x4::splat(k.rot_im),
-        }));
-        for chunk in self.comp.chunks(4) {
-            let lane = |f: fn(&Component) -> f64| {
+        // The same constants per block of four components (lanes are components).
+        for chunk in self.lanes.chunks(4) {
+            let lane = |f: fn(&Lanes) -> f64x4| {
                 let mut l = [0.0; 4];
                 for (j, k) in chunk.iter().enumerate() {
-                    l[j] = f(k);
+                    l[j] = f(k).as_array()[0];
                 }
                 f64x4::new(l)
             };
@@ -798,7 +778,7 @@ impl FroudeKrylov {
     /// The unit half-phasors (real, imaginary) and half-decays of vertex `a` for block `b` of
     /// components (lanes are components).
     fn unit_block(&self, a: usize, b: usize) -> (f64x4, f64x4, f64x4) {
-        let ncomp = self.comp.len();
+        let ncomp = self.lanes.len();
         let (c, j) = (a / 4, a % 4);
         // Padding lanes: no amplitude, no decay (a decay of zero would divide zero by zero above
         // still water).
@@ -872,7 +852,7 @@ impl FroudeKrylov {
     }
 
     /// The dynamic pressure at the midpoint of nodes `a` and `b`, Pa.
-    #[inline]
+    #[inline(always)]
     fn midpoint_pressure(&self, a: usize, b: usize, f: &Field) -> f64 {
         if f.deep {
             self.deep_pressure(a, b)
@@ -884,7 +864,7 @@ impl FroudeKrylov {
 
     /// The dynamic pressure at the midpoint of nodes `a` and `b` in deep water, from their
     /// half-phasors, Pa.
-    #[inline]
+    #[inline(always)]
     fn deep_pressure(&self, a: usize, b: usize) -> f64 {
         let nb = self.amp.len();
         let na = self.node[3 * nb * a..3 * nb * (a + 1)].chunks_exact(3);
@@ -906,10 +886,10 @@ impl FroudeKrylov {
 
     /// The pressure at the midpoint of nodes `a` and `b`, hydrostatic and dynamic, clamped at
     /// zero, Pa.
-    #[inline]
+    #[inline(always)]
     fn pressure(&self, a: usize, b: usize, f: &Field) -> f64 {
         let zm = 0.5 * (self.zn[a] + self.zn[b]);
-        (-f.rho * f.g * zm + self.midpoint_pressure(a, b, f)).max(0.0)
+        (-f.rho_g * zm + self.midpoint_pressure(a, b, f)).max(0.0)
     }
 
     /// Adds the pressure on the wet triangle of nodes (a, b, c), outward, by its three
@@ -1027,6 +1007,7 @@ struct Field<'a> {
     t: f64,
     rho: f64,
     g: f64,
+    rho_g: f64,
 }
 
 /// The running sums of the cut triangles' wrench (world frame, about the CG).
@@ -1040,7 +1021,12 @@ struct Acc {
 mod tests {
     use nalgebra::{UnitQuaternion, Vector3};
 
-    use super::FroudeKrylov;
+    use wide::f64x4;
+
+    use super::{
+        COS_SIN_REACH, EXP_REACH, FroudeKrylov, MAX_CUT_STEP, MAX_DECAY_STEP, MAX_PHASE_STEP,
+        cos_sin_within, exp_within,
+    };
     use crate::forces::{BodyMesh, BodyState, froude_krylov_pointwise};
     use crate::waves::{RegularWave, Sea};
 
@@ -1111,6 +1097,37 @@ mod tests {
                 (a.torque - b.torque).norm() < 1e-10 * scale * 10.0,
                 "{k}: {a:?} vs {b:?}"
             );
+        }
+    }
+
+    #[test]
+    fn the_series_are_exact_to_round_off_up_to_each_reach() {
+        // At each reach (and just inside it, and at points between) the series of the degree
+        // picked for that widest step give cos, sin and exp to 4e-16 (the 1e-16 truncation
+        // plus the Horner evaluation's rounding, a few units in the last place of numbers near
+        // 1). Fails if a reach is set a step too far (its truncation error is then 1e-14 or
+        // more), up to the largest step taken by series.
+        let reach = COS_SIN_REACH[COS_SIN_REACH.len() - 1].min(EXP_REACH[EXP_REACH.len() - 1]);
+        assert!(MAX_PHASE_STEP.max(MAX_DECAY_STEP).max(MAX_CUT_STEP) <= reach);
+        let mut widest: Vec<f64> = COS_SIN_REACH.iter().chain(&EXP_REACH).copied().collect();
+        widest.extend((1..=200).map(|k| reach * k as f64 / 200.0));
+        for w in widest {
+            let e = f64x4::new([w, -w, 0.5 * w, -0.999 * w]);
+            let (c, sn) = cos_sin_within(e, w);
+            let x = exp_within(e, w);
+            for j in 0..4 {
+                let v = e.as_array()[j];
+                assert!(
+                    (c.as_array()[j] - v.cos()).abs() <= 4e-16,
+                    "cos {v} (widest {w})"
+                );
+                assert!(
+                    (sn.as_array()[j] - v.sin()).abs() <= 4e-16,
+                    "sin {v} (widest {w})"
+                );
+                let rel = (x.as_array()[j] - v.exp()).abs() / v.exp();
+                assert!(rel <= 4e-16, "exp {v} (widest {w}): {rel:e}");
+            }
         }
     }
 }
