@@ -38,6 +38,10 @@
 //!   when the edge is short against the wave length, so every quadrature point of the wet part
 //!   is again the midpoint of two points with known half-phasors.
 //!
+//! * On x86-64 CPUs with AVX (detected at run time) the whole evaluation runs in 256-bit
+//!   registers ([`quad`]); elsewhere in `wide`'s portable lanes. Both take the same operations
+//!   in the same order, so the wrench is the same bits on every CPU (tested).
+//!
 //! Water of finite depth is evaluated pointwise.
 
 use nalgebra::Vector3;
@@ -45,6 +49,9 @@ use wide::f64x4;
 
 use super::{BodyMesh, BodyState, Wrench};
 use crate::waves::Sea;
+
+mod quad;
+use quad::Quad;
 
 /// No triangle (an edge on the mesh's boundary has one).
 const NONE: u32 = u32::MAX;
@@ -189,6 +196,18 @@ const SYNC_CALLS: u32 = 500;
 /// long (s) where it stands; below that it is kept (dropping and re-evaluating it would cost
 /// more than advancing it).
 pub const HORIZON_S: f64 = 0.3;
+
+/// Whether every evaluator takes the portable four-lane arithmetic even where AVX is available
+/// (see [`use_portable_lanes`]).
+static PORTABLE_LANES: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Makes every Froude–Krylov evaluator in this process take the portable four-lane arithmetic
+/// (`wide`'s; two SSE2 halves on x86-64) even on a CPU with AVX (`true`), or lets it take AVX
+/// again (`false`, the default). The wrenches are the same bits either way: this is for
+/// benchmarks that compare the two.
+pub fn use_portable_lanes(on: bool) {
+    PORTABLE_LANES.store(on, std::sync::atomic::Ordering::Relaxed);
+}
 
 impl FroudeKrylov {
     /// Whether this evaluator was built for `mesh` (the same vertex and triangle counts; the
@@ -343,6 +362,34 @@ impl FroudeKrylov {
         if !self.fits(mesh) {
             *self = FroudeKrylov::new(mesh); // another mesh: its own chunks and edges
         }
+        #[cfg(target_arch = "x86_64")]
+        if !PORTABLE_LANES.load(std::sync::atomic::Ordering::Relaxed)
+            && std::arch::is_x86_feature_detected!("avx")
+        {
+            // SAFETY: this CPU has AVX (detected just above).
+            return unsafe { self.wrench_avx(s, sea, t, rho, g) };
+        }
+        self.wrench_with::<f64x4>(s, sea, t, rho, g)
+    }
+
+    /// [`Self::wrench`] in AVX registers (the same bits).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn wrench_avx(&mut self, s: &BodyState, sea: &Sea, t: f64, rho: f64, g: f64) -> Wrench {
+        self.wrench_with::<quad::Avx>(s, sea, t, rho, g)
+    }
+
+    /// [`Self::wrench`] in the four-lane arithmetic `S` (every function it calls is inlined,
+    /// so that the whole evaluation is compiled for the caller's instruction set).
+    #[inline(always)]
+    fn wrench_with<S: Quad>(
+        &mut self,
+        s: &BodyState,
+        sea: &Sea,
+        t: f64,
+        rho: f64,
+        g: f64,
+    ) -> Wrench {
         let geo = std::sync::Arc::clone(&self.geo);
         let nc = geo.bx.len();
         let nvp = 4 * nc;
@@ -373,23 +420,38 @@ impl FroudeKrylov {
         // World positions of the vertices, chunk by chunk.
         let r = s.rotation.to_rotation_matrix();
         let m = r.matrix();
-        let e = |i: usize, j: usize| f64x4::splat(m[(i, j)]);
-        let (r00, r01, r02) = (e(0, 0), e(0, 1), e(0, 2));
-        let (r10, r11, r12) = (e(1, 0), e(1, 1), e(1, 2));
-        let (r20, r21, r22) = (e(2, 0), e(2, 1), e(2, 2));
+        let (r00, r01, r02) = (
+            S::splat(m[(0, 0)]),
+            S::splat(m[(0, 1)]),
+            S::splat(m[(0, 2)]),
+        );
+        let (r10, r11, r12) = (
+            S::splat(m[(1, 0)]),
+            S::splat(m[(1, 1)]),
+            S::splat(m[(1, 2)]),
+        );
+        let (r20, r21, r22) = (
+            S::splat(m[(2, 0)]),
+            S::splat(m[(2, 1)]),
+            S::splat(m[(2, 2)]),
+        );
         let (ox, oy, oz) = (
-            f64x4::splat(s.position.x),
-            f64x4::splat(s.position.y),
-            f64x4::splat(s.position.z),
+            S::splat(s.position.x),
+            S::splat(s.position.y),
+            S::splat(s.position.z),
         );
         for v in [&mut self.px, &mut self.py, &mut self.pz] {
             v.clear();
         }
         for c in 0..nc {
-            let (x, y, z) = (geo.bx[c], geo.by[c], geo.bz[c]);
-            self.px.push(r00 * x + r01 * y + r02 * z + ox);
-            self.py.push(r10 * x + r11 * y + r12 * z + oy);
-            self.pz.push(r20 * x + r21 * y + r22 * z + oz);
+            let (x, y, z) = (
+                S::load(&geo.bx[c]),
+                S::load(&geo.by[c]),
+                S::load(&geo.bz[c]),
+            );
+            self.px.push((r00 * x + r01 * y + r02 * z + ox).store());
+            self.py.push((r10 * x + r11 * y + r12 * z + oy).store());
+            self.pz.push((r20 * x + r21 * y + r22 * z + oz).store());
         }
         self.cut_pos.clear();
         self.zn.clear();
@@ -422,30 +484,30 @@ impl FroudeKrylov {
             r_rg: ramp * inv_rho_g,
             inv_rho_g,
         };
-        let (crest, keep) = (
-            f64x4::splat(bounds.crest),
-            f64x4::splat(bounds.rate_t * HORIZON_S),
-        );
+        let (crest, keep) = (S::splat(bounds.crest), S::splat(bounds.rate_t * HORIZON_S));
         for c in 0..nc {
-            let z = self.pz[c];
+            let z = S::load(&self.pz[c]);
             let was = self.evaluated_in(c, prev_call);
-            if z.simd_gt(crest).all() {
+            if z.all_gt(crest) {
                 continue; // above every possible crest: dry
             }
             if let Some(k) = self.cert[c] {
                 // The highest the unramped surface can be here now.
-                let (dx, dy) = (self.px[c] - k.x, self.py[c] - k.y);
-                let lift = f64x4::splat(bounds.rate_t * (t - k.t).abs())
-                    + f64x4::splat(bounds.rate_x) * (dx * dx + dy * dy).sqrt();
-                let keep = if was { keep } else { f64x4::ZERO };
-                let top = f64x4::splat(ramp)
-                    * (k.eta + lift + keep).min(f64x4::splat(bounds.crest_u))
-                    + f64x4::splat(1e-9);
-                if z.simd_gt(top).all() {
+                let (dx, dy) = (
+                    S::load(&self.px[c]) - S::load(&k.x),
+                    S::load(&self.py[c]) - S::load(&k.y),
+                );
+                let lift = S::splat(bounds.rate_t * (t - k.t).abs())
+                    + S::splat(bounds.rate_x) * (dx * dx + dy * dy).sqrt();
+                let keep = if was { keep } else { S::splat(0.0) };
+                let top = S::splat(ramp)
+                    * (S::load(&k.eta) + lift + keep).min(S::splat(bounds.crest_u))
+                    + S::splat(1e-9);
+                if z.all_gt(top) {
                     continue; // provably dry
                 }
             }
-            self.evaluate(c, was, s, t, sc);
+            self.evaluate::<S>(c, was, s, t, sc);
         }
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
@@ -482,15 +544,15 @@ impl FroudeKrylov {
                 let [a, b] = geo.edges[e].map(|i| i as usize);
                 let (mut ha, mut hb) = (self.h[a], self.h[b]);
                 if ha <= 0.0 && hb == f64::INFINITY {
-                    again |= self.resolve(b, prev_call, s, t, sc);
+                    again |= self.resolve::<S>(b, prev_call, s, t, sc);
                     hb = self.h[b];
                 } else if hb <= 0.0 && ha == f64::INFINITY {
-                    again |= self.resolve(a, prev_call, s, t, sc);
+                    again |= self.resolve::<S>(a, prev_call, s, t, sc);
                     ha = self.h[a];
                 }
                 let (wa, wb) = (ha <= 0.0, hb <= 0.0);
                 if wa && wb {
-                    let pr = self.pressure(a, b, f);
+                    let pr = self.pressure::<S>(a, b, f);
                     self.edge_pr[e] = pr;
                     let w = &geo.edge_w[e];
                     for k in 0..6 {
@@ -558,11 +620,11 @@ impl FroudeKrylov {
             if wet == 1 {
                 let k = (0..3).find(|&k| h[k] <= 0.0).expect("one wet vertex");
                 let (eb, ec) = (te[k] as usize, te[(k + 2) % 3] as usize);
-                let pab = self.cut(eb, v[k], v[(k + 1) % 3], s, f);
-                let pac = self.cut(ec, v[k], v[(k + 2) % 3], s, f);
+                let pab = self.cut::<S>(eb, v[k], v[(k + 1) % 3], s, f);
+                let pac = self.cut::<S>(ec, v[k], v[(k + 2) % 3], s, f);
                 let pr = [
                     self.edge_cut_pr[eb],
-                    self.pressure(pab, pac, f),
+                    self.pressure::<S>(pab, pac, f),
                     self.edge_cut_pr[ec],
                 ];
                 self.part(v[k], pab, pac, pr, &mut acc);
@@ -573,13 +635,13 @@ impl FroudeKrylov {
                     .expect("one dry vertex");
                 let (o, a, b) = (v[k], v[(k + 1) % 3], v[(k + 2) % 3]);
                 let (ebo, eoa) = (te[(k + 2) % 3] as usize, te[k] as usize);
-                let pbo = self.cut(ebo, b, o, s, f);
-                let poa = self.cut(eoa, a, o, s, f);
+                let pbo = self.cut::<S>(ebo, b, o, s, f);
+                let poa = self.cut::<S>(eoa, a, o, s, f);
                 // The midpoint of a and pbo is a quadrature point of both parts.
-                let x = self.pressure(a, pbo, f);
+                let x = self.pressure::<S>(a, pbo, f);
                 let ab = self.edge_pr[te[(k + 1) % 3] as usize];
                 self.part(a, b, pbo, [ab, self.edge_cut_pr[ebo], x], &mut acc);
-                let pr = [x, self.pressure(pbo, poa, f), self.edge_cut_pr[eoa]];
+                let pr = [x, self.pressure::<S>(pbo, poa, f), self.edge_cut_pr[eoa]];
                 self.part(a, pbo, poa, pr, &mut acc);
             }
         }
@@ -615,83 +677,98 @@ impl FroudeKrylov {
     /// Evaluates the chunk of vertex `i`, which was dropped as provably dry (advanced if it was
     /// evaluated in call `prev_call`, the previous one, else afresh); true if one of its
     /// vertices is wet after all.
-    fn resolve(&mut self, i: usize, prev_call: u32, s: &BodyState, t: f64, sc: Scales) -> bool {
+    #[inline(always)]
+    fn resolve<S: Quad>(
+        &mut self,
+        i: usize,
+        prev_call: u32,
+        s: &BodyState,
+        t: f64,
+        sc: Scales,
+    ) -> bool {
         let c = i / 4;
         let was = self.evaluated_in(c, prev_call);
-        self.evaluate(c, was, s, t, sc);
+        self.evaluate::<S>(c, was, s, t, sc);
         self.h[4 * c..4 * c + 4].iter().any(|&h| h <= 0.0)
     }
 
     /// Evaluates chunk `c` (advanced if it was evaluated in the previous call, `was`, else
     /// afresh): its vertices' unit half-phasors, nodes, heights above the incident surface
     /// and certificate.
-    fn evaluate(&mut self, c: usize, was: bool, s: &BodyState, t: f64, sc: Scales) {
+    #[inline(always)]
+    fn evaluate<S: Quad>(&mut self, c: usize, was: bool, s: &BodyState, t: f64, sc: Scales) {
         let (nb, ncomp) = (self.amp.len(), self.lanes.len());
-        let (x, y, z) = (self.px[c], self.py[c], self.pz[c]);
-        let (rx, ry) = (
-            x - f64x4::splat(s.position.x),
-            y - f64x4::splat(s.position.y),
+        let (x, y, z) = (
+            S::load(&self.px[c]),
+            S::load(&self.py[c]),
+            S::load(&self.pz[c]),
         );
-        let moved = self.cert[c]
-            .filter(|_| was)
-            .map(|k| (x - k.x, y - k.y, z - k.z));
-        let mut eta = f64x4::ZERO;
+        let (rx, ry) = (x - S::splat(s.position.x), y - S::splat(s.position.y));
+        // (No closures here and below: they would be compiled apart from the caller, without
+        // its instruction set.)
+        let moved = match self.cert[c] {
+            Some(k) if was => Some((x - S::load(&k.x), y - S::load(&k.y), z - S::load(&k.z))),
+            _ => None,
+        };
+        let mut eta = S::splat(0.0);
         let st = &mut self.st[3 * ncomp * c..3 * ncomp * (c + 1)];
         for (b, (ks, us)) in self.lanes.chunks(4).zip(st.chunks_mut(12)).enumerate() {
-            let mut re = [f64x4::ZERO; 4];
-            let mut im = [f64x4::ZERO; 4];
-            let mut de = [f64x4::ONE; 4];
+            let mut re = [S::splat(0.0); 4];
+            let mut im = [S::splat(0.0); 4];
+            let mut de = [S::splat(1.0); 4];
             for (l, (k, u)) in ks.iter().zip(us.chunks_exact_mut(3)).enumerate() {
-                let advanced = moved.is_some_and(|(dx, dy, dz)| {
-                    let e = k.hkx * dx + k.hky * dy;
-                    let xz = k.hk * dz;
+                let (hkx, hky, hk) = (S::load(&k.hkx), S::load(&k.hky), S::load(&k.hk));
+                let mut advanced = false;
+                if let Some((dx, dy, dz)) = moved {
+                    let e = hkx * dx + hky * dy;
+                    let xz = hk * dz;
                     let (we, wx) = (widest(e), widest(xz));
-                    if !(we <= MAX_PHASE_STEP && wx <= MAX_DECAY_STEP) {
-                        return false;
+                    if we <= MAX_PHASE_STEP && wx <= MAX_DECAY_STEP {
+                        let (cs, sn) = cos_sin_within(e, we);
+                        // e^{i(ω Δt/2 − ε)}.
+                        let (rr, ri) = (S::load(&k.rot_re), S::load(&k.rot_im));
+                        let (qr, qi) = (rr * cs + ri * sn, ri * cs - rr * sn);
+                        let (a, bb) = (S::load(&u[0]), S::load(&u[1]));
+                        u[0] = (a * qr - bb * qi).store();
+                        u[1] = (a * qi + bb * qr).store();
+                        u[2] = (S::load(&u[2]) * exp_within(xz, wx)).store();
+                        advanced = true;
                     }
-                    let (cs, sn) = cos_sin_within(e, we);
-                    // e^{i(ω Δt/2 − ε)}.
-                    let (qr, qi) = (k.rot_re * cs + k.rot_im * sn, k.rot_im * cs - k.rot_re * sn);
-                    let (a, bb) = (u[0], u[1]);
-                    u[0] = a * qr - bb * qi;
-                    u[1] = a * qi + bb * qr;
-                    u[2] *= exp_within(xz, wx);
-                    true
-                });
-                if !advanced {
-                    let (sn, cs) = (k.phase - (k.hkx * rx + k.hky * ry)).sin_cos();
-                    u[0] = cs;
-                    u[1] = sn;
-                    u[2] = (k.hk * z).exp();
                 }
-                let (cs, sn, d) = (u[0], u[1], u[2]);
+                if !advanced {
+                    let (sn, cs) = (S::load(&k.phase) - (hkx * rx + hky * ry)).sin_cos();
+                    u[0] = cs.store();
+                    u[1] = sn.store();
+                    u[2] = (hk * z).exp().store();
+                }
+                let (cs, sn, d) = (S::load(&u[0]), S::load(&u[1]), S::load(&u[2]));
                 // ρ g ζ_a cos ϑ = ρ g ζ_a (cos² − sin²)(ϑ/2).
-                eta += k.q2 * (cs * cs - sn * sn);
-                let qd = k.q * d;
+                eta += S::load(&k.q2) * (cs * cs - sn * sn);
+                let qd = S::load(&k.q) * d;
                 re[l] = qd * cs;
                 im[l] = qd * sn;
                 de[l] = d;
             }
             // Lanes are vertices above, components in the nodes.
-            let (re, im, de) = (
-                f64x4::transpose(re),
-                f64x4::transpose(im),
-                f64x4::transpose(de),
-            );
+            let (re, im, de) = (S::transpose(re), S::transpose(im), S::transpose(de));
             for j in 0..4 {
                 let at = 3 * ((4 * c + j) * nb + b);
-                self.node[at..at + 3].copy_from_slice(&[re[j], im[j], de[j]]);
+                self.node[at..at + 3].copy_from_slice(&[
+                    re[j].store(),
+                    im[j].store(),
+                    de[j].store(),
+                ]);
             }
         }
-        let h = z - eta * f64x4::splat(sc.r_rg);
-        self.h[4 * c..4 * c + 4].copy_from_slice(h.as_array());
+        let h = z - eta * S::splat(sc.r_rg);
+        self.h[4 * c..4 * c + 4].copy_from_slice(&h.to_array());
         self.ccall[c] = self.call;
         self.cert[c] = Some(Cert {
-            x,
-            y,
-            z,
+            x: x.store(),
+            y: y.store(),
+            z: z.store(),
             t,
-            eta: eta * f64x4::splat(sc.inv_rho_g),
+            eta: (eta * S::splat(sc.inv_rho_g)).store(),
         });
     }
 
@@ -765,19 +842,19 @@ impl FroudeKrylov {
 
     /// The unit half-phasor (cos, sin of ϑ/2) and the half-decay e^{k z/2} of block `b` of
     /// components at the point `p`, evaluated.
-    fn exact_block(&self, b: usize, p: &Vector3<f64>, s: &BodyState) -> (f64x4, f64x4, f64x4) {
-        let (dx, dy) = (
-            f64x4::splat(p.x - s.position.x),
-            f64x4::splat(p.y - s.position.y),
-        );
-        let half = self.phase[b] - (self.hkx[b] * dx + self.hky[b] * dy);
+    #[inline(always)]
+    fn exact_block<S: Quad>(&self, b: usize, p: &Vector3<f64>, s: &BodyState) -> (S, S, S) {
+        let (dx, dy) = (S::splat(p.x - s.position.x), S::splat(p.y - s.position.y));
+        let half =
+            S::load(&self.phase[b]) - (S::load(&self.hkx[b]) * dx + S::load(&self.hky[b]) * dy);
         let (sn, cs) = half.sin_cos();
-        (cs, sn, (self.hk[b] * f64x4::splat(p.z)).exp())
+        (cs, sn, (S::load(&self.hk[b]) * S::splat(p.z)).exp())
     }
 
     /// The unit half-phasors (real, imaginary) and half-decays of vertex `a` for block `b` of
     /// components (lanes are components).
-    fn unit_block(&self, a: usize, b: usize) -> (f64x4, f64x4, f64x4) {
+    #[inline(always)]
+    fn unit_block<S: Quad>(&self, a: usize, b: usize) -> (S, S, S) {
         let ncomp = self.lanes.len();
         let (c, j) = (a / 4, a % 4);
         // Padding lanes: no amplitude, no decay (a decay of zero would divide zero by zero above
@@ -791,39 +868,49 @@ impl FroudeKrylov {
                 uk[l] = sk.as_array()[j];
             }
         }
-        (f64x4::new(u[0]), f64x4::new(u[1]), f64x4::new(u[2]))
+        (
+            S::from_array(u[0]),
+            S::from_array(u[1]),
+            S::from_array(u[2]),
+        )
     }
 
     /// Fills node `n` at `p` from the evaluated vertex `a`: per block of components, its unit
     /// half-phasors rotated and its half-decays scaled by short series over the step from `a`
     /// to `p` where the step is small enough for them, else evaluated (and evaluated wholly if
     /// `a` was not evaluated in this call).
-    fn node_at(&mut self, n: usize, a: usize, p: &Vector3<f64>, s: &BodyState) {
+    #[inline(always)]
+    fn node_at<S: Quad>(&mut self, n: usize, a: usize, p: &Vector3<f64>, s: &BodyState) {
         let nb = self.amp.len();
         let from_a = self.ccall[a / 4] == self.call;
         let d = p - self.pos(a);
-        let (dx, dy, dz) = (f64x4::splat(d.x), f64x4::splat(d.y), f64x4::splat(d.z));
+        let (dx, dy, dz) = (S::splat(d.x), S::splat(d.y), S::splat(d.z));
         for b in 0..nb {
-            let e = self.hkx[b] * dx + self.hky[b] * dy;
-            let x = self.hk[b] * dz;
+            let e = S::load(&self.hkx[b]) * dx + S::load(&self.hky[b]) * dy;
+            let x = S::load(&self.hk[b]) * dz;
             let (we, wx) = (widest(e), widest(x));
             let (cs, sn, dp) = if from_a && we <= MAX_CUT_STEP && wx <= MAX_CUT_STEP {
                 let (c, sn) = cos_sin_within(e, we);
-                let (ur, ui, ud) = self.unit_block(a, b);
+                let (ur, ui, ud) = self.unit_block::<S>(a, b);
                 // The unit half-phasor at p: a's times e^{−iε}.
                 (ur * c + ui * sn, ui * c - ur * sn, ud * exp_within(x, wx))
             } else {
-                self.exact_block(b, p, s)
+                self.exact_block::<S>(b, p, s)
             };
-            let qd = self.amp[b] * dp;
+            let qd = S::load(&self.amp[b]) * dp;
             let at = 3 * (n * nb + b);
-            self.node[at..at + 3].copy_from_slice(&[qd * cs, qd * sn, dp]);
+            self.node[at..at + 3].copy_from_slice(&[
+                (qd * cs).store(),
+                (qd * sn).store(),
+                dp.store(),
+            ]);
         }
     }
 
     /// The node where the surface cuts edge `e` between the wet vertex `a` and the dry vertex
     /// `b` (made once per step and edge, with the pressure at its midpoint with `a`).
-    fn cut(&mut self, e: usize, a: usize, b: usize, s: &BodyState, f: &Field) -> usize {
+    #[inline(always)]
+    fn cut<S: Quad>(&mut self, e: usize, a: usize, b: usize, s: &BodyState, f: &Field) -> usize {
         if self.edge_stamp[e] == self.stamp {
             return self.edge_cut[e] as usize;
         }
@@ -844,8 +931,8 @@ impl FroudeKrylov {
         } else {
             a
         };
-        self.node_at(n, from, &p, s);
-        self.edge_cut_pr[e] = self.pressure(a, n, f);
+        self.node_at::<S>(n, from, &p, s);
+        self.edge_cut_pr[e] = self.pressure::<S>(a, n, f);
         self.edge_stamp[e] = self.stamp;
         self.edge_cut[e] = n as u32;
         n
@@ -853,9 +940,9 @@ impl FroudeKrylov {
 
     /// The dynamic pressure at the midpoint of nodes `a` and `b`, Pa.
     #[inline(always)]
-    fn midpoint_pressure(&self, a: usize, b: usize, f: &Field) -> f64 {
+    fn midpoint_pressure<S: Quad>(&self, a: usize, b: usize, f: &Field) -> f64 {
         if f.deep {
-            self.deep_pressure(a, b)
+            self.deep_pressure::<S>(a, b)
         } else {
             let m = (self.pos(a) + self.pos(b)) / 2.0;
             f.sea.dynamic_pressure(&m, f.t, f.rho, f.g)
@@ -865,20 +952,21 @@ impl FroudeKrylov {
     /// The dynamic pressure at the midpoint of nodes `a` and `b` in deep water, from their
     /// half-phasors, Pa.
     #[inline(always)]
-    fn deep_pressure(&self, a: usize, b: usize) -> f64 {
+    fn deep_pressure<S: Quad>(&self, a: usize, b: usize) -> f64 {
         let nb = self.amp.len();
         let na = self.node[3 * nb * a..3 * nb * (a + 1)].chunks_exact(3);
         let nbb = self.node[3 * nb * b..3 * nb * (b + 1)].chunks_exact(3);
-        let mut sum = f64x4::ZERO;
+        let mut sum = S::splat(0.0);
+        let l = S::load;
         if self.zn[a] + self.zn[b] <= 0.0 {
             // The midpoint is under still water: the decay there is e^{k z_a/2} e^{k z_b/2}.
             for (x, y) in na.zip(nbb) {
-                sum += x[0] * y[0] - x[1] * y[1];
+                sum += l(&x[0]) * l(&y[0]) - l(&x[1]) * l(&y[1]);
             }
         } else {
             // Above: the field is held at its z = 0 value, so the decays are divided out.
             for (x, y) in na.zip(nbb) {
-                sum += (x[0] * y[0] - x[1] * y[1]) / (x[2] * y[2]);
+                sum += (l(&x[0]) * l(&y[0]) - l(&x[1]) * l(&y[1])) / (l(&x[2]) * l(&y[2]));
             }
         }
         sum.reduce_add()
@@ -887,9 +975,9 @@ impl FroudeKrylov {
     /// The pressure at the midpoint of nodes `a` and `b`, hydrostatic and dynamic, clamped at
     /// zero, Pa.
     #[inline(always)]
-    fn pressure(&self, a: usize, b: usize, f: &Field) -> f64 {
+    fn pressure<S: Quad>(&self, a: usize, b: usize, f: &Field) -> f64 {
         let zm = 0.5 * (self.zn[a] + self.zn[b]);
-        (-f.rho_g * zm + self.midpoint_pressure(a, b, f)).max(0.0)
+        (-f.rho_g * zm + self.midpoint_pressure::<S>(a, b, f)).max(0.0)
     }
 
     /// Adds the pressure on the wet triangle of nodes (a, b, c), outward, by its three
@@ -920,7 +1008,7 @@ struct Scales {
 
 /// The largest |lane|.
 #[inline(always)]
-fn widest(x: f64x4) -> f64 {
+fn widest<S: Quad>(x: S) -> f64 {
     let a = x.abs().to_array();
     let m = |p: f64, q: f64| if p > q { p } else { q };
     m(m(a[0], a[1]), m(a[2], a[3]))
@@ -929,34 +1017,34 @@ fn widest(x: f64x4) -> f64 {
 /// cos ε and sin ε by their Taylor series of the least degree exact to 1e-16 where
 /// |ε| ≤ `widest` (at most the last of [`COS_SIN_REACH`]).
 #[inline(always)]
-fn cos_sin_within(e: f64x4, widest: f64) -> (f64x4, f64x4) {
+fn cos_sin_within<S: Quad>(e: S, widest: f64) -> (S, S) {
     match COS_SIN_REACH.iter().position(|&r| widest <= r) {
-        Some(0) => cos_sin_series::<1>(e),
-        Some(1) => cos_sin_series::<2>(e),
-        Some(2) => cos_sin_series::<3>(e),
-        Some(3) => cos_sin_series::<4>(e),
-        Some(4) => cos_sin_series::<5>(e),
-        _ => cos_sin_series::<6>(e),
+        Some(0) => cos_sin_series::<S, 1>(e),
+        Some(1) => cos_sin_series::<S, 2>(e),
+        Some(2) => cos_sin_series::<S, 3>(e),
+        Some(3) => cos_sin_series::<S, 4>(e),
+        Some(4) => cos_sin_series::<S, 5>(e),
+        _ => cos_sin_series::<S, 6>(e),
     }
 }
 
 /// e^x by its Taylor series of the least degree exact to 1e-16 where |x| ≤ `widest` (at most
 /// the last of [`EXP_REACH`]).
 #[inline(always)]
-fn exp_within(x: f64x4, widest: f64) -> f64x4 {
+fn exp_within<S: Quad>(x: S, widest: f64) -> S {
     match EXP_REACH.iter().position(|&r| widest <= r) {
-        Some(0) => exp_series::<2>(x),
-        Some(1) => exp_series::<3>(x),
-        Some(2) => exp_series::<4>(x),
-        Some(3) => exp_series::<5>(x),
-        Some(4) => exp_series::<6>(x),
-        Some(5) => exp_series::<7>(x),
-        Some(6) => exp_series::<8>(x),
-        Some(7) => exp_series::<9>(x),
-        Some(8) => exp_series::<10>(x),
-        Some(9) => exp_series::<11>(x),
-        Some(10) => exp_series::<12>(x),
-        _ => exp_series::<13>(x),
+        Some(0) => exp_series::<S, 2>(x),
+        Some(1) => exp_series::<S, 3>(x),
+        Some(2) => exp_series::<S, 4>(x),
+        Some(3) => exp_series::<S, 5>(x),
+        Some(4) => exp_series::<S, 6>(x),
+        Some(5) => exp_series::<S, 7>(x),
+        Some(6) => exp_series::<S, 8>(x),
+        Some(7) => exp_series::<S, 9>(x),
+        Some(8) => exp_series::<S, 10>(x),
+        Some(9) => exp_series::<S, 11>(x),
+        Some(10) => exp_series::<S, 12>(x),
+        _ => exp_series::<S, 13>(x),
     }
 }
 
@@ -964,25 +1052,25 @@ fn exp_within(x: f64x4, widest: f64) -> f64x4 {
 /// cos ε = 1 − ε²/(1·2) (1 − ε²/(3·4) (…)), sin ε = ε (1 − ε²/(2·3) (1 − ε²/(4·5) (…)))),
 /// for small |ε|.
 #[inline(always)]
-fn cos_sin_series<const N: u32>(e: f64x4) -> (f64x4, f64x4) {
-    let one = f64x4::splat(1.0);
+fn cos_sin_series<S: Quad, const N: u32>(e: S) -> (S, S) {
+    let one = S::splat(1.0);
     let e2 = e * e;
     let (mut c, mut s) = (one, one);
     for m in (1..=N).rev() {
         let m = m as f64;
-        c = one - e2 * (1.0 / ((2.0 * m - 1.0) * 2.0 * m)) * c;
-        s = one - e2 * (1.0 / (2.0 * m * (2.0 * m + 1.0))) * s;
+        c = one - e2 * S::splat(1.0 / ((2.0 * m - 1.0) * 2.0 * m)) * c;
+        s = one - e2 * S::splat(1.0 / (2.0 * m * (2.0 * m + 1.0))) * s;
     }
     (c, e * s)
 }
 
 /// e^x by its Taylor series to degree `N` (Horner), for small |x|.
 #[inline(always)]
-fn exp_series<const N: u32>(x: f64x4) -> f64x4 {
-    let one = f64x4::splat(1.0);
+fn exp_series<S: Quad, const N: u32>(x: S) -> S {
+    let one = S::splat(1.0);
     let mut e = one;
     for m in (1..=N).rev() {
-        e = one + x * (1.0 / m as f64) * e;
+        e = one + x * S::splat(1.0 / m as f64) * e;
     }
     e
 }
@@ -1098,6 +1186,53 @@ mod tests {
                 "{k}: {a:?} vs {b:?}"
             );
         }
+    }
+
+    /// The AVX evaluation and the portable one give the same bits, call after call, for a box
+    /// with a fin moving through a sea of 11 components (three blocks, the last one partly
+    /// filled): wet, cut and dry chunks, advanced and evaluated afresh, small steps and jumps.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx_and_portable_lanes_give_the_same_wrench_bits() {
+        if !std::arch::is_x86_feature_detected!("avx") {
+            eprintln!("no AVX on this CPU: nothing to compare");
+            return;
+        }
+        let mesh = box_with_fin();
+        let components = (0..11)
+            .map(|i| {
+                let i = i as f64;
+                RegularWave::new(0.1 + 0.05 * i, 4.0 + 0.9 * i, 0.5 * i, 0.7 * i, None, 9.81)
+            })
+            .collect();
+        let mut sea = Sea::of(components);
+        sea.ramp_s = 2.0;
+        let (mut portable, mut avx) = (FroudeKrylov::new(&mesh), FroudeKrylov::new(&mesh));
+        let mut moved = 0;
+        for k in 0..300 {
+            // Steps of 0.05 s with a jump every 70 calls (evaluated afresh).
+            let t = 0.05 * k as f64 + if k % 70 == 69 { 3.0 } else { 0.0 };
+            let s = BodyState {
+                position: Vector3::new(0.3 * t, 0.1 * t, 0.5 * (0.8 * t).sin() - 0.5),
+                rotation: UnitQuaternion::from_euler_angles(
+                    0.3 * (0.5 * t).sin(),
+                    0.1 * (0.7 * t).cos(),
+                    0.2 * t,
+                ),
+                linvel: Vector3::zeros(),
+                angvel: Vector3::zeros(),
+            };
+            let a = portable.wrench_with::<f64x4>(&s, &sea, t, 1025.0, 9.81);
+            // SAFETY: this CPU has AVX (checked above).
+            let b = unsafe { avx.wrench_avx(&s, &sea, t, 1025.0, 9.81) };
+            let bits = |w: &crate::forces::Wrench| {
+                [w.force, w.torque].map(|v| [v.x, v.y, v.z].map(f64::to_bits))
+            };
+            assert_eq!(bits(&a), bits(&b), "call {k}: {a:?} vs {b:?}");
+            assert!(a.force.norm() > 1e5, "the box is in the water: {a:?}");
+            moved += usize::from(portable.ccall.contains(&portable.call));
+        }
+        assert!(moved > 250, "chunks were evaluated in most calls ({moved})");
     }
 
     #[test]
