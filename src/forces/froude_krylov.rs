@@ -39,7 +39,7 @@
 //!   is again the midpoint of two points with known half-phasors.
 //!
 //! * On x86-64 CPUs with AVX (detected at run time) the whole evaluation runs in 256-bit
-//!   registers ([`quad`]); elsewhere in `wide`'s portable lanes. Both take the same operations
+//!   registers (module `quad`); elsewhere in `wide`'s portable lanes. Both take the same operations
 //!   in the same order, so the wrench is the same bits on every CPU (tested).
 //!
 //! Water of finite depth is evaluated pointwise.
