@@ -141,6 +141,8 @@ pub struct FroudeKrylov {
     hkx: Vec<f64x4>,
     hky: Vec<f64x4>,
     hk: Vec<f64x4>,
+    /// Per block of four components: the largest k/2 (rad/m).
+    hk_max: Vec<f64>,
     /// The sea the kept half-phasors and certificates are for: per component (ω, k, heading,
     /// phase, amplitude).
     sea_key: Vec<[f64; 5]>,
@@ -189,6 +191,15 @@ const COS_SIN_REACH: [f64; 6] = [2.2e-4, 6.4e-3, 0.0376, 0.113, 0.245, 0.435];
 const EXP_REACH: [f64; 12] = [
     8.4e-6, 2.2e-4, 1.64e-3, 6.4e-3, 0.0175, 0.0376, 0.0691, 0.113, 0.172, 0.245, 0.333, 0.435,
 ];
+// Each exponential series reaches as far as the cos–sin series it is paired with (see
+// [`series_degree`]).
+const _: () = {
+    let mut n = 0;
+    while n < COS_SIN_REACH.len() {
+        assert!(EXP_REACH[2 * n + 1] >= COS_SIN_REACH[n]);
+        n += 1;
+    }
+};
 /// Calls after which every vertex is evaluated exactly again (bounds the round-off of the
 /// rotations to ~1e-13).
 const SYNC_CALLS: u32 = 500;
@@ -458,7 +469,10 @@ impl FroudeKrylov {
         self.zn.extend(self.pz.iter().flat_map(|z| z.to_array()));
         self.h.clear();
         self.h.resize(nvp, f64::INFINITY);
-        self.node.clear();
+        // A vertex's nodes are read only in a call that evaluated it (it is wet or next to a
+        // wet one), which writes them first: the vertices' part is not cleared; the cut points
+        // of the previous call are dropped.
+        self.node.truncate(nvp * 3 * nb);
         self.node.resize(nvp * 3 * nb, f64x4::ZERO);
         let fresh = !same_sea
             || self.ccall.len() != nc
@@ -540,8 +554,8 @@ impl FroudeKrylov {
             let mut sums = [0.0f64; 6];
             self.cut_tris.clear();
             let mut again = false;
-            for e in 0..geo.edges.len() {
-                let [a, b] = geo.edges[e].map(|i| i as usize);
+            for (e, (ab, w)) in geo.edges.iter().zip(&geo.edge_w).enumerate() {
+                let [a, b] = ab.map(|i| i as usize);
                 let (mut ha, mut hb) = (self.h[a], self.h[b]);
                 if ha <= 0.0 && hb == f64::INFINITY {
                     again |= self.resolve::<S>(b, prev_call, s, t, sc);
@@ -554,7 +568,6 @@ impl FroudeKrylov {
                 if wa && wb {
                     let pr = self.pressure::<S>(a, b, f);
                     self.edge_pr[e] = pr;
-                    let w = &geo.edge_w[e];
                     for k in 0..6 {
                         sums[k] += pr * w[k];
                     }
@@ -710,47 +723,44 @@ impl FroudeKrylov {
             Some(k) if was => Some((x - S::load(&k.x), y - S::load(&k.y), z - S::load(&k.z))),
             _ => None,
         };
-        let mut eta = S::splat(0.0);
+        // The widest step of the chunk's vertices since they were last evaluated, along the
+        // surface or up (m): times a block's largest k/2 it bounds every half-phase and
+        // half-decay step in that block (|k/2 (cos θ dx + sin θ dy)| ≤ k/2 √(dx² + dy²)), which
+        // sets the degree of the block's series.
+        let zero = S::splat(0.0);
+        let (step, d) = match moved {
+            Some((dx, dy, dz)) => (
+                widest((dx * dx + dy * dy).sqrt()).max(widest(dz)),
+                (dx, dy, dz),
+            ),
+            None => (f64::INFINITY, (zero, zero, zero)),
+        };
+        let limit = MAX_PHASE_STEP.min(MAX_DECAY_STEP);
+        let mut eta = zero;
         let st = &mut self.st[3 * ncomp * c..3 * ncomp * (c + 1)];
         for (b, (ks, us)) in self.lanes.chunks(4).zip(st.chunks_mut(12)).enumerate() {
-            let mut re = [S::splat(0.0); 4];
-            let mut im = [S::splat(0.0); 4];
-            let mut de = [S::splat(1.0); 4];
-            for (l, (k, u)) in ks.iter().zip(us.chunks_exact_mut(3)).enumerate() {
-                let (hkx, hky, hk) = (S::load(&k.hkx), S::load(&k.hky), S::load(&k.hk));
-                let mut advanced = false;
-                if let Some((dx, dy, dz)) = moved {
-                    let e = hkx * dx + hky * dy;
-                    let xz = hk * dz;
-                    let (we, wx) = (widest(e), widest(xz));
-                    if we <= MAX_PHASE_STEP && wx <= MAX_DECAY_STEP {
-                        let (cs, sn) = cos_sin_within(e, we);
-                        // e^{i(ω Δt/2 − ε)}.
-                        let (rr, ri) = (S::load(&k.rot_re), S::load(&k.rot_im));
-                        let (qr, qi) = (rr * cs + ri * sn, ri * cs - rr * sn);
-                        let (a, bb) = (S::load(&u[0]), S::load(&u[1]));
-                        u[0] = (a * qr - bb * qi).store();
-                        u[1] = (a * qi + bb * qr).store();
-                        u[2] = (S::load(&u[2]) * exp_within(xz, wx)).store();
-                        advanced = true;
-                    }
-                }
-                if !advanced {
-                    let (sn, cs) = (S::load(&k.phase) - (hkx * rx + hky * ry)).sin_cos();
-                    u[0] = cs.store();
-                    u[1] = sn.store();
-                    u[2] = (hk * z).exp().store();
-                }
-                let (cs, sn, d) = (S::load(&u[0]), S::load(&u[1]), S::load(&u[2]));
-                // ρ g ζ_a cos ϑ = ρ g ζ_a (cos² − sin²)(ϑ/2).
-                eta += S::load(&k.q2) * (cs * cs - sn * sn);
-                let qd = S::load(&k.q) * d;
-                re[l] = qd * cs;
-                im[l] = qd * sn;
-                de[l] = d;
+            let mut out = Block {
+                re: [zero; 4],
+                im: [zero; 4],
+                de: [S::splat(1.0); 4],
+                eta,
+            };
+            match series_degree(self.hk_max[b] * step, limit) {
+                Some(0) => advance::<S, 1, 3>(ks, us, d, &mut out),
+                Some(1) => advance::<S, 2, 5>(ks, us, d, &mut out),
+                Some(2) => advance::<S, 3, 7>(ks, us, d, &mut out),
+                Some(3) => advance::<S, 4, 9>(ks, us, d, &mut out),
+                Some(4) => advance::<S, 5, 11>(ks, us, d, &mut out),
+                Some(_) => advance::<S, 6, 13>(ks, us, d, &mut out),
+                None => afresh::<S>(ks, us, (rx, ry, z), &mut out),
             }
+            eta = out.eta;
             // Lanes are vertices above, components in the nodes.
-            let (re, im, de) = (S::transpose(re), S::transpose(im), S::transpose(de));
+            let (re, im, de) = (
+                S::transpose(out.re),
+                S::transpose(out.im),
+                S::transpose(out.de),
+            );
             for j in 0..4 {
                 let at = 3 * ((4 * c + j) * nb + b);
                 self.node[at..at + 3].copy_from_slice(&[
@@ -794,6 +804,7 @@ impl FroudeKrylov {
         ] {
             a.clear();
         }
+        self.hk_max.clear();
         self.lanes.clear();
         let mut b = Bounds::default();
         for w in &sea.components {
@@ -835,6 +846,12 @@ impl FroudeKrylov {
             self.hkx.push(lane(|k| k.hkx));
             self.hky.push(lane(|k| k.hky));
             self.hk.push(lane(|k| k.hk));
+            self.hk_max.push(
+                chunk
+                    .iter()
+                    .map(|k| k.hk.as_array()[0].abs())
+                    .fold(0.0, f64::max),
+            );
         }
         b.crest = b.crest_u * ramp;
         b
@@ -875,6 +892,28 @@ impl FroudeKrylov {
         )
     }
 
+    /// The unit half-phasor and half-decay of block `b` of components at the point `d` (world,
+    /// m) from the evaluated vertex `a`, by its own times the series of degrees `N` (cos, sin;
+    /// see [`cos_sin_series`]) and `M` (exp) over that step.
+    #[inline(always)]
+    fn moved_block<S: Quad, const N: u32, const M: u32>(
+        &self,
+        a: usize,
+        b: usize,
+        (dx, dy, dz): (S, S, S),
+    ) -> (S, S, S) {
+        let e = S::load(&self.hkx[b]) * dx + S::load(&self.hky[b]) * dy;
+        let x = S::load(&self.hk[b]) * dz;
+        let (c, sn) = cos_sin_series::<S, N>(e);
+        let (ur, ui, ud) = self.unit_block::<S>(a, b);
+        // The unit half-phasor at p: a's times e^{−iε}.
+        (
+            ur * c + ui * sn,
+            ui * c - ur * sn,
+            ud * exp_series::<S, M>(x),
+        )
+    }
+
     /// Fills node `n` at `p` from the evaluated vertex `a`: per block of components, its unit
     /// half-phasors rotated and its half-decays scaled by short series over the step from `a`
     /// to `p` where the step is small enough for them, else evaluated (and evaluated wholly if
@@ -884,18 +923,22 @@ impl FroudeKrylov {
         let nb = self.amp.len();
         let from_a = self.ccall[a / 4] == self.call;
         let d = p - self.pos(a);
-        let (dx, dy, dz) = (S::splat(d.x), S::splat(d.y), S::splat(d.z));
+        // Bounds every step of the series, as in `evaluate`.
+        let step = if from_a {
+            d.xy().norm().max(d.z.abs())
+        } else {
+            f64::INFINITY
+        };
+        let d = (S::splat(d.x), S::splat(d.y), S::splat(d.z));
         for b in 0..nb {
-            let e = S::load(&self.hkx[b]) * dx + S::load(&self.hky[b]) * dy;
-            let x = S::load(&self.hk[b]) * dz;
-            let (we, wx) = (widest(e), widest(x));
-            let (cs, sn, dp) = if from_a && we <= MAX_CUT_STEP && wx <= MAX_CUT_STEP {
-                let (c, sn) = cos_sin_within(e, we);
-                let (ur, ui, ud) = self.unit_block::<S>(a, b);
-                // The unit half-phasor at p: a's times e^{−iε}.
-                (ur * c + ui * sn, ui * c - ur * sn, ud * exp_within(x, wx))
-            } else {
-                self.exact_block::<S>(b, p, s)
+            let (cs, sn, dp) = match series_degree(self.hk_max[b] * step, MAX_CUT_STEP) {
+                Some(0) => self.moved_block::<S, 1, 3>(a, b, d),
+                Some(1) => self.moved_block::<S, 2, 5>(a, b, d),
+                Some(2) => self.moved_block::<S, 3, 7>(a, b, d),
+                Some(3) => self.moved_block::<S, 4, 9>(a, b, d),
+                Some(4) => self.moved_block::<S, 5, 11>(a, b, d),
+                Some(_) => self.moved_block::<S, 6, 13>(a, b, d),
+                None => self.exact_block::<S>(b, p, s),
             };
             let qd = S::load(&self.amp[b]) * dp;
             let at = 3 * (n * nb + b);
@@ -954,11 +997,18 @@ impl FroudeKrylov {
     #[inline(always)]
     fn deep_pressure<S: Quad>(&self, a: usize, b: usize) -> f64 {
         let nb = self.amp.len();
+        let l = S::load;
+        let under = self.zn[a] + self.zn[b] <= 0.0;
+        if nb == 1 {
+            // One block (a regular wave, a sea of up to four components): no loop.
+            let (x, y) = (&self.node[3 * a..3 * a + 3], &self.node[3 * b..3 * b + 3]);
+            let p = l(&x[0]) * l(&y[0]) - l(&x[1]) * l(&y[1]);
+            return if under { p } else { p / (l(&x[2]) * l(&y[2])) }.reduce_add();
+        }
         let na = self.node[3 * nb * a..3 * nb * (a + 1)].chunks_exact(3);
         let nbb = self.node[3 * nb * b..3 * nb * (b + 1)].chunks_exact(3);
         let mut sum = S::splat(0.0);
-        let l = S::load;
-        if self.zn[a] + self.zn[b] <= 0.0 {
+        if under {
             // The midpoint is under still water: the decay there is e^{k z_a/2} e^{k z_b/2}.
             for (x, y) in na.zip(nbb) {
                 sum += l(&x[0]) * l(&y[0]) - l(&x[1]) * l(&y[1]);
@@ -1014,37 +1064,83 @@ fn widest<S: Quad>(x: S) -> f64 {
     m(m(a[0], a[1]), m(a[2], a[3]))
 }
 
-/// cos ε and sin ε by their Taylor series of the least degree exact to 1e-16 where
-/// |ε| ≤ `widest` (at most the last of [`COS_SIN_REACH`]).
+/// Which pair of series is exact to 1e-16 for steps up to `w` (rad): n = 0, 1, … for the
+/// cos–sin series of degrees 2N, 2N + 1 with N = n + 1 and the exponential's of degree
+/// 2N + 1 (their reaches are [`COS_SIN_REACH`]`[n]` and [`EXP_REACH`]`[2n + 1]`, equal); none
+/// beyond `limit` (at most the last reach), nor if `w` is not a number.
 #[inline(always)]
-fn cos_sin_within<S: Quad>(e: S, widest: f64) -> (S, S) {
-    match COS_SIN_REACH.iter().position(|&r| widest <= r) {
-        Some(0) => cos_sin_series::<S, 1>(e),
-        Some(1) => cos_sin_series::<S, 2>(e),
-        Some(2) => cos_sin_series::<S, 3>(e),
-        Some(3) => cos_sin_series::<S, 4>(e),
-        Some(4) => cos_sin_series::<S, 5>(e),
-        _ => cos_sin_series::<S, 6>(e),
+fn series_degree(w: f64, limit: f64) -> Option<usize> {
+    if w.is_nan() || w > limit {
+        return None;
+    }
+    Some(
+        COS_SIN_REACH
+            .iter()
+            .position(|&r| w <= r)
+            .unwrap_or(COS_SIN_REACH.len() - 1),
+    )
+}
+
+/// The four components of a block evaluated for a chunk of vertices: their half-phasors times
+/// √(ρ g ζ_a r) (real, imaginary) and half-decays (lanes are vertices, one vector per
+/// component), and the running sum ρ g Σ ζ_a cos ϑ of the unramped elevations (Pa).
+struct Block<S> {
+    re: [S; 4],
+    im: [S; 4],
+    de: [S; 4],
+    eta: S,
+}
+
+impl<S: Quad> Block<S> {
+    /// Takes component `l` (constants `k`) from its unit half-phasor and half-decay `u`.
+    #[inline(always)]
+    fn take(&mut self, l: usize, k: &Lanes, u: &[f64x4]) {
+        let (cs, sn, d) = (S::load(&u[0]), S::load(&u[1]), S::load(&u[2]));
+        // ρ g ζ_a cos ϑ = ρ g ζ_a (cos² − sin²)(ϑ/2).
+        self.eta += S::load(&k.q2) * (cs * cs - sn * sn);
+        let qd = S::load(&k.q) * d;
+        self.re[l] = qd * cs;
+        self.im[l] = qd * sn;
+        self.de[l] = d;
     }
 }
 
-/// e^x by its Taylor series of the least degree exact to 1e-16 where |x| ≤ `widest` (at most
-/// the last of [`EXP_REACH`]).
+/// Advances a chunk's unit half-phasors and half-decays `us` of the components `ks` over the
+/// chunk's displacement `(dx, dy, dz)` (world, m) since the previous call, by the rotation
+/// e^{iω Δt/2} and the series of degrees `N` (cos, sin) and `M` (exp) of their own step, and
+/// takes them into `out`.
 #[inline(always)]
-fn exp_within<S: Quad>(x: S, widest: f64) -> S {
-    match EXP_REACH.iter().position(|&r| widest <= r) {
-        Some(0) => exp_series::<S, 2>(x),
-        Some(1) => exp_series::<S, 3>(x),
-        Some(2) => exp_series::<S, 4>(x),
-        Some(3) => exp_series::<S, 5>(x),
-        Some(4) => exp_series::<S, 6>(x),
-        Some(5) => exp_series::<S, 7>(x),
-        Some(6) => exp_series::<S, 8>(x),
-        Some(7) => exp_series::<S, 9>(x),
-        Some(8) => exp_series::<S, 10>(x),
-        Some(9) => exp_series::<S, 11>(x),
-        Some(10) => exp_series::<S, 12>(x),
-        _ => exp_series::<S, 13>(x),
+fn advance<S: Quad, const N: u32, const M: u32>(
+    ks: &[Lanes],
+    us: &mut [f64x4],
+    (dx, dy, dz): (S, S, S),
+    out: &mut Block<S>,
+) {
+    for (l, (k, u)) in ks.iter().zip(us.chunks_exact_mut(3)).enumerate() {
+        let e = S::load(&k.hkx) * dx + S::load(&k.hky) * dy;
+        let (cs, sn) = cos_sin_series::<S, N>(e);
+        // e^{i(ω Δt/2 − ε)}.
+        let (rr, ri) = (S::load(&k.rot_re), S::load(&k.rot_im));
+        let (qr, qi) = (rr * cs + ri * sn, ri * cs - rr * sn);
+        let (a, b) = (S::load(&u[0]), S::load(&u[1]));
+        u[0] = (a * qr - b * qi).store();
+        u[1] = (a * qi + b * qr).store();
+        u[2] = (S::load(&u[2]) * exp_series::<S, M>(S::load(&k.hk) * dz)).store();
+        out.take(l, k, u);
+    }
+}
+
+/// Evaluates a chunk's unit half-phasors and half-decays `us` of the components `ks` at its
+/// vertices `(rx, ry)` from the CG and height `z` (world, m), and takes them into `out`.
+#[inline(always)]
+fn afresh<S: Quad>(ks: &[Lanes], us: &mut [f64x4], (rx, ry, z): (S, S, S), out: &mut Block<S>) {
+    for (l, (k, u)) in ks.iter().zip(us.chunks_exact_mut(3)).enumerate() {
+        let half = S::load(&k.phase) - (S::load(&k.hkx) * rx + S::load(&k.hky) * ry);
+        let (sn, cs) = half.sin_cos();
+        u[0] = cs.store();
+        u[1] = sn.store();
+        u[2] = (S::load(&k.hk) * z).exp().store();
+        out.take(l, k, u);
     }
 }
 
@@ -1113,7 +1209,7 @@ mod tests {
 
     use super::{
         COS_SIN_REACH, EXP_REACH, FroudeKrylov, MAX_CUT_STEP, MAX_DECAY_STEP, MAX_PHASE_STEP,
-        cos_sin_within, exp_within,
+        cos_sin_series, exp_series, series_degree,
     };
     use crate::forces::{BodyMesh, BodyState, froude_krylov_pointwise};
     use crate::waves::{RegularWave, Sea};
@@ -1237,13 +1333,37 @@ mod tests {
 
     #[test]
     fn the_series_are_exact_to_round_off_up_to_each_reach() {
-        // At each reach (and just inside it, and at points between) the series of the degree
-        // picked for that widest step give cos, sin and exp to 4e-16 (the 1e-16 truncation
-        // plus the Horner evaluation's rounding, a few units in the last place of numbers near
-        // 1). Fails if a reach is set a step too far (its truncation error is then 1e-14 or
-        // more), up to the largest step taken by series.
+        // At each reach (and just inside it, and at points between) the pair of series picked
+        // for that widest step gives cos, sin and exp to 4e-16 (the 1e-16 truncation plus the
+        // Horner evaluation's rounding, a few units in the last place of numbers near 1).
+        // Fails if a reach is set a step too far (its truncation error is then 1e-14 or more),
+        // or an exponential paired with a shorter reach than its cos–sin series, up to the
+        // largest step taken by series.
         let reach = COS_SIN_REACH[COS_SIN_REACH.len() - 1].min(EXP_REACH[EXP_REACH.len() - 1]);
         assert!(MAX_PHASE_STEP.max(MAX_DECAY_STEP).max(MAX_CUT_STEP) <= reach);
+        for (n, r) in COS_SIN_REACH.iter().enumerate() {
+            assert!(EXP_REACH[2 * n + 1] >= *r, "the pair {n} reaches as far");
+        }
+        let cos_sin_within = |e: f64x4, w: f64| match series_degree(w, reach) {
+            Some(0) => cos_sin_series::<f64x4, 1>(e),
+            Some(1) => cos_sin_series::<f64x4, 2>(e),
+            Some(2) => cos_sin_series::<f64x4, 3>(e),
+            Some(3) => cos_sin_series::<f64x4, 4>(e),
+            Some(4) => cos_sin_series::<f64x4, 5>(e),
+            Some(_) => cos_sin_series::<f64x4, 6>(e),
+            None => panic!("{w} is within reach"),
+        };
+        let exp_within = |x: f64x4, w: f64| match series_degree(w, reach) {
+            Some(0) => exp_series::<f64x4, 3>(x),
+            Some(1) => exp_series::<f64x4, 5>(x),
+            Some(2) => exp_series::<f64x4, 7>(x),
+            Some(3) => exp_series::<f64x4, 9>(x),
+            Some(4) => exp_series::<f64x4, 11>(x),
+            Some(_) => exp_series::<f64x4, 13>(x),
+            None => panic!("{w} is within reach"),
+        };
+        assert_eq!(series_degree(reach * 1.01, reach), None);
+        assert_eq!(series_degree(f64::NAN, reach), None);
         let mut widest: Vec<f64> = COS_SIN_REACH.iter().chain(&EXP_REACH).copied().collect();
         widest.extend((1..=200).map(|k| reach * k as f64 / 200.0));
         for w in widest {

@@ -183,7 +183,9 @@ mod avx {
         }
         #[inline(always)]
         fn store(self) -> f64x4 {
-            f64x4::new(self.to_array())
+            // SAFETY: both are four `f64`s in 32 bytes, and every bit pattern is a valid value of
+            // either (`f64x4` is plain old data).
+            unsafe { std::mem::transmute::<__m256d, f64x4>(self.0) }
         }
         #[inline(always)]
         fn to_array(self) -> [f64; 4] {
