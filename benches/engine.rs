@@ -104,6 +104,30 @@ fn irregular(c: &mut Criterion) {
     });
 }
 
+/// The wave steps again with the Froude–Krylov evaluation in the portable four-lane arithmetic
+/// (`wide`'s; two SSE2 halves on x86-64) rather than AVX where the CPU has it: the same bits,
+/// to quote the AVX path against the portable one in the same run.
+fn portable(c: &mut Criterion) {
+    let wave =
+        json!({ "type": "regular", "amplitude_m": 1.0, "period_s": 9.0, "heading_deg": 150 });
+    let mut w = world(1, wave);
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/psv_irregular_seas.json");
+    let sc = keel::scene::load(&path, &[]).expect("scene");
+    let mut irr = keel::runner::build_world(&sc).expect("world");
+    for _ in 0..2000 {
+        irr.step().expect("steps");
+    }
+    keel::forces::froude_krylov::use_portable_lanes(true);
+    c.bench_function("step/1_psv_waves_portable", |b| {
+        b.iter(|| black_box(&mut w).step().expect("steps"))
+    });
+    c.bench_function("step/psv_irregular_seas_portable", |b| {
+        b.iter(|| black_box(&mut irr).step().expect("steps"))
+    });
+    keel::forces::froude_krylov::use_portable_lanes(false);
+}
+
 /// The case A box with its BEM database (60 s of radiation memory, a regular beam wave),
 /// run for 60 s so that the convolution's history is full.
 fn bem_world(radiation: &str) -> keel::sim::SimWorld {
@@ -166,6 +190,6 @@ fn lift(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).measurement_time(std::time::Duration::from_secs(3));
-    targets = engine, irregular, bem, lift
+    targets = engine, irregular, portable, bem, lift
 }
 criterion_main!(benches);

@@ -868,33 +868,10 @@ impl FroudeKrylov {
         (cs, sn, (S::load(&self.hk[b]) * S::splat(p.z)).exp())
     }
 
-    /// The unit half-phasors (real, imaginary) and half-decays of vertex `a` for block `b` of
-    /// components (lanes are components).
-    #[inline(always)]
-    fn unit_block<S: Quad>(&self, a: usize, b: usize) -> (S, S, S) {
-        let ncomp = self.lanes.len();
-        let (c, j) = (a / 4, a % 4);
-        // Padding lanes: no amplitude, no decay (a decay of zero would divide zero by zero above
-        // still water).
-        let mut u = [[0.0; 4], [0.0; 4], [1.0; 4]];
-        let from = 4 * b;
-        let to = (from + 4).min(ncomp);
-        let st = &self.st[3 * (c * ncomp + from)..3 * (c * ncomp + to)];
-        for (l, s) in st.chunks_exact(3).enumerate() {
-            for (uk, sk) in u.iter_mut().zip(s) {
-                uk[l] = sk.as_array()[j];
-            }
-        }
-        (
-            S::from_array(u[0]),
-            S::from_array(u[1]),
-            S::from_array(u[2]),
-        )
-    }
-
-    /// The unit half-phasor and half-decay of block `b` of components at the point `d` (world,
-    /// m) from the evaluated vertex `a`, by its own times the series of degrees `N` (cos, sin;
-    /// see [`cos_sin_series`]) and `M` (exp) over that step.
+    /// The node (half-phasors, real and imaginary, and half-decays) of block `b` of components
+    /// at the step `d` (world, m) from the vertex `a` evaluated in this call: a's node times
+    /// e^{−iε} e^{k dz/2} by the series of degrees `N` (cos, sin; see [`cos_sin_series`]) and
+    /// `M` (exp).
     #[inline(always)]
     fn moved_block<S: Quad, const N: u32, const M: u32>(
         &self,
@@ -902,22 +879,19 @@ impl FroudeKrylov {
         b: usize,
         (dx, dy, dz): (S, S, S),
     ) -> (S, S, S) {
+        let at = 3 * (a * self.amp.len() + b);
+        let n = &self.node[at..at + 3];
+        let (re, im, de) = (S::load(&n[0]), S::load(&n[1]), S::load(&n[2]));
         let e = S::load(&self.hkx[b]) * dx + S::load(&self.hky[b]) * dy;
-        let x = S::load(&self.hk[b]) * dz;
         let (c, sn) = cos_sin_series::<S, N>(e);
-        let (ur, ui, ud) = self.unit_block::<S>(a, b);
-        // The unit half-phasor at p: a's times e^{−iε}.
-        (
-            ur * c + ui * sn,
-            ui * c - ur * sn,
-            ud * exp_series::<S, M>(x),
-        )
+        let g = exp_series::<S, M>(S::load(&self.hk[b]) * dz);
+        ((re * c + im * sn) * g, (im * c - re * sn) * g, de * g)
     }
 
-    /// Fills node `n` at `p` from the evaluated vertex `a`: per block of components, its unit
-    /// half-phasors rotated and its half-decays scaled by short series over the step from `a`
-    /// to `p` where the step is small enough for them, else evaluated (and evaluated wholly if
-    /// `a` was not evaluated in this call).
+    /// Fills node `n` at `p` from the evaluated vertex `a`: per block of components, its node
+    /// rotated and scaled by short series over the step from `a` to `p` where the step is
+    /// small enough for them, else evaluated (and evaluated wholly if `a` was not evaluated in
+    /// this call).
     #[inline(always)]
     fn node_at<S: Quad>(&mut self, n: usize, a: usize, p: &Vector3<f64>, s: &BodyState) {
         let nb = self.amp.len();
@@ -931,22 +905,21 @@ impl FroudeKrylov {
         };
         let d = (S::splat(d.x), S::splat(d.y), S::splat(d.z));
         for b in 0..nb {
-            let (cs, sn, dp) = match series_degree(self.hk_max[b] * step, MAX_CUT_STEP) {
+            let (re, im, de) = match series_degree(self.hk_max[b] * step, MAX_CUT_STEP) {
                 Some(0) => self.moved_block::<S, 1, 3>(a, b, d),
                 Some(1) => self.moved_block::<S, 2, 5>(a, b, d),
                 Some(2) => self.moved_block::<S, 3, 7>(a, b, d),
                 Some(3) => self.moved_block::<S, 4, 9>(a, b, d),
                 Some(4) => self.moved_block::<S, 5, 11>(a, b, d),
                 Some(_) => self.moved_block::<S, 6, 13>(a, b, d),
-                None => self.exact_block::<S>(b, p, s),
+                None => {
+                    let (cs, sn, dp) = self.exact_block::<S>(b, p, s);
+                    let qd = S::load(&self.amp[b]) * dp;
+                    (qd * cs, qd * sn, dp)
+                }
             };
-            let qd = S::load(&self.amp[b]) * dp;
             let at = 3 * (n * nb + b);
-            self.node[at..at + 3].copy_from_slice(&[
-                (qd * cs).store(),
-                (qd * sn).store(),
-                dp.store(),
-            ]);
+            self.node[at..at + 3].copy_from_slice(&[re.store(), im.store(), de.store()]);
         }
     }
 

@@ -26,8 +26,6 @@ pub(super) trait Quad:
 {
     /// All four lanes `x`.
     fn splat(x: f64) -> Self;
-    /// The lanes `a`.
-    fn from_array(a: [f64; 4]) -> Self;
     /// The lanes of a stored vector.
     fn load(v: &f64x4) -> Self;
     /// The vector to store.
@@ -64,10 +62,6 @@ impl Quad for f64x4 {
     #[inline(always)]
     fn splat(x: f64) -> Self {
         f64x4::splat(x)
-    }
-    #[inline(always)]
-    fn from_array(a: [f64; 4]) -> Self {
-        f64x4::new(a)
     }
     #[inline(always)]
     fn load(v: &f64x4) -> Self {
@@ -172,10 +166,6 @@ mod avx {
         #[inline(always)]
         fn splat(x: f64) -> Self {
             Avx(unsafe { _mm256_set1_pd(x) })
-        }
-        #[inline(always)]
-        fn from_array(a: [f64; 4]) -> Self {
-            Avx(unsafe { _mm256_loadu_pd(a.as_ptr()) })
         }
         #[inline(always)]
         fn load(v: &f64x4) -> Self {
@@ -286,7 +276,7 @@ mod tests {
         for x in &quads {
             for y in &quads {
                 let (wx, wy) = (f64x4::new(*x), f64x4::new(*y));
-                let (ax, ay) = (Avx::from_array(*x), Avx::from_array(*y));
+                let (ax, ay) = (Avx::load(&wx), Avx::load(&wy));
                 same(wx + wy, ax + ay, "add");
                 same(wx - wy, ax - ay, "sub");
                 same(wx * wy, ax * ay, "mul");
@@ -294,7 +284,8 @@ mod tests {
                 same(Quad::min(wx, wy), Quad::min(ax, ay), "min");
                 assert_eq!(wx.all_gt(wy), ax.all_gt(ay), "gt {x:?} {y:?}");
             }
-            let (wx, ax) = (f64x4::new(*x), Avx::from_array(*x));
+            let wx = f64x4::new(*x);
+            let ax = Avx::load(&wx);
             same(Quad::abs(wx), Quad::abs(ax), "abs");
             same(Quad::sqrt(wx), Quad::sqrt(ax), "sqrt");
             same(Quad::exp(wx), Quad::exp(ax), "exp");
@@ -311,7 +302,7 @@ mod tests {
         for k in 0..quads.len() {
             let m = [0, 1, 2, 3].map(|j| quads[(k + j) % quads.len()]);
             let w = Quad::transpose(m.map(f64x4::new));
-            let a = Quad::transpose(m.map(Avx::from_array));
+            let a = Quad::transpose(m.map(|r| Avx::load(&f64x4::new(r))));
             for j in 0..4 {
                 same(w[j], a[j], "transpose");
             }
