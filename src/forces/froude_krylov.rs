@@ -76,7 +76,8 @@ pub struct Geometry {
     /// Per triangle, (p₁ − p₀) × (p₂ − p₀)/6 = a/3 in the body frame (a the outward area
     /// vector, m²): a third of the force of a unit pressure, one per quadrature point.
     tri_sixth: Vec<Vector3<f64>>,
-    /// Per edge, its two vertices and the (one or two) triangles that share it.
+    /// Per edge, its two vertices (the lower first; edges sorted by them) and the (one or two)
+    /// triangles that share it.
     edges: Vec<[u32; 2]>,
     edge_tris: Vec<[u32; 2]>,
     /// The triangles with an edge that holds no slot for them (on an edge of three or more
@@ -303,6 +304,20 @@ impl Geometry {
                 e
             })
             .collect::<Vec<_>>();
+        // Edges in the order of their lower vertex (the vertices are sorted by height): the
+        // edges above a call's highest wet vertex are then a tail the call skips.
+        let mut perm: Vec<u32> = (0..edges.len() as u32).collect();
+        perm.sort_by_key(|&e| edges[e as usize]);
+        let mut new_of = vec![0u32; edges.len()];
+        for (new, &old) in perm.iter().enumerate() {
+            new_of[old as usize] = new as u32;
+        }
+        let edges: Vec<[u32; 2]> = perm.iter().map(|&e| edges[e as usize]).collect();
+        let edge_tris: Vec<[u32; 2]> = perm.iter().map(|&e| edge_tris[e as usize]).collect();
+        let tri_edges: Vec<[u32; 3]> = tri_edges
+            .iter()
+            .map(|t| t.map(|e| new_of[e as usize]))
+            .collect();
         let at = |i: u32| v[order[i as usize] as usize];
         let tri_sixth: Vec<Vector3<f64>> = tris
             .iter()
@@ -554,7 +569,12 @@ impl FroudeKrylov {
             let mut sums = [0.0f64; 6];
             self.cut_tris.clear();
             let mut again = false;
-            for (e, (ab, w)) in geo.edges.iter().zip(&geo.edge_w).enumerate() {
+            // Edges whose both ends are above the highest vertex known wet do nothing.
+            let end = match self.h[..nvp].iter().rposition(|&h| h <= 0.0) {
+                Some(top) => geo.edges.partition_point(|e| e[0] as usize <= top),
+                None => 0,
+            };
+            for (e, (ab, w)) in geo.edges[..end].iter().zip(&geo.edge_w).enumerate() {
                 let [a, b] = ab.map(|i| i as usize);
                 let (mut ha, mut hb) = (self.h[a], self.h[b]);
                 if ha <= 0.0 && hb == f64::INFINITY {
@@ -888,7 +908,7 @@ impl FroudeKrylov {
         ((re * c + im * sn) * g, (im * c - re * sn) * g, de * g)
     }
 
-    /// Fills node `n` at `p` from the evaluated vertex `a`: per block of components, its node
+    /// Fills node `n` (the next one) at `p` from the evaluated vertex `a`: per block of components, its node
     /// rotated and scaled by short series over the step from `a` to `p` where the step is
     /// small enough for them, else evaluated (and evaluated wholly if `a` was not evaluated in
     /// this call).
@@ -918,8 +938,10 @@ impl FroudeKrylov {
                     (qd * cs, qd * sn, dp)
                 }
             };
-            let at = 3 * (n * nb + b);
-            self.node[at..at + 3].copy_from_slice(&[re.store(), im.store(), de.store()]);
+            // Appended: the nodes of cut points are made in their order.
+            debug_assert_eq!(self.node.len(), 3 * (n * nb + b));
+            self.node
+                .extend_from_slice(&[re.store(), im.store(), de.store()]);
         }
     }
 
@@ -938,8 +960,6 @@ impl FroudeKrylov {
         self.cut_pos.push(p);
         self.zn.push(p.z);
         self.h.push(0.0);
-        let nb = self.amp.len();
-        self.node.resize((n + 1) * 3 * nb, f64x4::ZERO);
         // From the nearer end evaluated in this call (both are, in a cut triangle): the step is
         // then at most half the edge, so the series serve edges twice as long.
         let from = if along > 0.5 && self.ccall[b / 4] == self.call {
