@@ -19,8 +19,10 @@
 //!   fills the lanes as well as a sea of many components.
 //! * Between calls a chunk's half-phasors are advanced, not evaluated: by the rotation
 //!   e^{iω Δt/2} of each component (evaluated once per call) times a short series for the
-//!   rotation and decay of each vertex's own small displacement. Every 500 calls every vertex
-//!   evaluated is evaluated afresh.
+//!   rotation and decay of each vertex's own small displacement. The series' degree is chosen
+//!   once per block of four components, the least that is exact to 1e-16 for a bound on every
+//!   step in the block (its largest k/2 times the chunk's widest move). Every 500 calls every
+//!   vertex evaluated is evaluated afresh.
 //! * A chunk whose vertices are all provably dry is not evaluated at all. A vertex's
 //!   certificate is the elevation where it was last evaluated: the incident elevation can rise
 //!   no faster than Σ ζ_a ω in time and Σ ζ_a k along the surface, so a vertex above that bound
@@ -32,15 +34,15 @@
 //!   two triangles that share it, so each edge with both ends wet adds its pressure times the
 //!   sum of their area vectors (and that sum's moment), prepared once in the body frame and
 //!   rotated to the world once. The triangles the surface cuts (found from the edges with one
-//!   end wet) take back their share of those sums and are clipped one by one.
+//!   end wet) take back their share of those sums and are clipped one by one. The edges are
+//!   sorted by their lower vertex, so a call skips those above its highest wet vertex.
 //! * A triangle the surface cuts is split at the points where the cut crosses its edges; those
-//!   points get their half-phasors once per cut edge, from the nearer end's by a short series
-//!   when the edge is short against the wave length, so every quadrature point of the wet part
-//!   is again the midpoint of two points with known half-phasors.
-//!
+//!   points get their half-phasors once per cut edge, from the nearer end's node by a short
+//!   series when the edge is short against the wave length, so every quadrature point of the
+//!   wet part is again the midpoint of two points with known half-phasors.
 //! * On x86-64 CPUs with AVX (detected at run time) the whole evaluation runs in 256-bit
-//!   registers (module `quad`); elsewhere in `wide`'s portable lanes. Both take the same operations
-//!   in the same order, so the wrench is the same bits on every CPU (tested).
+//!   registers (module `quad`); elsewhere in `wide`'s portable lanes. Both take the same
+//!   operations in the same order, so the wrench is the same bits on every CPU (tested).
 //!
 //! Water of finite depth is evaluated pointwise.
 
