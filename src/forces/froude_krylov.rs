@@ -42,7 +42,10 @@
 //!   wet part is again the midpoint of two points with known half-phasors.
 //! * On x86-64 CPUs with AVX (detected at run time) the whole evaluation runs in 256-bit
 //!   registers (module `quad`); elsewhere in `wide`'s portable lanes. Both take the same
-//!   operations in the same order, so the wrench is the same bits on every CPU (tested).
+//!   operations in the same order, so within a build the wrench is the same bits whichever
+//!   runs (tested): the default x86-64 build gives the same on every x86-64 CPU. (A build for
+//!   another target or with other target features may round `wide`'s sine, cosine and
+//!   exponential differently, e.g. with fused multiply–adds.)
 //!
 //! Water of finite depth is evaluated pointwise.
 
@@ -108,9 +111,11 @@ pub struct FroudeKrylov {
     h: Vec<f64>,
     /// Scratch, per node: its world height (m).
     zn: Vec<f64>,
-    /// Scratch, per node and block of four components, three vectors: the half-phasors
+    /// Per node and block of four components, three vectors: the half-phasors
     /// √(ρ g ζ_a r) e^{k z/2} e^{iϑ/2} (real parts, imaginary parts) and the half-decays
-    /// e^{k z/2}.
+    /// e^{k z/2}. A vertex's are written by each call that evaluates it and read only in that
+    /// call (the vertices' part is kept between calls, never read stale); a call's cut points
+    /// are appended after them.
     node: Vec<f64x4>,
     /// Per chunk and component, kept between calls: the unit half-phasors e^{iϑ/2} (real,
     /// imaginary) and the half-decays e^{k z/2} of its four vertices; the call they were
@@ -397,20 +402,28 @@ impl FroudeKrylov {
             // SAFETY: this CPU has AVX (detected just above).
             return unsafe { self.wrench_avx(s, sea, t, rho, g) };
         }
-        self.wrench_with::<f64x4>(s, sea, t, rho, g)
+        // SAFETY: the portable lanes run on any CPU.
+        unsafe { self.wrench_with::<f64x4>(s, sea, t, rho, g) }
     }
 
     /// [`Self::wrench`] in AVX registers (the same bits).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
     fn wrench_avx(&mut self, s: &BodyState, sea: &Sea, t: f64, rho: f64, g: f64) -> Wrench {
-        self.wrench_with::<quad::Avx>(s, sea, t, rho, g)
+        // SAFETY: this function is compiled with AVX and can only be called where it is
+        // available.
+        unsafe { self.wrench_with::<quad::Avx>(s, sea, t, rho, g) }
     }
 
     /// [`Self::wrench`] in the four-lane arithmetic `S` (every function it calls is inlined,
     /// so that the whole evaluation is compiled for the caller's instruction set).
+    ///
+    /// # Safety
+    ///
+    /// `S` must run on this CPU: [`quad::Avx`] only where AVX is available (it is the one way
+    /// this module makes `Avx` values, so the AVX instructions never run without it).
     #[inline(always)]
-    fn wrench_with<S: Quad>(
+    unsafe fn wrench_with<S: Quad>(
         &mut self,
         s: &BodyState,
         sea: &Sea,
@@ -1313,7 +1326,8 @@ mod tests {
                 linvel: Vector3::zeros(),
                 angvel: Vector3::zeros(),
             };
-            let a = portable.wrench_with::<f64x4>(&s, &sea, t, 1025.0, 9.81);
+            // SAFETY: the portable lanes run on any CPU.
+            let a = unsafe { portable.wrench_with::<f64x4>(&s, &sea, t, 1025.0, 9.81) };
             // SAFETY: this CPU has AVX (checked above).
             let b = unsafe { avx.wrench_avx(&s, &sea, t, 1025.0, 9.81) };
             let bits = |w: &crate::forces::Wrench| {

@@ -4,8 +4,9 @@
 //!
 //! Both take the same IEEE operations in the same order (sums of lanes as (l₀ + l₁) + (l₂ + l₃),
 //! `min` choosing `self` when the other is not a number, sines, cosines and exponentials by
-//! `wide`'s own functions), so a wrench does not depend on which one ran (tested). No fused
-//! multiply–add is used, for that reason.
+//! `wide`'s own functions), so within a build a wrench does not depend on which one ran
+//! (tested). This module adds no fused multiply–add, for that reason (`wide`'s sine, cosine and
+//! exponential use them in a build with the `fma` target feature, in both paths alike).
 //!
 //! Values are kept in memory as `wide::f64x4`; [`Quad::load`] and [`Quad::store`] move them in
 //! and out of the working type.
@@ -116,9 +117,11 @@ mod avx {
 
     /// Four lanes in one AVX register.
     ///
-    /// Only ever made on a CPU that has AVX: the evaluator takes this type only after
-    /// `is_x86_feature_detected!("avx")`, and nothing outside this module's parent names it.
-    /// Every method is inlined into the caller compiled with AVX enabled.
+    /// Only ever made on a CPU that has AVX: the evaluator takes this type only through its
+    /// `unsafe` generic entry, called after `is_x86_feature_detected!("avx")` (and the tests
+    /// check it), and nothing outside this module's parent names it. Every method is
+    /// `#[inline(always)]`, so in the evaluator it is compiled with the AVX caller's
+    /// instruction set.
     #[derive(Clone, Copy)]
     pub struct Avx(__m256d);
 
