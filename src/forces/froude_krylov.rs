@@ -116,11 +116,11 @@ pub struct FroudeKrylov {
     /// e^{k z/2}. A vertex's are written by each call that evaluates it and read only in that
     /// call (the vertices' part is kept between calls, never read stale); a call's cut points
     /// are appended after them.
-    node: Vec<f64x4>,
+    node: Vec<[f64x4; 3]>,
     /// Per chunk and component, kept between calls: the unit half-phasors e^{iϑ/2} (real,
     /// imaginary) and the half-decays e^{k z/2} of its four vertices; the call they were
     /// evaluated in; and its dry certificate.
-    st: Vec<f64x4>,
+    st: Vec<[f64x4; 3]>,
     ccall: Vec<u32>,
     cert: Vec<Option<Cert>>,
     /// The number of this call (0: none yet), the time of the previous call (s), and the calls
@@ -502,15 +502,15 @@ impl FroudeKrylov {
         // A vertex's nodes are read only in a call that evaluated it (it is wet or next to a
         // wet one), which writes them first: the vertices' part is not cleared; the cut points
         // of the previous call are dropped.
-        self.node.truncate(nvp * 3 * nb);
-        self.node.resize(nvp * 3 * nb, f64x4::ZERO);
+        self.node.truncate(nvp * nb);
+        self.node.resize(nvp * nb, [f64x4::ZERO; 3]);
         let fresh = !same_sea
             || self.ccall.len() != nc
-            || self.st.len() != nc * 3 * ncomp
+            || self.st.len() != nc * ncomp
             || self.since_sync >= SYNC_CALLS;
         if fresh {
             self.st.clear();
-            self.st.resize(nc * 3 * ncomp, f64x4::ZERO);
+            self.st.resize(nc * ncomp, [f64x4::ZERO; 3]);
             self.ccall.clear();
             self.ccall.resize(nc, 0);
             self.cert.clear();
@@ -772,8 +772,8 @@ impl FroudeKrylov {
         };
         let limit = MAX_PHASE_STEP.min(MAX_DECAY_STEP);
         let mut eta = zero;
-        let st = &mut self.st[3 * ncomp * c..3 * ncomp * (c + 1)];
-        for (b, (ks, us)) in self.lanes.chunks(4).zip(st.chunks_mut(12)).enumerate() {
+        let st = &mut self.st[ncomp * c..ncomp * (c + 1)];
+        for (b, (ks, us)) in self.lanes.chunks(4).zip(st.chunks_mut(4)).enumerate() {
             let mut out = Block {
                 re: [zero; 4],
                 im: [zero; 4],
@@ -797,12 +797,7 @@ impl FroudeKrylov {
                 S::transpose(out.de),
             );
             for j in 0..4 {
-                let at = 3 * ((4 * c + j) * nb + b);
-                self.node[at..at + 3].copy_from_slice(&[
-                    re[j].store(),
-                    im[j].store(),
-                    de[j].store(),
-                ]);
+                self.node[(4 * c + j) * nb + b] = [re[j].store(), im[j].store(), de[j].store()];
             }
         }
         let h = z - eta * S::splat(sc.r_rg);
@@ -914,8 +909,7 @@ impl FroudeKrylov {
         b: usize,
         (dx, dy, dz): (S, S, S),
     ) -> (S, S, S) {
-        let at = 3 * (a * self.amp.len() + b);
-        let n = &self.node[at..at + 3];
+        let n = &self.node[a * self.amp.len() + b];
         let (re, im, de) = (S::load(&n[0]), S::load(&n[1]), S::load(&n[2]));
         let e = S::load(&self.hkx[b]) * dx + S::load(&self.hky[b]) * dy;
         let (c, sn) = cos_sin_series::<S, N>(e);
@@ -954,9 +948,8 @@ impl FroudeKrylov {
                 }
             };
             // Appended: the nodes of cut points are made in their order.
-            debug_assert_eq!(self.node.len(), 3 * (n * nb + b));
-            self.node
-                .extend_from_slice(&[re.store(), im.store(), de.store()]);
+            debug_assert_eq!(self.node.len(), n * nb + b);
+            self.node.push([re.store(), im.store(), de.store()]);
         }
     }
 
@@ -1009,12 +1002,12 @@ impl FroudeKrylov {
         let under = self.zn[a] + self.zn[b] <= 0.0;
         if nb == 1 {
             // One block (a regular wave, a sea of up to four components): no loop.
-            let (x, y) = (&self.node[3 * a..3 * a + 3], &self.node[3 * b..3 * b + 3]);
+            let (x, y) = (&self.node[a], &self.node[b]);
             let p = l(&x[0]) * l(&y[0]) - l(&x[1]) * l(&y[1]);
             return if under { p } else { p / (l(&x[2]) * l(&y[2])) }.reduce_add();
         }
-        let na = self.node[3 * nb * a..3 * nb * (a + 1)].chunks_exact(3);
-        let nbb = self.node[3 * nb * b..3 * nb * (b + 1)].chunks_exact(3);
+        let na = self.node[nb * a..nb * (a + 1)].iter();
+        let nbb = self.node[nb * b..nb * (b + 1)].iter();
         let mut sum = S::splat(0.0);
         if under {
             // The midpoint is under still water: the decay there is e^{k z_a/2} e^{k z_b/2}.
@@ -1102,7 +1095,7 @@ struct Block<S> {
 impl<S: Quad> Block<S> {
     /// Takes component `l` (constants `k`) from its unit half-phasor and half-decay `u`.
     #[inline(always)]
-    fn take(&mut self, l: usize, k: &Lanes, u: &[f64x4]) {
+    fn take(&mut self, l: usize, k: &Lanes, u: &[f64x4; 3]) {
         let (cs, sn, d) = (S::load(&u[0]), S::load(&u[1]), S::load(&u[2]));
         // ρ g ζ_a cos ϑ = ρ g ζ_a (cos² − sin²)(ϑ/2).
         self.eta += S::load(&k.q2) * (cs * cs - sn * sn);
@@ -1120,11 +1113,11 @@ impl<S: Quad> Block<S> {
 #[inline(always)]
 fn advance<S: Quad, const N: u32, const M: u32>(
     ks: &[Lanes],
-    us: &mut [f64x4],
+    us: &mut [[f64x4; 3]],
     (dx, dy, dz): (S, S, S),
     out: &mut Block<S>,
 ) {
-    for (l, (k, u)) in ks.iter().zip(us.chunks_exact_mut(3)).enumerate() {
+    for (l, (k, u)) in ks.iter().zip(us.iter_mut()).enumerate() {
         let e = S::load(&k.hkx) * dx + S::load(&k.hky) * dy;
         let (cs, sn) = cos_sin_series::<S, N>(e);
         // e^{i(ω Δt/2 − ε)}.
@@ -1141,8 +1134,13 @@ fn advance<S: Quad, const N: u32, const M: u32>(
 /// Evaluates a chunk's unit half-phasors and half-decays `us` of the components `ks` at its
 /// vertices `(rx, ry)` from the CG and height `z` (world, m), and takes them into `out`.
 #[inline(always)]
-fn afresh<S: Quad>(ks: &[Lanes], us: &mut [f64x4], (rx, ry, z): (S, S, S), out: &mut Block<S>) {
-    for (l, (k, u)) in ks.iter().zip(us.chunks_exact_mut(3)).enumerate() {
+fn afresh<S: Quad>(
+    ks: &[Lanes],
+    us: &mut [[f64x4; 3]],
+    (rx, ry, z): (S, S, S),
+    out: &mut Block<S>,
+) {
+    for (l, (k, u)) in ks.iter().zip(us.iter_mut()).enumerate() {
         let half = S::load(&k.phase) - (S::load(&k.hkx) * rx + S::load(&k.hky) * ry);
         let (sn, cs) = half.sin_cos();
         u[0] = cs.store();
