@@ -45,14 +45,18 @@
 //! After its fifth part (2026-12-16: the Froude–Krylov evaluation in AVX registers where the
 //! CPU has AVX, detected at run time, the same bits as the portable lanes; one series degree
 //! per block of components; cut points from the nearer vertex's node; one-block seas without a
-//! loop; the edges above the highest wet vertex skipped), instructions per step (callgrind,
-//! one thread): 1_psv_waves 281 k → 206 k (the portable lanes of the same build: 242 k),
-//! psv_irregular_seas 1.418 M → 0.781 M. Two full runs in a slow window (1_psv_calm 11.4 and
+//! loop; the edges above the highest wet vertex skipped; a node one `[f64x4; 3]`),
+//! instructions per step (callgrind, one thread): 1_psv_waves 281 k → 201 k (the portable
+//! lanes of a build before the last change: 242 k), psv_irregular_seas 1.418 M → 0.743 M.
+//! Two full runs (before the last two changes: 206 k and 0.781 M) in a slow window (1_psv_calm 11.4 and
 //! 11.7 µs, 2.2× the fast window's): 1_psv_waves 44.3 and 47.3 µs (3.9× and 4.1× the calm
 //! step; portable 40.7 and 46.0 µs: no faster in AVX), psv_irregular_seas 189 and 215 µs
 //! (17× and 18×; portable 240 and 250 µs: AVX 1.27× and 1.16× faster), 10_psv_waves 259 and
 //! 289 µs, 100_psv_calm 489 and 505 µs (43× the calm step); real time in that window 211–226×,
-//! 35–39×, 20× and 46–53×. `step/*_portable` are the wave steps in the portable lanes.
+//! 35–39×, 20× and 46–53×. A third run of the final build in that window (1_psv_calm
+//! 11.4 µs): 1_psv_waves 39.0 µs (3.4×; portable 38.2 µs), psv_irregular_seas 162 µs (14×;
+//! portable 255 µs: AVX 1.57× faster), 10_psv_waves 273 µs, 100_psv_calm 434 µs (38×); real
+//! time 256×, 62×, 37× and 23×. `step/*_portable` are the wave steps in the portable lanes.
 
 use std::hint::black_box;
 
