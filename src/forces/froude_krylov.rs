@@ -780,15 +780,11 @@ impl FroudeKrylov {
                 de: [S::splat(1.0); 4],
                 eta,
             };
-            match series_degree(self.hk_max[b] * step, limit) {
-                Some(0) => advance::<S, 1, 3>(ks, us, d, &mut out),
-                Some(1) => advance::<S, 2, 5>(ks, us, d, &mut out),
-                Some(2) => advance::<S, 3, 7>(ks, us, d, &mut out),
-                Some(3) => advance::<S, 4, 9>(ks, us, d, &mut out),
-                Some(4) => advance::<S, 5, 11>(ks, us, d, &mut out),
-                Some(_) => advance::<S, 6, 13>(ks, us, d, &mut out),
-                None => afresh::<S>(ks, us, (rx, ry, z), &mut out),
-            }
+            with_series!(
+                series_degree(self.hk_max[b] * step, limit),
+                |N, M| advance::<S, N, M>(ks, us, d, &mut out),
+                afresh::<S>(ks, us, (rx, ry, z), &mut out)
+            );
             eta = out.eta;
             // Lanes are vertices above, components in the nodes.
             let (re, im, de) = (
@@ -934,19 +930,15 @@ impl FroudeKrylov {
         };
         let d = (S::splat(d.x), S::splat(d.y), S::splat(d.z));
         for b in 0..nb {
-            let (re, im, de) = match series_degree(self.hk_max[b] * step, MAX_CUT_STEP) {
-                Some(0) => self.moved_block::<S, 1, 3>(a, b, d),
-                Some(1) => self.moved_block::<S, 2, 5>(a, b, d),
-                Some(2) => self.moved_block::<S, 3, 7>(a, b, d),
-                Some(3) => self.moved_block::<S, 4, 9>(a, b, d),
-                Some(4) => self.moved_block::<S, 5, 11>(a, b, d),
-                Some(_) => self.moved_block::<S, 6, 13>(a, b, d),
-                None => {
+            let (re, im, de) = with_series!(
+                series_degree(self.hk_max[b] * step, MAX_CUT_STEP),
+                |N, M| self.moved_block::<S, N, M>(a, b, d),
+                {
                     let (cs, sn, dp) = self.exact_block::<S>(b, p, s);
                     let qd = S::load(&self.amp[b]) * dp;
                     (qd * cs, qd * sn, dp)
                 }
-            };
+            );
             // Appended: the nodes of cut points are made in their order.
             debug_assert_eq!(self.node.len(), n * nb + b);
             self.node.push([re.store(), im.store(), de.store()]);
@@ -1064,6 +1056,49 @@ fn widest<S: Quad>(x: S) -> f64 {
     let m = |p: f64, q: f64| if p > q { p } else { q };
     m(m(a[0], a[1]), m(a[2], a[3]))
 }
+
+/// `$body` with the degrees of the pair of series `$pair` (from [`series_degree`]) as the
+/// constants `$n` (cos and sin to degrees 2N and 2N + 1; see [`cos_sin_series`]) and `$m`
+/// (the exponential's, 2N + 1; see [`exp_series`]), or `$none` where there is none. (A macro:
+/// the degrees are const generics, and a closure would be compiled without the caller's AVX.)
+macro_rules! with_series {
+    ($pair:expr, |$n:ident, $m:ident| $body:expr, $none:expr) => {
+        match $pair {
+            Some(0) => {
+                const $n: u32 = 1;
+                const $m: u32 = 3;
+                $body
+            }
+            Some(1) => {
+                const $n: u32 = 2;
+                const $m: u32 = 5;
+                $body
+            }
+            Some(2) => {
+                const $n: u32 = 3;
+                const $m: u32 = 7;
+                $body
+            }
+            Some(3) => {
+                const $n: u32 = 4;
+                const $m: u32 = 9;
+                $body
+            }
+            Some(4) => {
+                const $n: u32 = 5;
+                const $m: u32 = 11;
+                $body
+            }
+            Some(_) => {
+                const $n: u32 = 6;
+                const $m: u32 = 13;
+                $body
+            }
+            None => $none,
+        }
+    };
+}
+use with_series;
 
 /// Which pair of series is exact to 1e-16 for steps up to `w` (rad): n = 0, 1, … for the
 /// cos–sin series of degrees 2N, 2N + 1 with N = n + 1 and the exponential's of degree
@@ -1351,23 +1386,13 @@ mod tests {
         for (n, r) in COS_SIN_REACH.iter().enumerate() {
             assert!(EXP_REACH[2 * n + 1] >= *r, "the pair {n} reaches as far");
         }
-        let cos_sin_within = |e: f64x4, w: f64| match series_degree(w, reach) {
-            Some(0) => cos_sin_series::<f64x4, 1>(e),
-            Some(1) => cos_sin_series::<f64x4, 2>(e),
-            Some(2) => cos_sin_series::<f64x4, 3>(e),
-            Some(3) => cos_sin_series::<f64x4, 4>(e),
-            Some(4) => cos_sin_series::<f64x4, 5>(e),
-            Some(_) => cos_sin_series::<f64x4, 6>(e),
-            None => panic!("{w} is within reach"),
-        };
-        let exp_within = |x: f64x4, w: f64| match series_degree(w, reach) {
-            Some(0) => exp_series::<f64x4, 3>(x),
-            Some(1) => exp_series::<f64x4, 5>(x),
-            Some(2) => exp_series::<f64x4, 7>(x),
-            Some(3) => exp_series::<f64x4, 9>(x),
-            Some(4) => exp_series::<f64x4, 11>(x),
-            Some(_) => exp_series::<f64x4, 13>(x),
-            None => panic!("{w} is within reach"),
+        // The pairs the evaluator takes (its own table).
+        let series = |e: f64x4, w: f64| {
+            with_series!(
+                series_degree(w, reach),
+                |N, M| (cos_sin_series::<f64x4, N>(e), exp_series::<f64x4, M>(e)),
+                panic!("{w} is within reach")
+            )
         };
         assert_eq!(series_degree(reach * 1.01, reach), None);
         assert_eq!(series_degree(f64::NAN, reach), None);
@@ -1375,8 +1400,7 @@ mod tests {
         widest.extend((1..=200).map(|k| reach * k as f64 / 200.0));
         for w in widest {
             let e = f64x4::new([w, -w, 0.5 * w, -0.999 * w]);
-            let (c, sn) = cos_sin_within(e, w);
-            let x = exp_within(e, w);
+            let ((c, sn), x) = series(e, w);
             for j in 0..4 {
                 let v = e.as_array()[j];
                 assert!(
