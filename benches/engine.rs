@@ -57,6 +57,9 @@
 //! 11.4 µs): 1_psv_waves 39.0 µs (3.4×; portable 38.2 µs), psv_irregular_seas 162 µs (14×;
 //! portable 255 µs: AVX 1.57× faster), 10_psv_waves 273 µs, 100_psv_calm 434 µs (38×); real
 //! time 256×, 62×, 37× and 23×. `step/*_portable` are the wave steps in the portable lanes.
+//! Instruction counts per step come from `examples/step_cost.rs` under callgrind (the shipped
+//! `psv_regular_waves`, the same wave as 1_psv_waves: 202 k, portable 242 k;
+//! `psv_irregular_seas`: 0.743 M, portable 1.25 M).
 
 use std::hint::black_box;
 
