@@ -837,14 +837,22 @@ impl FroudeKrylov {
             let (c, sn) = w.direction();
             let (rs, rc) = (0.5 * w.omega * dt).sin_cos();
             let splat = f64x4::splat;
+            // A negative amplitude is the positive one half a period on,
+            // ζ_a cos ϑ = |ζ_a| cos(ϑ + π): the half-angle moves on by π/2 (the square root
+            // needs |ζ_a|).
+            let (a, turn) = if w.amplitude < 0.0 {
+                (-w.amplitude, std::f64::consts::FRAC_PI_2)
+            } else {
+                (w.amplitude, 0.0)
+            };
             self.lanes.push(Lanes {
-                q: splat((rho * g * w.amplitude * ramp).sqrt()),
-                q2: splat(rho * g * w.amplitude),
+                q: splat((rho * g * a * ramp).sqrt()),
+                q2: splat(rho * g * a),
                 // The half-angle ϑ/2 at the CG, reduced mod 2π: e^{iϑ/2} is then one function
                 // of position and time (a reduction of ϑ mod 2π would flip its sign), so the
                 // half-phasors evaluated now and those advanced from earlier calls agree.
                 phase: splat(
-                    (0.5 * w.theta(s.position.x, s.position.y, t))
+                    (0.5 * w.theta(s.position.x, s.position.y, t) + turn)
                         .rem_euclid(std::f64::consts::TAU),
                 ),
                 hkx: splat(0.5 * w.k * c),
@@ -853,7 +861,6 @@ impl FroudeKrylov {
                 rot_re: splat(rc),
                 rot_im: splat(rs),
             });
-            let a = w.amplitude.abs();
             b.crest_u += a;
             b.rate_t += a * w.omega.abs();
             b.rate_x += a * w.k.abs();
@@ -1307,6 +1314,43 @@ mod tests {
             let s = BodyState {
                 position: Vector3::new(0.5 * k as f64, 0.0, 1.5 - 0.2 * k as f64),
                 rotation: UnitQuaternion::from_euler_angles(0.6 * (0.3 * t).sin(), 0.05, 0.1),
+                linvel: Vector3::zeros(),
+                angvel: Vector3::zeros(),
+            };
+            let a = fast.wrench(&mesh, &s, &sea, t, 1025.0, 9.81);
+            let b = froude_krylov_pointwise(&mesh, &s, &sea, t, 1025.0, 9.81);
+            let scale = b.force.norm();
+            assert!(scale > 1e6, "the box floats: {scale} N");
+            assert!(
+                (a.force - b.force).norm() < 1e-10 * scale,
+                "{k}: {a:?} vs {b:?}"
+            );
+            assert!(
+                (a.torque - b.torque).norm() < 1e-10 * scale * 10.0,
+                "{k}: {a:?} vs {b:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_negative_amplitude_is_the_wave_half_a_period_on() {
+        // ζ_a cos ϑ with ζ_a < 0 (a component made by `RegularWave::from_parts`, or whose
+        // amplitude was set): the square roots of the half-phasors need |ζ_a|. Equal to the
+        // pointwise quadrature (linear in ζ_a, so it takes the sign as it is) to round-off, as
+        // in the test above, call after call (advanced and evaluated afresh); a NaN or the
+        // wrong sign fails it (the dynamic force is ~1e5 N).
+        let mesh = box_with_fin();
+        let mut sea = Sea::of(vec![
+            RegularWave::new(-0.8, 6.0, 0.7, 0.2, None, 9.81),
+            RegularWave::new(0.4, 9.0, 2.0, 1.1, None, 9.81),
+        ]);
+        sea.ramp_s = 1.0;
+        let mut fast = FroudeKrylov::new(&mesh);
+        for k in 0..60 {
+            let t = 0.1 * k as f64;
+            let s = BodyState {
+                position: Vector3::new(0.2 * t, 0.0, 0.3 * (0.9 * t).sin()),
+                rotation: UnitQuaternion::from_euler_angles(0.1 * (0.5 * t).sin(), 0.03, 0.1),
                 linvel: Vector3::zeros(),
                 angvel: Vector3::zeros(),
             };
