@@ -5,7 +5,9 @@
 //! as it was (an earlier complete run, or nothing) and the staging folder marked by its name;
 //! an interrupted or failed run is completed and committed with its status in the manifest and
 //! the summary. File names are joined to the folder only through [`OutputDir::file`], which
-//! refuses anything but a plain file name, so no output lands outside the folder.
+//! refuses anything but a plain file name, so no output lands outside the folder. An existing
+//! folder is replaced only when it is empty or an earlier output folder of keel's holding just
+//! the files its manifest lists; an `--out` that is a link to a folder is written through.
 
 use std::path::{Path, PathBuf};
 
@@ -44,6 +46,21 @@ impl OutputDir {
         if target.as_os_str().is_empty() {
             return Err(Error::input("--out", "an empty path"));
         }
+        // A link to a folder is written through: the folder it names is the target (the link
+        // stays; staging beside that folder keeps the final rename on one file system).
+        let linked;
+        let target = if std::fs::symlink_metadata(target).is_ok_and(|m| m.file_type().is_symlink())
+        {
+            linked = std::fs::canonicalize(target).map_err(|e| {
+                Error::input(
+                    "--out",
+                    format!("{} is a link to nothing usable: {e}", target.display()),
+                )
+            })?;
+            linked.as_path()
+        } else {
+            target
+        };
         if target.exists() && !target.is_dir() {
             return Err(Error::input(
                 "--out",
@@ -143,31 +160,43 @@ impl OutputDir {
     }
 }
 
-/// Whether a folder may be replaced by a new output folder: it is empty, or it was written by
-/// keel (it has a `manifest.json`, or holds only plain `.csv`, `.json` and `.png` files, as
-/// output folders did before manifests). Anything else (a scene's own folder, a working
-/// directory, a folder with subfolders) is refused rather than deleted.
+/// Whether a folder may be replaced by a new output folder: it is empty, or it is an output
+/// folder of one of keel's commands other than a sweep (its `manifest.json` was written by
+/// keel) holding nothing but the files that manifest lists. Anything else (a folder of
+/// scenes and specs, a working directory, a folder with a file added since, a folder with
+/// subfolders, a sweep's folder) is refused rather than deleted.
 fn replaceable(dir: &Path) -> bool {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return false;
     };
-    let mut ok = true;
-    let mut manifest = false;
+    let mut names = Vec::new();
     for e in entries {
         let Ok(e) = e else { return false };
-        let name = e.file_name().to_string_lossy().to_string();
-        if name == "manifest.json" {
-            manifest = true;
+        if !e.file_type().is_ok_and(|t| t.is_file()) {
+            return false; // a folder, a link or a device: never ours
         }
-        let plain = e.file_type().is_ok_and(|t| t.is_file());
-        let ext = Path::new(&name)
-            .extension()
-            .map(|x| x.to_string_lossy().to_lowercase());
-        if !plain || !matches!(ext.as_deref(), Some("csv" | "json" | "png")) {
-            ok = false;
-        }
+        names.push(e.file_name().to_string_lossy().to_string());
     }
-    ok || manifest
+    if names.is_empty() {
+        return true;
+    }
+    let Some(manifest) = std::fs::read_to_string(dir.join("manifest.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+    else {
+        return false;
+    };
+    let by_keel = manifest["written_by"]
+        .as_str()
+        .is_some_and(|w| w.starts_with("keel ") && !w.ends_with(" sweep"));
+    let listed: Vec<&str> = manifest["files"]
+        .as_array()
+        .map(|f| f.iter().filter_map(|n| n.as_str()).collect())
+        .unwrap_or_default();
+    by_keel
+        && names
+            .iter()
+            .all(|n| n == "manifest.json" || listed.contains(&n.as_str()))
 }
 
 /// Fails with an output error naming the file, column and row when a value is not finite:

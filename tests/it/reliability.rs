@@ -218,6 +218,87 @@ fn a_new_run_replaces_an_earlier_folder_whole_and_a_bad_out_costs_nothing() {
 }
 
 #[test]
+fn a_run_replaces_only_its_own_earlier_folders_and_writes_through_a_link() {
+    // `--out` is replaced whole, so only a folder keel wrote, holding nothing but the files
+    // its manifest lists, may be replaced; everything else is refused with exit 2 and kept
+    // as it was (found by hostile testing: a foreign `manifest.json`, and a folder holding
+    // the scene itself and other `.json` and `.csv` files, were deleted).
+    let dir = tempfile::tempdir().unwrap();
+    let decay = repo("scenes/barge_free_decay.json");
+    let run = |scene: &Path, out: &Path| {
+        keel_cmd()
+            .args([
+                "run",
+                scene.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .args(["--duration", "1", "--quiet"])
+            .output()
+            .unwrap()
+    };
+    let refused = |o: &std::process::Output| {
+        o.status.code() == Some(2) && String::from_utf8_lossy(&o.stderr).contains("--out")
+    };
+    // Another tool's manifest beside a user's files.
+    let proj = dir.path().join("proj");
+    std::fs::create_dir_all(proj.join("src")).unwrap();
+    std::fs::write(proj.join("manifest.json"), r#"{"name": "ext"}"#).unwrap();
+    std::fs::write(proj.join("README.md"), "doc").unwrap();
+    assert!(refused(&run(&decay, &proj)));
+    assert!(proj.join("README.md").exists() && proj.join("src").is_dir());
+    // A folder of inputs: the scene being run (its spec path made absolute), notes, data.
+    let inputs = dir.path().join("inputs");
+    std::fs::create_dir(&inputs).unwrap();
+    let text = std::fs::read_to_string(&decay).unwrap().replace(
+        "../specs/vesseljs/",
+        &format!("{}/", repo("specs/vesseljs").display()),
+    );
+    let scene = inputs.join("decay.json");
+    std::fs::write(&scene, text).unwrap();
+    std::fs::write(inputs.join("notes.json"), "{}").unwrap();
+    std::fs::write(inputs.join("data.csv"), "a\n1\n").unwrap();
+    assert!(refused(&run(&scene, &inputs)));
+    for f in ["decay.json", "notes.json", "data.csv"] {
+        assert!(inputs.join(f).exists(), "{f} kept");
+    }
+    // An earlier output folder with a file added since is not the run's own any more.
+    let out = dir.path().join("out");
+    assert!(run(&scene, &out).status.success());
+    std::fs::write(out.join("mine.csv"), "x").unwrap();
+    assert!(refused(&run(&scene, &out)));
+    assert!(out.join("mine.csv").exists());
+    std::fs::remove_file(out.join("mine.csv")).unwrap();
+    assert!(
+        run(&scene, &out).status.success(),
+        "an earlier run's folder is replaced"
+    );
+    // A link to a folder is written through and stays a link.
+    #[cfg(unix)]
+    {
+        let real = dir.path().join("real");
+        std::fs::create_dir(&real).unwrap();
+        let link = dir.path().join("link");
+        std::os::unix::fs::symlink(&real, &link).unwrap();
+        assert!(run(&scene, &link).status.success());
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert!(real.join("manifest.json").exists() && real.join("timeseries.csv").exists());
+        assert!(run(&scene, &link).status.success(), "and replaced again");
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+    }
+}
+
+#[test]
 fn writers_refuse_non_finite_values_and_names_outside_the_folder() {
     let dir = tempfile::tempdir().unwrap();
     let mut out = OutputDir::create(&dir.path().join("out")).unwrap();
