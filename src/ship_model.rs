@@ -23,6 +23,11 @@ use crate::weights::{self, Component, WeightSummary};
 /// fixed, so that the inertia is the same whatever mesh a command uses.
 pub const STRUCTURE_MESH_REFINEMENT: usize = DEFAULT_MESH_REFINEMENT;
 
+/// The most triangles a hull mesh of [`ShipOptions::ship`] may have (about 2 GB of mesh and
+/// clipping index, measured at 220 bytes per triangle; the shipped specs stay under it at the
+/// highest refinement: gunnerus, the finest table, has 7.8 million there).
+pub const MAX_MESH_TRIANGLES: usize = 10_000_000;
+
 /// A ship with its hull mesh and structural weights.
 #[derive(Debug, Clone)]
 pub struct ShipModel {
@@ -118,11 +123,26 @@ impl ShipOptions {
     /// `name` is the ship's name.
     pub fn ship(&self, spec: &ShipSpec, file: &str, name: &str) -> Result<Ship> {
         self.check()?;
-        if self.scale == ScaleFactors::ONE {
-            validate(spec, file, name)
+        let ship = if self.scale == ScaleFactors::ONE {
+            validate(spec, file, name)?
         } else {
-            validate(&scale_spec(spec, self.scale), file, name)
+            validate(&scale_spec(spec, self.scale), file, name)?
+        };
+        // The mesh grows with the offsets table times the refinement squared: a fine table at
+        // a high refinement would take gigabytes (refused before anything is built).
+        let bound = crate::hull::mesh::triangle_bound(ship.grid(), self.refinement);
+        if bound > MAX_MESH_TRIANGLES {
+            return Err(Error::input(
+                "refinement",
+                format!(
+                    "refinement {} of {file}'s {} stations × {} waterlines gives a hull mesh of up to {bound} triangles, more than the limit {MAX_MESH_TRIANGLES}: take a lower refinement",
+                    self.refinement,
+                    ship.grid().x.len(),
+                    ship.grid().z.len()
+                ),
+            ));
         }
+        Ok(ship)
     }
 
     /// The design loading condition of `ship` with the fills applied (a failed fill is an

@@ -217,6 +217,19 @@ impl HullMesh {
 
 /// Refines the grid: every station interval and every waterline interval is cut into `r` parts,
 /// with half-breadths from the bilinear surface.
+/// An upper bound on the triangles of [`HullMesh::from_grid`] at `refinement`, from the
+/// grid's size alone (nothing is built): four per refined cell on each side, and the strips of
+/// the ends, the bottom and the deck.
+pub fn triangle_bound(grid: &OffsetGrid, refinement: usize) -> usize {
+    let r = refinement.max(1);
+    let nx = grid.x.len().saturating_sub(1).saturating_mul(r) + 1;
+    let nz = grid.z.len().saturating_sub(1).saturating_mul(r) + 1;
+    (nx - 1)
+        .saturating_mul(nz - 1)
+        .saturating_mul(8)
+        .saturating_add(nx.saturating_add(nz).saturating_mul(8))
+}
+
 fn refine(grid: &OffsetGrid, r: usize) -> (Vec<f64>, Vec<f64>, Vec<Vec<f64>>) {
     let n = grid.x.len();
     let m = grid.z.len();

@@ -414,3 +414,39 @@ fn radii_of_gyration_from_the_spec_and_the_command_line_set_the_roll_period() {
     assert_eq!(code, 2);
     assert!(err.contains("--kxx"), "{err}");
 }
+
+#[test]
+fn a_mesh_too_large_for_memory_is_refused_before_it_is_built() {
+    // A fine offsets table (140 stations × 140 waterlines, within the spec's limits) at
+    // refinement 16 would be a mesh of about 40 million triangles and 9 GB (found by hostile
+    // testing: it ran out of memory). Refused with exit 2 naming the refinement.
+    let mut spec: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(repo("specs/vesseljs/barge.json")).unwrap())
+            .unwrap();
+    let n = 140;
+    let axis: Vec<f64> = (0..n).map(|i| i as f64 / (n - 1) as f64).collect();
+    let hb = &mut spec["structure"]["hull"]["halfBreadths"];
+    hb["waterlines"] = serde_json::json!(axis);
+    hb["stations"] = serde_json::json!(axis);
+    hb["table"] = serde_json::json!(vec![vec![1.0; n]; n]);
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("fine_barge.json");
+    std::fs::write(&file, spec.to_string()).unwrap();
+    let f = file.to_str().unwrap();
+    let (code, _, err) = keel(&["hydro", f, "--refinement", "16"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("refinement") && err.contains("limit"), "{err}");
+    let bound = keel::hull::mesh::triangle_bound;
+    // The bound holds for the shipped specs' meshes, and leaves them every refinement.
+    for name in ["PX121", "barge", "gunnerus", "PX121_dbb"] {
+        let text = std::fs::read_to_string(repo(&format!("specs/vesseljs/{name}.json"))).unwrap();
+        let ship = keel::spec::validate::ship_from_str(&text, name, name).unwrap();
+        let mesh = keel::hull::HullMesh::from_grid(ship.grid(), 3);
+        assert!(bound(ship.grid(), 3) >= mesh.triangles.len(), "{name}");
+        assert!(
+            bound(ship.grid(), keel::ship::MAX_MESH_REFINEMENT)
+                <= keel::ship_model::MAX_MESH_TRIANGLES,
+            "{name}"
+        );
+    }
+}
