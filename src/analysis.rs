@@ -107,9 +107,14 @@ pub fn hydro_at_draft_even_keel(
     let (x_ap, x_fp) = equilibrium::perpendiculars(ship);
     let mut r = HydroReport::at_draft(&ship.name, &h, rho, x_ap, x_fp, &ship.warnings);
     if let Some(kg) = kg {
-        if !kg.is_finite() {
-            return Err(Error::input("--kg", "expected a finite height in m"));
-        }
+        // The range `rao` takes (a KG outside it is a typing error, not a ship).
+        let depth = ship.dims.depth;
+        finite_in(
+            "--kg",
+            kg,
+            kg >= -depth && kg <= 10.0 * depth + 100.0,
+            "a KG from one depth below the base to 10 depths + 100 m above it",
+        )?;
         r.kg_m = Some(kg);
         r.gmt_m = Some(h.kb + h.bmt - kg);
         r.gml_m = Some(h.kb + h.bml - kg);

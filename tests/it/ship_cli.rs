@@ -450,3 +450,33 @@ fn a_mesh_too_large_for_memory_is_refused_before_it_is_built() {
         );
     }
 }
+
+#[test]
+fn hydro_refuses_a_kg_that_is_no_ship() {
+    // `rao` refused these already; `hydro --draft --kg` printed a GM of −1e300 m (found by
+    // hostile testing). Refused with exit 2 naming --kg; a KG in range is taken.
+    for kg in ["1e300", "-1e6", "500"] {
+        let (code, _, err) = keel(&[
+            "hydro",
+            "specs/vesseljs/barge.json",
+            "--draft",
+            "1",
+            "--kg",
+            kg,
+        ]);
+        assert_eq!(code, 2, "--kg {kg}: {err}");
+        assert!(err.contains("--kg"), "{err}");
+    }
+    let (code, out, err) = keel(&[
+        "hydro",
+        "specs/vesseljs/barge.json",
+        "--draft",
+        "1",
+        "--kg",
+        "2.5",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["kg_m"].as_f64(), Some(2.5));
+}
