@@ -201,7 +201,7 @@ fn scene_waves(scene: &Scene) -> (Sea, Option<RegularWave>) {
     let env = &scene.spec.environment;
     let g = env.gravity_m_s2;
     match &env.waves {
-        None | Some(WavesSpec::Calm) => (Sea::calm(), None),
+        None | Some(WavesSpec::Calm {}) => (Sea::calm(), None),
         Some(WavesSpec::Regular {
             amplitude_m,
             period_s,

@@ -77,8 +77,9 @@ fn default_g() -> f64 {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum WavesSpec {
-    /// Still water.
-    Calm,
+    /// Still water. (A variant with no fields, not a unit variant: serde lets extra keys
+    /// through a unit variant of an internally tagged enum, `deny_unknown_fields` or not.)
+    Calm {},
     /// One regular wave.
     Regular {
         /// Amplitude, m.
@@ -1033,7 +1034,7 @@ fn check(s: &Scene) -> Result<()> {
         pos("environment.depth_m", d)?;
     }
     match &sp.environment.waves {
-        None | Some(WavesSpec::Calm) => {}
+        None | Some(WavesSpec::Calm {}) => {}
         Some(WavesSpec::Regular {
             amplitude_m,
             period_s,

@@ -535,3 +535,24 @@ fn a_scene_edited_after_loading_is_checked_again_before_it_runs() {
     );
     assert_eq!(e.exit_code(), 2);
 }
+
+#[test]
+fn a_key_beside_calm_waves_is_refused_like_any_unknown_key() {
+    // `{"type": "calm", "amplitude_m": 1}` ran as still water without a word (a unit variant
+    // of an internally tagged enum lets extra keys through; found by hostile testing).
+    let scene = |waves: Value| {
+        serde_json::json!({
+            "name": "t",
+            "environment": { "waves": waves },
+            "vessels": [{ "id": "b", "spec": repo("specs/vesseljs/barge.json") }],
+            "simulation": { "dt_s": 0.01, "duration_s": 1 }
+        })
+    };
+    let load = |v: Value| keel::scene::Scene::from_value(v, "t.json", Path::new("."), &[]);
+    assert!(load(scene(serde_json::json!({ "type": "calm" }))).is_ok());
+    for extra in ["amplitude_m", "foo"] {
+        let e = load(scene(serde_json::json!({ "type": "calm", extra: 1 }))).unwrap_err();
+        assert_eq!(e.exit_code(), 2);
+        assert!(e.to_string().contains(extra), "{e}");
+    }
+}
