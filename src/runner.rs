@@ -251,7 +251,7 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
     let (sea, regular) = scene_sea(scene);
     let mut models: Vec<VesselModel> = Vec::new();
     let mut initial = Vec::new();
-    let mut warnings = Vec::new();
+    let mut warnings = timing_warnings(sp);
     for (i, v) in sp.vessels.iter().enumerate() {
         let loaded = scene_ship(scene, i)?;
         let (base, w) = (&loaded.model, &loaded.weights);
@@ -1070,6 +1070,30 @@ pub struct RunOutcome {
     pub out: PathBuf,
     /// Warnings about the model.
     pub warnings: Vec<String>,
+}
+
+/// Warnings for a duration or a sample interval that is not a whole number of time steps: a
+/// run takes the nearest whole number ([`simulate_into`]), so it says what it took.
+fn timing_warnings(sp: &crate::scene::SceneSpec) -> Vec<String> {
+    let dt = sp.simulation.dt_s;
+    let whole = |v: f64| {
+        let n = (v / dt).round().max(1.0);
+        ((n * dt - v).abs() > 1e-9 * v.max(dt)).then_some(n * dt)
+    };
+    let mut w = Vec::new();
+    if let Some(took) = whole(sp.simulation.duration_s) {
+        w.push(format!(
+            "simulation.duration_s {} s is not a whole number of time steps of {dt} s: the run ends at {took} s",
+            sp.simulation.duration_s
+        ));
+    }
+    if let Some(took) = whole(sp.output.sample_dt_s) {
+        w.push(format!(
+            "output.sample_dt_s {} s is not a whole number of time steps of {dt} s: rows are {took} s apart",
+            sp.output.sample_dt_s
+        ));
+    }
+    w
 }
 
 /// Runs a scene into the output folder `out` (staged, and renamed into place when complete):

@@ -556,3 +556,32 @@ fn a_key_beside_calm_waves_is_refused_like_any_unknown_key() {
         assert!(e.to_string().contains(extra), "{e}");
     }
 }
+
+#[test]
+fn a_duration_or_sample_interval_between_time_steps_is_said() {
+    // With dt 0.01 s, sample_dt 0.015 s gave rows 0.02 s apart and duration 1.009 s ended at
+    // 1.01 s, without a word (found by hostile testing): the run says what it took.
+    let scene = |duration: f64, sample: f64| {
+        let v = serde_json::json!({
+            "name": "t",
+            "vessels": [{ "id": "b", "spec": repo("specs/vesseljs/barge.json") }],
+            "simulation": { "dt_s": 0.01, "duration_s": duration },
+            "output": { "sample_dt_s": sample }
+        });
+        let sc = keel::scene::Scene::from_value(v, "t.json", Path::new("."), &[]).unwrap();
+        keel::runner::build_world(&sc).unwrap().warnings
+    };
+    let w = scene(1.009, 0.015);
+    assert!(
+        w.iter()
+            .any(|w| w.contains("duration_s") && w.contains("1.01 s")),
+        "{w:?}"
+    );
+    assert!(
+        w.iter()
+            .any(|w| w.contains("sample_dt_s") && w.contains("0.02 s apart")),
+        "{w:?}"
+    );
+    let w = scene(1.5, 0.05);
+    assert!(!w.iter().any(|w| w.contains("time steps")), "{w:?}");
+}
