@@ -6,7 +6,8 @@
 //! `roll_n_m_s_rad`, `pitch_n_m_s_rad`, `yaw_n_m_s_rad` (linear coefficients); `heave_ratio`,
 //! `roll_ratio`, `pitch_ratio` (fractions of critical, B = 2 ζ sqrt(C (M + A))); the paper's
 //! `c_d_m_s` (B11 = ρ B T C_D, B22 = ρ L T C_D, B33 = ρ Awp C_D), `b44_n_m_s`, `b55_n_m_s`.
-//! An explicit coefficient wins over a ratio, a ratio over C_D. Defaults: 5 % of critical in
+//! An explicit coefficient wins over a ratio, a ratio over C_D (a scene refuses two forms for
+//! one DOF; C_D, for surge, sway and heave together, is the base they override). Defaults: 5 % of critical in
 //! heave, roll and pitch, and a 30 s time constant (m + A)/B in surge, sway and yaw.
 
 use nalgebra::{Complex, Matrix3, Matrix6, UnitQuaternion, Vector2, Vector3};

@@ -1257,6 +1257,51 @@ fn check(s: &Scene) -> Result<()> {
                 within(format!("{p}.{group}.{k}"), val, 0.0, top)?;
             }
         }
+        // One DOF's damping in two forms (a coefficient, a ratio of critical, the paper's
+        // roll or pitch coefficient) would leave one unused: refused (`c_d_m_s`, a drag
+        // velocity for surge, sway and heave together, stays the base the others override).
+        let d = &v.damping;
+        for (dof, forms) in [
+            (
+                "heave",
+                [
+                    ("heave_n_s_m", d.heave_n_s_m),
+                    ("heave_ratio", d.heave_ratio),
+                    ("", None),
+                ],
+            ),
+            (
+                "roll",
+                [
+                    ("roll_n_m_s_rad", d.roll_n_m_s_rad),
+                    ("roll_ratio", d.roll_ratio),
+                    ("b44_n_m_s", d.b44_n_m_s),
+                ],
+            ),
+            (
+                "pitch",
+                [
+                    ("pitch_n_m_s_rad", d.pitch_n_m_s_rad),
+                    ("pitch_ratio", d.pitch_ratio),
+                    ("b55_n_m_s", d.b55_n_m_s),
+                ],
+            ),
+        ] {
+            let given: Vec<&str> = forms
+                .iter()
+                .filter(|(_, v)| v.is_some())
+                .map(|(k, _)| *k)
+                .collect();
+            if given.len() > 1 {
+                return Err(e(
+                    format!("{p}.damping.{}", given[1]),
+                    format!(
+                        "{dof} damping is given twice ({}): give one of them",
+                        given.join(" and ")
+                    ),
+                ));
+            }
+        }
         match &v.hydrodynamics {
             Some(h) => {
                 let q = format!("{p}.hydrodynamics");

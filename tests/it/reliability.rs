@@ -585,3 +585,40 @@ fn a_duration_or_sample_interval_between_time_steps_is_said() {
     let w = scene(1.5, 0.05);
     assert!(!w.iter().any(|w| w.contains("time steps")), "{w:?}");
 }
+
+#[test]
+fn one_dofs_damping_in_two_forms_is_refused() {
+    // heave_ratio beside heave_n_s_m was silently unused (found by hostile testing). C_D
+    // (surge, sway and heave together) with a heave ratio is the documented base and
+    // override, and is taken.
+    let scene = |damping: Value| {
+        let v = serde_json::json!({
+            "name": "t",
+            "vessels": [{ "id": "b", "spec": repo("specs/vesseljs/barge.json"), "damping": damping }],
+            "simulation": { "dt_s": 0.01, "duration_s": 1 }
+        });
+        keel::scene::Scene::from_value(v, "t.json", Path::new("."), &[])
+    };
+    for (d, key) in [
+        (
+            serde_json::json!({ "heave_ratio": 0.1, "heave_n_s_m": 1000 }),
+            "heave",
+        ),
+        (
+            serde_json::json!({ "roll_ratio": 0.1, "b44_n_m_s": 5 }),
+            "roll",
+        ),
+        (
+            serde_json::json!({ "pitch_n_m_s_rad": 1, "pitch_ratio": 0.1 }),
+            "pitch",
+        ),
+    ] {
+        let e = scene(d).unwrap_err();
+        assert_eq!(e.exit_code(), 2);
+        assert!(
+            e.to_string().contains("damping") && e.to_string().contains(key),
+            "{e}"
+        );
+    }
+    assert!(scene(serde_json::json!({ "c_d_m_s": 5, "heave_ratio": 0.1 })).is_ok());
+}
