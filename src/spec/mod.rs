@@ -536,13 +536,22 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Res
         return Err(empty_file(file));
     }
     check_duplicate_keys(text, file)?;
-    // Fast path; on failure parse again with path tracking to say where.
-    if let Ok(v) = serde_json::from_str::<T>(text) {
-        return Ok(v);
-    }
+    // Through the checked adapter, which also refuses an array where an object belongs (serde
+    // fills a struct from an array by position); on failure, serde's own error is said with
+    // path tracking below when serde has one, else the adapter's.
+    let refused = match checked::from_str::<T>(text, file) {
+        Ok((v, _)) => return Ok(v),
+        Err(e) => e,
+    };
     let de = &mut serde_json::Deserializer::from_str(text);
     let parsed: std::result::Result<T, _> = serde_path_to_error::deserialize(&mut *de);
-    let value = parsed.map_err(|e| {
+    // serde trying to fill a struct from an array by position: the adapter says it better.
+    if let Err(e) = &parsed
+        && e.inner().to_string().contains("expected struct")
+    {
+        return Err(refused);
+    }
+    let _serde_took_it: T = parsed.map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
         let syntax = matches!(
@@ -588,7 +597,8 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Res
         column: e.column(),
         reason: strip_position(&e.to_string()),
     })?;
-    Ok(value)
+    // serde takes it: only the adapter's checks refuse it.
+    Err(refused)
 }
 
 /// The error for a file with nothing but white space.

@@ -320,3 +320,39 @@ fn bad_sweep_files_exit_2_naming_the_field() {
         assert_eq!(code, 2, "{args:?}: {err}");
     }
 }
+
+#[test]
+fn an_array_where_an_object_belongs_is_refused() {
+    // serde fills a struct from an array by position: a sweep file, its criteria and a scene
+    // written as arrays ran (found by hostile testing). Each is refused with exit 2.
+    let dir = tempfile::tempdir().unwrap();
+    let scene = repo("tests/data/sweep/heave_scene.json");
+    let cases = [
+        serde_json::json!(["d", scene, 30, 0, [], { "waves.period_s": [7] }, null, [], null]),
+        serde_json::json!({
+            "scene": scene,
+            "grid": { "waves.period_s": [7] },
+            "criteria": [["heave", "psv.heave_m", "max_abs", 0.5]]
+        }),
+    ];
+    for (k, v) in cases.iter().enumerate() {
+        let f = dir.path().join(format!("s{k}.json"));
+        std::fs::write(&f, v.to_string()).unwrap();
+        let e = Sweep::load(&f).unwrap_err();
+        assert_eq!(e.exit_code(), 2, "{e}");
+        assert!(e.to_string().contains("object"), "{e}");
+    }
+    // A scene's fields in their order (name, description, environment, vessels, equipment,
+    // simulation, output), and an empty array.
+    let positional = serde_json::json!([
+        "arr", "d", { "waves": null },
+        [{ "id": "b", "spec": repo("specs/vesseljs/barge.json") }],
+        [], { "dt_s": 0.01, "duration_s": 1 }, { "sample_dt_s": 0.05 }
+    ]);
+    for doc in [positional, serde_json::json!([])] {
+        let e = keel::scene::Scene::from_value(doc, "s.json", &repo("tests/data/sweep"), &[])
+            .unwrap_err();
+        assert_eq!(e.exit_code(), 2, "{e}");
+        assert!(e.to_string().contains("object"), "{e}");
+    }
+}
