@@ -222,8 +222,27 @@ fn offsets_grid(cx: &Ctx, spec: &ShipSpec, dims: &HullDimensions) -> Result<Offs
     if hb.waterlines[m - 1] <= hb.waterlines[0] {
         return Err(cx.err(format!("{p}.waterlines"), "the waterlines span no height"));
     }
+    // Offsets are fractions: stations of LOA (0 aft to 1 forward), waterlines of the depth
+    // from the baseline (above 1 where the hull rises above the depth), half-breadths of
+    // BOA/2. Beyond these by more than 5 % the table contradicts the main dimensions.
+    const SLACK: f64 = 0.05;
+    if let Some(j) = hb.waterlines.iter().position(|w| *w < -SLACK) {
+        return Err(cx.err(
+            format!("{p}.waterlines[{j}]"),
+            format!(
+                "expected a fraction of the depth above the baseline (0 or more), found {}",
+                hb.waterlines[j]
+            ),
+        ));
+    }
     for (i, s) in hb.stations.iter().enumerate() {
         cx.finite(|| format!("{p}.stations[{i}]"), *s)?;
+        if !(-SLACK..=1.0 + SLACK).contains(s) {
+            return Err(cx.err(
+                format!("{p}.stations[{i}]"),
+                format!("expected a fraction of LOA from 0 (aft) to 1 (forward), found {s}"),
+            ));
+        }
         if i > 0 && *s <= hb.stations[i - 1] {
             return Err(cx.err(
                 format!("{p}.stations[{i}]"),
@@ -258,6 +277,14 @@ fn offsets_grid(cx: &Ctx, spec: &ShipSpec, dims: &HullDimensions) -> Result<Offs
                 None => 0.0,
                 Some(v) => cx.non_negative(|| format!("{p}.table[{j}][{i}]"), *v)?,
             };
+            if v > 1.0 + SLACK {
+                return Err(cx.err(
+                    format!("{p}.table[{j}][{i}]"),
+                    format!(
+                        "expected a fraction of half the beam (BOA/2) from 0 to 1, found {v}: wider than the hull's BOA"
+                    ),
+                ));
+            }
             any |= v > 0.0;
             out.push(v * dims.boa / 2.0);
         }
