@@ -446,6 +446,15 @@ pub fn bem_report(
             w > 0.0 && w <= 100.0,
             "a frequency from 0 to 100 rad/s",
         )?;
+        // Above its highest frequency the database says nothing (below its lowest, A tends
+        // to A(0) and B to 0).
+        let top = db.omega.last().copied().unwrap_or(0.0);
+        finite_in(
+            "--omega",
+            w,
+            w <= top * (1.0 + 1e-9),
+            &format!("at most the database's highest frequency {top} rad/s"),
+        )?;
     }
     let m = mass.copied().or(db.inertia);
     let periods = match (m, db.stiffness) {

@@ -305,6 +305,17 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             Some(h) => {
                 let (hydro, warning) = vessel_hydro(scene, i, h, model, w, &fc)?;
                 warnings.extend(warning);
+                // The database says nothing above its highest frequency (wave components
+                // beyond its frequencies are said where the excitation is set up).
+                let top = hydro.db.omega.last().copied().unwrap_or(0.0);
+                if let Radiation::Constant { omega, .. } = hydro.radiation
+                    && omega > top * (1.0 + 1e-9)
+                {
+                    warnings.push(format!(
+                        "vessel {}: hydrodynamics.omega_rad_s {omega} lies above the database's highest frequency {top} rad/s: A and B are held at their values there",
+                        v.id
+                    ));
+                }
                 Some(std::sync::Arc::new(hydro))
             }
             None => None,

@@ -560,3 +560,31 @@ fn the_hull_mesh_exported_for_a_bem_solver_floats_at_its_waterline() {
         s.volume
     );
 }
+
+#[test]
+fn a_frequency_above_the_database_is_refused_or_said() {
+    // `keel bem --omega 50` printed the values at the database's highest frequency (3 rad/s)
+    // labelled "at ω = 50" (found by hostile testing): refused with exit 2 naming --omega.
+    let db = repo("specs/bem/box_case_A.nc");
+    let top = bem::load(&db).unwrap().omega.last().copied().unwrap();
+    let (code, err) = keel_cli(&["bem", db.to_str().unwrap(), "--omega", "50"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--omega") && err.contains("highest frequency"),
+        "{err}"
+    );
+    let inside = format!("{}", 0.5 * top);
+    let (code, err) = keel_cli(&["bem", db.to_str().unwrap(), "--omega", &inside]);
+    assert_eq!(code, 0, "{err}");
+    // A scene says when its constant model's frequency lies above the database.
+    let scene = keel::scene::load(
+        &repo("scenes/bem_box_free_decay.json"),
+        &[
+            "vessels.0.hydrodynamics.radiation=\"constant\"".into(),
+            format!("vessels.0.hydrodynamics.omega_rad_s={}", 2.0 * top),
+        ],
+    )
+    .unwrap();
+    let w = keel::runner::build_world(&scene).unwrap().warnings;
+    assert!(w.iter().any(|w| w.contains("highest frequency")), "{w:?}");
+}
