@@ -291,6 +291,19 @@ impl HydroDatabase {
         if let Some(c) = &self.stiffness {
             matrix("hydrostatic_stiffness", c)?;
         }
+        if let Some(m) = &self.inertia {
+            matrix("inertia_matrix", m)?;
+            // A body's mass and moments of inertia are positive.
+            if let Some(j) = (0..6).find(|&j| m[(j, j)].is_nan() || m[(j, j)] <= 0.0) {
+                return Err(e(
+                    "inertia_matrix",
+                    format!(
+                        "expected a positive mass or moment of inertia on the diagonal, found {} at [{j}][{j}]",
+                        m[(j, j)]
+                    ),
+                ));
+            }
+        }
         if let Some(x) = &self.excitation {
             if let Some(h) = self
                 .headings
@@ -348,6 +361,14 @@ impl HydroDatabase {
         }
         if !self.reference_point.iter().all(|v| v.is_finite()) {
             return Err(e("rotation_center", "non-finite reference point".into()));
+        }
+        if let Some(v) = self.reference_point.iter().find(|v| v.abs() > 1e5) {
+            return Err(e(
+                "rotation_center",
+                format!(
+                    "expected coordinates within ±100 km of the database's origin, found {v} m"
+                ),
+            ));
         }
         Ok(())
     }

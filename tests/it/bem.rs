@@ -588,3 +588,25 @@ fn a_frequency_above_the_database_is_refused_or_said() {
     let w = keel::runner::build_world(&scene).unwrap().warnings;
     assert!(w.iter().any(|w| w.contains("highest frequency")), "{w:?}");
 }
+
+#[test]
+fn a_database_with_no_body_inertia_or_a_far_reference_is_refused() {
+    // A NaN or negative mass in inertia_matrix, or a rotation centre 1e300 m away, was taken
+    // (the natural periods became null; found by hostile testing).
+    let good = bem::load(&repo("specs/bem/box_case_A.nc")).unwrap();
+    assert!(good.check().is_ok());
+    for (k, v) in [(2, f64::NAN), (0, -1.0), (4, 0.0)] {
+        let mut db = good.clone();
+        db.inertia.as_mut().unwrap()[(k, k)] = v;
+        let e = db.check().unwrap_err();
+        assert!(e.to_string().contains("inertia_matrix"), "{e}");
+    }
+    let mut db = good.clone();
+    db.reference_point.z = 1e300;
+    assert!(
+        db.check()
+            .unwrap_err()
+            .to_string()
+            .contains("rotation_center")
+    );
+}
