@@ -891,6 +891,23 @@ fn check_dt(scene: &Scene, models: &[VesselModel], loads: &[LoadModel]) -> Resul
             );
         }
     }
+    for l in loads {
+        // The wire's dashpot acts on the load through forces set once per step (explicitly):
+        // a step longer than the load's time constant m/c overshoots and grows without bound.
+        let c = l.wire.damping_n_s_m;
+        if c > 0.0 && dt > l.mass / c {
+            return Err(Error::spec(
+                &scene.file,
+                "simulation.dt_s",
+                format!(
+                    "{dt} s is too large for load {}'s wire damping of {c:.4e} N·s/m on {:.4e} kg: a step must be at most the time constant m/c = {:.4e} s (use a smaller dt_s, or less wire damping)",
+                    l.id,
+                    l.mass,
+                    l.mass / c
+                ),
+            ));
+        }
+    }
     if dt > shortest.0 / MIN_STEPS_PER_PERIOD {
         return Err(Error::spec(
             &scene.file,

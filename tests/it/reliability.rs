@@ -622,3 +622,23 @@ fn one_dofs_damping_in_two_forms_is_refused() {
     }
     assert!(scene(serde_json::json!({ "c_d_m_s": 5, "heave_ratio": 0.1 })).is_ok());
 }
+
+#[test]
+fn a_wire_damped_beyond_what_the_step_can_carry_is_refused() {
+    // A wire damping of 1e7 N·s/m (within its documented range) on the 5 t load of
+    // `aframe_lift` diverged within a second (found by hostile testing): its time constant
+    // m/c = 0.5 ms is shorter than the step. Refused with exit 2 naming dt_s and the damping;
+    // the shipped scene (2 % of critical) is taken.
+    let path = repo("scenes/aframe_lift.json");
+    let ok = keel::scene::load(&path, &[]).unwrap();
+    assert!(keel::runner::build_world(&ok).is_ok());
+    let sc = keel::scene::load(&path, &["equipment.0.wire.damping_n_s_m=1e7".into()]).unwrap();
+    let Err(e) = keel::runner::build_world(&sc) else {
+        panic!("a wire damped beyond the step is refused");
+    };
+    assert_eq!(e.exit_code(), 2);
+    assert!(
+        e.to_string().contains("dt_s") && e.to_string().contains("wire damping"),
+        "{e}"
+    );
+}
