@@ -21,6 +21,18 @@ pub fn finite_in(what: &str, v: f64, ok: bool, expect: &str) -> Result<f64> {
     }
 }
 
+/// Checks a KG given on the command line (m above the baseline): from one depth below the
+/// base to 10 depths + 100 m above it (outside, it is a typing error, not a ship).
+pub fn check_kg(ship: &Ship, kg: f64) -> Result<f64> {
+    let depth = ship.dims.depth;
+    finite_in(
+        "--kg",
+        kg,
+        kg >= -depth && kg <= 10.0 * depth + 100.0,
+        "a KG from one depth below the base to 10 depths + 100 m above it",
+    )
+}
+
 /// Checks an even-keel draft (m above the baseline): within the hull, at least 1 mm above its
 /// bottom and at most the top of its offsets; `what` names it in the error.
 pub fn check_draft(ship: &Ship, t: f64, what: &str) -> Result<f64> {
@@ -107,14 +119,7 @@ pub fn hydro_at_draft_even_keel(
     let (x_ap, x_fp) = equilibrium::perpendiculars(ship);
     let mut r = HydroReport::at_draft(&ship.name, &h, rho, x_ap, x_fp, &ship.warnings);
     if let Some(kg) = kg {
-        // The range `rao` takes (a KG outside it is a typing error, not a ship).
-        let depth = ship.dims.depth;
-        finite_in(
-            "--kg",
-            kg,
-            kg >= -depth && kg <= 10.0 * depth + 100.0,
-            "a KG from one depth below the base to 10 depths + 100 m above it",
-        )?;
+        check_kg(ship, kg)?;
         r.kg_m = Some(kg);
         r.gmt_m = Some(h.kb + h.bmt - kg);
         r.gml_m = Some(h.kb + h.bml - kg);
@@ -172,13 +177,7 @@ pub fn jensen_ship(l: &LoadedShip, even_keel: Option<(f64, f64)>) -> Result<(Jen
             t >= g.z_bottom() + 1e-3 && t <= g.z_top(),
             "a draft within the hull, at least 1 mm above its bottom",
         )?;
-        let depth = ship.dims.depth;
-        finite_in(
-            "--kg",
-            kg,
-            kg >= -depth && kg <= 10.0 * depth + 100.0,
-            "a KG from one depth below the base to 10 depths + 100 m above it",
-        )?;
+        check_kg(ship, kg)?;
         let h = ship.offsets.at_draft(t);
         return Ok((
             JensenShip {

@@ -1300,6 +1300,31 @@ mod tests {
         }
     }
 
+    /// The fast wrench of call `k` equals the pointwise quadrature to round-off: 1e-10 of the
+    /// force (sums of a few hundred terms), and of the force times 10 m for the torque; the box
+    /// floats (its force is above 1e6 N).
+    fn assert_pointwise(
+        fast: &mut FroudeKrylov,
+        mesh: &BodyMesh,
+        s: &BodyState,
+        sea: &Sea,
+        t: f64,
+        k: usize,
+    ) {
+        let a = fast.wrench(mesh, s, sea, t, 1025.0, 9.81);
+        let b = froude_krylov_pointwise(mesh, s, sea, t, 1025.0, 9.81);
+        let scale = b.force.norm();
+        assert!(scale > 1e6, "the box floats: {scale} N");
+        assert!(
+            (a.force - b.force).norm() < 1e-10 * scale,
+            "{k}: {a:?} vs {b:?}"
+        );
+        assert!(
+            (a.torque - b.torque).norm() < 1e-10 * scale * 10.0,
+            "{k}: {a:?} vs {b:?}"
+        );
+    }
+
     #[test]
     fn a_mesh_with_an_edge_of_three_triangles_gets_the_pointwise_wrench() {
         // The fin's share of its edge is not in that edge's sums (the edge holds two): it is
@@ -1317,18 +1342,7 @@ mod tests {
                 linvel: Vector3::zeros(),
                 angvel: Vector3::zeros(),
             };
-            let a = fast.wrench(&mesh, &s, &sea, t, 1025.0, 9.81);
-            let b = froude_krylov_pointwise(&mesh, &s, &sea, t, 1025.0, 9.81);
-            let scale = b.force.norm();
-            assert!(scale > 1e6, "the box floats: {scale} N");
-            assert!(
-                (a.force - b.force).norm() < 1e-10 * scale,
-                "{k}: {a:?} vs {b:?}"
-            );
-            assert!(
-                (a.torque - b.torque).norm() < 1e-10 * scale * 10.0,
-                "{k}: {a:?} vs {b:?}"
-            );
+            assert_pointwise(&mut fast, &mesh, &s, &sea, t, k);
         }
     }
 
@@ -1354,18 +1368,7 @@ mod tests {
                 linvel: Vector3::zeros(),
                 angvel: Vector3::zeros(),
             };
-            let a = fast.wrench(&mesh, &s, &sea, t, 1025.0, 9.81);
-            let b = froude_krylov_pointwise(&mesh, &s, &sea, t, 1025.0, 9.81);
-            let scale = b.force.norm();
-            assert!(scale > 1e6, "the box floats: {scale} N");
-            assert!(
-                (a.force - b.force).norm() < 1e-10 * scale,
-                "{k}: {a:?} vs {b:?}"
-            );
-            assert!(
-                (a.torque - b.torque).norm() < 1e-10 * scale * 10.0,
-                "{k}: {a:?} vs {b:?}"
-            );
+            assert_pointwise(&mut fast, &mesh, &s, &sea, t, k);
         }
     }
 
