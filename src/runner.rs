@@ -1028,8 +1028,8 @@ pub fn simulate_into(
         err = Some(e);
     } else {
         let dt = world.dt();
-        let steps = (duration / dt).round() as usize;
-        let every = ((sample_dt / dt).round() as usize).max(1);
+        let steps = run_steps(duration, dt);
+        let every = sample_every(sample_dt, dt);
         // Energy must not grow in still water with no loads and no added force models.
         let calm = world.sea.components.is_empty()
             && world.load_models().count() == 0
@@ -1104,24 +1104,33 @@ pub struct RunOutcome {
 /// run takes the nearest whole number ([`simulate_into`]), so it says what it took.
 fn timing_warnings(sp: &crate::scene::SceneSpec) -> Vec<String> {
     let dt = sp.simulation.dt_s;
-    let whole = |v: f64| {
-        let n = (v / dt).round().max(1.0);
-        ((n * dt - v).abs() > 1e-9 * v.max(dt)).then_some(n * dt)
-    };
+    let off = |v: f64, took: f64| (took - v).abs() > 1e-9 * v.max(dt);
     let mut w = Vec::new();
-    if let Some(took) = whole(sp.simulation.duration_s) {
+    let (d, s) = (sp.simulation.duration_s, sp.output.sample_dt_s);
+    let end = run_steps(d, dt) as f64 * dt;
+    if off(d, end) {
         w.push(format!(
-            "simulation.duration_s {} s is not a whole number of time steps of {dt} s: the run ends at {took} s",
-            sp.simulation.duration_s
+            "simulation.duration_s {d} s is not a whole number of time steps of {dt} s: the run ends at {end} s"
         ));
     }
-    if let Some(took) = whole(sp.output.sample_dt_s) {
+    let apart = sample_every(s, dt) as f64 * dt;
+    if off(s, apart) {
         w.push(format!(
-            "output.sample_dt_s {} s is not a whole number of time steps of {dt} s: rows are {took} s apart",
-            sp.output.sample_dt_s
+            "output.sample_dt_s {s} s is not a whole number of time steps of {dt} s: rows are {apart} s apart"
         ));
     }
     w
+}
+
+/// The time steps a run of `duration` (s) takes at `dt` (s): the nearest whole number.
+fn run_steps(duration: f64, dt: f64) -> usize {
+    (duration / dt).round() as usize
+}
+
+/// Every how many time steps of `dt` (s) a row is sampled for `sample_dt` (s): the nearest
+/// whole number, at least 1.
+fn sample_every(sample_dt: f64, dt: f64) -> usize {
+    ((sample_dt / dt).round() as usize).max(1)
 }
 
 /// Runs a scene into the output folder `out` (staged, and renamed into place when complete):
