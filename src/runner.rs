@@ -554,7 +554,7 @@ fn vessel_hydro(
     model: &ShipModel,
     w: &crate::weights::WeightSummary,
     fc: &crate::hydrostatics::FloatingCondition,
-) -> Result<(VesselHydro, Option<String>)> {
+) -> Result<(VesselHydro, Vec<String>)> {
     let path = scene.dir.join(&h.database);
     let field = format!("vessels[{i}].hydrodynamics");
     let env = &scene.spec.environment;
@@ -636,7 +636,11 @@ fn vessel_hydro(
     }
     let db = db.about(&cg_db).with_stiffness_of(&db);
     let dt = scene.spec.simulation.dt_s;
-    let mut fit_warning = None;
+    let mut notes: Vec<String> = db
+        .warnings
+        .iter()
+        .map(|w| format!("vessel {}: {w}", v.id))
+        .collect();
     let (radiation, added_mass) = match h.radiation {
         RadiationMode::Convolution => (
             Radiation::Convolution(crate::bem::irf::radiation_irf(&db, dt, h.memory_s)),
@@ -647,7 +651,7 @@ fn vessel_hydro(
             let sys = crate::bem::state_space::RadiationSystem::fit(&irf);
             let worst = sys.worst_error();
             if worst > 0.05 {
-                fit_warning = Some(format!(
+                notes.push(format!(
                     "vessel {}: the state-space fit of the radiation impulse responses has a relative error of {:.1} % (convolution is exact)",
                     v.id,
                     100.0 * worst
@@ -687,7 +691,7 @@ fn vessel_hydro(
             radiation,
             added_mass,
         },
-        fit_warning,
+        notes,
     ))
 }
 

@@ -89,6 +89,9 @@ pub struct HydroDatabase {
     pub depth: Option<f64>,
     /// Reference point (rotation centre) in the database's frame, m.
     pub reference_point: Vector3<f64>,
+    /// What the reader took without the file saying it (each names the file), for the
+    /// command or the run to report.
+    pub warnings: Vec<String>,
 }
 
 /// Reads a database in any of the three forms and checks it: a NetCDF file (either flavour,
@@ -465,6 +468,7 @@ impl HydroDatabase {
             g: self.g,
             depth: self.depth,
             reference_point: *q,
+            warnings: self.warnings.clone(),
         }
     }
 

@@ -101,6 +101,50 @@ impl Reader<'_> {
             .map_err(|e| self.err(name, format!("cannot read labels: {e}")))
     }
 
+    /// Every variable of the file must be readable whole: a NetCDF-3 file cut short keeps its
+    /// header, and the variables stored last (which keel may not read) lose their data; a
+    /// damaged file is refused rather than read in part.
+    fn check_complete(&self) -> Result<()> {
+        let vars = self
+            .f
+            .variables()
+            .map_err(|e| self.err("file", format!("cannot list its variables: {e}")))?;
+        for v in vars {
+            use netcdf_reader::NcType;
+            let read = match v.dtype {
+                NcType::Char | NcType::String => {
+                    self.f.read_variable_as_strings(&v.name).map(|_| ())
+                }
+                NcType::Byte
+                | NcType::Short
+                | NcType::Int
+                | NcType::Float
+                | NcType::Double
+                | NcType::UByte
+                | NcType::UShort
+                | NcType::UInt
+                | NcType::Int64
+                | NcType::UInt64 => self.f.read_variable_as_f64(&v.name).map(|_| ()),
+                // Types keel never reads (enums, compounds, …): their bytes, NetCDF-4 only.
+                _ => match self.f.format() {
+                    netcdf_reader::NcFormat::Nc4 | netcdf_reader::NcFormat::Nc4Classic => {
+                        self.f.read_variable_raw_bytes(&v.name).map(|_| ())
+                    }
+                    _ => Ok(()),
+                },
+            };
+            if let Err(e) = read {
+                return Err(self.err(
+                    &v.name,
+                    format!(
+                        "cannot be read, the file is truncated or damaged (an interrupted copy or download?): {e}"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     fn dim_len(&self, name: &str) -> Result<usize> {
         self.f
             .dimension(name)
@@ -127,6 +171,9 @@ pub fn read(path: &Path) -> Result<HydroDatabase> {
         path: path.to_path_buf(),
         source: e,
     })?;
+    if let Some(why) = truncated_hdf5(&bytes) {
+        return Err(Error::spec(&file, "file", why));
+    }
     // A malformed HDF5 file must not take the process down with it.
     let opened = std::panic::catch_unwind(move || NcFile::from_vec(bytes));
     let f = match opened {
@@ -141,11 +188,34 @@ pub fn read(path: &Path) -> Result<HydroDatabase> {
         Err(_) => return Err(Error::spec(&file, "file", "malformed NetCDF/HDF5 file")),
     };
     let r = Reader { f, file: &file };
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| read_dataset(&r)));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        r.check_complete()?;
+        read_dataset(&r)
+    }));
     match result {
         Ok(x) => x,
         Err(_) => Err(Error::spec(&file, "file", "malformed NetCDF/HDF5 file")),
     }
+}
+
+/// Why an HDF5 file is shorter than its superblock says (`None` for a complete file or one
+/// that is not HDF5): the superblock records the end-of-file address, relative to where it
+/// was found, and a file cut short (an interrupted copy or download) ends before it. Without
+/// this check such a file's header may list no variables at all.
+fn truncated_hdf5(bytes: &[u8]) -> Option<String> {
+    let mut cursor = hdf5_reader::io::Cursor::new(bytes);
+    let sb = hdf5_reader::superblock::Superblock::parse(&mut cursor).ok()?;
+    // All ones: undefined (not written by netCDF-4, but allowed by the format).
+    if sb.eof_address == u64::MAX {
+        return None;
+    }
+    let want = sb.base_address.checked_add(sb.eof_address)?;
+    let have = bytes.len() as u64;
+    (have < want).then(|| {
+        format!(
+            "truncated: the file has {have} bytes, its HDF5 superblock says {want} (an interrupted copy or download?)"
+        )
+    })
 }
 
 /// Position of each keel DOF in a file's DOF labels.
@@ -295,6 +365,7 @@ fn read_dataset(r: &Reader) -> Result<HydroDatabase> {
             v.at(&[("influenced_dof", inf[i]), ("radiating_dof", rad[j])])
         })))
     };
+    let mut warnings = Vec::new();
     let reference_point = if r.has("rotation_center") {
         let v = r.var("rotation_center", &["space_coordinate"])?;
         if v.data.len() != 3 {
@@ -302,6 +373,10 @@ fn read_dataset(r: &Reader) -> Result<HydroDatabase> {
         }
         Vector3::new(v.data[0], v.data[1], v.data[2])
     } else {
+        warnings.push(format!(
+            "{}: no rotation_center: the coefficients are taken about the database's origin (0, 0, 0)",
+            r.file
+        ));
         Vector3::zeros()
     };
     let depth = if r.has("water_depth") {
@@ -317,8 +392,20 @@ fn read_dataset(r: &Reader) -> Result<HydroDatabase> {
             ));
         }
     } else {
+        warnings.push(format!("{}: no water_depth: taken as deep water", r.file));
         None
     };
+    // keel's radiation and excitation are at zero forward speed (Capytaine writes the speed as
+    // a scalar coordinate; a sweep over speeds would add a dimension, refused above).
+    if r.has("forward_speed") {
+        let u = r.scalar("forward_speed")?;
+        if u != 0.0 {
+            return Err(r.err(
+                "forward_speed",
+                format!("expected 0 m/s (keel uses coefficients at zero forward speed), found {u}"),
+            ));
+        }
+    }
     Ok(HydroDatabase {
         source: r.file.to_string(),
         omega,
@@ -338,5 +425,6 @@ fn read_dataset(r: &Reader) -> Result<HydroDatabase> {
         g: r.scalar("g")?,
         depth,
         reference_point,
+        warnings,
     })
 }

@@ -291,6 +291,18 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
                 .iter()
                 .position(|h| (h - beta).abs() < 1e-9)
                 .expect("collected above");
+            if seen[iw][ib][i] {
+                return Err(Error::spec(
+                    &file,
+                    format!("line {n}"),
+                    format!(
+                        "mode {} at period {:.6} s, heading {}° is given twice",
+                        i + 1,
+                        2.0 * std::f64::consts::PI / omega[iw],
+                        heads[ib].to_degrees()
+                    ),
+                ));
+            }
             table[iw][ib][i] = x;
             seen[iw][ib][i] = true;
         }
@@ -350,9 +362,32 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
         if entries.is_empty() {
             return Err(Error::spec(&file, "file", "no stiffness entries"));
         }
+        let mut seen = [[false; 6]; 6];
         for (n, r) in entries {
             let (i, j) = (dof(&file, n, r[0])?, dof(&file, n, r[1])?);
+            if seen[i][j] {
+                return Err(Error::spec(
+                    &file,
+                    format!("line {n}"),
+                    format!("entry {} {} is given twice", i + 1, j + 1),
+                ));
+            }
+            seen[i][j] = true;
             c[(i, j)] = r[2] * rho * g * l.powi(2 + rotational(i) + rotational(j));
+        }
+        // Heave, roll and pitch restoring are what a floating body has; a file without one of
+        // them is incomplete (cut short, say) rather than a body without restoring.
+        if let Some(k) = [2, 3, 4].into_iter().find(|&k| !seen[k][k]) {
+            return Err(Error::spec(
+                &file,
+                "I J",
+                format!(
+                    "no entry {} {} (the {} stiffness): a stiffness file gives heave, roll and pitch (write 0 for a zero one)",
+                    k + 1,
+                    k + 1,
+                    super::DOF_NAMES[k]
+                ),
+            ));
         }
         Some(c)
     } else {
@@ -373,5 +408,6 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
         g,
         depth: opts.depth,
         reference_point: opts.reference_point,
+        warnings: Vec::new(),
     })
 }

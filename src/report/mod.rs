@@ -327,9 +327,6 @@ impl HydroReport {
         for (k, v, u) in rows {
             out.push_str(&format!("  {k:<26} {v:>18} {u}\n"));
         }
-        for w in &self.warnings {
-            out.push_str(&format!("warning: {w}\n"));
-        }
         out
     }
 }

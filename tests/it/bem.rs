@@ -164,6 +164,7 @@ fn the_impulse_response_of_a_known_damping_matches_its_closed_form() {
         g: 9.81,
         depth: None,
         reference_point: Vector3::zeros(),
+        warnings: Vec::new(),
     };
     db.check().unwrap();
     let k = irf::radiation_irf(&db, 0.01, 60.0);
@@ -609,4 +610,124 @@ fn a_database_with_no_body_inertia_or_a_far_reference_is_refused() {
             .to_string()
             .contains("rotation_center")
     );
+}
+
+/// `bytes` with every occurrence of `from` replaced by `to` (of the same length).
+fn patched(bytes: &[u8], from: &[u8], to: &[u8]) -> Vec<u8> {
+    assert_eq!(from.len(), to.len());
+    let mut out = bytes.to_vec();
+    let mut found = false;
+    let mut i = 0;
+    while i + from.len() <= out.len() {
+        if &out[i..i + from.len()] == from {
+            out[i..i + from.len()].copy_from_slice(to);
+            found = true;
+            i += from.len();
+        } else {
+            i += 1;
+        }
+    }
+    assert!(found, "{:?} not in the file", String::from_utf8_lossy(from));
+    out
+}
+
+#[test]
+fn a_damaged_or_incomplete_database_is_refused_or_said() {
+    // Found by hostile testing: a NetCDF-3 file cut by 10 bytes was read without a word (the
+    // variables stored last lost their data), a cut NetCDF-4 file said only "missing
+    // variable", a database without rotation_center or water_depth was taken about the origin
+    // or in deep water silently, a non-zero forward speed was not looked at, and WAMIT .3 and
+    // .hst files kept the last of a repeated entry (a cut .hst gave zero roll stiffness).
+    let dir = tempfile::tempdir().unwrap();
+    let src = repo("specs/bem");
+    let nc3 = std::fs::read(src.join("box_case_A_nc3.nc")).unwrap();
+    let nc4 = std::fs::read(src.join("box_case_A.nc")).unwrap();
+    let write = |name: &str, bytes: &[u8]| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, bytes).unwrap();
+        p
+    };
+    let mut refused = Vec::new();
+    for cut in [10, 1000] {
+        refused.push((
+            write(&format!("cut{cut}.nc"), &nc3[..nc3.len() - cut]),
+            "truncated",
+        ));
+        refused.push((
+            write(&format!("cut{cut}_4.nc"), &nc4[..nc4.len() - cut]),
+            "truncated",
+        ));
+    }
+    // forward_speed (a scalar double, big-endian in NetCDF-3) set to 1.5 m/s.
+    let offset = netcdf_reader::NcFile::from_bytes(&nc3)
+        .unwrap()
+        .variable("forward_speed")
+        .unwrap()
+        .data_offset as usize;
+    let mut moving = nc3.clone();
+    moving[offset..offset + 8].copy_from_slice(&1.5f64.to_be_bytes());
+    refused.push((write("moving.nc", &moving), "forward_speed"));
+    // WAMIT: a repeated .3 line, a repeated .hst entry, a .hst without its roll entry.
+    let copy_set = |name: &str, edit: &dyn Fn(&str, String) -> String| {
+        for ext in ["1", "3", "3fk", "3sc", "hst"] {
+            let t = std::fs::read_to_string(src.join(format!("box_case_A.{ext}"))).unwrap();
+            std::fs::write(dir.path().join(format!("{name}.{ext}")), edit(ext, t)).unwrap();
+        }
+        dir.path().join(format!("{name}.1"))
+    };
+    let repeat_first = |t: String| format!("{t}{}\n", t.lines().next().unwrap());
+    refused.push((
+        copy_set("twice3", &|ext, t| {
+            if ext == "3" { repeat_first(t) } else { t }
+        }),
+        "given twice",
+    ));
+    refused.push((
+        copy_set("twicehst", &|ext, t| {
+            if ext == "hst" { repeat_first(t) } else { t }
+        }),
+        "given twice",
+    ));
+    let no_roll = |t: String| {
+        t.lines()
+            .filter(|l| l.split_whitespace().take(2).collect::<Vec<_>>() != ["4", "4"])
+            .map(|l| format!("{l}\n"))
+            .collect::<String>()
+    };
+    refused.push((
+        copy_set("noroll", &|ext, t| {
+            if ext == "hst" { no_roll(t) } else { t }
+        }),
+        "no entry 4 4",
+    ));
+    for (path, want) in &refused {
+        let (code, err) = keel_cli(&["bem", path.to_str().unwrap()]);
+        // The file named: the .nc, or the WAMIT set's file at fault (its stem).
+        let name = path.file_stem().unwrap().to_str().unwrap();
+        assert_eq!(code, 2, "{name}: {err}");
+        assert!(err.contains(name) && err.contains(want), "{name}: {err}");
+    }
+    // What the file does not say is said: about the origin, in deep water.
+    let bare = patched(
+        &patched(&nc3, b"rotation_center", b"rotation_centeX"),
+        b"water_depth",
+        b"water_deptX",
+    );
+    let bare = write("bare.nc", &bare);
+    let db = bem::load(&bare).unwrap();
+    assert_eq!((db.reference_point, db.depth), (Vector3::zeros(), None));
+    let (code, err) = keel_cli(&["bem", bare.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    for want in [
+        "warning: ",
+        "no rotation_center",
+        "no water_depth",
+        "bare.nc",
+    ] {
+        assert!(err.contains(want), "expected {want:?} in {err}");
+    }
+    // The shipped files are complete and say both.
+    for f in ["box_case_A.nc", "box_case_A_nc3.nc"] {
+        assert!(bem::load(&src.join(f)).unwrap().warnings.is_empty(), "{f}");
+    }
 }

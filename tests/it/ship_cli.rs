@@ -480,3 +480,43 @@ fn hydro_refuses_a_kg_that_is_no_ship() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["kg_m"].as_f64(), Some(2.5));
 }
+
+#[test]
+fn warnings_go_to_stderr_and_stdout_keeps_one_json_document() {
+    // `gz --json` printed its spec's warnings after the JSON (stdout was not JSON any more),
+    // `rao` printed none, and a command that failed later lost them (found by hostile
+    // testing). blockCase has a field keel does not use (`lightweight`).
+    let dir = tempfile::tempdir().unwrap();
+    let gz_out = dir.path().join("gz");
+    let spec = "specs/vesseljs/blockCase.json";
+    let runs: [Vec<&str>; 4] = [
+        vec!["hydro", spec, "--json"],
+        vec!["hydro", spec, "--draft", "1", "--json"],
+        vec!["gz", spec, "--json", "--out", gz_out.to_str().unwrap()],
+        vec!["rao", spec, "--period", "8", "--heading", "180", "--json"],
+    ];
+    for args in &runs {
+        let (code, out, err) = keel(args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        let v: Result<serde_json::Value, _> = serde_json::from_str(&out);
+        assert!(
+            v.is_ok(),
+            "{args:?}: stdout is not one JSON document: {out}"
+        );
+        assert!(
+            err.contains("warning: ") && err.contains("structure.hull.attributes.lightweight"),
+            "{args:?}: {err}"
+        );
+    }
+    // The table has no warnings in it; they are on stderr.
+    let (_, out, err) = keel(&["hydro", spec]);
+    assert!(
+        !out.contains("warning") && err.contains("warning: "),
+        "{out}\n{err}"
+    );
+    // A command that fails after the spec was read still says its warnings, before the error.
+    let (code, _, err) = keel(&["hydro", spec, "--water-density", "10"]);
+    assert_eq!(code, 1, "{err}");
+    let (w, e) = (err.find("warning: "), err.find("error: "));
+    assert!(w.is_some() && e.is_some() && w < e, "{err}");
+}

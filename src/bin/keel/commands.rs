@@ -13,14 +13,16 @@ use crate::args::{
     BemArgs, Command, GzArgs, HydroArgs, RaoArgs, RunArgs, ShipArgs, SweepArgs, ViewArgs,
 };
 
-/// Runs a parsed command line and returns what to print.
-pub fn run(command: &Command) -> Result<String> {
+/// Runs a parsed command line and returns what to print on stdout. Warnings about the inputs
+/// go to `warnings` as they are found (also when the command fails later), for stderr: stdout
+/// holds only the result, so that `--json` prints one JSON document.
+pub fn run(command: &Command, warnings: &mut Vec<String>) -> Result<String> {
     match command {
-        Command::Hydro(a) => hydro(a),
-        Command::Gz(a) => gz(a),
-        Command::Rao(a) => rao(a),
-        Command::Run(a) => run_scene(a),
-        Command::Bem(a) => bem(a),
+        Command::Hydro(a) => hydro(a, warnings),
+        Command::Gz(a) => gz(a, warnings),
+        Command::Rao(a) => rao(a, warnings),
+        Command::Run(a) => run_scene(a, warnings),
+        Command::Bem(a) => bem(a, warnings),
         Command::View(a) => view(a),
         Command::Sweep(a) => sweep(a),
     }
@@ -179,6 +181,15 @@ fn ship_options(args: &ShipArgs) -> Result<ShipOptions> {
     })
 }
 
+/// Adds the warnings of `found` that `warnings` does not hold yet.
+fn add_new(warnings: &mut Vec<String>, found: &[String]) {
+    for w in found {
+        if !warnings.contains(w) {
+            warnings.push(w.clone());
+        }
+    }
+}
+
 /// Loads the ship the options name.
 fn load(args: &ShipArgs) -> Result<LoadedShip> {
     let opts = ship_options(args)?;
@@ -186,7 +197,7 @@ fn load(args: &ShipArgs) -> Result<LoadedShip> {
 }
 
 /// `keel hydro`.
-fn hydro(args: &HydroArgs) -> Result<String> {
+fn hydro(args: &HydroArgs, warnings: &mut Vec<String>) -> Result<String> {
     let posed = args.heel_deg.is_some() || args.trim_deg.is_some();
     if let (Some(t), false, false, None) = (args.draft, posed, args.weights, &args.mesh_out) {
         // Even keel at a draft: the offsets alone, no mesh and no weights (the fills are still
@@ -198,10 +209,12 @@ fn hydro(args: &HydroArgs) -> Result<String> {
         let file = path.display().to_string();
         let parsed = keel::spec::parse(&text, &file)?;
         let ship = opts.ship(&parsed, &file, &keel::spec::file_stem(path))?;
+        warnings.extend(ship.warnings.iter().cloned());
         opts.loading(&ship)?;
         let what = format!("{}: --draft", path.display());
         let t = analysis::check_draft(&ship, t, &what)?;
         let report = analysis::hydro_at_draft_even_keel(&ship, opts.water_density, t, args.kg)?;
+        add_new(warnings, &report.warnings);
         return Ok(if args.json {
             serde_json::to_string_pretty(&report).expect("a report serialises")
         } else {
@@ -209,6 +222,7 @@ fn hydro(args: &HydroArgs) -> Result<String> {
         });
     }
     let l = load(&args.ship)?;
+    warnings.extend(l.ship().warnings.iter().cloned());
     let report = if let Some(t) = args.draft {
         let what = format!("{}: --draft", args.ship.spec.display());
         let t = analysis::check_draft(l.ship(), t, &what)?;
@@ -223,6 +237,7 @@ fn hydro(args: &HydroArgs) -> Result<String> {
         }
         analysis::hydro_floating(&l)?
     };
+    add_new(warnings, &report.warnings);
     let mut out = if args.json {
         serde_json::to_string_pretty(&report).expect("a report serialises")
     } else {
@@ -253,7 +268,7 @@ fn hydro(args: &HydroArgs) -> Result<String> {
 }
 
 /// `keel gz`.
-fn gz(args: &GzArgs) -> Result<String> {
+fn gz(args: &GzArgs, warnings: &mut Vec<String>) -> Result<String> {
     // The ranges are checked before the ship is loaded or the folder staged.
     if !(args.max_heel_deg > 0.0 && args.max_heel_deg <= 180.0) {
         return Err(Error::input(
@@ -271,11 +286,12 @@ fn gz(args: &GzArgs) -> Result<String> {
         ));
     }
     let l = load(&args.ship)?;
+    warnings.extend(l.ship().warnings.iter().cloned());
     let mut dir = OutputDir::create(&args.out)?;
     let (rep, curve) = analysis::gz(&l, args.max_heel_deg, args.step_deg)?;
     report::write_gz(&mut dir, &rep, &curve)?;
     dir.commit("gz", "ok")?;
-    let mut out = if args.json {
+    Ok(if args.json {
         serde_json::to_string_pretty(&rep).expect("a report serialises")
     } else {
         format!(
@@ -290,15 +306,11 @@ fn gz(args: &GzArgs) -> Result<String> {
             rep.heel_side,
             args.out.display()
         )
-    };
-    for w in &l.ship().warnings {
-        out.push_str(&format!("\nwarning: {w}"));
-    }
-    Ok(out)
+    })
 }
 
 /// `keel rao`.
-fn rao(args: &RaoArgs) -> Result<String> {
+fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
     let heading = analysis::check_heading("--heading", args.heading)?;
     let settings = RaoSettings {
         speed_kn: args.speed_kn,
@@ -315,6 +327,7 @@ fn rao(args: &RaoArgs) -> Result<String> {
         (None, false) => return Err(Error::input("--period", "required (or use --sweep)")),
     };
     let l = load(&args.ship)?;
+    warnings.extend(l.ship().warnings.iter().cloned());
     let rao = Rao::new(&l, settings)?;
     let Some(period) = period.filter(|_| !args.sweep) else {
         let sweep = rao.sweep(&args.headings, &args.periods)?;
@@ -360,7 +373,7 @@ fn rao(args: &RaoArgs) -> Result<String> {
 }
 
 /// `keel bem`.
-fn bem(args: &BemArgs) -> Result<String> {
+fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
     let rp = match &args.reference_point {
         None => nalgebra::Vector3::zeros(),
         Some(p) if p.len() == 3 && p.iter().all(|v| v.is_finite() && v.abs() <= 1e4) => {
@@ -427,6 +440,7 @@ fn bem(args: &BemArgs) -> Result<String> {
         depth: None,
     };
     let db = keel::bem::load_with(&args.database, &opts)?;
+    warnings.extend(db.warnings.iter().cloned());
     let rep = analysis::bem_report(&db, mass.as_ref(), args.omega)?;
     let mut text = if args.json {
         serde_json::to_string_pretty(&rep).expect("a report serialises")
@@ -508,7 +522,7 @@ fn bem(args: &BemArgs) -> Result<String> {
 }
 
 /// `keel run`.
-fn run_scene(args: &RunArgs) -> Result<String> {
+fn run_scene(args: &RunArgs, warnings: &mut Vec<String>) -> Result<String> {
     let mut sets = args.set.clone();
     if let Some(d) = args.duration {
         finite_in("--duration", d, d > 0.0, "a positive duration in s")?;
@@ -555,9 +569,7 @@ fn run_scene(args: &RunArgs) -> Result<String> {
         out.display()
     );
     text.push_str(&runner::describe_modes(summary));
-    for w in &done.warnings {
-        text.push_str(&format!("\nwarning: {w}"));
-    }
+    warnings.extend(done.warnings.iter().cloned());
     Ok(text)
 }
 

@@ -16,14 +16,21 @@ fn main() -> ExitCode {
     let _ = ctrlc::set_handler(|| {
         keel::runner::interrupt_flag().store(true, std::sync::atomic::Ordering::Relaxed);
     });
-    match commands::run(&cli.command) {
-        Ok(out) => {
-            // A closed pipe (e.g. `| head`) is not an error of ours.
-            let _ = writeln!(std::io::stdout(), "{out}");
-            ExitCode::SUCCESS
-        }
+    let mut warnings = Vec::new();
+    let result = commands::run(&cli.command, &mut warnings);
+    // The result on stdout, warnings (also those found before a failure) and errors on stderr.
+    // A closed pipe (e.g. `| head`) is not an error of ours.
+    if let Ok(out) = &result {
+        let _ = writeln!(std::io::stdout(), "{out}");
+    }
+    let mut err = std::io::stderr().lock();
+    for w in &warnings {
+        let _ = writeln!(err, "warning: {w}");
+    }
+    match result {
+        Ok(_) => ExitCode::SUCCESS,
         Err(e) => {
-            let _ = writeln!(std::io::stderr(), "error: {e}");
+            let _ = writeln!(err, "error: {e}");
             ExitCode::from(e.exit_code())
         }
     }
