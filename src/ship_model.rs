@@ -123,11 +123,12 @@ impl ShipOptions {
     /// `name` is the ship's name.
     pub fn ship(&self, spec: &ShipSpec, file: &str, name: &str) -> Result<Ship> {
         self.check()?;
-        let ship = if self.scale == ScaleFactors::ONE {
+        let mut ship = if self.scale == ScaleFactors::ONE {
             validate(spec, file, name)?
         } else {
             validate(&scale_spec(spec, self.scale), file, name)?
         };
+        crate::weights::check_hull_steel(&mut ship, file)?;
         // The mesh grows with the offsets table times the refinement squared: a fine table at
         // a high refinement would take gigabytes (refused before anything is built).
         let bound = crate::hull::mesh::triangle_bound(ship.grid(), self.refinement);

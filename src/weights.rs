@@ -19,6 +19,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::error::{Error, Result};
 use crate::hull::HullMesh;
 use crate::loading::LoadingCondition;
 use crate::polygon::{area_properties, clip_rect};
@@ -105,6 +106,47 @@ pub fn hull_steel(ship: &Ship) -> (f64, Vector3<f64>) {
         .app
         .unwrap_or_else(|| ship.offsets.at_draft(p.draft).x_wl_aft);
     (1000.0 * w_t, Vector3::new(x_ap + lcg, 0.0, kg))
+}
+
+/// The Froude number above which the hull-steel LCB formula is said to be extrapolated: it was
+/// fitted to displacement ships (Watson and Gilfillan), whose design speeds lie below it.
+pub const HULL_LCB_MAX_FROUDE: f64 = 0.5;
+
+/// The hull-steel CG of the Parsons and Watson–Gilfillan estimate must lie within the hull's
+/// length: its LCB formula, 0.5 L + (9.7 − 45 Fn) L / 100 from the AP, runs off the hull at
+/// Fn ≈ 1.3 (a design speed in m/s or a typing error), which the floating condition would
+/// otherwise blame on the weights. Beyond Fn 0.5 the formula is extrapolated, which is said
+/// (in the ship's warnings). `file` names the spec in the error.
+pub fn check_hull_steel(ship: &mut Ship, file: &str) -> Result<()> {
+    let p = &ship.design;
+    if p.k == 0.0 {
+        return Ok(());
+    }
+    let froude = p.speed / (G * p.lwl).sqrt();
+    let path = "designState.calculationParameters.speed";
+    let knots = p.speed / crate::units::KNOT;
+    let (_, cg) = hull_steel(ship);
+    let g = ship.offsets.grid();
+    let (x0, x1) = (
+        g.x.first().copied().unwrap_or(0.0),
+        g.x.last().copied().unwrap_or(ship.dims.loa),
+    );
+    if !(x0..=x1).contains(&cg.x) {
+        return Err(Error::spec(
+            file,
+            path,
+            format!(
+                "{knots} kn is a Froude number of {froude:.2} on LWL_design, which puts the hull steel's LCG at x = {:.2} m, outside the hull ({x0} to {x1} m): the hull-steel estimate is for displacement ships (Fn up to about {HULL_LCB_MAX_FROUDE}); is the speed in knots?",
+                cg.x
+            ),
+        ));
+    }
+    if froude > HULL_LCB_MAX_FROUDE {
+        ship.warnings.push(format!(
+            "{file}: {path}: {knots} kn is a Froude number of {froude:.2} on LWL_design, beyond the displacement ships (Fn up to about {HULL_LCB_MAX_FROUDE}) the hull steel's LCB formula was fitted to"
+        ));
+    }
+    Ok(())
 }
 
 fn hull_component(ship: &Ship, shell: &HullMesh) -> Component {

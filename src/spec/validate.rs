@@ -160,8 +160,19 @@ fn hull_dimensions(cx: &Ctx, spec: &ShipSpec) -> Result<HullDimensions> {
             format!("expected a value in [0, 1], found {d}"),
         ));
     }
-    let app = opt("APP", a.app)?;
-    let fpp = opt("FPP", a.fpp)?;
+    let loa = cx.positive(|| format!("{p}.LOA"), a.loa)?;
+    // The perpendiculars lie on the hull's length (x from the aft end of the offsets).
+    let perpendicular = |name: &str, v: Option<f64>| -> Result<Option<f64>> {
+        match opt(name, v)? {
+            Some(x) if !(0.0..=loa).contains(&x) => Err(cx.err(
+                format!("{p}.{name}"),
+                format!("expected an x from 0 to LOA = {loa} m (from the aft end of the offsets), found {x}"),
+            )),
+            x => Ok(x),
+        }
+    };
+    let app = perpendicular("APP", a.app)?;
+    let fpp = perpendicular("FPP", a.fpp)?;
     if let (Some(ap), Some(fp)) = (app, fpp)
         && ap >= fp
     {
@@ -174,7 +185,7 @@ fn hull_dimensions(cx: &Ctx, spec: &ShipSpec) -> Result<HullDimensions> {
         ));
     }
     Ok(HullDimensions {
-        loa: cx.positive(|| format!("{p}.LOA"), a.loa)?,
+        loa,
         boa: cx.positive(|| format!("{p}.BOA"), a.boa)?,
         depth: cx.positive(|| format!("{p}.Depth"), a.depth)?,
         app,

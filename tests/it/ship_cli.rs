@@ -520,3 +520,23 @@ fn warnings_go_to_stderr_and_stdout_keeps_one_json_document() {
     let (w, e) = (err.find("warning: "), err.find("error: "));
     assert!(w.is_some() && e.is_some() && w < e, "{err}");
 }
+
+#[test]
+fn a_design_speed_beyond_the_hull_steel_formula_is_said_or_refused() {
+    // A speed of 400 kn (or APP 500 m) put the hull steel's LCG off the hull and ended with
+    // exit 1 blaming the weights (found by hostile testing): now exit 2 naming the field
+    // (tests/bad), and a speed beyond the displacement ships the LCB formula was fitted to
+    // (20 kn on blockCase's 20 m: Fn = 0.73) is said.
+    let (_dir, spec) = edited_block_case(|v| {
+        v["designState"]["calculationParameters"]["speed"] = 20.into();
+    });
+    let (code, _, err) = keel(&["hydro", &spec]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("calculationParameters.speed") && err.contains("Froude number of 0.73"),
+        "{err}"
+    );
+    let (code, _, err) = keel(&["hydro", "specs/vesseljs/blockCase.json"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("Froude"), "{err}");
+}
