@@ -112,6 +112,54 @@ pub fn clip_triangle(
     }
 }
 
+/// Whether two simple polygons (vertices in order, either sense) overlap in area: an edge of one
+/// crosses an edge of the other, or a vertex or the centroid of one lies inside the other (the
+/// centroid catches two equal polygons, whose edges only touch). Polygons that merely touch
+/// along an edge or at a vertex may count either way.
+pub fn polygons_overlap(a: &[[f64; 2]], b: &[[f64; 2]]) -> bool {
+    if a.len() < 3 || b.len() < 3 {
+        return false;
+    }
+    let orient = |p: [f64; 2], q: [f64; 2], r: [f64; 2]| {
+        (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+    };
+    fn edges(p: &[[f64; 2]]) -> impl Iterator<Item = ([f64; 2], [f64; 2])> + '_ {
+        let n = p.len();
+        (0..n).map(move |k| (p[k], p[(k + 1) % n]))
+    }
+    // Proper crossings: each segment's ends strictly on either side of the other.
+    for (p0, p1) in edges(a) {
+        for (q0, q1) in edges(b) {
+            if orient(p0, p1, q0) * orient(p0, p1, q1) < 0.0
+                && orient(q0, q1, p0) * orient(q0, q1, p1) < 0.0
+            {
+                return true;
+            }
+        }
+    }
+    // Even–odd rule (a horizontal ray towards +u).
+    let inside = |pt: [f64; 2], poly: &[[f64; 2]]| {
+        let mut odd = false;
+        for (p0, p1) in edges(poly) {
+            if (p0[1] > pt[1]) != (p1[1] > pt[1]) {
+                let u = p0[0] + (pt[1] - p0[1]) / (p1[1] - p0[1]) * (p1[0] - p0[0]);
+                if pt[0] < u {
+                    odd = !odd;
+                }
+            }
+        }
+        odd
+    };
+    let centroid = |p: &[[f64; 2]]| {
+        let c = area_properties(p);
+        [c.cu, c.cv]
+    };
+    a.iter().any(|&v| inside(v, b))
+        || b.iter().any(|&v| inside(v, a))
+        || inside(centroid(a), b)
+        || inside(centroid(b), a)
+}
+
 /// Clips a polygon to the rectangle [u0, u1] × [v0, v1].
 pub fn clip_rect(p: &[[f64; 2]], u0: f64, u1: f64, v0: f64, v1: f64) -> Vec<[f64; 2]> {
     let mut out = p.to_vec();

@@ -252,6 +252,7 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
     let mut models: Vec<VesselModel> = Vec::new();
     let mut initial = Vec::new();
     let mut warnings = timing_warnings(sp);
+    let mut outlines = Vec::new();
     for (i, v) in sp.vessels.iter().enumerate() {
         let loaded = scene_ship(scene, i)?;
         let (base, w) = (&loaded.model, &loaded.weights);
@@ -442,6 +443,12 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             vessel.prepared = same.prepared.share();
         }
         models.push(vessel);
+        outlines.push(plan_outline(
+            model.grid(),
+            w.cg,
+            v.position_m,
+            v.heading_deg.to_radians(),
+        ));
         let ini = v.initial;
         initial.push([
             ini.heave_m,
@@ -450,6 +457,7 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             ini.yaw_deg.to_radians(),
         ]);
     }
+    warnings.extend(overlapping_hulls(sp, &outlines));
     let mut loads = Vec::new();
     for q in &sp.equipment {
         let EquipmentSpec::AFrame {
@@ -543,6 +551,62 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
     })?;
     world.warnings = warnings;
     Ok(world)
+}
+
+/// A hull's plan outline in the world at its start (x, y, m): each station at its widest
+/// half-breadth over the table's height, port side aft to fore then starboard back, the CG at
+/// `position` (m) and the bow towards `heading` (rad, CCW from +x).
+fn plan_outline(
+    grid: &crate::hull::OffsetGrid,
+    cg: nalgebra::Vector3<f64>,
+    position: [f64; 2],
+    heading: f64,
+) -> Vec<[f64; 2]> {
+    let (s, c) = heading.sin_cos();
+    let widest = |i: usize| grid.h.iter().map(|row| row[i]).fold(0.0, f64::max);
+    let world = |x: f64, y: f64| {
+        let (dx, dy) = (x - cg.x, y - cg.y);
+        [position[0] + c * dx - s * dy, position[1] + s * dx + c * dy]
+    };
+    let n = grid.x.len();
+    let port = (0..n).map(|i| world(grid.x[i], widest(i)));
+    let starboard = (0..n).rev().map(|i| world(grid.x[i], -widest(i)));
+    port.chain(starboard).collect()
+}
+
+/// Warnings for vessels whose hulls' plan outlines overlap at the start: two hulls in one
+/// place, unless one lies above the other (a barge floated over a submerged deck). Their
+/// colliders are surfaces, so a hull inside another is not pushed out of it.
+fn overlapping_hulls(sp: &crate::scene::SceneSpec, outlines: &[Vec<[f64; 2]>]) -> Vec<String> {
+    // A bounding circle first: most pairs of a fleet are far apart.
+    let circle = |o: &[[f64; 2]]| {
+        let n = o.len().max(1) as f64;
+        let c = o
+            .iter()
+            .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
+        let r = o
+            .iter()
+            .map(|p| (p[0] - c[0]).hypot(p[1] - c[1]))
+            .fold(0.0, f64::max);
+        (c, r)
+    };
+    let circles: Vec<_> = outlines.iter().map(|o| circle(o)).collect();
+    let mut out = Vec::new();
+    for i in 0..outlines.len() {
+        for j in i + 1..outlines.len() {
+            let ((ci, ri), (cj, rj)) = (circles[i], circles[j]);
+            if (ci[0] - cj[0]).hypot(ci[1] - cj[1]) >= ri + rj {
+                continue;
+            }
+            if crate::polygon::polygons_overlap(&outlines[i], &outlines[j]) {
+                out.push(format!(
+                    "vessels {} and {}: their hulls' plan outlines overlap at the start (vessels[{j}].position_m {:?} m): the hulls intersect unless one lies above the other, and a hull inside another is not pushed out",
+                    sp.vessels[i].id, sp.vessels[j].id, sp.vessels[j].position_m
+                ));
+            }
+        }
+    }
+    out
 }
 
 /// A vessel's BEM hydrodynamics: the database read and moved to the CG, its origin placed in

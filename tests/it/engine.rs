@@ -731,3 +731,54 @@ fn vessels_of_one_design_share_their_prepared_mesh_and_keep_their_own_state() {
         );
     }
 }
+
+#[test]
+fn polygons_overlap_when_they_share_area_only() {
+    use keel::polygon::polygons_overlap;
+    let square = |u: f64, v: f64, s: f64| vec![[u, v], [u + s, v], [u + s, v + s], [u, v + s]];
+    let a = square(0.0, 0.0, 2.0);
+    // Crossing edges, one inside the other, two equal squares (edges only touch), in either
+    // order and either sense.
+    for b in [square(1.0, 1.0, 2.0), square(0.5, 0.5, 1.0), a.clone()] {
+        assert!(
+            polygons_overlap(&a, &b) && polygons_overlap(&b, &a),
+            "{b:?}"
+        );
+        let rev: Vec<_> = b.iter().rev().copied().collect();
+        assert!(polygons_overlap(&a, &rev), "{rev:?}");
+    }
+    // Apart, and a cross whose arms cross without a vertex inside the other.
+    assert!(!polygons_overlap(&a, &square(2.5, 0.0, 2.0)));
+    let bar = vec![[-1.0, 0.5], [3.0, 0.5], [3.0, 1.5], [-1.0, 1.5]];
+    assert!(polygons_overlap(&a, &bar));
+}
+
+#[test]
+fn hulls_that_overlap_at_the_start_are_said() {
+    // Two hulls at one position were taken without a word (a barge sailed inside the PSV:
+    // found by hostile testing). Two of barge_free_decay's boxes (10 m wide, the same CG) side
+    // by side `gap` m apart, the second turned by `turn` degrees: their outlines are exact
+    // (two stations, the box's full half-breadth at both), so 0.1 m either side of touching
+    // tells them apart.
+    let path = repo("scenes/barge_free_decay.json");
+    let said = |y: f64, turn: f64| {
+        let mut doc: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let mut other = doc["vessels"][0].clone();
+        other["id"] = "barge2".into();
+        other["position_m"] = serde_json::json!([0.0, y]);
+        other["heading_deg"] = turn.into();
+        doc["vessels"].as_array_mut().unwrap().push(other);
+        let sc = keel::scene::Scene::from_value(doc, "two", &repo("scenes"), &[]).unwrap();
+        build_world(&sc)
+            .unwrap()
+            .warnings
+            .iter()
+            .any(|w| w.contains("barge and barge2") && w.contains("overlap"))
+    };
+    assert!(said(9.9, 0.0) && said(0.0, 0.0) && said(-9.9, 180.0));
+    assert!(!said(10.1, 0.0) && !said(-10.1, 180.0));
+    // Turned square to the first, the second reaches 11.25 m towards it (its CG at mid-length).
+    assert!(said(5.0 + 11.15, 90.0 + 180.0));
+    assert!(!said(5.0 + 11.35, 90.0 + 180.0));
+}
