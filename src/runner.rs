@@ -513,6 +513,11 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             .iter()
             .position(|e| std::ptr::eq(e, q))
             .unwrap_or(0);
+        if load.size_m.is_some() && load.radius_m != 0.0 {
+            warnings.push(format!(
+                "equipment[{qi}].load.radius_m: not used beside size_m (the load is a box)"
+            ));
+        }
         loads.push(load_model(
             scene,
             qi,

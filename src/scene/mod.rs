@@ -1407,6 +1407,7 @@ fn check(s: &Scene) -> Result<()> {
             within(format!("{p}.tip_m[{k}]"), *t, -1e4, 1e4)?;
         }
         within(format!("{p}.load.mass_kg"), load.mass_kg, 1e-3, 1e8)?;
+        // Beside `size_m`, a radius is not used (the runner says so); it is still checked.
         if load.size_m.is_none() || load.radius_m != 0.0 {
             within(
                 format!("{p}.load.radius_m"),

@@ -249,10 +249,12 @@ impl<'a, T> Keyed<'a, T> {
 
     /// The value of `name`.
     pub fn get(&self, name: &str) -> Option<&T> {
-        self.0
-            .binary_search_by(|(k, _)| k.as_ref().cmp(name))
-            .ok()
-            .map(|i| &self.0[i].1)
+        self.index_of(name).map(|i| &self.0[i].1)
+    }
+
+    /// Where `name` stands in name order.
+    pub fn index_of(&self, name: &str) -> Option<usize> {
+        self.0.binary_search_by(|(k, _)| k.as_ref().cmp(name)).ok()
     }
 
     /// The value of `name`, to change.

@@ -721,6 +721,9 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
         HashMap::with_capacity_and_hasher(spec.derived_objects.len(), Default::default());
     // Reused from object to object.
     let mut empty: Vec<(u8, &str)> = Vec::new();
+    // Which baseByID and derivedByGroup overrides some object takes.
+    let mut base_used = vec![false; ov.base_by_id.len()];
+    let mut group_used = vec![false; ov.derived_by_group.len()];
     for (k, d) in spec.derived_objects.iter().enumerate() {
         let p = DerivedPath(k);
         let inline;
@@ -770,13 +773,15 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
         overlay(&mut state, &mut empty, &base.spec.base_state, 0);
         overlay(&mut state, &mut empty, &d.reference_state, 1);
         overlay(&mut state, &mut empty, &ov.common, 2);
-        if let Some(l) = ov.base_by_id.get(&base.spec.id) {
-            overlay(&mut state, &mut empty, l, 3);
+        if let Some(i) = ov.base_by_id.index_of(&base.spec.id) {
+            overlay(&mut state, &mut empty, &ov.base_by_id.0[i].1, 3);
+            base_used[i] = true;
         }
         if let Some(g) = &group
-            && let Some(l) = ov.derived_by_group.get(g)
+            && let Some(i) = ov.derived_by_group.index_of(g)
         {
-            overlay(&mut state, &mut empty, l, 4);
+            overlay(&mut state, &mut empty, &ov.derived_by_group.0[i].1, 4);
+            group_used[i] = true;
         }
         if let Some(l) = ov.derived_by_id.get(&d.id) {
             overlay(&mut state, &mut empty, l, 5);
@@ -885,17 +890,41 @@ fn objects(cx: &mut Ctx, spec: &ShipSpec, bounds: (f64, f64, f64, f64)) -> Resul
             },
         }));
     }
-    let unused: Vec<String> = ov
-        .derived_by_id
-        .keys()
-        .filter(|id| !placed.contains_key(id))
-        .map(|id| {
-            format!(
-                "{}: {op}.derivedByID.{id}: no derived object has this id; the override is unused",
-                cx.file
-            )
-        })
-        .collect();
+    let mut unused: Vec<String> = Vec::new();
+    for (layers, used, name, what) in [
+        (
+            &ov.base_by_id,
+            &base_used,
+            "baseByID",
+            "no derived object uses this base object",
+        ),
+        (
+            &ov.derived_by_group,
+            &group_used,
+            "derivedByGroup",
+            "no derived object has this group",
+        ),
+    ] {
+        for ((key, _), used) in layers.iter().zip(used) {
+            if !used {
+                unused.push(format!(
+                    "{}: {op}.{name}.{key}: {what}; the override is unused",
+                    cx.file
+                ));
+            }
+        }
+    }
+    unused.extend(
+        ov.derived_by_id
+            .keys()
+            .filter(|id| !placed.contains_key(id))
+            .map(|id| {
+                format!(
+                    "{}: {op}.derivedByID.{id}: no derived object has this id; the override is unused",
+                    cx.file
+                )
+            }),
+    );
     cx.warnings.splice(unused_at..unused_at, unused);
     Ok(out.into_iter().flatten().collect())
 }

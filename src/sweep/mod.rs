@@ -611,6 +611,21 @@ fn expand_grid(g: &Ordered) -> Expanded {
         if n > MAX_CASES {
             return Err(("grid".into(), format!("more than {MAX_CASES} cases")));
         }
+        // A value given twice would run the same cases twice and weigh them twice in the
+        // workability (numbers compare by value: 1 and 1.0 are one value).
+        let mut seen = std::collections::HashMap::with_capacity(vals.len());
+        for (j, b) in vals.iter().enumerate() {
+            let key = match b.as_f64() {
+                Some(x) => format!("{}", x + 0.0),
+                None => b.to_string(),
+            };
+            if let Some(i) = seen.insert(key, j) {
+                return Err((
+                    format!("{p}[{j}]"),
+                    format!("{b} is given twice (also at [{i}])"),
+                ));
+            }
+        }
         axes.push((k.clone(), vals.clone()));
     }
     let variables: Vec<String> = axes.iter().map(|(k, _)| k.clone()).collect();

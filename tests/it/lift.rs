@@ -460,7 +460,7 @@ fn a_submerged_load_carries_its_wet_weight_and_sinks_at_the_terminal_velocity_wh
     let v = lift_scene(
         "fixed",
         Value::Null,
-        json!({ "id": "cube", "mass_kg": m, "radius_m": 1.0, "size_m": [side, side, side], "rope_length_m": 35.0 }),
+        json!({ "id": "cube", "mass_kg": m, "size_m": [side, side, side], "rope_length_m": 35.0 }),
         json!({}),
         6.0,
     );
@@ -702,4 +702,27 @@ fn a_winch_held_at_its_end_stop_or_behind_its_schedule_is_reported() {
     );
     let (_, w) = run_lift(&gentle);
     assert!(w.all_warnings().is_empty(), "{:?}", w.all_warnings());
+}
+
+#[test]
+fn a_radius_beside_a_box_is_said() {
+    // `radius_m` beside `size_m` was ignored without a word (found by hostile testing): the
+    // load is a box, and the run says the radius is not used.
+    let warns = |load: Value| {
+        let v = lift_scene("fixed", Value::Null, load, json!({}), 1.0);
+        let sc = Scene::from_value(v, "<test>", std::path::Path::new("."), &[]).unwrap();
+        build_world(&sc).unwrap().warnings
+    };
+    let said = |w: &[String]| {
+        w.iter()
+            .any(|m| m.contains("equipment[0].load.radius_m") && m.contains("not used"))
+    };
+    let both = json!({ "id": "c", "mass_kg": 1e3, "radius_m": 1.0, "size_m": [2, 2, 2], "rope_length_m": 10.0 });
+    assert!(said(&warns(both)));
+    for load in [
+        json!({ "id": "c", "mass_kg": 1e3, "size_m": [2, 2, 2], "rope_length_m": 10.0 }),
+        json!({ "id": "c", "mass_kg": 1e3, "radius_m": 1.0, "rope_length_m": 10.0 }),
+    ] {
+        assert!(!said(&warns(load)));
+    }
 }

@@ -540,3 +540,25 @@ fn a_design_speed_beyond_the_hull_steel_formula_is_said_or_refused() {
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("Froude"), "{err}");
 }
+
+#[test]
+fn an_override_no_object_takes_is_said() {
+    // A derivedByGroup naming a group no object has was ignored without a word (found by
+    // hostile testing), like a baseByID naming a base object no derived object uses.
+    let (_dir, spec) = edited_block_case(|v| {
+        let ov = &mut v["designState"]["objectOverrides"];
+        ov["derivedByGroup"]["no such group"] = serde_json::json!({ "fullness": 0.3 });
+        ov["baseByID"]["no such base"] = serde_json::json!({ "fullness": 0.3 });
+    });
+    let (code, _, err) = keel(&["hydro", &spec]);
+    assert_eq!(code, 0, "{err}");
+    for want in [
+        "designState.objectOverrides.derivedByGroup.no such group: no derived object has this group",
+        "designState.objectOverrides.baseByID.no such base: no derived object uses this base object",
+    ] {
+        assert!(err.contains(want), "expected {want:?} in {err}");
+    }
+    // The shipped blockCase's own overrides are all taken.
+    let (_, _, err) = keel(&["hydro", "specs/vesseljs/blockCase.json"]);
+    assert!(!err.contains("the override is unused"), "{err}");
+}

@@ -238,6 +238,12 @@ fn bad_sweep_files_exit_2_naming_the_field() {
             "grid.waves.period_s",
         ),
         (
+            // Ran the cases twice and weighed them twice (found by hostile testing).
+            "a grid value given twice",
+            Box::new(|v| v["grid"]["waves.period_s"] = serde_json::json!([7, 10, 7.0])),
+            "grid.waves.period_s[2]: 7.0 is given twice (also at [0])",
+        ),
+        (
             "a load statistic on a vessel",
             Box::new(|v| v["criteria"][0]["statistic"] = "daf".into()),
             "criteria[0].channel",
