@@ -43,24 +43,11 @@ impl OutputDir {
     /// Checks the target (a folder or nothing; its parent must be creatable) and creates the
     /// staging folder. Called before any work, so a bad `--out` costs nothing.
     pub fn create(target: &Path) -> Result<OutputDir> {
-        if target.as_os_str().is_empty() {
-            return Err(Error::input("--out", "an empty path"));
-        }
-        // A link to a folder is written through: the folder it names is the target (the link
-        // stays; staging beside that folder keeps the final rename on one file system).
-        let linked;
-        let target = if std::fs::symlink_metadata(target).is_ok_and(|m| m.file_type().is_symlink())
-        {
-            linked = std::fs::canonicalize(target).map_err(|e| {
-                Error::input(
-                    "--out",
-                    format!("{} is a link to nothing usable: {e}", target.display()),
-                )
-            })?;
-            linked.as_path()
-        } else {
-            target
-        };
+        // Every check below is about the folder the path names once it is created: a link to a
+        // folder is written through (the link stays; staging beside that folder keeps the
+        // final rename on one file system), and `new/../x` is `x`.
+        let resolved = resolve(target)?;
+        let target = resolved.as_path();
         if target.exists() && !target.is_dir() {
             return Err(Error::input(
                 "--out",
@@ -149,6 +136,17 @@ impl OutputDir {
             std::process::id()
         ));
         if self.target.exists() {
+            // Checked again: what stands there now must still be ours to replace (a folder
+            // made there since `create` is kept, and this run's record stays in staging).
+            if !self.target.is_dir() || !replaceable(&self.target) {
+                return Err(output_error(
+                    &self.target,
+                    format!(
+                        "appeared while the command ran and is not an earlier output folder of keel's: it is kept, and this run's files are in {}",
+                        self.staging.display()
+                    ),
+                ));
+            }
             std::fs::rename(&self.target, &old).map_err(|e| output_error(&self.target, e))?;
         }
         std::fs::rename(&self.staging, &self.target).map_err(|e| output_error(&self.target, e))?;
@@ -158,6 +156,58 @@ impl OutputDir {
         }
         Ok(self.target.clone())
     }
+}
+
+/// The folder an output path names, absolute and with no `.`, `..` or links in it. Each
+/// component is resolved against what exists (a link is followed, so a link to a folder
+/// names that folder); a component that does not exist yet is kept as it is, and a `..`
+/// after it takes it off again, as it will be once the folders are created. Without this,
+/// `new/../../x` would be checked while `new` did not exist (so that `x` looked absent) and
+/// name `x` as soon as `new` was created. Errors are [`Error::Input`] naming `--out`.
+pub fn resolve(target: &Path) -> Result<PathBuf> {
+    use std::path::Component;
+    if target.as_os_str().is_empty() {
+        return Err(Error::input("--out", "an empty path"));
+    }
+    let abs = if target.is_absolute() {
+        target.to_path_buf()
+    } else {
+        std::env::current_dir()
+            .map_err(|e| Error::input("--out", format!("no working directory: {e}")))?
+            .join(target)
+    };
+    let mut out = PathBuf::new();
+    for c in abs.components() {
+        match c {
+            Component::Prefix(_) | Component::RootDir => out.push(c.as_os_str()),
+            Component::CurDir => {}
+            Component::ParentDir => {
+                out.pop();
+            }
+            Component::Normal(name) => {
+                out.push(name);
+                if std::fs::symlink_metadata(&out).is_ok_and(|m| m.file_type().is_symlink()) {
+                    out = std::fs::canonicalize(&out).map_err(|e| {
+                        Error::input(
+                            "--out",
+                            format!(
+                                "{}: {} is a link to nothing usable: {e}",
+                                target.display(),
+                                out.display()
+                            ),
+                        )
+                    })?;
+                }
+            }
+        }
+    }
+    if out.parent().is_none() {
+        return Err(Error::input(
+            "--out",
+            format!("{} names the root folder", target.display()),
+        ));
+    }
+    Ok(out)
 }
 
 /// Whether a folder may be replaced by a new output folder: it is empty, or it is an output

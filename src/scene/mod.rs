@@ -855,8 +855,12 @@ fn diagnose_tagged(doc: &Value, e: Error) -> Error {
     match found {
         Some((field, why)) if field != "." => Error::Spec {
             file,
+            reason: crate::spec::fit_reason(
+                serde_json::from_str::<Value>(&text).ok().as_ref(),
+                &field,
+                &crate::spec::strip_position_text(&why),
+            ),
             path: format!("{path}.{field}"),
-            reason: crate::spec::strip_position_text(&why),
         },
         _ => Error::Spec { file, path, reason },
     }

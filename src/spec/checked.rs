@@ -180,13 +180,16 @@ impl<'de> Ctx<'de> {
         if syntax {
             // serde reports some type errors (a number where a string enum belongs) as syntax
             // errors: when the text is valid JSON, it is the value at the path that is wrong.
-            if serde_json::from_str::<serde_json::Value>(text).is_ok() {
+            if let Ok(doc) = serde_json::from_str::<serde_json::Value>(text) {
+                let path = at(self.failed_at);
                 return Error::Spec {
                     file: file.to_string(),
-                    path: at(self.failed_at),
-                    reason:
-                        "a value of the wrong type here (see the documented form, e.g. a string)"
-                            .into(),
+                    reason: super::fit_reason(
+                        Some(&doc),
+                        &path,
+                        "a value of the wrong type here (see the documented form, e.g. a string)",
+                    ),
+                    path,
                 };
             }
             return Error::Json {

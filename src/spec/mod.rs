@@ -560,16 +560,19 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Res
         );
         // serde reports some type errors (a number where a string enum belongs) as syntax
         // errors: when the text is valid JSON, it is the value at the path that is wrong.
-        if syntax && serde_json::from_str::<Value>(text).is_ok() {
+        if syntax && let Ok(doc) = serde_json::from_str::<Value>(text) {
             return Error::Spec {
                 file: file.to_string(),
+                reason: fit_reason(
+                    Some(&doc),
+                    &path,
+                    "a value of the wrong type here (see the documented form, e.g. a string)",
+                ),
                 path: if path == "." {
                     "(top level)".into()
                 } else {
                     path
                 },
-                reason: "a value of the wrong type here (see the documented form, e.g. a string)"
-                    .into(),
             };
         }
         if syntax {
@@ -599,6 +602,45 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Res
     })?;
     // serde takes it: only the adapter's checks refuse it.
     Err(refused)
+}
+
+/// The value at a JSON path as keel spells it (`a.b[2].c`; `(top level)` or empty for the root),
+/// where the path can be followed.
+pub fn value_at<'v>(doc: &'v Value, path: &str) -> Option<&'v Value> {
+    let mut v = doc;
+    if path.is_empty() || path == "(top level)" || path == "." {
+        return Some(v);
+    }
+    for part in path.split('.') {
+        let (key, mut rest) = match part.find('[') {
+            Some(i) => (&part[..i], &part[i..]),
+            None => (part, ""),
+        };
+        if !key.is_empty() {
+            v = v.get(key)?;
+        }
+        while let Some(r) = rest.strip_prefix('[') {
+            let end = r.find(']')?;
+            v = v.get(r[..end].parse::<usize>().ok()?)?;
+            rest = &r[end + 1..];
+        }
+    }
+    Some(v)
+}
+
+/// A clearer reason than serde's for a value that does not fit its field: serde says
+/// "trailing characters" (or keel "a value of the wrong type") for a fixed-size array given
+/// too many values, which is said as such. `doc` is the document, `path` the field's.
+pub fn fit_reason(doc: Option<&Value>, path: &str, serde_reason: &str) -> String {
+    let generic = serde_reason.starts_with("trailing characters")
+        || serde_reason.starts_with("a value of the wrong type");
+    match doc.and_then(|d| value_at(d, path)) {
+        Some(Value::Array(a)) if generic => format!(
+            "{} values, more than this field takes (see the documented form, e.g. [x, y] or [x, y, z])",
+            a.len()
+        ),
+        _ => serde_reason.to_string(),
+    }
 }
 
 /// The error for a file with nothing but white space.

@@ -256,9 +256,6 @@ fn write_manifest(out: &Path, status: &str) -> Result<()> {
 }
 
 fn prepare(out: &Path, resume: bool) -> Result<()> {
-    if out.as_os_str().is_empty() {
-        return Err(Error::input("--out", "an empty path"));
-    }
     if out.exists() && !out.is_dir() {
         return Err(Error::input(
             "--out",
@@ -303,6 +300,9 @@ pub fn run_sweep(
     progress: &(dyn Fn(usize, usize) + Sync),
     stop: Option<&AtomicBool>,
 ) -> Result<SweepOutcome> {
+    // The folder the path names once created (`new/../x` is `x`): see `resolve`.
+    let resolved = crate::report::output::resolve(out)?;
+    let out = resolved.as_path();
     if let Some((i, n)) = opts.shard
         && (n == 0 || i >= n)
     {
@@ -421,6 +421,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome> {
     if dirs.is_empty() {
         return Err(Error::input("--merge", "no folders to merge"));
     }
+    let resolved = crate::report::output::resolve(out)?;
+    let out = resolved.as_path();
     let mut record: Option<SweepRecord> = None;
     let mut found: std::collections::BTreeMap<usize, CaseResult> = Default::default();
     for d in dirs {

@@ -642,3 +642,73 @@ fn a_wire_damped_beyond_what_the_step_can_carry_is_refused() {
         "{e}"
     );
 }
+
+#[test]
+fn an_out_path_through_a_folder_not_yet_made_is_the_folder_it_names() {
+    // `--mesh-out new/../../../etc`, with `new` absent, replaced /etc whole (found in this
+    // project's own hostile testing, on this machine): the check saw nothing at the path
+    // while `new` did not exist, creating the parents made `new`, and the commit then
+    // replaced the folder the path named. Every command's --out now names the folder the
+    // path resolves to, and the commit checks again before it replaces anything.
+    let dir = tempfile::tempdir().unwrap();
+    let keep = dir.path().join("keep");
+    std::fs::create_dir(&keep).unwrap();
+    std::fs::write(keep.join("precious.txt"), "mine").unwrap();
+    let spec = repo("specs/vesseljs/barge.json");
+    let scene = repo("scenes/barge_free_decay.json");
+    let sweep = repo("tests/data/sweep/heave_sweep.json");
+    let db = repo("specs/bem/box_case_A.nc");
+    let (spec, scene, sweep, db) = (
+        spec.to_str().unwrap(),
+        scene.to_str().unwrap(),
+        sweep.to_str().unwrap(),
+        db.to_str().unwrap(),
+    );
+    for (k, cmd) in [
+        vec!["hydro", spec, "--mesh-out"],
+        vec!["gz", spec, "--out"],
+        vec!["rao", spec, "--sweep", "--out"],
+        vec!["run", scene, "--duration", "1", "--quiet", "--out"],
+        vec!["sweep", sweep, "--quiet", "--out"],
+        vec!["bem", db, "--irf", "--out"],
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let via = dir.path().join(format!("new{k}/../keep"));
+        let o = keel_cmd().args(&cmd).arg(&via).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{cmd:?}: {err}");
+        assert!(
+            err.contains("--out") && err.contains("keep"),
+            "{cmd:?}: {err}"
+        );
+        assert_eq!(
+            std::fs::read_to_string(keep.join("precious.txt")).unwrap(),
+            "mine",
+            "{cmd:?}"
+        );
+        assert!(!dir.path().join(format!("new{k}")).exists(), "{cmd:?}");
+    }
+    // A path through a folder not yet made names its sibling, which is written.
+    let fresh = dir.path().join("new/../fresh");
+    let o = keel_cmd()
+        .args(["gz", spec, "--out"])
+        .arg(&fresh)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(dir.path().join("fresh/manifest.json").exists());
+    assert!(!dir.path().join("new").exists());
+    // A folder that appears at the target while a command runs is kept, and the command fails.
+    let late = dir.path().join("late");
+    let out = OutputDir::create(&late).unwrap();
+    std::fs::create_dir(&late).unwrap();
+    std::fs::write(late.join("theirs.txt"), "theirs").unwrap();
+    let e = out.commit("test", "ok").unwrap_err();
+    assert!(e.to_string().contains("appeared"), "{e}");
+    assert_eq!(
+        std::fs::read_to_string(late.join("theirs.txt")).unwrap(),
+        "theirs"
+    );
+}
