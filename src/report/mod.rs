@@ -262,6 +262,11 @@ impl HydroReport {
                 "{}: hydrostatics at an even-keel draft of {:.3} m",
                 self.ship, self.draft_m
             )
+        } else if self.mode == "pose" {
+            format!(
+                "{}: hydrostatics at a draft of {:.3} m at mid-length, heeled {}° and trimmed {}° (bow down +)",
+                self.ship, self.draft_m, self.heel_deg, self.trim_deg
+            )
         } else {
             format!("{}: floating condition of the loading", self.ship)
         };

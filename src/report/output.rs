@@ -2,7 +2,8 @@
 //! (`<target>.partial-<pid>`); when every file is written, a `manifest.json` naming the run and
 //! its files is added and the staging folder is renamed onto the target (an earlier run's
 //! folder there is moved aside first and then removed). A run that is killed leaves the target
-//! as it was (an earlier complete run, or nothing) and the staging folder marked by its name;
+//! as it was (an earlier complete run, or nothing) and the staging folder marked by its name
+//! (removed by the next command writing to the same target, once that process is gone);
 //! an interrupted or failed run is completed and committed with its status in the manifest and
 //! the summary. File names are joined to the folder only through [`OutputDir::file`], which
 //! refuses anything but a plain file name, so no output lands outside the folder. An existing
@@ -43,20 +44,26 @@ impl OutputDir {
     /// Checks the target (a folder or nothing; its parent must be creatable) and creates the
     /// staging folder. Called before any work, so a bad `--out` costs nothing.
     pub fn create(target: &Path) -> Result<OutputDir> {
+        Self::create_for(target, "--out")
+    }
+
+    /// [`OutputDir::create`] for a folder given by the option `option` (named in errors,
+    /// e.g. `--mesh-out`).
+    pub fn create_for(target: &Path, option: &str) -> Result<OutputDir> {
         // Every check below is about the folder the path names once it is created: a link to a
         // folder is written through (the link stays; staging beside that folder keeps the
         // final rename on one file system), and `new/../x` is `x`.
-        let resolved = resolve(target)?;
+        let resolved = resolve_for(target, option)?;
         let target = resolved.as_path();
         if target.exists() && !target.is_dir() {
             return Err(Error::input(
-                "--out",
+                option,
                 format!("{} exists and is not a folder", target.display()),
             ));
         }
         if target.is_dir() && !replaceable(target) {
             return Err(Error::input(
-                "--out",
+                option,
                 format!(
                     "{} holds files that keel did not write (it would replace the whole folder): choose a new or empty folder, or an earlier output folder",
                     target.display()
@@ -65,7 +72,7 @@ impl OutputDir {
         }
         let name = target
             .file_name()
-            .ok_or_else(|| Error::input("--out", "the path must end in a folder name"))?
+            .ok_or_else(|| Error::input(option, "the path must end in a folder name"))?
             .to_string_lossy()
             .to_string();
         let parent = target
@@ -73,6 +80,7 @@ impl OutputDir {
             .filter(|p| !p.as_os_str().is_empty())
             .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
         std::fs::create_dir_all(&parent).map_err(|e| output_error(&parent, e))?;
+        remove_stale_staging(&parent, &name);
         let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
         if staging.exists() {
             std::fs::remove_dir_all(&staging).map_err(|e| output_error(&staging, e))?;
@@ -158,6 +166,39 @@ impl OutputDir {
     }
 }
 
+/// Removes what killed runs left beside the target `name` in `parent`: staging and aside
+/// folders (`.{name}.partial-PID`, `.{name}.old-PID`) of processes that no longer exist. Only
+/// where the system says which processes exist (`/proc`); a folder of a live process, or one
+/// that cannot be told, is left alone.
+fn remove_stale_staging(parent: &Path, name: &str) {
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return;
+    };
+    let own = std::process::id().to_string();
+    for e in entries.flatten() {
+        let file = e.file_name().to_string_lossy().to_string();
+        let Some(rest) = file.strip_prefix(&format!(".{name}.")) else {
+            continue;
+        };
+        let pid = rest
+            .strip_prefix("partial-")
+            .or_else(|| rest.strip_prefix("old-"));
+        let stale = pid.is_some_and(|p| {
+            !p.is_empty()
+                && p.bytes().all(|b| b.is_ascii_digit())
+                && p != own
+                && !Path::new("/proc").join(p).exists()
+        });
+        // Only folders (never a link: its target is not ours).
+        if stale && e.file_type().is_ok_and(|t| t.is_dir()) {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
+}
+
 /// The folder an output path names, absolute and with no `.`, `..` or links in it. Each
 /// component is resolved against what exists (a link is followed, so a link to a folder
 /// names that folder); a component that does not exist yet is kept as it is, and a `..`
@@ -165,15 +206,20 @@ impl OutputDir {
 /// `new/../../x` would be checked while `new` did not exist (so that `x` looked absent) and
 /// name `x` as soon as `new` was created. Errors are [`Error::Input`] naming `--out`.
 pub fn resolve(target: &Path) -> Result<PathBuf> {
+    resolve_for(target, "--out")
+}
+
+/// [`resolve`] for a folder given by the option `option` (named in errors).
+pub fn resolve_for(target: &Path, option: &str) -> Result<PathBuf> {
     use std::path::Component;
     if target.as_os_str().is_empty() {
-        return Err(Error::input("--out", "an empty path"));
+        return Err(Error::input(option, "an empty path"));
     }
     let abs = if target.is_absolute() {
         target.to_path_buf()
     } else {
         std::env::current_dir()
-            .map_err(|e| Error::input("--out", format!("no working directory: {e}")))?
+            .map_err(|e| Error::input(option, format!("no working directory: {e}")))?
             .join(target)
     };
     let mut out = PathBuf::new();
@@ -189,7 +235,7 @@ pub fn resolve(target: &Path) -> Result<PathBuf> {
                 if std::fs::symlink_metadata(&out).is_ok_and(|m| m.file_type().is_symlink()) {
                     out = std::fs::canonicalize(&out).map_err(|e| {
                         Error::input(
-                            "--out",
+                            option,
                             format!(
                                 "{}: {} is a link to nothing usable: {e}",
                                 target.display(),
@@ -203,7 +249,7 @@ pub fn resolve(target: &Path) -> Result<PathBuf> {
     }
     if out.parent().is_none() {
         return Err(Error::input(
-            "--out",
+            option,
             format!("{} names the root folder", target.display()),
         ));
     }

@@ -680,7 +680,7 @@ fn an_out_path_through_a_folder_not_yet_made_is_the_folder_it_names() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{cmd:?}: {err}");
         assert!(
-            err.contains("--out") && err.contains("keep"),
+            err.contains(cmd[cmd.len() - 1]) && err.contains("keep"),
             "{cmd:?}: {err}"
         );
         assert_eq!(
@@ -711,4 +711,36 @@ fn an_out_path_through_a_folder_not_yet_made_is_the_folder_it_names() {
         std::fs::read_to_string(late.join("theirs.txt")).unwrap(),
         "theirs"
     );
+}
+
+#[test]
+fn a_killed_runs_staging_folder_goes_with_the_next_run_to_its_target() {
+    // A SIGKILLed run's `.out.partial-PID` stayed for ever (found by hostile testing); the
+    // next command writing to the same target removes those of processes that are gone (PIDs
+    // on Linux stay below 2^22, so 999999999 is never alive), and leaves a live one's (PID 1).
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let dead = dir.path().join(".out.partial-999999999");
+    let aside = dir.path().join(".out.old-999999999");
+    let live = dir.path().join(".out.partial-1");
+    let other = dir.path().join(".other.partial-999999999");
+    for d in [&dead, &aside, &live, &other] {
+        std::fs::create_dir(d).unwrap();
+        std::fs::write(d.join("timeseries.csv"), "t_s\n0\n").unwrap();
+    }
+    let o = keel_cmd()
+        .args([
+            "gz",
+            repo("specs/vesseljs/barge.json").to_str().unwrap(),
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!dead.exists() && !aside.exists());
+    assert!(live.exists() && other.exists());
 }

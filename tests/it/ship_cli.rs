@@ -313,6 +313,22 @@ fn hydro_at_a_pose_clips_the_mesh() {
     approx::assert_relative_eq!(v["volume_m3"].as_f64().unwrap(), 225.0, max_relative = 1e-9);
     let tcb = -(100.0 / 12.0) * 5f64.to_radians().tan();
     approx::assert_relative_eq!(v["tcb_m"].as_f64().unwrap(), tcb, max_relative = 1e-9);
+    // The table says it is a pose, not the floating condition (it said the latter).
+    let (code, table, err) = keel(&[
+        "hydro",
+        "specs/vesseljs/barge.json",
+        "--draft",
+        "1",
+        "--heel-deg",
+        "5",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        table.starts_with(
+            "barge: hydrostatics at a draft of 1.000 m at mid-length, heeled 5° and trimmed 0°"
+        ),
+        "{table}"
+    );
 }
 
 /// blockCase with edits to its JSON, written to a temporary file.

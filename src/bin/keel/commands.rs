@@ -248,7 +248,7 @@ fn hydro(args: &HydroArgs, warnings: &mut Vec<String>) -> Result<String> {
     }
     if let Some(dir) = &args.mesh_out {
         let m = analysis::bem_mesh(&l)?;
-        let mut d = OutputDir::create(dir)?;
+        let mut d = OutputDir::create_for(dir, "--mesh-out")?;
         report::write_stl(&d.file("hull.stl")?, &m.mesh)?;
         d.write_text(
             "mesh.json",
