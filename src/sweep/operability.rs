@@ -11,7 +11,10 @@
 //! fraction of the limit; see [`crate::sweep::judge::margin`]) crossing zero. A failed run
 //! counts as failing with no margin (the limit is then the last passing height). `bound` says
 //! `interpolated`, `above_grid` (every height passed: the limit is at least the largest) or
-//! `below_grid` (the smallest height failed: the limit is below it; reported as 0).
+//! `below_grid` (the smallest height failed: the limit is below it; reported as 0),
+//! `not_run_above` (the next height up was not run, its sea refused, e.g. beyond the breaking
+//! limit: the limit is at least the last passing height) or `not_run` (the smallest height was
+//! not run; reported as 0).
 //!
 //! **Workability** per heading: the probability of the scatter diagram's cells whose Hs is at
 //! most the limiting Hs at their Tp (linear in Tp between the swept periods). Conservative:
@@ -59,6 +62,9 @@ pub struct Judged {
     pub values: Vec<(String, Value)>,
     /// The smallest criterion margin (negative: fails); `None` when the run failed.
     pub margin: Option<f64>,
+    /// Whether the case ran: a case whose scene is refused (a sea beyond the breaking limit)
+    /// is not judged, and a limit below it says so.
+    pub ran: bool,
 }
 
 /// One row of `operability.csv`.
@@ -72,7 +78,9 @@ pub struct LimitRow {
     pub others: Vec<(String, String)>,
     /// Limiting height (in the height variable's unit).
     pub limiting: f64,
-    /// `interpolated`, `above_grid` or `below_grid`.
+    /// `interpolated`, `above_grid`, `below_grid`, `not_run_above` (the next height up was
+    /// not run: the limit is at least the last passing height) or `not_run` (the smallest
+    /// height was not run; reported as 0).
     pub bound: &'static str,
 }
 
@@ -121,7 +129,12 @@ pub fn limits(variables: &[String], cases: &[Judged]) -> Vec<LimitRow> {
             order_key(p),
         );
         meta.entry(key.clone()).or_insert((d, o, p));
-        let m = c.margin.unwrap_or(f64::NEG_INFINITY);
+        // Not run: NaN (a margin of a case that ran wins over it in the fold below).
+        let m = if c.ran {
+            c.margin.unwrap_or(f64::NEG_INFINITY)
+        } else {
+            f64::NAN
+        };
         let g = groups.entry(key).or_default();
         match g.iter_mut().find(|(x, _)| *x == h) {
             Some(e) => e.1 = e.1.min(m),
@@ -132,8 +145,11 @@ pub fn limits(variables: &[String], cases: &[Judged]) -> Vec<LimitRow> {
     for (key, mut pts) in groups {
         pts.sort_by(|a, b| a.0.total_cmp(&b.0));
         let (d, o, p) = meta[&key].clone();
-        let (limiting, bound) = match pts.iter().position(|(_, m)| *m < 0.0) {
+        let (limiting, bound) = match pts.iter().position(|(_, m)| *m < 0.0 || m.is_nan()) {
             None => (pts.last().map_or(0.0, |x| x.0), "above_grid"),
+            // The next height up was not run: the limit is at least the last passing one.
+            Some(0) if pts[0].1.is_nan() => (0.0, "not_run"),
+            Some(k) if pts[k].1.is_nan() => (pts[k - 1].0, "not_run_above"),
             Some(0) => (0.0, "below_grid"),
             Some(k) => {
                 let (h0, m0) = pts[k - 1];

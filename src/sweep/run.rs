@@ -589,10 +589,10 @@ fn write_reports(
     }
     let judged: Vec<Judged> = results
         .iter()
-        .filter(|r| r.ran)
         .map(|r| Judged {
             values: r.values.clone(),
             margin: smallest_margin(spec, r),
+            ran: r.ran,
         })
         .collect();
     let limits = operability::limits(&record.variables, &judged);

@@ -362,3 +362,55 @@ fn an_array_where_an_object_belongs_is_refused() {
         assert!(e.to_string().contains("object"), "{e}");
     }
 }
+
+#[test]
+fn a_limit_below_a_sea_that_was_not_run_says_so() {
+    // The heights above a refused sea (beyond the breaking limit) were dropped before the
+    // limits were found, so a column that passed up to it said `above_grid`, as if every
+    // height had passed (found by hostile testing).
+    use keel::sweep::operability::{Judged, limits};
+    let vars = vec![
+        "waves.period_s".to_string(),
+        "waves.amplitude_m".to_string(),
+    ];
+    let case = |t: f64, a: f64, margin: Option<f64>, ran: bool| Judged {
+        values: vec![
+            ("waves.period_s".into(), t.into()),
+            ("waves.amplitude_m".into(), a.into()),
+        ],
+        margin,
+        ran,
+    };
+    let rows = limits(
+        &vars,
+        &[
+            // T = 5 s: passes at 1 and 2 m, 3 m not run.
+            case(5.0, 1.0, Some(0.5), true),
+            case(5.0, 2.0, Some(0.1), true),
+            case(5.0, 3.0, None, false),
+            // T = 6 s: the smallest not run.
+            case(6.0, 1.0, None, false),
+            case(6.0, 2.0, None, false),
+            // T = 7 s: every height passes.
+            case(7.0, 1.0, Some(0.5), true),
+            case(7.0, 2.0, Some(0.4), true),
+            // T = 8 s: passes at 1 m (margin 0.5), fails at 2 m (−0.5): the crossing at 1.5 m.
+            case(8.0, 1.0, Some(0.5), true),
+            case(8.0, 2.0, Some(-0.5), true),
+            case(8.0, 3.0, None, false),
+        ],
+    );
+    let got: Vec<(f64, f64, &str)> = rows
+        .iter()
+        .map(|r| (r.period_s, r.limiting, r.bound))
+        .collect();
+    assert_eq!(
+        got,
+        vec![
+            (5.0, 2.0, "not_run_above"),
+            (6.0, 0.0, "not_run"),
+            (7.0, 2.0, "above_grid"),
+            (8.0, 1.5, "interpolated"),
+        ]
+    );
+}
