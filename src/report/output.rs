@@ -147,6 +147,8 @@ impl OutputDir {
             // Checked again: what stands there now must still be ours to replace (a folder
             // made there since `create` is kept, and this run's record stays in staging).
             if !self.target.is_dir() || !replaceable(&self.target) {
+                // The record stays where the message says (not removed on drop).
+                self.committed = true;
                 return Err(output_error(
                     &self.target,
                     format!(
@@ -368,5 +370,44 @@ pub fn sweep_folder_ok(dir: &Path) -> bool {
                 .map(|s| s.starts_with("keel ") && s.ends_with(" sweep"))
         })
         .unwrap_or(false);
-    ours && names.iter().all(|n| is_sweep_output(n))
+    ours && names.iter().all(|n| is_sweep_output(n)) && sweep_parts_ok(dir)
+}
+
+/// The subfolders of an earlier sweep's folder hold only what a sweep writes there: `cases/`
+/// its case files (`<32 hex digits>.json`, and files being written), `series/` its
+/// `case_<k>` folders (each an output folder of keel's holding just its manifest's files) and
+/// their staging folders. A file of the user's in either (notes, a subfolder, a link) makes
+/// the folder not the sweep's to replace.
+fn sweep_parts_ok(dir: &Path) -> bool {
+    let listing = |sub: &str| -> Option<Vec<std::fs::DirEntry>> {
+        let p = dir.join(sub);
+        match std::fs::symlink_metadata(&p) {
+            Err(_) => Some(Vec::new()),
+            Ok(m) if m.is_dir() => std::fs::read_dir(&p).ok()?.map(|e| e.ok()).collect(),
+            Ok(_) => None,
+        }
+    };
+    let temp = |n: &str| {
+        n.starts_with('.')
+            && (n.contains(".tmp-") || n.contains(".partial-") || n.contains(".old-"))
+    };
+    let (Some(cases), Some(series)) = (listing("cases"), listing("series")) else {
+        return false;
+    };
+    let case_file = |e: &std::fs::DirEntry| {
+        let n = e.file_name().to_string_lossy().to_string();
+        let hashed = n
+            .strip_suffix(".json")
+            .is_some_and(|h| h.len() == 32 && h.bytes().all(|b| b.is_ascii_hexdigit()));
+        e.file_type().is_ok_and(|t| t.is_file()) && (hashed || temp(&n))
+    };
+    let series_dir = |e: &std::fs::DirEntry| {
+        let n = e.file_name().to_string_lossy().to_string();
+        let numbered = n
+            .strip_prefix("case_")
+            .is_some_and(|k| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()));
+        e.file_type().is_ok_and(|t| t.is_dir())
+            && (temp(&n) || (numbered && replaceable(&e.path())))
+    };
+    cases.iter().all(case_file) && series.iter().all(series_dir)
 }

@@ -63,6 +63,10 @@ pub struct CaseResult {
     pub pass: bool,
     /// The run's error, empty when it succeeded.
     pub error: String,
+    /// The exit code its error would have had as a command (2 bad input, 1 a failed
+    /// simulation; 0 when it succeeded).
+    #[serde(default)]
+    pub exit_code: u8,
     /// Whether it ran (false: its scene was refused, e.g. a sea beyond the breaking limit; it
     /// is left out of the operational limits).
     #[serde(default = "ran_default")]
@@ -137,6 +141,7 @@ pub fn run_case(
         passes: vec![false; n],
         pass: false,
         error: String::new(),
+        exit_code: 0,
         ran: case.invalid.is_none(),
         wall_s: 0.0,
     };
@@ -209,7 +214,10 @@ pub fn run_case(
     match run() {
         Ok(None) => return None,
         Ok(Some(())) => result.pass = result.passes.iter().all(|p| *p),
-        Err(e) => result.error = e.to_string(),
+        Err(e) => {
+            result.error = e.to_string();
+            result.exit_code = e.exit_code();
+        }
     }
     result.wall_s = start.elapsed().as_secs_f64();
     Some(result)
@@ -272,10 +280,14 @@ fn prepare(out: &Path, resume: bool) -> Result<()> {
         ));
     }
     if out.exists() && !resume {
+        // Marked first: a folder that cannot be written is refused before anything of the
+        // earlier sweep goes, and one that fails half-way says it is not a finished sweep.
+        write_manifest(out, "running")?;
         // A new sweep: the earlier one's results go (only a sweep's own files are there).
         for e in std::fs::read_dir(out).map_err(|e| out_error(out, e))? {
             let e = e.map_err(|e| out_error(out, e))?;
-            if !is_sweep_output(&e.file_name().to_string_lossy()) {
+            let name = e.file_name().to_string_lossy().to_string();
+            if name == "manifest.json" || !is_sweep_output(&name) {
                 continue;
             }
             let p = e.path();
@@ -386,7 +398,13 @@ pub fn run_sweep(
         .filter_map(|c| read_store(out, &sweep.case_hash(c)))
         .collect();
     let interrupted = results.len() < mine.len();
-    let status = if interrupted {
+    // A sweep none of whose cases ran to its end (a spec or database that cannot be read, a
+    // model that diverges everywhere) has no result to report: it fails, its record kept.
+    let ran: Vec<&CaseResult> = results.iter().filter(|r| r.ran).collect();
+    let none_ran = !interrupted && !ran.is_empty() && ran.iter().all(|r| !r.error.is_empty());
+    let status = if none_ran {
+        "error: no case ran to its end".to_string()
+    } else if interrupted {
         format!(
             "interrupted: {} of {} cases done",
             results.len(),
@@ -400,6 +418,20 @@ pub fn run_sweep(
     let whole = opts.shard.is_none() && !interrupted;
     write_reports(out, &record, &results, whole)?;
     write_manifest(out, &status)?;
+    if none_ran {
+        let first = ran[0];
+        let why = format!(
+            "no case ran to its end; the first, case {}: {} (the record is in {})",
+            first.case,
+            first.error,
+            out.display()
+        );
+        return Err(if ran.iter().all(|r| r.exit_code == 2) {
+            Error::spec(&sweep.file, "scene", why)
+        } else {
+            Error::Simulation(why)
+        });
+    }
     if interrupted {
         return Err(Error::BatchInterrupted(format!(
             "{} of {} cases done and stored in {}; --resume continues",

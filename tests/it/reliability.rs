@@ -707,6 +707,14 @@ fn an_out_path_through_a_folder_not_yet_made_is_the_folder_it_names() {
     std::fs::write(late.join("theirs.txt"), "theirs").unwrap();
     let e = out.commit("test", "ok").unwrap_err();
     assert!(e.to_string().contains("appeared"), "{e}");
+    // The run's record is kept where the message says.
+    let staged = dir
+        .path()
+        .join(format!(".late.partial-{}", std::process::id()));
+    assert!(
+        e.to_string().contains(staged.to_str().unwrap()) && staged.join("manifest.json").exists(),
+        "{e}"
+    );
     assert_eq!(
         std::fs::read_to_string(late.join("theirs.txt")).unwrap(),
         "theirs"

@@ -414,3 +414,55 @@ fn a_limit_below_a_sea_that_was_not_run_says_so() {
         ]
     );
 }
+
+#[test]
+fn a_sweep_keeps_the_users_files_and_fails_when_no_case_runs() {
+    // Found by hostile testing: a re-run deleted a user's file inside an earlier sweep's
+    // `cases/` (only the top level was checked), and a sweep none of whose cases could run
+    // (its scene's spec missing) ended with exit 0.
+    let dir = tempfile::tempdir().unwrap();
+    let data = repo("tests/data/sweep");
+    let scene = std::fs::read_to_string(data.join("heave_scene.json"))
+        .unwrap()
+        .replace(
+            "../../../specs/vesseljs/",
+            &format!("{}/", repo("specs/vesseljs").display()),
+        );
+    let sweep = std::fs::read_to_string(data.join("heave_sweep.json"))
+        .unwrap()
+        .replace(
+            "\"waves.amplitude_m\": [0.25, 0.5, 1.0, 1.5, 2.0, 3.0]",
+            "\"waves.amplitude_m\": [0.5]",
+        )
+        .replace("[7, 10, 13]", "[7]");
+    std::fs::write(dir.path().join("heave_scene.json"), &scene).unwrap();
+    let file = dir.path().join("sweep.json");
+    std::fs::write(&file, &sweep).unwrap();
+    let out = dir.path().join("out");
+    let (f, o) = (file.to_str().unwrap(), out.to_str().unwrap());
+    let (code, err) = keel(&["sweep", f, "--out", o, "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    std::fs::write(out.join("cases").join("notes.txt"), "mine").unwrap();
+    let (code, err) = keel(&["sweep", f, "--out", o, "--quiet"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--out"), "{err}");
+    assert!(out.join("cases").join("notes.txt").exists());
+    std::fs::remove_file(out.join("cases").join("notes.txt")).unwrap();
+    // Its scene's spec gone: every case fails to build; exit 2, the record marked.
+    std::fs::write(
+        dir.path().join("heave_scene.json"),
+        scene.replace("PX121.json", "nowhere.json"),
+    )
+    .unwrap();
+    let (code, err) = keel(&["sweep", f, "--out", o, "--quiet"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("no case ran to its end") && err.contains("nowhere.json"),
+        "{err}"
+    );
+    let manifest = std::fs::read_to_string(out.join("manifest.json")).unwrap();
+    assert!(
+        manifest.contains("error: no case ran to its end"),
+        "{manifest}"
+    );
+}
