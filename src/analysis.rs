@@ -407,8 +407,12 @@ impl Rao {
                 ),
             ));
         }
-        for h in headings {
+        for (k, h) in headings.iter().enumerate() {
             check_heading("--headings", *h)?;
+            // Each heading once (a repeat gave its rows twice).
+            if headings[..k].contains(h) {
+                return Err(Error::input("--headings", format!("{h}° is given twice")));
+            }
         }
         let periods: Vec<f64> = (0..=n).map(|i| p0 + i as f64 * dp).collect();
         let mut points = Vec::with_capacity(headings.len());

@@ -336,6 +336,28 @@ impl HydroReport {
     }
 }
 
+/// The weight components as JSON (`keel hydro --json --weights`): `components` (each
+/// `name`, `mass_kg`, `cg_m` [x, y, z] in the ship frame, `lightship_kg`) and the `total`
+/// (`mass_kg`, `cg_m`).
+pub fn weights_json(w: &WeightSummary) -> serde_json::Value {
+    let components: Vec<serde_json::Value> = w
+        .components
+        .iter()
+        .map(|c| {
+            serde_json::json!({
+                "name": c.name,
+                "mass_kg": c.mass,
+                "cg_m": [c.cg.x, c.cg.y, c.cg.z],
+                "lightship_kg": c.lightship_mass,
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "components": components,
+        "total": { "mass_kg": w.mass, "cg_m": [w.cg.x, w.cg.y, w.cg.z] },
+    })
+}
+
 /// A table of the weight components.
 pub fn weights_table(w: &WeightSummary) -> String {
     let mut out = format!("weights: {} components\n", w.components.len());

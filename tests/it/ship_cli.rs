@@ -292,6 +292,53 @@ fn rao_sweep_writes_curves() {
     for f in ["heave.png", "pitch.png", "roll.png"] {
         assert_eq!(&std::fs::read(out.join(f)).unwrap()[1..4], b"PNG");
     }
+    // With --json, stdout is a JSON summary (it was the text line); a heading given twice is
+    // refused (its rows came twice). Found by hostile testing.
+    let spec = "specs/vesseljs/PX121.json";
+    let (code, json, err) = keel(&[
+        "rao",
+        spec,
+        "--sweep",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["headings_deg"].as_array().unwrap().len(), 5);
+    assert_eq!(v["periods_s"].as_array().unwrap().len(), 89);
+    let (code, _, err) = keel(&[
+        "rao",
+        spec,
+        "--sweep",
+        "--headings",
+        "0,90,0",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--headings") && err.contains("twice"), "{err}");
+}
+
+#[test]
+fn hydro_json_with_weights_holds_the_components() {
+    // `--json --weights` left the weights out without a word (found by hostile testing).
+    let (code, out, err) = keel(&["hydro", "specs/vesseljs/barge.json", "--json", "--weights"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let w = &v["weights"];
+    let parts = w["components"].as_array().unwrap();
+    let sum: f64 = parts.iter().map(|c| c["mass_kg"].as_f64().unwrap()).sum();
+    // The total is the sum of the parts, and the displacement at equilibrium (1e-9: rounding
+    // of a sum of seven terms and the equilibrium solve's tolerance on volume).
+    let total = w["total"]["mass_kg"].as_f64().unwrap();
+    approx::assert_relative_eq!(sum, total, max_relative = 1e-12);
+    approx::assert_relative_eq!(
+        total,
+        v["displacement_kg"].as_f64().unwrap(),
+        max_relative = 1e-9
+    );
+    assert!(parts.iter().any(|c| c["name"] == "hull"));
 }
 
 #[test]

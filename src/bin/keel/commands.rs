@@ -239,7 +239,11 @@ fn hydro(args: &HydroArgs, warnings: &mut Vec<String>) -> Result<String> {
     };
     add_new(warnings, &report.warnings);
     let mut out = if args.json {
-        serde_json::to_string_pretty(&report).expect("a report serialises")
+        let mut v = serde_json::to_value(&report).expect("a report serialises");
+        if args.weights {
+            v["weights"] = report::weights_json(&l.weights);
+        }
+        serde_json::to_string_pretty(&v).expect("a report serialises")
     } else {
         report.table()
     };
@@ -334,13 +338,23 @@ fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
         let mut dir = OutputDir::create(&args.out)?;
         report::write_rao_sweep(&mut dir, &sweep)?;
         dir.commit("rao --sweep", "ok")?;
-        return Ok(format!(
-            "{}: {} periods × {} headings written to {}",
-            sweep.ship,
-            sweep.periods_s.len(),
-            sweep.headings_deg.len(),
-            args.out.display()
-        ));
+        return Ok(if args.json {
+            serde_json::to_string_pretty(&serde_json::json!({
+                "ship": sweep.ship,
+                "periods_s": sweep.periods_s,
+                "headings_deg": sweep.headings_deg,
+                "out": args.out.display().to_string(),
+            }))
+            .expect("a summary serialises")
+        } else {
+            format!(
+                "{}: {} periods × {} headings written to {}",
+                sweep.ship,
+                sweep.periods_s.len(),
+                sweep.headings_deg.len(),
+                args.out.display()
+            )
+        });
     };
     let rep = rao.point(period, heading)?;
     Ok(if args.json {
