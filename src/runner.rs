@@ -636,12 +636,16 @@ fn vessel_hydro(
             .map_or(Vector3::zeros(), |p| Vector3::new(p[0], p[1], p[2])),
         depth: env.depth_m,
     };
+    // Named by the scene's field too (the database's own message says where in the file).
     let db = crate::bem::load_with(&path, &opts).map_err(|e| match e {
         Error::Io { source, .. } => Error::spec(
             &scene.file,
             format!("{field}.database"),
             format!("cannot read {}: {source}", path.display()),
         ),
+        e @ (Error::Spec { .. } | Error::Json { .. } | Error::Input { .. }) => {
+            Error::spec(&scene.file, format!("{field}.database"), e.to_string())
+        }
         other => other,
     })?;
     let origin = match h.origin_m {

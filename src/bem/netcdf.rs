@@ -268,10 +268,20 @@ fn read_dataset(r: &Reader) -> Result<HydroDatabase> {
     let mut finite_rows = Vec::new();
     let (mut a0, mut ainf) = (None, None);
     for (k, w) in omega_all.iter().enumerate() {
+        let twice = |name: &str| {
+            r.err(
+                &format!("omega[{k}]"),
+                format!("a second {name} row (a database has at most one)"),
+            )
+        };
         if *w == 0.0 {
-            a0 = Some(matrix_at(&am, k));
+            if a0.replace(matrix_at(&am, k)).is_some() {
+                return Err(twice("ω = 0"));
+            }
         } else if w.is_infinite() && *w > 0.0 {
-            ainf = Some(matrix_at(&am, k));
+            if ainf.replace(matrix_at(&am, k)).is_some() {
+                return Err(twice("ω = ∞"));
+            }
         } else if w.is_finite() && *w > 0.0 {
             omega.push(*w);
             added_mass.push(matrix_at(&am, k));

@@ -255,6 +255,21 @@ pub fn resolve_for(target: &Path, option: &str) -> Result<PathBuf> {
             format!("{} names the root folder", target.display()),
         ));
     }
+    // Every existing ancestor must be a folder (else the folders cannot be created).
+    if let Some(file) = out
+        .ancestors()
+        .skip(1)
+        .find(|a| std::fs::metadata(a).is_ok_and(|m| !m.is_dir()))
+    {
+        return Err(Error::input(
+            option,
+            format!(
+                "{}: {} is a file, not a folder",
+                target.display(),
+                file.display()
+            ),
+        ));
+    }
     Ok(out)
 }
 
@@ -278,8 +293,11 @@ fn replaceable(dir: &Path) -> bool {
     if names.is_empty() {
         return true;
     }
+    // A manifest with a key given twice is not one keel wrote (serde would keep the last
+    // `files`, which might list a user's file).
     let Some(manifest) = std::fs::read_to_string(dir.join("manifest.json"))
         .ok()
+        .filter(|t| crate::spec::check_duplicate_keys(t, "manifest.json").is_ok())
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
     else {
         return false;

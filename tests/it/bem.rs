@@ -731,3 +731,45 @@ fn a_damaged_or_incomplete_database_is_refused_or_said() {
         assert!(bem::load(&src.join(f)).unwrap().warnings.is_empty(), "{f}");
     }
 }
+
+#[test]
+fn a_second_infinite_frequency_and_a_scene_with_a_damaged_database_are_named() {
+    // Found by hostile testing: an ω = ∞ row in mid-grid replaced A(∞) and one frequency went
+    // missing without a word; a scene's damaged database was named without the scene's field.
+    let dir = tempfile::tempdir().unwrap();
+    let src = repo("specs/bem");
+    let nc3 = std::fs::read(src.join("box_case_A_nc3.nc")).unwrap();
+    let omega = netcdf_reader::NcFile::from_bytes(&nc3)
+        .unwrap()
+        .variable("omega")
+        .unwrap()
+        .data_offset as usize;
+    let mut two = nc3.clone();
+    let at = omega + 8 * 5;
+    two[at..at + 8].copy_from_slice(&f64::INFINITY.to_be_bytes());
+    // (The file's own ω = ∞ row, its last of 42, is then the second.)
+    let p = dir.path().join("two_inf.nc");
+    std::fs::write(&p, &two).unwrap();
+    let (code, err) = keel_cli(&["bem", p.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("omega[41]") && err.contains("a second ω = ∞ row"),
+        "{err}"
+    );
+    // A scene naming a truncated copy: the scene's field and the database's reason.
+    let cut = dir.path().join("cut.nc");
+    std::fs::write(&cut, &nc3[..nc3.len() - 10]).unwrap();
+    let (code, err) = keel_cli(&[
+        "run",
+        repo("scenes/bem_box_free_decay.json").to_str().unwrap(),
+        "--set",
+        &format!("vessels.0.hydrodynamics.database={}", cut.display()),
+        "--out",
+        dir.path().join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("vessels[0].hydrodynamics.database") && err.contains("truncated"),
+        "{err}"
+    );
+}

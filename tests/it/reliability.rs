@@ -752,3 +752,46 @@ fn a_killed_runs_staging_folder_goes_with_the_next_run_to_its_target() {
     assert!(!dead.exists() && !aside.exists());
     assert!(live.exists() && other.exists());
 }
+
+#[test]
+fn an_out_under_a_file_or_beside_a_doubtful_manifest_is_refused() {
+    // Found by hostile testing: an --out under a file ended with exit 1 "File exists", and a
+    // manifest with `files` given twice was read by its last (which listed a user's file).
+    let dir = tempfile::tempdir().unwrap();
+    let spec = repo("specs/vesseljs/barge.json");
+    let gz = |out: &Path| {
+        keel_cmd()
+            .args(["gz", spec.to_str().unwrap(), "--out"])
+            .arg(out)
+            .output()
+            .unwrap()
+    };
+    let file = dir.path().join("f.txt");
+    std::fs::write(&file, "x").unwrap();
+    let o = gz(&file.join("sub"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("--out") && err.contains("is a file"), "{err}");
+    let out = dir.path().join("out");
+    assert!(gz(&out).status.success());
+    std::fs::write(out.join("mine.txt"), "mine").unwrap();
+    let manifest = std::fs::read_to_string(out.join("manifest.json")).unwrap();
+    let doubled = manifest.replacen(
+        "\"files\": [",
+        "\"files\": [\"manifest.json\"], \"files\": [\"mine.txt\", ",
+        1,
+    );
+    assert_ne!(doubled, manifest);
+    std::fs::write(out.join("manifest.json"), doubled).unwrap();
+    let o = gz(&out);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("mine.txt")).unwrap(),
+        "mine"
+    );
+}
