@@ -69,10 +69,17 @@ pub fn read(path: &Path) -> Result<HydroDatabase> {
     read_with(path, &WamitOptions::default())
 }
 
-/// Rows of numbers of a text file; errors name the file and the line.
-fn rows(path: &Path, min: usize) -> Result<Vec<(usize, Vec<f64>)>> {
+/// Rows of numbers of a text file; errors name the file and the line. A file that does not
+/// end with a line end (WAMIT's and Capytaine's writers end every line) may have been cut
+/// inside its last number: that is said in `warnings`.
+fn rows(path: &Path, min: usize, warnings: &mut Vec<String>) -> Result<Vec<(usize, Vec<f64>)>> {
     let text = crate::spec::read_text(path)?;
     let file = path.display().to_string();
+    if !text.trim().is_empty() && !text.ends_with('\n') {
+        warnings.push(format!(
+            "{file}: does not end with a line end: was it cut short? (its last number may be incomplete)"
+        ));
+    }
     let mut out = Vec::new();
     for (n, line) in text.lines().enumerate() {
         if line.trim().is_empty() {
@@ -131,9 +138,10 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
     let p1 = with_ext(&stem, "1");
     let f1 = p1.display().to_string();
     let (rho, g, l) = (opts.rho, opts.g, opts.ulen);
+    let mut warnings = Vec::new();
     // Blocks per period, in file order: (period, entries (first, second, Ā, B̄)).
     let mut blocks: Vec<(f64, Vec<Entry>)> = Vec::new();
-    for (n, r) in rows(&p1, 4)? {
+    for (n, r) in rows(&p1, 4, &mut warnings)? {
         let (i, j) = (dof(&f1, n, r[1])?, dof(&f1, n, r[2])?);
         let per = r[0];
         if per < 0.0 && per != -1.0 {
@@ -243,7 +251,7 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
         }
     }
     // Excitation files.
-    let read3 = |ext: &str| -> Result<Option<HeadingsAndTable>> {
+    let mut read3 = |ext: &str| -> Result<Option<HeadingsAndTable>> {
         let p = with_ext(&stem, ext);
         if !p.exists() {
             return Ok(None);
@@ -251,7 +259,7 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
         let file = p.display().to_string();
         let mut heads: Vec<f64> = Vec::new();
         let mut entries = Vec::new();
-        for (n, r) in rows(&p, 7)? {
+        for (n, r) in rows(&p, 7, &mut warnings)? {
             let i = dof(&file, n, r[2])?;
             if r[0] <= 0.0 {
                 return Err(Error::spec(
@@ -358,7 +366,7 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
     let stiffness = if ph.exists() {
         let file = ph.display().to_string();
         let mut c = Matrix6::zeros();
-        let entries = rows(&ph, 3)?;
+        let entries = rows(&ph, 3, &mut warnings)?;
         if entries.is_empty() {
             return Err(Error::spec(&file, "file", "no stiffness entries"));
         }
@@ -408,6 +416,6 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
         g,
         depth: opts.depth,
         reference_point: opts.reference_point,
-        warnings: Vec::new(),
+        warnings,
     })
 }

@@ -482,12 +482,20 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome> {
         }
         let entries = std::fs::read_dir(d.join("cases")).map_err(|e| out_error(d, e))?;
         for e in entries.flatten() {
-            let Ok(text) = std::fs::read_to_string(e.path()) else {
+            // Files being written (`.…tmp-…`) are not results yet; any other must be one.
+            if e.file_name().to_string_lossy().starts_with('.') {
                 continue;
+            }
+            let damaged = |why: String| {
+                Error::input(
+                    "--merge",
+                    format!("{}: not a case result ({why})", e.path().display()),
+                )
             };
-            if let Ok(c) = serde_json::from_str::<CaseResult>(&text)
-                && c.case < r.cases
-            {
+            let text = std::fs::read_to_string(e.path()).map_err(|x| damaged(x.to_string()))?;
+            let c =
+                serde_json::from_str::<CaseResult>(&text).map_err(|x| damaged(x.to_string()))?;
+            if c.case < r.cases {
                 found.insert(c.case, c);
             }
         }

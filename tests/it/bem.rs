@@ -700,6 +700,20 @@ fn a_damaged_or_incomplete_database_is_refused_or_said() {
         }),
         "no entry 4 4",
     ));
+    // A .1 cut inside its last number (no final line end) still reads, and says so.
+    let cut1 = copy_set("cut1", &|ext, t| {
+        if ext == "1" {
+            t.trim_end()[..t.trim_end().len() - 4].to_string()
+        } else {
+            t
+        }
+    });
+    let (code, err) = keel_cli(&["bem", cut1.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("cut1.1") && err.contains("does not end with a line end"),
+        "{err}"
+    );
     for (path, want) in &refused {
         let (code, err) = keel_cli(&["bem", path.to_str().unwrap()]);
         // The file named: the .nc, or the WAMIT set's file at fault (its stem).

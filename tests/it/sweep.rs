@@ -155,6 +155,23 @@ fn sweeps_are_the_same_on_any_number_of_workers_shards_and_resumptions() {
     // Missing shards are refused.
     let partial = root.path().join("partial");
     assert!(merge(&shards[..2], &partial).is_err());
+    // A damaged case file is named (it was counted as missing: found by hostile testing).
+    let case = std::fs::read_dir(shards[1].join("cases"))
+        .unwrap()
+        .flatten()
+        .find(|e| e.file_name().to_string_lossy().ends_with(".json"))
+        .unwrap()
+        .path();
+    let text = std::fs::read_to_string(&case).unwrap();
+    std::fs::write(&case, &text[..text.len() / 2]).unwrap();
+    let e = merge(&shards, &root.path().join("damaged"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("--merge") && e.contains(case.to_str().unwrap()),
+        "{e}"
+    );
+    std::fs::write(&case, &text).unwrap();
     // Interrupted after 5 cases, then resumed: the same files, the stored cases not rerun.
     let resumed = root.path().join("resumed");
     let stop = AtomicBool::new(false);
