@@ -443,13 +443,14 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             vessel.prepared = same.prepared.share();
         }
         models.push(vessel);
+        let ini = v.initial;
+        // The hull starts at its heading plus the initial yaw offset.
         outlines.push(plan_outline(
             model.grid(),
             w.cg,
             v.position_m,
-            v.heading_deg.to_radians(),
+            (v.heading_deg + ini.yaw_deg).to_radians(),
         ));
-        let ini = v.initial;
         initial.push([
             ini.heave_m,
             ini.roll_deg.to_radians(),
@@ -1221,9 +1222,22 @@ pub fn run_to_folder(
     progress: impl FnMut(f64),
     stop: Option<&std::sync::atomic::AtomicBool>,
 ) -> Result<RunOutcome> {
+    run_to_folder_with(scene, out, progress, stop, &mut Vec::new())
+}
+
+/// [`run_to_folder`], also putting the model's warnings in `warnings` once the world is
+/// built, whether the run then succeeds or fails (a command prints them either way).
+pub fn run_to_folder_with(
+    scene: &Scene,
+    out: &Path,
+    progress: impl FnMut(f64),
+    stop: Option<&std::sync::atomic::AtomicBool>,
+    warnings: &mut Vec<String>,
+) -> Result<RunOutcome> {
     // The output folder is checked and staged before any work.
     let mut dir = OutputDir::create(out)?;
     let mut world = build_world(scene)?;
+    warnings.extend(world.all_warnings());
     let sim = scene.spec.simulation;
     let header = header(&world);
     let mut csv = TimeseriesWriter::create(&dir.file("timeseries.csv")?, &header)?;
@@ -1237,6 +1251,12 @@ pub fn run_to_folder(
         &mut [&mut csv, &mut stats],
         stop,
     );
+    // And those the run itself gave (a wire held by its safety rope, …).
+    for w in world.all_warnings() {
+        if !warnings.contains(&w) {
+            warnings.push(w);
+        }
+    }
     // An output failure while streaming ends the run with that error and no record.
     if let Some(e @ Error::Output { .. }) = err {
         return Err(e);

@@ -137,7 +137,7 @@ impl Reader<'_> {
                 return Err(self.err(
                     &v.name,
                     format!(
-                        "cannot be read, the file is truncated or damaged (an interrupted copy or download?): {e}"
+                        "cannot be read whole: the file is truncated or damaged (an interrupted copy or download?), or holds data this reader does not decode: {e}"
                     ),
                 ));
             }

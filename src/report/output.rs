@@ -3,7 +3,8 @@
 //! its files is added and the staging folder is renamed onto the target (an earlier run's
 //! folder there is moved aside first and then removed). A run that is killed leaves the target
 //! as it was (an earlier complete run, or nothing) and the staging folder marked by its name
-//! (removed by the next command writing to the same target, once that process is gone);
+//! (one that never finished writing is removed by a later command writing to the same target,
+//! once that process is gone and the folder untouched for ten minutes);
 //! an interrupted or failed run is completed and committed with its status in the manifest and
 //! the summary. File names are joined to the folder only through [`OutputDir::file`], which
 //! refuses anything but a plain file name, so no output lands outside the folder. An existing
@@ -143,6 +144,7 @@ impl OutputDir {
                 .to_string_lossy(),
             std::process::id()
         ));
+        let mut moved_aside = false;
         if self.target.exists() {
             // Checked again: what stands there now must still be ours to replace (a folder
             // made there since `create` is kept, and this run's record stays in staging).
@@ -158,20 +160,25 @@ impl OutputDir {
                 ));
             }
             std::fs::rename(&self.target, &old).map_err(|e| output_error(&self.target, e))?;
+            moved_aside = true;
         }
         std::fs::rename(&self.staging, &self.target).map_err(|e| output_error(&self.target, e))?;
         self.committed = true;
-        if old.exists() {
+        // Only what this commit moved aside, and only while it is still an output of keel's.
+        if moved_aside && replaceable(&old) {
             let _ = std::fs::remove_dir_all(&old);
         }
         Ok(self.target.clone())
     }
 }
 
-/// Removes what killed runs left beside the target `name` in `parent`: staging and aside
-/// folders (`.{name}.partial-PID`, `.{name}.old-PID`) of processes that no longer exist. Only
-/// where the system says which processes exist (`/proc`); a folder of a live process, or one
-/// that cannot be told, is left alone.
+/// Removes what killed runs left beside the target `name` in `parent`: staging folders
+/// (`.{name}.partial-PID`) that hold no manifest (the run never finished writing: a staging
+/// folder with its manifest is a complete record, which may be the only one when a run was
+/// killed during its final renames, and is kept, like every `.old-` folder), of a process that
+/// no longer exists, untouched for ten minutes (a run on another host that shares the folder
+/// keeps writing). Only where the system says which processes exist (`/proc`); at most the
+/// first 2,000 entries of `parent` are looked at (a sweep's `series/` holds one per case).
 fn remove_stale_staging(parent: &Path, name: &str) {
     if !Path::new("/proc/self").exists() {
         return;
@@ -180,23 +187,38 @@ fn remove_stale_staging(parent: &Path, name: &str) {
         return;
     };
     let own = std::process::id().to_string();
-    for e in entries.flatten() {
+    let prefix = format!(".{name}.partial-");
+    let quiet = |p: &Path| {
+        let old = |m: std::fs::Metadata| {
+            m.modified()
+                .ok()
+                .and_then(|t| t.elapsed().ok())
+                .is_some_and(|age| age.as_secs() >= 600)
+        };
+        std::fs::symlink_metadata(p).is_ok_and(old)
+            && std::fs::read_dir(p).is_ok_and(|es| {
+                es.flatten().all(|e| {
+                    e.metadata().is_ok_and(old) && e.file_type().is_ok_and(|t| t.is_file())
+                })
+            })
+    };
+    for e in entries.flatten().take(2000) {
         let file = e.file_name().to_string_lossy().to_string();
-        let Some(rest) = file.strip_prefix(&format!(".{name}.")) else {
+        let Some(pid) = file.strip_prefix(&prefix) else {
             continue;
         };
-        let pid = rest
-            .strip_prefix("partial-")
-            .or_else(|| rest.strip_prefix("old-"));
-        let stale = pid.is_some_and(|p| {
-            !p.is_empty()
-                && p.bytes().all(|b| b.is_ascii_digit())
-                && p != own
-                && !Path::new("/proc").join(p).exists()
-        });
+        let dead = !pid.is_empty()
+            && pid.bytes().all(|b| b.is_ascii_digit())
+            && pid != own
+            && !Path::new("/proc").join(pid).exists();
         // Only folders (never a link: its target is not ours).
-        if stale && e.file_type().is_ok_and(|t| t.is_dir()) {
-            let _ = std::fs::remove_dir_all(e.path());
+        let path = e.path();
+        if dead
+            && e.file_type().is_ok_and(|t| t.is_dir())
+            && !path.join("manifest.json").exists()
+            && quiet(&path)
+        {
+            let _ = std::fs::remove_dir_all(&path);
         }
     }
 }
@@ -359,7 +381,7 @@ pub fn is_sweep_output(name: &str) -> bool {
             | "cases"
             | "series"
     ) || (name.starts_with("operability_heading_") && name.ends_with(".png"))
-        || (name.starts_with('.') && name.contains(".tmp-"))
+        || is_temp_file(name)
 }
 
 /// Whether a folder may be used for a sweep's outputs: it does not exist, is empty, or is an
@@ -372,13 +394,23 @@ pub fn sweep_folder_ok(dir: &Path) -> bool {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return false;
     };
-    let names: Vec<String> = entries
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().to_string())
-        .collect();
-    if names.is_empty() {
+    let Ok(entries) = entries.collect::<std::io::Result<Vec<_>>>() else {
+        return false;
+    };
+    if entries.is_empty() {
         return true;
     }
+    // By name and by kind: `cases` and `series` folders, every other entry a regular file
+    // (a folder or a link named like a sweep's file is the user's).
+    let kinds_ok = entries.iter().all(|e| {
+        let n = e.file_name().to_string_lossy().to_string();
+        let t = e.file_type();
+        if n == "cases" || n == "series" {
+            t.is_ok_and(|t| t.is_dir())
+        } else {
+            t.is_ok_and(|t| t.is_file()) && is_sweep_output(&n)
+        }
+    });
     let ours = std::fs::read_to_string(dir.join("manifest.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
@@ -388,7 +420,15 @@ pub fn sweep_folder_ok(dir: &Path) -> bool {
                 .map(|s| s.starts_with("keel ") && s.ends_with(" sweep"))
         })
         .unwrap_or(false);
-    ours && names.iter().all(|n| is_sweep_output(n)) && sweep_parts_ok(dir)
+    ours && kinds_ok && sweep_parts_ok(dir)
+}
+
+/// `name` is `.<file>.tmp-<digits>`: a file being written by [`write_atomic`].
+fn is_temp_file(name: &str) -> bool {
+    name.starts_with('.')
+        && name
+            .rsplit_once(".tmp-")
+            .is_some_and(|(_, pid)| !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()))
 }
 
 /// The subfolders of an earlier sweep's folder hold only what a sweep writes there: `cases/`
@@ -405,9 +445,23 @@ fn sweep_parts_ok(dir: &Path) -> bool {
             Ok(_) => None,
         }
     };
-    let temp = |n: &str| {
-        n.starts_with('.')
-            && (n.contains(".tmp-") || n.contains(".partial-") || n.contains(".old-"))
+    // A series folder being written or moved aside: `.case_<k>.partial-<pid>` or
+    // `.case_<k>.old-<pid>`, holding only files.
+    let staged = |e: &std::fs::DirEntry| {
+        let n = e.file_name().to_string_lossy().to_string();
+        let named = n.strip_prefix(".case_").is_some_and(|r| {
+            let (k, pid) = match r.split_once(".partial-").or_else(|| r.split_once(".old-")) {
+                Some(x) => x,
+                None => return false,
+            };
+            let digits = |x: &str| !x.is_empty() && x.bytes().all(|b| b.is_ascii_digit());
+            digits(k) && digits(pid)
+        });
+        named
+            && std::fs::read_dir(e.path()).is_ok_and(|es| {
+                es.flatten()
+                    .all(|f| f.file_type().is_ok_and(|t| t.is_file()))
+            })
     };
     let (Some(cases), Some(series)) = (listing("cases"), listing("series")) else {
         return false;
@@ -417,7 +471,7 @@ fn sweep_parts_ok(dir: &Path) -> bool {
         let hashed = n
             .strip_suffix(".json")
             .is_some_and(|h| h.len() == 32 && h.bytes().all(|b| b.is_ascii_hexdigit()));
-        e.file_type().is_ok_and(|t| t.is_file()) && (hashed || temp(&n))
+        e.file_type().is_ok_and(|t| t.is_file()) && (hashed || is_temp_file(&n))
     };
     let series_dir = |e: &std::fs::DirEntry| {
         let n = e.file_name().to_string_lossy().to_string();
@@ -425,7 +479,7 @@ fn sweep_parts_ok(dir: &Path) -> bool {
             .strip_prefix("case_")
             .is_some_and(|k| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()));
         e.file_type().is_ok_and(|t| t.is_dir())
-            && (temp(&n) || (numbered && replaceable(&e.path())))
+            && ((numbered && replaceable(&e.path())) || staged(e))
     };
     cases.iter().all(case_file) && series.iter().all(series_dir)
 }

@@ -858,6 +858,7 @@ fn diagnose_tagged(doc: &Value, e: Error) -> Error {
             reason: crate::spec::fit_reason(
                 serde_json::from_str::<Value>(&text).ok().as_ref(),
                 &field,
+                &why,
                 &crate::spec::strip_position_text(&why),
             ),
             path: format!("{path}.{field}"),

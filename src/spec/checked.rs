@@ -187,6 +187,7 @@ impl<'de> Ctx<'de> {
                     reason: super::fit_reason(
                         Some(&doc),
                         &path,
+                        &e.to_string(),
                         "a value of the wrong type here (see the documented form, e.g. a string)",
                     ),
                     path,

@@ -566,6 +566,7 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str, file: &str) -> Res
                 reason: fit_reason(
                     Some(&doc),
                     &path,
+                    &inner.to_string(),
                     "a value of the wrong type here (see the documented form, e.g. a string)",
                 ),
                 path: if path == "." {
@@ -629,17 +630,16 @@ pub fn value_at<'v>(doc: &'v Value, path: &str) -> Option<&'v Value> {
 }
 
 /// A clearer reason than serde's for a value that does not fit its field: serde says
-/// "trailing characters" (or keel "a value of the wrong type") for a fixed-size array given
-/// too many values, which is said as such. `doc` is the document, `path` the field's.
-pub fn fit_reason(doc: Option<&Value>, path: &str, serde_reason: &str) -> String {
-    let generic = serde_reason.starts_with("trailing characters")
-        || serde_reason.starts_with("a value of the wrong type");
+/// "trailing characters" for a fixed-size array given too many values, which is said as
+/// such; otherwise `fallback`. `doc` is the document, `path` the field's, `serde_reason`
+/// serde's message.
+pub fn fit_reason(doc: Option<&Value>, path: &str, serde_reason: &str, fallback: &str) -> String {
     match doc.and_then(|d| value_at(d, path)) {
-        Some(Value::Array(a)) if generic => format!(
+        Some(Value::Array(a)) if serde_reason.starts_with("trailing characters") => format!(
             "{} values, more than this field takes (see the documented form, e.g. [x, y] or [x, y, z])",
             a.len()
         ),
-        _ => serde_reason.to_string(),
+        _ => fallback.to_string(),
     }
 }
 

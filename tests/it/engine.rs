@@ -747,10 +747,12 @@ fn polygons_overlap_when_they_share_area_only() {
         let rev: Vec<_> = b.iter().rev().copied().collect();
         assert!(polygons_overlap(&a, &rev), "{rev:?}");
     }
-    // Apart, and a cross whose arms cross without a vertex inside the other.
+    // Apart, and a bar across the square with no vertex and neither centroid inside the
+    // other (the bar's centroid (2.5, 1.5) is beyond x = 2, the square's (1, 1) below it):
+    // only the crossing edges tell.
     assert!(!polygons_overlap(&a, &square(2.5, 0.0, 2.0)));
-    let bar = vec![[-1.0, 0.5], [3.0, 0.5], [3.0, 1.5], [-1.0, 1.5]];
-    assert!(polygons_overlap(&a, &bar));
+    let bar = vec![[-1.0, 1.2], [6.0, 1.2], [6.0, 1.8], [-1.0, 1.8]];
+    assert!(polygons_overlap(&a, &bar) && polygons_overlap(&bar, &a));
 }
 
 #[test]
@@ -761,13 +763,14 @@ fn hulls_that_overlap_at_the_start_are_said() {
     // (two stations, the box's full half-breadth at both), so 0.1 m either side of touching
     // tells them apart.
     let path = repo("scenes/barge_free_decay.json");
-    let said = |y: f64, turn: f64| {
+    let said = |y: f64, turn: f64, cg_x: f64| {
         let mut doc: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         let mut other = doc["vessels"][0].clone();
         other["id"] = "barge2".into();
         other["position_m"] = serde_json::json!([0.0, y]);
         other["heading_deg"] = turn.into();
+        other["cg_m"] = serde_json::json!([cg_x, 0.0, 1.0]);
         doc["vessels"].as_array_mut().unwrap().push(other);
         let sc = keel::scene::Scene::from_value(doc, "two", &repo("scenes"), &[]).unwrap();
         build_world(&sc)
@@ -776,9 +779,11 @@ fn hulls_that_overlap_at_the_start_are_said() {
             .iter()
             .any(|w| w.contains("barge and barge2") && w.contains("overlap"))
     };
-    assert!(said(9.9, 0.0) && said(0.0, 0.0) && said(-9.9, 180.0));
-    assert!(!said(10.1, 0.0) && !said(-10.1, 180.0));
-    // Turned square to the first, the second reaches 11.25 m towards it (its CG at mid-length).
-    assert!(said(5.0 + 11.15, 90.0 + 180.0));
-    assert!(!said(5.0 + 11.35, 90.0 + 180.0));
+    assert!(said(9.9, 0.0, 11.25) && said(0.0, 0.0, 11.25) && said(-9.9, 180.0, 11.25));
+    assert!(!said(10.1, 0.0, 11.25) && !said(-10.1, 180.0, 11.25));
+    // Turned square to the first with its CG 9 m from the stern (13.5 m from the bow): bow
+    // towards −y (270°) it reaches 13.5 m towards the first, stern first (90°) 9 m. A turn
+    // the wrong way round would swap them.
+    assert!(said(5.0 + 13.4, 270.0, 9.0) && !said(5.0 + 13.6, 270.0, 9.0));
+    assert!(said(5.0 + 8.9, 90.0, 9.0) && !said(5.0 + 9.1, 90.0, 9.0));
 }

@@ -79,7 +79,7 @@ fn an_interrupted_run_keeps_a_complete_record_marked_interrupted() {
     let dir = tempfile::tempdir().unwrap();
     let scene = repo("scenes/psv_irregular_seas.json");
     let out = dir.path().join("out");
-    let mut child = keel_cmd()
+    let child = keel_cmd()
         .args([
             "run",
             scene.to_str().unwrap(),
@@ -87,7 +87,10 @@ fn an_interrupted_run_keeps_a_complete_record_marked_interrupted() {
             out.to_str().unwrap(),
         ])
         .args(["--duration", "3000", "--quiet"])
-        .stderr(std::process::Stdio::null())
+        // Rows 0.015 s apart are not a whole number of steps: a warning the run must still
+        // print when it is interrupted (a failed or stopped run printed none).
+        .args(["--set", "output.sample_dt_s=0.015"])
+        .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
     // Wait until the run is streaming rows into its staging folder, then send Ctrl-C.
@@ -102,8 +105,12 @@ fn an_interrupted_run_keeps_a_complete_record_marked_interrupted() {
         .status()
         .unwrap();
     assert!(ok.success());
-    let status = child.wait().unwrap();
+    let done = child.wait_with_output().unwrap();
+    let status = done.status;
     assert_eq!(status.code(), Some(130));
+    let err = String::from_utf8_lossy(&done.stderr);
+    let (w, e) = (err.find("warning: output.sample_dt_s"), err.find("error: "));
+    assert!(w.is_some() && e.is_some() && w < e, "{err}");
     let manifest: Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
     assert!(
@@ -723,22 +730,43 @@ fn an_out_path_through_a_folder_not_yet_made_is_the_folder_it_names() {
 
 #[test]
 fn a_killed_runs_staging_folder_goes_with_the_next_run_to_its_target() {
-    // A SIGKILLed run's `.out.partial-PID` stayed for ever (found by hostile testing); the
-    // next command writing to the same target removes those of processes that are gone (PIDs
-    // on Linux stay below 2^22, so 999999999 is never alive), and leaves a live one's (PID 1).
+    // A SIGKILLed run's `.out.partial-PID` stayed for ever (found by hostile testing). The next
+    // command writing to the same target removes those that never finished writing (no
+    // manifest) of processes that are gone (PIDs on Linux stay below 2^22, so 999999999 is
+    // never alive), untouched for ten minutes. It keeps a live process's (PID 1), a recent
+    // one (a run on another host), a complete record (a kill between the commit's renames
+    // leaves the only copies in `.partial-` and `.old-`) and every `.old-` folder.
     if !Path::new("/proc/self").exists() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let dead = dir.path().join(".out.partial-999999999");
-    let aside = dir.path().join(".out.old-999999999");
-    let live = dir.path().join(".out.partial-1");
-    let other = dir.path().join(".other.partial-999999999");
-    for d in [&dead, &aside, &live, &other] {
-        std::fs::create_dir(d).unwrap();
-        std::fs::write(d.join("timeseries.csv"), "t_s\n0\n").unwrap();
-    }
+    let made = |name: &str, manifest: bool, age_s: u64| {
+        let d = dir.path().join(name);
+        std::fs::create_dir(&d).unwrap();
+        let mut files = vec![d.join("timeseries.csv")];
+        if manifest {
+            files.push(d.join("manifest.json"));
+        }
+        let then = std::time::SystemTime::now() - std::time::Duration::from_secs(age_s);
+        for f in &files {
+            std::fs::write(f, "t_s\n0\n").unwrap();
+            std::fs::File::options()
+                .write(true)
+                .open(f)
+                .unwrap()
+                .set_modified(then)
+                .unwrap();
+        }
+        std::fs::File::open(&d).unwrap().set_modified(then).unwrap();
+        d
+    };
+    let dead = made(".out.partial-999999999", false, 3600);
+    let recent = made(".out.partial-999999998", false, 10);
+    let complete = made(".out.partial-999999997", true, 3600);
+    let aside = made(".out.old-999999999", true, 3600);
+    let live = made(".out.partial-1", false, 3600);
+    let other = made(".other.partial-999999999", false, 3600);
     let o = keel_cmd()
         .args([
             "gz",
@@ -749,8 +777,10 @@ fn a_killed_runs_staging_folder_goes_with_the_next_run_to_its_target() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(!dead.exists() && !aside.exists());
-    assert!(live.exists() && other.exists());
+    assert!(!dead.exists());
+    for kept in [&recent, &complete, &aside, &live, &other] {
+        assert!(kept.exists(), "{}", kept.display());
+    }
 }
 
 #[test]

@@ -557,7 +557,7 @@ fn run_scene(args: &RunArgs, warnings: &mut Vec<String>) -> Result<String> {
         indicatif::ProgressDrawTarget::hidden(),
     );
     let mut shown = false;
-    let result = runner::run_to_folder(
+    let result = runner::run_to_folder_with(
         &scene,
         &out,
         |f| {
@@ -568,6 +568,7 @@ fn run_scene(args: &RunArgs, warnings: &mut Vec<String>) -> Result<String> {
             bar.set_position((f * 1000.0) as u64);
         },
         Some(runner::interrupt_flag()),
+        warnings,
     );
     bar.finish_and_clear();
     let done = result?;
@@ -583,7 +584,6 @@ fn run_scene(args: &RunArgs, warnings: &mut Vec<String>) -> Result<String> {
         out.display()
     );
     text.push_str(&runner::describe_modes(summary));
-    warnings.extend(done.warnings.iter().cloned());
     Ok(text)
 }
 
