@@ -87,11 +87,16 @@ fn parallel_axis(m: f64, d: Vector3<f64>) -> Matrix3<f64> {
     m * (Matrix3::identity() * d.norm_squared() - d * d.transpose())
 }
 
+/// The design Froude number V / √(g LWL_design) the hull-steel estimate uses.
+fn design_froude(ship: &Ship) -> f64 {
+    ship.design.speed / (G * ship.design.lwl).sqrt()
+}
+
 /// Parsons hull steel mass (kg) and CG (m), and the Froude number used.
 pub fn hull_steel(ship: &Ship) -> (f64, Vector3<f64>) {
     let p = &ship.design;
     let (l, b, t, d, cb) = (p.lwl, ship.dims.boa, p.draft, ship.dims.depth, p.cb);
-    let fn_ = p.speed / (G * l).sqrt();
+    let fn_ = design_froude(ship);
     let e = l * (b + t) + 0.85 * l * (d - t);
     let cb1 = cb + (1.0 - cb) * (0.8 * d - t) / (3.0 * t);
     let w_t = p.k * e.powf(1.36) * (1.0 + 0.5 * (cb1 - 0.70));
@@ -122,7 +127,7 @@ pub fn check_hull_steel(ship: &mut Ship, file: &str) -> Result<()> {
     if p.k == 0.0 {
         return Ok(());
     }
-    let froude = p.speed / (G * p.lwl).sqrt();
+    let froude = design_froude(ship);
     let path = "designState.calculationParameters.speed";
     let knots = p.speed / crate::units::KNOT;
     let (_, cg) = hull_steel(ship);
