@@ -13,6 +13,4 @@ mod motion;
 mod reliability;
 mod ship_cli;
 mod sweep;
-#[cfg(feature = "viewer")]
-mod viewer;
 mod weights;
