@@ -163,15 +163,15 @@ pub struct BemArgs {
     /// Write the radiation impulse responses (irf.csv, irf.png) to --out.
     #[arg(long)]
     pub irf: bool,
-    /// Output directory of --irf.
-    #[arg(long, default_value = "results/bem")]
-    pub out: PathBuf,
-    /// Time step of --irf, s.
-    #[arg(long, default_value_t = 0.01)]
-    pub dt: f64,
-    /// Length of --irf, s.
-    #[arg(long, default_value_t = 60.0)]
-    pub memory: f64,
+    /// Output directory of --irf (default results/bem; only with --irf).
+    #[arg(long, requires = "irf")]
+    pub out: Option<PathBuf>,
+    /// Time step of --irf, s (default 0.01; only with --irf).
+    #[arg(long, requires = "irf")]
+    pub dt: Option<f64>,
+    /// Length of --irf, s (default 60; only with --irf).
+    #[arg(long, requires = "irf")]
+    pub memory: Option<f64>,
     /// Mass for the natural periods, kg (with --gyration-radii; default: the database's
     /// inertia matrix when it has one).
     #[arg(long, requires = "gyration_radii")]
@@ -200,13 +200,13 @@ pub struct RaoArgs {
     /// Ship selection.
     #[command(flatten)]
     pub ship: ShipArgs,
-    /// Wave period, s.
+    /// Wave period, s (not with --sweep, which takes --periods).
     #[arg(long)]
     pub period: Option<f64>,
     /// Wave heading relative to the ship, degrees in [0, 360): 180 = head seas, 90 = waves
-    /// travelling towards port.
-    #[arg(long, default_value_t = 180.0)]
-    pub heading: f64,
+    /// travelling towards port; default 180 (not with --sweep, which takes --headings).
+    #[arg(long)]
+    pub heading: Option<f64>,
     /// Ship speed, knots.
     #[arg(long, default_value_t = 0.0)]
     pub speed_kn: f64,
@@ -237,15 +237,16 @@ pub struct RaoArgs {
     /// Response curves over period and heading, written to --out.
     #[arg(long)]
     pub sweep: bool,
-    /// Output directory of --sweep.
-    #[arg(long, default_value = "results/rao")]
-    pub out: PathBuf,
-    /// Headings of the sweep, degrees.
-    #[arg(long, value_delimiter = ',', default_value = "0,45,90,135,180")]
-    pub headings: Vec<f64>,
-    /// Shortest, longest period and step of the sweep, s.
-    #[arg(long, value_delimiter = ',', default_value = "3,25,0.25")]
-    pub periods: Vec<f64>,
+    /// Output directory of --sweep (default results/rao; only with --sweep).
+    #[arg(long, requires = "sweep")]
+    pub out: Option<PathBuf>,
+    /// Headings of the sweep, degrees (default 0,45,90,135,180; only with --sweep).
+    #[arg(long, value_delimiter = ',', requires = "sweep")]
+    pub headings: Option<Vec<f64>>,
+    /// Shortest, longest period and step of the sweep, s (default 3,25,0.25; only with
+    /// --sweep).
+    #[arg(long, value_delimiter = ',', requires = "sweep")]
+    pub periods: Option<Vec<f64>>,
 }
 
 /// Options that select and modify the ship.

@@ -1,6 +1,8 @@
 //! The commands: each turns its parsed options into the library's typed values, calls the
 //! library, and formats what to print. No domain computation happens here.
 
+use std::path::PathBuf;
+
 use keel::analysis::{self, Pose, Rao, RaoSettings, finite_in};
 use keel::error::{Error, Result};
 use keel::report::{self, output::OutputDir};
@@ -315,7 +317,19 @@ fn gz(args: &GzArgs, warnings: &mut Vec<String>) -> Result<String> {
 
 /// `keel rao`.
 fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
-    let heading = analysis::check_heading("--heading", args.heading)?;
+    // (clap's `conflicts_with` would lift the `requires = "sweep"` of the sweep's options.)
+    for (name, given) in [
+        ("--period", args.period.is_some()),
+        ("--heading", args.heading.is_some()),
+    ] {
+        if args.sweep && given {
+            return Err(Error::input(
+                name,
+                "not with --sweep, which takes --periods and --headings",
+            ));
+        }
+    }
+    let heading = analysis::check_heading("--heading", args.heading.unwrap_or(180.0))?;
     let settings = RaoSettings {
         speed_kn: args.speed_kn,
         amplitude_m: args.amplitude,
@@ -330,12 +344,24 @@ fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
         (None, true) => None,
         (None, false) => return Err(Error::input("--period", "required (or use --sweep)")),
     };
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results/rao"));
     let l = load(&args.ship)?;
     warnings.extend(l.ship().warnings.iter().cloned());
     let rao = Rao::new(&l, settings)?;
     let Some(period) = period.filter(|_| !args.sweep) else {
-        let sweep = rao.sweep(&args.headings, &args.periods)?;
-        let mut dir = OutputDir::create(&args.out)?;
+        let headings = args
+            .headings
+            .clone()
+            .unwrap_or_else(|| vec![0.0, 45.0, 90.0, 135.0, 180.0]);
+        let periods = args
+            .periods
+            .clone()
+            .unwrap_or_else(|| vec![3.0, 25.0, 0.25]);
+        let sweep = rao.sweep(&headings, &periods)?;
+        let mut dir = OutputDir::create(&out)?;
         report::write_rao_sweep(&mut dir, &sweep)?;
         dir.commit("rao --sweep", "ok")?;
         return Ok(if args.json {
@@ -343,7 +369,7 @@ fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
                 "ship": sweep.ship,
                 "periods_s": sweep.periods_s,
                 "headings_deg": sweep.headings_deg,
-                "out": args.out.display().to_string(),
+                "out": out.display().to_string(),
             }))
             .expect("a summary serialises")
         } else {
@@ -352,7 +378,7 @@ fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
                 sweep.ship,
                 sweep.periods_s.len(),
                 sweep.headings_deg.len(),
-                args.out.display()
+                out.display()
             )
         });
     };
@@ -504,20 +530,25 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
         t
     };
     if args.irf {
+        let (dt, memory) = (args.dt.unwrap_or(0.01), args.memory.unwrap_or(60.0));
+        let out = args
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("results/bem"));
         finite_in(
             "--dt",
-            args.dt,
-            args.dt >= 1e-4 && args.dt <= 1.0,
+            dt,
+            (1e-4..=1.0).contains(&dt),
             "a step from 1e-4 to 1 s",
         )?;
         finite_in(
             "--memory",
-            args.memory,
-            args.memory >= 1.0 && args.memory <= 600.0 && args.memory / args.dt <= 1e5,
+            memory,
+            (1.0..=600.0).contains(&memory) && memory / dt <= 1e5,
             "1 to 600 s and at most 1e5 samples",
         )?;
-        let mut dir = OutputDir::create(&args.out)?;
-        let irf = keel::bem::irf::radiation_irf(&db, args.dt, args.memory);
+        let mut dir = OutputDir::create(&out)?;
+        let irf = keel::bem::irf::radiation_irf(&db, dt, memory);
         let name = keel::spec::file_stem(&args.database);
         report::write_irf(&mut dir, &name, &irf)?;
         dir.commit("bem --irf", "ok")?;
@@ -527,7 +558,7 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
             text.push_str(&format!(
                 "\n  impulse responses of {} DOF pairs written to {}\n  state-space fit: {modes} modes, worst relative error {:.2} %",
                 irf.pairs.len(),
-                args.out.display(),
+                out.display(),
                 100.0 * sys.worst_error()
             ));
         }
