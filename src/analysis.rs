@@ -447,7 +447,7 @@ pub fn bem_report(
             "--omega",
             w,
             w > 0.0 && w <= 100.0,
-            "a frequency from 0 to 100 rad/s",
+            "a frequency above 0 rad/s, up to 100 rad/s",
         )?;
         // Above its highest frequency the database says nothing (below its lowest, A tends
         // to A(0) and B to 0).

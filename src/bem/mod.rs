@@ -128,8 +128,9 @@ pub fn load(path: &Path) -> Result<HydroDatabase> {
     load_with(path, &wamit::WamitOptions::default())
 }
 
-/// Whether a file starts as NetCDF-3 (`CDF`) or HDF5 (`\x89HDF`) does.
-fn is_netcdf(path: &Path) -> bool {
+/// Whether a file starts as NetCDF-3 (`CDF`) or HDF5 (`\x89HDF`) does (it is opened and
+/// read: call it on a regular file, not a FIFO).
+pub fn is_netcdf(path: &Path) -> bool {
     use std::io::Read;
     let mut head = [0u8; 4];
     std::fs::File::open(path)

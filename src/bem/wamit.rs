@@ -128,6 +128,35 @@ type Entry = (usize, usize, f64, Option<f64>);
 /// Headings (rad) and the excitation table of one `.3`-type file.
 type HeadingsAndTable = (Vec<f64>, Vec<Vec<Excitation6>>);
 
+/// Checks that each `.3`-type row's modulus and phase (columns 4 and 5, the phase in degrees)
+/// are the complex number of its real and imaginary parts (columns 6 and 7, which are read):
+/// a file whose columns disagree has been damaged or edited. WAMIT and Capytaine print seven
+/// significant digits and the phase to 0.001°, so the modulus may differ by 1e-5 of itself
+/// (rounded up tenfold) plus 1e-6 of the file's largest (a zero printed as ±0), and the phase
+/// by 0.05° where the modulus is at least 1e-3 of the largest (the angle of smaller ones is
+/// ill-conditioned).
+fn check_polar(file: &str, rows: &[(usize, Vec<f64>)]) -> Result<()> {
+    let largest = rows.iter().map(|(_, r)| r[3].abs()).fold(0.0, f64::max);
+    for (n, r) in rows {
+        let (modulus, phase, re, im) = (r[3], r[4], r[5], r[6]);
+        let m = re.hypot(im);
+        let modulus_ok = modulus >= 0.0 && (m - modulus).abs() <= 1e-5 * modulus + 1e-6 * largest;
+        let turn = (im.atan2(re).to_degrees() - phase).rem_euclid(360.0);
+        let phase_ok = modulus < 1e-3 * largest || turn.min(360.0 - turn) <= 0.05;
+        if !(modulus_ok && phase_ok) {
+            return Err(Error::spec(
+                file,
+                format!("line {n}"),
+                format!(
+                    "the modulus and phase ({modulus}, {phase}°) are not the real and imaginary parts ({re}, {im}), which are |X| = {m:.6e} at {:.3}°: expected one complex number",
+                    im.atan2(re).to_degrees()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn rotational(i: usize) -> i32 {
     i32::from(i >= 3)
 }
@@ -259,7 +288,9 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
         let file = p.display().to_string();
         let mut heads: Vec<f64> = Vec::new();
         let mut entries = Vec::new();
-        for (n, r) in rows(&p, 7, &mut warnings)? {
+        let rows3 = rows(&p, 7, &mut warnings)?;
+        check_polar(&file, &rows3)?;
+        for (n, r) in rows3 {
             let i = dof(&file, n, r[2])?;
             if r[0] <= 0.0 {
                 return Err(Error::spec(

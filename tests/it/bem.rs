@@ -700,6 +700,33 @@ fn a_damaged_or_incomplete_database_is_refused_or_said() {
         }),
         "no entry 4 4",
     ));
+    // A .3 whose modulus or phase is not the complex number of its real and imaginary parts
+    // (read) has been damaged; found by hostile testing (it was read without a word).
+    let cols = |name: &str, col: usize, value: &str| {
+        copy_set(name, &|ext, t| {
+            if ext == "3" {
+                let mut lines: Vec<String> = t.lines().map(str::to_string).collect();
+                let mut f: Vec<String> = lines[0].split_whitespace().map(str::to_string).collect();
+                f[col] = value.to_string();
+                lines[0] = f.join(" ");
+                lines.join("\n") + "\n"
+            } else {
+                t
+            }
+        })
+    };
+    refused.push((
+        cols("badre", 5, "-1.211160e+01"),
+        "not the real and imaginary parts",
+    ));
+    refused.push((
+        cols("badphase", 4, "124.360"),
+        "not the real and imaginary parts",
+    ));
+    refused.push((
+        cols("negmod", 3, "-1.968766e+01"),
+        "not the real and imaginary parts",
+    ));
     // A .1 cut inside its last number (no final line end) still reads, and says so.
     let cut1 = copy_set("cut1", &|ext, t| {
         if ext == "1" {

@@ -179,16 +179,17 @@ pub struct BemArgs {
     /// Radii of gyration about the reference point kxx,kyy,kzz, m (with --mass-kg).
     #[arg(long, value_delimiter = ',', requires = "mass_kg")]
     pub gyration_radii: Option<Vec<f64>>,
-    /// WAMIT: water density, kg/m³.
-    #[arg(long, default_value_t = RHO_SEA)]
-    pub water_density: f64,
-    /// WAMIT: gravity, m/s².
-    #[arg(long, default_value_t = keel::units::G)]
-    pub gravity: f64,
-    /// WAMIT: the length scale ULEN, m.
-    #[arg(long, default_value_t = 1.0)]
-    pub ulen: f64,
-    /// WAMIT: the reference point x,y,z of the coefficients, m.
+    /// WAMIT: water density, kg/m³ (default 1025; a NetCDF database holds its own).
+    #[arg(long)]
+    pub water_density: Option<f64>,
+    /// WAMIT: gravity, m/s² (default 9.81; a NetCDF database holds its own).
+    #[arg(long)]
+    pub gravity: Option<f64>,
+    /// WAMIT: the length scale ULEN, m (default 1).
+    #[arg(long)]
+    pub ulen: Option<f64>,
+    /// WAMIT: the reference point x,y,z of the coefficients, m (default the origin; a NetCDF
+    /// database holds its own).
     #[arg(long, value_delimiter = ',')]
     pub reference_point: Option<Vec<f64>>,
 }

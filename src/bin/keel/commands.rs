@@ -10,6 +10,7 @@ use keel::runner;
 use keel::scaling::ScaleFactors;
 use keel::ship::MAX_MESH_REFINEMENT;
 use keel::ship_model::{LoadedShip, ShipOptions};
+use keel::units::RHO_SEA;
 
 use crate::args::{
     BemArgs, Command, GzArgs, HydroArgs, RaoArgs, RunArgs, ShipArgs, SweepArgs, ViewArgs,
@@ -157,7 +158,7 @@ fn ship_options(args: &ShipArgs) -> Result<ShipOptions> {
                     name,
                     v,
                     v > 0.0 && v <= 1e3,
-                    "a radius of gyration from 0 to 1000 m",
+                    "a radius of gyration above 0 m, up to 1000 m",
                 )?;
             }
             Some([a, b, c])
@@ -414,6 +415,9 @@ fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
 
 /// `keel bem`.
 fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
+    let water_density = args.water_density.unwrap_or(RHO_SEA);
+    let gravity = args.gravity.unwrap_or(keel::units::G);
+    let ulen = args.ulen.unwrap_or(1.0);
     let rp = match &args.reference_point {
         None => nalgebra::Vector3::zeros(),
         Some(p) if p.len() == 3 && p.iter().all(|v| v.is_finite() && v.abs() <= 1e4) => {
@@ -428,21 +432,21 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
     };
     finite_in(
         "--water-density",
-        args.water_density,
-        (1.0..=1e5).contains(&args.water_density),
+        water_density,
+        (1.0..=1e5).contains(&water_density),
         "a density from 1 to 1e5 kg/m³",
     )?;
     finite_in(
         "--gravity",
-        args.gravity,
-        (0.1..=100.0).contains(&args.gravity),
+        gravity,
+        (0.1..=100.0).contains(&gravity),
         "0.1 to 100 m/s²",
     )?;
     finite_in(
         "--ulen",
-        args.ulen,
-        args.ulen > 0.0 && args.ulen <= 1e4,
-        "a length from 0 to 1e4 m",
+        ulen,
+        ulen > 0.0 && ulen <= 1e4,
+        "a length above 0 m, up to 1e4 m",
     )?;
     let mass = match (&args.mass_kg, &args.gyration_radii) {
         (Some(m), Some(k)) => {
@@ -450,12 +454,12 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
                 "--mass-kg",
                 *m,
                 *m > 0.0 && *m <= 1e10,
-                "a mass from 0 to 1e10 kg",
+                "a mass above 0 kg, up to 1e10 kg",
             )?;
             if k.len() != 3 || k.iter().any(|v| !(v.is_finite() && *v > 0.0 && *v <= 1e3)) {
                 return Err(Error::input(
                     "--gyration-radii",
-                    "expected three radii kxx,kyy,kzz from 0 to 1000 m",
+                    "expected three radii kxx,kyy,kzz above 0 m, up to 1000 m",
                 ));
             }
             let d = [
@@ -473,13 +477,30 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
         _ => None,
     };
     let opts = keel::bem::wamit::WamitOptions {
-        rho: args.water_density,
-        g: args.gravity,
-        ulen: args.ulen,
+        rho: water_density,
+        g: gravity,
+        ulen: ulen,
         reference_point: rp,
         depth: None,
     };
     let db = keel::bem::load_with(&args.database, &opts)?;
+    // (Checked once the database is read: it is then a regular file.) WAMIT's files hold neither ρ, g, L nor the reference point; a NetCDF database holds its
+    // own, so these options would be ignored there.
+    if keel::bem::is_netcdf(&args.database) {
+        for (name, given) in [
+            ("--water-density", args.water_density.is_some()),
+            ("--gravity", args.gravity.is_some()),
+            ("--ulen", args.ulen.is_some()),
+            ("--reference-point", args.reference_point.is_some()),
+        ] {
+            if given {
+                return Err(Error::input(
+                    name,
+                    "only for a WAMIT set: a NetCDF database gives its own ρ, g and reference point",
+                ));
+            }
+        }
+    }
     warnings.extend(db.warnings.iter().cloned());
     let rep = analysis::bem_report(&db, mass.as_ref(), args.omega)?;
     let mut text = if args.json {
