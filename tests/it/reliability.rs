@@ -75,6 +75,48 @@ fn a_scene_far_from_the_origin_moves_exactly_as_at_the_origin() {
 }
 
 #[test]
+fn ctrl_c_stops_a_command_that_is_not_a_run_at_once() {
+    // Every command installed the run's Ctrl-C handler, which only runs and sweeps poll: a
+    // long `gz` (or `hydro`, `rao --sweep`, `bem --irf`, `view`) ran on to its end and exited
+    // 0. Found in review. Now it ends at the signal, and its target is not made (its output
+    // is staged and committed whole).
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("gz");
+    let spec = repo("specs/vesseljs/PX121.json");
+    // 4,500 floating conditions on the finest mesh: tens of seconds on this machine.
+    let mut child = keel_cmd()
+        .args(["gz", spec.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args(["--step-deg", "0.02", "--refinement", "32"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    let ok = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    // Ended within 5 s of the signal (a default SIGINT ends it at once; the whole job takes
+    // far longer), not as a success.
+    let t0 = std::time::Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break Some(s);
+        }
+        if t0.elapsed().as_secs() >= 5 {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    let status = status.expect("gz still running 5 s after Ctrl-C");
+    assert!(!status.success(), "{status:?}");
+    assert!(!out.exists(), "an interrupted gz makes no target");
+}
+
+#[test]
 fn an_interrupted_run_keeps_a_complete_record_marked_interrupted() {
     let dir = tempfile::tempdir().unwrap();
     let scene = repo("scenes/psv_irregular_seas.json");

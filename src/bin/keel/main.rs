@@ -12,10 +12,15 @@ use clap::Parser;
 
 fn main() -> ExitCode {
     let cli = args::Cli::parse();
-    // Ctrl-C and SIGTERM stop a run at the next step; its record is kept, marked interrupted.
-    let _ = ctrlc::set_handler(|| {
-        keel::runner::interrupt_flag().store(true, std::sync::atomic::Ordering::Relaxed);
-    });
+    // Ctrl-C and SIGTERM stop a run or a sweep at the next step; its record is kept, marked
+    // interrupted. Only those commands poll the flag: the others keep the signals' default
+    // (they end at once; their outputs are staged and committed whole, so an interrupted one
+    // leaves its target as it was). With the handler they ran on to the end and exited 0.
+    if matches!(cli.command, args::Command::Run(_) | args::Command::Sweep(_)) {
+        let _ = ctrlc::set_handler(|| {
+            keel::runner::interrupt_flag().store(true, std::sync::atomic::Ordering::Relaxed);
+        });
+    }
     let mut warnings = Vec::new();
     let result = commands::run(&cli.command, &mut warnings);
     // The result on stdout, warnings (also those found before a failure) and errors on stderr.
