@@ -411,8 +411,10 @@ pub fn sweep_folder_ok(dir: &Path) -> bool {
             t.is_ok_and(|t| t.is_file()) && is_sweep_output(&n)
         }
     });
+    // A manifest with a key given twice is not taken as keel's (as in `replaceable`).
     let ours = std::fs::read_to_string(dir.join("manifest.json"))
         .ok()
+        .filter(|t| crate::spec::check_duplicate_keys(t, "manifest.json").is_ok())
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
         .and_then(|v| {
             v["written_by"]

@@ -465,6 +465,19 @@ fn a_sweep_keeps_the_users_files_and_fails_when_no_case_runs() {
     assert!(err.contains("--out"), "{err}");
     assert!(out.join("cases").join("notes.txt").exists());
     std::fs::remove_file(out.join("cases").join("notes.txt")).unwrap();
+    // A manifest with a key given twice is not taken as keel's (the folder was taken for a
+    // sweep's by the key's last value, unlike a command's folder).
+    let manifest = std::fs::read_to_string(out.join("manifest.json")).unwrap();
+    let doubled = manifest.replacen("{", "{\"written_by\": \"someone else\",", 1);
+    std::fs::write(out.join("manifest.json"), &doubled).unwrap();
+    let (code, err) = keel(&["sweep", f, "--out", o, "--quiet"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--out"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(out.join("manifest.json")).unwrap(),
+        doubled
+    );
+    std::fs::write(out.join("manifest.json"), &manifest).unwrap();
     // Its scene's spec gone: every case fails to build; exit 2, the record marked.
     std::fs::write(
         dir.path().join("heave_scene.json"),
