@@ -50,7 +50,8 @@ fn sweep(args: &SweepArgs) -> Result<String> {
                 String::new()
             },
             start.elapsed().as_secs_f64(),
-            o.out.display()
+            // As given, like the other commands (`o.out` is the folder it resolved to).
+            args.out.display()
         )
     };
     if !args.merge.is_empty() {
