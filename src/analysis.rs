@@ -17,7 +17,20 @@ pub fn finite_in(what: &str, v: f64, ok: bool, expect: &str) -> Result<f64> {
     if v.is_finite() && ok {
         Ok(v)
     } else {
-        Err(Error::input(what, format!("expected {expect}, found {v}")))
+        Err(Error::input(
+            what,
+            format!("expected {expect}, found {}", shown(v)),
+        ))
+    }
+}
+
+/// A number as a message shows it: as written for ordinary magnitudes, in exponent form for
+/// tiny and huge ones (`5e-324`, where `{}` spells out 330 digits).
+pub fn shown(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
     }
 }
 
@@ -396,7 +409,9 @@ impl Rao {
                 "expected 0.5 ≤ shortest < longest ≤ 1000 s and a positive step (at most 1e5 periods)",
             ));
         }
-        let n = ((p1 - p0) / dp).round() as usize;
+        // Steps that fit from the shortest to the longest (to round-off): rounding 2.5 steps up
+        // went past the longest.
+        let n = ((p1 - p0) / dp + 1e-9).floor() as usize;
         if headings.len() > 360 || headings.len() * (n + 1) > 100_000 {
             return Err(Error::input(
                 "--headings",
@@ -407,6 +422,9 @@ impl Rao {
                 ),
             ));
         }
+        // −0° is 0° (it was written as "-0").
+        let headings: Vec<f64> = headings.iter().map(|h| h + 0.0).collect();
+        let headings = &headings[..];
         for (k, h) in headings.iter().enumerate() {
             check_heading("--headings", *h)?;
             // Each heading once (a repeat gave its rows twice).
@@ -414,7 +432,10 @@ impl Rao {
                 return Err(Error::input("--headings", format!("{h}° is given twice")));
             }
         }
-        let periods: Vec<f64> = (0..=n).map(|i| p0 + i as f64 * dp).collect();
+        // Rounded to 1e-9 s: the grid the user asked for (3 + 23 × 0.1 is 5.300000000000001).
+        let periods: Vec<f64> = (0..=n)
+            .map(|i| ((p0 + i as f64 * dp) * 1e9).round() / 1e9)
+            .collect();
         let mut points = Vec::with_capacity(headings.len());
         for &h in headings {
             let mut row = Vec::with_capacity(periods.len());

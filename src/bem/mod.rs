@@ -199,6 +199,13 @@ impl HydroDatabase {
                 ),
             ));
         }
+        if self.excitation.is_some() && self.headings.is_empty() {
+            // (An empty WAMIT .3 file made one, and a run then failed on its first wave.)
+            return Err(e(
+                "headings",
+                "excitation data without a heading: expected at least one".to_string(),
+            ));
+        }
         if self.omega.len() < 2 {
             return Err(e(
                 "omega",

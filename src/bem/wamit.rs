@@ -72,8 +72,19 @@ pub fn read(path: &Path) -> Result<HydroDatabase> {
 /// Rows of numbers of a text file; errors name the file and the line. A file that does not
 /// end with a line end (WAMIT's and Capytaine's writers end every line) may have been cut
 /// inside its last number: that is said in `warnings`.
-fn rows(path: &Path, min: usize, warnings: &mut Vec<String>) -> Result<Vec<(usize, Vec<f64>)>> {
+/// A row holds `min` to `max` numbers (more is two rows run together, or not this file's
+/// format). Lines may end in CR LF, LF or CR alone (old Mac files).
+fn rows(
+    path: &Path,
+    (min, max): (usize, usize),
+    warnings: &mut Vec<String>,
+) -> Result<Vec<(usize, Vec<f64>)>> {
     let text = crate::spec::read_text(path)?;
+    let text = if text.contains('\r') && !text.contains('\n') {
+        text.replace('\r', "\n")
+    } else {
+        text
+    };
     let file = path.display().to_string();
     if !text.trim().is_empty() && !text.ends_with('\n') {
         warnings.push(format!(
@@ -94,14 +105,16 @@ fn rows(path: &Path, min: usize, warnings: &mut Vec<String>) -> Result<Vec<(usiz
                 format!("expected numbers, found \"{}\"", line.trim()),
             )
         })?;
-        if vals.len() < min || vals.iter().any(|v| !v.is_finite()) {
+        if !(min..=max).contains(&vals.len()) || vals.iter().any(|v| !v.is_finite()) {
+            let count = if min == max {
+                format!("{min}")
+            } else {
+                format!("{min} to {max}")
+            };
             return Err(Error::spec(
                 &file,
                 format!("line {}", n + 1),
-                format!(
-                    "expected at least {min} finite numbers, found \"{}\"",
-                    line.trim()
-                ),
+                format!("expected {count} finite numbers, found \"{}\"", line.trim()),
             ));
         }
         out.push((n + 1, vals));
@@ -131,18 +144,19 @@ type HeadingsAndTable = (Vec<f64>, Vec<Vec<Excitation6>>);
 /// Checks that each `.3`-type row's modulus and phase (columns 4 and 5, the phase in degrees)
 /// are the complex number of its real and imaginary parts (columns 6 and 7, which are read):
 /// a file whose columns disagree has been damaged or edited. WAMIT and Capytaine print seven
-/// significant digits and the phase to 0.001°, so the modulus may differ by 1e-5 of itself
-/// (rounded up tenfold) plus 1e-6 of the file's largest (a zero printed as ±0), and the phase
-/// by 0.05° where the modulus is at least 1e-3 of the largest (the angle of smaller ones is
-/// ill-conditioned).
+/// significant digits and the phase to 0.001°; other writers print fewer. The tolerances hold
+/// for four significant digits and a phase in whole degrees: the modulus may differ by 2e-3
+/// of itself plus 1e-6 of the file's largest (a zero printed as ±0), and the phase by 0.6°
+/// where the modulus is above 1e-2 of the largest (the angle of smaller ones, and of zeros,
+/// is ill-conditioned). A column damaged by more is refused.
 fn check_polar(file: &str, rows: &[(usize, Vec<f64>)]) -> Result<()> {
     let largest = rows.iter().map(|(_, r)| r[3].abs()).fold(0.0, f64::max);
     for (n, r) in rows {
         let (modulus, phase, re, im) = (r[3], r[4], r[5], r[6]);
         let m = re.hypot(im);
-        let modulus_ok = modulus >= 0.0 && (m - modulus).abs() <= 1e-5 * modulus + 1e-6 * largest;
+        let modulus_ok = modulus >= 0.0 && (m - modulus).abs() <= 2e-3 * modulus + 1e-6 * largest;
         let turn = (im.atan2(re).to_degrees() - phase).rem_euclid(360.0);
-        let phase_ok = modulus < 1e-3 * largest || turn.min(360.0 - turn) <= 0.05;
+        let phase_ok = modulus <= 1e-2 * largest || turn.min(360.0 - turn) <= 0.6;
         if !(modulus_ok && phase_ok) {
             return Err(Error::spec(
                 file,
@@ -170,7 +184,7 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
     let mut warnings = Vec::new();
     // Blocks per period, in file order: (period, entries (first, second, Ā, B̄)).
     let mut blocks: Vec<(f64, Vec<Entry>)> = Vec::new();
-    for (n, r) in rows(&p1, 4, &mut warnings)? {
+    for (n, r) in rows(&p1, (4, 5), &mut warnings)? {
         let (i, j) = (dof(&f1, n, r[1])?, dof(&f1, n, r[2])?);
         let per = r[0];
         if per < 0.0 && per != -1.0 {
@@ -288,7 +302,11 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
         let file = p.display().to_string();
         let mut heads: Vec<f64> = Vec::new();
         let mut entries = Vec::new();
-        let rows3 = rows(&p, 7, &mut warnings)?;
+        let rows3 = rows(&p, (7, 7), &mut warnings)?;
+        if rows3.is_empty() {
+            // (Like a .hst without entries; it was read as excitation without a heading.)
+            return Err(Error::spec(&file, "file", "no excitation rows"));
+        }
         check_polar(&file, &rows3)?;
         for (n, r) in rows3 {
             let i = dof(&file, n, r[2])?;
@@ -397,7 +415,7 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
     let stiffness = if ph.exists() {
         let file = ph.display().to_string();
         let mut c = Matrix6::zeros();
-        let entries = rows(&ph, 3, &mut warnings)?;
+        let entries = rows(&ph, (3, 3), &mut warnings)?;
         if entries.is_empty() {
             return Err(Error::spec(&file, "file", "no stiffness entries"));
         }

@@ -749,7 +749,9 @@ pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<f64>]) -> Result<()> 
     let mut w = csv::Writer::from_path(path).map_err(io)?;
     w.write_record(header).map_err(io)?;
     for r in rows {
-        w.write_record(r.iter().map(|v| format!("{v}")))
+        // (+ 0.0 turns −0 into 0: a tapered impulse response or a heading given as −0 wrote
+        // "-0".)
+        w.write_record(r.iter().map(|v| format!("{}", v + 0.0)))
             .map_err(io)?;
     }
     w.flush().map_err(|e| Error::Output {

@@ -727,6 +727,88 @@ fn a_damaged_or_incomplete_database_is_refused_or_said() {
         cols("negmod", 3, "-1.968766e+01"),
         "not the real and imaginary parts",
     ));
+    // Found by hostile testing: an empty .3 was read as excitation without a heading, and a
+    // run then panicked on its first wave; two rows run together said "missing modes".
+    refused.push((
+        copy_set("empty3", &|ext, t| {
+            if ext == "3" { "\n\n".into() } else { t }
+        }),
+        "no excitation rows",
+    ));
+    refused.push((
+        copy_set("joined3", &|ext, t| {
+            if ext == "3" {
+                t.replacen('\n', " ", 1)
+            } else {
+                t
+            }
+        }),
+        "line 1: expected 7 finite numbers",
+    ));
+    // Read as they are (the same database): lines ending in CR alone; the .3-type files at
+    // four significant digits with the phase in whole degrees; a .3sc of zeros written as −0
+    // (atan2 gave 180° there, and the phase check refused them).
+    let four = |t: String| {
+        t.lines()
+            .map(|l| {
+                let f: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+                format!(
+                    "{:e} {} {} {:.3e} {:.0} {:.3e} {:.3e}\n",
+                    f[0], f[1], f[2], f[3], f[4], f[5], f[6]
+                )
+            })
+            .collect::<String>()
+    };
+    let zeros = |t: String| {
+        t.lines()
+            .map(|l| {
+                let f: Vec<&str> = l.split_whitespace().collect();
+                format!("{} {} {} 0 -0.000 -0 0\n", f[0], f[1], f[2])
+            })
+            .collect::<String>()
+    };
+    let reference = bem::load(&copy_set("same", &|_, t| t)).unwrap();
+    for (name, edited) in [
+        (
+            "cr",
+            copy_set("cr", &|ext, t| {
+                if ext == "3" { t.replace('\n', "\r") } else { t }
+            }),
+        ),
+        (
+            "four",
+            copy_set("four", &|ext, t| {
+                if ext.starts_with('3') { four(t) } else { t }
+            }),
+        ),
+        (
+            "zeros",
+            copy_set("zeros", &|ext, t| if ext == "3sc" { zeros(t) } else { t }),
+        ),
+    ] {
+        let db = bem::load(&edited).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let x = db.excitation.as_ref().unwrap();
+        let r = reference.excitation.as_ref().unwrap();
+        // Four digits: within their rounding (5e-4 of each value, the largest 20 N); else the
+        // same numbers.
+        let tol = if name == "four" { 1e-3 } else { 0.0 };
+        let big = r
+            .total
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|c| c.norm())
+            .fold(0.0, f64::max);
+        for (a, b) in x
+            .total
+            .iter()
+            .flatten()
+            .flatten()
+            .zip(r.total.iter().flatten().flatten())
+        {
+            assert!((a - b).norm() <= tol * big, "{name}: {a} against {b}");
+        }
+    }
     // A .1 cut inside its last number (no final line end) still reads, and says so.
     let cut1 = copy_set("cut1", &|ext, t| {
         if ext == "1" {

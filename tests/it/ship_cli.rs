@@ -318,6 +318,42 @@ fn rao_sweep_writes_curves() {
     ]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--headings") && err.contains("twice"), "{err}");
+    // −0° is written 0 (it was "-0"), the periods are the grid asked for (3 + 23 × 0.1 was
+    // 5.300000000000001) and none beyond the longest (2.5 steps were rounded up to 3).
+    // Found by hostile testing.
+    for (periods, last) in [("3,25,0.1", 25.0), ("3,4,0.4", 3.8)] {
+        let (code, _, err) = keel(&[
+            "rao",
+            spec,
+            "--sweep",
+            "--headings=-0,90",
+            "--periods",
+            periods,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let csv = std::fs::read_to_string(out.join("rao.csv")).unwrap();
+        let rows: Vec<Vec<&str>> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect())
+            .collect();
+        assert!(
+            rows.iter().all(|r| r[1] == "0" || r[1] == "90"),
+            "{periods}"
+        );
+        assert!(
+            rows.iter().all(|r| r[0].len() <= 4),
+            "{periods}: {:?}",
+            rows[23]
+        );
+        let top = rows
+            .iter()
+            .map(|r| r[0].parse::<f64>().unwrap())
+            .fold(0.0, f64::max);
+        assert_eq!(top, last, "{periods}");
+    }
 }
 
 #[test]

@@ -164,20 +164,20 @@ pub struct BemArgs {
     #[arg(long)]
     pub irf: bool,
     /// Output directory of --irf (default results/bem; only with --irf).
-    #[arg(long, requires = "irf")]
+    #[arg(long)]
     pub out: Option<PathBuf>,
     /// Time step of --irf, s (default 0.01; only with --irf).
-    #[arg(long, requires = "irf")]
+    #[arg(long)]
     pub dt: Option<f64>,
     /// Length of --irf, s (default 60; only with --irf).
-    #[arg(long, requires = "irf")]
+    #[arg(long)]
     pub memory: Option<f64>,
     /// Mass for the natural periods, kg (with --gyration-radii; default: the database's
     /// inertia matrix when it has one).
     #[arg(long, requires = "gyration_radii")]
     pub mass_kg: Option<f64>,
     /// Radii of gyration about the reference point kxx,kyy,kzz, m (with --mass-kg).
-    #[arg(long, value_delimiter = ',', requires = "mass_kg")]
+    #[arg(long, value_delimiter = ',', requires = "mass_kg", action = clap::ArgAction::Set)]
     pub gyration_radii: Option<Vec<f64>>,
     /// WAMIT: water density, kg/m³ (default 1025; a NetCDF database holds its own).
     #[arg(long)]
@@ -190,7 +190,7 @@ pub struct BemArgs {
     pub ulen: Option<f64>,
     /// WAMIT: the reference point x,y,z of the coefficients, m (default the origin; a NetCDF
     /// database holds its own).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', action = clap::ArgAction::Set)]
     pub reference_point: Option<Vec<f64>>,
 }
 
@@ -239,14 +239,14 @@ pub struct RaoArgs {
     #[arg(long)]
     pub sweep: bool,
     /// Output directory of --sweep (default results/rao; only with --sweep).
-    #[arg(long, requires = "sweep")]
+    #[arg(long)]
     pub out: Option<PathBuf>,
     /// Headings of the sweep, degrees (default 0,45,90,135,180; only with --sweep).
-    #[arg(long, value_delimiter = ',', requires = "sweep")]
+    #[arg(long, value_delimiter = ',', action = clap::ArgAction::Set)]
     pub headings: Option<Vec<f64>>,
     /// Shortest, longest period and step of the sweep, s (default 3,25,0.25; only with
     /// --sweep).
-    #[arg(long, value_delimiter = ',', requires = "sweep")]
+    #[arg(long, value_delimiter = ',', action = clap::ArgAction::Set)]
     pub periods: Option<Vec<f64>>,
 }
 

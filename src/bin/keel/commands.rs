@@ -319,7 +319,7 @@ fn gz(args: &GzArgs, warnings: &mut Vec<String>) -> Result<String> {
 
 /// `keel rao`.
 fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
-    // (clap's `conflicts_with` would lift the `requires = "sweep"` of the sweep's options.)
+    // The point's options and the sweep's: each only where it is used (they were ignored).
     for (name, given) in [
         ("--period", args.period.is_some()),
         ("--heading", args.heading.is_some()),
@@ -329,6 +329,15 @@ fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
                 name,
                 "not with --sweep, which takes --periods and --headings",
             ));
+        }
+    }
+    for (name, given) in [
+        ("--out", args.out.is_some()),
+        ("--headings", args.headings.is_some()),
+        ("--periods", args.periods.is_some()),
+    ] {
+        if !args.sweep && given {
+            return Err(Error::input(name, "only with --sweep"));
         }
     }
     let heading = analysis::check_heading("--heading", args.heading.unwrap_or(180.0))?;
@@ -416,6 +425,15 @@ fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
 
 /// `keel bem`.
 fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
+    for (name, given) in [
+        ("--out", args.out.is_some()),
+        ("--dt", args.dt.is_some()),
+        ("--memory", args.memory.is_some()),
+    ] {
+        if !args.irf && given {
+            return Err(Error::input(name, "only with --irf"));
+        }
+    }
     let water_density = args.water_density.unwrap_or(RHO_SEA);
     let gravity = args.gravity.unwrap_or(keel::units::G);
     let ulen = args.ulen.unwrap_or(1.0);
@@ -446,8 +464,8 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
     finite_in(
         "--ulen",
         ulen,
-        ulen > 0.0 && ulen <= 1e4,
-        "a length above 0 m, up to 1e4 m",
+        (1e-3..=1e4).contains(&ulen),
+        "a length from 1e-3 to 1e4 m",
     )?;
     let mass = match (&args.mass_kg, &args.gyration_radii) {
         (Some(m), Some(k)) => {
@@ -480,7 +498,7 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
     let opts = keel::bem::wamit::WamitOptions {
         rho: water_density,
         g: gravity,
-        ulen: ulen,
+        ulen,
         reference_point: rp,
         depth: None,
     };
@@ -566,9 +584,18 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
         finite_in(
             "--memory",
             memory,
-            (1.0..=600.0).contains(&memory) && memory / dt <= 1e5,
-            "1 to 600 s and at most 1e5 samples",
+            (1.0..=600.0).contains(&memory),
+            "1 to 600 s",
         )?;
+        if memory / dt > 1e5 {
+            return Err(Error::input(
+                "--memory",
+                format!(
+                    "{memory} s at --dt {dt} s is {:.0} samples: at most 1e5 (a larger --dt or a shorter --memory)",
+                    memory / dt
+                ),
+            ));
+        }
         let mut dir = OutputDir::create(&out)?;
         let irf = keel::bem::irf::radiation_irf(&db, dt, memory);
         let name = keel::spec::file_stem(&args.database);
