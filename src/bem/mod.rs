@@ -116,6 +116,19 @@ pub fn load_with(path: &Path, wamit: &wamit::WamitOptions) -> Result<HydroDataba
     let db = if is_netcdf(path) {
         netcdf::read(path)?
     } else {
+        // Neither NetCDF nor a WAMIT file or stem (a spec given by mistake, say): said as such
+        // rather than as a missing `NAME.json.1`.
+        let wamit_named = matches!(
+            path.extension().and_then(|e| e.to_str()),
+            None | Some("1" | "3" | "3fk" | "3sc" | "hst")
+        );
+        if path.is_file() && !wamit_named {
+            return Err(Error::spec(
+                &file,
+                "file",
+                "expected a NetCDF database (.nc) or a WAMIT set (its .1 file or its stem)",
+            ));
+        }
         wamit::read_with(path, wamit)?
     };
     db.check()?;
