@@ -225,6 +225,11 @@ fn hydro(args: &HydroArgs, warnings: &mut Vec<String>) -> Result<String> {
             report.table()
         });
     }
+    // The folder is checked before the work (an --mesh-out under a file was found after it).
+    let mesh_dir = match &args.mesh_out {
+        Some(dir) => Some(OutputDir::create_for(dir, "--mesh-out")?),
+        None => None,
+    };
     let l = load(&args.ship)?;
     warnings.extend(l.ship().warnings.iter().cloned());
     let report = if let Some(t) = args.draft {
@@ -254,9 +259,8 @@ fn hydro(args: &HydroArgs, warnings: &mut Vec<String>) -> Result<String> {
     if args.weights && !args.json {
         out.push_str(&report::weights_table(&l.weights));
     }
-    if let Some(dir) = &args.mesh_out {
+    if let (Some(dir), Some(mut d)) = (&args.mesh_out, mesh_dir) {
         let m = analysis::bem_mesh(&l)?;
-        let mut d = OutputDir::create_for(dir, "--mesh-out")?;
         report::write_stl(&d.file("hull.stl")?, &m.mesh)?;
         d.write_text(
             "mesh.json",
@@ -371,8 +375,8 @@ fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
             .periods
             .clone()
             .unwrap_or_else(|| vec![3.0, 25.0, 0.25]);
-        let sweep = rao.sweep(&headings, &periods)?;
         let mut dir = OutputDir::create(&out)?;
+        let sweep = rao.sweep(&headings, &periods)?;
         report::write_rao_sweep(&mut dir, &sweep)?;
         dir.commit("rao --sweep", "ok")?;
         return Ok(if args.json {
