@@ -19,18 +19,8 @@ pub fn finite_in(what: &str, v: f64, ok: bool, expect: &str) -> Result<f64> {
     } else {
         Err(Error::input(
             what,
-            format!("expected {expect}, found {}", shown(v)),
+            format!("expected {expect}, found {}", crate::error::shown(v)),
         ))
-    }
-}
-
-/// A number as a message shows it: as written for ordinary magnitudes, in exponent form for
-/// tiny and huge ones (`5e-324`, where `{}` spells out 330 digits).
-pub fn shown(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
     }
 }
 
@@ -403,10 +393,12 @@ impl Rao {
                 "expected three numbers: shortest,longest,step",
             ));
         };
-        if !(p0 >= 0.5 && p1 > p0 && p1 <= 1000.0 && dp > 0.0 && (p1 - p0) / dp < 1e5) {
+        // A step of at least 1 µs: the periods are written to 1e-9 s (smaller steps wrote
+        // the same period twice).
+        if !(p0 >= 0.5 && p1 > p0 && p1 <= 1000.0 && dp >= 1e-6 && (p1 - p0) / dp < 1e5) {
             return Err(Error::input(
                 "--periods",
-                "expected 0.5 ≤ shortest < longest ≤ 1000 s and a positive step (at most 1e5 periods)",
+                "expected 0.5 ≤ shortest < longest ≤ 1000 s and a step of at least 1e-6 s (at most 1e5 periods)",
             ));
         }
         // Steps that fit from the shortest to the longest (to round-off): rounding 2.5 steps up

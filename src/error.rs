@@ -99,3 +99,13 @@ impl Error {
 
 /// The crate's result type.
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// A number as a message shows it: as written for ordinary magnitudes, in exponent form for
+/// tiny and huge ones (`5e-324`, where `{}` spells out 330 digits).
+pub fn shown(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}

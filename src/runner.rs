@@ -639,10 +639,11 @@ fn vessel_hydro(
     };
     // Named by the scene's field too (the database's own message says where in the file).
     let db = crate::bem::load_with(&path, &opts).map_err(|e| match e {
-        Error::Io { source, .. } => Error::spec(
+        // (The file the error is about: a WAMIT set's .3 or .hst was blamed on its .1.)
+        Error::Io { path: bad, source } => Error::spec(
             &scene.file,
             format!("{field}.database"),
-            format!("cannot read {}: {source}", path.display()),
+            format!("cannot read {}: {source}", bad.display()),
         ),
         e @ (Error::Spec { .. } | Error::Json { .. } | Error::Input { .. }) => {
             Error::spec(&scene.file, format!("{field}.database"), e.to_string())

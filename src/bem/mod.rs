@@ -105,7 +105,16 @@ pub fn load_with(path: &Path, wamit: &wamit::WamitOptions) -> Result<HydroDataba
     {
         return Err(Error::spec(&file, "file", "expected a regular file"));
     }
-    let named_nc = path.extension().is_some_and(|e| e == "nc");
+    let named_nc = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("nc"));
+    if named_nc && !path.exists() {
+        // (Not a WAMIT stem: it was reported as a missing `NAME.nc.1`.)
+        return Err(Error::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
+        });
+    }
     if named_nc && path.exists() && !is_netcdf(path) {
         return Err(Error::spec(
             &file,

@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Complex, Matrix6, Vector3};
 
 use super::{Excitation6, ExcitationTable, HydroDatabase};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, shown};
 
 /// What WAMIT files do not say.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,15 +73,15 @@ pub fn read(path: &Path) -> Result<HydroDatabase> {
 /// end with a line end (WAMIT's and Capytaine's writers end every line) may have been cut
 /// inside its last number: that is said in `warnings`.
 /// A row holds `min` to `max` numbers (more is two rows run together, or not this file's
-/// format). Lines may end in CR LF, LF or CR alone (old Mac files).
+/// format). Lines may end in CR LF, LF or CR alone (old Mac files), mixed in one file.
 fn rows(
     path: &Path,
     (min, max): (usize, usize),
     warnings: &mut Vec<String>,
 ) -> Result<Vec<(usize, Vec<f64>)>> {
     let text = crate::spec::read_text(path)?;
-    let text = if text.contains('\r') && !text.contains('\n') {
-        text.replace('\r', "\n")
+    let text = if text.contains('\r') {
+        text.replace("\r\n", "\n").replace('\r', "\n")
     } else {
         text
     };
@@ -102,7 +102,7 @@ fn rows(
             Error::spec(
                 &file,
                 format!("line {}", n + 1),
-                format!("expected numbers, found \"{}\"", line.trim()),
+                format!("expected numbers, found \"{}\"", excerpt(line)),
             )
         })?;
         if !(min..=max).contains(&vals.len()) || vals.iter().any(|v| !v.is_finite()) {
@@ -114,12 +114,26 @@ fn rows(
             return Err(Error::spec(
                 &file,
                 format!("line {}", n + 1),
-                format!("expected {count} finite numbers, found \"{}\"", line.trim()),
+                format!(
+                    "expected {count} finite numbers, found \"{}\"",
+                    excerpt(line)
+                ),
             ));
         }
         out.push((n + 1, vals));
     }
     Ok(out)
+}
+
+/// A line as an error shows it: trimmed, control characters escaped (an ESC recoloured the
+/// terminal, a CR overwrote the message) and at most 80 characters (a 60 MB line was copied
+/// whole).
+fn excerpt(line: &str) -> String {
+    let t: String = line.trim().escape_debug().collect();
+    match t.char_indices().nth(80) {
+        Some((i, _)) => format!("{}…", &t[..i]),
+        None => t,
+    }
 }
 
 /// A DOF index 1–6 of a WAMIT line.
@@ -130,7 +144,7 @@ fn dof(file: &str, line: usize, v: f64) -> Result<usize> {
         Err(Error::spec(
             file,
             format!("line {line}"),
-            format!("expected a mode index from 1 to 6, found {v}"),
+            format!("expected a mode index from 1 to 6, found {}", shown(v)),
         ))
     }
 }
@@ -162,7 +176,11 @@ fn check_polar(file: &str, rows: &[(usize, Vec<f64>)]) -> Result<()> {
                 file,
                 format!("line {n}"),
                 format!(
-                    "the modulus and phase ({modulus}, {phase}°) are not the real and imaginary parts ({re}, {im}), which are |X| = {m:.6e} at {:.3}°: expected one complex number",
+                    "the modulus and phase ({}, {}°) are not the real and imaginary parts ({}, {}), which are |X| = {m:.6e} at {:.3}°: expected one complex number",
+                    shown(modulus),
+                    shown(phase),
+                    shown(re),
+                    shown(im),
                     im.atan2(re).to_degrees()
                 ),
             ));
@@ -191,7 +209,10 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
             return Err(Error::spec(
                 &f1,
                 format!("line {n}"),
-                format!("expected PER = −1 (ω = 0), 0 (ω = ∞) or a period > 0, found {per}"),
+                format!(
+                    "expected PER = −1 (ω = 0), 0 (ω = ∞) or a period > 0, found {}",
+                    shown(per)
+                ),
             ));
         }
         if per > 0.0 && r.len() < 5 {
@@ -293,6 +314,18 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
             ));
         }
     }
+    // Said of the .1 before its periods are looked for in the .3 (an empty .1 was blamed on
+    // the .3's first period).
+    if omega.len() < 2 {
+        return Err(Error::spec(
+            &f1,
+            "PER",
+            format!(
+                "expected rows at two or more finite periods, found {}",
+                omega.len()
+            ),
+        ));
+    }
     // Excitation files.
     let mut read3 = |ext: &str| -> Result<Option<HeadingsAndTable>> {
         let p = with_ext(&stem, ext);
@@ -314,7 +347,7 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
                 return Err(Error::spec(
                     &file,
                     format!("line {n}"),
-                    format!("expected a positive period, found {}", r[0]),
+                    format!("expected a positive period, found {}", shown(r[0])),
                 ));
             }
             let w = 2.0 * std::f64::consts::PI / r[0];
@@ -338,8 +371,8 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
                         &file,
                         format!("line {n}"),
                         format!(
-                            "period {:.6} s is not a period of {}",
-                            2.0 * std::f64::consts::PI / w,
+                            "period {} s is not a period of {}",
+                            shown(2.0 * std::f64::consts::PI / w),
                             f1
                         ),
                     )
@@ -356,7 +389,7 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
                         "mode {} at period {:.6} s, heading {}° is given twice",
                         i + 1,
                         2.0 * std::f64::consts::PI / omega[iw],
-                        heads[ib].to_degrees()
+                        shown(heads[ib].to_degrees())
                     ),
                 ));
             }
@@ -372,7 +405,7 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
                         format!(
                             "missing modes at period {:.6} s, heading {}°",
                             2.0 * std::f64::consts::PI / omega[iw],
-                            heads[ib].to_degrees()
+                            shown(heads[ib].to_degrees())
                         ),
                     ));
                 }
@@ -383,7 +416,7 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
                         format!(
                             "no excitation at period {:.6} s, heading {}°",
                             2.0 * std::f64::consts::PI / omega[iw],
-                            heads[ib].to_degrees()
+                            shown(heads[ib].to_degrees())
                         ),
                     ));
                 }

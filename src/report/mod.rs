@@ -653,7 +653,8 @@ pub fn write_irf(
         .iter()
         .enumerate()
         .map(|(n, k)| {
-            std::iter::once(n as f64 * irf.dt)
+            // Rounded to 1e-9 s: 35 × 0.01 is 0.35000000000000003.
+            std::iter::once((n as f64 * irf.dt * 1e9).round() / 1e9)
                 .chain(irf.pairs.iter().map(|&(i, j)| k[(i, j)]))
                 .collect()
         })

@@ -990,7 +990,15 @@ fn check(s: &Scene) -> Result<()> {
         if v.is_finite() && v >= lo && v <= hi {
             Ok(())
         } else {
-            Err(e(path, format!("expected {lo} to {hi}, found {v}")))
+            Err(e(
+                path,
+                format!(
+                    "expected {} to {}, found {}",
+                    crate::error::shown(lo),
+                    crate::error::shown(hi),
+                    crate::error::shown(v)
+                ),
+            ))
         }
     };
     check_id(&sp.name).map_err(|r| e("name".into(), r))?;

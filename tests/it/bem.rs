@@ -776,6 +776,21 @@ fn a_damaged_or_incomplete_database_is_refused_or_said() {
             }),
         ),
         (
+            // Line ends CR LF, LF and CR in turn in one file (a lone CR joined two rows).
+            "mixed",
+            copy_set("mixed", &|ext, t| {
+                if ext == "3" {
+                    let ends = ["\r\n", "\n", "\r"];
+                    t.lines()
+                        .enumerate()
+                        .map(|(i, l)| format!("{l}{}", ends[i % 3]))
+                        .collect()
+                } else {
+                    t
+                }
+            }),
+        ),
+        (
             "four",
             copy_set("four", &|ext, t| {
                 if ext.starts_with('3') { four(t) } else { t }
@@ -809,6 +824,58 @@ fn a_damaged_or_incomplete_database_is_refused_or_said() {
             assert!((a - b).norm() <= tol * big, "{name}: {a} against {b}");
         }
     }
+    // Found by hostile testing: an empty .1 was blamed on the .3's first period; a line in a
+    // message kept its control characters (an ESC recoloured the terminal) and its length.
+    refused.push((
+        copy_set("empty1", &|ext, t| {
+            if ext == "1" { String::new() } else { t }
+        }),
+        "two or more finite periods",
+    ));
+    let noisy = copy_set("noisy", &|ext, t| {
+        if ext == "hst" {
+            format!("1 1 \x1b[31m{}\n{t}", "9 ".repeat(100_000))
+        } else {
+            t
+        }
+    });
+    let (code, err) = keel_cli(&["bem", noisy.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("noisy.hst: line 1") && err.contains("\\u{1b}[31m"),
+        "{err}"
+    );
+    assert!(!err.contains('\x1b') && err.len() < 400, "{err}");
+    // A missing .nc is said to be missing (it was a missing `NAME.nc.1`).
+    let (code, err) = keel_cli(&["bem", dir.path().join("gone.nc").to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("gone.nc:") && !err.contains("gone.nc.1"),
+        "{err}"
+    );
+    // A scene names the file of the set that cannot be read (the .3 was blamed on the .1).
+    let dir3 = copy_set("dir3", &|_, t| t);
+    std::fs::remove_file(dir.path().join("dir3.3")).unwrap();
+    std::fs::create_dir(dir.path().join("dir3.3")).unwrap();
+    let set = format!(
+        "vessels.0.hydrodynamics.database={:?}",
+        dir3.to_str().unwrap()
+    );
+    let scene = repo("scenes/bem_box_irregular_seas.json");
+    let out = dir.path().join("run_dir3");
+    let (code, err) = keel_cli(&[
+        "run",
+        scene.to_str().unwrap(),
+        "--set",
+        &set,
+        "--out",
+        out.to_str().unwrap(),
+        "--duration",
+        "1",
+        "--quiet",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("dir3.3: not a regular file"), "{err}");
     // A .1 cut inside its last number (no final line end) still reads, and says so.
     let cut1 = copy_set("cut1", &|ext, t| {
         if ext == "1" {
