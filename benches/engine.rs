@@ -60,6 +60,15 @@
 //! Instruction counts per step come from `examples/step_cost.rs` under callgrind (the shipped
 //! `psv_regular_waves`, the same wave as 1_psv_waves: 202 k, portable 242 k;
 //! `psv_irregular_seas`: 0.743 M, portable 1.25 M).
+//! Where a step goes (2026-12-16, callgrind, one thread; unchanged since): `psv_regular_waves`
+//! 201.7 k instructions, of which the Froude–Krylov wrench 181 k. On PX121's mesh (704
+//! triangles, 354 vertices, 1,056 edges) a step evaluates about 55 of 89 chunks, scans
+//! 950–1,030 edges (510–610 wet at both ends) and clips about 80 cut triangles. The edge pass
+//! costs about 64 k (75 instructions per wholly wet edge), the cut triangles about 40 k, the
+//! dry certificates 12.7 k. 10 PSVs in waves: 1.94 M per step, 96 % Froude–Krylov. 100 calm
+//! PSVs: 3.19 M, the still-water clip 26 k per hull (17 k in its 67 cut sub-clusters). Tried and
+//! reverted: the wet edges summed in a loop of their own (200.6 k: the classification costs
+//! what it saves), unchecked indexing in the edge loop (−5 %, not worth the `unsafe`).
 
 use std::hint::black_box;
 
