@@ -308,6 +308,53 @@ pub struct Rao {
     pub settings: RaoSettings,
 }
 
+/// Checks the grid of a response sweep (`--headings` in degrees, `--periods` as shortest,
+/// longest, step in s) and returns its headings (−0 as 0) and periods (from the shortest by
+/// the step, never past the longest, rounded to 1e-9 s): checked before any work.
+pub fn sweep_grid(headings: &[f64], periods: &[f64]) -> Result<(Vec<f64>, Vec<f64>)> {
+    let [p0, p1, dp] = periods[..] else {
+        return Err(Error::input(
+            "--periods",
+            "expected three numbers: shortest,longest,step",
+        ));
+    };
+    // A step of at least 1 µs: the periods are written to 1e-9 s (smaller steps wrote
+    // the same period twice).
+    if !(p0 >= 0.5 && p1 > p0 && p1 <= 1000.0 && dp >= 1e-6 && (p1 - p0) / dp < 1e5) {
+        return Err(Error::input(
+            "--periods",
+            "expected 0.5 ≤ shortest < longest ≤ 1000 s and a step of at least 1e-6 s (at most 1e5 periods)",
+        ));
+    }
+    // Steps that fit from the shortest to the longest (to round-off): rounding 2.5 steps up
+    // went past the longest.
+    let n = ((p1 - p0) / dp + 1e-9).floor() as usize;
+    if headings.len() > 360 || headings.len() * (n + 1) > 100_000 {
+        return Err(Error::input(
+            "--headings",
+            format!(
+                "{} headings × {} periods is more than 360 headings or 100,000 responses",
+                headings.len(),
+                n + 1
+            ),
+        ));
+    }
+    // −0° is 0° (it was written as "-0").
+    let headings: Vec<f64> = headings.iter().map(|h| h + 0.0).collect();
+    for (k, h) in headings.iter().enumerate() {
+        check_heading("--headings", *h)?;
+        // Each heading once (a repeat gave its rows twice).
+        if headings[..k].contains(h) {
+            return Err(Error::input("--headings", format!("{h}° is given twice")));
+        }
+    }
+    // Rounded to 1e-9 s: the grid the user asked for (3 + 23 × 0.1 is 5.300000000000001).
+    let periods: Vec<f64> = (0..=n)
+        .map(|i| ((p0 + i as f64 * dp) * 1e9).round() / 1e9)
+        .collect();
+    Ok((headings, periods))
+}
+
 impl Rao {
     /// Checks the settings and builds the Jensen ship of `l`.
     pub fn new(l: &LoadedShip, settings: RaoSettings) -> Result<Rao> {
@@ -387,47 +434,8 @@ impl Rao {
     /// Response curves over headings (deg) and periods `[shortest, longest, step]` (s): at
     /// most 360 headings and 100,000 responses.
     pub fn sweep(&self, headings: &[f64], periods: &[f64]) -> Result<RaoSweep> {
-        let [p0, p1, dp] = periods[..] else {
-            return Err(Error::input(
-                "--periods",
-                "expected three numbers: shortest,longest,step",
-            ));
-        };
-        // A step of at least 1 µs: the periods are written to 1e-9 s (smaller steps wrote
-        // the same period twice).
-        if !(p0 >= 0.5 && p1 > p0 && p1 <= 1000.0 && dp >= 1e-6 && (p1 - p0) / dp < 1e5) {
-            return Err(Error::input(
-                "--periods",
-                "expected 0.5 ≤ shortest < longest ≤ 1000 s and a step of at least 1e-6 s (at most 1e5 periods)",
-            ));
-        }
-        // Steps that fit from the shortest to the longest (to round-off): rounding 2.5 steps up
-        // went past the longest.
-        let n = ((p1 - p0) / dp + 1e-9).floor() as usize;
-        if headings.len() > 360 || headings.len() * (n + 1) > 100_000 {
-            return Err(Error::input(
-                "--headings",
-                format!(
-                    "{} headings × {} periods is more than 360 headings or 100,000 responses",
-                    headings.len(),
-                    n + 1
-                ),
-            ));
-        }
-        // −0° is 0° (it was written as "-0").
-        let headings: Vec<f64> = headings.iter().map(|h| h + 0.0).collect();
+        let (headings, periods) = sweep_grid(headings, periods)?;
         let headings = &headings[..];
-        for (k, h) in headings.iter().enumerate() {
-            check_heading("--headings", *h)?;
-            // Each heading once (a repeat gave its rows twice).
-            if headings[..k].contains(h) {
-                return Err(Error::input("--headings", format!("{h}° is given twice")));
-            }
-        }
-        // Rounded to 1e-9 s: the grid the user asked for (3 + 23 × 0.1 is 5.300000000000001).
-        let periods: Vec<f64> = (0..=n)
-            .map(|i| ((p0 + i as f64 * dp) * 1e9).round() / 1e9)
-            .collect();
         let mut points = Vec::with_capacity(headings.len());
         for &h in headings {
             let mut row = Vec::with_capacity(periods.len());

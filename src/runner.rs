@@ -716,6 +716,21 @@ fn vessel_hydro(
         .iter()
         .map(|w| format!("vessel {}: {w}", v.id))
         .collect();
+    // (The database was read: it is a regular file.) A NetCDF database is dimensional and
+    // holds its own reference point: the WAMIT-only fields would be ignored without a word.
+    if crate::bem::is_netcdf(&path) {
+        for (name, given) in [
+            ("ulen_m", h.ulen_m.is_some()),
+            ("reference_point_m", h.reference_point_m.is_some()),
+        ] {
+            if given {
+                notes.push(format!(
+                    "vessel {}: {field}.{name} is for a WAMIT set and is ignored: the NetCDF database gives its own",
+                    v.id
+                ));
+            }
+        }
+    }
     let (radiation, added_mass) = match h.radiation {
         RadiationMode::Convolution => (
             Radiation::Convolution(crate::bem::irf::radiation_irf(&db, dt, h.memory_s)),

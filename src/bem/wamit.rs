@@ -160,12 +160,20 @@ type HeadingsAndTable = (Vec<f64>, Vec<Vec<Excitation6>>);
 /// a file whose columns disagree has been damaged or edited. WAMIT and Capytaine print seven
 /// significant digits and the phase to 0.001°; other writers print fewer. The tolerances hold
 /// for four significant digits and a phase in whole degrees: the modulus may differ by 2e-3
-/// of itself plus 1e-6 of the file's largest (a zero printed as ±0), and the phase by 0.6°
-/// where the modulus is above 1e-2 of the largest (the angle of smaller ones, and of zeros,
-/// is ill-conditioned). A column damaged by more is refused.
+/// of itself plus 1e-6 of the largest of its mode in the file (a zero printed as ±0), and the
+/// phase by 0.6° where the modulus is above 1e-2 of that largest (the angle of smaller ones,
+/// and of zeros, is ill-conditioned). A column damaged by more is refused.
 fn check_polar(file: &str, rows: &[(usize, Vec<f64>)]) -> Result<()> {
-    let largest = rows.iter().map(|(_, r)| r[3].abs()).fold(0.0, f64::max);
+    // Per mode (moments dwarf forces); the mode is checked later (`dof`), and any other index
+    // shares one bound here.
+    let slot = |r: &[f64]| (r[2] as usize).min(7);
+    let mut largest_of = [0.0f64; 8];
+    for (_, r) in rows {
+        let k = slot(r);
+        largest_of[k] = largest_of[k].max(r[3].abs());
+    }
     for (n, r) in rows {
+        let largest = largest_of[slot(r)];
         let (modulus, phase, re, im) = (r[3], r[4], r[5], r[6]);
         let m = re.hypot(im);
         let modulus_ok = modulus >= 0.0 && (m - modulus).abs() <= 2e-3 * modulus + 1e-6 * largest;

@@ -34,7 +34,14 @@ impl TimeseriesWriter {
         let what = self.path.display().to_string();
         super::output::check_finite(&self.path, &[], self.rows + 1, row)?;
         self.w
-            .write_record(row.iter().map(|v| format!("{v:.6}")))
+            .write_record(row.iter().map(|v| {
+                // A small negative value rounds to "-0.000000": written as 0.
+                let s = format!("{v:.6}");
+                match s.strip_prefix('-') {
+                    Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
+                    _ => s,
+                }
+            }))
             .map_err(|e| Error::Output {
                 what: what.clone(),
                 reason: e.to_string(),

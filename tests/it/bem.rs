@@ -804,6 +804,39 @@ fn a_damaged_or_incomplete_database_is_refused_or_said() {
         let db = bem::load(&edited).unwrap_or_else(|e| panic!("{name}: {e}"));
         let x = db.excitation.as_ref().unwrap();
         let r = reference.excitation.as_ref().unwrap();
+        // The parts too: the zeros' diffraction is zero, the others the reference's.
+        let parts = |t: &bem::ExcitationTable| {
+            [
+                t.froude_krylov.clone().unwrap(),
+                t.diffraction.clone().unwrap(),
+            ]
+        };
+        let (xp, rp) = (parts(x), parts(r));
+        for (k, (xs, rs)) in xp.iter().zip(&rp).enumerate() {
+            let big = rs
+                .iter()
+                .flatten()
+                .flatten()
+                .map(|c| c.norm())
+                .fold(0.0, f64::max);
+            for (a, b) in xs
+                .iter()
+                .flatten()
+                .flatten()
+                .zip(rs.iter().flatten().flatten())
+            {
+                let want = if name == "zeros" && k == 1 {
+                    0.0 * b
+                } else {
+                    *b
+                };
+                let tol = if name == "four" { 1e-3 * big } else { 0.0 };
+                assert!(
+                    (a - want).norm() <= tol,
+                    "{name} part {k}: {a} against {want}"
+                );
+            }
+        }
         // Four digits: within their rounding (5e-4 of each value, the largest 20 N); else the
         // same numbers.
         let tol = if name == "four" { 1e-3 } else { 0.0 };
@@ -830,7 +863,7 @@ fn a_damaged_or_incomplete_database_is_refused_or_said() {
         copy_set("empty1", &|ext, t| {
             if ext == "1" { String::new() } else { t }
         }),
-        "two or more finite periods",
+        "empty1.1: PER: expected rows at two or more finite periods",
     ));
     let noisy = copy_set("noisy", &|ext, t| {
         if ext == "hst" {

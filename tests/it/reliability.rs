@@ -112,7 +112,9 @@ fn ctrl_c_stops_a_command_that_is_not_a_run_at_once() {
         std::thread::sleep(std::time::Duration::from_millis(20));
     };
     let status = status.expect("gz still running 5 s after Ctrl-C");
-    assert!(!status.success(), "{status:?}");
+    // Ended by the signal itself (not by a refused argument, say).
+    use std::os::unix::process::ExitStatusExt;
+    assert_eq!(status.signal(), Some(2), "{status:?}");
     assert!(!out.exists(), "an interrupted gz makes no target");
 }
 

@@ -343,11 +343,7 @@ fn rao_sweep_writes_curves() {
             rows.iter().all(|r| r[1] == "0" || r[1] == "90"),
             "{periods}"
         );
-        assert!(
-            rows.iter().all(|r| r[0].len() <= 4),
-            "{periods}: {:?}",
-            rows[23]
-        );
+        assert!(rows.iter().all(|r| r[0].len() <= 4), "{periods}: {rows:?}");
         let top = rows
             .iter()
             .map(|r| r[0].parse::<f64>().unwrap())

@@ -185,7 +185,7 @@ pub struct BemArgs {
     /// WAMIT: gravity, m/s² (default 9.81; a NetCDF database holds its own).
     #[arg(long)]
     pub gravity: Option<f64>,
-    /// WAMIT: the length scale ULEN, m (default 1).
+    /// WAMIT: the length scale ULEN, m (default 1; a NetCDF database is dimensional).
     #[arg(long)]
     pub ulen: Option<f64>,
     /// WAMIT: the reference point x,y,z of the coefficients, m (default the origin; a NetCDF

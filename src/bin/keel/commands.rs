@@ -363,10 +363,8 @@ fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results/rao"));
-    let l = load(&args.ship)?;
-    warnings.extend(l.ship().warnings.iter().cloned());
-    let rao = Rao::new(&l, settings)?;
-    let Some(period) = period.filter(|_| !args.sweep) else {
+    // A sweep's grid and folder are checked before the ship is loaded and meshed.
+    let staged = if args.sweep {
         let headings = args
             .headings
             .clone()
@@ -375,7 +373,16 @@ fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
             .periods
             .clone()
             .unwrap_or_else(|| vec![3.0, 25.0, 0.25]);
-        let mut dir = OutputDir::create(&out)?;
+        analysis::sweep_grid(&headings, &periods)?;
+        Some((OutputDir::create(&out)?, headings, periods))
+    } else {
+        None
+    };
+    let l = load(&args.ship)?;
+    warnings.extend(l.ship().warnings.iter().cloned());
+    let rao = Rao::new(&l, settings)?;
+    let Some(period) = period else {
+        let (mut dir, headings, periods) = staged.expect("staged for a sweep");
         let sweep = rao.sweep(&headings, &periods)?;
         report::write_rao_sweep(&mut dir, &sweep)?;
         dir.commit("rao --sweep", "ok")?;
@@ -436,6 +443,25 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
     ] {
         if !args.irf && given {
             return Err(Error::input(name, "only with --irf"));
+        }
+    }
+    // WAMIT's files hold neither ρ, g, L nor the reference point; a NetCDF database holds its
+    // own, so these options would be ignored there. Checked before the database is read (only
+    // a regular file is opened: a FIFO would block).
+    let regular = std::fs::metadata(&args.database).is_ok_and(|m| m.is_file());
+    if regular && keel::bem::is_netcdf(&args.database) {
+        for (name, given) in [
+            ("--water-density", args.water_density.is_some()),
+            ("--gravity", args.gravity.is_some()),
+            ("--ulen", args.ulen.is_some()),
+            ("--reference-point", args.reference_point.is_some()),
+        ] {
+            if given {
+                return Err(Error::input(
+                    name,
+                    "only for a WAMIT set: a NetCDF database gives its own ρ, g and reference point",
+                ));
+            }
         }
     }
     let water_density = args.water_density.unwrap_or(RHO_SEA);
@@ -507,23 +533,6 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
         depth: None,
     };
     let db = keel::bem::load_with(&args.database, &opts)?;
-    // (Checked once the database is read: it is then a regular file.) WAMIT's files hold neither ρ, g, L nor the reference point; a NetCDF database holds its
-    // own, so these options would be ignored there.
-    if keel::bem::is_netcdf(&args.database) {
-        for (name, given) in [
-            ("--water-density", args.water_density.is_some()),
-            ("--gravity", args.gravity.is_some()),
-            ("--ulen", args.ulen.is_some()),
-            ("--reference-point", args.reference_point.is_some()),
-        ] {
-            if given {
-                return Err(Error::input(
-                    name,
-                    "only for a WAMIT set: a NetCDF database gives its own ρ, g and reference point",
-                ));
-            }
-        }
-    }
     warnings.extend(db.warnings.iter().cloned());
     let rep = analysis::bem_report(&db, mass.as_ref(), args.omega)?;
     let mut text = if args.json {

@@ -12,11 +12,17 @@ use clap::Parser;
 
 fn main() -> ExitCode {
     let cli = args::Cli::parse();
-    // Ctrl-C and SIGTERM stop a run or a sweep at the next step; its record is kept, marked
-    // interrupted. Only those commands poll the flag: the others keep the signals' default
-    // (they end at once; their outputs are staged and committed whole, so an interrupted one
-    // leaves its target as it was). With the handler they ran on to the end and exited 0.
-    if matches!(cli.command, args::Command::Run(_) | args::Command::Sweep(_)) {
+    // Ctrl-C and SIGTERM stop a run or a sweep (not a merge) at the next step; its record is
+    // kept, marked interrupted. Only those poll the flag: the other commands keep the signals'
+    // default and end at once (with the handler they ran on to the end and exited 0). Their
+    // folders are staged and committed whole, so the target is left as it was; a `view`
+    // recording or screenshot is written in place.
+    let polls = match &cli.command {
+        args::Command::Run(_) => true,
+        args::Command::Sweep(a) => a.merge.is_empty(),
+        _ => false,
+    };
+    if polls {
         let _ = ctrlc::set_handler(|| {
             keel::runner::interrupt_flag().store(true, std::sync::atomic::Ordering::Relaxed);
         });
