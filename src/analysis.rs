@@ -46,9 +46,10 @@ pub fn check_draft(ship: &Ship, t: f64, what: &str) -> Result<f64> {
         Err(Error::input(
             what,
             format!(
-                "expected a draft within the hull, at least 1 mm above its bottom ({} m) and at most the top of its offsets ({} m), found {t}",
+                "expected a draft within the hull, at least 1 mm above its bottom ({} m) and at most the top of its offsets ({} m), found {}",
                 g.z_bottom(),
-                g.z_top()
+                g.z_top(),
+                crate::error::shown(t)
             ),
         ))
     }

@@ -70,7 +70,10 @@ impl EngineParams {
         ];
         for (name, v, lo, hi) in ranges {
             if !(v.is_finite() && v >= lo && v <= hi) {
-                return Err((name, format!("expected {lo} to {hi}, found {v}")));
+                return Err((
+                    name,
+                    format!("expected {lo} to {hi}, found {}", crate::error::shown(v)),
+                ));
             }
         }
         Ok(())

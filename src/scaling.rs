@@ -39,7 +39,10 @@ impl ScaleFactors {
             if !(v.is_finite() && v > 0.0 && v <= 100.0) {
                 return Err(Error::input(
                     name,
-                    format!("expected a positive factor of at most 100, found {v}"),
+                    format!(
+                        "expected a positive factor of at most 100, found {}",
+                        crate::error::shown(v)
+                    ),
                 ));
             }
         }

@@ -191,7 +191,10 @@ impl ShipOptions {
                 if !(v.is_finite() && *v > 0.0 && *v <= 1e3) {
                     return Err(Error::input(
                         name,
-                        format!("expected a radius of gyration above 0 m, up to 1000 m, found {v}"),
+                        format!(
+                            "expected a radius of gyration above 0 m, up to 1000 m, found {}",
+                            crate::error::shown(*v)
+                        ),
                     ));
                 }
             }

@@ -966,7 +966,10 @@ fn check(s: &Scene) -> Result<()> {
         } else {
             Err(e(
                 path.to_string(),
-                format!("expected a positive number, found {v}"),
+                format!(
+                    "expected a positive number, found {}",
+                    crate::error::shown(v)
+                ),
             ))
         }
     };
@@ -974,7 +977,10 @@ fn check(s: &Scene) -> Result<()> {
         if v.is_finite() {
             Ok(())
         } else {
-            Err(e(path, format!("expected a finite number, found {v}")))
+            Err(e(
+                path,
+                format!("expected a finite number, found {}", crate::error::shown(v)),
+            ))
         }
     };
     let sp = &s.spec;
@@ -983,7 +989,13 @@ fn check(s: &Scene) -> Result<()> {
         if v.is_finite() && v >= 0.0 {
             Ok(())
         } else {
-            Err(e(path, format!("expected a finite number ≥ 0, found {v}")))
+            Err(e(
+                path,
+                format!(
+                    "expected a finite number ≥ 0, found {}",
+                    crate::error::shown(v)
+                ),
+            ))
         }
     };
     let within = |path: String, v: f64, lo: f64, hi: f64| -> Result<()> {
@@ -1237,7 +1249,10 @@ fn check(s: &Scene) -> Result<()> {
             if !(0.0..=1.0).contains(f) {
                 return Err(e(
                     format!("{p}.fill.{k}"),
-                    format!("fullness must lie in [0, 1], found {f}"),
+                    format!(
+                        "fullness must lie in [0, 1], found {}",
+                        crate::error::shown(*f)
+                    ),
                 ));
             }
         }
@@ -1253,7 +1268,10 @@ fn check(s: &Scene) -> Result<()> {
                 if !(f.is_finite() && f > 0.0 && f <= 100.0) {
                     return Err(e(
                         format!("{p}.scale.{k}"),
-                        format!("expected a positive factor of at most 100, found {f}"),
+                        format!(
+                            "expected a positive factor of at most 100, found {}",
+                            crate::error::shown(f)
+                        ),
                     ));
                 }
             }
