@@ -351,7 +351,7 @@ pub fn sweep_grid(headings: &[f64], periods: &[f64]) -> Result<(Vec<f64>, Vec<f6
     }
     // Rounded to 1e-9 s: the grid the user asked for (3 + 23 × 0.1 is 5.300000000000001).
     let periods: Vec<f64> = (0..=n)
-        .map(|i| ((p0 + i as f64 * dp) * 1e9).round() / 1e9)
+        .map(|i| crate::units::on_ns_grid(p0 + i as f64 * dp))
         .collect();
     Ok((headings, periods))
 }

@@ -13,3 +13,9 @@ pub const G: f64 = 9.81;
 pub fn deg(v: f64) -> f64 {
     v.to_radians()
 }
+
+/// `x` (s) rounded to 1e-9 s: a grid value as it was asked for (`3 + 23 × 0.1` is
+/// 5.300000000000001 in binary).
+pub fn on_ns_grid(x: f64) -> f64 {
+    (x * 1e9).round() / 1e9
+}

@@ -127,10 +127,10 @@ pub fn load_with(path: &Path, wamit: &wamit::WamitOptions) -> Result<HydroDataba
     } else {
         // Neither NetCDF nor a WAMIT file or stem (a spec given by mistake, say): said as such
         // rather than as a missing `NAME.json.1`.
-        let wamit_named = matches!(
-            path.extension().and_then(|e| e.to_str()),
-            None | Some("1" | "3" | "3fk" | "3sc" | "hst")
-        );
+        let wamit_named = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_none_or(|e| wamit::EXTENSIONS.contains(&e));
         if path.is_file() && !wamit_named {
             return Err(Error::spec(
                 &file,

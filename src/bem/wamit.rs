@@ -48,10 +48,13 @@ impl Default for WamitOptions {
     }
 }
 
+/// The extensions of a WAMIT set's files.
+pub const EXTENSIONS: [&str; 5] = ["1", "3", "3fk", "3sc", "hst"];
+
 /// The stem of a WAMIT set named by its `.1` file (or any of its files) or by its stem.
 pub fn stem(path: &Path) -> PathBuf {
     match path.extension().and_then(|e| e.to_str()) {
-        Some("1" | "3" | "3fk" | "3sc" | "hst") => path.with_extension(""),
+        Some(e) if EXTENSIONS.contains(&e) => path.with_extension(""),
         _ => path.to_path_buf(),
     }
 }

@@ -653,8 +653,8 @@ pub fn write_irf(
         .iter()
         .enumerate()
         .map(|(n, k)| {
-            // Rounded to 1e-9 s: 35 × 0.01 is 0.35000000000000003.
-            std::iter::once((n as f64 * irf.dt * 1e9).round() / 1e9)
+            // On the grid: 35 × 0.01 is 0.35000000000000003.
+            std::iter::once(crate::units::on_ns_grid(n as f64 * irf.dt))
                 .chain(irf.pairs.iter().map(|&(i, j)| k[(i, j)]))
                 .collect()
         })

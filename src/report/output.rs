@@ -315,13 +315,7 @@ fn replaceable(dir: &Path) -> bool {
     if names.is_empty() {
         return true;
     }
-    // A manifest with a key given twice is not one keel wrote (serde would keep the last
-    // `files`, which might list a user's file).
-    let Some(manifest) = std::fs::read_to_string(dir.join("manifest.json"))
-        .ok()
-        .filter(|t| crate::spec::check_duplicate_keys(t, "manifest.json").is_ok())
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-    else {
+    let Some(manifest) = read_manifest(dir) else {
         return false;
     };
     let by_keel = manifest["written_by"]
@@ -411,11 +405,7 @@ pub fn sweep_folder_ok(dir: &Path) -> bool {
             t.is_ok_and(|t| t.is_file()) && is_sweep_output(&n)
         }
     });
-    // A manifest with a key given twice is not taken as keel's (as in `replaceable`).
-    let ours = std::fs::read_to_string(dir.join("manifest.json"))
-        .ok()
-        .filter(|t| crate::spec::check_duplicate_keys(t, "manifest.json").is_ok())
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+    let ours = read_manifest(dir)
         .and_then(|v| {
             v["written_by"]
                 .as_str()
@@ -423,6 +413,16 @@ pub fn sweep_folder_ok(dir: &Path) -> bool {
         })
         .unwrap_or(false);
     ours && kinds_ok && sweep_parts_ok(dir)
+}
+
+/// The `manifest.json` of folder `dir`, if it reads as JSON with no key given twice: one with
+/// a key given twice is not one keel wrote (serde would keep the last `files`, which might
+/// list a user's file).
+fn read_manifest(dir: &Path) -> Option<serde_json::Value> {
+    std::fs::read_to_string(dir.join("manifest.json"))
+        .ok()
+        .filter(|t| crate::spec::check_duplicate_keys(t, "manifest.json").is_ok())
+        .and_then(|t| serde_json::from_str(&t).ok())
 }
 
 /// `name` is `.<file>.tmp-<digits>`: a file being written by [`write_atomic`].

@@ -804,57 +804,34 @@ fn a_damaged_or_incomplete_database_is_refused_or_said() {
         let db = bem::load(&edited).unwrap_or_else(|e| panic!("{name}: {e}"));
         let x = db.excitation.as_ref().unwrap();
         let r = reference.excitation.as_ref().unwrap();
-        // The parts too: the zeros' diffraction is zero, the others the reference's.
+        // The total and its parts (Froude–Krylov, diffraction): the zeros' diffraction is
+        // zero, the rest the reference's. Four digits: within their rounding (5e-4 of each
+        // value, the largest 20 N); else the same numbers.
         let parts = |t: &bem::ExcitationTable| {
             [
+                t.total.clone(),
                 t.froude_krylov.clone().unwrap(),
                 t.diffraction.clone().unwrap(),
             ]
         };
-        let (xp, rp) = (parts(x), parts(r));
-        for (k, (xs, rs)) in xp.iter().zip(&rp).enumerate() {
-            let big = rs
-                .iter()
-                .flatten()
-                .flatten()
-                .map(|c| c.norm())
-                .fold(0.0, f64::max);
-            for (a, b) in xs
-                .iter()
-                .flatten()
-                .flatten()
-                .zip(rs.iter().flatten().flatten())
-            {
-                let want = if name == "zeros" && k == 1 {
+        for (k, (xs, rs)) in parts(x).iter().zip(&parts(r)).enumerate() {
+            let values = |t: &Vec<Vec<bem::Excitation6>>| {
+                t.iter().flatten().flatten().copied().collect::<Vec<_>>()
+            };
+            let (xv, rv) = (values(xs), values(rs));
+            let big = rv.iter().map(|c| c.norm()).fold(0.0, f64::max);
+            let tol = if name == "four" { 1e-3 * big } else { 0.0 };
+            for (a, b) in xv.iter().zip(&rv) {
+                let want = if name == "zeros" && k == 2 {
                     0.0 * b
                 } else {
                     *b
                 };
-                let tol = if name == "four" { 1e-3 * big } else { 0.0 };
                 assert!(
                     (a - want).norm() <= tol,
                     "{name} part {k}: {a} against {want}"
                 );
             }
-        }
-        // Four digits: within their rounding (5e-4 of each value, the largest 20 N); else the
-        // same numbers.
-        let tol = if name == "four" { 1e-3 } else { 0.0 };
-        let big = r
-            .total
-            .iter()
-            .flatten()
-            .flatten()
-            .map(|c| c.norm())
-            .fold(0.0, f64::max);
-        for (a, b) in x
-            .total
-            .iter()
-            .flatten()
-            .flatten()
-            .zip(r.total.iter().flatten().flatten())
-        {
-            assert!((a - b).norm() <= tol * big, "{name}: {a} against {b}");
         }
     }
     // Found by hostile testing: an empty .1 was blamed on the .3's first period; a line in a
@@ -909,6 +886,24 @@ fn a_damaged_or_incomplete_database_is_refused_or_said() {
     ]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("dir3.3: not a regular file"), "{err}");
+    // A scene's WAMIT-only fields beside a NetCDF database are said to be ignored (the
+    // command line refuses the flags; a scene that sets them harmlessly still runs).
+    let (code, err) = keel_cli(&[
+        "run",
+        repo("scenes/bem_box_free_decay.json").to_str().unwrap(),
+        "--set",
+        "vessels.0.hydrodynamics.ulen_m=2",
+        "--out",
+        dir.path().join("run_ulen").to_str().unwrap(),
+        "--duration",
+        "0.5",
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("hydrodynamics.ulen_m is for a WAMIT set and is ignored"),
+        "{err}"
+    );
     // A .1 cut inside its last number (no final line end) still reads, and says so.
     let cut1 = copy_set("cut1", &|ext, t| {
         if ext == "1" {

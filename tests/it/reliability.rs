@@ -12,6 +12,15 @@ use serde_json::{Value, json};
 
 use crate::common::repo;
 
+/// Sends SIGINT (Ctrl-C) to process `pid`.
+fn ctrl_c(pid: u32) {
+    let ok = Command::new("kill")
+        .args(["-INT", &pid.to_string()])
+        .status()
+        .unwrap();
+    assert!(ok.success());
+}
+
 fn keel_cmd() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_keel"));
     c.current_dir(env!("CARGO_MANIFEST_DIR"));
@@ -92,11 +101,7 @@ fn ctrl_c_stops_a_command_that_is_not_a_run_at_once() {
         .spawn()
         .unwrap();
     std::thread::sleep(std::time::Duration::from_millis(500));
-    let ok = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(ok.success());
+    ctrl_c(child.id());
     // Ended within 5 s of the signal (a default SIGINT ends it at once; the whole job takes
     // far longer), not as a success.
     let t0 = std::time::Instant::now();
@@ -144,11 +149,7 @@ fn an_interrupted_run_keeps_a_complete_record_marked_interrupted() {
         std::thread::sleep(std::time::Duration::from_millis(50));
     }
     std::thread::sleep(std::time::Duration::from_millis(1500));
-    let ok = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(ok.success());
+    ctrl_c(child.id());
     let done = child.wait_with_output().unwrap();
     let status = done.status;
     assert_eq!(status.code(), Some(130));

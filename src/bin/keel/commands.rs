@@ -321,29 +321,35 @@ fn gz(args: &GzArgs, warnings: &mut Vec<String>) -> Result<String> {
     })
 }
 
+/// When `refused`, the first of `options` (name, whether it was given) that was given is an
+/// error with `reason` (options that would otherwise be ignored without a word).
+fn refuse_given(refused: bool, options: &[(&str, bool)], reason: &str) -> Result<()> {
+    match options.iter().find(|(_, given)| refused && *given) {
+        Some((name, _)) => Err(Error::input(*name, reason)),
+        None => Ok(()),
+    }
+}
+
 /// `keel rao`.
 fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
     // The point's options and the sweep's: each only where it is used (they were ignored).
-    for (name, given) in [
-        ("--period", args.period.is_some()),
-        ("--heading", args.heading.is_some()),
-    ] {
-        if args.sweep && given {
-            return Err(Error::input(
-                name,
-                "not with --sweep, which takes --periods and --headings",
-            ));
-        }
-    }
-    for (name, given) in [
-        ("--out", args.out.is_some()),
-        ("--headings", args.headings.is_some()),
-        ("--periods", args.periods.is_some()),
-    ] {
-        if !args.sweep && given {
-            return Err(Error::input(name, "only with --sweep"));
-        }
-    }
+    refuse_given(
+        args.sweep,
+        &[
+            ("--period", args.period.is_some()),
+            ("--heading", args.heading.is_some()),
+        ],
+        "not with --sweep, which takes --periods and --headings",
+    )?;
+    refuse_given(
+        !args.sweep,
+        &[
+            ("--out", args.out.is_some()),
+            ("--headings", args.headings.is_some()),
+            ("--periods", args.periods.is_some()),
+        ],
+        "only with --sweep",
+    )?;
     let heading = analysis::check_heading("--heading", args.heading.unwrap_or(180.0))?;
     let settings = RaoSettings {
         speed_kn: args.speed_kn,
@@ -436,34 +442,29 @@ fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
 
 /// `keel bem`.
 fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
-    for (name, given) in [
-        ("--out", args.out.is_some()),
-        ("--dt", args.dt.is_some()),
-        ("--memory", args.memory.is_some()),
-    ] {
-        if !args.irf && given {
-            return Err(Error::input(name, "only with --irf"));
-        }
-    }
+    refuse_given(
+        !args.irf,
+        &[
+            ("--out", args.out.is_some()),
+            ("--dt", args.dt.is_some()),
+            ("--memory", args.memory.is_some()),
+        ],
+        "only with --irf",
+    )?;
     // WAMIT's files hold neither ρ, g, L nor the reference point; a NetCDF database holds its
     // own, so these options would be ignored there. Checked before the database is read (only
     // a regular file is opened: a FIFO would block).
     let regular = std::fs::metadata(&args.database).is_ok_and(|m| m.is_file());
-    if regular && keel::bem::is_netcdf(&args.database) {
-        for (name, given) in [
+    refuse_given(
+        regular && keel::bem::is_netcdf(&args.database),
+        &[
             ("--water-density", args.water_density.is_some()),
             ("--gravity", args.gravity.is_some()),
             ("--ulen", args.ulen.is_some()),
             ("--reference-point", args.reference_point.is_some()),
-        ] {
-            if given {
-                return Err(Error::input(
-                    name,
-                    "only for a WAMIT set: a NetCDF database gives its own ρ, g and reference point",
-                ));
-            }
-        }
-    }
+        ],
+        "only for a WAMIT set: a NetCDF database is dimensional and gives its own ρ, g and reference point",
+    )?;
     let water_density = args.water_density.unwrap_or(RHO_SEA);
     let gravity = args.gravity.unwrap_or(keel::units::G);
     let ulen = args.ulen.unwrap_or(1.0);
