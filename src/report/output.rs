@@ -365,6 +365,7 @@ pub fn is_sweep_output(name: &str) -> bool {
     matches!(
         name,
         "manifest.json"
+            | SWEEP_LOCK
             | "sweep.json"
             | "cases.csv"
             | "timing.csv"
@@ -377,6 +378,10 @@ pub fn is_sweep_output(name: &str) -> bool {
     ) || (name.starts_with("operability_heading_") && name.ends_with(".png"))
         || is_temp_file(name)
 }
+
+/// The file in a sweep's folder that the sweep writing there holds an advisory lock on (it
+/// stays after the sweep; the lock goes with the process).
+pub const SWEEP_LOCK: &str = "sweep.lock";
 
 /// Whether a folder may be used for a sweep's outputs: it does not exist, is empty, or is an
 /// earlier sweep's (a `manifest.json` written by keel's sweep, and nothing but a sweep's
@@ -391,7 +396,11 @@ pub fn sweep_folder_ok(dir: &Path) -> bool {
     let Ok(entries) = entries.collect::<std::io::Result<Vec<_>>>() else {
         return false;
     };
-    if entries.is_empty() {
+    // Empty, or all but its lock (a sweep stopped before its first manifest).
+    if entries
+        .iter()
+        .all(|e| e.file_name() == SWEEP_LOCK && e.file_type().is_ok_and(|t| t.is_file()))
+    {
         return true;
     }
     // By name and by kind: `cases` and `series` folders, every other entry a regular file

@@ -6,6 +6,8 @@
 //! Output folder: `manifest.json`, `sweep.json` (what was swept: the merge's check),
 //! `cases/`, `cases.csv`, `timing.csv`, `operability.csv` and its plots, `workability.json`
 //! and its plot (with a scatter diagram), `series/case_<k>/` (with `keep_series`).
+//! `sweep.lock` is the file a sweep (or a merge) holds an advisory lock on while it writes
+//! there: a second one into the same folder is refused rather than mixing the two.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -19,7 +21,7 @@ use super::operability::{self, Judged, LimitRow};
 use super::{Case, Sweep, SweepSpec};
 use crate::channel::{Channels, Sink};
 use crate::error::{Error, Result};
-use crate::report::output::{is_sweep_output, sweep_folder_ok, write_atomic};
+use crate::report::output::{SWEEP_LOCK, is_sweep_output, sweep_folder_ok, write_atomic};
 
 /// How to run a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -263,7 +265,39 @@ fn write_manifest(out: &Path, status: &str) -> Result<()> {
     )
 }
 
-fn prepare(out: &Path, resume: bool) -> Result<()> {
+/// A sweep's hold on its output folder: an advisory lock on its [`SWEEP_LOCK`] file, let go
+/// when dropped or when the process ends, however it ends (so no stale lock is left).
+struct FolderLock {
+    _file: Option<std::fs::File>,
+}
+
+/// Creates `out` if need be and takes its lock; another sweep (or merge) writing there is
+/// refused. On a file system without locks the folder is used unguarded, as before locks.
+fn lock_folder(out: &Path) -> Result<FolderLock> {
+    std::fs::create_dir_all(out).map_err(|e| out_error(out, e))?;
+    let path = out.join(SWEEP_LOCK);
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .write(true)
+        .truncate(false)
+        .open(&path)
+        .map_err(|e| out_error(&path, e))?;
+    match file.try_lock() {
+        Ok(()) => Ok(FolderLock { _file: Some(file) }),
+        Err(std::fs::TryLockError::WouldBlock) => Err(Error::input(
+            "--out",
+            format!(
+                "{} is being written by another keel sweep (it holds {SWEEP_LOCK} there): wait for it to end, or choose another folder",
+                out.display()
+            ),
+        )),
+        Err(std::fs::TryLockError::Error(_)) => Ok(FolderLock { _file: None }),
+    }
+}
+
+/// Checks that `out` may take a sweep's outputs, locks it, and clears an earlier sweep's
+/// outputs unless resuming; the lock is held as long as the value returned is.
+fn prepare(out: &Path, resume: bool) -> Result<FolderLock> {
     if out.exists() && !out.is_dir() {
         return Err(Error::input(
             "--out",
@@ -279,7 +313,9 @@ fn prepare(out: &Path, resume: bool) -> Result<()> {
             ),
         ));
     }
-    if out.exists() && !resume {
+    let existed = out.exists();
+    let lock = lock_folder(out)?;
+    if existed && !resume {
         // Marked first: a folder that cannot be written is refused before anything of the
         // earlier sweep goes, and one that fails half-way says it is not a finished sweep.
         write_manifest(out, "running")?;
@@ -287,7 +323,7 @@ fn prepare(out: &Path, resume: bool) -> Result<()> {
         for e in std::fs::read_dir(out).map_err(|e| out_error(out, e))? {
             let e = e.map_err(|e| out_error(out, e))?;
             let name = e.file_name().to_string_lossy().to_string();
-            if name == "manifest.json" || !is_sweep_output(&name) {
+            if name == "manifest.json" || name == SWEEP_LOCK || !is_sweep_output(&name) {
                 continue;
             }
             let p = e.path();
@@ -300,7 +336,8 @@ fn prepare(out: &Path, resume: bool) -> Result<()> {
         }
     }
     std::fs::create_dir_all(out.join("cases")).map_err(|e| out_error(out, e))?;
-    write_manifest(out, "running")
+    write_manifest(out, "running")?;
+    Ok(lock)
 }
 
 /// Runs a sweep (or one shard of it) into `out`, calling `progress(done, total)` as cases
@@ -344,7 +381,7 @@ pub fn run_sweep(
             ),
         ));
     }
-    prepare(out, opts.resume)?;
+    let _lock = prepare(out, opts.resume)?;
     write_record(out, &record)?;
     let mine: Vec<&Case> = sweep
         .cases
@@ -517,9 +554,11 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome> {
         ));
     }
     let in_place = dirs.iter().any(|d| same_dir(d, out));
-    if !in_place {
-        prepare(out, false)?;
-    }
+    let _lock = if in_place {
+        lock_folder(out)?
+    } else {
+        prepare(out, false)?
+    };
     write_record(out, &record)?;
     std::fs::create_dir_all(out.join("cases")).map_err(|e| out_error(out, e))?;
     let results: Vec<CaseResult> = found.into_values().collect();

@@ -187,6 +187,58 @@ fn an_interrupted_run_keeps_a_complete_record_marked_interrupted() {
 }
 
 #[test]
+fn signals_the_parent_ignored_stay_ignored_by_a_run() {
+    // `nohup keel run …` (SIGHUP ignored) or a script's background job (SIGINT ignored): the
+    // run's handler took every stopping signal, so a hang-up on logging out stopped a long run.
+    // Found in review. Now the signals ignored at start stay ignored; SIGTERM still stops it.
+    let dir = tempfile::tempdir().unwrap();
+    let scene = repo("scenes/psv_irregular_seas.json");
+    let out = dir.path().join("out");
+    let keel = env!("CARGO_BIN_EXE_keel");
+    let mut child = Command::new("sh")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["-c", r#"trap '' HUP INT; exec "$0" "$@""#, keel, "run"])
+        .args([scene.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args(["--duration", "3000", "--quiet"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // `exec` keeps the shell's process: the staging folder is named after it.
+    let staging = dir.path().join(format!(".out.partial-{}", child.id()));
+    let t0 = std::time::Instant::now();
+    while !staging.join("timeseries.csv").exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let pid = child.id().to_string();
+    let signal = |name: &str| {
+        let ok = Command::new("kill").args([name, &pid]).status().unwrap();
+        assert!(ok.success());
+    };
+    signal("-HUP");
+    signal("-INT");
+    // A stop is seen at the next step (well under a millisecond): 1.5 s is ample.
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let alive = child.try_wait().unwrap().is_none();
+    signal("-TERM");
+    let status = child.wait().unwrap();
+    assert!(
+        alive,
+        "the run stopped at a signal its parent ignored: {status:?}"
+    );
+    assert_eq!(status.code(), Some(130), "SIGTERM stops it as interrupted");
+    let manifest: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert!(
+        manifest["status"]
+            .as_str()
+            .unwrap()
+            .starts_with("interrupted"),
+        "{manifest}"
+    );
+}
+
+#[test]
 fn a_new_run_replaces_an_earlier_folder_whole_and_a_bad_out_costs_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");

@@ -496,3 +496,42 @@ fn a_sweep_keeps_the_users_files_and_fails_when_no_case_runs() {
         "{manifest}"
     );
 }
+
+#[test]
+fn a_second_sweep_into_a_folder_being_written_is_refused() {
+    // Two sweeps (or a sweep and a merge) into one `--out` at once mixed their cases and
+    // reports. The sweep writing there holds a lock on its `sweep.lock`; another is refused
+    // (exit 2) and leaves the folder alone. The lock goes with the process, however it ends.
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = repo("tests/data/sweep/heave_sweep.json");
+    let s = sweep.to_str().unwrap();
+    // A folder holding only a lock file (a sweep stopped before it wrote anything) is taken.
+    let fresh = dir.path().join("fresh");
+    std::fs::create_dir(&fresh).unwrap();
+    std::fs::File::create(fresh.join("sweep.lock")).unwrap();
+    let out = fresh.to_str().unwrap();
+    let (code, err) = keel(&["sweep", s, "--out", out, "--quiet", "--jobs", "2"]);
+    assert_eq!(code, 0, "{err}");
+    let cases = read(&fresh, "cases.csv");
+    // This test process plays a sweep writing there.
+    let held = std::fs::File::open(fresh.join("sweep.lock")).unwrap();
+    held.try_lock()
+        .expect("the finished sweep left its lock free");
+    let (code, err) = keel(&["sweep", s, "--out", out, "--quiet"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("another keel sweep") && err.contains("--out"),
+        "{err}"
+    );
+    let (code, err) = keel(&["sweep", "--merge", out, "--out", out, "--quiet"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("another keel sweep"), "{err}");
+    assert_eq!(
+        read(&fresh, "cases.csv"),
+        cases,
+        "the refused ones changed nothing"
+    );
+    drop(held);
+    let (code, err) = keel(&["sweep", "--merge", out, "--out", out, "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+}

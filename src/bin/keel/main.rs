@@ -4,6 +4,7 @@
 
 mod args;
 mod commands;
+mod signals;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -23,9 +24,14 @@ fn main() -> ExitCode {
         _ => false,
     };
     if polls {
+        // A signal the parent set to be ignored stays ignored (`nohup` ignores SIGHUP, a
+        // shell's background job SIGINT): ctrlc takes SIGINT, SIGTERM and SIGHUP together, so
+        // those ignored before are set back to ignored after.
+        let ignored = signals::ignored();
         let _ = ctrlc::set_handler(|| {
             keel::runner::interrupt_flag().store(true, std::sync::atomic::Ordering::Relaxed);
         });
+        signals::ignore(&ignored);
     }
     let mut warnings = Vec::new();
     let result = commands::run(&cli.command, &mut warnings);
