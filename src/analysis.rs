@@ -330,6 +330,9 @@ pub fn sweep_grid(headings: &[f64], periods: &[f64]) -> Result<(Vec<f64>, Vec<f6
     // Steps that fit from the shortest to the longest (to round-off): rounding 2.5 steps up
     // went past the longest.
     let n = ((p1 - p0) / dp + 1e-9).floor() as usize;
+    if headings.is_empty() {
+        return Err(Error::input("--headings", "expected at least one heading"));
+    }
     if headings.len() > 360 || headings.len() * (n + 1) > 100_000 {
         return Err(Error::input(
             "--headings",
@@ -428,8 +431,30 @@ impl Rao {
             bending_moment_nm: r.bending_moment,
             roll_period_s: r.roll_period,
             ship_inputs: inputs,
-            notes: r.notes.clone(),
+            notes: self.notes(r, period),
         }
+    }
+
+    /// The closed form's notes, and a note when the wave asked for cannot exist (steeper than
+    /// the breaking limit; the responses are linear in its amplitude, so they are still those
+    /// of the formula) or the roll is at a resonance with little damping.
+    fn notes(&self, r: &Response, period: f64) -> Vec<String> {
+        let mut notes = r.notes.clone();
+        let a = self.settings.amplitude_m;
+        if let Some(why) = crate::waves::too_steep(a, period, None, crate::units::G) {
+            notes.push(format!(
+                "the wave breaks: {why}; the responses are the linear formula's, scaled by the amplitude"
+            ));
+        }
+        // A roll amplitude over 90° per wave: linear roll has no meaning there.
+        if r.roll_amp() > std::f64::consts::FRAC_PI_2 {
+            notes.push(format!(
+                "roll amplitude {:.1}° is beyond linear theory (resonance with {} % roll damping): raise --roll-damping-pct or take the simulation",
+                r.roll_amp().to_degrees(),
+                self.settings.roll_damping_pct
+            ));
+        }
+        notes
     }
 
     /// Response curves over headings (deg) and periods `[shortest, longest, step]` (s): at

@@ -1764,7 +1764,7 @@ pub fn write_summary_and_plots(
     status: &str,
 ) -> Result<RunSummary> {
     let summary = summarise_stats(scene, world, st, status);
-    let json = serde_json::to_string_pretty(&summary).expect("a summary serialises");
+    let json = crate::report::output::json_pretty(&summary);
     dir.write_text("summary.json", &json)?;
     let ch = Channels::of_world(world);
     let name = |c: Option<usize>| c.map(|c| ch.list[c].name.clone());

@@ -29,18 +29,24 @@ impl ScaleFactors {
         draft: 1.0,
     };
 
-    /// Checks that every factor is finite and positive.
+    /// The smallest and largest factor accepted: a 1:100 model to 100 times the ship (beyond,
+    /// a spec's dimensions and speeds fall outside what its checks accept, and the messages
+    /// would blame the spec's fields instead of the factor).
+    pub const RANGE: (f64, f64) = (0.01, 100.0);
+
+    /// Checks that every factor is finite and within [`Self::RANGE`].
     pub fn checked(self) -> Result<Self> {
         for (name, v) in [
             ("--scale-length", self.length),
             ("--scale-beam", self.beam),
             ("--scale-draft", self.draft),
         ] {
-            if !(v.is_finite() && v > 0.0 && v <= 100.0) {
+            let (lo, hi) = Self::RANGE;
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
                 return Err(Error::input(
                     name,
                     format!(
-                        "expected a positive factor of at most 100, found {}",
+                        "expected a factor from {lo} to {hi}, found {}",
                         crate::error::shown(v)
                     ),
                 ));

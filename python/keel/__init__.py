@@ -86,6 +86,28 @@ def _translate(e: BaseException) -> BaseException:
     return OutputError(message)
 
 
+def _plain(v: Any, where: str) -> Any:
+    """``v`` with NumPy scalars and arrays as Python numbers and lists; a number that is not
+    finite (JSON has none) is an InputError naming where it is."""
+    if isinstance(v, _np.generic):
+        v = v.item()
+    elif isinstance(v, _np.ndarray):
+        v = v.tolist()
+    if isinstance(v, float) and not _np.isfinite(v):
+        raise InputError(f"{where or 'value'}: expected a finite number, found {v}", None,
+                         where or None)
+    if isinstance(v, dict):
+        return {k: _plain(x, f"{where}.{k}" if where else str(k)) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(x, f"{where}[{i}]") for i, x in enumerate(v)]
+    return v
+
+
+def _to_json(v: Any, where: str) -> str:
+    """``v`` as JSON text (see :func:`_plain`)."""
+    return _json.dumps(_plain(v, where), allow_nan=False)
+
+
 def _call(f, *args, **kwargs):
     try:
         return f(*args, **kwargs)
@@ -171,23 +193,22 @@ class Scene:
 
     @classmethod
     def from_file(cls, path: "os.PathLike[str] | str") -> "Scene":
+        """A scene file (read as the command line reads it: a regular UTF-8 file of at most
+        64 MiB); relative spec paths are relative to its folder."""
         path = _os.fspath(path)
-        try:
-            with open(path, encoding="utf-8") as f:
-                text = f.read()
-        except OSError as e:
-            raise InputError(f"{path}: {e}", path, None) from None
+        text = _call(_keel.read_input, path)
         return cls(text, path, _os.path.dirname(_os.path.abspath(path)))
 
     @classmethod
     def from_dict(cls, d: Dict[str, Any], folder: "os.PathLike[str] | str" = ".") -> "Scene":
-        """A scene from a dict; relative spec paths are relative to ``folder``."""
-        return cls(_json.dumps(d), "<dict>", _os.fspath(folder))
+        """A scene from a dict; relative spec paths are relative to ``folder`` (as it is now:
+        a later change of the working folder does not move it)."""
+        return cls(_to_json(d, ""), "<dict>", _os.path.abspath(_os.fspath(folder)))
 
     def set(self, path: str, value: Any) -> "Scene":
         """A copy with ``path`` (``--set`` syntax, e.g. ``waves.period_s``) set to ``value``."""
         return Scene(self._text, self._file, self._dir,
-                     self._sets + [f"{path}={_json.dumps(value)}"])
+                     self._sets + [f"{path}={_to_json(value, str(path))}"])
 
     def __repr__(self) -> str:
         return f"keel.Scene({self.name!r}, sets={self._sets!r})"

@@ -54,6 +54,51 @@ fn py_err(e: Error) -> PyErr {
     KeelError::new_err((kind, msg, file, path, time_s, body))
 }
 
+/// The command line's names of arguments, as the Python functions call them: an input error
+/// of the library names the flag (`--heel-deg`), the binding the argument (`heel_deg`).
+const ARG_NAMES: &[(&str, &str)] = &[
+    ("--heel-deg/--trim-deg", "heel_deg/trim_deg"),
+    ("--heel-deg", "heel_deg"),
+    ("--trim-deg", "trim_deg"),
+    ("--kg", "kg"),
+    ("--draft", "draft"),
+    ("--max-heel-deg", "max_heel_deg"),
+    ("--step-deg", "step_deg"),
+    ("--speed-kn", "speed_kn"),
+    ("--amplitude", "amplitude_m"),
+    ("--roll-damping-pct", "roll_damping_pct"),
+    ("--periods", "periods_s"),
+    ("--period", "period_s"),
+    ("--headings", "headings_deg"),
+    ("--heading", "heading_deg"),
+    ("--scale-length", "scale[0]"),
+    ("--scale-beam", "scale[1]"),
+    ("--scale-draft", "scale[2]"),
+    ("--fill ", "fill "),
+    ("--jobs", "jobs"),
+    ("--out", "out"),
+];
+
+/// [`py_err`] with the command line's argument names put as the Python arguments are named.
+fn py_arg_err(e: Error) -> PyErr {
+    let e = match e {
+        Error::Input { what, reason } => {
+            match ARG_NAMES.iter().find(|(flag, _)| what.starts_with(flag)) {
+                Some((flag, name)) => {
+                    let what = format!("{name}{}", &what[flag.len()..]);
+                    let reason = ARG_NAMES.iter().fold(reason, |r, (f, n)| {
+                        r.replace(&format!("{f} "), &format!("{n} "))
+                    });
+                    Error::Input { what, reason }
+                }
+                None => Error::Input { what, reason },
+            }
+        }
+        e => e,
+    };
+    py_err(e)
+}
+
 /// A GZ curve for Python: (report JSON, heel deg, GZ m, trim deg).
 type GzArrays = (String, Vec<f64>, Vec<f64>, Vec<f64>);
 /// A run for Python: (column names, units, rows flattened row-major, summary JSON).
@@ -69,7 +114,7 @@ fn rao_settings(speed_kn: f64, amplitude_m: f64, roll_damping_pct: f64) -> RaoSe
 }
 
 fn json<T: serde::Serialize>(v: &T) -> String {
-    serde_json::to_string(v).expect("reports serialise")
+    keel::report::output::json_line(v)
 }
 
 /// A ship in its loading condition.
@@ -84,7 +129,7 @@ impl Ship {
     fn floating_condition(&self) -> PyResult<String> {
         analysis::hydro_floating(&self.loaded)
             .map(|r| json(&r))
-            .map_err(py_err)
+            .map_err(py_arg_err)
     }
 
     /// Hydrostatics at a draft (m) and pose (JSON, the keys of `keel hydro --draft --json`).
@@ -96,11 +141,11 @@ impl Ship {
         trim_deg: f64,
         kg: Option<f64>,
     ) -> PyResult<String> {
-        let t = analysis::check_draft(self.loaded.ship(), draft, "draft").map_err(py_err)?;
+        let t = analysis::check_draft(self.loaded.ship(), draft, "draft").map_err(py_arg_err)?;
         let pose = (heel_deg != 0.0 || trim_deg != 0.0).then_some(Pose { heel_deg, trim_deg });
         analysis::hydro_at_draft(&self.loaded, t, pose, kg)
             .map(|r| json(&r))
-            .map_err(py_err)
+            .map_err(py_arg_err)
     }
 
     /// The GZ curve: (report JSON, heel deg, GZ m, trim deg).
@@ -109,7 +154,7 @@ impl Ship {
         let l = &self.loaded;
         let (rep, curve) = py
             .detach(|| analysis::gz(l, max_heel_deg, step_deg))
-            .map_err(py_err)?;
+            .map_err(py_arg_err)?;
         let heel = curve.points.iter().map(|p| p.heel.to_degrees()).collect();
         let gz = curve.points.iter().map(|p| p.gz).collect();
         let trim = curve.points.iter().map(|p| p.trim.to_degrees()).collect();
@@ -161,7 +206,7 @@ fn load_ship(
     }
     let loaded = py
         .detach(|| LoadedShip::load(&path, &opts))
-        .map_err(py_err)?;
+        .map_err(py_arg_err)?;
     Ok(Ship { loaded })
 }
 
@@ -177,10 +222,10 @@ fn rao(
     roll_damping_pct: f64,
 ) -> PyResult<String> {
     let settings = rao_settings(speed_kn, amplitude_m, roll_damping_pct);
-    let h = analysis::check_heading("heading_deg", heading_deg).map_err(py_err)?;
-    let p = analysis::check_period(period_s).map_err(py_err)?;
-    let r = Rao::new(&ship.loaded, settings).map_err(py_err)?;
-    r.point(p, h).map(|x| json(&x)).map_err(py_err)
+    let h = analysis::check_heading("heading_deg", heading_deg).map_err(py_arg_err)?;
+    let p = analysis::check_period(period_s).map_err(py_arg_err)?;
+    let r = Rao::new(&ship.loaded, settings).map_err(py_arg_err)?;
+    r.point(p, h).map(|x| json(&x)).map_err(py_arg_err)
 }
 
 /// Response curves over headings and periods (shortest, longest, step): JSON of the points.
@@ -195,8 +240,8 @@ fn rao_sweep(
     roll_damping_pct: f64,
 ) -> PyResult<String> {
     let settings = rao_settings(speed_kn, amplitude_m, roll_damping_pct);
-    let r = Rao::new(&ship.loaded, settings).map_err(py_err)?;
-    let s = r.sweep(&headings_deg, &periods_s).map_err(py_err)?;
+    let r = Rao::new(&ship.loaded, settings).map_err(py_arg_err)?;
+    let s = r.sweep(&headings_deg, &periods_s).map_err(py_arg_err)?;
     Ok(serde_json::json!({
         "headings_deg": s.headings_deg,
         "periods_s": s.periods_s,
@@ -212,6 +257,13 @@ fn scene_of(
     sets: &[String],
 ) -> Result<keel::scene::Scene, Error> {
     keel::scene::Scene::from_json_str(text, file, Path::new(dir), sets)
+}
+
+/// A scene file's text, read as the command line reads its inputs (a regular file of at most
+/// 64 MiB, UTF-8).
+#[pyfunction]
+fn read_input(path: PathBuf) -> PyResult<String> {
+    keel::spec::read_text(&path).map_err(py_err)
 }
 
 /// Checks a scene (JSON text, its file name for errors, the folder its paths are relative to,
@@ -236,17 +288,33 @@ fn run_scene(
     duration_s: Option<f64>,
 ) -> PyResult<RunArrays> {
     if let Some(d) = duration_s {
+        if !(d.is_finite() && d > 0.0) {
+            return Err(py_err(Error::input(
+                "duration_s",
+                format!(
+                    "expected a positive duration in s, found {}",
+                    keel::error::shown(d)
+                ),
+            )));
+        }
         sets.push(format!("simulation.duration_s={d}"));
     }
     let scene = scene_of(text, file, dir, &sets).map_err(py_err)?;
-    py.detach(|| -> Result<_, Error> {
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let mut signal = SignalCheck::new(&stop);
+    let result = py.detach(|| -> Result<_, Error> {
         let mut world = keel::runner::build_world(&scene)?;
         let sim = scene.spec.simulation;
-        let (ts, err) = keel::runner::simulate(
+        let mut ts = keel::runner::TimeSeries::default();
+        let (_, err) = keel::runner::simulate_into(
             &mut world,
             sim.duration_s,
             scene.spec.output.sample_dt_s,
-            |_| {},
+            |_| {
+                signal.poll();
+            },
+            &mut [&mut ts],
+            Some(&stop),
         );
         if let Some(e) = err {
             return Err(e);
@@ -261,16 +329,71 @@ fn run_scene(
         let units = channels.list.iter().map(|c| c.unit.to_string()).collect();
         let flat = ts.rows.concat();
         Ok((ts.header, units, flat, json(&summary)))
-    })
-    .map_err(py_err)
+    });
+    signal.raised()?;
+    result.map_err(py_err)
 }
 
+/// Python's signals (Ctrl-C's KeyboardInterrupt) seen from work running without the GIL:
+/// [`Self::poll`], called as the work goes on, takes the GIL about every 50 ms to run Python's
+/// signal handlers, and sets `stop` when one raises; [`Self::raised`] then gives its exception.
+struct SignalCheck<'a> {
+    stop: &'a std::sync::atomic::AtomicBool,
+    last: std::time::Instant,
+    error: Option<PyErr>,
+}
+
+impl<'a> SignalCheck<'a> {
+    fn new(stop: &'a std::sync::atomic::AtomicBool) -> Self {
+        SignalCheck {
+            stop,
+            last: std::time::Instant::now(),
+            error: None,
+        }
+    }
+
+    /// Runs Python's signal handlers if 50 ms have passed since the last time; true if one
+    /// raised (the work should stop).
+    fn poll(&mut self) -> bool {
+        if self.error.is_none() && self.last.elapsed() >= std::time::Duration::from_millis(50) {
+            self.last = std::time::Instant::now();
+            if let Err(e) = Python::attach(|py| py.check_signals()) {
+                self.error = Some(e);
+                self.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+            }
+        }
+        self.error.is_some()
+    }
+
+    /// The exception a signal handler raised, if one did.
+    fn raised(&mut self) -> PyResult<()> {
+        self.error.take().map_or(Ok(()), Err)
+    }
+}
+
+/// The most steps one call of `Simulation.step` takes (as a scene's 1e7 steps, ten times).
+const MAX_STEPS_PER_CALL: usize = 100_000_000;
+
 /// A simulation stepped from Python.
-#[pyclass(module = "keel._keel", unsendable)]
+/// Its world is behind a mutex, so that it may be used from any Python thread (one call at a
+/// time: a second call while one steps without the GIL is refused by PyO3's borrow check).
+#[pyclass(module = "keel._keel")]
 struct Simulation {
-    world: keel::sim::SimWorld,
+    world: std::sync::Mutex<keel::sim::SimWorld>,
     channels: keel::channel::Channels,
     depth: Option<f64>,
+    /// The error that stopped it (a diverged world is not stepped again).
+    failed: Option<String>,
+}
+
+impl Simulation {
+    fn world_mut(&mut self) -> &mut keel::sim::SimWorld {
+        self.world.get_mut().unwrap_or_else(|p| p.into_inner())
+    }
+
+    fn world_ref(&self) -> std::sync::MutexGuard<'_, keel::sim::SimWorld> {
+        self.world.lock().unwrap_or_else(|p| p.into_inner())
+    }
 }
 
 #[pymethods]
@@ -281,36 +404,57 @@ impl Simulation {
         let world = keel::runner::build_world(&scene).map_err(py_err)?;
         let channels = keel::channel::Channels::of_world(&world);
         Ok(Simulation {
-            world,
+            world: std::sync::Mutex::new(world),
             channels,
             depth: scene.spec.environment.depth_m,
+            failed: None,
         })
     }
 
     /// Advances n steps.
     #[pyo3(signature = (n=1))]
     fn step(&mut self, py: Python<'_>, n: usize) -> PyResult<()> {
-        let world = &mut self.world;
-        // Many steps at once run without the GIL.
-        py.detach(|| -> Result<(), Error> {
-            for _ in 0..n {
+        if let Some(why) = &self.failed {
+            return Err(py_err(Error::Simulation(format!(
+                "{why}; this simulation cannot go on: make a new one"
+            ))));
+        }
+        if n > MAX_STEPS_PER_CALL {
+            return Err(py_err(Error::input(
+                "n",
+                format!("expected at most {MAX_STEPS_PER_CALL} steps per call, found {n}"),
+            )));
+        }
+        let world = self.world_mut();
+        // Many steps at once run without the GIL, and stop at Ctrl-C.
+        let stop = std::sync::atomic::AtomicBool::new(false);
+        let mut signal = SignalCheck::new(&stop);
+        let result = py.detach(|| -> Result<(), Error> {
+            for k in 0..n {
+                if k % 64 == 63 && signal.poll() {
+                    break;
+                }
                 world.step()?;
             }
             Ok(())
-        })
-        .map_err(py_err)
+        });
+        if let Err(e) = &result {
+            self.failed = Some(e.to_string());
+        }
+        signal.raised()?;
+        result.map_err(py_err)
     }
 
     /// Simulated time, s.
     #[getter]
     fn t(&self) -> f64 {
-        self.world.time()
+        self.world_ref().time()
     }
 
     /// Time step, s.
     #[getter]
     fn dt(&self) -> f64 {
-        self.world.dt()
+        self.world_ref().dt()
     }
 
     /// The channel names (the columns of `timeseries.csv`).
@@ -320,28 +464,34 @@ impl Simulation {
 
     /// The current sample, one value per channel.
     fn sample(&mut self) -> Vec<f64> {
-        self.channels.row(&self.world.sample())
+        let sample = self.world_mut().sample();
+        self.channels.row(&sample)
     }
 
     /// Sends a load's winch to a length (m), reached within its limits.
     fn set_rope_length(&mut self, load_id: &str, length_m: f64) -> PyResult<()> {
-        let i = self
-            .world
+        let world = self.world_mut();
+        let (i, l) = world
             .load_models()
-            .position(|l| l.id == load_id)
+            .enumerate()
+            .find(|(_, l)| l.id == load_id)
             .ok_or_else(|| py_err(Error::input("load_id", format!("no load \"{load_id}\""))))?;
-        if !(length_m.is_finite() && length_m > 0.0) {
+        let (lo, hi) = (l.winch.min_length_m.max(0.1), l.winch.max_length_m);
+        if !(length_m.is_finite() && (lo..=hi).contains(&length_m)) {
             return Err(py_err(Error::input(
                 "length_m",
-                format!("expected a positive length, found {length_m}"),
+                format!(
+                    "expected {lo} to {hi} m (the winch's shortest and longest), found {}",
+                    keel::error::shown(length_m)
+                ),
             )));
         }
-        self.world.set_rope_length(i, length_m);
+        world.set_rope_length(i, length_m);
         Ok(())
     }
 
     /// Replaces the sea with a regular wave (amplitude m, period s, heading deg, phase deg), or
-    /// still water when `amplitude_m` is 0.
+    /// still water when `amplitude_m` is 0; refused beyond the breaking limits a scene has.
     #[pyo3(signature = (amplitude_m, period_s, heading_deg, phase_deg=0.0))]
     fn set_waves(
         &mut self,
@@ -350,31 +500,37 @@ impl Simulation {
         heading_deg: f64,
         phase_deg: f64,
     ) -> PyResult<()> {
+        let depth = self.depth;
+        let world = self.world_mut();
+        let (dt, g) = (world.dt(), world.gravity());
         let ok = |x: f64| x.is_finite();
+        let shown = keel::error::shown;
         if !(ok(amplitude_m) && (0.0..=100.0).contains(&amplitude_m)) {
             return Err(py_err(Error::input(
                 "amplitude_m",
-                format!("expected 0 to 100 m, found {amplitude_m}"),
+                format!("expected 0 to 100 m, found {}", shown(amplitude_m)),
             )));
         }
-        if !(ok(period_s) && period_s >= 20.0 * self.world.dt() && period_s <= 1000.0) {
+        if !(ok(period_s) && period_s >= 20.0 * dt && period_s <= 1000.0) {
             return Err(py_err(Error::input(
                 "period_s",
                 format!(
-                    "expected {} to 1000 s (20 time steps), found {period_s}",
-                    20.0 * self.world.dt()
+                    "expected {} to 1000 s (20 time steps), found {}",
+                    20.0 * dt,
+                    shown(period_s)
                 ),
             )));
         }
-        if !(ok(heading_deg)
-            && ok(phase_deg)
-            && heading_deg.abs() <= 3600.0
-            && phase_deg.abs() <= 3600.0)
-        {
-            return Err(py_err(Error::input(
-                "heading_deg",
-                "expected finite angles within ±3600°",
-            )));
+        for (name, a) in [("heading_deg", heading_deg), ("phase_deg", phase_deg)] {
+            if !(ok(a) && a.abs() <= 3600.0) {
+                return Err(py_err(Error::input(
+                    name,
+                    format!("expected a finite angle within ±3600°, found {}", shown(a)),
+                )));
+            }
+        }
+        if let Some(why) = keel::waves::regular_wave_breaks(amplitude_m, period_s, depth, g) {
+            return Err(py_err(Error::input("amplitude_m", why)));
         }
         let sea = if amplitude_m == 0.0 {
             keel::waves::Sea::calm()
@@ -384,31 +540,59 @@ impl Simulation {
                 period_s,
                 heading_deg.to_radians(),
                 phase_deg.to_radians(),
-                self.depth,
-                self.world.gravity(),
+                depth,
+                g,
             );
             keel::waves::Sea::regular(w)
         };
-        self.world.set_sea(sea).map_err(py_err)
+        world.set_sea(sea).map_err(py_err)
     }
 
     /// Vessel and load ids, and the wire tension of each load now (JSON).
     fn loads(&self) -> String {
-        let v: Vec<serde_json::Value> = self
-            .world
+        let world = self.world_ref();
+        let v: Vec<serde_json::Value> = world
             .load_models()
             .enumerate()
             .map(|(i, l)| {
                 serde_json::json!({
                     "id": l.id,
-                    "tension_n": self.world.load_tension(i),
-                    "rope_length_m": self.world.load_rope_length(i),
-                    "winch_speed_m_s": self.world.load_winch_speed(i),
+                    "tension_n": world.load_tension(i),
+                    "rope_length_m": world.load_rope_length(i),
+                    "winch_speed_m_s": world.load_winch_speed(i),
                 })
             })
             .collect();
         serde_json::Value::Array(v).to_string()
     }
+}
+
+/// Runs `work` on a thread of its own while this one, without the GIL, runs Python's signal
+/// handlers about every 20 ms (they run only on the main thread, so the work cannot run them
+/// itself); when one raises (Ctrl-C's KeyboardInterrupt), `stop` is set, so that the work ends
+/// soon, and its exception is returned beside the work's result.
+fn with_signal_watch<T: Send>(
+    py: Python<'_>,
+    stop: &std::sync::atomic::AtomicBool,
+    work: impl FnOnce() -> T + Send,
+) -> (T, Option<PyErr>) {
+    py.detach(|| {
+        std::thread::scope(|sc| {
+            let h = sc.spawn(work);
+            let mut err = None;
+            while !h.is_finished() {
+                std::thread::sleep(std::time::Duration::from_millis(20));
+                if err.is_none()
+                    && let Err(e) = Python::attach(|py| py.check_signals())
+                {
+                    err = Some(e);
+                    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                }
+            }
+            let out = h.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
+            (out, err)
+        })
+    })
 }
 
 fn load_sweep(path: &str) -> Result<keel::sweep::Sweep, Error> {
@@ -438,18 +622,26 @@ fn sweep_run(py: Python<'_>, path: &str, out: Option<PathBuf>, jobs: usize) -> P
         jobs,
         ..Default::default()
     };
-    let result = py.detach(|| {
-        keel::sweep::run::run_sweep(&sweep, &dir, &opts, &|_, _| {}, None).and_then(|_| {
-            std::fs::read_to_string(dir.join("cases.csv")).map_err(|e| Error::Output {
-                what: dir.join("cases.csv").display().to_string(),
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let (result, signal) = with_signal_watch(py, &stop, || {
+        let r = keel::sweep::run::run_sweep(&sweep, &dir, &opts, &|_, _| {}, Some(&stop));
+        r.and_then(|outcome| {
+            // The folder the sweep wrote (`new/../x` is `x`).
+            let cases = outcome.out.join("cases.csv");
+            std::fs::read_to_string(&cases).map_err(|e| Error::Output {
+                what: cases.display().to_string(),
                 reason: e.to_string(),
             })
         })
     });
-    if temporary {
+    // A temporary folder goes once read; after a failure it is kept, as its message says.
+    if temporary && result.is_ok() {
         let _ = std::fs::remove_dir_all(&dir);
     }
-    result.map_err(py_err)
+    if let Some(e) = signal {
+        return Err(e);
+    }
+    result.map_err(py_arg_err)
 }
 
 /// The number of cases of a sweep.
@@ -488,7 +680,11 @@ fn sweep_table(path: &str, results: Vec<String>) -> PyResult<String> {
             .map_err(|e| py_err(Error::input(format!("results[{k}]"), e.to_string())))?;
         rs.push(c);
     }
-    rs.sort_by_key(|r| r.case);
+    let rs = keel::sweep::run::check_gathered(&sweep, rs, "results").map_err(py_err)?;
+    // As a sweep run here: one none of whose cases ran to its end fails.
+    if let Some(e) = keel::sweep::run::none_ran(&sweep, &rs, None) {
+        return Err(py_err(e));
+    }
     let record = keel::sweep::run::SweepRecord::of(&sweep);
     let (cases, _) = keel::sweep::run::case_tables(&record, &rs).map_err(py_err)?;
     Ok(String::from_utf8_lossy(&cases).to_string())
@@ -504,6 +700,7 @@ fn _keel(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rao, m)?)?;
     m.add_function(wrap_pyfunction!(rao_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(check_scene, m)?)?;
+    m.add_function(wrap_pyfunction!(read_input, m)?)?;
     m.add_function(wrap_pyfunction!(run_scene, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_run, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_cases, m)?)?;

@@ -122,3 +122,133 @@ def test_a_sweep_on_a_dask_cluster_equals_the_local_run():
         remote = keel.sweep(path, client=client)
     assert local.equals(remote)
     assert len(local) == 18 and "heave_pass" in local.columns
+
+
+def test_hostile_python_inputs_are_clear_errors(tmp_path):
+    # Found by hostile testing: these gave a Rust panic, a hang, MemoryError or a message
+    # naming the command line's flags rather than the argument.
+    ship = keel.load_ship(PX121)
+    with pytest.raises(keel.InputError) as e:
+        ship.hydrostatics(5.0, heel_deg=float("nan"))
+    assert e.value.path == "heel_deg" and "--" not in str(e.value)
+    with pytest.raises(keel.InputError) as e:
+        keel.rao(ship, 8.0, 150.0, amplitude_m=-1)
+    assert e.value.path == "amplitude_m"
+    with pytest.raises(keel.InputError) as e:
+        keel.rao_sweep(ship, [])
+    assert e.value.path == "headings_deg"
+    with pytest.raises(keel.InputError) as e:
+        keel.load_ship(PX121, scale=(1e-300, 1, 1))
+    assert e.value.path == "scale[0]"
+    # A scene file is read as the command line reads it: /dev/zero is not a regular file.
+    with pytest.raises(keel.InputError) as e:
+        keel.Scene.from_file("/dev/zero")
+    assert "regular file" in str(e.value)
+    binary = tmp_path / "b.json"
+    binary.write_bytes(b"\xff\xfe\x00{")
+    with pytest.raises(keel.InputError):
+        keel.Scene.from_file(binary)
+    # Numbers JSON cannot hold are named where they are; NumPy numbers are numbers.
+    d = json.load(open(os.path.join(ROOT, "scenes", "barge_free_decay.json")))
+    d["vessels"][0]["initial"]["roll_deg"] = float("nan")
+    with pytest.raises(keel.InputError) as e:
+        keel.Scene.from_dict(d, folder=os.path.join(ROOT, "scenes"))
+    assert e.value.path == "vessels[0].initial.roll_deg"
+    d["vessels"][0]["initial"]["roll_deg"] = np.float32(2.0)
+    scene = keel.Scene.from_dict(d, folder=os.path.join(ROOT, "scenes"))
+    scene.set("simulation.duration_s", np.int64(3))
+    with pytest.raises(keel.InputError) as e:
+        scene.set("simulation.duration_s", float("inf"))
+    assert e.value.path == "simulation.duration_s"
+    with pytest.raises(keel.InputError) as e:
+        keel.run(scene, duration_s=float("nan"))
+    assert e.value.path == "duration_s"
+    sim = keel.Simulation(scene)
+    # Beyond the breaking limit (H/λ 3.2), as a scene refuses it.
+    with pytest.raises(keel.InputError) as e:
+        sim.set_waves(10.0, period_s=2.0)
+    assert "breaking" in str(e.value)
+    with pytest.raises(keel.InputError) as e:
+        sim.step(2**63)
+    assert e.value.path == "n"
+
+
+def test_a_simulation_steps_from_another_thread_and_stops_after_diverging():
+    import threading
+    scene = keel.Scene.from_file(os.path.join(ROOT, "scenes", "barge_free_decay.json"))
+    sim = keel.Simulation(scene)
+    errors = []
+
+    def work():
+        try:
+            sim.step(10)
+        except BaseException as e:  # noqa: BLE001 (what the thread met is checked below)
+            errors.append(e)
+    t = threading.Thread(target=work)
+    t.start()
+    t.join()
+    assert not errors and sim.t == pytest.approx(10 * sim.dt)
+    bad = scene.set("vessels.0.damping", {"heave_ratio": 0, "roll_ratio": 0, "pitch_ratio": 0}).set(
+        "simulation.engine.max_speed_m_s", 0.01)
+    sim = keel.Simulation(bad)
+    with pytest.raises(keel.SimulationError):
+        sim.step(5000)
+    t_fail = sim.t
+    with pytest.raises(keel.SimulationError) as e:
+        sim.step()
+    assert "make a new one" in str(e.value) and sim.t == t_fail
+
+
+def test_ctrl_c_stops_a_long_run_and_step():
+    import signal
+    import time
+
+    def interrupt(*_):
+        raise KeyboardInterrupt
+    old = signal.signal(signal.SIGALRM, interrupt)
+    try:
+        scene = keel.Scene.from_file(os.path.join(ROOT, "scenes", "psv_irregular_seas.json"))
+        for call in (lambda: keel.run(scene, duration_s=5000),
+                     lambda: keel.Simulation(scene).step(500000)):
+            signal.setitimer(signal.ITIMER_REAL, 0.5)
+            t0 = time.monotonic()
+            with pytest.raises(KeyboardInterrupt):
+                call()
+            # Stopped within a few tenths of a second of the signal (the whole job takes
+            # minutes); 5 s leaves room for a slow machine.
+            assert time.monotonic() - t0 < 5.0
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
+def test_results_gathered_from_workers_must_be_the_sweeps_own(tmp_path):
+    path = os.path.join(ROOT, "tests", "data", "sweep", "heave_sweep.json")
+    n = keel._keel.sweep_cases(path)
+    results = [keel._sweep_case(path, k) for k in range(2)]
+
+    class Client:
+        def __init__(self, results):
+            self.results = results
+
+        def map(self, f, paths, indices, pure=False):
+            return self.results
+
+        def gather(self, futures):
+            return futures
+    # Missing cases, a case twice, a case of another sweep file: refused, naming the result.
+    with pytest.raises(keel.InputError) as e:
+        keel.sweep(path, client=Client(results))
+    assert f"{n - 2} of {n} cases are missing" in str(e.value)
+    with pytest.raises(keel.InputError) as e:
+        keel.sweep(path, client=Client(results + results[:1]))
+    assert "given twice" in str(e.value)
+    other = json.loads(results[1])
+    other["hash"] = "0" * 32
+    with pytest.raises(keel.InputError) as e:
+        keel.sweep(path, client=Client([results[0], json.dumps(other)]))
+    assert "results[1]" in str(e.value) and "hash" in str(e.value)
+    # A folder named through one that does not exist yet (`new/../x` is `x`).
+    out = tmp_path / "new" / ".." / "x"
+    table = keel.sweep(path, out=str(out), jobs=2)
+    assert len(table) == n and (tmp_path / "x" / "cases.csv").exists()

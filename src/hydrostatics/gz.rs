@@ -36,10 +36,11 @@ pub struct GzCurve {
     pub angle_gz_max: f64,
     /// Angle of vanishing stability, rad (None if GZ stays positive to the last angle).
     pub angle_vanishing: Option<f64>,
-    /// Area under the curve from 0 to 30°, m·rad.
-    pub area_30: f64,
-    /// Area under the curve from 0 to 40° (or to the vanishing angle if smaller), m·rad.
-    pub area_40: f64,
+    /// Area under the curve from 0 to 30°, m·rad (None when the curve ends before 30°).
+    pub area_30: Option<f64>,
+    /// Area under the curve from 0 to 40° (or to the vanishing angle if smaller), m·rad (None
+    /// when the curve ends before that angle).
+    pub area_40: Option<f64>,
 }
 
 /// Computes GZ at `n` + 1 equally spaced heels from 0 to `max_heel` (rad) for a displaced
@@ -150,7 +151,13 @@ pub fn gz_curve(
             break;
         }
     }
-    let area_to = |limit: f64| -> f64 {
+    // An area to an angle the curve does not reach is not known (it was the area to the last
+    // angle); 1e-9 rad is round-off in the last heel.
+    let last = points.last().map_or(0.0, |p| p.heel);
+    let area_to = |limit: f64| -> Option<f64> {
+        if last < limit - 1e-9 {
+            return None;
+        }
         let mut a = 0.0;
         for w in points.windows(2) {
             let (h0, h1) = (w[0].heel, w[1].heel.min(limit));
@@ -160,7 +167,7 @@ pub fn gz_curve(
             let g1 = w[0].gz + (w[1].gz - w[0].gz) * (h1 - h0) / (w[1].heel - w[0].heel);
             a += 0.5 * (w[0].gz + g1) * (h1 - h0);
         }
-        a
+        Some(a)
     };
     let a40_limit = angle_vanishing.map_or(40f64.to_radians(), |v| v.min(40f64.to_radians()));
     Ok(GzCurve {

@@ -399,10 +399,10 @@ pub struct GzReport {
     pub angle_gz_max_deg: f64,
     /// Angle of vanishing stability, degrees (null if beyond the last angle).
     pub angle_vanishing_deg: Option<f64>,
-    /// Area under GZ to 30°, m·rad.
-    pub area_30_m_rad: f64,
-    /// Area under GZ to 40° (or the vanishing angle), m·rad.
-    pub area_40_m_rad: f64,
+    /// Area under GZ to 30°, m·rad (null when the curve ends before 30°).
+    pub area_30_m_rad: Option<f64>,
+    /// Area under GZ to 40° (or the vanishing angle), m·rad (null when the curve ends before).
+    pub area_40_m_rad: Option<f64>,
     /// Initial GMt of the floating condition, m.
     pub gmt_m: f64,
     /// Displacement, kg.
@@ -791,6 +791,6 @@ pub fn write_gz(out: &mut output::OutputDir, report: &GzReport, c: &GzCurve) -> 
         "GZ [m]",
         &[("GZ", pts), ("GMt slope", gm_line)],
     )?;
-    let json = serde_json::to_string_pretty(report).expect("a report serialises");
+    let json = crate::report::output::json_pretty(report);
     out.write_text("gz_summary.json", &json)
 }

@@ -379,6 +379,51 @@ pub fn is_sweep_output(name: &str) -> bool {
         || is_temp_file(name)
 }
 
+/// `v` as pretty JSON, every zero written without a sign (as in the CSV files: serde writes
+/// −0.0 as `-0.0`, which says nothing a reader needs and reads as a small negative value).
+pub fn json_pretty<T: serde::Serialize + ?Sized>(v: &T) -> String {
+    unsigned_zeros(serde_json::to_string_pretty(v).expect("keel's records serialise"))
+}
+
+/// [`json_pretty`] on one line.
+pub fn json_line<T: serde::Serialize + ?Sized>(v: &T) -> String {
+    unsigned_zeros(serde_json::to_string(v).expect("keel's records serialise"))
+}
+
+/// JSON text with each number token `-0.0` (serde's −0) written `0.0`; strings are left alone.
+fn unsigned_zeros(text: String) -> String {
+    if !text.contains("-0.0") {
+        return text;
+    }
+    let b = text.as_bytes();
+    let mut out = String::with_capacity(text.len());
+    let (mut in_string, mut escaped, mut from) = (false, false, 0);
+    let mut i = 0;
+    while i < b.len() {
+        let c = b[i];
+        if in_string {
+            match (escaped, c) {
+                (true, _) => escaped = false,
+                (false, b'\\') => escaped = true,
+                (false, b'"') => in_string = false,
+                _ => {}
+            }
+        } else if c == b'"' {
+            in_string = true;
+        } else if b[i..].starts_with(b"-0.0")
+            && !b
+                .get(i + 4)
+                .is_some_and(|n| n.is_ascii_digit() || matches!(n, b'e' | b'E'))
+        {
+            out.push_str(&text[from..i]);
+            from = i + 1; // drop the sign
+        }
+        i += 1;
+    }
+    out.push_str(&text[from..]);
+    out
+}
+
 /// The file in a sweep's folder that the sweep writing there holds an advisory lock on (it
 /// stays after the sweep; the lock goes with the process).
 pub const SWEEP_LOCK: &str = "sweep.lock";
@@ -493,4 +538,33 @@ fn sweep_parts_ok(dir: &Path) -> bool {
             && ((numbered && replaceable(&e.path())) || staged(e))
     };
     cases.iter().all(case_file) && series.iter().all(series_dir)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zeros_lose_their_sign_and_nothing_else_changes() {
+        let v = serde_json::json!({
+            "a": -0.0, "b": [-0.0, -0.05, -0.0e0, 1.0, -0.0], "c": "x -0.0, \"-0.0\" \\ -0.0",
+            "d": { "e": -0.0 }, "f": -0.001
+        });
+        let text = json_pretty(&v);
+        let back: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let zero = |p: &str| {
+            let x = back.pointer(p).unwrap().as_f64().unwrap();
+            x == 0.0 && x.is_sign_positive()
+        };
+        assert!(
+            ["/a", "/b/0", "/b/2", "/b/4", "/d/e"]
+                .iter()
+                .all(|p| zero(p)),
+            "{text}"
+        );
+        assert_eq!(back["b"][1], -0.05);
+        assert_eq!(back["f"], -0.001);
+        assert_eq!(back["c"], v["c"], "strings are left alone");
+        assert!(!json_line(&v).contains(": -0.0,") && !json_line(&v).contains("[-0.0"));
+    }
 }

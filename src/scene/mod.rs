@@ -585,7 +585,7 @@ pub mod limits {
     /// outside it).
     pub const MAX_GAMMA: f64 = 20.0;
     /// Steepest wave accepted, H/λ (the breaking limit).
-    pub const MAX_STEEPNESS: f64 = 1.0 / 7.0;
+    pub const MAX_STEEPNESS: f64 = crate::waves::BREAKING_STEEPNESS;
     /// Smallest wave period in time steps.
     pub const MIN_WAVE_STEPS: f64 = 20.0;
     /// Triangles of one vessel's engine mesh (checked by the runner, which builds it).
@@ -1086,15 +1086,9 @@ fn check(s: &Scene) -> Result<()> {
                 3600.0,
             )?;
             if let Some(d) = sp.environment.depth_m
-                && 2.0 * amplitude_m > 0.78 * d
+                && let Some(why) = crate::waves::breaks_in_depth(*amplitude_m, d)
             {
-                return Err(e(
-                    "environment.waves.amplitude_m".into(),
-                    format!(
-                        "a wave height of {} m breaks in {d} m of water (H/d above 0.78)",
-                        2.0 * amplitude_m
-                    ),
-                ));
+                return Err(e("environment.waves.amplitude_m".into(), why));
             }
             if *period_s < limits::MIN_WAVE_STEPS * dt {
                 return Err(e(
@@ -1106,22 +1100,13 @@ fn check(s: &Scene) -> Result<()> {
                     ),
                 ));
             }
-            let omega = 2.0 * std::f64::consts::PI / period_s;
-            let k = crate::waves::wave_number(
-                omega,
+            if let Some(why) = crate::waves::too_steep(
+                *amplitude_m,
+                *period_s,
                 sp.environment.depth_m,
                 sp.environment.gravity_m_s2,
-            );
-            let steep = 2.0 * amplitude_m * k / (2.0 * std::f64::consts::PI);
-            if steep > limits::MAX_STEEPNESS {
-                return Err(e(
-                    "environment.waves.amplitude_m".into(),
-                    format!(
-                        "H/λ = {steep:.3} is beyond the breaking limit 1/7 (λ = {:.1} m): use an amplitude of at most {:.3} m",
-                        2.0 * std::f64::consts::PI / k,
-                        limits::MAX_STEEPNESS * std::f64::consts::PI / k
-                    ),
-                ));
+            ) {
+                return Err(e("environment.waves.amplitude_m".into(), why));
             }
         }
         Some(w) => {
@@ -1135,7 +1120,7 @@ fn check(s: &Scene) -> Result<()> {
                 3600.0,
             )?;
             if let Some(d) = sp.environment.depth_m
-                && ir.hs_m > 0.78 * d
+                && ir.hs_m > crate::waves::BREAKING_DEPTH_RATIO * d
             {
                 return Err(e(
                     "environment.waves.hs_m".into(),

@@ -113,7 +113,15 @@ struct SimVessel {
     handle: RigidBodyHandle,
     /// The force models, summed in order (see [`crate::force_model`]).
     forces: Vec<Box<dyn ForceModel>>,
+    /// The farthest point of its hull from its CG, m: wholly under water when its CG is
+    /// deeper than this below the lowest the surface can be.
+    reach: f64,
 }
+
+/// The tilt from upright beyond which a free vessel is taken as capsized and its run stops,
+/// rad: on its beam ends (90°), its deck vertical; no righting of a hull form or a loading the
+/// engine models brings it back from there within the run's meaning.
+pub const CAPSIZE_TILT: f64 = std::f64::consts::FRAC_PI_2;
 
 struct SimLoad {
     model: LoadModel,
@@ -394,10 +402,18 @@ impl SimWorld {
                 .colliders
                 .insert_with_parent(collider, handle, &mut world.bodies);
             let forces = standard_models(&m, &s0, m.heading + initial[i][3], &params);
+            let reach = m
+                .mesh
+                .vertices
+                .iter()
+                .chain(&m.collision_mesh.vertices)
+                .map(|v| v.norm())
+                .fold(0.0, f64::max);
             sim_vessels.push(SimVessel {
                 model: m,
                 handle,
                 forces,
+                reach,
             });
         }
         let mut sim_loads = Vec::new();
@@ -838,6 +854,31 @@ impl SimWorld {
                     s.linvel.norm(),
                     s.angvel.norm()
                 )));
+            }
+            if v.model.motion == MotionMode::Free {
+                // A run past capsize or sinking has no meaning left: it stops, its record kept.
+                let up = (s.rotation * Vector3::z()).z.clamp(-1.0, 1.0);
+                if up < CAPSIZE_TILT.cos() {
+                    return Err(Error::Simulation(format!(
+                        "vessel {} capsized at t = {:.3} s (tilted {:.1}° from upright, past {:.0}°): the loading, the load or the sea is beyond what it survives",
+                        v.model.id,
+                        self.t,
+                        up.acos().to_degrees(),
+                        CAPSIZE_TILT.to_degrees()
+                    )));
+                }
+                let trough = self
+                    .sea
+                    .components
+                    .iter()
+                    .map(|w| w.amplitude.abs())
+                    .sum::<f64>();
+                if s.position.z + v.reach < -trough {
+                    return Err(Error::Simulation(format!(
+                        "vessel {} sank at t = {:.3} s (wholly under water: its CG {:.2} m deep)",
+                        v.model.id, self.t, -s.position.z
+                    )));
+                }
             }
             let cx = ForceContext {
                 index: i,

@@ -21,7 +21,9 @@ use super::operability::{self, Judged, LimitRow};
 use super::{Case, Sweep, SweepSpec};
 use crate::channel::{Channels, Sink};
 use crate::error::{Error, Result};
-use crate::report::output::{SWEEP_LOCK, is_sweep_output, sweep_folder_ok, write_atomic};
+use crate::report::output::{
+    SWEEP_LOCK, is_sweep_output, json_line, json_pretty, sweep_folder_ok, write_atomic,
+};
 
 /// How to run a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -40,12 +42,7 @@ pub struct SweepOptions {
 pub const MAX_JOBS: usize = 1024;
 
 fn write_record(out: &Path, record: &SweepRecord) -> Result<()> {
-    write_atomic(
-        &out.join("sweep.json"),
-        serde_json::to_string_pretty(record)
-            .expect("a record serialises")
-            .as_bytes(),
-    )
+    write_atomic(&out.join("sweep.json"), json_pretty(record).as_bytes())
 }
 
 /// The result of one case (stored as `cases/<hash>.json`).
@@ -417,7 +414,7 @@ pub fn run_sweep(
                     .keep_series
                     .then(|| out.join("series").join(format!("case_{}", case.index)));
                 let r = run_case(sweep, case, series.as_deref(), stop)?;
-                let text = serde_json::to_string(&r).expect("a result serialises");
+                let text = json_line(&r);
                 let path = out.join("cases").join(format!("{}.json", r.hash));
                 if let Err(e) = write_atomic(&path, text.as_bytes()) {
                     return Some(e);
@@ -437,9 +434,12 @@ pub fn run_sweep(
     let interrupted = results.len() < mine.len();
     // A sweep none of whose cases ran to its end (a spec or database that cannot be read, a
     // model that diverges everywhere) has no result to report: it fails, its record kept.
-    let ran: Vec<&CaseResult> = results.iter().filter(|r| r.ran).collect();
-    let none_ran = !interrupted && !ran.is_empty() && ran.iter().all(|r| !r.error.is_empty());
-    let status = if none_ran {
+    let failed = if interrupted {
+        None
+    } else {
+        none_ran(sweep, &results, Some(out))
+    };
+    let status = if failed.is_some() {
         "error: no case ran to its end".to_string()
     } else if interrupted {
         format!(
@@ -455,19 +455,8 @@ pub fn run_sweep(
     let whole = opts.shard.is_none() && !interrupted;
     write_reports(out, &record, &results, whole)?;
     write_manifest(out, &status)?;
-    if none_ran {
-        let first = ran[0];
-        let why = format!(
-            "no case ran to its end; the first, case {}: {} (the record is in {})",
-            first.case,
-            first.error,
-            out.display()
-        );
-        return Err(if ran.iter().all(|r| r.exit_code == 2) {
-            Error::spec(&sweep.file, "scene", why)
-        } else {
-            Error::Simulation(why)
-        });
+    if let Some(e) = failed {
+        return Err(e);
     }
     if interrupted {
         return Err(Error::BatchInterrupted(format!(
@@ -482,6 +471,67 @@ pub fn run_sweep(
         skipped,
         out: out.to_path_buf(),
     })
+}
+
+/// The error of a sweep none of whose cases ran to its end (a spec or database that cannot
+/// be read, a model that diverges everywhere), if none did: it has no result to report. Its
+/// record is in `out`, if it was written to a folder.
+pub fn none_ran(sweep: &Sweep, results: &[CaseResult], out: Option<&Path>) -> Option<Error> {
+    let ran: Vec<&CaseResult> = results.iter().filter(|r| r.ran).collect();
+    if ran.is_empty() || ran.iter().any(|r| r.error.is_empty()) {
+        return None;
+    }
+    let first = ran[0];
+    let mut why = format!(
+        "no case ran to its end; the first, case {}: {}",
+        first.case, first.error
+    );
+    if let Some(out) = out {
+        why += &format!(" (the record is in {})", out.display());
+    }
+    Some(if ran.iter().all(|r| r.exit_code == 2) {
+        Error::spec(&sweep.file, "scene", why)
+    } else {
+        Error::Simulation(why)
+    })
+}
+
+/// Checks results gathered from elsewhere (workers of a cluster) against `sweep`: every case
+/// once, each with its case's hash (a worker that read another version of the sweep file has
+/// other hashes). `what` names them in errors (`results`). Returns them in case order.
+pub fn check_gathered(
+    sweep: &Sweep,
+    mut results: Vec<CaseResult>,
+    what: &str,
+) -> Result<Vec<CaseResult>> {
+    let n = sweep.cases.len();
+    let mut seen = vec![false; n];
+    for (k, r) in results.iter().enumerate() {
+        let bad = |why: String| Error::input(format!("{what}[{k}]"), why);
+        let Some(case) = sweep.cases.get(r.case) else {
+            return Err(bad(format!("case {} of a sweep of {n} cases", r.case)));
+        };
+        if r.hash != sweep.case_hash(case) {
+            return Err(bad(format!(
+                "case {} is not this sweep file's (its hash differs: was the file changed while it ran?)",
+                r.case
+            )));
+        }
+        if std::mem::replace(&mut seen[r.case], true) {
+            return Err(bad(format!("case {} is given twice", r.case)));
+        }
+    }
+    if let Some(missing) = seen.iter().position(|s| !s) {
+        return Err(Error::input(
+            what,
+            format!(
+                "{} of {n} cases are missing (the first: case {missing})",
+                seen.iter().filter(|s| !**s).count()
+            ),
+        ));
+    }
+    results.sort_by_key(|r| r.case);
+    Ok(results)
 }
 
 /// Joins the outputs of shards (or any sweep folders of the same sweep) into `out`: the same
@@ -563,7 +613,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome> {
     std::fs::create_dir_all(out.join("cases")).map_err(|e| out_error(out, e))?;
     let results: Vec<CaseResult> = found.into_values().collect();
     for r in &results {
-        let text = serde_json::to_string(r).expect("a result serialises");
+        let text = json_line(r);
         write_atomic(
             &out.join("cases").join(format!("{}.json", r.hash)),
             text.as_bytes(),
@@ -691,12 +741,7 @@ fn write_reports(
             "scatter_probability_outside_swept_tp": outside,
             "rule": "a scatter cell is workable when its Hs is at most the limiting Hs at its Tp (linear between swept periods); cells outside the swept Tp range or above the largest swept Hs count as not workable",
         });
-        write_atomic(
-            &out.join("workability.json"),
-            serde_json::to_string_pretty(&json)
-                .expect("serialises")
-                .as_bytes(),
-        )?;
+        write_atomic(&out.join("workability.json"), json_pretty(&json).as_bytes())?;
         let bars: Vec<(String, f64)> = work
             .iter()
             .map(|w| {

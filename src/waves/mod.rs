@@ -13,6 +13,52 @@ use nalgebra::Vector3;
 
 pub use spectrum::{IrregularSeaParams, Spectrum};
 
+/// The steepest regular wave, H/λ: the breaking limit 1/7 (Michell's limit, 0.142, rounded).
+pub const BREAKING_STEEPNESS: f64 = 1.0 / 7.0;
+
+/// The highest wave in water of depth d, H/d: the depth-limited breaking index 0.78
+/// (McCowan's solitary-wave limit, used for shoaling waves).
+pub const BREAKING_DEPTH_RATIO: f64 = 0.78;
+
+/// Why a regular wave of amplitude `amplitude` (m) breaks in water of depth `depth` (m), if it
+/// does (its height above [`BREAKING_DEPTH_RATIO`] of the depth).
+pub fn breaks_in_depth(amplitude: f64, depth: f64) -> Option<String> {
+    (2.0 * amplitude > BREAKING_DEPTH_RATIO * depth).then(|| {
+        format!(
+            "a wave height of {} m breaks in {depth} m of water (H/d above {BREAKING_DEPTH_RATIO})",
+            2.0 * amplitude
+        )
+    })
+}
+
+/// Why a regular wave of amplitude `amplitude` (m) and period `period` (s) in water of depth
+/// `depth` (m; `None` deep) under gravity `g` is steeper than it can be, if it is (H/λ above
+/// [`BREAKING_STEEPNESS`]).
+pub fn too_steep(amplitude: f64, period: f64, depth: Option<f64>, g: f64) -> Option<String> {
+    let k = wave_number(2.0 * std::f64::consts::PI / period, depth, g);
+    let steep = 2.0 * amplitude * k / (2.0 * std::f64::consts::PI);
+    (steep > BREAKING_STEEPNESS).then(|| {
+        format!(
+            "H/λ = {steep:.3} is beyond the breaking limit 1/7 (λ = {:.1} m): use an amplitude of at most {:.3} m",
+            2.0 * std::f64::consts::PI / k,
+            BREAKING_STEEPNESS * std::f64::consts::PI / k
+        )
+    })
+}
+
+/// [`breaks_in_depth`] (where the depth is finite) or [`too_steep`]: why a regular wave cannot
+/// be, if it cannot.
+pub fn regular_wave_breaks(
+    amplitude: f64,
+    period: f64,
+    depth: Option<f64>,
+    g: f64,
+) -> Option<String> {
+    depth
+        .and_then(|d| breaks_in_depth(amplitude, d))
+        .or_else(|| too_steep(amplitude, period, depth, g))
+}
+
 /// Wave number for angular frequency ω (rad/s) in water of depth `depth` (m; `None` = deep):
 /// the root of ω² = g k tanh(k h); deep water k = ω²/g. Solved for x = k h in
 /// x tanh x = y, y = ω² h / g, inside the bracket [max(y, √y), y + √y] (x tanh x lies between

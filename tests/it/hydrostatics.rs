@@ -252,11 +252,16 @@ fn gz_curve_of_a_box_has_consistent_criteria() {
             wall_sided(gm, 100.0 / 24.0, phi) * 30f64.to_radians() / 3000.0
         })
         .sum();
+    let (a30, a40) = (c.area_30.unwrap(), c.area_40.unwrap());
     assert!(
-        c.area_30 < exact_30 * 1.001,
+        a30 < exact_30 * 1.001,
         "area to 30° must not exceed the wall-sided bound much"
     );
-    assert!(c.area_40 > c.area_30);
+    assert!(a40 > a30);
+    // A curve that ends before 30° knows neither area (it gave the area to its last angle).
+    let mesh = &crate::common::model(&ship).mesh;
+    let short = gz_curve(mesh, &cog, 450.0, 10f64.to_radians(), 3).unwrap();
+    assert_eq!((short.area_30, short.area_40), (None, None));
 }
 
 #[test]

@@ -258,13 +258,13 @@ pub struct ShipArgs {
     /// Fullness of a derived object or of a group, NAME=FRACTION (repeatable; ids win over groups).
     #[arg(long = "fill", value_name = "NAME=FRACTION")]
     pub fill: Vec<String>,
-    /// Scale factor on length (x).
+    /// Scale factor on length (x), 0.01 to 100.
     #[arg(long, default_value_t = 1.0)]
     pub scale_length: f64,
-    /// Scale factor on beam (y).
+    /// Scale factor on beam (y), 0.01 to 100.
     #[arg(long, default_value_t = 1.0)]
     pub scale_beam: f64,
-    /// Scale factor on draft and depth (z).
+    /// Scale factor on draft and depth (z), 0.01 to 100.
     #[arg(long, default_value_t = 1.0)]
     pub scale_draft: f64,
     /// Water density, kg/m³.

@@ -5,7 +5,10 @@ use std::path::PathBuf;
 
 use keel::analysis::{self, Pose, Rao, RaoSettings, finite_in};
 use keel::error::{Error, Result};
-use keel::report::{self, output::OutputDir};
+use keel::report::{
+    self,
+    output::{OutputDir, json_pretty},
+};
 use keel::runner;
 use keel::scaling::ScaleFactors;
 use keel::ship::MAX_MESH_REFINEMENT;
@@ -220,7 +223,7 @@ fn hydro(args: &HydroArgs, warnings: &mut Vec<String>) -> Result<String> {
         let report = analysis::hydro_at_draft_even_keel(&ship, opts.water_density, t, args.kg)?;
         add_new(warnings, &report.warnings);
         return Ok(if args.json {
-            serde_json::to_string_pretty(&report).expect("a report serialises")
+            json_pretty(&report)
         } else {
             report.table()
         });
@@ -252,7 +255,7 @@ fn hydro(args: &HydroArgs, warnings: &mut Vec<String>) -> Result<String> {
         if args.weights {
             v["weights"] = report::weights_json(&l.weights);
         }
-        serde_json::to_string_pretty(&v).expect("a report serialises")
+        json_pretty(&v)
     } else {
         report.table()
     };
@@ -262,10 +265,7 @@ fn hydro(args: &HydroArgs, warnings: &mut Vec<String>) -> Result<String> {
     if let (Some(dir), Some(mut d)) = (&args.mesh_out, mesh_dir) {
         let m = analysis::bem_mesh(&l)?;
         report::write_stl(&d.file("hull.stl")?, &m.mesh)?;
-        d.write_text(
-            "mesh.json",
-            &serde_json::to_string_pretty(&m.info).expect("a report serialises"),
-        )?;
+        d.write_text("mesh.json", &json_pretty(&m.info))?;
         d.commit("hydro --mesh-out", "ok")?;
         if !args.json {
             out.push_str(&format!(
@@ -303,18 +303,23 @@ fn gz(args: &GzArgs, warnings: &mut Vec<String>) -> Result<String> {
     let (rep, curve) = analysis::gz(&l, args.max_heel_deg, args.step_deg)?;
     report::write_gz(&mut dir, &rep, &curve)?;
     dir.commit("gz", "ok")?;
+    let area = |a: Option<f64>| {
+        a.map_or("not reached by the curve".to_string(), |a| {
+            format!("{a:.4} m·rad")
+        })
+    };
     Ok(if args.json {
-        serde_json::to_string_pretty(&rep).expect("a report serialises")
+        json_pretty(&rep)
     } else {
         format!(
-            "{}: GZ max {:.4} m at {:.1}°, vanishing at {}, area to 30° {:.4} m·rad, to 40° {:.4} m·rad (heel to {})\nwrote {}",
+            "{}: GZ max {:.4} m at {:.1}°, vanishing at {}, area to 30° {}, to 40° {} (heel to {})\nwrote {}",
             rep.ship,
             rep.gz_max_m,
             rep.angle_gz_max_deg,
             rep.angle_vanishing_deg
                 .map_or("beyond the last angle".to_string(), |a| format!("{a:.1}°")),
-            rep.area_30_m_rad,
-            rep.area_40_m_rad,
+            area(rep.area_30_m_rad),
+            area(rep.area_40_m_rad),
             rep.heel_side,
             args.out.display()
         )
@@ -412,7 +417,7 @@ fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
     };
     let rep = rao.point(period, heading)?;
     Ok(if args.json {
-        serde_json::to_string_pretty(&rep).expect("a report serialises")
+        json_pretty(&rep)
     } else {
         format!(
             "{}: T = {} s, heading {}°, {} kn, amplitude {} m\n  encounter frequency {:.4} rad/s, k {:.5} rad/m\n  heave {:.4} m, pitch {:.5} rad ({:.3}°), roll {:.5} rad ({:.3}°)\n  vertical motion at x = {:.2} m: {:.4} m, acceleration {:.4} m/s²\n  wave bending moment {:.4} MN·m\n{}",
@@ -537,7 +542,7 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
     warnings.extend(db.warnings.iter().cloned());
     let rep = analysis::bem_report(&db, mass.as_ref(), args.omega)?;
     let mut text = if args.json {
-        serde_json::to_string_pretty(&rep).expect("a report serialises")
+        json_pretty(&rep)
     } else {
         let row = |m: &Option<Vec<Vec<f64>>>| -> String {
             m.as_ref().map_or("-".into(), |m| {
