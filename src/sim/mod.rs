@@ -116,6 +116,8 @@ struct SimVessel {
     /// The farthest point of its hull from its CG, m: wholly under water when its CG is
     /// deeper than this below the lowest the surface can be.
     reach: f64,
+    /// The volume its hull mesh encloses, m³: its buoyancy when wholly under water.
+    volume: f64,
 }
 
 /// The tilt from upright beyond which a free vessel is taken as capsized and its run stops,
@@ -409,11 +411,22 @@ impl SimWorld {
                 .chain(&m.collision_mesh.vertices)
                 .map(|v| v.norm())
                 .fold(0.0, f64::max);
+            // Σ a·(b × c)/6 over the outward triangles (about any point: the CG here).
+            let volume = m
+                .mesh
+                .triangles
+                .iter()
+                .map(|t| {
+                    let [a, b, c] = t.map(|i| m.mesh.vertices[i as usize]);
+                    a.dot(&b.cross(&c)) / 6.0
+                })
+                .sum::<f64>();
             sim_vessels.push(SimVessel {
                 model: m,
                 handle,
                 forces,
                 reach,
+                volume,
             });
         }
         let mut sim_loads = Vec::new();
@@ -867,13 +880,24 @@ impl SimWorld {
                         CAPSIZE_TILT.to_degrees()
                     )));
                 }
+                // Sunk: wholly under water, going down, and heavier (with what hangs from
+                // it) than the water it can displace: nothing brings it back up.
                 let trough = self
                     .sea
                     .components
                     .iter()
                     .map(|w| w.amplitude.abs())
                     .sum::<f64>();
-                if s.position.z + v.reach < -trough {
+                let pull: f64 = self
+                    .loads
+                    .iter()
+                    .filter(|l| l.model.vessel == i)
+                    .map(|l| l.tension)
+                    .sum();
+                if s.position.z + v.reach < -trough
+                    && s.linvel.z < 0.0
+                    && v.model.mass * self.g + pull > self.rho * self.g * v.volume
+                {
                     return Err(Error::Simulation(format!(
                         "vessel {} sank at t = {:.3} s (wholly under water: its CG {:.2} m deep)",
                         v.model.id, self.t, -s.position.z

@@ -922,3 +922,70 @@ fn an_out_under_a_file_or_beside_a_doubtful_manifest_is_refused() {
         "mine"
     );
 }
+
+#[test]
+fn a_capsized_or_sunk_vessel_stops_the_run_and_a_buoyant_one_does_not() {
+    // Found by hostile testing: a PSV rolling through ±180° in Hs 17 m, or pulled under by a
+    // load heavier than its reserve buoyancy, ran on to "status ok", exit 0, and its statistics
+    // (a roll "amplitude" of 325°) were taken as results.
+    let dir = tempfile::tempdir().unwrap();
+    let run = |scene: &str, out: &str, sets: &[&str]| {
+        let mut c = keel_cmd();
+        c.args([
+            "run",
+            scene,
+            "--out",
+            dir.path().join(out).to_str().unwrap(),
+            "--quiet",
+        ]);
+        for s in sets {
+            c.args(["--set", s]);
+        }
+        let o = c.output().unwrap();
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).to_string(),
+        )
+    };
+    let status = |out: &str| -> String {
+        let m: Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join(out).join("manifest.json")).unwrap(),
+        )
+        .unwrap();
+        m["status"].as_str().unwrap().to_string()
+    };
+    let (code, err) = run(
+        "scenes/psv_irregular_seas.json",
+        "capsized",
+        &["waves.hs_m=17", "waves.tp_s=15", "simulation.duration_s=80"],
+    );
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("vessel psv capsized at t = "), "{err}");
+    assert!(
+        status("capsized").contains("capsized"),
+        "the record is kept, marked"
+    );
+    // 2,000 t hung from the middle of a 460 t barge: it goes straight down.
+    let (code, err) = run(
+        "scenes/aframe_lift.json",
+        "sank",
+        &[
+            "vessels.0.spec=../specs/vesseljs/barge.json",
+            "equipment.0.tip_m=[11.25, 0, 6]",
+            "equipment.0.load.mass_kg=2e6",
+            "equipment.0.wire.ea_n=1e11",
+            "simulation.dt_s=0.002",
+            "output.sample_dt_s=0.002",
+            "simulation.duration_s=30",
+        ],
+    );
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("sank at t = "), "{err}");
+    // A buoyant barge released 30 m under water comes up: no verdict.
+    let (code, err) = run(
+        "scenes/barge_free_decay.json",
+        "rises",
+        &["vessels.0.initial.heave_m=-30", "simulation.duration_s=20"],
+    );
+    assert_eq!(code, Some(0), "{err}");
+}
