@@ -337,6 +337,23 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
         };
         if let Some(h) = &hydro {
             let db = &h.db;
+            // Coefficients are for the depth they were computed at (deep water: none).
+            let depth_differs = match (db.depth, env.depth_m) {
+                (None, None) => false,
+                (Some(a), Some(b)) => (a - b).abs() > 1e-3 * b,
+                _ => true,
+            };
+            if depth_differs {
+                let say = |d: Option<f64>| {
+                    d.map_or("deep water".to_string(), |d| format!("{d} m of water"))
+                };
+                warnings.push(format!(
+                    "vessel {}: the database was computed for {}, the scene has {}: its added mass, damping and excitation are those of the database's depth",
+                    v.id,
+                    say(db.depth),
+                    say(env.depth_m)
+                ));
+            }
             if (db.rho - rho).abs() > 1e-3 * rho || (db.g - g).abs() > 1e-3 * g {
                 warnings.push(format!(
                     "vessel {}: the database was computed for ρ = {} kg/m³ and g = {} m/s², the scene has {rho} and {g}",
@@ -556,6 +573,7 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
         params: sp.simulation.engine,
     })?;
     world.warnings = warnings;
+    world.set_sea_floor(sp.environment.depth_m);
     Ok(world)
 }
 

@@ -222,6 +222,12 @@ pub struct SimWorld {
     dt: f64,
     params: EngineParams,
     custom_forces: bool,
+    /// The sea floor's depth, m (`None`: deep water, no floor); keel models no contact with
+    /// it, so a hull or load that reaches it is only reported.
+    sea_floor: Option<f64>,
+    /// Per body that reached the sea floor ("vessel v", "load l"): when it first did (s) and
+    /// its deepest point below the floor (m), seen at the samples.
+    floor_hits: std::collections::BTreeMap<String, (f64, f64)>,
 }
 
 /// Everything a world is built from.
@@ -540,6 +546,8 @@ impl SimWorld {
             dt,
             params,
             custom_forces: false,
+            sea_floor: None,
+            floor_hits: Default::default(),
         })
     }
 
@@ -974,8 +982,53 @@ impl SimWorld {
         Ok(())
     }
 
-    /// The current sample (wire tensions are those of the last step).
+    /// Sets the depth of the sea floor (m; `None` for deep water), below which [`Self::sample`]
+    /// notes a hull or load that reaches it: keel has no contact with it.
+    pub fn set_sea_floor(&mut self, depth: Option<f64>) {
+        self.sea_floor = depth.filter(|d| d.is_finite() && *d > 0.0);
+    }
+
+    /// Notes the bodies below the sea floor now (see [`Self::set_sea_floor`]).
+    fn note_sea_floor(&mut self) {
+        let Some(depth) = self.sea_floor else {
+            return;
+        };
+        let mut below = Vec::new();
+        for i in 0..self.vessels.len() {
+            let s = self.vessel_state(i);
+            let r = s.rotation.to_rotation_matrix();
+            let row = r.matrix().row(2).transpose();
+            let lowest = self.vessels[i]
+                .model
+                .mesh
+                .vertices
+                .iter()
+                .map(|v| row.dot(v))
+                .fold(f64::INFINITY, f64::min)
+                + s.position.z;
+            below.push((
+                format!("vessel {}", self.vessels[i].model.id),
+                -depth - lowest,
+            ));
+        }
+        for i in 0..self.loads.len() {
+            let l = &self.loads[i].model;
+            let half = l.size.map_or(l.radius, |b| b.z / 2.0);
+            let lowest = self.load_state(i).position.z - half;
+            below.push((format!("load {}", l.id), -depth - lowest));
+        }
+        for (who, by) in below {
+            if by > 0.0 {
+                let e = self.floor_hits.entry(who).or_insert((self.t, 0.0));
+                e.1 = e.1.max(by);
+            }
+        }
+    }
+
+    /// The current sample (wire tensions are those of the last step); notes the bodies below
+    /// the sea floor.
     pub fn sample(&mut self) -> Sample {
+        self.note_sea_floor();
         let vessels = (0..self.vessels.len())
             .map(|i| {
                 let s = self.vessel_state(i);
@@ -1026,6 +1079,12 @@ impl SimWorld {
     /// more than 5 cm beyond what its acceleration limit explains.
     pub fn all_warnings(&self) -> Vec<String> {
         let mut out = self.warnings.clone();
+        for (who, (t, by)) in &self.floor_hits {
+            out.push(format!(
+                "{who} reached the sea floor at t = {t:.2} s (up to {by:.2} m below it, {} m deep): keel models no contact with the floor: the record from then has no reaction from it",
+                self.sea_floor.unwrap_or(f64::NAN)
+            ));
+        }
         for l in &self.loads {
             if l.limit_hits > 0 {
                 out.push(format!(

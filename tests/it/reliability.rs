@@ -989,3 +989,64 @@ fn a_capsized_or_sunk_vessel_stops_the_run_and_a_buoyant_one_does_not() {
     );
     assert_eq!(code, Some(0), "{err}");
 }
+
+#[test]
+fn hulls_and_loads_that_reach_the_sea_floor_and_a_database_of_another_depth_are_warned() {
+    // Found by hostile testing: keel has no sea floor, and a pitching bow 1 m under the floor
+    // of 12.5 m of water, a load lowered 85 m into 30 m of water, and a deep-water database
+    // in 5 m of water all ran on without a word.
+    let dir = tempfile::tempdir().unwrap();
+    let run = |scene: &str, sets: &[&str]| {
+        let mut c = keel_cmd();
+        c.args([
+            "run",
+            scene,
+            "--out",
+            dir.path().join("o").to_str().unwrap(),
+            "--quiet",
+        ]);
+        for s in sets {
+            c.args(["--set", s]);
+        }
+        let o = c.output().unwrap();
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    let err = run(
+        "scenes/psv_regular_waves.json",
+        &["environment.depth_m=12.5", "simulation.duration_s=60"],
+    );
+    assert!(
+        err.contains("vessel psv reached the sea floor at t = "),
+        "{err}"
+    );
+    // The same sea in 40 m of water: clear of the floor.
+    let err = run(
+        "scenes/psv_regular_waves.json",
+        &["environment.depth_m=40", "simulation.duration_s=60"],
+    );
+    assert!(!err.contains("sea floor"), "{err}");
+    let err = run(
+        "scenes/aframe_lift.json",
+        &[
+            "environment.depth_m=30",
+            "equipment.0.winch=[{\"t_s\": 0, \"rope_length_m\": 4}, {\"t_s\": 20, \"rope_length_m\": 60}]",
+            "simulation.duration_s=40",
+        ],
+    );
+    assert!(err.contains("load load reached the sea floor"), "{err}");
+    assert!(!err.contains("vessel psv reached"), "{err}");
+    let err = run(
+        "scenes/bem_box_free_decay.json",
+        &["environment.depth_m=5", "simulation.duration_s=5"],
+    );
+    assert!(
+        err.contains("the database was computed for deep water, the scene has 5 m of water"),
+        "{err}"
+    );
+}
