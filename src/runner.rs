@@ -562,6 +562,25 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             ),
         ));
     }
+    // A regular wave's steady amplitudes are fitted over the last STEADY_PERIODS wave
+    // periods: a record too short for that window to start after the ramp and one natural
+    // period of the slowest free mode fits the start-up too.
+    if sea.components.len() == 1 {
+        let window = STEADY_PERIODS * 2.0 * std::f64::consts::PI / sea.components[0].omega;
+        let slowest = models
+            .iter()
+            .filter(|m| m.motion == MotionMode::Free)
+            .flat_map(|m| m.natural_periods())
+            .filter(|p| p.is_finite())
+            .fold(0.0, f64::max);
+        let need = sp.simulation.ramp_s + slowest + window;
+        if models.iter().any(|m| m.motion == MotionMode::Free) && sp.simulation.duration_s < need {
+            warnings.push(format!(
+                "simulation.duration_s: the steady amplitudes and phases are fitted over the last {window:.1} s ({STEADY_PERIODS} wave periods); in {} s that window reaches into the start-up (the ramp and the {slowest:.1} s slowest natural period): run for at least {need:.0} s for steady values",
+                sp.simulation.duration_s
+            ));
+        }
+    }
     let mut world = SimWorld::build(WorldSetup {
         vessels: models,
         initial,
@@ -1637,6 +1656,17 @@ pub fn summarise_stats(
         let mut modes = BTreeMap::new();
         let sea = &world.sea;
         let regular = (sea.components.len() == 1).then(|| sea.components[0]);
+        // The mean of the vessel's x or y over the fitting window (its start when not recorded).
+        let window_mean = |q: VesselQuantity, start: f64| {
+            column(ch.vessel(vi, q))
+                .map(|k| st.window_column(k).1)
+                .filter(|v| !v.is_empty())
+                .map_or(start, |v| v.iter().sum::<f64>() / v.len() as f64)
+        };
+        let (mean_x, mean_y) = (
+            window_mean(VesselQuantity::X, m.position.x),
+            window_mean(VesselQuantity::Y, m.position.y),
+        );
         for (j, q) in MODES.iter().enumerate() {
             let mode = mode_name(*q);
             let Some(k) = column(ch.vessel(vi, *q)) else {
@@ -1657,8 +1687,9 @@ pub fn summarise_stats(
             if let Some(w) = regular {
                 let (t, x) = st.window_column(k);
                 if let Some((amp, ph)) = fit_harmonic(&t, &x, w.omega, f64::NEG_INFINITY) {
-                    // Phase of the wave at the vessel's mean position: ζ = a cos(ω t + ψ).
-                    let psi = w.theta(m.position.x, m.position.y, 0.0);
+                    // Phase of the wave at the vessel's mean position over the window (a
+                    // vessel that drifts is not where it started): ζ = a cos(ω t + ψ).
+                    let psi = w.theta(mean_x, mean_y, 0.0);
                     let rel = (ph - psi + std::f64::consts::PI)
                         .rem_euclid(2.0 * std::f64::consts::PI)
                         - std::f64::consts::PI;

@@ -1050,3 +1050,55 @@ fn hulls_and_loads_that_reach_the_sea_floor_and_a_database_of_another_depth_are_
         "{err}"
     );
 }
+
+#[test]
+fn steady_phases_are_at_the_mean_position_and_a_short_record_is_warned() {
+    // Found by hostile testing: a PSV released into the wave without a ramp drifts about 9 m
+    // over the record, and its heave phase was taken against the wave at its starting point
+    // (−42° against −65° with a ramp, which starts it gently). Measured against the wave at
+    // the mean position over the fitting window, both give −65°. 2° is the difference the
+    // start-up leaves in the last ten periods (measured: 0.6° for heave, 0.3° for pitch).
+    let dir = tempfile::tempdir().unwrap();
+    let run = |ramp: f64, duration: f64| -> (Value, String) {
+        let out = dir.path().join(format!("r{ramp}_{duration}"));
+        let o = keel_cmd()
+            .args([
+                "run",
+                "scenes/psv_regular_waves.json",
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .args(["--quiet", "--duration", &duration.to_string()])
+            .args(["--set", &format!("simulation.ramp_s={ramp}")])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let s = std::fs::read_to_string(out.join("summary.json")).unwrap();
+        (
+            serde_json::from_str(&s).unwrap(),
+            String::from_utf8_lossy(&o.stderr).to_string(),
+        )
+    };
+    let ((sudden, warned), (gentle, _)) = (run(0.0, 120.0), run(20.0, 140.0));
+    assert!(!warned.contains("steady amplitudes"), "{warned}");
+    for mode in ["heave", "pitch"] {
+        let phase = |s: &Value| {
+            s["vessels"]["psv"]["modes"][mode]["phase_deg"]
+                .as_f64()
+                .unwrap()
+        };
+        let d = (phase(&sudden) - phase(&gentle) + 180.0).rem_euclid(360.0) - 180.0;
+        assert!(
+            d.abs() < 2.0,
+            "{mode}: {} vs {}",
+            phase(&sudden),
+            phase(&gentle)
+        );
+    }
+    // 20 s holds two of the ten wave periods the fit takes, and the start-up.
+    let (_, warned) = run(0.0, 20.0);
+    assert!(
+        warned.contains("warning: simulation.duration_s: the steady amplitudes"),
+        "{warned}"
+    );
+}
