@@ -307,6 +307,21 @@ pub struct Rao {
     pub params: JensenParams,
     /// The settings.
     pub settings: RaoSettings,
+    /// Notes on the loading that every response carries (e.g. free surfaces not in GMt).
+    pub loading_notes: Vec<String>,
+}
+
+/// A note when the free surfaces of partly filled tanks lower GMt by more than a tenth (the
+/// closed form and the engine take the hull's GMt, the tanks' liquids moving as solids), with
+/// `gmt` (m) that GMt, `free_surface_t` Σ ρ_content i_T (kg·m²) and `volume` the displaced
+/// volume (m³) in water of density `rho`.
+pub fn free_surface_note(gmt: f64, free_surface_t: f64, rho: f64, volume: f64) -> Option<String> {
+    let fluid = gmt - free_surface_t / (rho * volume);
+    (free_surface_t > 0.0 && gmt - fluid > 0.1 * gmt.abs()).then(|| {
+        format!(
+            "GMt {gmt:.3} m is the hull's with the tanks' liquids as solids: their free surfaces lower it to {fluid:.3} m, which this model does not take (a longer, larger roll)"
+        )
+    })
 }
 
 /// Checks the grid of a response sweep (`--headings` in degrees, `--periods` as shortest,
@@ -373,11 +388,26 @@ impl Rao {
             g: crate::units::G,
             long_wave_roll_limit: !settings.published_roll,
         };
+        let loading_notes = match settings.even_keel {
+            Some(_) => Vec::new(),
+            None => {
+                let fc = l.floating_condition()?;
+                free_surface_note(
+                    fc.gmt,
+                    l.weights.free_surface_t,
+                    l.water_density,
+                    fc.submerged.volume,
+                )
+                .into_iter()
+                .collect()
+            }
+        };
         Ok(Rao {
             name: l.model.name().to_string(),
             ship: js,
             params,
             settings,
+            loading_notes,
         })
     }
 
@@ -440,6 +470,7 @@ impl Rao {
     /// of the formula) or the roll is at a resonance with little damping.
     fn notes(&self, r: &Response, period: f64) -> Vec<String> {
         let mut notes = r.notes.clone();
+        notes.extend(self.loading_notes.iter().cloned());
         let a = self.settings.amplitude_m;
         if let Some(why) = crate::waves::too_steep(a, period, None, crate::units::G) {
             notes.push(format!(

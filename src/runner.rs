@@ -284,6 +284,17 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             base
         };
         let fc = model.floating_condition(w, rho)?;
+        // (A vessel that does not move freely has no roll for its free surfaces to change.)
+        if v.motion == MotionMode::Free
+            && let Some(note) = crate::analysis::free_surface_note(
+                fc.gmt,
+                w.free_surface_t,
+                rho,
+                fc.submerged.volume,
+            )
+        {
+            warnings.push(format!("vessel {}: {note}", v.id));
+        }
         if let Some(h) = env.depth_m {
             let deepest = fc.draft_ap.max(fc.draft_fp);
             let wave = sea
@@ -982,6 +993,10 @@ fn load_model(
         initial_length: load.rope_length_m,
         winch: model,
         wire: elastic,
+        // The default wire is sized for a breaking load of 5 times the load's weight.
+        breaking_load_n: w
+            .breaking_load_n
+            .or(w.ea_n.is_none().then_some(5.0 * load.mass_kg * g)),
         wire_damping_ratio: w.damping_ratio.unwrap_or(DEFAULT_WIRE_DAMPING_RATIO),
         hydro,
         initial_swing: [
@@ -1535,6 +1550,9 @@ pub struct LoadSummary {
     pub hook: HookLoad,
     /// Wire axial stiffness EA used, N.
     pub wire_ea_n: f64,
+    /// The wire's minimum breaking load, N (null where not known: a wire given by its EA
+    /// alone without `breaking_load_n`); a tension above it is in the warnings.
+    pub wire_breaking_load_n: Option<f64>,
     /// Steps at which the safety rope joint held the load (the wire would have parted).
     pub wire_limit_steps: usize,
     /// Swing period in the world x–z plane from the record, s (when it swings there).
@@ -1733,6 +1751,7 @@ pub fn summarise_stats(
             LoadSummary {
                 hook: world.hook_load(li).clone(),
                 wire_ea_n: l.wire.ea_n,
+                wire_breaking_load_n: l.breaking_load_n,
                 wire_limit_steps: world.wire_limit_hits(li),
                 swing_x_period_s: period(LoadQuantity::SwingX),
                 swing_y_period_s: period(LoadQuantity::SwingY),

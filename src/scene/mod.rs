@@ -436,6 +436,10 @@ pub struct WireSpec {
     /// Mass per metre, kg/m (lumped into the load; default 0).
     #[serde(default)]
     pub mass_kg_m: Option<f64>,
+    /// Minimum breaking load, N (default: 5 times the load's weight for the default wire; none
+    /// for a wire given by its `ea_n` alone). A tension above it is warned about.
+    #[serde(default)]
+    pub breaking_load_n: Option<f64>,
 }
 
 /// `equipment[i].winch_control`.
@@ -1518,6 +1522,9 @@ fn check(s: &Scene) -> Result<()> {
             }
             if let Some(v) = w.mass_kg_m {
                 within(format!("{p}.wire.mass_kg_m"), v, 0.0, 1e4)?;
+            }
+            if let Some(v) = w.breaking_load_n {
+                within(format!("{p}.wire.breaking_load_n"), v, 1.0, 1e10)?;
             }
         }
         if let Some(c) = winch_control {

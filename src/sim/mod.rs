@@ -85,6 +85,9 @@ pub struct LoadModel {
     pub winch: Winch,
     /// The wire (its damping coefficient adds to [`LoadModel::wire_damping_ratio`]'s).
     pub wire: ElasticWire,
+    /// Minimum breaking load of the wire, N, where known: a tension above it is warned about
+    /// (the wire is kept whole).
+    pub breaking_load_n: Option<f64>,
     /// Damping ratio of the wire's axial mode, on the load's current mass and wire length.
     pub wire_damping_ratio: f64,
     /// What the water sees of the load.
@@ -147,6 +150,8 @@ struct SimLoad {
     stats: HookLoad,
     /// Steps at which the safety rope joint held the load (the wire would have parted).
     limit_hits: usize,
+    /// When the tension first went above the wire's breaking load (s), and its highest (N).
+    over_breaking: Option<(f64, f64)>,
     /// Largest lag of the winch behind its length schedule, m.
     max_lag: f64,
     /// Steps at which the winch stood at an end stop while its program asked for more.
@@ -529,6 +534,7 @@ impl SimWorld {
                 extra_mass: 0.0,
                 stats,
                 limit_hits: 0,
+                over_breaking: None,
                 max_lag: 0.0,
                 end_stop_steps: 0,
             });
@@ -794,6 +800,10 @@ impl SimWorld {
             wire.tension(len, dist, rate)
         };
         l.tension = tension;
+        if l.model.breaking_load_n.is_some_and(|b| tension > b) {
+            let e = l.over_breaking.get_or_insert((t, 0.0));
+            e.1 = e.1.max(tension);
+        }
         l.submerged = f;
         l.wire_force = -tension * along;
         force += l.wire_force;
@@ -1086,6 +1096,12 @@ impl SimWorld {
             ));
         }
         for l in &self.loads {
+            if let (Some((t, peak)), Some(mbl)) = (l.over_breaking, l.model.breaking_load_n) {
+                out.push(format!(
+                    "load {}: the wire's tension reached {peak:.4e} N, above its breaking load {mbl:.4e} N (first at t = {t:.2} s): it would have parted (keel keeps it whole)",
+                    l.model.id
+                ));
+            }
             if l.limit_hits > 0 {
                 out.push(format!(
                     "load {}: at {} steps the wire stretched to 20 times the load's weight and was held by the safety rope joint: it would have parted (its tension is not recorded there)",

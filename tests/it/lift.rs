@@ -726,3 +726,48 @@ fn a_radius_beside_a_box_is_said() {
         assert!(!said(&warns(load)));
     }
 }
+
+#[test]
+fn a_tension_above_the_wires_breaking_load_is_warned_and_the_default_wire_has_one() {
+    // Found by hostile testing: a lift peaking at 7.5 times its weight, above a breaking load
+    // of 5 times it, said nothing (only the safety rope joint at 20 times was reported).
+    let dir = tempfile::tempdir().unwrap();
+    let run = |sets: &[&str]| -> (String, serde_json::Value) {
+        let out = dir.path().join("o");
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_keel"));
+        c.current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args([
+                "run",
+                "scenes/aframe_lift.json",
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .args(["--quiet", "--duration", "60"]);
+        for s in sets {
+            c.args(["--set", s]);
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+        (
+            String::from_utf8_lossy(&o.stderr).to_string(),
+            serde_json::from_str(&summary).unwrap(),
+        )
+    };
+    // The 5 t load's tension peaks at about 54 kN in this sea (static 49 kN): a 52 kN wire
+    // would part; the scene's own wire (EA alone) has no known breaking load.
+    let (err, summary) = run(&["equipment.0.wire.breaking_load_n=5.2e4"]);
+    assert!(err.contains("above its breaking load 5.2000e4 N"), "{err}");
+    let max = summary["loads"]["load"]["max_tension_n"].as_f64().unwrap();
+    assert!(max > 5.2e4, "{max}");
+    let (err, summary) = run(&[]);
+    assert!(!err.contains("breaking load"), "{err}");
+    assert!(summary["loads"]["load"]["wire_breaking_load_n"].is_null());
+    // The default wire: sized for 5 times the weight, which this lift stays below.
+    let (err, summary) = run(&["equipment.0.wire={}"]);
+    assert!(!err.contains("breaking load"), "{err}");
+    let mbl = summary["loads"]["load"]["wire_breaking_load_n"]
+        .as_f64()
+        .unwrap();
+    assert_relative_eq!(mbl, 5.0 * 5000.0 * 9.81, max_relative = 1e-12);
+}

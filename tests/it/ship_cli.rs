@@ -657,3 +657,41 @@ fn an_override_no_object_takes_is_said() {
     let (_, _, err) = keel(&["hydro", "specs/vesseljs/blockCase.json"]);
     assert!(!err.contains("the override is unused"), "{err}");
 }
+
+#[test]
+fn rao_notes_the_free_surfaces_it_leaves_out_and_a_wave_that_breaks() {
+    // Found by hostile testing: PX121's design loading has GMt 0.870 m as solids and 0.081 m
+    // with its slack tanks' free surfaces; the closed form (and the engine) take the first
+    // without a word, and a wave 100 m high at 8 s got no note either.
+    let px = repo("specs/vesseljs/PX121.json");
+    let px = px.to_str().unwrap();
+    let (code, out, err) = keel(&["rao", px, "--period", "9", "--heading", "90", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (code, hydro, _) = keel(&["hydro", px, "--json"]);
+    assert_eq!(code, 0);
+    let h: serde_json::Value = serde_json::from_str(&hydro).unwrap();
+    let fluid = format!("lower it to {:.3} m", h["gmt_fluid_m"].as_f64().unwrap());
+    let notes: Vec<&str> = r["notes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|n| n.as_str())
+        .collect();
+    assert!(notes.iter().any(|n| n.contains(&fluid)), "{notes:?}");
+    let barge = repo("specs/vesseljs/barge.json");
+    let (code, out, _) = keel(&["rao", barge.to_str().unwrap(), "--period", "8", "--json"]);
+    assert_eq!(code, 0);
+    assert!(!out.contains("free surfaces"), "{out}");
+    let (code, out, _) = keel(&[
+        "rao",
+        barge.to_str().unwrap(),
+        "--period",
+        "8",
+        "--amplitude",
+        "100",
+        "--json",
+    ]);
+    assert_eq!(code, 0);
+    assert!(out.contains("the wave breaks"), "{out}");
+}
