@@ -268,7 +268,7 @@ impl ForceModel for ClosedFormExcitation {
     }
 
     fn wrench(&mut self, cx: &ForceContext) -> Wrench {
-        let w = cx.vessel.closed_form_wrench(cx.t);
+        let w = cx.vessel.closed_form_wrench(cx.t, &cx.state.rotation);
         let r = cx.sea.ramp(cx.t);
         Wrench {
             force: w.force * r,

@@ -673,15 +673,30 @@ impl VesselModel {
         }
     }
 
-    /// Closed-form excitation wrench at time t (world, about the CG).
-    pub fn closed_form_wrench(&self, t: f64) -> crate::forces::Wrench {
+    /// Closed-form excitation wrench at time t (world, about the CG) on the vessel turned by
+    /// `rotation` (its roll and pitch moments about its own horizontal axes at its heading).
+    pub fn closed_form_wrench(
+        &self,
+        t: f64,
+        rotation: &UnitQuaternion<f64>,
+    ) -> crate::forces::Wrench {
         match &self.closed_form {
             None => crate::forces::Wrench::default(),
             Some(cf) => {
                 let (th, _) = cf.motion.phase(t);
                 let e = Complex::from_polar(1.0, th);
                 let f: Vec<f64> = cf.force.iter().map(|c| (c * e).re).collect();
-                let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), self.heading);
+                // The roll and pitch moments act about the ship's own horizontal axes, at its
+                // heading now: about the starting heading's axes, a ship that yawed 20° took a
+                // third of the pitch moment as roll (ten times Jensen's roll, found by hostile
+                // testing).
+                let x = rotation * Vector3::x();
+                let heading = if x.x.hypot(x.y) > 1e-9 {
+                    x.y.atan2(x.x)
+                } else {
+                    self.heading
+                };
+                let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading);
                 crate::forces::Wrench {
                     force: Vector3::new(0.0, 0.0, f[0]),
                     torque: yaw * Vector3::new(f[1], f[2], 0.0),

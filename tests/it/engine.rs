@@ -150,8 +150,7 @@ fn closed_form_excitation_reproduces_jensen_amplitudes_on_px121() {
         "simulation": { "dt_s": 0.01, "duration_s": 240 },
         "output": { "sample_dt_s": 0.05 }
     });
-    // T = 7 s: away from 9 s, half the 18 s roll period, where the varying waterplane of the
-    // heaving hull excites parametric roll (the engine does show it, as it should).
+    // T = 7 s, 135° (the shipped scene's 9 s wave is the next test).
     let (ts, w) = run(&v);
     let r = &w
         .vessel_models()
@@ -169,6 +168,49 @@ fn closed_form_excitation_reproduces_jensen_amplitudes_on_px121() {
     assert_relative_eq!(heave, r.heave_amp(), max_relative = 0.05);
     assert_relative_eq!(pitch, r.pitch_amp(), max_relative = 0.05);
     assert_relative_eq!(roll, r.roll_amp(), max_relative = 0.05);
+}
+
+#[test]
+fn closed_form_excitation_in_the_shipped_wave_turns_with_the_ship() {
+    // The shipped `psv_regular_waves` wave (T = 9 s, 150°). Its moments were applied about the
+    // starting heading's axes: the PSV yaws by several degrees over the run, and a share of the
+    // (large) pitch moment went into roll: 13.9° of roll against Jensen's 1.36° (found by
+    // hostile testing; the test above, at 7 s, had taken it for parametric roll).
+    let v = json!({
+        "name": "cf9",
+        "environment": { "waves": { "type": "regular", "amplitude_m": 1.0, "period_s": 9.0, "heading_deg": 150 } },
+        "vessels": [ {
+            "id": "psv", "spec": spec_path("PX121"), "excitation": "closed_form",
+            "damping": { "heave_ratio": 0.2, "roll_ratio": 0.1, "pitch_ratio": 0.2 }
+        } ],
+        "simulation": { "dt_s": 0.01, "duration_s": 240, "ramp_s": 20 },
+        "output": { "sample_dt_s": 0.05 }
+    });
+    let (ts, w) = run(&v);
+    let r = &w
+        .vessel_models()
+        .next()
+        .unwrap()
+        .closed_form
+        .as_ref()
+        .unwrap()
+        .motion
+        .response;
+    let heave = half_range(&window(&ts, "psv.heave_m", 160.0));
+    let roll = half_range(&window(&ts, "psv.roll_deg", 160.0)).to_radians();
+    let pitch = half_range(&window(&ts, "psv.pitch_deg", 160.0)).to_radians();
+    // Heave and pitch: the engine's mesh hydrostatics about the trimmed (4.9°) and heeled
+    // (−2.8°) floating condition against the closed form's even keel, and the yaw drift
+    // (about 6°) turning the relative heading: measured 2 % and 5 %.
+    assert_relative_eq!(heave, r.heave_amp(), max_relative = 0.05);
+    assert_relative_eq!(pitch, r.pitch_amp(), max_relative = 0.08);
+    // Roll, small at 150° (1.4°), takes the most from both: measured 34 % above; the old axes
+    // gave ten times.
+    assert!(
+        roll > 0.8 * r.roll_amp() && roll < 1.5 * r.roll_amp(),
+        "{roll} vs {}",
+        r.roll_amp()
+    );
 }
 
 fn aframe_scene(motion: &str, waves: Value, swing: [f64; 2], rope: f64, duration: f64) -> Value {
