@@ -19,3 +19,9 @@ pub fn deg(v: f64) -> f64 {
 pub fn on_ns_grid(x: f64) -> f64 {
     (x * 1e9).round() / 1e9
 }
+
+/// An angle on a grid of degrees (rad in, deg out), rounded to 1e-9°: 30°, not the
+/// 29.999999999999996 that 30° in radians gives back.
+pub fn grid_degrees(rad: f64) -> f64 {
+    on_ns_grid(rad.to_degrees())
+}

@@ -155,7 +155,11 @@ impl Ship {
         let (rep, curve) = py
             .detach(|| analysis::gz(l, max_heel_deg, step_deg))
             .map_err(py_arg_err)?;
-        let heel = curve.points.iter().map(|p| p.heel.to_degrees()).collect();
+        let heel = curve
+            .points
+            .iter()
+            .map(|p| keel::units::grid_degrees(p.heel))
+            .collect();
         let gz = curve.points.iter().map(|p| p.gz).collect();
         let trim = curve.points.iter().map(|p| p.trim.to_degrees()).collect();
         Ok((json(&rep), heel, gz, trim))

@@ -405,6 +405,9 @@ pub struct GzReport {
     pub area_40_m_rad: Option<f64>,
     /// Initial GMt of the floating condition, m.
     pub gmt_m: f64,
+    /// The step between heels, degrees: the one asked for, or the nearest that divides the
+    /// largest heel into whole steps.
+    pub step_deg: f64,
     /// Displacement, kg.
     pub displacement_kg: f64,
 }
@@ -421,6 +424,10 @@ impl GzReport {
             area_30_m_rad: c.area_30,
             area_40_m_rad: c.area_40,
             gmt_m: gmt,
+            step_deg: match c.points.as_slice() {
+                [a, b, ..] => crate::units::grid_degrees(b.heel - a.heel),
+                _ => 0.0,
+            },
             displacement_kg: displacement,
         }
     }
@@ -766,7 +773,13 @@ pub fn write_gz(out: &mut output::OutputDir, report: &GzReport, c: &GzCurve) -> 
     let rows: Vec<Vec<f64>> = c
         .points
         .iter()
-        .map(|p| vec![p.heel.to_degrees(), p.gz, p.trim.to_degrees()])
+        .map(|p| {
+            vec![
+                crate::units::grid_degrees(p.heel),
+                p.gz,
+                p.trim.to_degrees(),
+            ]
+        })
         .collect();
     write_csv(
         &out.file("gz.csv")?,
@@ -776,7 +789,7 @@ pub fn write_gz(out: &mut output::OutputDir, report: &GzReport, c: &GzCurve) -> 
     let pts: Vec<(f64, f64)> = c
         .points
         .iter()
-        .map(|p| (p.heel.to_degrees(), p.gz))
+        .map(|p| (crate::units::grid_degrees(p.heel), p.gz))
         .collect();
     // The initial slope: GMt per radian from the upright value (−TCG for a listed ship).
     let gz0 = c.points.first().map_or(0.0, |p| p.gz);

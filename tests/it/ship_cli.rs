@@ -155,6 +155,33 @@ fn gz_writes_csv_png_and_summary() {
         serde_json::from_str(&std::fs::read_to_string(out.join("gz_summary.json")).unwrap())
             .unwrap();
     assert!(s["gz_max_m"].as_f64().unwrap() > 0.0);
+    // Heels on the grid asked for, written as such (30, not 29.999999999999996).
+    assert!(csv.lines().any(|l| l.starts_with("30,")), "{csv}");
+    assert_eq!(s["step_deg"], 1.0);
+    // A curve to 10° in steps of 3°: the step used is said (10/3°), and the areas to 30° and
+    // 40°, which the curve does not reach, are null (they were the area to 10°).
+    let short = dir.path().join("short");
+    let (code, out, err) = keel(&[
+        "gz",
+        "specs/vesseljs/barge.json",
+        "--out",
+        short.to_str().unwrap(),
+        "--max-heel-deg",
+        "10",
+        "--step-deg",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let s: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(
+        s["area_30_m_rad"].is_null() && s["area_40_m_rad"].is_null(),
+        "{s}"
+    );
+    assert!(
+        (s["step_deg"].as_f64().unwrap() - 10.0 / 3.0).abs() < 1e-8,
+        "{s}"
+    );
 }
 
 /// Every file in tests/bad/ is a broken spec; its first line of `tests/bad/expect.txt` entry
