@@ -73,20 +73,21 @@ pub struct HydroReport {
     pub i_t_m4: f64,
     /// Longitudinal second moment of the waterplane about the LCF, m⁴.
     pub i_l_m4: f64,
-    /// Waterline length, m.
-    pub lwl_m: f64,
-    /// Waterline breadth, m.
-    pub bwl_m: f64,
+    /// Waterline length, m: upright (even keel at the mean draft; null at a pose asked for,
+    /// where the upright hull's would not describe the inclined waterplane).
+    pub lwl_m: Option<f64>,
+    /// Waterline breadth, m (as `lwl_m`).
+    pub bwl_m: Option<f64>,
     /// Wetted surface, m².
     pub wetted_area_m2: f64,
-    /// Block coefficient on the submerged bounding box.
-    pub cb: f64,
-    /// Prismatic coefficient.
-    pub cp: f64,
-    /// Midship-section coefficient.
-    pub cm: f64,
-    /// Waterplane coefficient.
-    pub cwp: f64,
+    /// Block coefficient on the submerged bounding box (upright, as `lwl_m`).
+    pub cb: Option<f64>,
+    /// Prismatic coefficient (upright, as `lwl_m`).
+    pub cp: Option<f64>,
+    /// Midship-section coefficient (upright, as `lwl_m`).
+    pub cm: Option<f64>,
+    /// Waterplane coefficient (upright, as `lwl_m`).
+    pub cwp: Option<f64>,
     /// Lightship mass, kg.
     pub lightship_kg: Option<f64>,
     /// Deadweight, kg.
@@ -135,13 +136,13 @@ impl HydroReport {
             lcf_m: h.lcf,
             i_t_m4: h.i_t,
             i_l_m4: h.i_l,
-            lwl_m: h.lwl,
-            bwl_m: h.bwl,
+            lwl_m: Some(h.lwl),
+            bwl_m: Some(h.bwl),
             wetted_area_m2: h.wetted_area,
-            cb: h.cb,
-            cp: h.cp,
-            cm: h.cm,
-            cwp: h.cwp,
+            cb: Some(h.cb),
+            cp: Some(h.cp),
+            cm: Some(h.cm),
+            cwp: Some(h.cwp),
             lightship_kg: None,
             deadweight_kg: None,
             radii_of_gyration_m: None,
@@ -201,13 +202,13 @@ impl HydroReport {
             lcf_m: s.flotation.x,
             i_t_m4: s.i_t,
             i_l_m4: s.i_l,
-            lwl_m: ek.lwl,
-            bwl_m: ek.bwl,
+            lwl_m: Some(ek.lwl),
+            bwl_m: Some(ek.bwl),
             wetted_area_m2: s.wetted_area,
-            cb: ek.cb,
-            cp: ek.cp,
-            cm: ek.cm,
-            cwp: ek.cwp,
+            cb: Some(ek.cb),
+            cp: Some(ek.cp),
+            cm: Some(ek.cm),
+            cwp: Some(ek.cwp),
             lightship_kg: Some(w.lightship),
             deadweight_kg: Some(w.deadweight),
             radii_of_gyration_m: Some([rg.x, rg.y, rg.z]),
@@ -252,6 +253,19 @@ impl HydroReport {
             0.0
         };
         r.wetted_area_m2 = s.wetted_area;
+        // The form coefficients and waterline dimensions are the upright hull's: at a heel or
+        // trim asked for they would be of another waterplane (at 60° of heel and 1 mm of
+        // draft: a breadth of 6 mm beside 2,600 t displaced).
+        for x in [
+            &mut r.lwl_m,
+            &mut r.bwl_m,
+            &mut r.cb,
+            &mut r.cp,
+            &mut r.cm,
+            &mut r.cwp,
+        ] {
+            *x = None;
+        }
     }
 
     /// A human-readable table.
@@ -311,13 +325,13 @@ impl HydroReport {
             ("GMl", opt(self.gml_m, 3), "m"),
             ("Awp", format!("{:.3}", self.awp_m2), "m2"),
             ("LCF", format!("{:.4}", self.lcf_m), "m"),
-            ("LWL", format!("{:.3}", self.lwl_m), "m"),
-            ("BWL", format!("{:.3}", self.bwl_m), "m"),
+            ("LWL", opt(self.lwl_m, 3), "m"),
+            ("BWL", opt(self.bwl_m, 3), "m"),
             ("wetted area", format!("{:.3}", self.wetted_area_m2), "m2"),
-            ("Cb", format!("{:.4}", self.cb), "-"),
-            ("Cp", format!("{:.4}", self.cp), "-"),
-            ("Cm", format!("{:.4}", self.cm), "-"),
-            ("Cwp", format!("{:.4}", self.cwp), "-"),
+            ("Cb", opt(self.cb, 4), "-"),
+            ("Cp", opt(self.cp, 4), "-"),
+            ("Cm", opt(self.cm, 4), "-"),
+            ("Cwp", opt(self.cwp, 4), "-"),
             (
                 "lightship",
                 opt(self.lightship_kg.map(|v| v / 1000.0), 1),

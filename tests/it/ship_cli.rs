@@ -722,3 +722,35 @@ fn rao_notes_the_free_surfaces_it_leaves_out_and_a_wave_that_breaks() {
     assert_eq!(code, 0);
     assert!(out.contains("the wave breaks"), "{out}");
 }
+
+#[test]
+fn hydrostatics_at_a_pose_leave_out_the_upright_form_coefficients() {
+    // Found by hostile testing: at 60° of heel and a 1 mm draft keel reported 2,607 t
+    // displaced beside a waterline breadth of 6 mm and Cb 0.255, the upright hull's at 1 mm.
+    let (code, out, err) = keel(&[
+        "hydro",
+        "specs/vesseljs/PX121.json",
+        "--draft",
+        "0.001",
+        "--heel-deg",
+        "60",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for k in ["lwl_m", "bwl_m", "cb", "cp", "cm", "cwp"] {
+        assert!(r[k].is_null(), "{k}: {}", r[k]);
+    }
+    assert!(r["displacement_kg"].as_f64().unwrap() > 1e6);
+    // Upright they are there.
+    let (code, out, _) = keel(&[
+        "hydro",
+        "specs/vesseljs/PX121.json",
+        "--draft",
+        "5",
+        "--json",
+    ]);
+    assert_eq!(code, 0);
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(r["cb"].as_f64().unwrap() > 0.3 && r["bwl_m"].as_f64().unwrap() > 10.0);
+}
