@@ -297,11 +297,13 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
         }
         if let Some(h) = env.depth_m {
             let deepest = fc.draft_ap.max(fc.draft_fp);
+            // (+ 0: an empty sum of floats is −0, which printed as "-0.00 m".)
             let wave = sea
                 .components
                 .iter()
                 .map(|c| c.amplitude.abs())
-                .sum::<f64>();
+                .sum::<f64>()
+                + 0.0;
             if h <= deepest + wave {
                 return Err(Error::spec(
                     &scene.file,

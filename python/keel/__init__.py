@@ -61,12 +61,14 @@ class PhysicsError(KeelError):
 
 class SimulationError(KeelError):
     """A run failed: ``.time_s`` is the simulated time and ``.body`` the vessel or load, when
-    known."""
+    known; from :func:`run`, ``.result`` is the record up to then (a :class:`RunResult`, its
+    summary's status the error), as the command line keeps it."""
 
     def __init__(self, message: str, time_s: Optional[float] = None, body: Optional[str] = None):
         super().__init__(message)
         self.time_s = time_s
         self.body = body
+        self.result: Optional["RunResult"] = None
 
 
 class OutputError(KeelError, OSError):
@@ -76,13 +78,17 @@ class OutputError(KeelError, OSError):
 def _translate(e: BaseException) -> BaseException:
     if not isinstance(e, _keel.KeelError):
         return e
-    kind, message, file, path, time_s, body = e.args
+    kind, message, file, path, time_s, body = e.args[:6]
     if kind == "input":
         return InputError(message, file, path)
     if kind == "physics":
         return PhysicsError(message)
     if kind == "simulation":
-        return SimulationError(message, time_s, body)
+        err = SimulationError(message, time_s, body)
+        if len(e.args) > 6:
+            # A run's record up to the failure (its summary's status says why it ended).
+            err.result = RunResult(*e.args[6])
+        return err
     return OutputError(message)
 
 

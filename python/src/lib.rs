@@ -306,8 +306,9 @@ fn run_scene(
     let scene = scene_of(text, file, dir, &sets).map_err(py_err)?;
     let stop = std::sync::atomic::AtomicBool::new(false);
     let mut signal = SignalCheck::new(&stop);
-    let result = py.detach(|| -> Result<_, Error> {
-        let mut world = keel::runner::build_world(&scene)?;
+    // The record up to a failure goes with the error, as the command line keeps it.
+    let result = py.detach(|| -> Result<RunArrays, Box<(Error, Option<RunArrays>)>> {
+        let mut world = keel::runner::build_world(&scene).map_err(|e| Box::new((e, None)))?;
         let sim = scene.spec.simulation;
         let mut ts = keel::runner::TimeSeries::default();
         let (_, err) = keel::runner::simulate_into(
@@ -320,22 +321,46 @@ fn run_scene(
             &mut [&mut ts],
             Some(&stop),
         );
-        if let Some(e) = err {
-            return Err(e);
-        }
         let t_end = ts.rows.last().map_or(0.0, |r| r[0]);
         let mut st = keel::runner::record_stats(&world, ts.header.clone(), t_end);
         for r in &ts.rows {
-            keel::channel::Sink::row(&mut st, r)?;
+            keel::channel::Sink::row(&mut st, r).map_err(|e| Box::new((e, None)))?;
         }
-        let summary = keel::runner::summarise_stats(&scene, &world, &st, "ok");
+        let status = err
+            .as_ref()
+            .map_or("ok".to_string(), |e| format!("error: {e}"));
+        let summary = keel::runner::summarise_stats(&scene, &world, &st, &status);
         let channels = keel::channel::Channels::of_world(&world);
         let units = channels.list.iter().map(|c| c.unit.to_string()).collect();
         let flat = ts.rows.concat();
-        Ok((ts.header, units, flat, json(&summary)))
+        let arrays = (ts.header, units, flat, json(&summary));
+        match err {
+            None => Ok(arrays),
+            Some(e) => Err(Box::new((e, Some(arrays)))),
+        }
     });
     signal.raised()?;
-    result.map_err(py_err)
+    result.map_err(|b| {
+        let (e, record) = *b;
+        let err = py_err(e);
+        // The record (names, units, rows, summary) as the error's last argument.
+        Python::attach(|py| {
+            let args = err.value(py).getattr("args").ok();
+            if let (Some(args), Some(record)) = (args, record) {
+                let mut items: Vec<Py<PyAny>> = args
+                    .try_iter()
+                    .map(|it| it.flatten().map(|a| a.unbind()).collect())
+                    .unwrap_or_default();
+                if let Ok(r) = record.into_pyobject(py) {
+                    items.push(r.into_any().unbind());
+                    if let Ok(t) = pyo3::types::PyTuple::new(py, items) {
+                        let _ = err.value(py).setattr("args", t);
+                    }
+                }
+            }
+        });
+        err
+    })
 }
 
 /// Python's signals (Ctrl-C's KeyboardInterrupt) seen from work running without the GIL:

@@ -110,6 +110,10 @@ def test_errors_are_exceptions_with_their_fields(tmp_path):
         keel.run(scene, duration_s=20)
     assert e.value.time_s is not None and e.value.time_s > 0
     assert e.value.body and e.value.body.startswith("vessel")
+    # The record up to the failure comes with it, as the command line keeps it.
+    rec = e.value.result
+    assert rec is not None and len(rec.time) >= 1 and rec.time[-1] <= e.value.time_s + 1e-9
+    assert rec.summary["status"].startswith("error: ")
 
 
 def test_a_sweep_on_a_dask_cluster_equals_the_local_run():

@@ -1041,6 +1041,16 @@ fn hulls_and_loads_that_reach_the_sea_floor_and_a_database_of_another_depth_are_
     );
     assert!(err.contains("load load reached the sea floor"), "{err}");
     assert!(!err.contains("vessel psv reached"), "{err}");
+    // Too shallow for the draft in still water: refused, with no "-0.00 m" of wave.
+    let o = keel_cmd()
+        .args(["run", "scenes/barge_free_decay.json", "--out"])
+        .arg(dir.path().join("shallow"))
+        .args(["--set", "environment.depth_m=0.9"])
+        .output()
+        .unwrap();
+    let shallow = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{shallow}");
+    assert!(shallow.contains("the wave's 0.00 m"), "{shallow}");
     let err = run(
         "scenes/bem_box_free_decay.json",
         &["environment.depth_m=5", "simulation.duration_s=5"],
