@@ -69,6 +69,9 @@
 //! PSVs: 3.19 M, the still-water clip 26 k per hull (17 k in its 67 cut sub-clusters). Tried and
 //! reverted: the wet edges summed in a loop of their own (200.6 k: the classification costs
 //! what it saves), unchecked indexing in the edge loop (−5 %, not worth the `unsafe`).
+//! Re-counted on 2026-12-17 after the step gained its capsize, sinking, sea-floor and
+//! breaking-load checks: `psv_regular_waves` 201,960 instructions per step (201.7 k before),
+//! 100 calm PSVs 3.18 M (3.19 M): within the counts' own scatter.
 
 use std::hint::black_box;
 
