@@ -188,11 +188,12 @@ impl ShipOptions {
         }
         if let Some(k) = self.gyration_radii {
             for (v, name) in k.iter().zip(["kxx", "kyy", "kzz"]) {
-                if !(v.is_finite() && *v > 0.0 && *v <= 1e3) {
+                // From 1 mm, as a scene's radii (1e-9 m gave a roll period of 2e-9 s).
+                if !(v.is_finite() && (1e-3..=1e3).contains(v)) {
                     return Err(Error::input(
                         name,
                         format!(
-                            "expected a radius of gyration above 0 m, up to 1000 m, found {}",
+                            "expected a radius of gyration from 1 mm to 1000 m, found {}",
                             crate::error::shown(*v)
                         ),
                     ));

@@ -161,8 +161,8 @@ fn ship_options(args: &ShipArgs) -> Result<ShipOptions> {
                 finite_in(
                     name,
                     v,
-                    v > 0.0 && v <= 1e3,
-                    "a radius of gyration above 0 m, up to 1000 m",
+                    (1e-3..=1e3).contains(&v),
+                    "a radius of gyration from 1 mm to 1000 m",
                 )?;
             }
             Some([a, b, c])
@@ -512,10 +512,13 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
                 *m > 0.0 && *m <= 1e10,
                 "a mass above 0 kg, up to 1e10 kg",
             )?;
-            if k.len() != 3 || k.iter().any(|v| !(v.is_finite() && *v > 0.0 && *v <= 1e3)) {
+            if k.len() != 3
+                || k.iter()
+                    .any(|v| !(v.is_finite() && (1e-3..=1e3).contains(v)))
+            {
                 return Err(Error::input(
                     "--gyration-radii",
-                    "expected three radii kxx,kyy,kzz above 0 m, up to 1000 m",
+                    "expected three radii kxx,kyy,kzz from 1 mm to 1000 m",
                 ));
             }
             let d = [
