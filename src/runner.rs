@@ -1267,6 +1267,15 @@ fn timing_warnings(sp: &crate::scene::SceneSpec) -> Vec<String> {
             "output.sample_dt_s {s} s is not a whole number of time steps of {dt} s: rows are {apart} s apart"
         ));
     }
+    // The last row is at the last whole number of sample intervals: a record that ends
+    // before the run does says where.
+    let (steps, every) = (run_steps(d, dt), sample_every(s, dt));
+    if steps % every != 0 {
+        let last = crate::units::on_ns_grid((steps / every * every) as f64 * dt);
+        w.push(format!(
+            "output.sample_dt_s {s} s does not divide the run of {end} s: the last row is at {last} s"
+        ));
+    }
     w
 }
 
