@@ -385,7 +385,13 @@ fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
             .periods
             .clone()
             .unwrap_or_else(|| vec![3.0, 25.0, 0.25]);
-        analysis::sweep_grid(&headings, &periods)?;
+        let (_, grid) = analysis::sweep_grid(&headings, &periods)?;
+        if grid.len() == 1 {
+            warnings.push(format!(
+                "--periods: a step of {} s from {} s past {} s leaves one period: the curves have one point",
+                periods[2], periods[0], periods[1]
+            ));
+        }
         Some((OutputDir::create(&out)?, headings, periods))
     } else {
         None
