@@ -690,7 +690,9 @@ impl VesselModel {
                 // heading now: about the starting heading's axes, a ship that yawed 20° took a
                 // third of the pitch moment as roll (ten times Jensen's roll, found by hostile
                 // testing).
-                let x = rotation * Vector3::x();
+                // Its heading now: the x axis with the equilibrium tilt taken out (the pose is
+                // yaw · pitch · roll · tilt_eq), exact for any roll and pitch below 90°.
+                let x = rotation * self.tilt_eq.inverse() * Vector3::x();
                 let heading = if x.x.hypot(x.y) > 1e-9 {
                     x.y.atan2(x.x)
                 } else {

@@ -87,7 +87,8 @@ fn py_arg_err(e: Error) -> PyErr {
                 Some((flag, name)) => {
                     let what = format!("{name}{}", &what[flag.len()..]);
                     let reason = ARG_NAMES.iter().fold(reason, |r, (f, n)| {
-                        r.replace(&format!("{f} "), &format!("{n} "))
+                        // ("--fill " carries its space.)
+                        r.replace(&format!("{} ", f.trim_end()), &format!("{} ", n.trim_end()))
                     });
                     Error::Input { what, reason }
                 }

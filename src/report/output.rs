@@ -565,6 +565,15 @@ mod tests {
         assert_eq!(back["b"][1], -0.05);
         assert_eq!(back["f"], -0.001);
         assert_eq!(back["c"], v["c"], "strings are left alone");
-        assert!(!json_line(&v).contains(": -0.0,") && !json_line(&v).contains("[-0.0"));
+        let line = json_line(&v);
+        // (−0.001 stays: it starts as "-0.0".)
+        let signed = [":-0.0,", ":-0.0}", "[-0.0,", ",-0.0,", ",-0.0]"];
+        assert!(signed.iter().all(|t| !line.contains(t)), "{line}");
+        assert!(line.contains(":-0.001"), "{line}");
+        // Text as written by hand: an exponent after -0.0 keeps the number whole.
+        assert_eq!(
+            unsigned_zeros(r#"[-0.0,-0.05,-0.0e-7,"-0.0",-0.0]"#.to_string()),
+            r#"[0.0,-0.05,-0.0e-7,"-0.0",0.0]"#
+        );
     }
 }

@@ -116,9 +116,6 @@ struct SimVessel {
     handle: RigidBodyHandle,
     /// The force models, summed in order (see [`crate::force_model`]).
     forces: Vec<Box<dyn ForceModel>>,
-    /// The farthest point of its hull from its CG, m: wholly under water when its CG is
-    /// deeper than this below the lowest the surface can be.
-    reach: f64,
     /// The volume its hull mesh encloses, m³: its buoyancy when wholly under water.
     volume: f64,
 }
@@ -233,6 +230,8 @@ pub struct SimWorld {
     /// Per body that reached the sea floor ("vessel v", "load l"): when it first did (s) and
     /// its deepest point below the floor (m), seen at the samples.
     floor_hits: std::collections::BTreeMap<String, (f64, f64)>,
+    /// The physical verdict that stopped the run (a capsize, a sinking), if one did.
+    verdict: Option<String>,
 }
 
 /// Everything a world is built from.
@@ -415,13 +414,6 @@ impl SimWorld {
                 .colliders
                 .insert_with_parent(collider, handle, &mut world.bodies);
             let forces = standard_models(&m, &s0, m.heading + initial[i][3], &params);
-            let reach = m
-                .mesh
-                .vertices
-                .iter()
-                .chain(&m.collision_mesh.vertices)
-                .map(|v| v.norm())
-                .fold(0.0, f64::max);
             // Σ a·(b × c)/6 over the outward triangles (about any point: the CG here).
             let volume = m
                 .mesh
@@ -436,7 +428,6 @@ impl SimWorld {
                 model: m,
                 handle,
                 forces,
-                reach,
                 volume,
             });
         }
@@ -554,6 +545,7 @@ impl SimWorld {
             custom_forces: false,
             sea_floor: None,
             floor_hits: Default::default(),
+            verdict: None,
         })
     }
 
@@ -890,36 +882,51 @@ impl SimWorld {
                 // A run past capsize or sinking has no meaning left: it stops, its record kept.
                 let up = (s.rotation * Vector3::z()).z.clamp(-1.0, 1.0);
                 if up < CAPSIZE_TILT.cos() {
-                    return Err(Error::Simulation(format!(
+                    let why = format!(
                         "vessel {} capsized at t = {:.3} s (tilted {:.1}° from upright, past {:.0}°): the loading, the load or the sea is beyond what it survives",
                         v.model.id,
                         self.t,
                         up.acos().to_degrees(),
                         CAPSIZE_TILT.to_degrees()
-                    )));
+                    );
+                    self.verdict = Some(why.clone());
+                    return Err(Error::Simulation(why));
                 }
-                // Sunk: wholly under water, going down, and heavier (with what hangs from
-                // it) than the water it can displace: nothing brings it back up.
-                let trough = self
-                    .sea
-                    .components
-                    .iter()
-                    .map(|w| w.amplitude.abs())
-                    .sum::<f64>();
+                // Sunk: heavier (with what hangs from it) than the water it can displace,
+                // going down, and wholly under water (its highest point below the lowest the
+                // surface can be): nothing brings it back up. The first two are cheap and
+                // false for a vessel afloat, so the hull is looked at only then.
                 let pull: f64 = self
                     .loads
                     .iter()
                     .filter(|l| l.model.vessel == i)
                     .map(|l| l.tension)
                     .sum();
-                if s.position.z + v.reach < -trough
-                    && s.linvel.z < 0.0
-                    && v.model.mass * self.g + pull > self.rho * self.g * v.volume
-                {
-                    return Err(Error::Simulation(format!(
-                        "vessel {} sank at t = {:.3} s (wholly under water: its CG {:.2} m deep)",
-                        v.model.id, self.t, -s.position.z
-                    )));
+                if s.linvel.z < 0.0 && v.model.mass * self.g + pull > self.rho * self.g * v.volume {
+                    // The lowest trough: the sum of the amplitudes, or six standard deviations
+                    // of the elevation in a sea of many components (the sum grows with their
+                    // number).
+                    let (sum, sq) = self.sea.components.iter().fold((0.0, 0.0), |(a, b), w| {
+                        (a + w.amplitude.abs(), b + w.amplitude * w.amplitude)
+                    });
+                    let trough = sum.min(6.0 * (sq / 2.0).sqrt());
+                    let row = s.rotation.to_rotation_matrix().matrix().row(2).transpose();
+                    let highest = v
+                        .model
+                        .mesh
+                        .vertices
+                        .iter()
+                        .map(|p| row.dot(p))
+                        .fold(f64::NEG_INFINITY, f64::max)
+                        + s.position.z;
+                    if highest < -trough {
+                        let why = format!(
+                            "vessel {} sank at t = {:.3} s (wholly under water, its highest point {:.2} m deep)",
+                            v.model.id, self.t, -highest
+                        );
+                        self.verdict = Some(why.clone());
+                        return Err(Error::Simulation(why));
+                    }
                 }
             }
             let cx = ForceContext {
@@ -990,6 +997,12 @@ impl SimWorld {
             });
         }
         Ok(())
+    }
+
+    /// The physical verdict that stopped the run, if one did: a vessel capsized or sank (the
+    /// step's error says the same). A sweep counts such a case as run, and failing.
+    pub fn verdict(&self) -> Option<&str> {
+        self.verdict.as_deref()
     }
 
     /// Sets the depth of the sea floor (m; `None` for deep water), below which [`Self::sample`]

@@ -70,6 +70,10 @@ pub struct CaseResult {
     /// is left out of the operational limits).
     #[serde(default = "ran_default")]
     pub ran: bool,
+    /// Whether its run ended in a physical verdict (a vessel capsized or sank): it ran, and
+    /// fails; a sweep of such cases only is an answer, not a failure.
+    #[serde(default)]
+    pub verdict: bool,
     /// Wall time, s.
     pub wall_s: f64,
 }
@@ -142,8 +146,10 @@ pub fn run_case(
         error: String::new(),
         exit_code: 0,
         ran: case.invalid.is_none(),
+        verdict: false,
         wall_s: 0.0,
     };
+    let mut verdict = false;
     let mut run = || -> Result<Option<()>> {
         if let Some(why) = &case.invalid {
             return Err(Error::input("case", format!("not run: {why}")));
@@ -183,6 +189,7 @@ pub fn run_case(
         if matches!(err, Some(Error::Interrupted(_))) {
             return Ok(None);
         }
+        verdict = world.verdict().is_some();
         if let Some(dir) = series {
             let status = err
                 .as_ref()
@@ -210,7 +217,9 @@ pub fn run_case(
         }
         Ok(Some(()))
     };
-    match run() {
+    let outcome = run();
+    result.verdict = verdict;
+    match outcome {
         Ok(None) => return None,
         Ok(Some(())) => result.pass = result.passes.iter().all(|p| *p),
         Err(e) => {
@@ -292,9 +301,10 @@ fn lock_folder(out: &Path) -> Result<FolderLock> {
     }
 }
 
-/// Checks that `out` may take a sweep's outputs, locks it, and clears an earlier sweep's
-/// outputs unless resuming; the lock is held as long as the value returned is.
-fn prepare(out: &Path, resume: bool) -> Result<FolderLock> {
+/// Checks that `out` may take a sweep's outputs and locks it (creating it if need be), before
+/// anything in it is read or written; returns the lock, held as long as the value is, and
+/// whether the folder was there before.
+fn claim(out: &Path) -> Result<(FolderLock, bool)> {
     if out.exists() && !out.is_dir() {
         return Err(Error::input(
             "--out",
@@ -311,7 +321,12 @@ fn prepare(out: &Path, resume: bool) -> Result<FolderLock> {
         ));
     }
     let existed = out.exists();
-    let lock = lock_folder(out)?;
+    Ok((lock_folder(out)?, existed))
+}
+
+/// In `out`, claimed ([`claim`]; `existed`: it was there before), clears an earlier sweep's
+/// outputs unless resuming, and marks the sweep running.
+fn prepare(out: &Path, resume: bool, existed: bool) -> Result<()> {
     if existed && !resume {
         // Marked first: a folder that cannot be written is refused before anything of the
         // earlier sweep goes, and one that fails half-way says it is not a finished sweep.
@@ -333,8 +348,7 @@ fn prepare(out: &Path, resume: bool) -> Result<FolderLock> {
         }
     }
     std::fs::create_dir_all(out.join("cases")).map_err(|e| out_error(out, e))?;
-    write_manifest(out, "running")?;
-    Ok(lock)
+    write_manifest(out, "running")
 }
 
 /// Runs a sweep (or one shard of it) into `out`, calling `progress(done, total)` as cases
@@ -364,6 +378,8 @@ pub fn run_sweep(
         ));
     }
     let record = SweepRecord::of(sweep);
+    // Locked first: what is read of an earlier sweep below is not another's being written.
+    let (_lock, existed) = claim(out)?;
     if opts.resume
         && sweep_folder_ok(out)
         && let Ok(t) = std::fs::read_to_string(out.join("sweep.json"))
@@ -378,7 +394,7 @@ pub fn run_sweep(
             ),
         ));
     }
-    let _lock = prepare(out, opts.resume)?;
+    prepare(out, opts.resume, existed)?;
     write_record(out, &record)?;
     let mine: Vec<&Case> = sweep
         .cases
@@ -478,7 +494,7 @@ pub fn run_sweep(
 /// record is in `out`, if it was written to a folder.
 pub fn none_ran(sweep: &Sweep, results: &[CaseResult], out: Option<&Path>) -> Option<Error> {
     let ran: Vec<&CaseResult> = results.iter().filter(|r| r.ran).collect();
-    if ran.is_empty() || ran.iter().any(|r| r.error.is_empty()) {
+    if ran.is_empty() || ran.iter().any(|r| r.error.is_empty() || r.verdict) {
         return None;
     }
     let first = ran[0];
@@ -513,7 +529,7 @@ pub fn check_gathered(
         };
         if r.hash != sweep.case_hash(case) {
             return Err(bad(format!(
-                "case {} is not this sweep file's (its hash differs: was the file changed while it ran?)",
+                "case {} was run from other inputs (its hash differs: the sweep file, its scene, a spec or database it reads (their size or modification time) or the keel version differ from the worker's)",
                 r.case
             )));
         }
@@ -542,6 +558,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome> {
     }
     let resolved = crate::report::output::resolve(out)?;
     let out = resolved.as_path();
+    // Merged in place, the folder is locked before its cases are read; into another, only
+    // once the inputs are found good (a refused merge leaves it as it was).
+    let in_place = dirs.iter().any(|d| same_dir(d, out));
+    let early = if in_place {
+        Some(lock_folder(out)?)
+    } else {
+        None
+    };
     let mut record: Option<SweepRecord> = None;
     let mut found: std::collections::BTreeMap<usize, CaseResult> = Default::default();
     for d in dirs {
@@ -603,11 +627,13 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome> {
             ),
         ));
     }
-    let in_place = dirs.iter().any(|d| same_dir(d, out));
-    let _lock = if in_place {
-        lock_folder(out)?
-    } else {
-        prepare(out, false)?
+    let _lock = match early {
+        Some(lock) => lock,
+        None => {
+            let (lock, existed) = claim(out)?;
+            prepare(out, false, existed)?;
+            lock
+        }
     };
     write_record(out, &record)?;
     std::fs::create_dir_all(out.join("cases")).map_err(|e| out_error(out, e))?;

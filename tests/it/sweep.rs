@@ -535,3 +535,35 @@ fn a_second_sweep_into_a_folder_being_written_is_refused() {
     let (code, err) = keel(&["sweep", "--merge", out, "--out", out, "--quiet"]);
     assert_eq!(code, 0, "{err}");
 }
+
+#[test]
+fn a_sweep_whose_every_case_capsizes_is_an_answer_not_a_failure() {
+    // A capsize stops a run with its verdict. A sweep of severe seas in which every case
+    // capsizes was taken as "no case ran to its end" (exit 1): it is the answer that the
+    // operation cannot be done there, each case a failing row.
+    let dir = tempfile::tempdir().unwrap();
+    let scene = repo("scenes/psv_irregular_seas.json");
+    let sweep = serde_json::json!({
+        "scene": scene.to_str().unwrap(),
+        "duration_s": 60,
+        "grid": { "waves.hs_m": [17.0], "waves.tp_s": [15.0] },
+        "criteria": [ { "name": "roll", "channel": "psv.roll_deg", "statistic": "max_abs", "limit": 20 } ]
+    });
+    let file = dir.path().join("severe.json");
+    std::fs::write(&file, sweep.to_string()).unwrap();
+    let out = dir.path().join("out");
+    let (code, err) = keel(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let cases = read(&out, "cases.csv");
+    let row = cases.lines().nth(1).unwrap();
+    assert!(
+        row.contains("capsized at t = ") && row.contains("false"),
+        "{cases}"
+    );
+}
