@@ -477,12 +477,19 @@ impl Rao {
                 "the wave breaks: {why}; the responses are the linear formula's, scaled by the amplitude"
             ));
         }
-        // A roll amplitude over 90° per wave: linear roll has no meaning there.
-        if r.roll_amp() > std::f64::consts::FRAC_PI_2 {
+        // Beyond about 30° of roll or 15° of pitch the small-angle linear model describes
+        // nothing real (a roll resonance with little damping, a wave far too high).
+        if r.roll_amp() > 30f64.to_radians() {
             notes.push(format!(
-                "roll amplitude {:.1}° is beyond linear theory (resonance with {} % roll damping): raise --roll-damping-pct or take the simulation",
+                "roll amplitude {:.1}° is beyond small-angle linear theory (about 30°; {} % roll damping): raise --roll-damping-pct or take the simulation",
                 r.roll_amp().to_degrees(),
                 self.settings.roll_damping_pct
+            ));
+        }
+        if r.pitch_amp() > 15f64.to_radians() {
+            notes.push(format!(
+                "pitch amplitude {:.1}° is beyond small-angle linear theory (about 15°)",
+                r.pitch_amp().to_degrees()
             ));
         }
         notes

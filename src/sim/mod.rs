@@ -883,10 +883,9 @@ impl SimWorld {
                 let up = (s.rotation * Vector3::z()).z.clamp(-1.0, 1.0);
                 if up < CAPSIZE_TILT.cos() {
                     let why = format!(
-                        "vessel {} capsized at t = {:.3} s (tilted {:.1}° from upright, past {:.0}°): the loading, the load or the sea is beyond what it survives",
+                        "vessel {} capsized at t = {:.3} s (tilted past {:.0}° from upright): the loading, the load or the sea is beyond what it survives",
                         v.model.id,
                         self.t,
-                        up.acos().to_degrees(),
                         CAPSIZE_TILT.to_degrees()
                     );
                     self.verdict = Some(why.clone());

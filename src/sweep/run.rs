@@ -301,6 +301,13 @@ fn lock_folder(out: &Path) -> Result<FolderLock> {
     }
 }
 
+/// Whether a sweep is writing into `dir` now: its [`SWEEP_LOCK`] file is locked (tried and let
+/// go at once; a folder without one, or a file system without locks, is not being written).
+fn being_written(dir: &Path) -> bool {
+    std::fs::File::open(dir.join(SWEEP_LOCK))
+        .is_ok_and(|f| matches!(f.try_lock_shared(), Err(std::fs::TryLockError::WouldBlock)))
+}
+
 /// Checks that `out` may take a sweep's outputs and locks it (creating it if need be), before
 /// anything in it is read or written; returns the lock, held as long as the value is, and
 /// whether the folder was there before.
@@ -569,6 +576,16 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome> {
     let mut record: Option<SweepRecord> = None;
     let mut found: std::collections::BTreeMap<usize, CaseResult> = Default::default();
     for d in dirs {
+        // A folder another sweep is still writing would be missing its later cases.
+        if !same_dir(d, out) && being_written(d) {
+            return Err(Error::input(
+                "--merge",
+                format!(
+                    "{} is being written by another keel sweep (it holds {SWEEP_LOCK} there): merge it once that sweep has ended",
+                    d.display()
+                ),
+            ));
+        }
         let path = d.join("sweep.json");
         let text = std::fs::read_to_string(&path).map_err(|e| {
             Error::input(

@@ -721,6 +721,20 @@ fn rao_notes_the_free_surfaces_it_leaves_out_and_a_wave_that_breaks() {
     ]);
     assert_eq!(code, 0);
     assert!(out.contains("the wave breaks"), "{out}");
+    // A roll resonance with no damping: 74° of roll per metre of wave, beyond linear theory.
+    let (code, out, _) = keel(&[
+        "rao",
+        px,
+        "--period",
+        "16.75",
+        "--heading",
+        "90",
+        "--roll-damping-pct",
+        "0",
+        "--json",
+    ]);
+    assert_eq!(code, 0);
+    assert!(out.contains("beyond small-angle linear theory"), "{out}");
 }
 
 #[test]

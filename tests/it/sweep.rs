@@ -526,6 +526,20 @@ fn a_second_sweep_into_a_folder_being_written_is_refused() {
     let (code, err) = keel(&["sweep", "--merge", out, "--out", out, "--quiet"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("another keel sweep"), "{err}");
+    // Nor is it merged into another folder while it is being written (its later cases would
+    // be missing).
+    let other = dir.path().join("other");
+    let (code, err) = keel(&[
+        "sweep",
+        "--merge",
+        out,
+        "--out",
+        other.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("being written by another keel sweep"), "{err}");
+    assert!(!other.exists(), "a refused merge makes no folder");
     assert_eq!(
         read(&fresh, "cases.csv"),
         cases,
