@@ -1772,7 +1772,8 @@ pub fn summarise_stats(
     }
     RunSummary {
         scene: scene.spec.name.clone(),
-        duration_s: st.t_end,
+        // On the 1e-9 s grid: 9 s, not the 8.999999999999853 that 900 steps of 0.01 s add up to.
+        duration_s: crate::units::on_ns_grid(st.t_end),
         dt_s: scene.spec.simulation.dt_s,
         status: status.to_string(),
         channels,
