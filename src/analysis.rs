@@ -311,13 +311,17 @@ pub struct Rao {
     pub loading_notes: Vec<String>,
 }
 
-/// A note when the free surfaces of partly filled tanks lower GMt by more than a tenth (the
-/// closed form and the engine take the hull's GMt, the tanks' liquids moving as solids), with
-/// `gmt` (m) that GMt, `free_surface_t` Σ ρ_content i_T (kg·m²) and `volume` the displaced
-/// volume (m³) in water of density `rho`.
-pub fn free_surface_note(gmt: f64, free_surface_t: f64, rho: f64, volume: f64) -> Option<String> {
-    let fluid = gmt - free_surface_t / (rho * volume);
-    (free_surface_t > 0.0 && gmt - fluid > 0.1 * gmt.abs()).then(|| {
+/// A note when the free surfaces of partly filled tanks in `w` lower GMt by more than a tenth
+/// (the closed form and the engine take the hull's GMt, the tanks' liquids moving as solids),
+/// with `gmt` (m) that GMt and `volume` the displaced volume (m³) in water of density `rho`.
+pub fn free_surface_note(
+    w: &crate::weights::WeightSummary,
+    gmt: f64,
+    rho: f64,
+    volume: f64,
+) -> Option<String> {
+    let fluid = w.gmt_fluid(gmt, rho, volume);
+    (w.free_surface_t > 0.0 && gmt - fluid > 0.1 * gmt.abs()).then(|| {
         format!(
             "GMt {gmt:.3} m is the hull's with the tanks' liquids as solids: their free surfaces lower it to {fluid:.3} m, which this model does not take (a longer, larger roll)"
         )
@@ -392,14 +396,9 @@ impl Rao {
             Some(_) => Vec::new(),
             None => {
                 let fc = l.floating_condition()?;
-                free_surface_note(
-                    fc.gmt,
-                    l.weights.free_surface_t,
-                    l.water_density,
-                    fc.submerged.volume,
-                )
-                .into_iter()
-                .collect()
+                free_surface_note(&l.weights, fc.gmt, l.water_density, fc.submerged.volume)
+                    .into_iter()
+                    .collect()
             }
         };
         Ok(Rao {

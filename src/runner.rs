@@ -286,12 +286,8 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
         let fc = model.floating_condition(w, rho)?;
         // (A vessel that does not move freely has no roll for its free surfaces to change.)
         if v.motion == MotionMode::Free
-            && let Some(note) = crate::analysis::free_surface_note(
-                fc.gmt,
-                w.free_surface_t,
-                rho,
-                fc.submerged.volume,
-            )
+            && let Some(note) =
+                crate::analysis::free_surface_note(w, fc.gmt, rho, fc.submerged.volume)
         {
             warnings.push(format!("vessel {}: {note}", v.id));
         }

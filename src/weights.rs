@@ -64,6 +64,12 @@ pub struct WeightSummary {
 }
 
 impl WeightSummary {
+    /// GMt (m) lowered by the free surfaces: `gmt` − Σ ρ_c i_T / (ρ ∇), for a displaced volume
+    /// `volume` (m³) in water of density `rho` (kg/m³).
+    pub fn gmt_fluid(&self, gmt: f64, rho: f64, volume: f64) -> f64 {
+        gmt - self.free_surface_t / (rho * volume)
+    }
+
     /// Radii of gyration about G (roll, pitch, yaw), m.
     pub fn radii_of_gyration(&self) -> Vector3<f64> {
         Vector3::new(

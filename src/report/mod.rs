@@ -197,7 +197,7 @@ impl HydroReport {
             bml_m: fc.bml,
             gmt_m: Some(fc.gmt),
             gml_m: Some(fc.gml),
-            gmt_fluid_m: Some(fc.gmt - w.free_surface_t / (rho * s.volume)),
+            gmt_fluid_m: Some(w.gmt_fluid(fc.gmt, rho, s.volume)),
             awp_m2: s.awp,
             lcf_m: s.flotation.x,
             i_t_m4: s.i_t,

@@ -34,7 +34,7 @@ use crate::force_model::{ForceContext, ForceModel, standard_models};
 use crate::forces::wave_zone::{LoadHydro, wave_zone_force};
 use crate::forces::winch::{Winch, WinchProgram, WinchState};
 use crate::forces::wire::ElasticWire;
-use crate::forces::{BodyState, Wrench};
+use crate::forces::{BodyMesh, BodyState, Wrench};
 use crate::hook_load::{HookLoad, HookSample};
 use crate::vessel::{MotionMode, VesselModel};
 use crate::waves::Sea;
@@ -252,6 +252,20 @@ pub struct WorldSetup {
     pub dt: f64,
     /// Engine thresholds and constants.
     pub params: EngineParams,
+}
+
+/// The world heights (m) of the lowest and the highest vertex of `mesh` (about the CG, body
+/// axes) on a body in state `s`.
+fn hull_heights(mesh: &BodyMesh, s: &BodyState) -> (f64, f64) {
+    let row = s.rotation.to_rotation_matrix().matrix().row(2).transpose();
+    let (lo, hi) = mesh
+        .vertices
+        .iter()
+        .map(|p| row.dot(p))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), z| {
+            (lo.min(z), hi.max(z))
+        });
+    (lo + s.position.z, hi + s.position.z)
 }
 
 /// The state of a rapier body in the world frame: rapier holds positions (in f32) relative to
@@ -909,15 +923,7 @@ impl SimWorld {
                         (a + w.amplitude.abs(), b + w.amplitude * w.amplitude)
                     });
                     let trough = sum.min(6.0 * (sq / 2.0).sqrt());
-                    let row = s.rotation.to_rotation_matrix().matrix().row(2).transpose();
-                    let highest = v
-                        .model
-                        .mesh
-                        .vertices
-                        .iter()
-                        .map(|p| row.dot(p))
-                        .fold(f64::NEG_INFINITY, f64::max)
-                        + s.position.z;
+                    let (_, highest) = hull_heights(&v.model.mesh, &s);
                     if highest < -trough {
                         let why = format!(
                             "vessel {} sank at t = {:.3} s (wholly under water, its highest point {:.2} m deep)",
@@ -1015,35 +1021,28 @@ impl SimWorld {
         let Some(depth) = self.sea_floor else {
             return;
         };
-        let mut below = Vec::new();
+        // Only a body below the floor is named (no string per body and sample otherwise).
+        let mut below: Vec<(String, f64)> = Vec::new();
         for i in 0..self.vessels.len() {
-            let s = self.vessel_state(i);
-            let r = s.rotation.to_rotation_matrix();
-            let row = r.matrix().row(2).transpose();
-            let lowest = self.vessels[i]
-                .model
-                .mesh
-                .vertices
-                .iter()
-                .map(|v| row.dot(v))
-                .fold(f64::INFINITY, f64::min)
-                + s.position.z;
-            below.push((
-                format!("vessel {}", self.vessels[i].model.id),
-                -depth - lowest,
-            ));
+            let (lowest, _) = hull_heights(&self.vessels[i].model.mesh, &self.vessel_state(i));
+            if lowest < -depth {
+                below.push((
+                    format!("vessel {}", self.vessels[i].model.id),
+                    -depth - lowest,
+                ));
+            }
         }
         for i in 0..self.loads.len() {
             let l = &self.loads[i].model;
             let half = l.size.map_or(l.radius, |b| b.z / 2.0);
             let lowest = self.load_state(i).position.z - half;
-            below.push((format!("load {}", l.id), -depth - lowest));
+            if lowest < -depth {
+                below.push((format!("load {}", l.id), -depth - lowest));
+            }
         }
         for (who, by) in below {
-            if by > 0.0 {
-                let e = self.floor_hits.entry(who).or_insert((self.t, 0.0));
-                e.1 = e.1.max(by);
-            }
+            let e = self.floor_hits.entry(who).or_insert((self.t, 0.0));
+            e.1 = e.1.max(by);
         }
     }
 

@@ -138,19 +138,26 @@ fn barge_free_decay_matches_the_6dof_reference() {
     }
 }
 
-#[test]
-fn closed_form_excitation_reproduces_jensen_amplitudes_on_px121() {
+/// PX121 with closed-form excitation in a regular wave of `period` (s) and `heading` (deg),
+/// run 240 s: its measured (heave m, roll rad, pitch rad) half ranges from `from` (s) on and
+/// Jensen's amplitudes (the same order).
+fn closed_form_run(
+    period: f64,
+    heading: f64,
+    roll_ratio: f64,
+    ramp: f64,
+    from: f64,
+) -> ([f64; 3], [f64; 3]) {
     let v = json!({
         "name": "cf",
-        "environment": { "waves": { "type": "regular", "amplitude_m": 1.0, "period_s": 7.0, "heading_deg": 135 } },
+        "environment": { "waves": { "type": "regular", "amplitude_m": 1.0, "period_s": period, "heading_deg": heading } },
         "vessels": [ {
             "id": "psv", "spec": spec_path("PX121"), "excitation": "closed_form",
-            "damping": { "heave_ratio": 0.2, "roll_ratio": 0.15, "pitch_ratio": 0.2 }
+            "damping": { "heave_ratio": 0.2, "roll_ratio": roll_ratio, "pitch_ratio": 0.2 }
         } ],
-        "simulation": { "dt_s": 0.01, "duration_s": 240 },
+        "simulation": { "dt_s": 0.01, "duration_s": 240, "ramp_s": ramp },
         "output": { "sample_dt_s": 0.05 }
     });
-    // T = 7 s, 135° (the shipped scene's 9 s wave is the next test).
     let (ts, w) = run(&v);
     let r = &w
         .vessel_models()
@@ -161,56 +168,43 @@ fn closed_form_excitation_reproduces_jensen_amplitudes_on_px121() {
         .unwrap()
         .motion
         .response;
-    // Steady state over the last 60 s: transients have decayed by e^{−ζωt} < 1e-3.
-    let heave = half_range(&window(&ts, "psv.heave_m", 180.0));
-    let roll = half_range(&window(&ts, "psv.roll_deg", 180.0)).to_radians();
-    let pitch = half_range(&window(&ts, "psv.pitch_deg", 180.0)).to_radians();
-    assert_relative_eq!(heave, r.heave_amp(), max_relative = 0.05);
-    assert_relative_eq!(pitch, r.pitch_amp(), max_relative = 0.05);
-    assert_relative_eq!(roll, r.roll_amp(), max_relative = 0.05);
+    let half = |c: &str| half_range(&window(&ts, c, from));
+    (
+        [
+            half("psv.heave_m"),
+            half("psv.roll_deg").to_radians(),
+            half("psv.pitch_deg").to_radians(),
+        ],
+        [r.heave_amp(), r.roll_amp(), r.pitch_amp()],
+    )
+}
+
+#[test]
+fn closed_form_excitation_reproduces_jensen_amplitudes_on_px121() {
+    // T = 7 s, 135° (the shipped scene's 9 s wave is the next test). Steady state over the
+    // last 60 s: transients have decayed by e^{−ζωt} < 1e-3.
+    let ([heave, roll, pitch], [h, r, p]) = closed_form_run(7.0, 135.0, 0.15, 0.0, 180.0);
+    assert_relative_eq!(heave, h, max_relative = 0.05);
+    assert_relative_eq!(pitch, p, max_relative = 0.05);
+    assert_relative_eq!(roll, r, max_relative = 0.05);
 }
 
 #[test]
 fn closed_form_excitation_in_the_shipped_wave_turns_with_the_ship() {
-    // The shipped `psv_regular_waves` wave (T = 9 s, 150°). Its moments were applied about the
-    // starting heading's axes: the PSV yaws by several degrees over the run, and a share of the
-    // (large) pitch moment went into roll: 13.9° of roll against Jensen's 1.36° (found by
-    // hostile testing; the test above, at 7 s, had taken it for parametric roll).
-    let v = json!({
-        "name": "cf9",
-        "environment": { "waves": { "type": "regular", "amplitude_m": 1.0, "period_s": 9.0, "heading_deg": 150 } },
-        "vessels": [ {
-            "id": "psv", "spec": spec_path("PX121"), "excitation": "closed_form",
-            "damping": { "heave_ratio": 0.2, "roll_ratio": 0.1, "pitch_ratio": 0.2 }
-        } ],
-        "simulation": { "dt_s": 0.01, "duration_s": 240, "ramp_s": 20 },
-        "output": { "sample_dt_s": 0.05 }
-    });
-    let (ts, w) = run(&v);
-    let r = &w
-        .vessel_models()
-        .next()
-        .unwrap()
-        .closed_form
-        .as_ref()
-        .unwrap()
-        .motion
-        .response;
-    let heave = half_range(&window(&ts, "psv.heave_m", 160.0));
-    let roll = half_range(&window(&ts, "psv.roll_deg", 160.0)).to_radians();
-    let pitch = half_range(&window(&ts, "psv.pitch_deg", 160.0)).to_radians();
+    // The shipped `psv_regular_waves` wave (T = 9 s, 150°, its damping and a 20 s ramp). Its
+    // moments were applied about the starting heading's axes: the PSV yaws by several degrees
+    // over the run, and a share of the (large) pitch moment went into roll: 13.9° of roll
+    // against Jensen's 1.36° (found by hostile testing; the test above, at 7 s, had taken it
+    // for parametric roll).
+    let ([heave, roll, pitch], [h, r, p]) = closed_form_run(9.0, 150.0, 0.1, 20.0, 160.0);
     // Heave and pitch: the engine's mesh hydrostatics about the trimmed (4.9°) and heeled
     // (−2.8°) floating condition against the closed form's even keel, and the yaw drift
     // (about 6°) turning the relative heading: measured 2 % and 5 %.
-    assert_relative_eq!(heave, r.heave_amp(), max_relative = 0.05);
-    assert_relative_eq!(pitch, r.pitch_amp(), max_relative = 0.08);
-    // Roll, small at 150° (1.4°), takes the most from both: measured 34 % above; the old axes
+    assert_relative_eq!(heave, h, max_relative = 0.05);
+    assert_relative_eq!(pitch, p, max_relative = 0.08);
+    // Roll, small at 150° (1.4°), takes the most from both: measured 30 % above; the old axes
     // gave ten times.
-    assert!(
-        roll > 0.8 * r.roll_amp() && roll < 1.5 * r.roll_amp(),
-        "{roll} vs {}",
-        r.roll_amp()
-    );
+    assert!(roll > 0.8 * r && roll < 1.5 * r, "{roll} vs {r}");
 }
 
 fn aframe_scene(motion: &str, waves: Value, swing: [f64; 2], rope: f64, duration: f64) -> Value {

@@ -21,6 +21,14 @@ fn ctrl_c(pid: u32) {
     assert!(ok.success());
 }
 
+/// Waits (up to 60 s) until a run streams rows into its staging folder `staging`.
+fn streaming(staging: &Path) {
+    let t0 = std::time::Instant::now();
+    while !staging.join("timeseries.csv").exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+}
+
 fn keel_cmd() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_keel"));
     c.current_dir(env!("CARGO_MANIFEST_DIR"));
@@ -144,10 +152,7 @@ fn an_interrupted_run_keeps_a_complete_record_marked_interrupted() {
         .unwrap();
     // Wait until the run is streaming rows into its staging folder, then send Ctrl-C.
     let staging = dir.path().join(format!(".out.partial-{}", child.id()));
-    let t0 = std::time::Instant::now();
-    while !staging.join("timeseries.csv").exists() && t0.elapsed().as_secs() < 60 {
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
+    streaming(&staging);
     std::thread::sleep(std::time::Duration::from_millis(1500));
     ctrl_c(child.id());
     let done = child.wait_with_output().unwrap();
@@ -206,10 +211,7 @@ fn signals_the_parent_ignored_stay_ignored_by_a_run() {
         .unwrap();
     // `exec` keeps the shell's process: the staging folder is named after it.
     let staging = dir.path().join(format!(".out.partial-{}", child.id()));
-    let t0 = std::time::Instant::now();
-    while !staging.join("timeseries.csv").exists() && t0.elapsed().as_secs() < 60 {
-        std::thread::sleep(std::time::Duration::from_millis(50));
-    }
+    streaming(&staging);
     let pid = child.id().to_string();
     let signal = |name: &str| {
         let ok = Command::new("kill").args([name, &pid]).status().unwrap();
