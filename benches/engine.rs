@@ -95,6 +95,8 @@ fn world(n: usize, waves: serde_json::Value) -> keel::sim::SimWorld {
 }
 
 fn engine(c: &mut Criterion) {
+    // As the binary does: the thread that steps is one of the pool's threads.
+    keel::sim::join_thread_pool();
     let wave =
         json!({ "type": "regular", "amplitude_m": 1.0, "period_s": 9.0, "heading_deg": 150 });
     for (n, waves) in [
@@ -114,6 +116,30 @@ fn engine(c: &mut Criterion) {
         let name = format!("step/{n}_psv_{}", if calm { "calm" } else { "waves" });
         c.bench_function(&name, |b| {
             b.iter(|| black_box(&mut w).step().expect("steps"))
+        });
+    }
+    // The baseline of the thread that joins the pool: many hulls stepped from a thread outside
+    // a pool of as many threads, which hands each step's force models to the pool and sleeps
+    // until they are done (as every step did before `join_thread_pool`).
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(rayon::current_num_threads())
+        .build()
+        .expect("pool");
+    for (n, waves) in [
+        (100, serde_json::Value::Null),
+        (
+            10,
+            json!({ "type": "regular", "amplitude_m": 1.0, "period_s": 9.0, "heading_deg": 150 }),
+        ),
+    ] {
+        let calm = waves.is_null();
+        let mut w = world(n, waves);
+        let name = format!(
+            "step/{n}_psv_{}_handed_off",
+            if calm { "calm" } else { "waves" }
+        );
+        c.bench_function(&name, |b| {
+            b.iter(|| pool.install(|| black_box(&mut w).step().expect("steps")))
         });
     }
 }

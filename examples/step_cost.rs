@@ -36,6 +36,8 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     }
     keel::forces::froude_krylov::use_portable_lanes(portable);
+    // As the binary does: this thread is one of the pool's.
+    keel::sim::join_thread_pool();
     let world = keel::scene::load(&path, &[]).and_then(|sc| keel::runner::build_world(&sc));
     let mut world = match world {
         Ok(w) => w,

@@ -211,6 +211,58 @@ impl Sums {
         }
     }
 
+    /// [`Sums::leaf`] without the wetted area and the waterplane, from each triangle's corners
+    /// and its `tn` = (T, N) of [`Clipper`] (so 6 dV = T − o·N with no cross product): a wholly
+    /// wet triangle adds 6 dV and 6 dV (P − 3o); one with a single wet corner a, the part
+    /// (a, a + s (b − a), a + u (c − a)) cut off at the plane, whose 6 dV is s u times the
+    /// whole's (the terms in a × a and a × (c − a) vanish against a); one with a single dry
+    /// corner d, the whole less that part at d. The same integrals as `leaf` to round-off.
+    #[inline]
+    fn leaf_volume(&mut self, tris: &[[Vector3<f64>; 3]], tn: &[[f64; 4]]) {
+        let (n, o, d) = (self.n, self.o, self.offset);
+        let o3 = 3.0 * o;
+        for ([a, b, c], tn) in tris.iter().zip(tn) {
+            let (ha, hb, hc) = (n.dot(a) - d, n.dot(b) - d, n.dot(c) - d);
+            let mask = (ha <= 0.0) as u8 | ((hb <= 0.0) as u8) << 1 | ((hc <= 0.0) as u8) << 2;
+            if mask == 0 {
+                continue;
+            }
+            // 6 dV of the whole triangle from o.
+            let v = tn[0] - (o.x * tn[1] + o.y * tn[2] + o.z * tn[3]);
+            match mask {
+                7 => {
+                    self.vol6 += v;
+                    self.mom += v * (a + b + c - o3);
+                }
+                1 | 2 | 4 => {
+                    // One wet corner, put first (the corners turned, not reversed).
+                    let (a, b, c, ha, hb, hc) = match mask {
+                        1 => (a, b, c, ha, hb, hc),
+                        2 => (b, c, a, hb, hc, ha),
+                        _ => (c, a, b, hc, ha, hb),
+                    };
+                    let (s, u) = (ha / (ha - hb), ha / (ha - hc));
+                    let w = s * u * v;
+                    self.vol6 += w;
+                    self.mom += w * (3.0 * a - o3 + s * (b - a) + u * (c - a));
+                }
+                _ => {
+                    // One dry corner e, put first: the whole less the dry part at e.
+                    let (e, a, b, he, ha, hb) = match mask {
+                        6 => (a, b, c, ha, hb, hc),
+                        5 => (b, c, a, hb, hc, ha),
+                        _ => (c, a, b, hc, ha, hb),
+                    };
+                    let (s, u) = (he / (he - ha), he / (he - hb));
+                    let w = s * u * v;
+                    self.vol6 += v - w;
+                    self.mom +=
+                        v * (e + a + b - o3) - w * (3.0 * e - o3 + s * (a - e) + u * (b - e));
+                }
+            }
+        }
+    }
+
     /// Adds the closed form in o of the sums `wet` of wholly wet triangles (see [`Clipper`]),
     /// with their area if `AREA`.
     fn closed_form<const AREA: bool>(&mut self, wet: &ClusterSums) {
@@ -300,6 +352,9 @@ pub struct ClipIndex {
     /// The corners of the triangles in cluster order (a sub-cluster's span indexes this), m:
     /// the triangles a clip cuts are read in a row.
     corners: Vec<[Vector3<f64>; 3]>,
+    /// Per triangle of `corners`: its T = a·(b×c) (m³) and N = a×b + b×c + c×a (m², three
+    /// numbers; see [`Clipper`]).
+    tn: Vec<[f64; 4]>,
     /// The clusters; a cluster's span indexes `subs`.
     clusters: Level,
     /// The clusters' sub-clusters (triangles ordered by height within each cluster).
@@ -571,6 +626,14 @@ impl ClipIndex {
         ClipIndex {
             id: BUILT.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             corners: order.iter().map(|&t| mesh.corners(t as usize)).collect(),
+            tn: order
+                .iter()
+                .map(|&t| {
+                    let [a, b, c] = mesh.corners(t as usize);
+                    let nn = a.cross(&b) + b.cross(&c) + c.cross(&a);
+                    [a.dot(&b.cross(&c)), nn.x, nn.y, nn.z]
+                })
+                .collect(),
             clusters,
             subs,
             lo: glo,
@@ -688,7 +751,12 @@ impl ClipIndex {
                     },
                     Side::Cut => {
                         let [t0, t1] = self.subs.spans[sc];
-                        sums.leaf::<AREA, LID>(&self.corners[t0 as usize..t1 as usize]);
+                        let span = t0 as usize..t1 as usize;
+                        if AREA || LID {
+                            sums.leaf::<AREA, LID>(&self.corners[span]);
+                        } else {
+                            sums.leaf_volume(&self.corners[span.clone()], &self.tn[span]);
+                        }
                     }
                 }
             }

@@ -280,6 +280,24 @@ fn body_state(rb: &RigidBody, o: &Vector3<f64>) -> BodyState {
     }
 }
 
+/// Makes the calling thread one of the threads of rayon's global pool, the pool on which
+/// [`SimWorld::step`] evaluates the force models of several free vessels in parallel; the pool
+/// has `RAYON_NUM_THREADS` threads in all, or as many as the machine has cores. A step taken on
+/// this thread then splits its vessels between this thread and the pool's others, rather than
+/// handing them all to the pool and sleeping until they are done (on 2 cores, 100 PSVs in still
+/// water: about 12 % less time per step, measured; see `benches/engine.rs`). The results are
+/// the same bits either way.
+///
+/// Call it once, early, from the thread that steps the worlds (the binary calls it from its
+/// main thread), and keep that thread alive: parallel work started on other threads gets the
+/// pool's other threads only. False (and nothing changed) if the global pool was already built.
+pub fn join_thread_pool() -> bool {
+    rayon::ThreadPoolBuilder::new()
+        .use_current_thread()
+        .build_global()
+        .is_ok()
+}
+
 impl SimWorld {
     /// Builds the world with the default [`EngineParams`]. `initial[i]` = (heave m, roll,
     /// pitch, yaw rad) offsets of vessel i.

@@ -747,5 +747,13 @@ proptest::proptest! {
         for (p, q) in [(a.awp, b.awp), (a.i_t, b.i_t), (a.i_l, b.i_l)] {
             proptest::prop_assert!((p - q).abs() <= 1e-9 * q.abs().max(1.0), "{a:?} vs {b:?}");
         }
+        // The buoyancy-only clip (cut triangles from their closed-form sums, the part cut off at
+        // a lone corner scaled from the whole) to the same round-off.
+        let tris = keel::hydrostatics::clip::Tris::of(&mesh);
+        let (v, c) = keel::hydrostatics::clip::ClipIndex::new(tris).volume_and_centroid(tris, &plane);
+        proptest::prop_assert!((v - b.volume).abs() <= 1e-10 * full, "{v} vs {b:?}");
+        if b.volume > 1.0 {
+            proptest::prop_assert!((c - b.centroid).norm() <= 1e-7, "{c:?} vs {b:?}");
+        }
     }
 }

@@ -717,6 +717,37 @@ fn many_hulls_step_identically_on_one_and_two_threads() {
 }
 
 #[test]
+fn the_binary_writes_the_same_bytes_on_one_two_and_three_threads() {
+    // The binary's main thread is one of rayon's pool (`sim::join_thread_pool`) and takes its
+    // own share of the vessels' force models: the record must not depend on how many threads
+    // share them (three: more threads than this machine's two cores).
+    let dir = tempfile::tempdir().unwrap();
+    let csv = |threads: &str| {
+        let out = dir.path().join(threads);
+        let run = Command::new(env!("CARGO_BIN_EXE_keel"))
+            .args(["run", "scenes/multibody_regular_waves.json", "--out"])
+            .arg(&out)
+            .args(["--duration", "10"])
+            .env("RAYON_NUM_THREADS", threads)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        std::fs::read(out.join("timeseries.csv")).unwrap()
+    };
+    let one = csv("1");
+    assert!(one.len() > 1000, "{} bytes", one.len());
+    assert!(
+        one == csv("2") && one == csv("3"),
+        "the record depends on the thread count"
+    );
+}
+
+#[test]
 fn vessels_of_one_design_share_their_prepared_mesh_and_keep_their_own_state() {
     // Two PX121s share what is prepared for their mesh (the clip's clusters, the
     // Froude–Krylov geometry); the barge has its own. Each keeps its own state: the heaved
