@@ -33,9 +33,12 @@ fn main() -> ExitCode {
         });
         signals::ignore(&ignored);
     }
-    // This thread steps the worlds: it takes its share of the vessels' force models itself
-    // instead of handing them to the pool and waiting.
-    keel::sim::join_thread_pool();
+    // `run` and `view` step their world on this thread: it takes its share of the vessels'
+    // force models itself instead of handing them to the pool and waiting. (The other
+    // commands start no pool: a sweep's cases run on its own.)
+    if matches!(cli.command, args::Command::Run(_) | args::Command::View(_)) {
+        keel::sim::join_thread_pool();
+    }
     let mut warnings = Vec::new();
     let result = commands::run(&cli.command, &mut warnings);
     // The result on stdout, warnings (also those found before a failure) and errors on stderr.
