@@ -72,6 +72,25 @@
 //! Re-counted on 2026-12-17 after the step gained its capsize, sinking, sea-floor and
 //! breaking-load checks: `psv_regular_waves` 201,960 instructions per step (201.7 k before),
 //! 100 calm PSVs 3.18 M (3.19 M): within the counts' own scatter.
+//! 2026-12-17, on an AMD EPYC 2-core machine in a fast window: the stepping thread joins the
+//! pool (`sim::join_thread_pool`, as the binary's `run` does) and the buoyancy-only still-water
+//! clip takes its cut triangles from their closed-form sums (the clip alone, timed in a loop of
+//! 20,000 at a settled PX121's pose: 2.41 → 1.80 µs, best of 30 rounds, alternating builds).
+//! `step/*_handed_off` is the baseline of the first: the same world stepped from outside a
+//! pool of as many threads, as every step was before. Full run (medians): 1_psv_calm 4.68 µs,
+//! 10_psv_calm 19.6 µs, 100_psv_calm 181 µs (55× real time; handed off 199 µs, 1.10×),
+//! 1_psv_waves 20.1 µs (498× real time; 4.3× the calm step), 10_psv_waves 129 µs (77×; handed
+//! off 195 µs, 1.51×), psv_irregular_seas 89.1 µs (112×; portable lanes 136 µs). Two runs of
+//! the calm ones alone just before: 100_psv_calm 167 and 164 µs (60–61×; handed off 213 and
+//! 174 µs), 1_psv_calm 4.43 and 4.41 µs; and of the wave ones: 10_psv_waves 114 µs (88×;
+//! handed off 141 µs). Tried and left out: the sub-clusters' box tests four at a time in
+//! `wide`'s lanes (the clip 1.80 → 2.44 µs: two SSE2 halves and the lanes' masks cost more than
+//! the tests), cut triangles without a branch on their wet corners (1.80 → 3.09 µs: near a
+//! settled hull the branches are predicted), a certificate that skips the box tests while the
+//! plane stays within the boxes' least margin (the least margin of a settled PX121 is 5e-8 m,
+//! so it never held), the vessels' states and after-step work in parallel as well (no gain: a
+//! second hand-over per step to a pool thread that has gone to sleep meanwhile), and a
+//! one-component Froude–Krylov pressure in scalars (0.5 % fewer instructions).
 
 use std::hint::black_box;
 
