@@ -1040,11 +1040,16 @@ fn check_dt(scene: &Scene, models: &[VesselModel], loads: &[LoadModel]) -> Resul
         // a step longer than the load's time constant m/c overshoots and grows without bound.
         let c = l.wire.damping_n_s_m;
         if c > 0.0 && dt > l.mass / c {
+            let fix = if l.mass / c < crate::scene::DT_RANGE_S.0 {
+                below_smallest_step("less wire damping or a heavier load")
+            } else {
+                "use a smaller dt_s, or less wire damping".to_string()
+            };
             return Err(Error::spec(
                 &scene.file,
                 "simulation.dt_s",
                 format!(
-                    "{dt} s is too large for load {}'s wire damping of {c:.4e} N·s/m on {:.4e} kg: a step must be at most the time constant m/c = {:.4e} s (use a smaller dt_s, or less wire damping)",
+                    "{dt} s is too large for load {}'s wire damping of {c:.4e} N·s/m on {:.4e} kg: a step must be at most the time constant m/c = {:.4e} s ({fix})",
                     l.id,
                     l.mass,
                     l.mass / c
@@ -1052,20 +1057,38 @@ fn check_dt(scene: &Scene, models: &[VesselModel], loads: &[LoadModel]) -> Resul
             ));
         }
     }
-    if dt > shortest.0 / MIN_STEPS_PER_PERIOD {
+    let most = shortest.0 / MIN_STEPS_PER_PERIOD;
+    if dt > most {
+        let fix = if most < crate::scene::DT_RANGE_S.0 {
+            format!(
+                "; {}",
+                below_smallest_step(if shortest.1.starts_with("load") {
+                    "a longer period: a longer or softer wire, or a heavier load"
+                } else {
+                    "a longer natural period: another loading, radius of gyration or scale"
+                })
+            )
+        } else {
+            String::new()
+        };
         return Err(Error::spec(
             &scene.file,
             "simulation.dt_s",
             format!(
-                "{dt} s is too large for {} of {:.4e} s: use at most {:.4e} s (1/{} of it)",
-                shortest.1,
-                shortest.0,
-                shortest.0 / MIN_STEPS_PER_PERIOD,
-                MIN_STEPS_PER_PERIOD
+                "{dt} s is too large for {} of {:.4e} s: use at most {most:.4e} s (1/{} of it){fix}",
+                shortest.1, shortest.0, MIN_STEPS_PER_PERIOD
             ),
         ));
     }
     Ok(())
+}
+
+/// What to say when the step a scene would need is below the smallest it may ask for.
+fn below_smallest_step(what: &str) -> String {
+    format!(
+        "that is below the smallest step a scene may ask for, {:e} s: the scene needs {what}",
+        crate::scene::DT_RANGE_S.0
+    )
 }
 
 /// The recorded time series.

@@ -312,7 +312,9 @@ def sweep(sweep_file: "os.PathLike[str] | str", client: Any = None, out: Optiona
         futures = client.map(_sweep_case, [path] * n, list(range(n)), pure=False)
         results = client.gather(futures)
         text = _call(_keel.sweep_table, path, results)
-    return pd.read_csv(io.StringIO(text))
+    # The error column is text: empty for a case that ran (pandas would read a column of empty
+    # cells as NaN).
+    return pd.read_csv(io.StringIO(text), converters={"error": str})
 
 
 def _sweep_case(path: str, index: int) -> str:

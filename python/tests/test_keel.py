@@ -126,6 +126,8 @@ def test_a_sweep_on_a_dask_cluster_equals_the_local_run():
         remote = keel.sweep(path, client=client)
     assert local.equals(remote)
     assert len(local) == 18 and "heave_pass" in local.columns
+    # Every case ran: the error column is empty text, not NaN.
+    assert local["error"].tolist() == [""] * 18
 
 
 def test_hostile_python_inputs_are_clear_errors(tmp_path):

@@ -100,7 +100,7 @@ fn rows(
             continue;
         }
         let vals: std::result::Result<Vec<f64>, _> =
-            line.split_whitespace().map(str::parse::<f64>).collect();
+            line.split_whitespace().map(fortran_number).collect();
         let vals = vals.map_err(|_| {
             Error::spec(
                 &file,
@@ -126,6 +126,16 @@ fn rows(
         out.push((n + 1, vals));
     }
     Ok(out)
+}
+
+/// A number as Fortran writes it: with an E or a D exponent (`1.5D+02`, as WAMIT's double
+/// precision output may have it).
+fn fortran_number(s: &str) -> std::result::Result<f64, std::num::ParseFloatError> {
+    if s.contains(['D', 'd']) {
+        s.replace(['D', 'd'], "E").parse()
+    } else {
+        s.parse()
+    }
 }
 
 /// A line as an error shows it: trimmed, control characters escaped (an ESC recoloured the

@@ -560,6 +560,9 @@ pub struct SimulationSpec {
     pub engine: EngineParams,
 }
 
+/// The range of `simulation.dt_s` a scene may ask for, s.
+pub const DT_RANGE_S: (f64, f64) = (1e-5, 1.0);
+
 /// Default largest winch line speed, m/s (a typical offshore lifting winch).
 pub const DEFAULT_WINCH_SPEED_M_S: f64 = 1.5;
 /// Default largest winch line acceleration, m/s² (an offshore lifting winch: 0.3–0.5; a
@@ -1028,7 +1031,7 @@ fn check(s: &Scene) -> Result<()> {
     )?;
     pos("output.sample_dt_s", sp.output.sample_dt_s)?;
     let dt = sp.simulation.dt_s;
-    within("simulation.dt_s".into(), dt, 1e-5, 1.0)?;
+    within("simulation.dt_s".into(), dt, DT_RANGE_S.0, DT_RANGE_S.1)?;
     sp.simulation
         .engine
         .check()

@@ -507,6 +507,8 @@ impl SimWorld {
                 stretch = (net / k).max(0.0);
             }
             let p = tip + down * (len + stretch);
+            // What the first sample records, before a step has looked at the water.
+            let submerged = l.hydro.fraction(p.z, sea.elevation(p.x, p.y, 0.0));
             let rb = RigidBodyBuilder::dynamic()
                 .translation(vec_to_glam(&(p - origin)))
                 .linvel(vec_to_glam(&v_tip))
@@ -552,7 +554,7 @@ impl SimWorld {
                 accel: Vector3::zeros(),
                 prev_tip_vel: v_tip,
                 tension: k * stretch,
-                submerged: 0.0,
+                submerged,
                 wire_force: Vector3::zeros(),
                 extra_mass: 0.0,
                 stats,

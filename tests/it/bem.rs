@@ -15,6 +15,31 @@ fn wamit() -> HydroDatabase {
 }
 
 #[test]
+fn wamit_files_with_fortran_d_exponents_read_as_with_e() {
+    // The same database written with double-precision exponents (1.234D+02, as Fortran's D
+    // format writes them) reads to the same numbers, bit for bit.
+    let dir = tempfile::tempdir().unwrap();
+    let mut changed = 0;
+    for ext in ["1", "3", "3fk", "3sc", "hst"] {
+        let text = std::fs::read_to_string(repo(&format!("specs/bem/box_case_A.{ext}"))).unwrap();
+        let d = text.replace("e+", "D+").replace("e-", "d-");
+        changed += (d != text) as usize;
+        std::fs::write(dir.path().join(format!("box_case_A.{ext}")), d).unwrap();
+    }
+    assert!(changed >= 4, "the files had no E exponents to rewrite");
+    let opts = bem::wamit::WamitOptions {
+        reference_point: Vector3::new(0.0, 0.0, -1.0),
+        ..Default::default()
+    };
+    let d = bem::wamit::read_with(&dir.path().join("box_case_A.1"), &opts).unwrap();
+    let e = wamit();
+    assert_eq!(d.omega, e.omega);
+    assert_eq!(d.added_mass, e.added_mass);
+    assert_eq!(d.damping, e.damping);
+    assert_eq!(d.excitation, e.excitation);
+}
+
+#[test]
 fn ogilvie_gives_the_database_back_from_the_impulse_responses() {
     let db = wamit();
     db.check().unwrap();

@@ -576,6 +576,77 @@ fn heave_compensation_takes_the_expected_share_out_of_the_load_motion() {
 }
 
 #[test]
+fn a_step_below_the_smallest_accepted_is_not_suggested() {
+    // A 1 kg load on 0.2 m of a wire of EA 1e10 N bounces with a period of 28 µs: the step it
+    // needs (1/20 of that) is below the smallest a scene may ask for, so the message says what
+    // to change in the scene rather than suggesting a step that would be refused (exit 2).
+    let dir = tempfile::tempdir().unwrap();
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_keel"))
+        .args([
+            "run",
+            "scenes/psv_splash_zone_lowering.json",
+            "--duration",
+            "1",
+        ])
+        .args(["--set", "equipment.0.load.mass_kg=1"])
+        .args(["--set", "equipment.0.wire.ea_n=1e10"])
+        .args(["--set", "equipment.0.load.rope_length_m=0.2"])
+        .args(["--set", "equipment.0.load.volume_m3=0.0001"])
+        .args(["--set", "equipment.0.load.size_m=[0.1,0.1,0.1]", "--out"])
+        .arg(dir.path().join("x"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("simulation.dt_s")
+            && err.contains("below the smallest step a scene may ask for, 1e-5 s")
+            && err.contains("softer wire"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_load_that_starts_under_water_is_recorded_under_water_from_the_first_row() {
+    // The module hung 30 m below the A-frame's tip (about 10 m under water): its first sample,
+    // taken before any step, records it wholly submerged as every later one does (it was 0).
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("deep");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_keel"))
+        .args([
+            "run",
+            "scenes/psv_splash_zone_lowering.json",
+            "--duration",
+            "1",
+            "--set",
+            "equipment.0.load.rope_length_m=30",
+            "--out",
+        ])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let frac = header
+        .iter()
+        .position(|h| *h == "module.submerged_fraction")
+        .unwrap();
+    let column: Vec<f64> = lines
+        .map(|l| l.split(',').nth(frac).unwrap().parse().unwrap())
+        .collect();
+    assert!(column.len() > 10, "{} rows", column.len());
+    assert!(column.iter().all(|&f| f == 1.0), "{column:?}");
+}
+
+#[test]
 fn the_splash_zone_lowering_writes_the_lift_channels_and_hook_load_statistics() {
     // The shipped scene, cut at 42 s: the module has entered the water (from 31.6 s).
     let dir = tempfile::tempdir().unwrap();
