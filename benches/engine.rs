@@ -76,8 +76,10 @@
 //! pool (`sim::join_thread_pool`, as the binary's `run` does) and the buoyancy-only still-water
 //! clip takes its cut triangles from their closed-form sums (the clip alone, timed in a loop of
 //! 20,000 at a settled PX121's pose: 2.41 → 1.80 µs, best of 30 rounds, alternating builds).
-//! `step/*_handed_off` is the baseline of the first: the same world stepped from outside a
-//! pool of as many threads, as every step was before. Full run (medians): 1_psv_calm 4.68 µs,
+//! `step/*_handed_off` is the baseline of the first: the same world stepped through a second
+//! pool of as many threads, which the bench's thread hands each step to and waits for, as
+//! every step was before (it waits as a thread of the global pool now, spinning a while before
+//! it sleeps, where before it slept at once: close to the old hand-over, not the same). Full run (medians): 1_psv_calm 4.68 µs,
 //! 10_psv_calm 19.6 µs, 100_psv_calm 181 µs (55× real time; handed off 199 µs, 1.10×),
 //! 1_psv_waves 20.1 µs (498× real time; 4.3× the calm step), 10_psv_waves 129 µs (77×; handed
 //! off 195 µs, 1.51×), psv_irregular_seas 89.1 µs (112×; portable lanes 136 µs). Two runs of

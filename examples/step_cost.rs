@@ -9,7 +9,9 @@
 //! divide the difference of the totals by 2N, e.g.
 //! `RAYON_NUM_THREADS=1 valgrind --tool=callgrind target/release/examples/step_cost
 //! scenes/psv_regular_waves.json 100 100` and `… 100 300`. `--portable` takes the wave loads'
-//! portable four-lane arithmetic instead of AVX (the same results).
+//! portable four-lane arithmetic instead of AVX (the same results). The stepping thread joins
+//! the pool as the binary's does (`sim::join_thread_pool`), but not with one thread in all: the
+//! one-thread counts are taken as before, a hand-over to the pool's one thread included.
 
 use std::path::PathBuf;
 use std::process::ExitCode;

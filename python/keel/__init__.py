@@ -312,9 +312,11 @@ def sweep(sweep_file: "os.PathLike[str] | str", client: Any = None, out: Optiona
         futures = client.map(_sweep_case, [path] * n, list(range(n)), pure=False)
         results = client.gather(futures)
         text = _call(_keel.sweep_table, path, results)
-    # The error column is text: empty for a case that ran (pandas would read a column of empty
-    # cells as NaN).
-    return pd.read_csv(io.StringIO(text), converters={"error": str})
+    table = pd.read_csv(io.StringIO(text))
+    # The error column is text: empty for a case that ran (pandas reads an empty cell as NaN,
+    # and a column of them as numbers).
+    table["error"] = ["" if pd.isna(e) else str(e) for e in table["error"]]
+    return table
 
 
 def _sweep_case(path: str, index: int) -> str:

@@ -868,6 +868,53 @@ mod tests {
     }
 
     #[test]
+    fn planes_through_vertices_and_edges_clip_the_cube_exactly() {
+        // The 2 m cube under planes that pass through its vertices (a height exactly 0, where
+        // a corner's side is decided by ≤) and edges: the buoyancy-only clip equals the clip
+        // with area and waterplane, and both the closed forms (x + y + z ≤ t: t³/6 less the
+        // corners cut beyond the faces), to 1e-12 (round-off of a dozen terms of size 8).
+        let (v, t) = cube(2.0);
+        let tris = Tris {
+            vertices: &v,
+            triangles: &t,
+        };
+        let index = ClipIndex::new(tris);
+        let corner = |t: f64| {
+            let c = |x: f64| x.max(0.0).powi(3) / 6.0;
+            c(t) - 3.0 * c(t - 2.0) + 3.0 * c(t - 4.0) - c(t - 6.0)
+        };
+        let diag = Vector3::new(1.0, 1.0, 1.0).normalize();
+        let mut cases: Vec<(Vector3<f64>, f64, f64)> = [0.0, 1.0, 2.0]
+            .iter()
+            .map(|&h| (Vector3::z(), h, 4.0 * h))
+            .collect();
+        for k in 0..=6 {
+            let t = k as f64;
+            cases.push((diag, t / 3f64.sqrt(), corner(t)));
+        }
+        // Through the edge x = z = 0 and across the cube: half of it, then all.
+        let edge = Vector3::new(1.0, 0.0, 1.0).normalize();
+        cases.push((edge, 2.0 / 2f64.sqrt(), 4.0));
+        cases.push((edge, 4.0 / 2f64.sqrt(), 8.0));
+        for (normal, offset, volume) in cases {
+            let plane = Waterplane { normal, offset };
+            let (vol, c) = index.volume_and_centroid(tris, &plane);
+            let full = index.submerged(tris, &plane, true);
+            assert!(
+                (vol - volume).abs() < 1e-12,
+                "{normal:?} {offset}: {vol} vs {volume}"
+            );
+            assert!((full.volume - volume).abs() < 1e-12, "{normal:?} {offset}");
+            if volume > 0.0 {
+                assert!(
+                    (c - full.centroid).norm() < 1e-12,
+                    "{normal:?} {offset}: {c:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn a_memo_is_not_taken_for_another_index() {
         // Two cubes of the same topology (so the same clusters and, wholly immersed, the same
         // wet set) through one memo: each gets its own volume (1 and 8 m³, exact to 1e-12).

@@ -284,18 +284,33 @@ fn body_state(rb: &RigidBody, o: &Vector3<f64>) -> BodyState {
 /// [`SimWorld::step`] evaluates the force models of several free vessels in parallel; the pool
 /// has `RAYON_NUM_THREADS` threads in all, or as many as the machine has cores. A step taken on
 /// this thread then splits its vessels between this thread and the pool's others, rather than
-/// handing them all to the pool and sleeping until they are done (on 2 cores, 100 PSVs in still
-/// water: about 12 % less time per step, measured; see `benches/engine.rs`). The results are
-/// the same bits either way.
+/// handing them all to the pool and sleeping until they are done (on 2 cores, measured in
+/// `benches/engine.rs`: 10 PSVs in waves 129 against 195 µs per step, 100 in still water 181
+/// against 199 µs). The results are the same bits either way.
 ///
-/// Call it once, early, from the thread that steps the worlds (the binary calls it from its
-/// main thread), and keep that thread alive: parallel work started on other threads gets the
-/// pool's other threads only. False (and nothing changed) if the global pool was already built.
+/// Call it once, early, from the thread that steps the worlds (the binary's `run` and `view`
+/// call it from the main thread), and keep that thread alive: the pool does not give this
+/// thread work started on other threads, so such work gets the pool's other threads only.
+/// Nothing is done, and false returned, where that would leave none: with one thread in all
+/// (the pool as it is then serves every thread alike); and where it cannot be done: if the
+/// global pool was already built, if this thread is already in a pool, or if the pool's threads
+/// could not be started.
 pub fn join_thread_pool() -> bool {
-    rayon::ThreadPoolBuilder::new()
-        .use_current_thread()
-        .build_global()
-        .is_ok()
+    if rayon::current_thread_index().is_some() {
+        return false;
+    }
+    // As rayon counts its threads: RAYON_NUM_THREADS if it is a positive number, else the cores.
+    let threads = std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|v| v.trim().parse::<usize>().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    threads > 1
+        && rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .use_current_thread()
+            .build_global()
+            .is_ok()
 }
 
 impl SimWorld {

@@ -718,9 +718,10 @@ fn many_hulls_step_identically_on_one_and_two_threads() {
 
 #[test]
 fn the_binary_writes_the_same_bytes_on_one_two_and_three_threads() {
-    // The binary's main thread is one of rayon's pool (`sim::join_thread_pool`) and takes its
-    // own share of the vessels' force models: the record must not depend on how many threads
-    // share them (three: more threads than this machine's two cores).
+    // The binary's main thread is one of rayon's pool (`sim::join_thread_pool`; with one thread
+    // in all it does not join) and takes its own share of the vessels' force models: the record
+    // must not depend on how many threads share them (three: more threads than this machine's
+    // two cores).
     let dir = tempfile::tempdir().unwrap();
     let csv = |threads: &str| {
         let out = dir.path().join(threads);
@@ -737,7 +738,10 @@ fn the_binary_writes_the_same_bytes_on_one_two_and_three_threads() {
             "{}",
             String::from_utf8_lossy(&run.stderr)
         );
-        std::fs::read(out.join("timeseries.csv")).unwrap()
+        // The record (6 decimals) and the summary (every number in full).
+        let mut bytes = std::fs::read(out.join("timeseries.csv")).unwrap();
+        bytes.extend(std::fs::read(out.join("summary.json")).unwrap());
+        bytes
     };
     let one = csv("1");
     assert!(one.len() > 1000, "{} bytes", one.len());

@@ -34,8 +34,9 @@ fn main() -> ExitCode {
         signals::ignore(&ignored);
     }
     // `run` and `view` step their world on this thread: it takes its share of the vessels'
-    // force models itself instead of handing them to the pool and waiting. (The other
-    // commands start no pool: a sweep's cases run on its own.)
+    // force models itself instead of handing them to the pool and waiting. (The other commands
+    // do not join: a sweep's cases run on a pool of its own, and the rest start rayon's pool
+    // only if they read a NetCDF-4 database, whose reader may use it.)
     if matches!(cli.command, args::Command::Run(_) | args::Command::View(_)) {
         keel::sim::join_thread_pool();
     }
