@@ -302,7 +302,7 @@ pub fn join_thread_pool() -> bool {
     // As rayon counts its threads: RAYON_NUM_THREADS if it is a positive number, else the cores.
     let threads = std::env::var("RAYON_NUM_THREADS")
         .ok()
-        .and_then(|v| v.trim().parse::<usize>().ok())
+        .and_then(|v| v.parse::<usize>().ok())
         .filter(|&n| n > 0)
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     threads > 1
