@@ -723,6 +723,18 @@ fn sweep_table(path: &str, results: Vec<String>) -> PyResult<String> {
 /// The native module.
 #[pymodule]
 fn _keel(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // A RAYON_NUM_THREADS beyond what serves (100000) would start that many threads at the
+    // first parallel step: the pool is built with fewer, and Python warned.
+    if let Some(w) = keel::sim::cap_thread_pool() {
+        PyErr::warn(
+            m.py(),
+            m.py()
+                .get_type::<pyo3::exceptions::PyRuntimeWarning>()
+                .as_any(),
+            &std::ffi::CString::new(w).unwrap_or_default(),
+            1,
+        )?;
+    }
     m.add("KeelError", m.py().get_type::<KeelError>())?;
     m.add_class::<Ship>()?;
     m.add_class::<Simulation>()?;

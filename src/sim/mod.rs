@@ -282,7 +282,7 @@ fn body_state(rb: &RigidBody, o: &Vector3<f64>) -> BodyState {
 
 /// Makes the calling thread one of the threads of rayon's global pool, the pool on which
 /// [`SimWorld::step`] evaluates the force models of several free vessels in parallel; the pool
-/// has `RAYON_NUM_THREADS` threads in all, or as many as the machine has cores. A step taken on
+/// has [`pool_threads`] threads in all (`RAYON_NUM_THREADS`, or one per core). A step taken on
 /// this thread then splits its vessels between this thread and the pool's others, rather than
 /// handing them all to the pool and sleeping until they are done (on 2 cores, measured in
 /// `benches/engine.rs`: 10 PSVs in waves 129 against 195 µs per step, 100 in still water 181
@@ -299,18 +299,52 @@ pub fn join_thread_pool() -> bool {
     if rayon::current_thread_index().is_some() {
         return false;
     }
-    // As rayon counts its threads: RAYON_NUM_THREADS if it is a positive number, else the cores.
-    let threads = std::env::var("RAYON_NUM_THREADS")
-        .ok()
-        .and_then(|v| v.parse::<usize>().ok())
-        .filter(|&n| n > 0)
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let (threads, _) = pool_threads();
     threads > 1
         && rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .use_current_thread()
             .build_global()
             .is_ok()
+}
+
+/// The most threads rayon's global pool is given, per core: more gain nothing for the vessels'
+/// force models, and a mistyped `RAYON_NUM_THREADS` (100000) would spend minutes and gigabytes
+/// starting threads before the first step.
+pub const MAX_THREADS_PER_CORE: usize = 4;
+
+/// How many threads rayon's global pool is to have: `RAYON_NUM_THREADS` where it is a positive
+/// whole number (as rayon reads it), else one per core; at most [`MAX_THREADS_PER_CORE`] per
+/// core, with a warning when that cuts the number asked for.
+pub fn pool_threads() -> (usize, Option<String>) {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let most = MAX_THREADS_PER_CORE * cores;
+    match std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+        .filter(|&n| n > 0)
+    {
+        Some(n) if n > most => (
+            most,
+            Some(format!(
+                "RAYON_NUM_THREADS={n} is more than {MAX_THREADS_PER_CORE} threads per core on {cores} core(s): {most} are used"
+            )),
+        ),
+        Some(n) => (n, None),
+        None => (cores, None),
+    }
+}
+
+/// Builds rayon's global pool (not joined) with [`pool_threads`]'s number where that number is
+/// cut, so that no later use of the pool starts the number asked for; returns the warning then.
+pub fn cap_thread_pool() -> Option<String> {
+    let (threads, warning) = pool_threads();
+    if warning.is_some() {
+        let _ = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build_global();
+    }
+    warning
 }
 
 impl SimWorld {

@@ -717,6 +717,39 @@ fn many_hulls_step_identically_on_one_and_two_threads() {
 }
 
 #[test]
+fn an_absurd_thread_count_is_cut_with_a_warning_not_started() {
+    // RAYON_NUM_THREADS=100000 made `run` start 100000 threads before its first step (minutes
+    // and gigabytes, deaf to SIGTERM); it is cut to 4 per core, with a warning, and the run
+    // and a command that starts no pool of its own both finish at once.
+    let dir = tempfile::tempdir().unwrap();
+    for args in [
+        vec![
+            "run",
+            "scenes/multibody_regular_waves.json",
+            "--duration",
+            "1",
+            "--out",
+        ],
+        vec!["hydro", "specs/vesseljs/barge.json", "--draft", "1"],
+    ] {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_keel"));
+        cmd.args(&args)
+            .env("RAYON_NUM_THREADS", "100000")
+            .current_dir(env!("CARGO_MANIFEST_DIR"));
+        if args[0] == "run" {
+            cmd.arg(dir.path().join("many"));
+        }
+        let out = cmd.output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{args:?}: {err}");
+        assert!(
+            err.contains("RAYON_NUM_THREADS=100000 is more than 4 threads per core"),
+            "{args:?}: {err}"
+        );
+    }
+}
+
+#[test]
 fn the_binary_writes_the_same_bytes_on_one_two_and_three_threads() {
     // The binary's main thread is one of rayon's pool (`sim::join_thread_pool`; with one thread
     // in all it does not join) and takes its own share of the vessels' force models: the record

@@ -37,10 +37,13 @@ fn main() -> ExitCode {
     // force models itself instead of handing them to the pool and waiting. (The other commands
     // do not join: a sweep's cases run on a pool of its own, and the rest start rayon's pool
     // only if they read a NetCDF-4 database, whose reader may use it.)
+    let mut warnings = Vec::new();
     if matches!(cli.command, args::Command::Run(_) | args::Command::View(_)) {
         keel::sim::join_thread_pool();
+        warnings.extend(keel::sim::pool_threads().1);
+    } else {
+        warnings.extend(keel::sim::cap_thread_pool());
     }
-    let mut warnings = Vec::new();
     let result = commands::run(&cli.command, &mut warnings);
     // The result on stdout, warnings (also those found before a failure) and errors on stderr.
     // A closed pipe (e.g. `| head`) is not an error of ours.
