@@ -1035,13 +1035,16 @@ fn check_dt(scene: &Scene, models: &[VesselModel], loads: &[LoadModel]) -> Resul
             );
         }
     }
+    let smallest = crate::scene::DT_RANGE_S.0;
     for l in loads {
         // The wire's dashpot acts on the load through forces set once per step (explicitly):
         // a step longer than the load's time constant m/c overshoots and grows without bound.
         let c = l.wire.damping_n_s_m;
         if c > 0.0 && dt > l.mass / c {
-            let fix = if l.mass / c < crate::scene::DT_RANGE_S.0 {
-                below_smallest_step("less wire damping or a heavier load")
+            let fix = if l.mass / c < smallest {
+                format!(
+                    "no step a scene may ask for is that short (the smallest is {smallest:e} s): the scene needs less wire damping or a heavier load"
+                )
             } else {
                 "use a smaller dt_s, or less wire damping".to_string()
             };
@@ -1059,36 +1062,29 @@ fn check_dt(scene: &Scene, models: &[VesselModel], loads: &[LoadModel]) -> Resul
     }
     let most = shortest.0 / MIN_STEPS_PER_PERIOD;
     if dt > most {
-        let fix = if most < crate::scene::DT_RANGE_S.0 {
+        let why = if most < smallest {
+            // No accepted step would do: say what in the scene sets the period instead.
+            let what = if shortest.1.starts_with("load") {
+                "a longer period: a softer wire, a heavier load, or a longer shortest rope length (the load's rope_length_m, or the winch's min_length_m)"
+            } else {
+                "a longer natural period: another loading, radius of gyration or scale"
+            };
             format!(
-                "; {}",
-                below_smallest_step(if shortest.1.starts_with("load") {
-                    "a longer period: a longer or softer wire, or a heavier load"
-                } else {
-                    "a longer natural period: another loading, radius of gyration or scale"
-                })
+                "a step must be at most 1/{MIN_STEPS_PER_PERIOD} of it, and no step a scene may ask for is that short (the smallest is {smallest:e} s): the scene needs {what}"
             )
         } else {
-            String::new()
+            format!("use at most {most:.4e} s (1/{MIN_STEPS_PER_PERIOD} of it)")
         };
         return Err(Error::spec(
             &scene.file,
             "simulation.dt_s",
             format!(
-                "{dt} s is too large for {} of {:.4e} s: use at most {most:.4e} s (1/{} of it){fix}",
-                shortest.1, shortest.0, MIN_STEPS_PER_PERIOD
+                "{dt} s is too large for {} of {:.4e} s: {why}",
+                shortest.1, shortest.0
             ),
         ));
     }
     Ok(())
-}
-
-/// What to say when the step a scene would need is below the smallest it may ask for.
-fn below_smallest_step(what: &str) -> String {
-    format!(
-        "that is below the smallest step a scene may ask for, {:e} s: the scene needs {what}",
-        crate::scene::DT_RANGE_S.0
-    )
 }
 
 /// The recorded time series.

@@ -1257,11 +1257,12 @@ fn check(s: &Scene) -> Result<()> {
                 ("beam", sc.beam),
                 ("draft", sc.draft),
             ] {
-                if !(f.is_finite() && f > 0.0 && f <= 100.0) {
+                let (lo, hi) = crate::scaling::ScaleFactors::RANGE;
+                if !(f.is_finite() && (lo..=hi).contains(&f)) {
                     return Err(e(
                         format!("{p}.scale.{k}"),
                         format!(
-                            "expected a positive factor of at most 100, found {}",
+                            "expected a factor from {lo} to {hi}, found {}",
                             crate::error::shown(f)
                         ),
                     ));

@@ -37,6 +37,26 @@ fn wamit_files_with_fortran_d_exponents_read_as_with_e() {
     assert_eq!(d.added_mass, e.added_mass);
     assert_eq!(d.damping, e.damping);
     assert_eq!(d.excitation, e.excitation);
+    // A -0 on file (here the yaw stiffness, 0 for a free body) prints as 0 in the summary.
+    let hst = dir.path().join("box_case_A.hst");
+    let text = std::fs::read_to_string(&hst).unwrap();
+    let zero = text.lines().find(|l| l.starts_with("    6     6")).unwrap();
+    std::fs::write(&hst, text.replace(zero, "    6     6 -0.000000D+00")).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_keel"))
+        .arg("bem")
+        .arg(dir.path().join("box_case_A.1"))
+        .output()
+        .unwrap();
+    let shown = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        shown.contains("C diagonal") && !shown.contains("-0.0000e0"),
+        "{shown}"
+    );
 }
 
 #[test]

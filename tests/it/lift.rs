@@ -601,8 +601,9 @@ fn a_step_below_the_smallest_accepted_is_not_suggested() {
     assert_eq!(run.status.code(), Some(2), "{err}");
     assert!(
         err.contains("simulation.dt_s")
-            && err.contains("below the smallest step a scene may ask for, 1e-5 s")
-            && err.contains("softer wire"),
+            && err.contains("no step a scene may ask for is that short (the smallest is 1e-5 s)")
+            && err.contains("softer wire")
+            && !err.contains("use at most"),
         "{err}"
     );
 }

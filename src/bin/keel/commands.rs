@@ -557,7 +557,8 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
         let row = |m: &Option<Vec<Vec<f64>>>| -> String {
             m.as_ref().map_or("-".into(), |m| {
                 (0..6)
-                    .map(|i| format!("{:.4e}", m[i][i]))
+                    // (+ 0.0: a -0 on file prints as 0.)
+                    .map(|i| format!("{:.4e}", m[i][i] + 0.0))
                     .collect::<Vec<_>>()
                     .join(" ")
             })
