@@ -258,3 +258,18 @@ def test_results_gathered_from_workers_must_be_the_sweeps_own(tmp_path):
     out = tmp_path / "new" / ".." / "x"
     table = keel.sweep(path, out=str(out), jobs=2)
     assert len(table) == n and (tmp_path / "x" / "cases.csv").exists()
+
+
+def test_an_absurd_thread_count_is_cut_with_a_warning():
+    # RAYON_NUM_THREADS=100000 would start that many threads at the first parallel step (minutes,
+    # gigabytes); the module cuts the pool to 4 threads per core when it is imported, and warns.
+    import sys
+
+    code = ("import keel; r = keel.run(keel.Scene.from_file(%r), duration_s=1); print(len(r.time))"
+            % os.path.join(ROOT, "scenes", "multibody_regular_waves.json"))
+    env = dict(os.environ, RAYON_NUM_THREADS="100000")
+    done = subprocess.run([sys.executable, "-W", "always", "-c", code], env=env, timeout=120,
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert int(done.stdout.strip()) > 1
+    assert "RAYON_NUM_THREADS=100000 is more than 4 threads per core" in done.stderr
