@@ -590,6 +590,17 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             ));
         }
     }
+    // (The engine checks this too, without the file to name.)
+    for (i, m) in models.iter().enumerate() {
+        if let Some(why) = crate::sim::unstable_added_mass(m, sp.simulation.engine.added_mass_bound)
+        {
+            return Err(Error::spec(
+                &scene.file,
+                format!("vessels[{i}].added_mass"),
+                why,
+            ));
+        }
+    }
     let mut world = SimWorld::build(WorldSetup {
         vessels: models,
         initial,

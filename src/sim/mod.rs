@@ -280,6 +280,21 @@ fn body_state(rb: &RigidBody, o: &Vector3<f64>) -> BodyState {
     }
 }
 
+/// Why vessel `m`'s surge or sway added mass is too far from its heave added mass for the
+/// explicit correction (more than `bound` times m + A33 apart), if it is.
+pub fn unstable_added_mass(m: &VesselModel, bound: f64) -> Option<String> {
+    let a = m.added_mass;
+    let total = m.mass + a[2];
+    [(0, "surge"), (1, "sway")].into_iter().find_map(|(j, name)| {
+        ((a[j] - a[2]).abs() >= bound * total).then(|| {
+            format!(
+                "{name} added mass {:.4e} kg differs from heave's {:.4e} kg by more than {bound} (m + A33): the explicit correction would be unstable",
+                a[j], a[2]
+            )
+        })
+    })
+}
+
 /// Makes the calling thread one of the threads of rayon's global pool, the pool on which
 /// [`SimWorld::step`] evaluates the force models of several free vessels in parallel; the pool
 /// has [`pool_threads`] threads in all (`RAYON_NUM_THREADS`, or one per core). A step taken on
@@ -406,20 +421,10 @@ impl SimWorld {
         world.integration_parameters.dt = dt as f32;
         let mut sim_vessels = Vec::new();
         for (i, m) in vessels.into_iter().enumerate() {
-            let a = m.added_mass;
-            let a_iso = a[2];
-            let total = m.mass + a_iso;
-            for (j, name) in [(0, "surge"), (1, "sway")] {
-                if (a[j] - a_iso).abs() >= params.added_mass_bound * total {
-                    return Err(Error::input(
-                        format!("vessel {}: added_mass", m.id),
-                        format!(
-                            "{name} added mass {:.4e} kg differs from heave's {:.4e} kg by more than {} (m + A33): the explicit correction would be unstable",
-                            a[j], a_iso, params.added_mass_bound
-                        ),
-                    ));
-                }
+            if let Some(why) = unstable_added_mass(&m, params.added_mass_bound) {
+                return Err(Error::input(format!("vessel {}: added_mass", m.id), why));
             }
+            let total = m.mass + m.added_mass[2];
             // A prescribed vessel starts where its motion is at t = 0 (no jump at the first step).
             let s0 = match m.motion {
                 MotionMode::Prescribed => m.prescribed_state(0.0),

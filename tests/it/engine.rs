@@ -717,6 +717,29 @@ fn many_hulls_step_identically_on_one_and_two_threads() {
 }
 
 #[test]
+fn an_unstable_added_mass_names_the_scene_and_the_vessel() {
+    // Surge added mass far from heave's (the explicit correction would blow up) is refused
+    // with the scene file and the vessel's JSON path, not the engine's "vessel psv:".
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x");
+    let (code, _, err) = keel(&[
+        "run",
+        "scenes/psv_regular_waves.json",
+        "--duration",
+        "1",
+        "--set",
+        r#"vessels.0.added_mass={"heave_kg": 0, "surge_kg": 1e9}"#,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("scenes/psv_regular_waves.json: vessels[0].added_mass: surge added mass"),
+        "{err}"
+    );
+}
+
+#[test]
 fn an_absurd_thread_count_is_cut_with_a_warning_not_started() {
     // RAYON_NUM_THREADS=100000 made `run` start 100000 threads before its first step (minutes
     // and gigabytes, deaf to SIGTERM); it is cut to 4 per core, with a warning, and the run
