@@ -91,8 +91,10 @@
 //! settled hull the branches are predicted), a certificate that skips the box tests while the
 //! plane stays within the boxes' least margin (the least margin of a settled PX121 is 5e-8 m,
 //! so it never held), the vessels' states and after-step work in parallel as well (no gain: a
-//! second hand-over per step to a pool thread that has gone to sleep meanwhile), and a
-//! one-component Froude–Krylov pressure in scalars (0.5 % fewer instructions).
+//! second hand-over per step to a pool thread that has gone to sleep meanwhile), a fixed split
+//! of the vessels between the threads (`with_min_len`: no consistent gain in 18 interleaved
+//! runs of 10 PSVs in waves), and a one-component Froude–Krylov pressure in scalars (0.5 %
+//! fewer instructions).
 
 use std::hint::black_box;
 
