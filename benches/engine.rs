@@ -10,6 +10,8 @@
 //! And the lift line (issue 11): a step of `psv_splash_zone_lowering` with the module in the
 //! splash zone (elastic wire, winch, wave-zone forces) against the same PX121 in the same sea
 //! with no load (the baseline).
+//! And the still-water buoyancy of a settled PX121 alone (`clip/*`): the prepared clip with its
+//! memo against the plain clip of every triangle (the baseline).
 //!
 //! Measured (2 cores, 2026-12-15, medians). Before issue 13's work → after its first part:
 //! 1_psv_calm 13.8 → 7.3 µs; 1_psv_waves 85 → 52 µs (7.1× the calm step); 10_psv_waves
@@ -75,7 +77,9 @@
 //! 2026-12-17, on an AMD EPYC 2-core machine in a fast window: the stepping thread joins the
 //! pool (`sim::join_thread_pool`, as the binary's `run` does) and the buoyancy-only still-water
 //! clip takes its cut triangles from their closed-form sums (the clip alone, timed in a loop of
-//! 20,000 at a settled PX121's pose: 2.41 → 1.80 µs, best of 30 rounds, alternating builds).
+//! 20,000 at a settled PX121's pose: 2.41 → 1.80 µs, best of 30 rounds, alternating builds, in
+//! a scratch loop; `clip/px121_settled_memo`, added after, measured 2.15–2.51 µs against the
+//! plain clip's 6.60–6.92 µs, 0.31–0.36×, in three runs of a slower window).
 //! `step/*_handed_off` is the baseline of the first: the same world stepped through a second
 //! pool of as many threads, which the bench's thread hands each step to and waits for, as
 //! every step was before (it waits as a thread of the global pool now, spinning a while before
@@ -165,6 +169,36 @@ fn engine(c: &mut Criterion) {
             b.iter(|| pool.install(|| black_box(&mut w).step().expect("steps")))
         });
     }
+}
+
+/// The still-water buoyancy of one settled PX121 (after 3 s of `step/1_psv_calm`'s world), as
+/// its force model takes it every step: the prepared mesh's clip with the memo of the wet
+/// clusters (`clip/px121_settled_memo`), against the plain world-frame clip of every triangle
+/// (`clip/px121_settled_plain`, the baseline in the same run).
+fn clip(c: &mut Criterion) {
+    let mut w = world(1, serde_json::Value::Null);
+    for _ in 0..300 {
+        w.step().expect("steps");
+    }
+    let s = w.vessel_state(0);
+    let m = w.vessel_models().next().expect("a vessel");
+    let index = keel::hydrostatics::clip::ClipIndex::new(m.mesh.tris());
+    let mut memo = keel::hydrostatics::clip::WetMemo::default();
+    c.bench_function("clip/px121_settled_memo", |b| {
+        b.iter(|| {
+            keel::forces::calm_hydrostatics_memo(
+                &index,
+                &mut memo,
+                &m.mesh,
+                black_box(&s),
+                1025.0,
+                9.81,
+            )
+        })
+    });
+    c.bench_function("clip/px121_settled_plain", |b| {
+        b.iter(|| keel::forces::calm_hydrostatics(&m.mesh, black_box(&s), 1025.0, 9.81))
+    });
 }
 
 /// `psv_irregular_seas` (40 components) after 20 s, as the scene runs.
@@ -269,6 +303,6 @@ fn lift(c: &mut Criterion) {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).measurement_time(std::time::Duration::from_secs(3));
-    targets = engine, irregular, portable, bem, lift
+    targets = engine, clip, irregular, portable, bem, lift
 }
 criterion_main!(benches);

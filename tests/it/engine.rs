@@ -414,11 +414,17 @@ fn still_water_buoyancy_at_the_equilibrium_pose_balances_the_weight() {
 }
 
 fn keel(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_keel"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
+    keel_threads(args, None)
+}
+
+/// [`keel`] with `RAYON_NUM_THREADS` set to `threads` (if given).
+fn keel_threads(args: &[&str], threads: Option<&str>) -> (i32, String, String) {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_keel"));
+    cmd.args(args).current_dir(env!("CARGO_MANIFEST_DIR"));
+    if let Some(n) = threads {
+        cmd.env("RAYON_NUM_THREADS", n);
+    }
+    let out = cmd.output().unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).to_string(),
@@ -745,6 +751,7 @@ fn an_absurd_thread_count_is_cut_with_a_warning_not_started() {
     // and gigabytes, deaf to SIGTERM); it is cut to 4 per core, with a warning, and the run
     // and a command that starts no pool of its own both finish at once.
     let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("many");
     for args in [
         vec![
             "run",
@@ -752,19 +759,12 @@ fn an_absurd_thread_count_is_cut_with_a_warning_not_started() {
             "--duration",
             "1",
             "--out",
+            out.to_str().unwrap(),
         ],
         vec!["hydro", "specs/vesseljs/barge.json", "--draft", "1"],
     ] {
-        let mut cmd = Command::new(env!("CARGO_BIN_EXE_keel"));
-        cmd.args(&args)
-            .env("RAYON_NUM_THREADS", "100000")
-            .current_dir(env!("CARGO_MANIFEST_DIR"));
-        if args[0] == "run" {
-            cmd.arg(dir.path().join("many"));
-        }
-        let out = cmd.output().unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(out.status.success(), "{args:?}: {err}");
+        let (code, _, err) = keel_threads(&args, Some("100000"));
+        assert_eq!(code, 0, "{args:?}: {err}");
         assert!(
             err.contains("RAYON_NUM_THREADS=100000 is more than 4 threads per core"),
             "{args:?}: {err}"
@@ -781,19 +781,16 @@ fn the_binary_writes_the_same_bytes_on_one_two_and_three_threads() {
     let dir = tempfile::tempdir().unwrap();
     let csv = |threads: &str| {
         let out = dir.path().join(threads);
-        let run = Command::new(env!("CARGO_BIN_EXE_keel"))
-            .args(["run", "scenes/multibody_regular_waves.json", "--out"])
-            .arg(&out)
-            .args(["--duration", "10"])
-            .env("RAYON_NUM_THREADS", threads)
-            .current_dir(env!("CARGO_MANIFEST_DIR"))
-            .output()
-            .unwrap();
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
+        let args = [
+            "run",
+            "scenes/multibody_regular_waves.json",
+            "--out",
+            out.to_str().unwrap(),
+            "--duration",
+            "10",
+        ];
+        let (code, _, err) = keel_threads(&args, Some(threads));
+        assert_eq!(code, 0, "{err}");
         // The record (6 decimals) and the summary (every number in full).
         let mut bytes = std::fs::read(out.join("timeseries.csv")).unwrap();
         bytes.extend(std::fs::read(out.join("summary.json")).unwrap());

@@ -575,28 +575,57 @@ fn heave_compensation_takes_the_expected_share_out_of_the_load_motion() {
     assert_relative_eq!(comp / free, 1.0 - gain, max_relative = 0.1);
 }
 
+/// `keel run` of the shipped splash-zone lowering with `args` (a duration, `--set`s) into `out`.
+fn run_lowering(args: &[&str], out: &std::path::Path) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_keel"))
+        .args(["run", "scenes/psv_splash_zone_lowering.json"])
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
+}
+
+/// The header and the rows of the `timeseries.csv` a run wrote into `out`.
+fn read_record(out: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
 #[test]
 fn a_step_below_the_smallest_accepted_is_not_suggested() {
     // A 1 kg load on 0.2 m of a wire of EA 1e10 N bounces with a period of 28 µs: the step it
     // needs (1/20 of that) is below the smallest a scene may ask for, so the message says what
     // to change in the scene rather than suggesting a step that would be refused (exit 2).
     let dir = tempfile::tempdir().unwrap();
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_keel"))
-        .args([
-            "run",
-            "scenes/psv_splash_zone_lowering.json",
+    let run = run_lowering(
+        &[
             "--duration",
             "1",
-        ])
-        .args(["--set", "equipment.0.load.mass_kg=1"])
-        .args(["--set", "equipment.0.wire.ea_n=1e10"])
-        .args(["--set", "equipment.0.load.rope_length_m=0.2"])
-        .args(["--set", "equipment.0.load.volume_m3=0.0001"])
-        .args(["--set", "equipment.0.load.size_m=[0.1,0.1,0.1]", "--out"])
-        .arg(dir.path().join("x"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
+            "--set",
+            "equipment.0.load.mass_kg=1",
+            "--set",
+            "equipment.0.wire.ea_n=1e10",
+            "--set",
+            "equipment.0.load.rope_length_m=0.2",
+            "--set",
+            "equipment.0.load.volume_m3=0.0001",
+            "--set",
+            "equipment.0.load.size_m=[0.1,0.1,0.1]",
+        ],
+        &dir.path().join("x"),
+    );
     let err = String::from_utf8_lossy(&run.stderr);
     assert_eq!(run.status.code(), Some(2), "{err}");
     assert!(
@@ -614,35 +643,26 @@ fn a_load_that_starts_under_water_is_recorded_under_water_from_the_first_row() {
     // taken before any step, records it wholly submerged as every later one does (it was 0).
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("deep");
-    let run = std::process::Command::new(env!("CARGO_BIN_EXE_keel"))
-        .args([
-            "run",
-            "scenes/psv_splash_zone_lowering.json",
+    let run = run_lowering(
+        &[
             "--duration",
             "1",
             "--set",
             "equipment.0.load.rope_length_m=30",
-            "--out",
-        ])
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
+        ],
+        &out,
+    );
     assert!(
         run.status.success(),
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    let text = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let (header, rows) = read_record(&out);
     let frac = header
         .iter()
-        .position(|h| *h == "module.submerged_fraction")
+        .position(|h| h == "module.submerged_fraction")
         .unwrap();
-    let column: Vec<f64> = lines
-        .map(|l| l.split(',').nth(frac).unwrap().parse().unwrap())
-        .collect();
+    let column: Vec<f64> = rows.iter().map(|r| r[frac]).collect();
     assert!(column.len() > 10, "{} rows", column.len());
     assert!(column.iter().all(|&f| f == 1.0), "{column:?}");
 }
@@ -652,26 +672,13 @@ fn the_splash_zone_lowering_writes_the_lift_channels_and_hook_load_statistics() 
     // The shipped scene, cut at 42 s: the module has entered the water (from 31.6 s).
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("lowering");
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_keel"))
-        .args([
-            "run",
-            "scenes/psv_splash_zone_lowering.json",
-            "--duration",
-            "42",
-            "--out",
-        ])
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
+    let status = run_lowering(&["--duration", "42"], &out);
     assert!(
         status.status.success(),
         "{}",
         String::from_utf8_lossy(&status.stderr)
     );
-    let text = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let (header, rows) = read_record(&out);
     for c in [
         "module.x_m",
         "module.y_m",
@@ -683,12 +690,9 @@ fn the_splash_zone_lowering_writes_the_lift_channels_and_hook_load_statistics() 
         "module.winch_speed_m_s",
         "module.submerged_fraction",
     ] {
-        assert!(header.contains(&c), "no column {c}");
+        assert!(header.iter().any(|h| h == c), "no column {c}");
     }
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
     let (t, frac, speed, len) = (
         col("t_s"),
         col("module.submerged_fraction"),
