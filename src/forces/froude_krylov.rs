@@ -90,8 +90,9 @@ pub struct Geometry {
     loose: Vec<u32>,
     /// Per edge, its midpoint m in the body frame (relative to the CG), m.
     edge_mid: Vec<Vector3<f64>>,
-    /// Per edge, the sum W of a/3 of its triangles (m²) and m × W (m³), body frame.
-    edge_w: Vec<[f64; 6]>,
+    /// Per edge, the sum W of a/3 of its triangles (m²) and m × W (m³), body frame: lanes
+    /// W_x W_y W_z (m × W)_x, then (m × W)_y (m × W)_z and two zeros.
+    edge_w: Vec<[f64x4; 2]>,
 }
 
 /// The Froude–Krylov evaluator of one body: its mesh's [`Geometry`] (shared) and the state it
@@ -117,6 +118,13 @@ pub struct FroudeKrylov {
     /// call (the vertices' part is kept between calls, never read stale); a call's cut points
     /// are appended after them.
     node: Vec<[f64x4; 3]>,
+    /// The nodes of a sea of one component (a regular wave), in place of `node`: per node one
+    /// vector, its half-phasor √(ρ g ζ_a r) e^{k z/2} e^{iϑ/2} (real, imaginary), half-decay
+    /// e^{k z/2} and world height z (m). A quarter of `node`'s size, whose three lanes of
+    /// padding would be zeros; the same values, so the same wrench bits.
+    node1: Vec<f64x4>,
+    /// Whether this call's sea has one component (the nodes are in `node1`).
+    one: bool,
     /// Per chunk and component, kept between calls: the unit half-phasors e^{iϑ/2} (real,
     /// imaginary) and the half-decays e^{k z/2} of its four vertices; the call they were
     /// evaluated in; and its dry certificate.
@@ -131,10 +139,9 @@ pub struct FroudeKrylov {
     /// Per edge: the stamp of the step its cut point (node `edge_cut`) was made in.
     edge_stamp: Vec<u32>,
     edge_cut: Vec<u32>,
-    /// Per cut edge: the pressure at the midpoint of its wet end and its cut point (Pa, clamped
-    /// at zero), a quadrature point of both its triangles.
-    edge_cut_pr: Vec<f64>,
-    /// Scratch, per edge with both ends wet: the pressure at its midpoint (Pa, clamped at zero).
+    /// Scratch, per edge, a pressure at a quadrature point of both its triangles (Pa, clamped
+    /// at zero): with both ends wet, at its midpoint; cut, at the midpoint of its wet end and
+    /// its cut point. (An edge is one or the other in a call, so they share a slot.)
     edge_pr: Vec<f64>,
     /// Per triangle: the stamp of the step it was found cut in; and this step's cut triangles.
     tri_stamp: Vec<u32>,
@@ -345,7 +352,10 @@ impl Geometry {
                     .map(|&t| tri_sixth[t as usize])
                     .sum();
                 let c = edge_mid[e].cross(&w);
-                [w.x, w.y, w.z, c.x, c.y, c.z]
+                [
+                    f64x4::new([w.x, w.y, w.z, c.x]),
+                    f64x4::new([c.y, c.z, 0.0, 0.0]),
+                ]
             })
             .collect();
         // Triangles an edge holds no slot for (a non-manifold mesh): summed one by one.
@@ -502,8 +512,16 @@ impl FroudeKrylov {
         // A vertex's nodes are read only in a call that evaluated it (it is wet or next to a
         // wet one), which writes them first: the vertices' part is not cleared; the cut points
         // of the previous call are dropped.
-        self.node.truncate(nvp * nb);
-        self.node.resize(nvp * nb, [f64x4::ZERO; 3]);
+        self.one = ncomp == 1;
+        if self.one {
+            self.node.clear();
+            self.node1.truncate(nvp);
+            self.node1.resize(nvp, f64x4::ZERO);
+        } else {
+            self.node1.clear();
+            self.node.truncate(nvp * nb);
+            self.node.resize(nvp * nb, [f64x4::ZERO; 3]);
+        }
         let fresh = !same_sea
             || self.ccall.len() != nc
             || self.st.len() != nc * ncomp
@@ -561,7 +579,6 @@ impl FroudeKrylov {
         }
         self.edge_stamp.resize(geo.edges.len(), 0);
         self.edge_cut.resize(geo.edges.len(), 0);
-        self.edge_cut_pr.resize(geo.edges.len(), 0.0);
         self.tri_stamp.resize(geo.tris.len(), 0);
         self.edge_pr.resize(geo.edges.len(), 0.0);
 
@@ -581,7 +598,9 @@ impl FroudeKrylov {
         // all (a certificate beaten by round-off), edges already passed may have missed it, so
         // the pass is made again.
         let sums = loop {
-            let mut sums = [0.0f64; 6];
+            // The six sums in two vectors (lanes as in `edge_w`): the same additions, in the
+            // same order, as one by one.
+            let (mut s0, mut s1) = (S::splat(0.0), S::splat(0.0));
             self.cut_tris.clear();
             let mut again = false;
             // Edges whose both ends are above the highest vertex known wet do nothing.
@@ -592,20 +611,25 @@ impl FroudeKrylov {
             for (e, (ab, w)) in geo.edges[..end].iter().zip(&geo.edge_w).enumerate() {
                 let [a, b] = ab.map(|i| i as usize);
                 let (mut ha, mut hb) = (self.h[a], self.h[b]);
-                if ha <= 0.0 && hb == f64::INFINITY {
-                    again |= self.resolve::<S>(b, prev_call, s, t, sc);
-                    hb = self.h[b];
-                } else if hb <= 0.0 && ha == f64::INFINITY {
-                    again |= self.resolve::<S>(a, prev_call, s, t, sc);
-                    ha = self.h[a];
-                }
-                let (wa, wb) = (ha <= 0.0, hb <= 0.0);
+                // Both ends wet (the most common case) first.
+                let (wa, wb) = if ha <= 0.0 && hb <= 0.0 {
+                    (true, true)
+                } else {
+                    if ha <= 0.0 && hb == f64::INFINITY {
+                        again |= self.resolve::<S>(b, prev_call, s, t, sc);
+                        hb = self.h[b];
+                    } else if hb <= 0.0 && ha == f64::INFINITY {
+                        again |= self.resolve::<S>(a, prev_call, s, t, sc);
+                        ha = self.h[a];
+                    }
+                    (ha <= 0.0, hb <= 0.0)
+                };
                 if wa && wb {
                     let pr = self.pressure::<S>(a, b, f);
                     self.edge_pr[e] = pr;
-                    for k in 0..6 {
-                        sums[k] += pr * w[k];
-                    }
+                    let p = S::splat(pr);
+                    s0 += p * S::load(&w[0]);
+                    s1 += p * S::load(&w[1]);
                 } else if wa != wb {
                     for ti in geo.edge_tris[e] {
                         if ti != NONE && self.tri_stamp[ti as usize] != self.stamp {
@@ -616,7 +640,8 @@ impl FroudeKrylov {
                 }
             }
             if !again {
-                break sums;
+                let (l0, l1) = (s0.to_array(), s1.to_array());
+                break [l0[0], l0[1], l0[2], l0[3], l1[0], l1[1]];
             }
             // Triangles marked in this pass are found again in the next.
             self.tri_stamp.iter_mut().for_each(|s| *s = 0);
@@ -671,9 +696,9 @@ impl FroudeKrylov {
                 let pab = self.cut::<S>(eb, v[k], v[(k + 1) % 3], s, f);
                 let pac = self.cut::<S>(ec, v[k], v[(k + 2) % 3], s, f);
                 let pr = [
-                    self.edge_cut_pr[eb],
+                    self.edge_pr[eb],
                     self.pressure::<S>(pab, pac, f),
-                    self.edge_cut_pr[ec],
+                    self.edge_pr[ec],
                 ];
                 self.part(v[k], pab, pac, pr, &mut acc);
             } else if wet == 2 {
@@ -688,8 +713,8 @@ impl FroudeKrylov {
                 // The midpoint of a and pbo is a quadrature point of both parts.
                 let x = self.pressure::<S>(a, pbo, f);
                 let ab = self.edge_pr[te[(k + 1) % 3] as usize];
-                self.part(a, b, pbo, [ab, self.edge_cut_pr[ebo], x], &mut acc);
-                let pr = [x, self.pressure::<S>(pbo, poa, f), self.edge_cut_pr[eoa]];
+                self.part(a, b, pbo, [ab, self.edge_pr[ebo], x], &mut acc);
+                let pr = [x, self.pressure::<S>(pbo, poa, f), self.edge_pr[eoa]];
                 self.part(a, pbo, poa, pr, &mut acc);
             }
         }
@@ -786,6 +811,14 @@ impl FroudeKrylov {
                 afresh::<S>(ks, us, (rx, ry, z), &mut out)
             );
             eta = out.eta;
+            if self.one {
+                // Lanes are vertices above, the fields of the one component in the nodes.
+                let n = S::transpose([out.re[0], out.im[0], out.de[0], z]);
+                for (j, n) in n.into_iter().enumerate() {
+                    self.node1[4 * c + j] = n.store();
+                }
+                continue;
+            }
             // Lanes are vertices above, components in the nodes.
             let (re, im, de) = (
                 S::transpose(out.re),
@@ -912,8 +945,7 @@ impl FroudeKrylov {
         b: usize,
         (dx, dy, dz): (S, S, S),
     ) -> (S, S, S) {
-        let n = &self.node[a * self.amp.len() + b];
-        let (re, im, de) = (S::load(&n[0]), S::load(&n[1]), S::load(&n[2]));
+        let (re, im, de) = self.node_block::<S>(a, b);
         let e = S::load(&self.hkx[b]) * dx + S::load(&self.hky[b]) * dy;
         let (c, sn) = cos_sin_series::<S, N>(e);
         let g = exp_series::<S, M>(S::load(&self.hk[b]) * dz);
@@ -947,8 +979,28 @@ impl FroudeKrylov {
                 }
             );
             // Appended: the nodes of cut points are made in their order.
-            debug_assert_eq!(self.node.len(), n * nb + b);
-            self.node.push([re.store(), im.store(), de.store()]);
+            if self.one {
+                debug_assert_eq!(self.node1.len(), n);
+                let l0 = |v: S| v.to_array()[0];
+                self.node1.push(f64x4::new([l0(re), l0(im), l0(de), p.z]));
+            } else {
+                debug_assert_eq!(self.node.len(), n * nb + b);
+                self.node.push([re.store(), im.store(), de.store()]);
+            }
+        }
+    }
+
+    /// Node `a`'s half-phasors (real, imaginary) and half-decays of block `b` of components
+    /// (in a sea of one component, its one component's in every lane: only lane 0 is to be
+    /// read).
+    #[inline(always)]
+    fn node_block<S: Quad>(&self, a: usize, b: usize) -> (S, S, S) {
+        if self.one {
+            let n = self.node1[a].to_array();
+            (S::splat(n[0]), S::splat(n[1]), S::splat(n[2]))
+        } else {
+            let n = &self.node[a * self.amp.len() + b];
+            (S::load(&n[0]), S::load(&n[1]), S::load(&n[2]))
         }
     }
 
@@ -975,7 +1027,7 @@ impl FroudeKrylov {
             a
         };
         self.node_at::<S>(n, from, &p, s);
-        self.edge_cut_pr[e] = self.pressure::<S>(a, n, f);
+        self.edge_pr[e] = self.pressure::<S>(a, n, f);
         self.edge_stamp[e] = self.stamp;
         self.edge_cut[e] = n as u32;
         n
@@ -1026,6 +1078,15 @@ impl FroudeKrylov {
     /// zero, Pa.
     #[inline(always)]
     fn pressure<S: Quad>(&self, a: usize, b: usize, f: &Field) -> f64 {
+        if self.one && f.deep {
+            // The same operations as `deep_pressure`'s one block on lane 0 (its other lanes
+            // hold zeros), with the heights from the nodes.
+            let (x, y) = (S::load(&self.node1[a]), S::load(&self.node1[b]));
+            let (m, zs) = ((x * y).to_array(), (x + y).to_array()[3]);
+            let p = m[0] - m[1];
+            let p = if zs <= 0.0 { p } else { p / m[2] };
+            return (-f.rho_g * (0.5 * zs) + p).max(0.0);
+        }
         let zm = 0.5 * (self.zn[a] + self.zn[b]);
         (-f.rho_g * zm + self.midpoint_pressure::<S>(a, b, f)).max(0.0)
     }
