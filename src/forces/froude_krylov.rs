@@ -139,9 +139,10 @@ pub struct FroudeKrylov {
     /// Per edge: the stamp of the step its cut point (node `edge_cut`) was made in.
     edge_stamp: Vec<u32>,
     edge_cut: Vec<u32>,
-    /// Scratch, per edge, a pressure at a quadrature point of both its triangles (Pa, clamped
-    /// at zero): with both ends wet, at its midpoint; cut, at the midpoint of its wet end and
-    /// its cut point. (An edge is one or the other in a call, so they share a slot.)
+    /// Per cut edge: the pressure at the midpoint of its wet end and its cut point (Pa, clamped
+    /// at zero), a quadrature point of both its triangles.
+    edge_cut_pr: Vec<f64>,
+    /// Scratch, per edge with both ends wet: the pressure at its midpoint (Pa, clamped at zero).
     edge_pr: Vec<f64>,
     /// Per triangle: the stamp of the step it was found cut in; and this step's cut triangles.
     tri_stamp: Vec<u32>,
@@ -579,6 +580,7 @@ impl FroudeKrylov {
         }
         self.edge_stamp.resize(geo.edges.len(), 0);
         self.edge_cut.resize(geo.edges.len(), 0);
+        self.edge_cut_pr.resize(geo.edges.len(), 0.0);
         self.tri_stamp.resize(geo.tris.len(), 0);
         self.edge_pr.resize(geo.edges.len(), 0.0);
 
@@ -696,9 +698,9 @@ impl FroudeKrylov {
                 let pab = self.cut::<S>(eb, v[k], v[(k + 1) % 3], s, f);
                 let pac = self.cut::<S>(ec, v[k], v[(k + 2) % 3], s, f);
                 let pr = [
-                    self.edge_pr[eb],
+                    self.edge_cut_pr[eb],
                     self.pressure::<S>(pab, pac, f),
-                    self.edge_pr[ec],
+                    self.edge_cut_pr[ec],
                 ];
                 self.part(v[k], pab, pac, pr, &mut acc);
             } else if wet == 2 {
@@ -713,8 +715,8 @@ impl FroudeKrylov {
                 // The midpoint of a and pbo is a quadrature point of both parts.
                 let x = self.pressure::<S>(a, pbo, f);
                 let ab = self.edge_pr[te[(k + 1) % 3] as usize];
-                self.part(a, b, pbo, [ab, self.edge_pr[ebo], x], &mut acc);
-                let pr = [x, self.pressure::<S>(pbo, poa, f), self.edge_pr[eoa]];
+                self.part(a, b, pbo, [ab, self.edge_cut_pr[ebo], x], &mut acc);
+                let pr = [x, self.pressure::<S>(pbo, poa, f), self.edge_cut_pr[eoa]];
                 self.part(a, pbo, poa, pr, &mut acc);
             }
         }
@@ -1027,7 +1029,7 @@ impl FroudeKrylov {
             a
         };
         self.node_at::<S>(n, from, &p, s);
-        self.edge_pr[e] = self.pressure::<S>(a, n, f);
+        self.edge_cut_pr[e] = self.pressure::<S>(a, n, f);
         self.edge_stamp[e] = self.stamp;
         self.edge_cut[e] = n as u32;
         n
