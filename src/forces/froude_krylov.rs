@@ -105,8 +105,9 @@ pub struct FroudeKrylov {
     px: Vec<f64x4>,
     py: Vec<f64x4>,
     pz: Vec<f64x4>,
-    /// Scratch: this call's cut points (world, m).
-    cut_pos: Vec<Vector3<f64>>,
+    /// Scratch, per node (the vertices, then this call's cut points): its world position
+    /// (x, y, z, m; and a zero).
+    npos: Vec<f64x4>,
     /// Scratch, per node: its height above the incident surface (m; +∞ for a vertex not
     /// evaluated: provably dry).
     h: Vec<f64>,
@@ -492,7 +493,7 @@ impl FroudeKrylov {
             S::splat(s.position.y),
             S::splat(s.position.z),
         );
-        for v in [&mut self.px, &mut self.py, &mut self.pz] {
+        for v in [&mut self.px, &mut self.py, &mut self.pz, &mut self.npos] {
             v.clear();
         }
         for c in 0..nc {
@@ -501,11 +502,19 @@ impl FroudeKrylov {
                 S::load(&geo.by[c]),
                 S::load(&geo.bz[c]),
             );
-            self.px.push((r00 * x + r01 * y + r02 * z + ox).store());
-            self.py.push((r10 * x + r11 * y + r12 * z + oy).store());
-            self.pz.push((r20 * x + r21 * y + r22 * z + oz).store());
+            let (x, y, z) = (
+                r00 * x + r01 * y + r02 * z + ox,
+                r10 * x + r11 * y + r12 * z + oy,
+                r20 * x + r21 * y + r22 * z + oz,
+            );
+            self.px.push(x.store());
+            self.py.push(y.store());
+            self.pz.push(z.store());
+            // And vertex by vertex.
+            for n in S::transpose([x, y, z, S::splat(0.0)]) {
+                self.npos.push(n.store());
+            }
         }
-        self.cut_pos.clear();
         self.zn.clear();
         self.zn.extend(self.pz.iter().flat_map(|z| z.to_array()));
         self.h.clear();
@@ -610,35 +619,47 @@ impl FroudeKrylov {
                 Some(top) => geo.edges.partition_point(|e| e[0] as usize <= top),
                 None => 0,
             };
-            for (e, (ab, w)) in geo.edges[..end].iter().zip(&geo.edge_w).enumerate() {
-                let [a, b] = ab.map(|i| i as usize);
-                let (mut ha, mut hb) = (self.h[a], self.h[b]);
-                // Both ends wet (the most common case) first.
-                let (wa, wb) = if ha <= 0.0 && hb <= 0.0 {
-                    (true, true)
-                } else {
-                    if ha <= 0.0 && hb == f64::INFINITY {
-                        again |= self.resolve::<S>(b, prev_call, s, t, sc);
-                        hb = self.h[b];
-                    } else if hb <= 0.0 && ha == f64::INFINITY {
-                        again |= self.resolve::<S>(a, prev_call, s, t, sc);
-                        ha = self.h[a];
+            let (edges, edge_w) = (&geo.edges[..end], &geo.edge_w[..end]);
+            let mut e = 0;
+            loop {
+                // The edges up to the next with a chunk to evaluate, in a loop of their own
+                // (the evaluation, out of it, would otherwise crowd its sums out of registers).
+                let mut pending = None;
+                while e < edges.len() {
+                    let [a, b] = edges[e].map(|i| i as usize);
+                    let (ha, hb) = (self.h[a], self.h[b]);
+                    let (wa, wb) = (ha <= 0.0, hb <= 0.0);
+                    if wa && wb {
+                        let pr = self.pressure::<S>(a, b, f);
+                        self.edge_pr[e] = pr;
+                        let (p, w) = (S::splat(pr), &edge_w[e]);
+                        s0 += p * S::load(&w[0]);
+                        s1 += p * S::load(&w[1]);
+                    } else if wa && hb == f64::INFINITY {
+                        pending = Some(b);
+                        break;
+                    } else if wb && ha == f64::INFINITY {
+                        pending = Some(a);
+                        break;
+                    } else if wa != wb {
+                        self.mark_cut(geo.edge_tris[e]);
                     }
-                    (ha <= 0.0, hb <= 0.0)
-                };
-                if wa && wb {
-                    let pr = self.pressure::<S>(a, b, f);
-                    self.edge_pr[e] = pr;
-                    let p = S::splat(pr);
-                    s0 += p * S::load(&w[0]);
-                    s1 += p * S::load(&w[1]);
-                } else if wa != wb {
-                    for ti in geo.edge_tris[e] {
-                        if ti != NONE && self.tri_stamp[ti as usize] != self.stamp {
-                            self.tri_stamp[ti as usize] = self.stamp;
-                            self.cut_tris.push(ti);
+                    e += 1;
+                }
+                match pending {
+                    // Evaluated, the chunk has finite heights: the same edge again.
+                    Some(i) => {
+                        again |= self.resolve::<S>(i, prev_call, s, t, sc);
+                        if self.h[i] == f64::INFINITY {
+                            // Still infinitely high: the edge is cut, as it stands, and not
+                            // evaluated again. (Not expected: a vertex evaluated has a finite
+                            // height or none, a NaN, from a position that is not finite. This
+                            // keeps the pass from looping should one ever be infinite.)
+                            self.mark_cut(geo.edge_tris[e]);
+                            e += 1;
                         }
                     }
+                    None => break,
                 }
             }
             if !again {
@@ -727,20 +748,22 @@ impl FroudeKrylov {
         }
     }
 
+    /// Marks the triangles `tris` of an edge as cut in this call (once each).
+    #[inline(always)]
+    fn mark_cut(&mut self, tris: [u32; 2]) {
+        for ti in tris {
+            if ti != NONE && self.tri_stamp[ti as usize] != self.stamp {
+                self.tri_stamp[ti as usize] = self.stamp;
+                self.cut_tris.push(ti);
+            }
+        }
+    }
+
     /// The world position of node `i` (a vertex, or a cut point of this call), m.
     #[inline]
     fn pos(&self, i: usize) -> Vector3<f64> {
-        let nvp = 4 * self.px.len();
-        if i < nvp {
-            let (c, j) = (i / 4, i % 4);
-            Vector3::new(
-                self.px[c].as_array()[j],
-                self.py[c].as_array()[j],
-                self.pz[c].as_array()[j],
-            )
-        } else {
-            self.cut_pos[i - nvp]
-        }
+        let p = self.npos[i].as_array();
+        Vector3::new(p[0], p[1], p[2])
     }
 
     /// Whether chunk `c` was evaluated in call `call` (0: none).
@@ -1017,8 +1040,8 @@ impl FroudeKrylov {
         let along = ha / (ha - hb);
         let (pa, pb) = (self.pos(a), self.pos(b));
         let p = pa + (pb - pa) * along;
-        let n = 4 * self.px.len() + self.cut_pos.len();
-        self.cut_pos.push(p);
+        let n = self.npos.len();
+        self.npos.push(f64x4::new([p.x, p.y, p.z, 0.0]));
         self.zn.push(p.z);
         self.h.push(0.0);
         // From the nearer end evaluated in this call (both are, in a cut triangle): the step is
@@ -1095,7 +1118,10 @@ impl FroudeKrylov {
 
     /// Adds the pressure on the wet triangle of nodes (a, b, c), outward, by its three
     /// edge-midpoint points (world frame), with `pr` the pressures there (Pa; at the midpoints
-    /// of a b, b c and c a).
+    /// of a b, b c and c a). (Inlined: called apart, it was compiled without the caller's
+    /// instruction set, and its loads of `pr` spanned the caller's separate stores of it, which
+    /// the CPU cannot forward: 8 % of a step's time.)
+    #[inline(always)]
     fn part(&self, a: usize, b: usize, c: usize, pr: [f64; 3], acc: &mut Acc) {
         let p = [self.pos(a), self.pos(b), self.pos(c)];
         let sixth = (p[1] - p[0]).cross(&(p[2] - p[0])) / 6.0;
