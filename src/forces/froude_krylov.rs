@@ -145,6 +145,8 @@ pub struct FroudeKrylov {
     edge_cut_pr: Vec<f64>,
     /// Scratch, per edge with both ends wet: the pressure at its midpoint (Pa, clamped at zero).
     edge_pr: Vec<f64>,
+    /// Scratch: this pass's edges with one end wet (in their order).
+    cut_edges: Vec<u32>,
     /// Per triangle: the stamp of the step it was found cut in; and this step's cut triangles.
     tri_stamp: Vec<u32>,
     cut_tris: Vec<u32>,
@@ -435,7 +437,7 @@ impl FroudeKrylov {
     /// `S` must run on this CPU: [`quad::Avx`] only where AVX is available (it is the one way
     /// this module makes `Avx` values, so the AVX instructions never run without it).
     #[inline(always)]
-    unsafe fn wrench_with<S: Quad>(
+    unsafe fn wrench_with<S: EdgeRun>(
         &mut self,
         s: &BodyState,
         sea: &Sea,
@@ -611,7 +613,7 @@ impl FroudeKrylov {
         let sums = loop {
             // The six sums in two vectors (lanes as in `edge_w`): the same additions, in the
             // same order, as one by one.
-            let (mut s0, mut s1) = (S::splat(0.0), S::splat(0.0));
+            let mut sums = (S::splat(0.0), S::splat(0.0));
             self.cut_tris.clear();
             let mut again = false;
             // Edges whose both ends are above the highest vertex known wet do nothing.
@@ -620,32 +622,21 @@ impl FroudeKrylov {
                 None => 0,
             };
             let (edges, edge_w) = (&geo.edges[..end], &geo.edge_w[..end]);
-            let mut e = 0;
+            self.cut_edges.resize(geo.edges.len(), 0);
+            let (mut e, mut n) = (0, 0);
             loop {
-                // The edges up to the next with a chunk to evaluate, in a loop of their own
-                // (the evaluation, out of it, would otherwise crowd its sums out of registers).
-                let mut pending = None;
-                while e < edges.len() {
-                    let [a, b] = edges[e].map(|i| i as usize);
-                    let (ha, hb) = (self.h[a], self.h[b]);
-                    let (wa, wb) = (ha <= 0.0, hb <= 0.0);
-                    if wa && wb {
-                        let pr = self.pressure::<S>(a, b, f);
-                        self.edge_pr[e] = pr;
-                        let (p, w) = (S::splat(pr), &edge_w[e]);
-                        s0 += p * S::load(&w[0]);
-                        s1 += p * S::load(&w[1]);
-                    } else if wa && hb == f64::INFINITY {
-                        pending = Some(b);
-                        break;
-                    } else if wb && ha == f64::INFINITY {
-                        pending = Some(a);
-                        break;
-                    } else if wa != wb {
-                        self.mark_cut(geo.edge_tris[e]);
+                let (ee, nn, sm) = (&mut e, &mut n, &mut sums);
+                let pending = match (f.deep, self.one) {
+                    (true, true) => {
+                        S::edge_run_apart::<true, true>(self, edges, edge_w, ee, nn, sm, f)
                     }
-                    e += 1;
-                }
+                    (true, false) => {
+                        S::edge_run_apart::<true, false>(self, edges, edge_w, ee, nn, sm, f)
+                    }
+                    (false, _) => {
+                        S::edge_run_apart::<false, false>(self, edges, edge_w, ee, nn, sm, f)
+                    }
+                };
                 match pending {
                     // Evaluated, the chunk has finite heights: the same edge again.
                     Some(i) => {
@@ -655,15 +646,20 @@ impl FroudeKrylov {
                             // evaluated again. (Not expected: a vertex evaluated has a finite
                             // height or none, a NaN, from a position that is not finite. This
                             // keeps the pass from looping should one ever be infinite.)
-                            self.mark_cut(geo.edge_tris[e]);
-                            e += 1;
+                            self.cut_edges[n] = e as u32;
+                            (e, n) = (e + 1, n + 1);
                         }
                     }
                     None => break,
                 }
             }
+            // The cut edges' triangles, in the order of the edges.
+            for k in 0..n {
+                let e = self.cut_edges[k] as usize;
+                self.mark_cut(geo.edge_tris[e]);
+            }
             if !again {
-                let (l0, l1) = (s0.to_array(), s1.to_array());
+                let (l0, l1) = (sums.0.to_array(), sums.1.to_array());
                 break [l0[0], l0[1], l0[2], l0[3], l1[0], l1[1]];
             }
             // Triangles marked in this pass are found again in the next.
@@ -746,6 +742,59 @@ impl FroudeKrylov {
             force: acc.force + r * fb,
             torque: acc.torque + r * tb,
         }
+    }
+
+    /// Adds the pressures at the midpoints of the edges `e..` of `edges` (with their sums of
+    /// area vectors and moments `edge_w`) that have both ends wet to `sums` (lanes as in
+    /// [`Geometry::edge_w`]), and notes those with one end wet in `cut_edges` from `n`; stops at
+    /// the end (None) or at the first edge with one end wet and the other provably dry, not
+    /// evaluated (the index of that end; `e` is then that edge). `DEEP`: every component is in
+    /// deep water (`f.deep`); `ONE`: and the sea has one component (`self.one`).
+    ///
+    /// A loop that calls nothing (no evaluation, no allocation, no pointwise pressure where
+    /// the water is deep), so that its sums stay in registers.
+    #[inline(always)]
+    fn edge_run<S: Quad, const DEEP: bool, const ONE: bool>(
+        &mut self,
+        edges: &[[u32; 2]],
+        edge_w: &[[f64x4; 2]],
+        e: &mut usize,
+        n: &mut usize,
+        sums: &mut (S, S),
+        f: &Field,
+    ) -> Option<usize> {
+        let (mut a0, mut a1) = *sums;
+        let mut pending = None;
+        while *e < edges.len() {
+            let [a, b] = edges[*e].map(|i| i as usize);
+            let (ha, hb) = (self.h[a], self.h[b]);
+            let (wa, wb) = (ha <= 0.0, hb <= 0.0);
+            if wa && wb {
+                let pr = if DEEP && ONE {
+                    self.pressure_one::<S>(a, b, f.rho_g)
+                } else if DEEP {
+                    self.pressure_deep::<S>(a, b, f.rho_g)
+                } else {
+                    self.pressure::<S>(a, b, f)
+                };
+                self.edge_pr[*e] = pr;
+                let (p, w) = (S::splat(pr), &edge_w[*e]);
+                a0 += p * S::load(&w[0]);
+                a1 += p * S::load(&w[1]);
+            } else if wa && hb == f64::INFINITY {
+                pending = Some(b);
+                break;
+            } else if wb && ha == f64::INFINITY {
+                pending = Some(a);
+                break;
+            } else if wa != wb {
+                self.cut_edges[*n] = *e as u32;
+                *n += 1;
+            }
+            *e += 1;
+        }
+        *sums = (a0, a1);
+        pending
     }
 
     /// Marks the triangles `tris` of an edge as cut in this call (once each).
@@ -1058,17 +1107,6 @@ impl FroudeKrylov {
         n
     }
 
-    /// The dynamic pressure at the midpoint of nodes `a` and `b`, Pa.
-    #[inline(always)]
-    fn midpoint_pressure<S: Quad>(&self, a: usize, b: usize, f: &Field) -> f64 {
-        if f.deep {
-            self.deep_pressure::<S>(a, b)
-        } else {
-            let m = (self.pos(a) + self.pos(b)) / 2.0;
-            f.sea.dynamic_pressure(&m, f.t, f.rho, f.g)
-        }
-    }
-
     /// The dynamic pressure at the midpoint of nodes `a` and `b` in deep water, from their
     /// half-phasors, Pa.
     #[inline(always)]
@@ -1103,17 +1141,35 @@ impl FroudeKrylov {
     /// zero, Pa.
     #[inline(always)]
     fn pressure<S: Quad>(&self, a: usize, b: usize, f: &Field) -> f64 {
-        if self.one && f.deep {
-            // The same operations as `deep_pressure`'s one block on lane 0 (its other lanes
-            // hold zeros), with the heights from the nodes.
-            let (x, y) = (S::load(&self.node1[a]), S::load(&self.node1[b]));
-            let (m, zs) = ((x * y).to_array(), (x + y).to_array()[3]);
-            let p = m[0] - m[1];
-            let p = if zs <= 0.0 { p } else { p / m[2] };
-            return (-f.rho_g * (0.5 * zs) + p).max(0.0);
+        if f.deep {
+            return self.pressure_deep::<S>(a, b, f.rho_g);
+        }
+        let m = (self.pos(a) + self.pos(b)) / 2.0;
+        let zm = 0.5 * (self.zn[a] + self.zn[b]);
+        (-f.rho_g * zm + f.sea.dynamic_pressure(&m, f.t, f.rho, f.g)).max(0.0)
+    }
+
+    /// [`Self::pressure`] in deep water, `rho_g` = ρ g (Pa/m).
+    #[inline(always)]
+    fn pressure_deep<S: Quad>(&self, a: usize, b: usize, rho_g: f64) -> f64 {
+        if self.one {
+            return self.pressure_one::<S>(a, b, rho_g);
         }
         let zm = 0.5 * (self.zn[a] + self.zn[b]);
-        (-f.rho_g * zm + self.midpoint_pressure::<S>(a, b, f)).max(0.0)
+        (-rho_g * zm + self.deep_pressure::<S>(a, b)).max(0.0)
+    }
+
+    /// [`Self::pressure`] in deep water in a sea of one component (`self.one`), from the nodes
+    /// `node1`.
+    #[inline(always)]
+    fn pressure_one<S: Quad>(&self, a: usize, b: usize, rho_g: f64) -> f64 {
+        // The same operations as `deep_pressure`'s one block on lane 0 (its other lanes hold
+        // zeros), with the heights from the nodes.
+        let (x, y) = (S::load(&self.node1[a]), S::load(&self.node1[b]));
+        let (m, zs) = ((x * y).to_array(), (x + y).to_array()[3]);
+        let p = m[0] - m[1];
+        let p = if zs <= 0.0 { p } else { p / m[2] };
+        (-rho_g * (0.5 * zs) + p).max(0.0)
     }
 
     /// Adds the pressure on the wet triangle of nodes (a, b, c), outward, by its three
@@ -1136,6 +1192,70 @@ impl FroudeKrylov {
         acc.force -= sp * sixth;
         acc.torque -= spq.cross(&sixth);
     }
+}
+
+/// [`FroudeKrylov::edge_run`] for a lane type, in a function of its own (compiled for that
+/// type's instruction set): in the whole evaluation its sums were kept in memory, and each
+/// edge waited on the last one's store.
+trait EdgeRun: Quad {
+    #[allow(clippy::too_many_arguments)]
+    fn edge_run_apart<const DEEP: bool, const ONE: bool>(
+        fk: &mut FroudeKrylov,
+        edges: &[[u32; 2]],
+        edge_w: &[[f64x4; 2]],
+        e: &mut usize,
+        n: &mut usize,
+        sums: &mut (Self, Self),
+        f: &Field,
+    ) -> Option<usize>;
+}
+
+impl EdgeRun for f64x4 {
+    #[inline(never)]
+    fn edge_run_apart<const DEEP: bool, const ONE: bool>(
+        fk: &mut FroudeKrylov,
+        edges: &[[u32; 2]],
+        edge_w: &[[f64x4; 2]],
+        e: &mut usize,
+        n: &mut usize,
+        sums: &mut (Self, Self),
+        f: &Field,
+    ) -> Option<usize> {
+        fk.edge_run::<f64x4, DEEP, ONE>(edges, edge_w, e, n, sums, f)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl EdgeRun for quad::Avx {
+    #[inline(always)]
+    fn edge_run_apart<const DEEP: bool, const ONE: bool>(
+        fk: &mut FroudeKrylov,
+        edges: &[[u32; 2]],
+        edge_w: &[[f64x4; 2]],
+        e: &mut usize,
+        n: &mut usize,
+        sums: &mut (Self, Self),
+        f: &Field,
+    ) -> Option<usize> {
+        // SAFETY: a value of `Avx` exists only where AVX was detected (see its documentation).
+        unsafe { edge_run_avx::<DEEP, ONE>(fk, edges, edge_w, e, n, sums, f) }
+    }
+}
+
+/// [`FroudeKrylov::edge_run`] in AVX registers, apart.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[inline(never)]
+fn edge_run_avx<const DEEP: bool, const ONE: bool>(
+    fk: &mut FroudeKrylov,
+    edges: &[[u32; 2]],
+    edge_w: &[[f64x4; 2]],
+    e: &mut usize,
+    n: &mut usize,
+    sums: &mut (quad::Avx, quad::Avx),
+    f: &Field,
+) -> Option<usize> {
+    fk.edge_run::<quad::Avx, DEEP, ONE>(edges, edge_w, e, n, sums, f)
 }
 
 /// ramp/(ρ g) and 1/(ρ g), m/Pa: unramped elevations times ρ g to heights.
