@@ -495,9 +495,13 @@ impl FroudeKrylov {
             S::splat(s.position.y),
             S::splat(s.position.z),
         );
-        for v in [&mut self.px, &mut self.py, &mut self.pz, &mut self.npos] {
-            v.clear();
+        // Written in place (no pushes: a push may call out to grow its vector, and every
+        // vector register held across the call is kept in memory instead).
+        for v in [&mut self.px, &mut self.py, &mut self.pz] {
+            v.resize(nc, f64x4::ZERO);
         }
+        self.npos.truncate(nvp); // this call's cut points are appended after the vertices
+        self.npos.resize(nvp, f64x4::ZERO);
         for c in 0..nc {
             let (x, y, z) = (
                 S::load(&geo.bx[c]),
@@ -509,12 +513,13 @@ impl FroudeKrylov {
                 r10 * x + r11 * y + r12 * z + oy,
                 r20 * x + r21 * y + r22 * z + oz,
             );
-            self.px.push(x.store());
-            self.py.push(y.store());
-            self.pz.push(z.store());
+            self.px[c] = x.store();
+            self.py[c] = y.store();
+            self.pz[c] = z.store();
             // And vertex by vertex.
-            for n in S::transpose([x, y, z, S::splat(0.0)]) {
-                self.npos.push(n.store());
+            let n = S::transpose([x, y, z, S::splat(0.0)]);
+            for (j, n) in n.into_iter().enumerate() {
+                self.npos[4 * c + j] = n.store();
             }
         }
         self.zn.clear();
