@@ -99,6 +99,28 @@
 //! of the vessels between the threads (`with_min_len`: no consistent gain in 18 interleaved
 //! runs of 10 PSVs in waves), and a one-component Froude–Krylov pressure in scalars (0.5 %
 //! fewer instructions).
+//! Later on 2026-12-17 (the same machine), the Froude–Krylov evaluation, the same bits
+//! throughout (the shipped wave scenes' records byte for byte): a sea of one component keeps one
+//! vector per node (half-phasor, half-decay, height) instead of blocks of four components, three
+//! of them padding; the six edge sums in two vectors; the cut triangles' parts inlined (called
+//! apart they were compiled without AVX, and their loads of the three pressures spanned the
+//! caller's separate stores of them, which a CPU cannot forward: 8 % of a step's time in
+//! `perf`); node positions kept vertex by vertex; the edge pass in a function of its own per
+//! lane type, specialised for deep water and one component, that calls nothing (in the whole
+//! evaluation its sums had been kept in memory, so each wet edge waited on the last one's
+//! store); the vertices' positions written in place rather than pushed. Instructions per step
+//! (callgrind, one thread, the world of `step/1_psv_waves`): 210.7 k → 158.6 k. The session's
+//! first build and the last, `step_cost` on those worlds run alternately (8–12 rounds, medians,
+//! a fast window): one PSV in waves 20.4 → 17.2 µs, 10 PSVs 103.2 → 87.4 µs. Full run (medians;
+//! a window 1.25× slower than the one above, `1_psv_calm` 5.81 µs): 1_psv_waves 17.7 µs (565×
+//! real time; 3.05× the calm step, was 4.3×), 10_psv_waves 98.0 µs (102× real time; 16.9× the
+//! calm step, was 27.6×), psv_irregular_seas 81.9 µs (122×; portable lanes 125.5 µs),
+//! 100_psv_calm 202.6 µs (49×; 34.9× the calm step, was 38.7×), 10_psv_calm 26.7 µs. In that
+//! run and in a second one of the step benches alone (a window 2.2× slow, `1_psv_calm`
+//! 10.1 µs; there 1_psv_waves 30.5 µs, 10_psv_waves 148 µs, 100_psv_calm 345 µs) the handed-off
+//! baselines were as fast as the joined pool or faster (10_psv_waves 96.2 and 150.0 µs;
+//! 100_psv_calm 181.9 and 299 µs): the gain measured for joining in the earlier runs did not
+//! show again.
 
 use std::hint::black_box;
 
