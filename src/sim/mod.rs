@@ -97,6 +97,13 @@ pub struct LoadModel {
 }
 
 impl LoadModel {
+    /// How far the load's lowest point is below its centre (m) when it is turned by `rotation`
+    /// (body to world): its radius for a sphere; for a box, Σ_j |R_zj| s_j / 2 over its sides
+    /// s (its upright half-height only when it hangs level).
+    pub fn depth_below_centre(&self, rotation: &nalgebra::UnitQuaternion<f64>) -> f64 {
+        depth_below_centre(self.size, self.radius, rotation)
+    }
+
     /// The weight in air of the load and of a wire of length `length` (m), N.
     pub fn weight(&self, g: f64, length: f64) -> f64 {
         (self.mass + self.wire.mass_kg_m * length) * g
@@ -252,6 +259,24 @@ pub struct WorldSetup {
     pub dt: f64,
     /// Engine thresholds and constants.
     pub params: EngineParams,
+}
+
+/// How far the lowest point of a load is below its centre (m) when it is turned by `rotation`
+/// (body to world): `radius` (m) for a sphere (`size` None); for a box of sides `size` (m,
+/// body axes), Σ_j |R_zj| s_j / 2, its upright half-height only when it is level.
+pub fn depth_below_centre(
+    size: Option<Vector3<f64>>,
+    radius: f64,
+    rotation: &nalgebra::UnitQuaternion<f64>,
+) -> f64 {
+    match size {
+        None => radius,
+        Some(b) => {
+            let m = rotation.to_rotation_matrix();
+            let r = m.matrix().row(2);
+            0.5 * (r[0].abs() * b.x + r[1].abs() * b.y + r[2].abs() * b.z)
+        }
+    }
 }
 
 /// The world heights (m) of the lowest and the highest vertex of `mesh` (about the CG, body
@@ -1108,8 +1133,8 @@ impl SimWorld {
         }
         for i in 0..self.loads.len() {
             let l = &self.loads[i].model;
-            let half = l.size.map_or(l.radius, |b| b.z / 2.0);
-            let lowest = self.load_state(i).position.z - half;
+            let st = self.load_state(i);
+            let lowest = st.position.z - l.depth_below_centre(&st.rotation);
             if lowest < -depth {
                 below.push((format!("load {}", l.id), -depth - lowest));
             }

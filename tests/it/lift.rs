@@ -847,3 +847,33 @@ fn a_tension_above_the_wires_breaking_load_is_warned_and_the_default_wire_has_on
         .unwrap();
     assert_relative_eq!(mbl, 5.0 * 5000.0 * 9.81, max_relative = 1e-12);
 }
+
+#[test]
+fn a_tilted_box_load_reaches_deeper_than_its_upright_half_height() {
+    // The sea-floor check's lowest point of a load below its centre. A 2 × 4 × 10 m box: level,
+    // half its height (5 m); lying on its side (90° about x), half its breadth (2 m: the 4 m
+    // side is then vertical); turned 45° about y, the half-diagonal of its 2 m × 10 m face
+    // projected, (2 + 10)/(2√2) = 4.243 m; a sphere, its radius whatever the turn. Exact but
+    // for the rotation's round-off (1e-12 m). Before, the check took the upright half-height
+    // whatever the load's attitude: 5 m in all three box cases.
+    use keel::sim::depth_below_centre;
+    use nalgebra::UnitQuaternion;
+    let size = Some(Vector3::new(2.0, 4.0, 10.0));
+    let cases = [
+        (UnitQuaternion::identity(), 5.0),
+        (
+            UnitQuaternion::from_euler_angles(std::f64::consts::FRAC_PI_2, 0.0, 0.0),
+            2.0,
+        ),
+        (
+            UnitQuaternion::from_euler_angles(0.0, std::f64::consts::FRAC_PI_4, 0.0),
+            12.0 / (2.0 * 2f64.sqrt()),
+        ),
+    ];
+    for (r, want) in cases {
+        let got = depth_below_centre(size, 0.0, &r);
+        assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+    }
+    let turned = UnitQuaternion::from_euler_angles(0.3, -1.1, 2.0);
+    assert_eq!(depth_below_centre(None, 1.5, &turned), 1.5);
+}
