@@ -117,12 +117,13 @@ pub struct FroudeKrylov {
     /// √(ρ g ζ_a r) e^{k z/2} e^{iϑ/2} (real parts, imaginary parts) and the half-decays
     /// e^{k z/2}. A vertex's are written by each call that evaluates it and read only in that
     /// call (the vertices' part is kept between calls, never read stale); a call's cut points
-    /// are appended after them.
+    /// are appended after them. Empty in a sea of one component (see `node1`).
     node: Vec<[f64x4; 3]>,
     /// The nodes of a sea of one component (a regular wave), in place of `node`: per node one
     /// vector, its half-phasor √(ρ g ζ_a r) e^{k z/2} e^{iϑ/2} (real, imaginary), half-decay
-    /// e^{k z/2} and world height z (m). A quarter of `node`'s size, whose three lanes of
-    /// padding would be zeros; the same values, so the same wrench bits.
+    /// e^{k z/2} and world height z (m). A third of `node`'s size, whose other three lanes
+    /// would hold the padding (zero half-phasors, unit half-decays); the same values in lane 0,
+    /// so the same wrench bits (tested).
     node1: Vec<f64x4>,
     /// Whether this call's sea has one component (the nodes are in `node1`).
     one: bool,
@@ -1119,8 +1120,9 @@ impl FroudeKrylov {
         let nb = self.amp.len();
         let l = S::load;
         let under = self.zn[a] + self.zn[b] <= 0.0;
+        debug_assert!(!self.one, "a sea of one component has its nodes in `node1`");
         if nb == 1 {
-            // One block (a regular wave, a sea of up to four components): no loop.
+            // One block (a sea of two to four components): no loop.
             let (x, y) = (&self.node[a], &self.node[b]);
             let p = l(&x[0]) * l(&y[0]) - l(&x[1]) * l(&y[1]);
             return if under { p } else { p / (l(&x[2]) * l(&y[2])) }.reduce_add();
@@ -1168,12 +1170,13 @@ impl FroudeKrylov {
     /// `node1`.
     #[inline(always)]
     fn pressure_one<S: Quad>(&self, a: usize, b: usize, rho_g: f64) -> f64 {
-        // The same operations as `deep_pressure`'s one block on lane 0 (its other lanes hold
-        // zeros), with the heights from the nodes.
+        // The same operations as `deep_pressure`'s one block on lane 0 (the padded lanes give
+        // +0 there), with the heights from the nodes.
         let (x, y) = (S::load(&self.node1[a]), S::load(&self.node1[b]));
         let (m, zs) = ((x * y).to_array(), (x + y).to_array()[3]);
         let p = m[0] - m[1];
-        let p = if zs <= 0.0 { p } else { p / m[2] };
+        // (+ 0: as the sum with the padded lanes' zeros did, a −0 becomes +0.)
+        let p = if zs <= 0.0 { p } else { p / m[2] } + 0.0;
         (-rho_g * (0.5 * zs) + p).max(0.0)
     }
 
@@ -1632,6 +1635,69 @@ mod tests {
             moved += usize::from(portable.ccall.contains(&portable.call));
         }
         assert!(moved > 250, "chunks were evaluated in most calls ({moved})");
+    }
+
+    /// A sea of one component (its nodes in `node1`) and the same sea with a second component
+    /// of zero amplitude and a longer wave (the padded block's layout, with the same series
+    /// degrees) give the same wrench bits, call after call, in AVX and in the portable lanes,
+    /// for a box with a fin moving through a regular wave: wet, cut and dry chunks, advanced
+    /// and evaluated afresh. And one evaluator that switches between the two seas (its nodes
+    /// from one layout to the other) equals the pointwise quadrature to round-off, as in
+    /// `assert_pointwise` (a node left stale by the switch would be off by its share, ~1e4 N).
+    #[test]
+    fn one_component_nodes_give_the_bits_of_the_padded_block() {
+        let mesh = box_with_fin();
+        let w = RegularWave::new(0.9, 6.0, 0.7, 0.2, None, 9.81);
+        let mut one = Sea::regular(w);
+        let mut two = Sea::of(vec![w, RegularWave::new(0.0, 11.0, 2.0, 1.3, None, 9.81)]);
+        (one.ramp_s, two.ramp_s) = (2.0, 2.0);
+        let lanes = |fk: &mut FroudeKrylov, s: &BodyState, sea: &Sea, t: f64, portable: bool| {
+            if portable {
+                // SAFETY: the portable lanes run on any CPU.
+                unsafe { fk.wrench_with::<f64x4>(s, sea, t, 1025.0, 9.81) }
+            } else {
+                fk.wrench(&mesh, s, sea, t, 1025.0, 9.81)
+            }
+        };
+        let bits = |w: &crate::forces::Wrench| {
+            [w.force, w.torque].map(|v| [v.x, v.y, v.z].map(f64::to_bits))
+        };
+        for portable in [false, true] {
+            let (mut a, mut b, mut switching) = (
+                FroudeKrylov::new(&mesh),
+                FroudeKrylov::new(&mesh),
+                FroudeKrylov::new(&mesh),
+            );
+            for k in 0..200 {
+                let t = 0.05 * k as f64 + if k % 70 == 69 { 3.0 } else { 0.0 };
+                let s = BodyState {
+                    position: Vector3::new(0.3 * t, 0.1 * t, 0.5 * (0.8 * t).sin() - 0.5),
+                    rotation: UnitQuaternion::from_euler_angles(
+                        0.3 * (0.5 * t).sin(),
+                        0.1 * (0.7 * t).cos(),
+                        0.2 * t,
+                    ),
+                    linvel: Vector3::zeros(),
+                    angvel: Vector3::zeros(),
+                };
+                let x = lanes(&mut a, &s, &one, t, portable);
+                let y = lanes(&mut b, &s, &two, t, portable);
+                assert_eq!(bits(&x), bits(&y), "call {k}: {x:?} vs {y:?}");
+                assert!(x.force.norm() > 1e5, "the box is in the water: {x:?}");
+                let sea = if (k / 20) % 2 == 0 { &one } else { &two };
+                let z = lanes(&mut switching, &s, sea, t, portable);
+                let p = froude_krylov_pointwise(&mesh, &s, sea, t, 1025.0, 9.81);
+                let scale = p.force.norm();
+                assert!(
+                    (z.force - p.force).norm() < 1e-10 * scale,
+                    "{k}: {z:?} vs {p:?}"
+                );
+                assert!(
+                    (z.torque - p.torque).norm() < 1e-10 * scale * 10.0,
+                    "{k}: {z:?} vs {p:?}"
+                );
+            }
+        }
     }
 
     #[test]
