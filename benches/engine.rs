@@ -119,8 +119,13 @@
 //! run and in a second one of the step benches alone (a window 2.2× slow, `1_psv_calm`
 //! 10.1 µs; there 1_psv_waves 30.5 µs, 10_psv_waves 148 µs, 100_psv_calm 345 µs) the handed-off
 //! baselines were as fast as the joined pool or faster (10_psv_waves 96.2 and 150.0 µs;
-//! 100_psv_calm 181.9 and 299 µs): the gain measured for joining in the earlier runs did not
-//! show again.
+//! 100_psv_calm 181.9 and 299 µs). After the review's changes, a full run in a fast window
+//! (`1_psv_calm` 4.65 µs, as in the first full run above): 1_psv_waves 16.9 µs (590× real time;
+//! 3.65× the calm step), 10_psv_waves 107.5 µs (93×; a wide interval, 94.8–119.7 µs; handed
+//! off 125.1 µs), psv_irregular_seas 83.1 µs (120×; portable 128.8 µs), 100_psv_calm 204.5 µs
+//! (49×; handed off 226.8 µs), 10_psv_calm 25.5 µs; and two runs of 1_psv_calm, 10_psv_waves
+//! and 100_psv_calm alone just after: 4.61 and 4.77 µs, 91.5 and 94.0 µs (109× and 106×;
+//! handed off 96.7 and 118.8 µs), 195.6 and 180.8 µs (51× and 55×).
 
 use std::hint::black_box;
 
