@@ -106,7 +106,7 @@ pub struct FroudeKrylov {
     py: Vec<f64x4>,
     pz: Vec<f64x4>,
     /// Scratch, per node (the vertices, then this call's cut points): its world position
-    /// (x, y, z, m; and a zero).
+    /// (x, y, z, m; lane 3 is not read).
     npos: Vec<f64x4>,
     /// Scratch, per node: its height above the incident surface (m; +∞ for a vertex not
     /// evaluated: provably dry).
@@ -127,6 +127,8 @@ pub struct FroudeKrylov {
     node1: Vec<f64x4>,
     /// Whether this call's sea has one component (the nodes are in `node1`).
     one: bool,
+    /// The index of this call's next cut point among the nodes.
+    next_node: usize,
     /// Per chunk and component, kept between calls: the unit half-phasors e^{iϑ/2} (real,
     /// imaginary) and the half-decays e^{k z/2} of its four vertices; the call they were
     /// evaluated in; and its dry certificate.
@@ -616,7 +618,7 @@ impl FroudeKrylov {
         // its true heights set where the cut crosses. Should one of its vertices be wet after
         // all (a certificate beaten by round-off), edges already passed may have missed it, so
         // the pass is made again.
-        let sums = loop {
+        let (sums, n_cut) = loop {
             // The six sums in two vectors (lanes as in `edge_w`): the same additions, in the
             // same order, as one by one.
             let mut sums = (S::splat(0.0), S::splat(0.0));
@@ -666,7 +668,7 @@ impl FroudeKrylov {
             }
             if !again {
                 let (l0, l1) = (sums.0.to_array(), sums.1.to_array());
-                break [l0[0], l0[1], l0[2], l0[3], l1[0], l1[1]];
+                break ([l0[0], l0[1], l0[2], l0[3], l1[0], l1[1]], n);
             }
             // Triangles marked in this pass are found again in the next.
             self.tri_stamp.iter_mut().for_each(|s| *s = 0);
@@ -699,6 +701,18 @@ impl FroudeKrylov {
             torque: Vector3::zeros(),
             cg: s.position,
         };
+        // Room for this call's cut points, one at most per cut edge (every edge a cut triangle
+        // is cut on was noted in the pass), written in place.
+        let cap = nvp + n_cut;
+        self.npos.resize(cap, f64x4::ZERO);
+        self.zn.resize(cap, 0.0);
+        self.h.resize(cap, 0.0);
+        if self.one {
+            self.node1.resize(cap, f64x4::ZERO);
+        } else {
+            self.node.resize(cap * nb, [f64x4::ZERO; 3]);
+        }
+        self.next_node = nvp;
         let cut_tris = std::mem::take(&mut self.cut_tris);
         for &ti in &cut_tris {
             let ti = ti as usize;
@@ -1032,7 +1046,7 @@ impl FroudeKrylov {
         ((re * c + im * sn) * g, (im * c - re * sn) * g, de * g)
     }
 
-    /// Fills node `n` (the next one) at `p` from the evaluated vertex `a`: per block of components, its node
+    /// Fills node `n` (a cut point's) at `p` from the evaluated vertex `a`: per block of components, its node
     /// rotated and scaled by short series over the step from `a` to `p` where the step is
     /// small enough for them, else evaluated (and evaluated wholly if `a` was not evaluated in
     /// this call).
@@ -1058,14 +1072,12 @@ impl FroudeKrylov {
                     (qd * cs, qd * sn, dp)
                 }
             );
-            // Appended: the nodes of cut points are made in their order.
             if self.one {
-                debug_assert_eq!(self.node1.len(), n);
-                let l0 = |v: S| v.to_array()[0];
-                self.node1.push(f64x4::new([l0(re), l0(im), l0(de), p.z]));
+                // Lane 0 of each: the first row of the transpose.
+                let [row, ..] = S::transpose([re, im, de, S::splat(p.z)]);
+                self.node1[n] = row.store();
             } else {
-                debug_assert_eq!(self.node.len(), n * nb + b);
-                self.node.push([re.store(), im.store(), de.store()]);
+                self.node[n * nb + b] = [re.store(), im.store(), de.store()];
             }
         }
     }
@@ -1095,10 +1107,16 @@ impl FroudeKrylov {
         let along = ha / (ha - hb);
         let (pa, pb) = (self.pos(a), self.pos(b));
         let p = pa + (pb - pa) * along;
-        let n = self.npos.len();
-        self.npos.push(f64x4::new([p.x, p.y, p.z, 0.0]));
-        self.zn.push(p.z);
-        self.h.push(0.0);
+        let n = self.next_node;
+        if n == self.npos.len() {
+            self.grow_nodes(); // not expected: room was made for a point per cut edge
+        }
+        self.next_node += 1;
+        // (Lane 3 is not read. A zero there was built with a form of `vmovq` that valgrind
+        // cannot decode, which stopped the instruction counts of `examples/step_cost.rs`.)
+        self.npos[n] = f64x4::new([p.x, p.y, p.z, p.z]);
+        self.zn[n] = p.z;
+        self.h[n] = 0.0;
         // From the nearer end evaluated in this call (both are, in a cut triangle): the step is
         // then at most half the edge, so the series serve edges twice as long.
         let from = if along > 0.5 && self.ccall[b / 4] == self.call {
@@ -1111,6 +1129,21 @@ impl FroudeKrylov {
         self.edge_stamp[e] = self.stamp;
         self.edge_cut[e] = n as u32;
         n
+    }
+
+    /// Room for one more cut point in the nodes' arrays.
+    #[cold]
+    #[inline(never)]
+    fn grow_nodes(&mut self) {
+        let cap = self.npos.len() + 1;
+        self.npos.resize(cap, f64x4::ZERO);
+        self.zn.resize(cap, 0.0);
+        self.h.resize(cap, 0.0);
+        if self.one {
+            self.node1.resize(cap, f64x4::ZERO);
+        } else {
+            self.node.resize(cap * self.amp.len(), [f64x4::ZERO; 3]);
+        }
     }
 
     /// The dynamic pressure at the midpoint of nodes `a` and `b` in deep water, from their
