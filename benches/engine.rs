@@ -126,6 +126,13 @@
 //! (49×; handed off 226.8 µs), 10_psv_calm 25.5 µs; and two runs of 1_psv_calm, 10_psv_waves
 //! and 100_psv_calm alone just after: 4.61 and 4.77 µs, 91.5 and 94.0 µs (109× and 106×;
 //! handed off 96.7 and 118.8 µs), 195.6 and 180.8 µs (51× and 55×).
+//! Then a call's cut points written in place, in arrays sized for one per cut edge (no pushes
+//! in the cut triangles' loop): `step_cost` alternating with the build before (10 rounds,
+//! medians) one PSV in waves 16.7 → 16.2 µs, 10 PSVs 92.1 → 90.9 µs. (The cut triangles'
+//! loop is now the largest part of a regular-wave step: about 55 k of its 159 k instructions,
+//! some 80 triangles and 70 cut points, each point about 400 instructions, a third of them the
+//! series that carry the nearer vertex's half-phasor to it; the edge pass about 25 k, the
+//! chunks' evaluation about 21 k.)
 
 use std::hint::black_box;
 
