@@ -188,7 +188,8 @@ def rao_sweep(ship: Ship, headings_deg: Sequence[float], periods_s: Sequence[flo
 
 
 class Scene:
-    """A scene file (or dict) with ``--set`` overrides; checked when made and when changed."""
+    """A scene file (or dict) with ``--set`` overrides; checked when made and when changed,
+    its vessels' specs included (read, checked and loaded as a run loads them)."""
 
     def __init__(self, text: str, file: str, folder: str, sets: Optional[List[str]] = None):
         self._text = text

@@ -272,12 +272,15 @@ fn read_input(path: PathBuf) -> PyResult<String> {
 }
 
 /// Checks a scene (JSON text, its file name for errors, the folder its paths are relative to,
-/// `--set` overrides); returns its name.
+/// `--set` overrides) and its vessels' ships (each spec read, checked and loaded with the
+/// vessel's scale, fills and overrides, as a run loads it); returns its name.
 #[pyfunction]
 fn check_scene(text: &str, file: &str, dir: &str, sets: Vec<String>) -> PyResult<String> {
-    scene_of(text, file, dir, &sets)
-        .map(|s| s.spec.name.clone())
-        .map_err(py_err)
+    let scene = scene_of(text, file, dir, &sets).map_err(py_err)?;
+    for i in 0..scene.spec.vessels.len() {
+        keel::runner::scene_ship(&scene, i).map_err(py_err)?;
+    }
+    Ok(scene.spec.name.clone())
 }
 
 /// Runs a scene: (column names, units, rows flattened row-major, summary JSON). The GIL is

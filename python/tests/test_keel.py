@@ -179,6 +179,26 @@ def test_hostile_python_inputs_are_clear_errors(tmp_path):
     assert e.value.path == "n"
 
 
+def test_a_scene_with_a_missing_or_bad_spec_is_refused_when_made(tmp_path):
+    # A scene's ships are loaded when it is made or changed, as a run loads them: before, a
+    # missing or malformed spec went unnoticed until keel.run or keel.Simulation.
+    d = json.load(open(os.path.join(ROOT, "scenes", "barge_free_decay.json")))
+    folder = os.path.join(ROOT, "scenes")
+    keel.Scene.from_dict(d, folder=folder)  # as shipped: accepted
+    d["vessels"][0]["spec"] = "no_such_spec.json"
+    with pytest.raises(keel.InputError) as e:
+        keel.Scene.from_dict(d, folder=folder)
+    assert e.value.path == "vessels[0].spec" and "no_such_spec.json" in str(e.value)
+    bad = tmp_path / "bad.json"
+    spec = json.load(open(PX121))
+    spec["structure"]["hull"]["attributes"]["LOA"] = "long"
+    bad.write_text(json.dumps(spec))
+    with pytest.raises(keel.InputError) as e:
+        keel.Scene.from_file(os.path.join(ROOT, "scenes", "barge_free_decay.json")).set(
+            "vessels.0.spec", str(bad))
+    assert e.value.file == str(bad) and "LOA" in e.value.path
+
+
 def test_a_simulation_steps_from_another_thread_and_stops_after_diverging():
     import threading
     scene = keel.Scene.from_file(os.path.join(ROOT, "scenes", "barge_free_decay.json"))
