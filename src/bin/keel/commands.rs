@@ -433,7 +433,12 @@ fn rao(args: &RaoArgs, warnings: &mut Vec<String>) -> Result<String> {
             rep.heading_deg,
             rep.speed_kn,
             rep.amplitude_m,
-            rep.encounter_freq_rad_s,
+            // (A frequency that rounds to 0 is printed without a sign.)
+            if rep.encounter_freq_rad_s.abs() < 5e-5 {
+                0.0
+            } else {
+                rep.encounter_freq_rad_s
+            },
             rep.wave_number_rad_m,
             rep.heave_amp_m,
             rep.pitch_amp_rad,
