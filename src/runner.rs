@@ -672,16 +672,24 @@ fn overlapping_hulls(sp: &crate::scene::SceneSpec, outlines: &[Vec<[f64; 2]>]) -
     out
 }
 
-/// A vessel's BEM hydrodynamics: the database read and moved to the CG, its origin placed in
-/// the ship frame, and the radiation model built.
-fn vessel_hydro(
+/// Reads and checks what vessel `i` of `scene` is made of, as [`build_world`] reads it: its
+/// ship (spec, scale, fills and overrides) and its BEM database, if it has one. Its floating
+/// condition and the physics of the run are not checked here.
+pub fn check_vessel(scene: &Scene, i: usize) -> Result<()> {
+    scene_ship(scene, i)?;
+    if let Some(h) = &scene.spec.vessels[i].hydrodynamics {
+        read_database(scene, i, h)?;
+    }
+    Ok(())
+}
+
+/// Vessel `i`'s BEM database (its hydrodynamics `h`), read in the scene's units, with its
+/// errors named by the scene's field too.
+fn read_database(
     scene: &Scene,
     i: usize,
     h: &HydrodynamicsSpec,
-    model: &ShipModel,
-    w: &crate::weights::WeightSummary,
-    fc: &crate::hydrostatics::FloatingCondition,
-) -> Result<(VesselHydro, Vec<String>)> {
+) -> Result<crate::bem::HydroDatabase> {
     let path = scene.dir.join(&h.database);
     let field = format!("vessels[{i}].hydrodynamics");
     let env = &scene.spec.environment;
@@ -695,7 +703,7 @@ fn vessel_hydro(
         depth: env.depth_m,
     };
     // Named by the scene's field too (the database's own message says where in the file).
-    let db = crate::bem::load_with(&path, &opts).map_err(|e| match e {
+    crate::bem::load_with(&path, &opts).map_err(|e| match e {
         // (The file the error is about: a WAMIT set's .3 or .hst was blamed on its .1.)
         Error::Io { path: bad, source } => Error::spec(
             &scene.file,
@@ -706,7 +714,23 @@ fn vessel_hydro(
             Error::spec(&scene.file, format!("{field}.database"), e.to_string())
         }
         other => other,
-    })?;
+    })
+}
+
+/// A vessel's BEM hydrodynamics: the database read and moved to the CG, its origin placed in
+/// the ship frame, and the radiation model built.
+fn vessel_hydro(
+    scene: &Scene,
+    i: usize,
+    h: &HydrodynamicsSpec,
+    model: &ShipModel,
+    w: &crate::weights::WeightSummary,
+    fc: &crate::hydrostatics::FloatingCondition,
+) -> Result<(VesselHydro, Vec<String>)> {
+    let path = scene.dir.join(&h.database);
+    let field = format!("vessels[{i}].hydrodynamics");
+    let env = &scene.spec.environment;
+    let db = read_database(scene, i, h)?;
     let origin = match h.origin_m {
         Some(o) => Vector3::new(o[0], o[1], o[2]),
         None => {

@@ -189,7 +189,8 @@ def rao_sweep(ship: Ship, headings_deg: Sequence[float], periods_s: Sequence[flo
 
 class Scene:
     """A scene file (or dict) with ``--set`` overrides; checked when made and when changed,
-    its vessels' specs included (read, checked and loaded as a run loads them)."""
+    its vessels' specs and BEM databases included (read and checked as a run reads them; the
+    floating condition and the physics are checked when it runs)."""
 
     def __init__(self, text: str, file: str, folder: str, sets: Optional[List[str]] = None):
         self._text = text

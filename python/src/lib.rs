@@ -272,8 +272,9 @@ fn read_input(path: PathBuf) -> PyResult<String> {
 }
 
 /// Checks a scene (JSON text, its file name for errors, the folder its paths are relative to,
-/// `--set` overrides) and its vessels' ships (each spec read, checked and loaded with the
-/// vessel's scale, fills and overrides, as a run loads it); returns its name.
+/// `--set` overrides) and what its vessels are made of (each ship loaded with the vessel's
+/// scale, fills and overrides, and each BEM database read, as a run reads them; the floating
+/// condition and the run's physics are checked when it runs); returns its name.
 #[pyfunction]
 fn check_scene(text: &str, file: &str, dir: &str, sets: Vec<String>) -> PyResult<String> {
     let scene = scene_of(text, file, dir, &sets).map_err(py_err)?;
@@ -290,7 +291,7 @@ fn check_scene(text: &str, file: &str, dir: &str, sets: Vec<String>) -> PyResult
     for (i, v) in scene.spec.vessels.iter().enumerate() {
         let key = placed_apart(v);
         if !loaded.contains(&key) {
-            keel::runner::scene_ship(&scene, i).map_err(py_err)?;
+            keel::runner::check_vessel(&scene, i).map_err(py_err)?;
             loaded.push(key);
         }
     }

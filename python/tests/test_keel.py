@@ -197,6 +197,12 @@ def test_a_scene_with_a_missing_or_bad_spec_is_refused_when_made(tmp_path):
         keel.Scene.from_file(os.path.join(ROOT, "scenes", "barge_free_decay.json")).set(
             "vessels.0.spec", str(bad))
     assert e.value.file == str(bad) and "LOA" in e.value.path
+    # And a BEM database that is not there.
+    bem = json.load(open(os.path.join(ROOT, "scenes", "bem_box_free_decay.json")))
+    bem["vessels"][0]["hydrodynamics"]["database"] = "no_such_database.nc"
+    with pytest.raises(keel.InputError) as e:
+        keel.Scene.from_dict(bem, folder=folder)
+    assert e.value.path == "vessels[0].hydrodynamics.database"
 
 
 def test_a_simulation_steps_from_another_thread_and_stops_after_diverging():
