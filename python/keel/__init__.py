@@ -93,8 +93,11 @@ def _translate(e: BaseException) -> BaseException:
 
 
 def _plain(v: Any, where: str) -> Any:
-    """``v`` with NumPy scalars and arrays as Python numbers and lists; a number that is not
-    finite (JSON has none) is an InputError naming where it is."""
+    """``v`` with NumPy scalars and arrays as Python numbers and lists and paths (such as a
+    ``pathlib.Path``) as their text; a number that is not finite (JSON has none) is an
+    InputError naming where it is."""
+    if isinstance(v, _os.PathLike):
+        v = _os.fspath(v)
     if isinstance(v, _np.generic):
         v = v.item()
     elif isinstance(v, _np.ndarray):
@@ -194,7 +197,9 @@ class Scene:
 
     def __init__(self, text: str, file: str, folder: str, sets: Optional[List[str]] = None):
         self._text = text
-        self._file = file
+        # The file's name as text for messages (a name that is not UTF-8 shows U+FFFD where it
+        # is not); the folder stays a path.
+        self._file = file.encode("utf-8", "surrogateescape").decode("utf-8", "replace")
         self._dir = folder
         self._sets = list(sets or [])
         self.name = _call(_keel.check_scene, self._text, self._file, self._dir, self._sets)

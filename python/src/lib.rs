@@ -255,13 +255,15 @@ fn rao_sweep(
     .to_string())
 }
 
+/// (The folder is a path, not text: a folder whose name is not UTF-8 is a folder like any
+/// other.)
 fn scene_of(
     text: &str,
     file: &str,
-    dir: &str,
+    dir: &Path,
     sets: &[String],
 ) -> Result<keel::scene::Scene, Error> {
-    keel::scene::Scene::from_json_str(text, file, Path::new(dir), sets)
+    keel::scene::Scene::from_json_str(text, file, dir, sets)
 }
 
 /// A scene file's text, read as the command line reads its inputs (a regular file of at most
@@ -276,8 +278,8 @@ fn read_input(path: PathBuf) -> PyResult<String> {
 /// scale, fills and overrides, and each BEM database read, as a run reads them; the floating
 /// condition and the run's physics are checked when it runs); returns its name.
 #[pyfunction]
-fn check_scene(text: &str, file: &str, dir: &str, sets: Vec<String>) -> PyResult<String> {
-    let scene = scene_of(text, file, dir, &sets).map_err(py_err)?;
+fn check_scene(text: &str, file: &str, dir: PathBuf, sets: Vec<String>) -> PyResult<String> {
+    let scene = scene_of(text, file, &dir, &sets).map_err(py_err)?;
     // A vessel that differs from one already loaded only where it is placed loads the same
     // ship (a fleet of one design is loaded once).
     let placed_apart = |v: &keel::scene::VesselSpec| keel::scene::VesselSpec {
@@ -306,7 +308,7 @@ fn run_scene(
     py: Python<'_>,
     text: &str,
     file: &str,
-    dir: &str,
+    dir: PathBuf,
     mut sets: Vec<String>,
     duration_s: Option<f64>,
 ) -> PyResult<RunArrays> {
@@ -322,7 +324,7 @@ fn run_scene(
         }
         sets.push(format!("simulation.duration_s={d}"));
     }
-    let scene = scene_of(text, file, dir, &sets).map_err(py_err)?;
+    let scene = scene_of(text, file, &dir, &sets).map_err(py_err)?;
     let stop = std::sync::atomic::AtomicBool::new(false);
     let mut signal = SignalCheck::new(&stop);
     // The record up to a failure goes with the error, as the command line keeps it.
@@ -447,8 +449,8 @@ impl Simulation {
 #[pymethods]
 impl Simulation {
     #[new]
-    fn new(text: &str, file: &str, dir: &str, sets: Vec<String>) -> PyResult<Simulation> {
-        let scene = scene_of(text, file, dir, &sets).map_err(py_err)?;
+    fn new(text: &str, file: &str, dir: PathBuf, sets: Vec<String>) -> PyResult<Simulation> {
+        let scene = scene_of(text, file, &dir, &sets).map_err(py_err)?;
         let world = keel::runner::build_world(&scene).map_err(py_err)?;
         let channels = keel::channel::Channels::of_world(&world);
         Ok(Simulation {

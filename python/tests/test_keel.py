@@ -3,6 +3,7 @@
 import csv
 import json
 import os
+import pathlib
 import subprocess
 
 import numpy as np
@@ -203,6 +204,28 @@ def test_a_scene_with_a_missing_or_bad_spec_is_refused_when_made(tmp_path):
     with pytest.raises(keel.InputError) as e:
         keel.Scene.from_dict(bem, folder=folder)
     assert e.value.path == "vessels[0].hydrodynamics.database"
+
+
+def test_a_folder_whose_name_is_not_utf8_and_paths_as_values(tmp_path):
+    # Found by hostile testing: a scene in a folder named with a byte that is not UTF-8 (which
+    # the command line runs) raised UnicodeEncodeError, and a pathlib.Path given to .set raised
+    # TypeError.
+    folder = os.path.join(os.fsencode(str(tmp_path)), b"d\xff")
+    os.mkdir(folder)
+    d = json.load(open(os.path.join(ROOT, "scenes", "barge_free_decay.json")))
+    d["vessels"][0]["spec"] = "barge.json"
+    with open(os.path.join(folder, b"barge.json"), "wb") as f:
+        f.write(open(os.path.join(ROOT, "specs", "vesseljs", "barge.json"), "rb").read())
+    with open(os.path.join(folder, b"scene.json"), "w") as f:
+        json.dump(d, f)
+    scene = keel.Scene.from_file(os.fsdecode(os.path.join(folder, b"scene.json")))
+    assert "\ufffd" in scene._file  # its name for messages
+    result = keel.run(scene, duration_s=2)
+    assert len(result.time) > 1
+    keel.Simulation(scene).step(3)
+    spec = pathlib.Path(ROOT) / "specs" / "vesseljs" / "barge.json"
+    from_dict = keel.Scene.from_dict(d, folder=os.fsdecode(folder))
+    assert from_dict.set("vessels.0.spec", spec).name == scene.name
 
 
 def test_a_simulation_steps_from_another_thread_and_stops_after_diverging():
