@@ -12,7 +12,7 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 
 use super::{BaseObjectSpec, BaseRefSpec, Field, ShipSpec, StateSpec};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, shown};
 use crate::hull::OffsetGrid;
 use crate::hydrostatics::offsets::OffsetHydrostatics;
 use crate::ship::{
@@ -40,7 +40,8 @@ impl Ctx<'_> {
             Err(self.err(
                 path(),
                 format!(
-                    "expected a finite number of magnitude at most {MAX_SPEC_NUMBER:e}, found {v}"
+                    "expected a finite number of magnitude at most {MAX_SPEC_NUMBER:e}, found {}",
+                    shown(v)
                 ),
             ))
         }
@@ -52,7 +53,10 @@ impl Ctx<'_> {
         } else {
             Err(self.err(
                 path(),
-                format!("expected a positive number up to {MAX_SPEC_NUMBER:e}, found {v}"),
+                format!(
+                    "expected a positive number up to {MAX_SPEC_NUMBER:e}, found {}",
+                    shown(v)
+                ),
             ))
         }
     }
@@ -63,7 +67,10 @@ impl Ctx<'_> {
         } else {
             Err(self.err(
                 path(),
-                format!("expected a non-negative number up to {MAX_SPEC_NUMBER:e}, found {v}"),
+                format!(
+                    "expected a non-negative number up to {MAX_SPEC_NUMBER:e}, found {}",
+                    shown(v)
+                ),
             ))
         }
     }
@@ -71,7 +78,10 @@ impl Ctx<'_> {
     fn fullness(&self, path: impl FnOnce() -> String, v: &Field) -> Result<f64> {
         match v.as_f64() {
             Some(f) if (0.0..=1.0).contains(&f) => Ok(f),
-            Some(f) => Err(self.err(path(), format!("fullness must lie in [0, 1], found {f}"))),
+            Some(f) => Err(self.err(
+                path(),
+                format!("fullness must lie in [0, 1], found {}", shown(f)),
+            )),
             None => Err(self.err(path(), format!("expected a number in [0, 1], found {v}"))),
         }
     }

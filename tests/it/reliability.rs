@@ -1114,3 +1114,27 @@ fn steady_phases_are_at_the_mean_position_and_a_short_record_is_warned() {
         "{warned}"
     );
 }
+
+#[test]
+fn a_huge_number_in_a_spec_is_quoted_short() {
+    // Found by hostile testing: a half-breadth of 1e308 was quoted with its 309 digits. The
+    // bound messages now write such numbers in exponent form, as the bound itself is.
+    let dir = tempfile::tempdir().unwrap();
+    let mut spec: Value =
+        serde_json::from_str(&std::fs::read_to_string(repo("specs/vesseljs/barge.json")).unwrap())
+            .unwrap();
+    spec["structure"]["hull"]["halfBreadths"]["table"][0][0] = json!(1e308);
+    let path = dir.path().join("big.json");
+    std::fs::write(&path, spec.to_string()).unwrap();
+    let o = keel_cmd()
+        .args(["hydro", path.to_str().unwrap(), "--draft", "1"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("halfBreadths.table[0][0]") && err.contains("found 1e308"),
+        "{err}"
+    );
+    assert!(err.len() < 300, "{err}");
+}
