@@ -128,7 +128,34 @@ pub fn scene_ship(scene: &Scene, i: usize) -> Result<LoadedShip> {
         ),
         other => other,
     })?;
-    let parsed = crate::spec::parse(&text, &file)?;
+    // An error in the spec itself names the spec's file and field, and says whose spec it is.
+    let whose = |e: Error| {
+        let of = format!(" (the spec of vessels[{i}] in {})", scene.file);
+        match e {
+            Error::Spec {
+                file: f,
+                path,
+                reason,
+            } if f == file => Error::Spec {
+                reason: reason + &of,
+                file: f,
+                path,
+            },
+            Error::Json {
+                file: f,
+                line,
+                column,
+                reason,
+            } if f == file => Error::Json {
+                reason: reason + &of,
+                file: f,
+                line,
+                column,
+            },
+            other => other,
+        }
+    };
+    let parsed = crate::spec::parse(&text, &file).map_err(whose)?;
     let opts = ShipOptions {
         fills: v.fill.iter().map(|(k, f)| (k.clone(), *f)).collect(),
         scale: v.scale.map_or(ScaleFactors::ONE, |s| ScaleFactors {
@@ -148,7 +175,7 @@ pub fn scene_ship(scene: &Scene, i: usize) -> Result<LoadedShip> {
             format!("vessels[{i}].fill.{}", &what["--fill ".len()..]),
             e.to_string(),
         ),
-        _ => e,
+        _ => whose(e),
     })?;
     let ship = &loaded.model.ship;
     let w = &mut loaded.weights;

@@ -1116,7 +1116,7 @@ fn steady_phases_are_at_the_mean_position_and_a_short_record_is_warned() {
 }
 
 #[test]
-fn a_huge_number_in_a_spec_is_quoted_short() {
+fn a_huge_number_in_a_spec_is_quoted_short_and_named_with_its_vessel() {
     // Found by hostile testing: a half-breadth of 1e308 was quoted with its 309 digits. The
     // bound messages now write such numbers in exponent form, as the bound itself is.
     let dir = tempfile::tempdir().unwrap();
@@ -1137,4 +1137,23 @@ fn a_huge_number_in_a_spec_is_quoted_short() {
         "{err}"
     );
     assert!(err.len() < 300, "{err}");
+    // In a scene, the message also says whose spec it is (it named only the spec's file).
+    let mut scene: Value = serde_json::from_str(
+        &std::fs::read_to_string(repo("scenes/barge_free_decay.json")).unwrap(),
+    )
+    .unwrap();
+    scene["vessels"][0]["spec"] = json!(path.to_str().unwrap());
+    let scene_path = dir.path().join("scene.json");
+    std::fs::write(&scene_path, scene.to_string()).unwrap();
+    let o = keel_cmd()
+        .args(["run", scene_path.to_str().unwrap(), "--quiet", "--out"])
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("found 1e308 (the spec of vessels[0] in ") && err.contains("scene.json"),
+        "{err}"
+    );
 }
