@@ -169,13 +169,14 @@ pub fn scene_ship(scene: &Scene, i: usize) -> Result<LoadedShip> {
     };
     // A failed fill names the scene field it came from.
     let mut loaded = LoadedShip::from_spec(&parsed, &file, &crate::spec::file_stem(&path), &opts)
-        .map_err(|e| match &e {
-        Error::Input { what, .. } if what.starts_with("--fill ") => Error::spec(
+        .map_err(|e| match e {
+        // (The scene's field, not the command line's flag, in the message too.)
+        Error::Input { what, reason } if what.starts_with("--fill ") => Error::spec(
             &scene.file,
             format!("vessels[{i}].fill.{}", &what["--fill ".len()..]),
-            e.to_string(),
+            reason,
         ),
-        _ => whose(e),
+        e => whose(e),
     })?;
     let ship = &loaded.model.ship;
     let w = &mut loaded.weights;

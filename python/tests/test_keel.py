@@ -204,6 +204,12 @@ def test_a_scene_with_a_missing_or_bad_spec_is_refused_when_made(tmp_path):
     with pytest.raises(keel.InputError) as e:
         keel.Scene.from_dict(bem, folder=folder)
     assert e.value.path == "vessels[0].hydrodynamics.database"
+    # A fill of a scene's vessel is named as the scene's field, in the message too (it said
+    # "--fill nope", the command line's wording).
+    with pytest.raises(keel.InputError) as e:
+        keel.Scene.from_file(os.path.join(ROOT, "scenes", "psv_regular_waves.json")).set(
+            "vessels.0.fill", {"nope": 0.5})
+    assert e.value.path == "vessels[0].fill.nope" and "--fill" not in str(e.value)
 
 
 def test_a_folder_whose_name_is_not_utf8_and_paths_as_values(tmp_path):
