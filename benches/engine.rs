@@ -133,6 +133,9 @@
 //! some 80 triangles and 70 cut points, each point about 400 instructions, a third of them the
 //! series that carry the nearer vertex's half-phasor to it; the edge pass about 25 k, the
 //! chunks' evaluation about 21 k.)
+//! A last run of the step benches (`1_psv_calm` 4.67 µs): 1_psv_waves 16.8 µs (595× real
+//! time), 10_psv_waves 100.4 µs (99.7×; handed off 142 µs), psv_irregular_seas 88.8 µs (113×),
+//! 100_psv_calm 219.8 µs (45×; a wide interval, 187–252 µs).
 
 use std::hint::black_box;
 
