@@ -125,8 +125,6 @@ pub struct FroudeKrylov {
     /// would hold the padding (zero half-phasors, unit half-decays); the same values in lane 0,
     /// so the same wrench bits (tested).
     node1: Vec<f64x4>,
-    /// Whether this call's sea has one component (the nodes are in `node1`).
-    one: bool,
     /// The index of this call's next cut point among the nodes.
     next_node: usize,
     /// Per chunk and component, kept between calls: the unit half-phasors e^{iϑ/2} (real,
@@ -532,8 +530,7 @@ impl FroudeKrylov {
         // A vertex's nodes are read only in a call that evaluated it (it is wet or next to a
         // wet one), which writes them first: the vertices' part is not cleared; the cut points
         // of the previous call are dropped.
-        self.one = ncomp == 1;
-        if self.one {
+        if self.one() {
             self.node.clear();
             self.node1.truncate(nvp);
             self.node1.resize(nvp, f64x4::ZERO);
@@ -634,7 +631,7 @@ impl FroudeKrylov {
             let (mut e, mut n) = (0, 0);
             loop {
                 let (ee, nn, sm) = (&mut e, &mut n, &mut sums);
-                let pending = match (f.deep, self.one) {
+                let pending = match (f.deep, self.one()) {
                     (true, true) => {
                         S::edge_run_apart::<true, true>(self, edges, edge_w, ee, nn, sm, f)
                     }
@@ -707,7 +704,7 @@ impl FroudeKrylov {
         self.npos.resize(cap, f64x4::ZERO);
         self.zn.resize(cap, 0.0);
         self.h.resize(cap, 0.0);
-        if self.one {
+        if self.one() {
             self.node1.resize(cap, f64x4::ZERO);
         } else {
             self.node.resize(cap * nb, [f64x4::ZERO; 3]);
@@ -769,7 +766,7 @@ impl FroudeKrylov {
     /// [`Geometry::edge_w`]), and notes those with one end wet in `cut_edges` from `n`; stops at
     /// the end (None) or at the first edge with one end wet and the other provably dry, not
     /// evaluated (the index of that end; `e` is then that edge). `DEEP`: every component is in
-    /// deep water (`f.deep`); `ONE`: and the sea has one component (`self.one`).
+    /// deep water (`f.deep`); `ONE`: and the sea has one component (`self.one()`).
     ///
     /// A loop that calls nothing (no evaluation, no allocation, no pointwise pressure where
     /// the water is deep), so that its sums stay in registers.
@@ -815,6 +812,12 @@ impl FroudeKrylov {
         }
         *sums = (a0, a1);
         pending
+    }
+
+    /// Whether this call's sea has one component (its nodes are in `node1`).
+    #[inline(always)]
+    fn one(&self) -> bool {
+        self.lanes.len() == 1
     }
 
     /// Marks the triangles `tris` of an edge as cut in this call (once each).
@@ -891,6 +894,7 @@ impl FroudeKrylov {
         };
         let limit = MAX_PHASE_STEP.min(MAX_DECAY_STEP);
         let mut eta = zero;
+        let one = self.one();
         let st = &mut self.st[ncomp * c..ncomp * (c + 1)];
         for (b, (ks, us)) in self.lanes.chunks(4).zip(st.chunks_mut(4)).enumerate() {
             let mut out = Block {
@@ -905,7 +909,7 @@ impl FroudeKrylov {
                 afresh::<S>(ks, us, (rx, ry, z), &mut out)
             );
             eta = out.eta;
-            if self.one {
+            if one {
                 // Lanes are vertices above, the fields of the one component in the nodes.
                 let n = S::transpose([out.re[0], out.im[0], out.de[0], z]);
                 for (j, n) in n.into_iter().enumerate() {
@@ -1072,7 +1076,7 @@ impl FroudeKrylov {
                     (qd * cs, qd * sn, dp)
                 }
             );
-            if self.one {
+            if self.one() {
                 // Lane 0 of each: the first row of the transpose.
                 let [row, ..] = S::transpose([re, im, de, S::splat(p.z)]);
                 self.node1[n] = row.store();
@@ -1087,7 +1091,7 @@ impl FroudeKrylov {
     /// read).
     #[inline(always)]
     fn node_block<S: Quad>(&self, a: usize, b: usize) -> (S, S, S) {
-        if self.one {
+        if self.one() {
             let n = self.node1[a].to_array();
             (S::splat(n[0]), S::splat(n[1]), S::splat(n[2]))
         } else {
@@ -1139,7 +1143,7 @@ impl FroudeKrylov {
         self.npos.resize(cap, f64x4::ZERO);
         self.zn.resize(cap, 0.0);
         self.h.resize(cap, 0.0);
-        if self.one {
+        if self.one() {
             self.node1.resize(cap, f64x4::ZERO);
         } else {
             self.node.resize(cap * self.amp.len(), [f64x4::ZERO; 3]);
@@ -1153,7 +1157,10 @@ impl FroudeKrylov {
         let nb = self.amp.len();
         let l = S::load;
         let under = self.zn[a] + self.zn[b] <= 0.0;
-        debug_assert!(!self.one, "a sea of one component has its nodes in `node1`");
+        debug_assert!(
+            !self.one(),
+            "a sea of one component has its nodes in `node1`"
+        );
         if nb == 1 {
             // One block (a sea of two to four components): no loop.
             let (x, y) = (&self.node[a], &self.node[b]);
@@ -1192,14 +1199,14 @@ impl FroudeKrylov {
     /// [`Self::pressure`] in deep water, `rho_g` = ρ g (Pa/m).
     #[inline(always)]
     fn pressure_deep<S: Quad>(&self, a: usize, b: usize, rho_g: f64) -> f64 {
-        if self.one {
+        if self.one() {
             return self.pressure_one::<S>(a, b, rho_g);
         }
         let zm = 0.5 * (self.zn[a] + self.zn[b]);
         (-rho_g * zm + self.deep_pressure::<S>(a, b)).max(0.0)
     }
 
-    /// [`Self::pressure`] in deep water in a sea of one component (`self.one`), from the nodes
+    /// [`Self::pressure`] in deep water in a sea of one component (`self.one()`), from the nodes
     /// `node1`.
     #[inline(always)]
     fn pressure_one<S: Quad>(&self, a: usize, b: usize, rho_g: f64) -> f64 {
@@ -1562,6 +1569,18 @@ mod tests {
         k: usize,
     ) {
         let a = fast.wrench(mesh, s, sea, t, 1025.0, 9.81);
+        assert_equals_pointwise(&a, mesh, s, sea, t, k);
+    }
+
+    /// The wrench `a` of call `k` equals the pointwise quadrature, as in [`assert_pointwise`].
+    fn assert_equals_pointwise(
+        a: &crate::forces::Wrench,
+        mesh: &BodyMesh,
+        s: &BodyState,
+        sea: &Sea,
+        t: f64,
+        k: usize,
+    ) {
         let b = froude_krylov_pointwise(mesh, s, sea, t, 1025.0, 9.81);
         let scale = b.force.norm();
         assert!(scale > 1e6, "the box floats: {scale} N");
@@ -1573,6 +1592,28 @@ mod tests {
             (a.torque - b.torque).norm() < 1e-10 * scale * 10.0,
             "{k}: {a:?} vs {b:?}"
         );
+    }
+
+    /// Call `k` of a box moving, heeling and turning through a sea: its time (steps of 0.05 s,
+    /// with a jump of 3 s every 70 calls, so that chunks are evaluated afresh) and state.
+    fn moving(k: usize) -> (f64, BodyState) {
+        let t = 0.05 * k as f64 + if k % 70 == 69 { 3.0 } else { 0.0 };
+        let s = BodyState {
+            position: Vector3::new(0.3 * t, 0.1 * t, 0.5 * (0.8 * t).sin() - 0.5),
+            rotation: UnitQuaternion::from_euler_angles(
+                0.3 * (0.5 * t).sin(),
+                0.1 * (0.7 * t).cos(),
+                0.2 * t,
+            ),
+            linvel: Vector3::zeros(),
+            angvel: Vector3::zeros(),
+        };
+        (t, s)
+    }
+
+    /// A wrench's force and torque as bits.
+    fn wrench_bits(w: &crate::forces::Wrench) -> [[u64; 3]; 2] {
+        [w.force, w.torque].map(|v| [v.x, v.y, v.z].map(f64::to_bits))
     }
 
     #[test]
@@ -1644,26 +1685,12 @@ mod tests {
         let (mut portable, mut avx) = (FroudeKrylov::new(&mesh), FroudeKrylov::new(&mesh));
         let mut moved = 0;
         for k in 0..300 {
-            // Steps of 0.05 s with a jump every 70 calls (evaluated afresh).
-            let t = 0.05 * k as f64 + if k % 70 == 69 { 3.0 } else { 0.0 };
-            let s = BodyState {
-                position: Vector3::new(0.3 * t, 0.1 * t, 0.5 * (0.8 * t).sin() - 0.5),
-                rotation: UnitQuaternion::from_euler_angles(
-                    0.3 * (0.5 * t).sin(),
-                    0.1 * (0.7 * t).cos(),
-                    0.2 * t,
-                ),
-                linvel: Vector3::zeros(),
-                angvel: Vector3::zeros(),
-            };
+            let (t, s) = moving(k);
             // SAFETY: the portable lanes run on any CPU.
             let a = unsafe { portable.wrench_with::<f64x4>(&s, &sea, t, 1025.0, 9.81) };
             // SAFETY: this CPU has AVX (checked above).
             let b = unsafe { avx.wrench_avx(&s, &sea, t, 1025.0, 9.81) };
-            let bits = |w: &crate::forces::Wrench| {
-                [w.force, w.torque].map(|v| [v.x, v.y, v.z].map(f64::to_bits))
-            };
-            assert_eq!(bits(&a), bits(&b), "call {k}: {a:?} vs {b:?}");
+            assert_eq!(wrench_bits(&a), wrench_bits(&b), "call {k}: {a:?} vs {b:?}");
             assert!(a.force.norm() > 1e5, "the box is in the water: {a:?}");
             moved += usize::from(portable.ccall.contains(&portable.call));
         }
@@ -1692,9 +1719,6 @@ mod tests {
                 fk.wrench(&mesh, s, sea, t, 1025.0, 9.81)
             }
         };
-        let bits = |w: &crate::forces::Wrench| {
-            [w.force, w.torque].map(|v| [v.x, v.y, v.z].map(f64::to_bits))
-        };
         for portable in [false, true] {
             let (mut a, mut b, mut switching) = (
                 FroudeKrylov::new(&mesh),
@@ -1702,33 +1726,14 @@ mod tests {
                 FroudeKrylov::new(&mesh),
             );
             for k in 0..200 {
-                let t = 0.05 * k as f64 + if k % 70 == 69 { 3.0 } else { 0.0 };
-                let s = BodyState {
-                    position: Vector3::new(0.3 * t, 0.1 * t, 0.5 * (0.8 * t).sin() - 0.5),
-                    rotation: UnitQuaternion::from_euler_angles(
-                        0.3 * (0.5 * t).sin(),
-                        0.1 * (0.7 * t).cos(),
-                        0.2 * t,
-                    ),
-                    linvel: Vector3::zeros(),
-                    angvel: Vector3::zeros(),
-                };
+                let (t, s) = moving(k);
                 let x = lanes(&mut a, &s, &one, t, portable);
                 let y = lanes(&mut b, &s, &two, t, portable);
-                assert_eq!(bits(&x), bits(&y), "call {k}: {x:?} vs {y:?}");
+                assert_eq!(wrench_bits(&x), wrench_bits(&y), "call {k}: {x:?} vs {y:?}");
                 assert!(x.force.norm() > 1e5, "the box is in the water: {x:?}");
                 let sea = if (k / 20) % 2 == 0 { &one } else { &two };
                 let z = lanes(&mut switching, &s, sea, t, portable);
-                let p = froude_krylov_pointwise(&mesh, &s, sea, t, 1025.0, 9.81);
-                let scale = p.force.norm();
-                assert!(
-                    (z.force - p.force).norm() < 1e-10 * scale,
-                    "{k}: {z:?} vs {p:?}"
-                );
-                assert!(
-                    (z.torque - p.torque).norm() < 1e-10 * scale * 10.0,
-                    "{k}: {z:?} vs {p:?}"
-                );
+                assert_equals_pointwise(&z, &mesh, &s, sea, t, k);
             }
         }
     }

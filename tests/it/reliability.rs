@@ -1120,38 +1120,38 @@ fn a_huge_number_in_a_spec_is_quoted_short_and_named_with_its_vessel() {
     // Found by hostile testing: a half-breadth of 1e308 was quoted with its 309 digits. The
     // bound messages now write such numbers in exponent form, as the bound itself is.
     let dir = tempfile::tempdir().unwrap();
-    let mut spec: Value =
-        serde_json::from_str(&std::fs::read_to_string(repo("specs/vesseljs/barge.json")).unwrap())
-            .unwrap();
+    let read = |p: &str| -> Value {
+        serde_json::from_str(&std::fs::read_to_string(repo(p)).unwrap()).unwrap()
+    };
+    // The command's stderr; it must refuse the input (exit 2).
+    let refused = |args: &[&str]| {
+        let o = keel_cmd().args(args).output().unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    let mut spec = read("specs/vesseljs/barge.json");
     spec["structure"]["hull"]["halfBreadths"]["table"][0][0] = json!(1e308);
     let path = dir.path().join("big.json");
     std::fs::write(&path, spec.to_string()).unwrap();
-    let o = keel_cmd()
-        .args(["hydro", path.to_str().unwrap(), "--draft", "1"])
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&o.stderr);
+    let path = path.to_str().unwrap();
+    let err = refused(&["hydro", path, "--draft", "1"]);
     assert!(
         err.contains("halfBreadths.table[0][0]") && err.contains("found 1e308"),
         "{err}"
     );
     assert!(err.len() < 300, "{err}");
     // In a scene, the message also says whose spec it is (it named only the spec's file).
-    let mut scene: Value = serde_json::from_str(
-        &std::fs::read_to_string(repo("scenes/barge_free_decay.json")).unwrap(),
-    )
-    .unwrap();
-    scene["vessels"][0]["spec"] = json!(path.to_str().unwrap());
-    let scene_path = dir.path().join("scene.json");
-    std::fs::write(&scene_path, scene.to_string()).unwrap();
-    let o = keel_cmd()
-        .args(["run", scene_path.to_str().unwrap(), "--quiet", "--out"])
-        .arg(dir.path().join("out"))
-        .output()
-        .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&o.stderr);
+    let mut scene = read("scenes/barge_free_decay.json");
+    scene["vessels"][0]["spec"] = json!(path);
+    let scene_path = write_scene(dir.path(), &scene);
+    let out = dir.path().join("out");
+    let err = refused(&[
+        "run",
+        scene_path.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(
         err.contains("found 1e308 (the spec of vessels[0] in ") && err.contains("scene.json"),
         "{err}"
