@@ -700,13 +700,30 @@ fn overlapping_hulls(sp: &crate::scene::SceneSpec, outlines: &[Vec<[f64; 2]>]) -
     out
 }
 
-/// Reads and checks what vessel `i` of `scene` is made of, as [`build_world`] reads it: its
-/// ship (spec, scale, fills and overrides) and its BEM database, if it has one. Its floating
-/// condition and the physics of the run are not checked here.
-pub fn check_vessel(scene: &Scene, i: usize) -> Result<()> {
-    scene_ship(scene, i)?;
-    if let Some(h) = &scene.spec.vessels[i].hydrodynamics {
-        read_database(scene, i, h)?;
+/// Reads and checks what the vessels of `scene` are made of, as [`build_world`] reads it:
+/// each ship (spec, scale, fills and overrides) and BEM database. A vessel that differs from
+/// one already read only in where it is placed (id, position, heading, initial offsets) is
+/// not read again, so a fleet of one design costs one read. The floating conditions and the
+/// physics of the run are not checked here.
+pub fn check_vessels(scene: &Scene) -> Result<()> {
+    let placed_apart = |v: &VesselSpec| VesselSpec {
+        id: String::new(),
+        position_m: [0.0; 2],
+        heading_deg: 0.0,
+        initial: Default::default(),
+        ..v.clone()
+    };
+    let mut read: Vec<VesselSpec> = Vec::new();
+    for (i, v) in scene.spec.vessels.iter().enumerate() {
+        let key = placed_apart(v);
+        if read.contains(&key) {
+            continue;
+        }
+        scene_ship(scene, i)?;
+        if let Some(h) = &v.hydrodynamics {
+            read_database(scene, i, h)?;
+        }
+        read.push(key);
     }
     Ok(())
 }

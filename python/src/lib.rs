@@ -280,23 +280,7 @@ fn read_input(path: PathBuf) -> PyResult<String> {
 #[pyfunction]
 fn check_scene(text: &str, file: &str, dir: PathBuf, sets: Vec<String>) -> PyResult<String> {
     let scene = scene_of(text, file, &dir, &sets).map_err(py_err)?;
-    // A vessel that differs from one already loaded only where it is placed loads the same
-    // ship (a fleet of one design is loaded once).
-    let placed_apart = |v: &keel::scene::VesselSpec| keel::scene::VesselSpec {
-        id: String::new(),
-        position_m: [0.0; 2],
-        heading_deg: 0.0,
-        initial: Default::default(),
-        ..v.clone()
-    };
-    let mut loaded: Vec<keel::scene::VesselSpec> = Vec::new();
-    for (i, v) in scene.spec.vessels.iter().enumerate() {
-        let key = placed_apart(v);
-        if !loaded.contains(&key) {
-            keel::runner::check_vessel(&scene, i).map_err(py_err)?;
-            loaded.push(key);
-        }
-    }
+    keel::runner::check_vessels(&scene).map_err(py_err)?;
     Ok(scene.spec.name.clone())
 }
 

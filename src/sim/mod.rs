@@ -325,8 +325,9 @@ pub fn unstable_added_mass(m: &VesselModel, bound: f64) -> Option<String> {
 /// has [`pool_threads`] threads in all (`RAYON_NUM_THREADS`, or one per core). A step taken on
 /// this thread then splits its vessels between this thread and the pool's others, rather than
 /// handing them all to the pool and sleeping until they are done (on 2 cores, measured in
-/// `benches/engine.rs`: 10 PSVs in waves 129 against 195 µs per step, 100 in still water 181
-/// against 199 µs). The results are the same bits either way.
+/// `benches/engine.rs` against `step/*_handed_off`: 10 PSVs in waves 92–129 against 97–195 µs
+/// per step in the runs where they differed; 100 in still water 181 against 199 µs in one run,
+/// within the machine's noise in others). The results are the same bits either way.
 ///
 /// Call it once, early, from the thread that steps the worlds (the binary's `run` and `view`
 /// call it from the main thread), and keep that thread alive: the pool does not give this

@@ -419,3 +419,35 @@ fn no_module_uses_one_above_it_and_engines_stay_in_their_layer() {
     }
     assert!(bad.is_empty(), "layering broken:\n{}", bad.join("\n"));
 }
+
+#[test]
+fn a_scenes_vessels_are_checked_before_a_world_is_built() {
+    // `runner::check_vessels` reads each ship and BEM database as `build_world` does, so a
+    // scene can be refused before a run (the Python package's Scene does this when made).
+    let scenes = crate::common::repo("scenes");
+    let read = |name: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(scenes.join(name)).unwrap()).unwrap()
+    };
+    let check = |v: serde_json::Value| {
+        let scene = Scene::from_value(v, "scene.json", &scenes, &[]).unwrap();
+        keel::runner::check_vessels(&scene)
+    };
+    // As shipped: accepted (a fleet, and a hull with a database).
+    check(read("multibody_regular_waves.json")).unwrap();
+    check(read("bem_box_free_decay.json")).unwrap();
+    let mut bem = read("bem_box_free_decay.json");
+    bem["vessels"][0]["hydrodynamics"]["database"] = "no_such.nc".into();
+    let e = check(bem).unwrap_err().to_string();
+    assert!(e.contains("vessels[0].hydrodynamics.database"), "{e}");
+    // The second of two vessels of one design, with a fill of its own that does not exist:
+    // read on its own, and named by its own index.
+    let mut fleet = read("multibody_regular_waves.json");
+    let mut second = fleet["vessels"][0].clone();
+    second["id"] = "other".into();
+    second["position_m"] = serde_json::json!([0.0, 300.0]);
+    second["fill"] = serde_json::json!({ "nope": 0.5 });
+    fleet["vessels"].as_array_mut().unwrap().push(second);
+    let n = fleet["vessels"].as_array().unwrap().len() - 1;
+    let e = check(fleet).unwrap_err().to_string();
+    assert!(e.contains(&format!("vessels[{n}].fill.nope")), "{e}");
+}
