@@ -24,6 +24,7 @@ pub mod forces;
 pub mod hook_load;
 pub mod hull;
 pub mod hydrostatics;
+mod lanes;
 pub mod loading;
 pub mod motion;
 pub mod polygon;

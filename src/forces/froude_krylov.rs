@@ -41,7 +41,7 @@
 //!   series when the edge is short against the wave length, so every quadrature point of the
 //!   wet part is again the midpoint of two points with known half-phasors.
 //! * On x86-64 CPUs with AVX (detected at run time) the whole evaluation runs in 256-bit
-//!   registers (module `quad`); elsewhere in `wide`'s portable lanes. Both take the same
+//!   registers (module `lanes`); elsewhere in `wide`'s portable lanes. Both take the same
 //!   operations in the same order, so within a build the wrench is the same bits whichever
 //!   runs (tested): the default x86-64 build gives the same on every x86-64 CPU. (A build for
 //!   another target or with other target features may round `wide`'s sine, cosine and
@@ -55,8 +55,7 @@ use wide::f64x4;
 use super::{BodyMesh, BodyState, Wrench};
 use crate::waves::Sea;
 
-mod quad;
-use quad::Quad;
+use crate::lanes::{self, Quad};
 
 /// No triangle (an edge on the mesh's boundary has one).
 const NONE: u32 = u32::MAX;
@@ -427,7 +426,7 @@ impl FroudeKrylov {
     fn wrench_avx(&mut self, s: &BodyState, sea: &Sea, t: f64, rho: f64, g: f64) -> Wrench {
         // SAFETY: this function is compiled with AVX and can only be called where it is
         // available.
-        unsafe { self.wrench_with::<quad::Avx>(s, sea, t, rho, g) }
+        unsafe { self.wrench_with::<lanes::Avx>(s, sea, t, rho, g) }
     }
 
     /// [`Self::wrench`] in the four-lane arithmetic `S` (every function it calls is inlined,
@@ -435,7 +434,7 @@ impl FroudeKrylov {
     ///
     /// # Safety
     ///
-    /// `S` must run on this CPU: [`quad::Avx`] only where AVX is available (it is the one way
+    /// `S` must run on this CPU: [`lanes::Avx`] only where AVX is available (it is the one way
     /// this module makes `Avx` values, so the AVX instructions never run without it).
     #[inline(always)]
     unsafe fn wrench_with<S: EdgeRun>(
@@ -1274,7 +1273,7 @@ impl EdgeRun for f64x4 {
 }
 
 #[cfg(target_arch = "x86_64")]
-impl EdgeRun for quad::Avx {
+impl EdgeRun for lanes::Avx {
     #[inline(always)]
     fn edge_run_apart<const DEEP: bool, const ONE: bool>(
         fk: &mut FroudeKrylov,
@@ -1300,10 +1299,10 @@ fn edge_run_avx<const DEEP: bool, const ONE: bool>(
     edge_w: &[[f64x4; 2]],
     e: &mut usize,
     n: &mut usize,
-    sums: &mut (quad::Avx, quad::Avx),
+    sums: &mut (lanes::Avx, lanes::Avx),
     f: &Field,
 ) -> Option<usize> {
-    fk.edge_run::<quad::Avx, DEEP, ONE>(edges, edge_w, e, n, sums, f)
+    fk.edge_run::<lanes::Avx, DEEP, ONE>(edges, edge_w, e, n, sums, f)
 }
 
 /// ramp/(ρ g) and 1/(ρ g), m/Pa: unramped elevations times ρ g to heights.

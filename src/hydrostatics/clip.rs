@@ -8,6 +8,9 @@
 //! each taken with the orientation of the lid (outward normal +n); no loop assembly is needed.
 
 use nalgebra::Vector3;
+use wide::f64x4;
+
+use crate::lanes::Quad;
 
 use crate::hull::HullMesh;
 use crate::polygon::{EdgeSums, clip_triangle};
@@ -166,7 +169,7 @@ impl Sums {
     /// a mask of the wet corners, with the wetted area if `AREA` and the waterplane if `LID`.
     /// The same sub-triangles and cut edges, in the same orientation, as [`clip_triangle`]'s
     /// (to round-off: the corners are measured from o).
-    #[inline]
+    #[inline(always)]
     fn leaf<const AREA: bool, const LID: bool>(&mut self, tris: &[[Vector3<f64>; 3]]) {
         let (n, o) = (self.n, self.o);
         for [a, b, c] in tris {
@@ -217,16 +220,27 @@ impl Sums {
     /// (a, a + s (b − a), a + u (c − a)) cut off at the plane, whose 6 dV is s u times the
     /// whole's (the terms in a × a and a × (c − a) vanish against a); one with a single dry
     /// corner d, the whole less that part at d. The same integrals as `leaf` to round-off.
-    #[inline]
-    fn leaf_volume(&mut self, tris: &[[Vector3<f64>; 3]], tn: &[[f64; 4]]) {
-        let (n, o, d) = (self.n, self.o, self.offset);
+    ///
+    /// The corners' heights n·p − d are taken four lanes at a time from `xyz` (see
+    /// [`ClipIndex`]) with the plane `n4`, `d4` as lanes: the same operations, in the same
+    /// order, as n.dot(p) − d.
+    #[inline(always)]
+    fn leaf_volume<Q: Quad>(
+        &mut self,
+        tris: &[[Vector3<f64>; 3]],
+        tn: &[[f64; 4]],
+        xyz: &[[f64x4; 3]],
+        (n4, d4): (&[Q; 3], Q),
+    ) {
+        let o = self.o;
         let o3 = 3.0 * o;
-        for ([a, b, c], tn) in tris.iter().zip(tn) {
-            let (ha, hb, hc) = (n.dot(a) - d, n.dot(b) - d, n.dot(c) - d);
-            let mask = (ha <= 0.0) as u8 | ((hb <= 0.0) as u8) << 1 | ((hc <= 0.0) as u8) << 2;
+        for (([a, b, c], tn), p) in tris.iter().zip(tn).zip(xyz) {
+            let h = (n4[0] * Q::load(&p[0]) + n4[1] * Q::load(&p[1])) + n4[2] * Q::load(&p[2]) - d4;
+            let mask = h.le_bits(Q::splat(0.0)) & 0b111;
             if mask == 0 {
                 continue;
             }
+            let [ha, hb, hc, _] = h.to_array();
             // 6 dV of the whole triangle from o.
             let v = tn[0] - (o.x * tn[1] + o.y * tn[2] + o.z * tn[3]);
             match mask {
@@ -355,6 +369,8 @@ pub struct ClipIndex {
     /// Per triangle of `corners`: its T = a·(b×c) (m³) and N = a×b + b×c + c×a (m², three
     /// numbers; see [`Clipper`]).
     tn: Vec<[f64; 4]>,
+    /// Per triangle of `corners`: its corners' x, y and z, each as lanes (a, b, c, 0), m.
+    xyz: Vec<[f64x4; 3]>,
     /// The clusters; a cluster's span indexes `subs`.
     clusters: Level,
     /// The clusters' sub-clusters (triangles ordered by height within each cluster).
@@ -368,7 +384,9 @@ pub struct ClipIndex {
 /// which every clip tests, apart from the sums, which only a wholly wet one needs.
 #[derive(Debug, Clone, Default)]
 struct Level {
-    boxes: Vec<Bounds>,
+    /// The boxes four at a time, for [`Level::sides`]: centres' x, y, z and half-extents'
+    /// x, y, z (the lanes past the last box are zero).
+    quads: Vec<[f64x4; 6]>,
     /// What each covers: a cluster's sub-clusters, a sub-cluster's triangles in `corners`.
     spans: Vec<[u32; 2]>,
     sums: Vec<ClusterSums>,
@@ -376,14 +394,45 @@ struct Level {
 
 impl Level {
     fn push(&mut self, c: &Cluster, span: std::ops::Range<usize>) {
-        self.boxes.push(Bounds {
+        let b = Bounds {
             centre: (c.lo + c.hi) / 2.0,
             half: (c.hi - c.lo) / 2.0,
-        });
+        };
+        let (q, lane) = (self.spans.len() / 4, self.spans.len() % 4);
+        if lane == 0 {
+            self.quads.push([f64x4::ZERO; 6]);
+        }
+        let values = [
+            b.centre.x, b.centre.y, b.centre.z, b.half.x, b.half.y, b.half.z,
+        ];
+        for (v, x) in self.quads[q].iter_mut().zip(values) {
+            let mut a = v.to_array();
+            a[lane] = x;
+            *v = f64x4::new(a);
+        }
         self.spans.push([span.start as u32, span.end as u32]);
         self.sums.push(c.sums);
     }
+
+    /// Where boxes 4q to 4q + 3 lie against the plane n·r = d (`na` = |n| by component,
+    /// each as four equal lanes), as two masks with bit i for box 4q + i: the boxes wholly
+    /// above it and those wholly under it (the rest are cut; bits past the last box mean
+    /// nothing). A box is cut unless n·c − d − r > 0 (wholly above) or n·c − d + r ≤ 0 (wholly
+    /// under; also where either is not a number), c its centre and r = |n|·h for half-extents h.
+    #[inline(always)]
+    fn sides<Q: Quad>(&self, q: usize, (n, na, d): Plane4<Q>) -> (u32, u32) {
+        let [cx, cy, cz, hx, hy, hz] = self.quads[q].each_ref().map(Q::load);
+        let mid = (n[0] * cx + n[1] * cy) + n[2] * cz - d;
+        let r = (na[0] * hx + na[1] * hy) + na[2] * hz;
+        let zero = Q::splat(0.0);
+        let dry = (mid - r).gt_bits(zero);
+        let not_wet = (mid + r).gt_bits(zero);
+        (dry, !not_wet & 0xf)
+    }
 }
+
+/// A waterplane n·r = d as lanes: n, |n| by component, d, each in four equal lanes.
+type Plane4<'a, Q> = (&'a [Q; 3], &'a [Q; 3], Q);
 
 /// A bounding box by its centre and half-extents, m.
 #[derive(Debug, Clone, Copy)]
@@ -606,7 +655,7 @@ impl ClipIndex {
             // Sub-clusters of SUB triangles in order of height in the ship (a plane near the
             // waterline cuts only a few of them).
             order[start..end].sort_by(|&a, &b| zc[a as usize].total_cmp(&zc[b as usize]));
-            let first = subs.boxes.len();
+            let first = subs.spans.len();
             let mut cluster = Cluster::empty();
             let mut s0 = start;
             while s0 < end {
@@ -618,7 +667,7 @@ impl ClipIndex {
                 subs.push(&sub, s0..s1);
                 s0 = s1;
             }
-            clusters.push(&cluster, first..subs.boxes.len());
+            clusters.push(&cluster, first..subs.spans.len());
             start = end;
         }
         let closed_volume = clusters.sums.iter().map(|c| c.t).sum::<f64>() / 6.0;
@@ -634,27 +683,18 @@ impl ClipIndex {
                     [a.dot(&b.cross(&c)), nn.x, nn.y, nn.z]
                 })
                 .collect(),
+            xyz: order
+                .iter()
+                .map(|&t| {
+                    let [a, b, c] = mesh.corners(t as usize);
+                    [0, 1, 2].map(|k| f64x4::new([a[k], b[k], c[k], 0.0]))
+                })
+                .collect(),
             clusters,
             subs,
             lo: glo,
             hi: ghi,
             closed_volume,
-        }
-    }
-
-    /// Where (sub-)cluster `k` of `level` lies against the plane n·r = d (`na` = |n| by
-    /// component).
-    #[inline]
-    fn side(level: &Level, k: usize, n: &Vector3<f64>, na: &Vector3<f64>, d: f64) -> Side {
-        let b = &level.boxes[k];
-        let mid = n.dot(&b.centre) - d;
-        let r = na.dot(&b.half);
-        if mid - r > 0.0 {
-            Side::Dry
-        } else if mid + r > 0.0 {
-            Side::Cut
-        } else {
-            Side::Wet
         }
     }
 
@@ -718,7 +758,44 @@ impl ClipIndex {
     /// applied once (the closed form is linear in them). With a memo, the wholly wet ones are
     /// marked first and their sums added (clusters, then sub-clusters, each in order) only if
     /// they are not the memo's.
+    ///
+    /// It runs in AVX registers on x86-64 CPUs that have AVX (detected at run time), else in
+    /// `wide`'s portable lanes: the same operations in the same order, the same bits (tested).
     fn clip_clusters<const AREA: bool, const LID: bool>(
+        &self,
+        plane: &Waterplane,
+        memo: Option<&mut WetMemo>,
+    ) -> Submerged {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: this CPU has AVX (detected just above).
+            return unsafe { self.clip_clusters_avx::<AREA, LID>(plane, memo) };
+        }
+        // SAFETY: the portable lanes run on any CPU.
+        unsafe { self.clip_clusters_with::<f64x4, AREA, LID>(plane, memo) }
+    }
+
+    /// [`Self::clip_clusters`] in AVX registers.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn clip_clusters_avx<const AREA: bool, const LID: bool>(
+        &self,
+        plane: &Waterplane,
+        memo: Option<&mut WetMemo>,
+    ) -> Submerged {
+        // SAFETY: this function is compiled with AVX and can only be called where it is
+        // available.
+        unsafe { self.clip_clusters_with::<crate::lanes::Avx, AREA, LID>(plane, memo) }
+    }
+
+    /// [`Self::clip_clusters`] in the four-lane arithmetic `Q` (what it calls in its loops is
+    /// inlined, so that they are compiled for the caller's instruction set).
+    ///
+    /// # Safety
+    ///
+    /// `Q` must run on this CPU: [`crate::lanes::Avx`] only where AVX is available.
+    #[inline(always)]
+    unsafe fn clip_clusters_with<Q: Quad, const AREA: bool, const LID: bool>(
         &self,
         plane: &Waterplane,
         mut memo: Option<&mut WetMemo>,
@@ -730,35 +807,32 @@ impl ClipIndex {
         if let Some(m) = memo.as_deref_mut() {
             m.start(self);
         }
-        for (c, &[s0, s1]) in self.clusters.spans.iter().enumerate() {
-            match Self::side(&self.clusters, c, &n, &na, d) {
-                Side::Dry => continue,
-                Side::Wet => {
+        let lanes = |v: Vector3<f64>| [v.x, v.y, v.z].map(Q::splat);
+        let (n4, na4, d4) = (lanes(n), lanes(na), Q::splat(d));
+        let plane4 = (&n4, &na4, d4);
+        let count = self.clusters.spans.len();
+        for q in 0..self.clusters.quads.len() {
+            let (dry, wet_boxes) = self.clusters.sides(q, plane4);
+            let mut todo = lanes_of(q, 0..count) & !dry;
+            while todo != 0 {
+                let i = todo.trailing_zeros();
+                todo &= todo - 1;
+                let c = 4 * q + i as usize;
+                if wet_boxes & (1 << i) != 0 {
                     match memo.as_deref_mut() {
                         Some(m) => mark(&mut m.now.0, c),
                         None => wet.add(&self.clusters.sums[c]),
                     }
                     continue;
                 }
-                Side::Cut => {}
-            }
-            for sc in s0 as usize..s1 as usize {
-                match Self::side(&self.subs, sc, &n, &na, d) {
-                    Side::Dry => {}
-                    Side::Wet => match memo.as_deref_mut() {
-                        Some(m) => mark(&mut m.now.1, sc),
-                        None => wet.add(&self.subs.sums[sc]),
-                    },
-                    Side::Cut => {
-                        let [t0, t1] = self.subs.spans[sc];
-                        let span = t0 as usize..t1 as usize;
-                        if AREA || LID {
-                            sums.leaf::<AREA, LID>(&self.corners[span]);
-                        } else {
-                            sums.leaf_volume(&self.corners[span.clone()], &self.tn[span]);
-                        }
-                    }
-                }
+                let [s0, s1] = self.clusters.spans[c];
+                self.clip_subs::<Q, AREA, LID>(
+                    s0 as usize..s1 as usize,
+                    plane4,
+                    &mut sums,
+                    &mut wet,
+                    memo.as_deref_mut(),
+                );
             }
         }
         if let Some(m) = memo {
@@ -778,17 +852,48 @@ impl ClipIndex {
         sums.closed_form::<AREA>(&wet);
         sums.finish()
     }
-}
 
-/// Where a box lies against a waterplane.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Side {
-    /// Wholly above it.
-    Dry,
-    /// Wholly under it.
-    Wet,
-    /// Cut by it.
-    Cut,
+    /// The part of [`Self::clip_clusters`] for the sub-clusters `subs` of a cluster the plane
+    /// (n, |n|, d, as lanes) cuts: the wholly wet ones marked in `memo` or added to `wet`, the
+    /// cut ones clipped into `sums`, in order.
+    #[inline(always)]
+    fn clip_subs<Q: Quad, const AREA: bool, const LID: bool>(
+        &self,
+        subs: std::ops::Range<usize>,
+        plane4: Plane4<Q>,
+        sums: &mut Sums,
+        wet: &mut ClusterSums,
+        mut memo: Option<&mut WetMemo>,
+    ) {
+        for q in subs.start / 4..subs.end.div_ceil(4) {
+            let (dry, wet_boxes) = self.subs.sides(q, plane4);
+            let mut todo = lanes_of(q, subs.clone()) & !dry;
+            while todo != 0 {
+                let i = todo.trailing_zeros();
+                todo &= todo - 1;
+                let sc = 4 * q + i as usize;
+                if wet_boxes & (1 << i) != 0 {
+                    match memo.as_deref_mut() {
+                        Some(m) => mark(&mut m.now.1, sc),
+                        None => wet.add(&self.subs.sums[sc]),
+                    }
+                    continue;
+                }
+                let [t0, t1] = self.subs.spans[sc];
+                let span = t0 as usize..t1 as usize;
+                if AREA || LID {
+                    sums.leaf::<AREA, LID>(&self.corners[span]);
+                } else {
+                    sums.leaf_volume(
+                        &self.corners[span.clone()],
+                        &self.tn[span.clone()],
+                        &self.xyz[span],
+                        (plane4.0, plane4.2),
+                    );
+                }
+            }
+        }
+    }
 }
 
 /// What a clip through a [`ClipIndex`] found wholly under water (its clusters and
@@ -810,14 +915,22 @@ impl WetMemo {
     /// number of the index they were found in).
     fn start(&mut self, index: &ClipIndex) {
         let (wc, ws) = (
-            index.clusters.boxes.len().div_ceil(64),
-            index.subs.boxes.len().div_ceil(64),
+            index.clusters.spans.len().div_ceil(64),
+            index.subs.spans.len().div_ceil(64),
         );
         self.now.0.clear();
         self.now.0.resize(wc, 0);
         self.now.1.clear();
         self.now.1.resize(ws, 0);
     }
+}
+
+/// The lanes of quad `q` (boxes 4q to 4q + 3) that are in `range`, as bits.
+#[inline(always)]
+fn lanes_of(q: usize, range: std::ops::Range<usize>) -> u32 {
+    let lo = range.start.saturating_sub(4 * q).min(4);
+    let hi = range.end.saturating_sub(4 * q).min(4);
+    (0xf >> (4 - hi)) & !((1 << lo) - 1)
 }
 
 /// Sets bit `k` of `bits`.
@@ -844,6 +957,7 @@ fn marked(bits: &[u64]) -> impl Iterator<Item = usize> + '_ {
 mod tests {
     use super::{ClipIndex, Tris, Waterplane, WetMemo, order_by_key};
     use nalgebra::Vector3;
+    use wide::f64x4;
 
     /// The cube [0, s]³ as 12 outward triangles.
     fn cube(s: f64) -> (Vec<Vector3<f64>>, Vec<[u32; 3]>) {
@@ -965,6 +1079,148 @@ mod tests {
             (vh - 0.5).abs() < 1e-12 && (ch.z - 0.25).abs() < 1e-12,
             "{vh} {ch}"
         );
+    }
+
+    /// An ellipsoid of semi-axes 40, 8 and 5 m centred at (40, 0, 5), as `along` × `around`
+    /// quads split into outward triangles (poles as fans).
+    fn ellipsoid(along: usize, around: usize) -> (Vec<Vector3<f64>>, Vec<[u32; 3]>) {
+        let mut v = vec![Vector3::new(0.0, 0.0, 5.0), Vector3::new(80.0, 0.0, 5.0)];
+        for i in 1..along {
+            let th = std::f64::consts::PI * i as f64 / along as f64;
+            for j in 0..around {
+                let ph = std::f64::consts::TAU * j as f64 / around as f64;
+                v.push(Vector3::new(
+                    40.0 - 40.0 * th.cos(),
+                    8.0 * th.sin() * ph.cos(),
+                    5.0 + 5.0 * th.sin() * ph.sin(),
+                ));
+            }
+        }
+        let ring = |i: usize, j: usize| (2 + (i - 1) * around + j % around) as u32;
+        let mut t = Vec::new();
+        for j in 0..around {
+            t.push([0, ring(1, j + 1), ring(1, j)]);
+            t.push([1, ring(along - 1, j), ring(along - 1, j + 1)]);
+            for i in 1..along - 1 {
+                let (a, b, c, d) = (
+                    ring(i, j),
+                    ring(i, j + 1),
+                    ring(i + 1, j),
+                    ring(i + 1, j + 1),
+                );
+                t.push([a, b, d]);
+                t.push([a, d, c]);
+            }
+        }
+        (v, t)
+    }
+
+    #[test]
+    fn avx_and_portable_clips_give_the_same_bits() {
+        // An ellipsoid of 1,600 triangles under 300 planes (pseudo-random heel, trim and
+        // offset, some through a vertex, some clear of the hull): the clip in AVX registers and
+        // in portable lanes give the same bits for every output, with and without area and
+        // waterplane and through a memo; and equal the triangle-by-triangle clip to round-off
+        // (1e-9 of the hull's scale: sums of a few thousand terms of size up to 10³).
+        let (v, t) = ellipsoid(40, 20);
+        let tris = Tris {
+            vertices: &v,
+            triangles: &t,
+        };
+        let index = ClipIndex::new(tris);
+        let mut x = 7u64;
+        let mut rnd = || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let bits = |s: &super::Submerged| {
+            let c = |v: Vector3<f64>| [v.x, v.y, v.z].map(f64::to_bits);
+            (
+                [s.volume, s.wetted_area, s.awp, s.i_t, s.i_l].map(f64::to_bits),
+                c(s.centroid),
+                c(s.flotation),
+            )
+        };
+        let (mut memo_a, mut memo_p) = (WetMemo::default(), WetMemo::default());
+        for k in 0..300 {
+            let heel = (rnd() - 0.5) * 3.0;
+            let trim = (rnd() - 0.5) * 0.5;
+            let mut plane = Waterplane::from_angles(heel, trim, rnd() * 14.0 - 2.0);
+            if k % 10 == 0 {
+                // Through a vertex: a corner's height exactly zero (or as near as rounds).
+                plane.offset = plane.normal.dot(&v[k % v.len()]);
+            }
+            let mut whole = super::Sums::new(&plane);
+            whole.triangles(tris, 0..t.len(), true, true);
+            let whole = whole.finish();
+            let all = |area, lid| {
+                // SAFETY: the portable lanes run anywhere; AVX only where detected.
+                let p = |m: Option<&mut WetMemo>| unsafe {
+                    match (area, lid) {
+                        (false, false) => {
+                            index.clip_clusters_with::<f64x4, false, false>(&plane, m)
+                        }
+                        (true, false) => index.clip_clusters_with::<f64x4, true, false>(&plane, m),
+                        (false, true) => index.clip_clusters_with::<f64x4, false, true>(&plane, m),
+                        (true, true) => index.clip_clusters_with::<f64x4, true, true>(&plane, m),
+                    }
+                };
+                p(None)
+            };
+            for (area, lid) in [(false, false), (true, false), (false, true), (true, true)] {
+                let portable = all(area, lid);
+                assert!(
+                    (portable.volume - whole.volume).abs() < 1e-9 * 1e3
+                        && (portable.volume <= 0.0
+                            || (portable.centroid - whole.centroid).norm() < 1e-9 * 1e2),
+                    "plane {k}: {} against {}",
+                    portable.volume,
+                    whole.volume
+                );
+                if area {
+                    assert!((portable.wetted_area - whole.wetted_area).abs() < 1e-9 * 1e3);
+                }
+                if lid {
+                    assert!((portable.awp - whole.awp).abs() < 1e-9 * 1e3);
+                    assert!((portable.i_l - whole.i_l).abs() < 1e-9 * 1e6);
+                }
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("avx") {
+                    // SAFETY: AVX detected just above.
+                    let avx = unsafe {
+                        match (area, lid) {
+                            (false, false) => index.clip_clusters_avx::<false, false>(&plane, None),
+                            (true, false) => index.clip_clusters_avx::<true, false>(&plane, None),
+                            (false, true) => index.clip_clusters_avx::<false, true>(&plane, None),
+                            (true, true) => index.clip_clusters_avx::<true, true>(&plane, None),
+                        }
+                    };
+                    assert_eq!(bits(&avx), bits(&portable), "plane {k} {area} {lid}");
+                }
+            }
+            // Through a memo kept from plane to plane, one per path, and a fresh one (the
+            // same bits as each other; not those without a memo, which add the wet sums in
+            // another order).
+            let fresh = index.volume_and_centroid_memo(tris, &plane, &mut WetMemo::default());
+            // SAFETY: as above.
+            let p = unsafe {
+                index.clip_clusters_with::<f64x4, false, false>(&plane, Some(&mut memo_p))
+            };
+            assert_eq!(
+                bits(&p).1,
+                [fresh.1.x, fresh.1.y, fresh.1.z].map(f64::to_bits)
+            );
+            assert_eq!(p.volume.to_bits(), fresh.0.to_bits(), "plane {k}, memo");
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx") {
+                // SAFETY: AVX detected just above.
+                let a =
+                    unsafe { index.clip_clusters_avx::<false, false>(&plane, Some(&mut memo_a)) };
+                assert_eq!(bits(&a), bits(&p), "plane {k}, memo");
+            }
+        }
     }
 
     #[test]

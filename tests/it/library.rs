@@ -280,10 +280,11 @@ fn engine_parameters_come_from_the_scene_and_are_checked() {
 
 /// Modules of the library from the bottom up: a module may use only modules before it
 /// (ARCHITECTURE.md, "Layering"). Files are named by their path under `src/`.
-const LAYERS: [&str; 30] = [
+const LAYERS: [&str; 31] = [
     "units",
     "error",
     "polygon",
+    "lanes",
     "engine",
     "convert",
     "hull",

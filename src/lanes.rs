@@ -1,6 +1,7 @@
-//! Four `f64` lanes for the Froude–Krylov evaluator, in two implementations that give the same
-//! bits: `wide::f64x4` (any target; on x86-64 built for the baseline, two SSE2 halves) and
-//! [`Avx`] (one 256-bit register, taken on x86-64 CPUs that have AVX, detected at run time).
+//! Four `f64` lanes for the Froude–Krylov evaluator and the hull clip, in two implementations
+//! that give the same bits: `wide::f64x4` (any target; on x86-64 built for the baseline, two
+//! SSE2 halves) and [`Avx`] (one 256-bit register, taken on x86-64 CPUs that have AVX,
+//! detected at run time).
 //!
 //! Both take the same IEEE operations in the same order (sums of lanes as (l₀ + l₁) + (l₂ + l₃),
 //! `min` choosing `self` when the other is not a number, sines, cosines and exponentials by
@@ -15,8 +16,8 @@ use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Sub};
 
 use wide::f64x4;
 
-/// Four lanes of `f64` and the arithmetic the evaluator needs on them.
-pub(super) trait Quad:
+/// Four lanes of `f64` and the arithmetic the evaluator and the clip need on them.
+pub(crate) trait Quad:
     Copy
     + Add<Output = Self>
     + Sub<Output = Self>
@@ -42,6 +43,12 @@ pub(super) trait Quad:
     /// Whether every lane of `self` is greater than that of `o` (false where one is not a
     /// number).
     fn all_gt(self, o: Self) -> bool;
+    /// Bit i set where lane i of `self` is greater than that of `o` (clear where one is not a
+    /// number).
+    fn gt_bits(self, o: Self) -> u32;
+    /// Bit i set where lane i of `self` is at most that of `o` (clear where one is not a
+    /// number).
+    fn le_bits(self, o: Self) -> u32;
     /// (l₀ + l₁) + (l₂ + l₃).
     fn reduce_add(self) -> f64;
     /// Rows to columns.
@@ -93,6 +100,14 @@ impl Quad for f64x4 {
         self.simd_gt(o).all()
     }
     #[inline(always)]
+    fn gt_bits(self, o: Self) -> u32 {
+        self.simd_gt(o).to_bitmask()
+    }
+    #[inline(always)]
+    fn le_bits(self, o: Self) -> u32 {
+        self.simd_le(o).to_bitmask()
+    }
+    #[inline(always)]
     fn reduce_add(self) -> f64 {
         let a = f64x4::to_array(self);
         (a[0] + a[1]) + (a[2] + a[3])
@@ -104,7 +119,7 @@ impl Quad for f64x4 {
 }
 
 #[cfg(target_arch = "x86_64")]
-pub(super) use avx::Avx;
+pub(crate) use avx::Avx;
 
 #[cfg(target_arch = "x86_64")]
 mod avx {
@@ -117,10 +132,10 @@ mod avx {
 
     /// Four lanes in one AVX register.
     ///
-    /// Only ever made on a CPU that has AVX: the evaluator takes this type only through its
-    /// `unsafe` generic entry, called after `is_x86_feature_detected!("avx")` (and the tests
-    /// check it), and nothing outside this module's parent names it. Every method is
-    /// `#[inline(always)]`, so in the evaluator it is compiled with the AVX caller's
+    /// Only ever made on a CPU that has AVX: its users (the Froude–Krylov evaluator and the
+    /// hull clip) take this type only through their `unsafe` generic entries, called after
+    /// `is_x86_feature_detected!("avx")` (and the tests check it), and nothing else names it.
+    /// Every method is `#[inline(always)]`, so in those it is compiled with the AVX caller's
     /// instruction set.
     #[derive(Clone, Copy)]
     pub struct Avx(__m256d);
@@ -209,6 +224,14 @@ mod avx {
             unsafe { _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(self.0, o.0)) == 0b1111 }
         }
         #[inline(always)]
+        fn gt_bits(self, o: Self) -> u32 {
+            unsafe { _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(self.0, o.0)) as u32 }
+        }
+        #[inline(always)]
+        fn le_bits(self, o: Self) -> u32 {
+            unsafe { _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LE_OQ>(self.0, o.0)) as u32 }
+        }
+        #[inline(always)]
         fn reduce_add(self) -> f64 {
             unsafe {
                 let lo = _mm256_castpd256_pd128(self.0);
@@ -286,6 +309,8 @@ mod tests {
                 same(wx / wy, ax / ay, "div");
                 same(Quad::min(wx, wy), Quad::min(ax, ay), "min");
                 assert_eq!(wx.all_gt(wy), ax.all_gt(ay), "gt {x:?} {y:?}");
+                assert_eq!(wx.gt_bits(wy), ax.gt_bits(ay), "gt bits {x:?} {y:?}");
+                assert_eq!(wx.le_bits(wy), ax.le_bits(ay), "le bits {x:?} {y:?}");
             }
             let wx = f64x4::new(*x);
             let ax = Avx::load(&wx);
