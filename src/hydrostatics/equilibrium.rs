@@ -254,6 +254,15 @@ pub fn floating_condition(
     weights: &WeightSummary,
     rho: f64,
 ) -> Result<FloatingCondition> {
+    if weights.mass.is_nan() || weights.mass <= 0.0 {
+        // Nothing to float: a design without weights (no hull weight, no objects), not a
+        // hull too small for its load.
+        return Err(Error::Physics(format!(
+            "{}: the loading weighs nothing ({:.1} t): the spec gives no lightweight or object weights, and a floating condition needs a mass (give its objects' weights, or the vessel's mass_kg in a scene)",
+            ship.name,
+            weights.mass / 1000.0
+        )));
+    }
     let target = weights.mass / rho;
     let cog = weights.cg;
     let top = ship.grid().z_top();

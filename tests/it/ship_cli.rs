@@ -101,6 +101,21 @@ fn too_heavy_to_float_is_exit_code_1() {
 }
 
 #[test]
+fn a_design_that_weighs_nothing_is_said_not_called_too_heavy() {
+    // The box of the BEM scenes has no weights of its own (its scenes give the mass): `hydro`
+    // on it alone has no mass to float, and says so (exit 1, a physics answer), rather than
+    // "too heavy to float: a mass of 0.0 t".
+    let (code, _, err) = keel(&["hydro", "specs/box_case_A.json"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("weighs nothing"), "{err}");
+    assert!(!err.contains("too heavy"), "{err}");
+    // At a draft it needs no mass: the hydrostatics are given.
+    let (code, out, err) = keel(&["hydro", "specs/box_case_A.json", "--draft", "2"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!out.is_empty());
+}
+
+#[test]
 fn fill_and_scale_options_change_the_result() {
     let (_, a, _) = keel(&["hydro", "specs/vesseljs/barge.json", "--json"]);
     let (c, b, e) = keel(&[
