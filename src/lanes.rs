@@ -135,6 +135,8 @@ mod avx {
     /// Only ever made on a CPU that has AVX: its users (the Froude–Krylov evaluator and the
     /// hull clip) take this type only through their `unsafe` generic entries, called after
     /// `is_x86_feature_detected!("avx")` (and the tests check it), and nothing else names it.
+    /// Its constructors (`splat`, `load`) are safe to call, so this is a rule of the crate
+    /// that any new user must keep; debug builds check it.
     /// Every method is `#[inline(always)]`, so in those it is compiled with the AVX caller's
     /// instruction set.
     #[derive(Clone, Copy)]
@@ -183,10 +185,18 @@ mod avx {
     impl Quad for Avx {
         #[inline(always)]
         fn splat(x: f64) -> Self {
+            debug_assert!(
+                std::arch::is_x86_feature_detected!("avx"),
+                "AVX lanes without AVX"
+            );
             Avx(unsafe { _mm256_set1_pd(x) })
         }
         #[inline(always)]
         fn load(v: &f64x4) -> Self {
+            debug_assert!(
+                std::arch::is_x86_feature_detected!("avx"),
+                "AVX lanes without AVX"
+            );
             Avx(unsafe { _mm256_loadu_pd(v.as_array().as_ptr()) })
         }
         #[inline(always)]

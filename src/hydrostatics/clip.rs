@@ -394,17 +394,12 @@ struct Level {
 
 impl Level {
     fn push(&mut self, c: &Cluster, span: std::ops::Range<usize>) {
-        let b = Bounds {
-            centre: (c.lo + c.hi) / 2.0,
-            half: (c.hi - c.lo) / 2.0,
-        };
+        let (centre, half) = ((c.lo + c.hi) / 2.0, (c.hi - c.lo) / 2.0);
         let (q, lane) = (self.spans.len() / 4, self.spans.len() % 4);
         if lane == 0 {
             self.quads.push([f64x4::ZERO; 6]);
         }
-        let values = [
-            b.centre.x, b.centre.y, b.centre.z, b.half.x, b.half.y, b.half.z,
-        ];
+        let values = [centre.x, centre.y, centre.z, half.x, half.y, half.z];
         for (v, x) in self.quads[q].iter_mut().zip(values) {
             let mut a = v.to_array();
             a[lane] = x;
@@ -417,8 +412,9 @@ impl Level {
     /// Where boxes 4q to 4q + 3 lie against the plane n·r = d (`na` = |n| by component,
     /// each as four equal lanes), as two masks with bit i for box 4q + i: the boxes wholly
     /// above it and those wholly under it (the rest are cut; bits past the last box mean
-    /// nothing). A box is cut unless n·c − d − r > 0 (wholly above) or n·c − d + r ≤ 0 (wholly
-    /// under; also where either is not a number), c its centre and r = |n|·h for half-extents h.
+    /// nothing). With c a box's centre and r = |n|·h for its half-extents h, it is wholly above
+    /// where n·c − d − r > 0, else wholly under where n·c − d + r > 0 fails (a NaN included),
+    /// else cut.
     #[inline(always)]
     fn sides<Q: Quad>(&self, q: usize, (n, na, d): Plane4<Q>) -> (u32, u32) {
         let [cx, cy, cz, hx, hy, hz] = self.quads[q].each_ref().map(Q::load);
@@ -433,13 +429,6 @@ impl Level {
 
 /// A waterplane n·r = d as lanes: n, |n| by component, d, each in four equal lanes.
 type Plane4<'a, Q> = (&'a [Q; 3], &'a [Q; 3], Q);
-
-/// A bounding box by its centre and half-extents, m.
-#[derive(Debug, Clone, Copy)]
-struct Bounds {
-    centre: Vector3<f64>,
-    half: Vector3<f64>,
-}
 
 /// The closed-form sums of some triangles (see [`Clipper`]).
 #[derive(Debug, Clone, Copy, Default)]
@@ -955,7 +944,7 @@ fn marked(bits: &[u64]) -> impl Iterator<Item = usize> + '_ {
 
 #[cfg(test)]
 mod tests {
-    use super::{ClipIndex, Tris, Waterplane, WetMemo, order_by_key};
+    use super::{ClipIndex, Submerged, Tris, Waterplane, WetMemo, order_by_key};
     use nalgebra::Vector3;
     use wide::f64x4;
 
@@ -1115,35 +1104,162 @@ mod tests {
         (v, t)
     }
 
+    /// The clip in the portable lanes, without a memo or through `memo`.
+    fn portable(
+        index: &ClipIndex,
+        plane: &Waterplane,
+        area: bool,
+        lid: bool,
+        memo: Option<&mut WetMemo>,
+    ) -> Submerged {
+        // SAFETY: the portable lanes run on any CPU.
+        unsafe {
+            match (area, lid) {
+                (false, false) => index.clip_clusters_with::<f64x4, false, false>(plane, memo),
+                (true, false) => index.clip_clusters_with::<f64x4, true, false>(plane, memo),
+                (false, true) => index.clip_clusters_with::<f64x4, false, true>(plane, memo),
+                (true, true) => index.clip_clusters_with::<f64x4, true, true>(plane, memo),
+            }
+        }
+    }
+
+    /// The clip in AVX registers, where the CPU has AVX.
+    #[cfg(target_arch = "x86_64")]
+    fn avx(
+        index: &ClipIndex,
+        plane: &Waterplane,
+        area: bool,
+        lid: bool,
+        memo: Option<&mut WetMemo>,
+    ) -> Option<Submerged> {
+        if !std::arch::is_x86_feature_detected!("avx") {
+            return None;
+        }
+        // SAFETY: AVX detected just above.
+        Some(unsafe {
+            match (area, lid) {
+                (false, false) => index.clip_clusters_avx::<false, false>(plane, memo),
+                (true, false) => index.clip_clusters_avx::<true, false>(plane, memo),
+                (false, true) => index.clip_clusters_avx::<false, true>(plane, memo),
+                (true, true) => index.clip_clusters_avx::<true, true>(plane, memo),
+            }
+        })
+    }
+
+    /// Every output of a clip, as bits.
+    fn bits(s: &Submerged) -> ([u64; 5], [u64; 3], [u64; 3]) {
+        let c = |v: Vector3<f64>| [v.x, v.y, v.z].map(f64::to_bits);
+        (
+            [s.volume, s.wetted_area, s.awp, s.i_t, s.i_l].map(f64::to_bits),
+            c(s.centroid),
+            c(s.flotation),
+        )
+    }
+
+    /// Pseudo-random numbers in [0, 1) (a linear congruential sequence from `seed`).
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut x = seed;
+        move || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    #[test]
+    fn four_boxes_at_a_time_are_sided_as_one_at_a_time() {
+        // Every box of both levels of an ellipsoid's index, against planes through box
+        // corners and faces, clear of the hull, and with infinite and NaN offsets: the
+        // four-lane masks (portable and AVX) say what one box's scalar test says (wholly above
+        // if n·c − d − r > 0, else wholly under unless n·c − d + r > 0). A box taken as cut
+        // that is wet or dry would change a clip only at round-off, so this is checked here.
+        let (v, t) = ellipsoid(24, 12);
+        let index = ClipIndex::new(Tris {
+            vertices: &v,
+            triangles: &t,
+        });
+        let mut rnd = uniform(11);
+        let mut planes = Vec::new();
+        for k in 0..200 {
+            let p = Waterplane::from_angles((rnd() - 0.5) * 3.0, (rnd() - 0.5) * 0.5, 0.0);
+            planes.push((p.normal, rnd() * 14.0 - 2.0));
+            // Through a corner of some box, or on one of its faces.
+            let level = if k % 2 == 0 {
+                &index.subs
+            } else {
+                &index.clusters
+            };
+            let q = &level.quads[k % level.quads.len()];
+            let lane = |j: usize| q[j].to_array()[k % 4];
+            let (c, h) = (
+                Vector3::new(lane(0), lane(1), lane(2)),
+                Vector3::new(lane(3), lane(4), lane(5)),
+            );
+            let corner = c + h.component_mul(&Vector3::new(1.0, -1.0, 1.0));
+            planes.push((p.normal, p.normal.dot(&corner)));
+            planes.push((Vector3::z(), c.z + h.z));
+            planes.push((Vector3::x(), c.x - h.x));
+        }
+        for d in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            planes.push((Vector3::z(), d));
+        }
+        for (n, d) in planes {
+            let na = n.abs();
+            for level in [&index.clusters, &index.subs] {
+                for (q, quad) in level.quads.iter().enumerate() {
+                    let mut dry = 0;
+                    let mut wet = 0;
+                    for i in (0..4).take_while(|i| 4 * q + i < level.spans.len()) {
+                        let lane = |j: usize| quad[j].to_array()[i];
+                        let centre = Vector3::new(lane(0), lane(1), lane(2));
+                        let half = Vector3::new(lane(3), lane(4), lane(5));
+                        let (mid, r) = (n.dot(&centre) - d, na.dot(&half));
+                        if mid - r > 0.0 {
+                            dry |= 1 << i;
+                        } else if mid + r > 0.0 {
+                            // Cut.
+                        } else {
+                            wet |= 1 << i;
+                        }
+                    }
+                    let used = 0xf >> (4 * q + 4).saturating_sub(level.spans.len());
+                    let splat = |v: Vector3<f64>| [v.x, v.y, v.z].map(f64x4::splat);
+                    let (n4, na4) = (splat(n), splat(na));
+                    let (pd, pw) = level.sides::<f64x4>(q, (&n4, &na4, f64x4::splat(d)));
+                    assert_eq!((pd & used, pw & used), (dry, wet), "{n:?} {d} quad {q}");
+                    #[cfg(target_arch = "x86_64")]
+                    if std::arch::is_x86_feature_detected!("avx") {
+                        use crate::lanes::{Avx, Quad};
+                        let splat = |v: Vector3<f64>| [v.x, v.y, v.z].map(Avx::splat);
+                        let (n4, na4) = (splat(n), splat(na));
+                        let (ad, aw) = level.sides::<Avx>(q, (&n4, &na4, Avx::splat(d)));
+                        assert_eq!((ad & used, aw & used), (dry, wet), "{n:?} {d} quad {q}");
+                    }
+                }
+            }
+        }
+    }
+
     #[test]
     fn avx_and_portable_clips_give_the_same_bits() {
         // An ellipsoid of 1,600 triangles under 300 planes (pseudo-random heel, trim and
         // offset, some through a vertex, some clear of the hull): the clip in AVX registers and
         // in portable lanes give the same bits for every output, with and without area and
         // waterplane and through a memo; and equal the triangle-by-triangle clip to round-off
-        // (1e-9 of the hull's scale: sums of a few thousand terms of size up to 10³).
+        // (1e-9 of the hull's scale, 80 m: sums of a few thousand terms, each rounded at
+        // 1e-16 of its size).
         let (v, t) = ellipsoid(40, 20);
         let tris = Tris {
             vertices: &v,
             triangles: &t,
         };
         let index = ClipIndex::new(tris);
-        let mut x = 7u64;
-        let mut rnd = || {
-            x = x
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let bits = |s: &super::Submerged| {
-            let c = |v: Vector3<f64>| [v.x, v.y, v.z].map(f64::to_bits);
-            (
-                [s.volume, s.wetted_area, s.awp, s.i_t, s.i_l].map(f64::to_bits),
-                c(s.centroid),
-                c(s.flotation),
-            )
-        };
-        let (mut memo_a, mut memo_p) = (WetMemo::default(), WetMemo::default());
+        let mut rnd = uniform(7);
+        let tol = |scale: f64| 1e-9 * scale;
+        let mut memo_p = WetMemo::default();
+        #[cfg(target_arch = "x86_64")]
+        let mut memo_a = WetMemo::default();
         for k in 0..300 {
             let heel = (rnd() - 0.5) * 3.0;
             let trim = (rnd() - 0.5) * 0.5;
@@ -1155,70 +1271,42 @@ mod tests {
             let mut whole = super::Sums::new(&plane);
             whole.triangles(tris, 0..t.len(), true, true);
             let whole = whole.finish();
-            let all = |area, lid| {
-                // SAFETY: the portable lanes run anywhere; AVX only where detected.
-                let p = |m: Option<&mut WetMemo>| unsafe {
-                    match (area, lid) {
-                        (false, false) => {
-                            index.clip_clusters_with::<f64x4, false, false>(&plane, m)
-                        }
-                        (true, false) => index.clip_clusters_with::<f64x4, true, false>(&plane, m),
-                        (false, true) => index.clip_clusters_with::<f64x4, false, true>(&plane, m),
-                        (true, true) => index.clip_clusters_with::<f64x4, true, true>(&plane, m),
-                    }
-                };
-                p(None)
-            };
             for (area, lid) in [(false, false), (true, false), (false, true), (true, true)] {
-                let portable = all(area, lid);
+                let p = portable(&index, &plane, area, lid, None);
+                let what = format!("plane {k}, area {area}, waterplane {lid}");
                 assert!(
-                    (portable.volume - whole.volume).abs() < 1e-9 * 1e3
-                        && (portable.volume <= 0.0
-                            || (portable.centroid - whole.centroid).norm() < 1e-9 * 1e2),
-                    "plane {k}: {} against {}",
-                    portable.volume,
+                    (p.volume - whole.volume).abs() < tol(80f64.powi(3)),
+                    "{what}: {} against {}",
+                    p.volume,
                     whole.volume
                 );
+                if p.volume > 1.0 {
+                    assert!((p.centroid - whole.centroid).norm() < tol(80.0), "{what}");
+                }
                 if area {
-                    assert!((portable.wetted_area - whole.wetted_area).abs() < 1e-9 * 1e3);
+                    assert!((p.wetted_area - whole.wetted_area).abs() < tol(80f64.powi(2)));
                 }
                 if lid {
-                    assert!((portable.awp - whole.awp).abs() < 1e-9 * 1e3);
-                    assert!((portable.i_l - whole.i_l).abs() < 1e-9 * 1e6);
+                    assert!((p.awp - whole.awp).abs() < tol(80f64.powi(2)), "{what}");
+                    assert!((p.i_l - whole.i_l).abs() < tol(80f64.powi(4)), "{what}");
+                    assert!((p.i_t - whole.i_t).abs() < tol(80f64.powi(4)), "{what}");
+                    if p.awp > 1.0 {
+                        assert!((p.flotation - whole.flotation).norm() < tol(80.0), "{what}");
+                    }
                 }
                 #[cfg(target_arch = "x86_64")]
-                if std::arch::is_x86_feature_detected!("avx") {
-                    // SAFETY: AVX detected just above.
-                    let avx = unsafe {
-                        match (area, lid) {
-                            (false, false) => index.clip_clusters_avx::<false, false>(&plane, None),
-                            (true, false) => index.clip_clusters_avx::<true, false>(&plane, None),
-                            (false, true) => index.clip_clusters_avx::<false, true>(&plane, None),
-                            (true, true) => index.clip_clusters_avx::<true, true>(&plane, None),
-                        }
-                    };
-                    assert_eq!(bits(&avx), bits(&portable), "plane {k} {area} {lid}");
+                if let Some(a) = avx(&index, &plane, area, lid, None) {
+                    assert_eq!(bits(&a), bits(&p), "{what}");
                 }
             }
-            // Through a memo kept from plane to plane, one per path, and a fresh one (the
-            // same bits as each other; not those without a memo, which add the wet sums in
-            // another order).
-            let fresh = index.volume_and_centroid_memo(tris, &plane, &mut WetMemo::default());
-            // SAFETY: as above.
-            let p = unsafe {
-                index.clip_clusters_with::<f64x4, false, false>(&plane, Some(&mut memo_p))
-            };
-            assert_eq!(
-                bits(&p).1,
-                [fresh.1.x, fresh.1.y, fresh.1.z].map(f64::to_bits)
-            );
-            assert_eq!(p.volume.to_bits(), fresh.0.to_bits(), "plane {k}, memo");
+            // Through a memo kept from plane to plane, one per path: the bits of a fresh memo
+            // (not those without a memo, which add the wet sums in another order).
+            let fresh = portable(&index, &plane, false, false, Some(&mut WetMemo::default()));
+            let kept = portable(&index, &plane, false, false, Some(&mut memo_p));
+            assert_eq!(bits(&kept), bits(&fresh), "plane {k}, memo");
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx") {
-                // SAFETY: AVX detected just above.
-                let a =
-                    unsafe { index.clip_clusters_avx::<false, false>(&plane, Some(&mut memo_a)) };
-                assert_eq!(bits(&a), bits(&p), "plane {k}, memo");
+            if let Some(a) = avx(&index, &plane, false, false, Some(&mut memo_a)) {
+                assert_eq!(bits(&a), bits(&kept), "plane {k}, memo");
             }
         }
     }
