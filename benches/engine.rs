@@ -136,6 +136,20 @@
 //! A last run of the step benches (`1_psv_calm` 4.67 µs): 1_psv_waves 16.8 µs (595× real
 //! time), 10_psv_waves 100.4 µs (99.7×; handed off 142 µs), psv_irregular_seas 88.8 µs (113×),
 //! 100_psv_calm 219.8 µs (45×; a wide interval, 187–252 µs).
+//!
+//! 2026-12-17, later (sixteenth session): the still-water clip tests its clusters' boxes four
+//! at a time and a cut triangle's three corner heights at once, in the four-lane arithmetic of
+//! `lanes` (AVX registers where the CPU has them, as the Froude–Krylov evaluator; the same
+//! bits: the shipped scenes, `hydro` and `gz` of every spec byte-identical). Instructions per
+//! step (callgrind, one thread, `step_cost`): one calm PSV 47.9 k → 41.1 k, 100 calm PSVs
+//! 3.09 M → 2.43 M (−21 %; the clip per hull 25.1 k → 18.3 k, still three quarters of the
+//! step). The instructions removed were cheap ones, so the time fell less: `step_cost`
+//! alternating the builds before and after (medians of 6–12 rounds, two threads), 100 calm PSVs
+//! 189.7 → 175.4 µs in a quiet window, 223 → 202 µs and 351 → 330 µs in slower ones; one calm
+//! PSV 5.2 → 5.0 µs. Criterion runs of both builds, alternated (two rounds; the machine's
+//! speed moved by 20 % between them): 100_psv_calm 181.6 and 227.6 µs before, 212.4 and
+//! 174.8 µs after (best 57× real time); 10_psv_waves 86.5–105.8 µs and psv_irregular_seas
+//! 86.0–112.8 µs in both builds (their code did not change).
 
 use std::hint::black_box;
 

@@ -38,6 +38,14 @@
 //! same run): `floating_condition_mesh` 371 µs (0.86× the baseline), `gz_curve_0_90_by_2deg`
 //! 2.71 ms (6.3×), parse and validate 275 µs, `hydro_at_draft_from_text` 263 µs. Instructions
 //! (callgrind): floating condition 5.07 M → 4.18 M, GZ curve 39.1 M → 26.0 M.
+//!
+//! 2026-12-17: the clip's boxes tested four at a time (AVX where the CPU has it; the same
+//! bits). Instructions per round (`examples/ship_cost`, callgrind): floating condition 4.41 M →
+//! 4.31 M, GZ curve (after its floating condition) 26.3 M → 22.3 M; `keel hydro --draft`'s
+//! in-process work 2.94 M, of which the typed parse with keel's checks 2.43 M (serde_json
+//! walking the text into `IgnoredAny` takes about 1.1 M, its plain typed parse of the same
+//! structs about 1.9 M; a SIMD JSON crate tried for the plain typed parse, sonic-rs 0.5 in a
+//! baseline x86-64 build, about 2.6 M, and slower on the clock: not taken).
 
 use std::hint::black_box;
 
