@@ -43,9 +43,11 @@
 //! * On x86-64 CPUs with AVX (detected at run time) the whole evaluation runs in 256-bit
 //!   registers (module `lanes`); elsewhere in `wide`'s portable lanes. Both take the same
 //!   operations in the same order, so within a build the wrench is the same bits whichever
-//!   runs (tested): the default x86-64 build gives the same on every x86-64 CPU. (A build for
-//!   another target or with other target features may round `wide`'s sine, cosine and
-//!   exponential differently, e.g. with fused multiply–adds.)
+//!   runs (tested): the default x86-64 build gives the same wrench on every x86-64 CPU, for
+//!   the same state (`wide`'s sine, cosine and exponential are its own, not the C library's,
+//!   which picks FMA versions on CPUs that have them). (A build for another target or with
+//!   other target features may round `wide`'s functions differently, e.g. with fused
+//!   multiply–adds.)
 //!
 //! Water of finite depth is evaluated pointwise.
 
