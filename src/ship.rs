@@ -73,6 +73,25 @@ pub struct Deck {
     pub density: f64,
 }
 
+impl Deck {
+    /// The plate in plan, (x, y) in m: the hull's waterline at the deck's mid-thickness height
+    /// (the sides continued vertically above the offsets) clipped to the deck's rectangle;
+    /// empty where the rectangle misses the hull.
+    pub fn plate(&self, grid: &OffsetGrid) -> Vec<[f64; 2]> {
+        let b = grid.waterline_extended(self.z_floor + self.thickness / 2.0);
+        let mut poly: Vec<[f64; 2]> = (0..grid.x.len()).map(|i| [grid.x[i], b[i]]).collect();
+        poly.extend((0..grid.x.len()).rev().map(|i| [grid.x[i], -b[i]]));
+        let half = self.breadth / 2.0;
+        crate::polygon::clip_rect(
+            &poly,
+            self.x_aft,
+            self.x_fwd,
+            self.y_centre - half,
+            self.y_centre + half,
+        )
+    }
+}
+
 /// A transverse bulkhead as an equivalent plate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bulkhead {

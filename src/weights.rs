@@ -22,7 +22,7 @@ use nalgebra::{Matrix3, Vector3};
 use crate::error::{Error, Result};
 use crate::hull::HullMesh;
 use crate::loading::LoadingCondition;
-use crate::polygon::{area_properties, clip_rect};
+use crate::polygon::area_properties;
 use crate::ship::{CgRule, Ship, ShipObject};
 use crate::units::G;
 
@@ -184,18 +184,7 @@ fn deck_components(ship: &Ship) -> Vec<Component> {
         .iter()
         .map(|d| {
             let zc = d.z_floor + d.thickness / 2.0;
-            let b = g.waterline_extended(zc);
-            let mut poly: Vec<[f64; 2]> = (0..g.x.len()).map(|i| [g.x[i], b[i]]).collect();
-            poly.extend((0..g.x.len()).rev().map(|i| [g.x[i], -b[i]]));
-            let half = d.breadth / 2.0;
-            let clipped = clip_rect(
-                &poly,
-                d.x_aft,
-                d.x_fwd,
-                d.y_centre - half,
-                d.y_centre + half,
-            );
-            let ap = area_properties(&clipped);
+            let ap = area_properties(&d.plate(g));
             let area = ap.area.abs();
             let mass = area * d.thickness * d.density;
             let (ixx, iyy) = if area > 0.0 {

@@ -135,6 +135,21 @@ pub fn validate(spec: &ShipSpec, file: &str, name: &str) -> Result<Ship> {
         dims.depth,
     );
     let objects = objects(&mut cx, spec, bounds)?;
+    for d in &decks {
+        // A deck given a plate that misses the hull is most likely misplaced.
+        let given = d.breadth > 0.0 && d.x_fwd > d.x_aft && d.thickness * d.density > 0.0;
+        if given && crate::polygon::area_properties(&d.plate(g)).area == 0.0 {
+            cx.warnings.push(format!(
+                "{file}: structure.decks.{}: the deck (x {} to {} m, y {} ± {} m, at z {} m) lies outside the hull's footprint at its height: it weighs nothing",
+                d.name,
+                d.x_aft,
+                d.x_fwd,
+                d.y_centre,
+                d.breadth / 2.0,
+                d.z_floor
+            ));
+        }
+    }
     for path in &spec.ignored {
         let last = path.rsplit('.').next().unwrap_or(path);
         if !VESSELJS_UNUSED.contains(&last) {

@@ -465,6 +465,46 @@ fn edited_block_case(edit: impl FnOnce(&mut serde_json::Value)) -> (tempfile::Te
 }
 
 #[test]
+fn a_deck_outside_the_hull_is_warned_and_weighs_nothing() {
+    // blockCase is 20 m long and 10 m wide: a deck from x = 30 to 40 m misses it, and one
+    // 20 m off the centreline too; each is named in a warning and weighs nothing. The decks as
+    // shipped, and one half outside, draw no such warning.
+    let (_d, path) = edited_block_case(|v| {
+        v["structure"]["decks"]["BridgeDeck"]["xAft"] = serde_json::json!(30);
+        v["structure"]["decks"]["BridgeDeck"]["xFwd"] = serde_json::json!(40);
+        v["structure"]["decks"]["WheelHouseTop"]["yCentre"] = serde_json::json!(20);
+    });
+    let (code, out, err) = keel(&["hydro", &path, "--json", "--weights"]);
+    assert_eq!(code, 0, "{err}");
+    for deck in ["BridgeDeck", "WheelHouseTop"] {
+        assert!(
+            err.contains(&format!("structure.decks.{deck}: the deck"))
+                && err.contains("outside the hull's footprint"),
+            "{deck}: {err}"
+        );
+    }
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let masses: Vec<f64> = v["weights"]["components"]
+        .as_array()
+        .expect("components")
+        .iter()
+        .filter(|c| c["name"].as_str().unwrap_or("").starts_with("deck:"))
+        .map(|c| c["mass_kg"].as_f64().unwrap())
+        .collect();
+    assert_eq!(masses, [0.0, 0.0], "{out}");
+    let (code, _, err) = keel(&["hydro", "specs/vesseljs/blockCase.json"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("outside the hull"), "{err}");
+    let (_d, path) = edited_block_case(|v| {
+        v["structure"]["decks"]["BridgeDeck"]["xAft"] = serde_json::json!(10);
+        v["structure"]["decks"]["BridgeDeck"]["xFwd"] = serde_json::json!(30);
+    });
+    let (code, _, err) = keel(&["hydro", &path]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("outside the hull"), "{err}");
+}
+
+#[test]
 fn k_zero_means_no_hull_steel_and_unknown_fields_are_named() {
     let (_d, path) = edited_block_case(|v| {
         v["designState"]["calculationParameters"]["K"] = serde_json::json!(0);
