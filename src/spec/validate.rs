@@ -150,6 +150,16 @@ pub fn validate(spec: &ShipSpec, file: &str, name: &str) -> Result<Ship> {
             ));
         }
     }
+    let (x0, x1) = (bounds.0, bounds.1);
+    for b in &bulkheads {
+        let xc = b.x_aft + b.thickness / 2.0;
+        if b.thickness * b.density > 0.0 && !(x0..=x1).contains(&xc) {
+            cx.warnings.push(format!(
+                "{file}: structure.bulkheads.{}: the bulkhead (its middle at x {xc} m) lies outside the hull's length ({x0} to {x1} m): it weighs nothing",
+                b.name
+            ));
+        }
+    }
     for path in &spec.ignored {
         let last = path.rsplit('.').next().unwrap_or(path);
         if !VESSELJS_UNUSED.contains(&last) {

@@ -467,12 +467,16 @@ fn edited_block_case(edit: impl FnOnce(&mut serde_json::Value)) -> (tempfile::Te
 #[test]
 fn a_deck_outside_the_hull_is_warned_and_weighs_nothing() {
     // blockCase is 20 m long and 10 m wide: a deck from x = 30 to 40 m misses it, and one
-    // 20 m off the centreline too; each is named in a warning and weighs nothing. The decks as
+    // 20 m off the centreline too, and so does a bulkhead 3 m abaft it; each is named in a
+    // warning and weighs nothing. The decks as
     // shipped, and one half outside, draw no such warning.
     let (_d, path) = edited_block_case(|v| {
         v["structure"]["decks"]["BridgeDeck"]["xAft"] = serde_json::json!(30);
         v["structure"]["decks"]["BridgeDeck"]["xFwd"] = serde_json::json!(40);
         v["structure"]["decks"]["WheelHouseTop"]["yCentre"] = serde_json::json!(20);
+        v["structure"]["bulkheads"]["AftOfHull"] = serde_json::json!({
+            "xAft": -3, "thickness": 0.02, "density": 7850
+        });
     });
     let (code, out, err) = keel(&["hydro", &path, "--json", "--weights"]);
     assert_eq!(code, 0, "{err}");
@@ -492,6 +496,11 @@ fn a_deck_outside_the_hull_is_warned_and_weighs_nothing() {
         .map(|c| c["mass_kg"].as_f64().unwrap())
         .collect();
     assert_eq!(masses, [0.0, 0.0], "{out}");
+    assert!(
+        err.contains("structure.bulkheads.AftOfHull: the bulkhead")
+            && err.contains("outside the hull's length"),
+        "{err}"
+    );
     let (code, _, err) = keel(&["hydro", "specs/vesseljs/blockCase.json"]);
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("outside the hull"), "{err}");
