@@ -126,7 +126,20 @@ impl ShipOptions {
         let mut ship = if self.scale == ScaleFactors::ONE {
             validate(spec, file, name)?
         } else {
-            validate(&scale_spec(spec, self.scale), file, name)?
+            // A scaled spec's errors quote the scaled values: say so, with the factors.
+            validate(&scale_spec(spec, self.scale), file, name).map_err(|e| match e {
+                Error::Spec { file, path, reason } => Error::Spec {
+                    file,
+                    path,
+                    reason: format!(
+                        "{reason} (values after scaling by length ×{}, beam ×{}, draft ×{})",
+                        crate::error::shown(self.scale.length),
+                        crate::error::shown(self.scale.beam),
+                        crate::error::shown(self.scale.draft)
+                    ),
+                },
+                other => other,
+            })?
         };
         crate::weights::check_hull_steel(&mut ship, file)?;
         // The mesh grows with the offsets table times the refinement squared: a fine table at

@@ -465,6 +465,29 @@ fn edited_block_case(edit: impl FnOnce(&mut serde_json::Value)) -> (tempfile::Te
 }
 
 #[test]
+fn a_scaled_spec_says_its_errors_quote_scaled_values() {
+    // The barge scaled by 100 in each direction: an object's lightweight grows by 10⁶, past the
+    // spec's bound; the error names the field and says the value is the scaled one (the file
+    // holds 10⁴ kg).
+    let (code, _, err) = keel(&[
+        "hydro",
+        "specs/vesseljs/barge.json",
+        "--scale-length",
+        "100",
+        "--scale-beam",
+        "100",
+        "--scale-draft",
+        "100",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("baseObjects[0].weightInformation.lightweight")
+            && err.contains("(values after scaling by length ×100, beam ×100, draft ×100)"),
+        "{err}"
+    );
+}
+
+#[test]
 fn a_deck_outside_the_hull_is_warned_and_weighs_nothing() {
     // blockCase is 20 m long and 10 m wide: a deck from x = 30 to 40 m misses it, and one
     // 20 m off the centreline too, and so does a bulkhead 3 m abaft it; each is named in a
