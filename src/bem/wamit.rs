@@ -129,12 +129,19 @@ fn rows(
 }
 
 /// A number as Fortran writes it: with an E or a D exponent (`1.5D+02`, as WAMIT's double
-/// precision output may have it).
+/// precision output may have it), or, for an exponent of three digits that the E format's
+/// field cannot hold, with the sign of the exponent in the letter's place (`0.123456-100`).
 fn fortran_number(s: &str) -> std::result::Result<f64, std::num::ParseFloatError> {
     if s.contains(['D', 'd']) {
-        s.replace(['D', 'd'], "E").parse()
-    } else {
-        s.parse()
+        return s.replace(['D', 'd'], "E").parse();
+    }
+    let b = s.as_bytes();
+    // A sign after a digit or the decimal point starts an exponent without its letter.
+    match (1..b.len())
+        .find(|&i| matches!(b[i], b'+' | b'-') && (b[i - 1].is_ascii_digit() || b[i - 1] == b'.'))
+    {
+        Some(i) => format!("{}E{}", &s[..i], &s[i..]).parse(),
+        None => s.parse(),
     }
 }
 
@@ -521,4 +528,31 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
         reference_point: opts.reference_point,
         warnings,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fortran_number;
+
+    #[test]
+    fn fortran_numbers_read_with_any_exponent_form() {
+        // E and D exponents, and the three-digit exponent Fortran writes without its letter.
+        for (text, value) in [
+            ("1.5", 1.5),
+            ("-2.5E+02", -250.0),
+            ("1.5D+02", 150.0),
+            ("1.5d-02", 0.015),
+            ("0.123456-100", 0.123456e-100),
+            ("-0.5+120", -0.5e120),
+            ("7.-101", 7e-101),
+            ("-1.0", -1.0),
+            ("+3.25", 3.25),
+        ] {
+            assert_eq!(fortran_number(text), Ok(value), "{text}");
+        }
+        // Not numbers: still refused.
+        for text in ["1.2.3", "-", "1-", "abc", "1e5e5", "--1"] {
+            assert!(fortran_number(text).is_err(), "{text}");
+        }
+    }
 }
