@@ -105,6 +105,29 @@ pub struct Bulkhead {
     pub density: f64,
 }
 
+impl Bulkhead {
+    /// The plate in the y–z plane, (y, z) in m: the hull's section at the bulkhead's
+    /// mid-thickness, port side up and starboard side down, cut at `top` (the depth or the top
+    /// of the offsets, the lower); empty-area where the bulkhead lies outside the hull's length.
+    pub fn plate(&self, grid: &OffsetGrid, top: f64) -> Vec<[f64; 2]> {
+        let col = grid.section(self.x_aft + self.thickness / 2.0);
+        let mut port: Vec<[f64; 2]> = Vec::new();
+        for j in 0..grid.z.len() {
+            if grid.z[j] <= top {
+                port.push([col[j], grid.z[j]]);
+            } else {
+                let (z0, z1) = (grid.z[j - 1], grid.z[j]);
+                let t = if z1 > z0 { (top - z0) / (z1 - z0) } else { 0.0 };
+                port.push([col[j - 1] + t * (col[j] - col[j - 1]), top]);
+                break;
+            }
+        }
+        let mut poly = port.clone();
+        poly.extend(port.iter().rev().map(|p| [-p[0], p[1]]));
+        poly
+    }
+}
+
 /// Where an object's centre of gravity comes from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum CgRule {

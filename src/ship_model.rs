@@ -123,25 +123,39 @@ impl ShipOptions {
     /// `name` is the ship's name.
     pub fn ship(&self, spec: &ShipSpec, file: &str, name: &str) -> Result<Ship> {
         self.check()?;
-        let mut ship = if self.scale == ScaleFactors::ONE {
-            validate(spec, file, name)?
-        } else {
-            // A scaled spec's errors quote the scaled values: say so, with the factors.
-            validate(&scale_spec(spec, self.scale), file, name).map_err(|e| match e {
-                Error::Spec { file, path, reason } => Error::Spec {
-                    file,
-                    path,
-                    reason: format!(
-                        "{reason} (values after scaling by length ×{}, beam ×{}, draft ×{})",
-                        crate::error::shown(self.scale.length),
-                        crate::error::shown(self.scale.beam),
-                        crate::error::shown(self.scale.draft)
-                    ),
-                },
-                other => other,
-            })?
+        let scaled = self.scale != ScaleFactors::ONE;
+        // A scaled spec's errors quote the scaled values: an error of the file as it is is
+        // given as it is, and one that only the scaling brings says so, with the factors.
+        let note = |e: Error| match e {
+            Error::Spec { file, path, reason } if scaled => Error::Spec {
+                file,
+                path,
+                reason: format!(
+                    "{reason} (values after scaling by length ×{}, beam ×{}, draft ×{})",
+                    crate::error::shown(self.scale.length),
+                    crate::error::shown(self.scale.beam),
+                    crate::error::shown(self.scale.draft)
+                ),
+            },
+            other => other,
         };
-        crate::weights::check_hull_steel(&mut ship, file)?;
+        let mut ship = if scaled {
+            // The scaled spec decides; of its error, the file's own (at the same field) is
+            // shown where the file as it is fails there too.
+            validate(&scale_spec(spec, self.scale), file, name).map_err(|e| {
+                match (&e, validate(spec, file, name)) {
+                    (Error::Spec { path, .. }, Err(own @ Error::Spec { .. }))
+                        if matches!(&own, Error::Spec { path: p, .. } if p == path) =>
+                    {
+                        own
+                    }
+                    _ => note(e),
+                }
+            })?
+        } else {
+            validate(spec, file, name)?
+        };
+        crate::weights::check_hull_steel(&mut ship, file).map_err(note)?;
         // The mesh grows with the offsets table times the refinement squared: a fine table at
         // a high refinement would take gigabytes (refused before anything is built).
         let bound = crate::hull::mesh::triangle_bound(ship.grid(), self.refinement);

@@ -209,23 +209,7 @@ fn bulkhead_components(ship: &Ship) -> Vec<Component> {
         .iter()
         .map(|b| {
             let xc = b.x_aft + b.thickness / 2.0;
-            let col = g.section(xc);
-            let top = ship.dims.depth.min(g.z_top());
-            // Section polygon in (y, z): port side up, starboard side down, cut at `top`.
-            let mut port: Vec<[f64; 2]> = Vec::new();
-            for j in 0..g.z.len() {
-                if g.z[j] <= top {
-                    port.push([col[j], g.z[j]]);
-                } else {
-                    let (z0, z1) = (g.z[j - 1], g.z[j]);
-                    let t = if z1 > z0 { (top - z0) / (z1 - z0) } else { 0.0 };
-                    port.push([col[j - 1] + t * (col[j] - col[j - 1]), top]);
-                    break;
-                }
-            }
-            let mut poly = port.clone();
-            poly.extend(port.iter().rev().map(|p| [-p[0], p[1]]));
-            let ap = area_properties(&poly);
+            let ap = area_properties(&b.plate(g, ship.dims.depth.min(g.z_top())));
             let area = ap.area.abs();
             let mass = area * b.thickness * b.density;
             let (iyy_plate, izz_plate) = if area > 0.0 {

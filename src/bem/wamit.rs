@@ -129,8 +129,10 @@ fn rows(
 }
 
 /// A number as Fortran writes it: with an E or a D exponent (`1.5D+02`, as WAMIT's double
-/// precision output may have it), or, for an exponent of three digits that the E format's
-/// field cannot hold, with the sign of the exponent in the letter's place (`0.123456-100`).
+/// precision output may have it), or with the sign of the exponent in the letter's place, as
+/// Fortran writes an exponent of three digits that its E format's field cannot hold
+/// (`0.123456-100`; by Fortran's rule any sign after a digit or the point starts an exponent,
+/// so `14-2` is 0.14).
 fn fortran_number(s: &str) -> std::result::Result<f64, std::num::ParseFloatError> {
     if s.contains(['D', 'd']) {
         return s.replace(['D', 'd'], "E").parse();

@@ -258,7 +258,7 @@ pub fn floating_condition(
         // Nothing to float: a design without weights (no hull weight, no objects), not a
         // hull too small for its load.
         return Err(Error::Physics(format!(
-            "{}: the loading weighs nothing ({:.1} t): the spec gives no lightweight or object weights, and a floating condition needs a mass (give its objects' weights, or the vessel's mass_kg in a scene)",
+            "{}: the loading weighs nothing ({:.1} t): no hull steel, lightweight or contents in it (a design without weights, or fills that empty its only ones), and a floating condition needs a mass (give the objects' weights, or the vessel's mass_kg in a scene)",
             ship.name,
             weights.mass / 1000.0
         )));

@@ -139,24 +139,32 @@ pub fn validate(spec: &ShipSpec, file: &str, name: &str) -> Result<Ship> {
         // A deck given a plate that misses the hull is most likely misplaced.
         let given = d.breadth > 0.0 && d.x_fwd > d.x_aft && d.thickness * d.density > 0.0;
         if given && crate::polygon::area_properties(&d.plate(g)).area == 0.0 {
+            let zc = d.z_floor + d.thickness / 2.0;
+            let wide = g.waterline_extended(zc).into_iter().fold(0.0, f64::max);
             cx.warnings.push(format!(
-                "{file}: structure.decks.{}: the deck (x {} to {} m, y {} ± {} m, at z {} m) lies outside the hull's footprint at its height: it weighs nothing",
+                "{file}: structure.decks.{}: the deck (x {} to {} m, y {} ± {} m) misses the hull, which spans x {} to {} m and y ± {} m at the deck's mid-thickness (z {} m): it weighs nothing",
                 d.name,
-                d.x_aft,
-                d.x_fwd,
-                d.y_centre,
-                d.breadth / 2.0,
-                d.z_floor
+                shown(d.x_aft),
+                shown(d.x_fwd),
+                shown(d.y_centre),
+                shown(d.breadth / 2.0),
+                shown(bounds.0),
+                shown(bounds.1),
+                shown(wide),
+                shown(zc)
             ));
         }
     }
-    let (x0, x1) = (bounds.0, bounds.1);
+    let top = dims.depth.min(g.z_top());
     for b in &bulkheads {
-        let xc = b.x_aft + b.thickness / 2.0;
-        if b.thickness * b.density > 0.0 && !(x0..=x1).contains(&xc) {
+        let area = crate::polygon::area_properties(&b.plate(g, top)).area;
+        if b.thickness * b.density > 0.0 && area == 0.0 {
             cx.warnings.push(format!(
-                "{file}: structure.bulkheads.{}: the bulkhead (its middle at x {xc} m) lies outside the hull's length ({x0} to {x1} m): it weighs nothing",
-                b.name
+                "{file}: structure.bulkheads.{}: the hull's section at the bulkhead's mid-thickness (x {} m) has no area (the hull spans x {} to {} m): it weighs nothing",
+                b.name,
+                shown(b.x_aft + b.thickness / 2.0),
+                shown(bounds.0),
+                shown(bounds.1)
             ));
         }
     }

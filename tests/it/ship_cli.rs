@@ -485,6 +485,16 @@ fn a_scaled_spec_says_its_errors_quote_scaled_values() {
             && err.contains("(values after scaling by length ×100, beam ×100, draft ×100)"),
         "{err}"
     );
+    // A value wrong in the file itself is quoted as the file has it, with no note.
+    let (_d, path) = edited_block_case(|v| {
+        v["baseObjects"][0]["weightInformation"]["lightweight"] = serde_json::json!(-1);
+    });
+    let (code, _, err) = keel(&["hydro", &path, "--scale-length", "2"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("lightweight") && err.contains("found -1") && !err.contains("scaling"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -506,7 +516,7 @@ fn a_deck_outside_the_hull_is_warned_and_weighs_nothing() {
     for deck in ["BridgeDeck", "WheelHouseTop"] {
         assert!(
             err.contains(&format!("structure.decks.{deck}: the deck"))
-                && err.contains("outside the hull's footprint"),
+                && err.contains("misses the hull, which spans x 0 to 20 m"),
             "{deck}: {err}"
         );
     }
@@ -520,20 +530,20 @@ fn a_deck_outside_the_hull_is_warned_and_weighs_nothing() {
         .collect();
     assert_eq!(masses, [0.0, 0.0], "{out}");
     assert!(
-        err.contains("structure.bulkheads.AftOfHull: the bulkhead")
-            && err.contains("outside the hull's length"),
+        err.contains("structure.bulkheads.AftOfHull: the hull's section")
+            && err.contains("has no area (the hull spans x 0 to 20 m): it weighs nothing"),
         "{err}"
     );
     let (code, _, err) = keel(&["hydro", "specs/vesseljs/blockCase.json"]);
     assert_eq!(code, 0, "{err}");
-    assert!(!err.contains("outside the hull"), "{err}");
+    assert!(!err.contains("weighs nothing"), "{err}");
     let (_d, path) = edited_block_case(|v| {
         v["structure"]["decks"]["BridgeDeck"]["xAft"] = serde_json::json!(10);
         v["structure"]["decks"]["BridgeDeck"]["xFwd"] = serde_json::json!(30);
     });
     let (code, _, err) = keel(&["hydro", &path]);
     assert_eq!(code, 0, "{err}");
-    assert!(!err.contains("outside the hull"), "{err}");
+    assert!(!err.contains("weighs nothing"), "{err}");
 }
 
 #[test]
