@@ -108,7 +108,8 @@ pub struct Bulkhead {
 impl Bulkhead {
     /// The plate in the y–z plane, (y, z) in m: the hull's section at the bulkhead's
     /// mid-thickness, port side up and starboard side down, cut at `top` (the depth or the top
-    /// of the offsets, the lower); empty-area where the bulkhead lies outside the hull's length.
+    /// of the offsets, the lower); of no area where the bulkhead lies outside the hull's length
+    /// or at a pointed end.
     pub fn plate(&self, grid: &OffsetGrid, top: f64) -> Vec<[f64; 2]> {
         let col = grid.section(self.x_aft + self.thickness / 2.0);
         let mut port: Vec<[f64; 2]> = Vec::new();
