@@ -409,6 +409,27 @@ impl Level {
         self.sums.push(c.sums);
     }
 
+    /// Calls `f(k, wholly_wet)` for each box k of `range` that is not wholly above the plane
+    /// (see [`Level::sides`]), in order: its sums are to be added if it is wholly under it, its
+    /// contents clipped if it is cut.
+    #[inline(always)]
+    fn each_not_dry<Q: Quad>(
+        &self,
+        range: std::ops::Range<usize>,
+        plane4: Plane4<Q>,
+        mut f: impl FnMut(usize, bool),
+    ) {
+        for q in range.start / 4..range.end.div_ceil(4) {
+            let (dry, wet) = self.sides(q, plane4);
+            let mut todo = lanes_of(q, range.clone()) & !dry;
+            while todo != 0 {
+                let i = todo.trailing_zeros();
+                todo &= todo - 1;
+                f(4 * q + i as usize, wet & (1 << i) != 0);
+            }
+        }
+    }
+
     /// Where boxes 4q to 4q + 3 lie against the plane n·r = d (`na` = |n| by component,
     /// each as four equal lanes), as two masks with bit i for box 4q + i: the boxes wholly
     /// above it and those wholly under it (the rest are cut; bits past the last box mean
@@ -800,19 +821,14 @@ impl ClipIndex {
         let (n4, na4, d4) = (lanes(n), lanes(na), Q::splat(d));
         let plane4 = (&n4, &na4, d4);
         let count = self.clusters.spans.len();
-        for q in 0..self.clusters.quads.len() {
-            let (dry, wet_boxes) = self.clusters.sides(q, plane4);
-            let mut todo = lanes_of(q, 0..count) & !dry;
-            while todo != 0 {
-                let i = todo.trailing_zeros();
-                todo &= todo - 1;
-                let c = 4 * q + i as usize;
-                if wet_boxes & (1 << i) != 0 {
+        self.clusters
+            .each_not_dry(0..count, plane4, |c, wholly_wet| {
+                if wholly_wet {
                     match memo.as_deref_mut() {
                         Some(m) => mark(&mut m.now.0, c),
                         None => wet.add(&self.clusters.sums[c]),
                     }
-                    continue;
+                    return;
                 }
                 let [s0, s1] = self.clusters.spans[c];
                 self.clip_subs::<Q, AREA, LID>(
@@ -822,8 +838,7 @@ impl ClipIndex {
                     &mut wet,
                     memo.as_deref_mut(),
                 );
-            }
-        }
+            });
         if let Some(m) = memo {
             if m.known != Some(self.id) || m.now != m.last {
                 let mut total = ClusterSums::ZERO;
@@ -854,34 +869,27 @@ impl ClipIndex {
         wet: &mut ClusterSums,
         mut memo: Option<&mut WetMemo>,
     ) {
-        for q in subs.start / 4..subs.end.div_ceil(4) {
-            let (dry, wet_boxes) = self.subs.sides(q, plane4);
-            let mut todo = lanes_of(q, subs.clone()) & !dry;
-            while todo != 0 {
-                let i = todo.trailing_zeros();
-                todo &= todo - 1;
-                let sc = 4 * q + i as usize;
-                if wet_boxes & (1 << i) != 0 {
-                    match memo.as_deref_mut() {
-                        Some(m) => mark(&mut m.now.1, sc),
-                        None => wet.add(&self.subs.sums[sc]),
-                    }
-                    continue;
+        self.subs.each_not_dry(subs, plane4, |sc, wholly_wet| {
+            if wholly_wet {
+                match memo.as_deref_mut() {
+                    Some(m) => mark(&mut m.now.1, sc),
+                    None => wet.add(&self.subs.sums[sc]),
                 }
-                let [t0, t1] = self.subs.spans[sc];
-                let span = t0 as usize..t1 as usize;
-                if AREA || LID {
-                    sums.leaf::<AREA, LID>(&self.corners[span]);
-                } else {
-                    sums.leaf_volume(
-                        &self.corners[span.clone()],
-                        &self.tn[span.clone()],
-                        &self.xyz[span],
-                        (plane4.0, plane4.2),
-                    );
-                }
+                return;
             }
-        }
+            let [t0, t1] = self.subs.spans[sc];
+            let span = t0 as usize..t1 as usize;
+            if AREA || LID {
+                sums.leaf::<AREA, LID>(&self.corners[span]);
+            } else {
+                sums.leaf_volume(
+                    &self.corners[span.clone()],
+                    &self.tn[span.clone()],
+                    &self.xyz[span],
+                    (plane4.0, plane4.2),
+                );
+            }
+        });
     }
 }
 
