@@ -130,12 +130,7 @@ impl ShipOptions {
             Error::Spec { file, path, reason } if scaled => Error::Spec {
                 file,
                 path,
-                reason: format!(
-                    "{reason} (values after scaling by length ×{}, beam ×{}, draft ×{})",
-                    crate::error::shown(self.scale.length),
-                    crate::error::shown(self.scale.beam),
-                    crate::error::shown(self.scale.draft)
-                ),
+                reason: format!("{reason} {}", self.scaling_note()),
             },
             other => other,
         };
@@ -155,6 +150,9 @@ impl ShipOptions {
         } else {
             validate(spec, file, name)?
         };
+        if scaled {
+            ship.warnings = self.own_warnings(&ship.warnings, spec, file, name);
+        }
         crate::weights::check_hull_steel(&mut ship, file).map_err(note)?;
         // The mesh grows with the offsets table times the refinement squared: a fine table at
         // a high refinement would take gigabytes (refused before anything is built).
@@ -171,6 +169,58 @@ impl ShipOptions {
             ));
         }
         Ok(ship)
+    }
+
+    /// "(values after scaling by length ×…, beam ×…, draft ×…)", said after a scaled spec's
+    /// message that quotes scaled values.
+    fn scaling_note(&self) -> String {
+        format!(
+            "(values after scaling by length ×{}, beam ×{}, draft ×{})",
+            crate::error::shown(self.scale.length),
+            crate::error::shown(self.scale.beam),
+            crate::error::shown(self.scale.draft)
+        )
+    }
+
+    /// The warnings of a scaled spec (`scaled`, those of `spec` after scaling) as the file
+    /// gives them: where the file as it is draws a warning at the same place (file and JSON
+    /// path), that one, with the file's own values; a warning only the scaling brings says so,
+    /// with the factors.
+    fn own_warnings(
+        &self,
+        scaled: &[String],
+        spec: &ShipSpec,
+        file: &str,
+        name: &str,
+    ) -> Vec<String> {
+        let own = validate(spec, file, name).map_or_else(|_| Vec::new(), |s| s.warnings);
+        // "FILE: PATH: what": the place is all before the second ": " after the file's name.
+        let place = |w: &str| -> Option<String> {
+            let rest = w.strip_prefix(file)?.strip_prefix(": ")?;
+            let (path, _) = rest.split_once(": ")?;
+            Some(path.to_string())
+        };
+        // Each of the file's own warnings stands for one scaled warning at most: the same
+        // text, else the next one at the same place that the scaled spec does not give as is.
+        let mut used = vec![false; own.len()];
+        let mut out = Vec::with_capacity(scaled.len());
+        for w in scaled {
+            let same = own.iter().position(|o| o == w);
+            let at_place = || {
+                let p = place(w)?;
+                (0..own.len()).find(|&k| {
+                    !used[k] && !scaled.contains(&own[k]) && place(&own[k]).as_ref() == Some(&p)
+                })
+            };
+            match same.or_else(at_place) {
+                Some(k) => {
+                    used[k] = true;
+                    out.push(own[k].clone());
+                }
+                None => out.push(format!("{w} {}", self.scaling_note())),
+            }
+        }
+        out
     }
 
     /// The design loading condition of `ship` with the fills applied (a failed fill is an

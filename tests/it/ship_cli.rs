@@ -534,6 +534,18 @@ fn a_deck_outside_the_hull_is_warned_and_weighs_nothing() {
             && err.contains("has no area (the hull spans x 0 to 20 m): it weighs nothing"),
         "{err}"
     );
+    // Scaled, the same warnings quote the file's own values (x 30 to 40 m, not 60 to 80 m),
+    // once each and with no scaling note: they are the file's own.
+    let (code, _, err) = keel(&["hydro", &path, "--scale-length", "2"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("structure.decks.BridgeDeck: the deck (x 30 to 40 m")
+            && err.contains("misses the hull, which spans x 0 to 20 m")
+            && err.matches("structure.decks.BridgeDeck:").count() == 1
+            && !err.contains("x 60 to 80")
+            && !err.contains("scaling"),
+        "{err}"
+    );
     let (code, _, err) = keel(&["hydro", "specs/vesseljs/blockCase.json"]);
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("weighs nothing"), "{err}");
