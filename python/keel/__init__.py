@@ -305,8 +305,10 @@ def sweep(sweep_file: "os.PathLike[str] | str", client: Any = None, out: Optiona
           jobs: int = 0):
     """Runs the cases of a sweep file (format in scenes/README.md) and returns ``cases.csv`` as a
     pandas DataFrame. With a ``dask.distributed.Client`` the cases are spread over its workers
-    (each task runs one case); otherwise they run here on ``jobs`` threads (0: all cores). The
-    table is the same either way."""
+    (each task runs one case; Ctrl-C cancels those not yet done); otherwise they run here on
+    ``jobs`` threads (0: all cores). The table is the same either way, and so is ``out``: the
+    folder that takes the sweep's outputs (``cases.csv``, ``operability.csv``,
+    ``workability.json``, plots), as ``keel sweep --out`` writes them."""
     import io
 
     import pandas as pd
@@ -317,8 +319,16 @@ def sweep(sweep_file: "os.PathLike[str] | str", client: Any = None, out: Optiona
     else:
         n = _call(_keel.sweep_cases, path)
         futures = client.map(_sweep_case, [path] * n, list(range(n)), pure=False)
-        results = client.gather(futures)
-        text = _call(_keel.sweep_table, path, results)
+        try:
+            results = client.gather(futures)
+        except KeyboardInterrupt:
+            # Interrupted: the cases not yet run are taken off the cluster, not left to run.
+            cancel = getattr(client, "cancel", None)
+            if cancel is not None:
+                cancel(futures)
+            raise
+        text = _call(_keel.sweep_table, path, results,
+                     None if out is None else _os.fspath(out))
     table = pd.read_csv(io.StringIO(text))
     # The error column is text: empty for a case that ran (pandas reads an empty cell as NaN,
     # and a column of them as numbers).

@@ -704,9 +704,11 @@ fn sweep_case(py: Python<'_>, path: &str, index: usize) -> PyResult<String> {
     Ok(json(&r))
 }
 
-/// `cases.csv` of a sweep from its cases' results (JSON, any order).
+/// `cases.csv` of a sweep from its cases' results (JSON, any order); with `out`, the whole
+/// sweep's outputs are also written there, as a local run writes them.
 #[pyfunction]
-fn sweep_table(path: &str, results: Vec<String>) -> PyResult<String> {
+#[pyo3(signature = (path, results, out=None))]
+fn sweep_table(path: &str, results: Vec<String>, out: Option<PathBuf>) -> PyResult<String> {
     let sweep = load_sweep(path).map_err(py_err)?;
     let mut rs = Vec::new();
     for (k, r) in results.iter().enumerate() {
@@ -715,10 +717,20 @@ fn sweep_table(path: &str, results: Vec<String>) -> PyResult<String> {
         rs.push(c);
     }
     let rs = keel::sweep::run::check_gathered(&sweep, rs, "results").map_err(py_err)?;
-    // As a sweep run here: one none of whose cases ran to its end fails.
-    if let Some(e) = keel::sweep::run::none_ran(&sweep, &rs, None) {
-        return Err(py_err(e));
-    }
+    // As a sweep run here: one none of whose cases ran to its end fails (its record written).
+    let rs = match out {
+        Some(dir) => {
+            keel::sweep::run::write_gathered(&sweep, rs, &dir)
+                .map_err(py_err)?
+                .results
+        }
+        None => {
+            if let Some(e) = keel::sweep::run::none_ran(&sweep, &rs, None) {
+                return Err(py_err(e));
+            }
+            rs
+        }
+    };
     let record = keel::sweep::run::SweepRecord::of(&sweep);
     let (cases, _) = keel::sweep::run::case_tables(&record, &rs).map_err(py_err)?;
     Ok(String::from_utf8_lossy(&cases).to_string())

@@ -117,15 +117,22 @@ def test_errors_are_exceptions_with_their_fields(tmp_path):
     assert rec.summary["status"].startswith("error: ")
 
 
-def test_a_sweep_on_a_dask_cluster_equals_the_local_run():
+def test_a_sweep_on_a_dask_cluster_equals_the_local_run(tmp_path):
     distributed = pytest.importorskip("dask.distributed")
     path = os.path.join(ROOT, "tests", "data", "sweep", "heave_sweep.json")
-    local = keel.sweep(path, jobs=2)
+    local = keel.sweep(path, jobs=2, out=tmp_path / "local")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
-        remote = keel.sweep(path, client=client)
+        remote = keel.sweep(path, client=client, out=tmp_path / "remote")
     assert local.equals(remote)
+    # The folder of the run on the cluster holds what the local run's does, the same tables.
+    mine = sorted(p.name for p in (tmp_path / "local").iterdir())
+    assert sorted(p.name for p in (tmp_path / "remote").iterdir()) == mine
+    assert "operability.csv" in mine and "cases.csv" in mine
+    for name in ["cases.csv", "operability.csv"]:
+        assert (tmp_path / "remote" / name).read_bytes() == (tmp_path / "local" / name).read_bytes()
+    assert json.loads((tmp_path / "remote" / "manifest.json").read_text())["status"] == "ok"
     assert len(local) == 18 and "heave_pass" in local.columns
     # Every case ran: the error column is empty text, not NaN.
     assert local["error"].tolist() == [""] * 18
@@ -309,6 +316,19 @@ def test_results_gathered_from_workers_must_be_the_sweeps_own(tmp_path):
     with pytest.raises(keel.InputError) as e:
         keel.sweep(path, client=Client([results[0], json.dumps(other)]))
     assert "results[1]" in str(e.value) and "hash" in str(e.value)
+    # Ctrl-C while the cluster runs the cases: those not done are cancelled, and the
+    # interrupt goes on to the caller.
+    class Interrupted(Client):
+        cancelled = None
+
+        def gather(self, futures):
+            raise KeyboardInterrupt
+
+        def cancel(self, futures):
+            Interrupted.cancelled = futures
+    with pytest.raises(KeyboardInterrupt):
+        keel.sweep(path, client=Interrupted(results))
+    assert Interrupted.cancelled == results
     # A folder named through one that does not exist yet (`new/../x` is `x`).
     out = tmp_path / "new" / ".." / "x"
     table = keel.sweep(path, out=str(out), jobs=2)

@@ -652,9 +652,40 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome> {
             lock
         }
     };
-    write_record(out, &record)?;
+    write_whole(out, &record, found.into_values().collect(), "ok")
+}
+
+/// Writes the results of a sweep run elsewhere (gathered from the workers of a cluster and
+/// checked with [`check_gathered`]) into `out`: the same files as one local run. A sweep none
+/// of whose cases ran to its end fails, as a local one does, with its record written.
+pub fn write_gathered(sweep: &Sweep, results: Vec<CaseResult>, out: &Path) -> Result<SweepOutcome> {
+    let resolved = crate::report::output::resolve(out)?;
+    let out = resolved.as_path();
+    let (_lock, existed) = claim(out)?;
+    prepare(out, false, existed)?;
+    let failed = none_ran(sweep, &results, Some(out));
+    let status = if failed.is_some() {
+        "error: no case ran to its end"
+    } else {
+        "ok"
+    };
+    let outcome = write_whole(out, &SweepRecord::of(sweep), results, status)?;
+    match failed {
+        Some(e) => Err(e),
+        None => Ok(outcome),
+    }
+}
+
+/// Writes a whole sweep's record, case results, reports and manifest (`status`) into `out`,
+/// which the caller has claimed and prepared.
+fn write_whole(
+    out: &Path,
+    record: &SweepRecord,
+    results: Vec<CaseResult>,
+    status: &str,
+) -> Result<SweepOutcome> {
+    write_record(out, record)?;
     std::fs::create_dir_all(out.join("cases")).map_err(|e| out_error(out, e))?;
-    let results: Vec<CaseResult> = found.into_values().collect();
     for r in &results {
         let text = json_line(r);
         write_atomic(
@@ -662,8 +693,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepOutcome> {
             text.as_bytes(),
         )?;
     }
-    write_reports(out, &record, &results, true)?;
-    write_manifest(out, "ok")?;
+    write_reports(out, record, &results, true)?;
+    write_manifest(out, status)?;
     Ok(SweepOutcome {
         results,
         skipped: 0,
