@@ -311,22 +311,39 @@ impl FirstOrderFk {
 }
 
 /// The body's tilt and heave relative to its equilibrium: (δz, δφ, δθ) in the vessel's heading
-/// frame (small-angle rotation-vector components for roll and pitch).
+/// frame as it is now (small-angle rotation-vector components for roll and pitch), with
+/// `heading` the vessel's heading at equilibrium (rad).
 pub fn deviation(
     s: &BodyState,
     heading: f64,
     tilt_eq: &UnitQuaternion<f64>,
     z_eq: f64,
 ) -> Vector3<f64> {
-    let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading);
-    let rel = yaw.inverse() * s.rotation * tilt_eq.inverse();
-    let rv = rel.scaled_axis();
-    Vector3::new(s.position.z - z_eq, rv.x, rv.y)
+    let (tilt, _) = tilt_and_heading(s, heading, tilt_eq);
+    Vector3::new(s.position.z - z_eq, tilt.x, tilt.y)
+}
+
+/// The body's tilt relative to its equilibrium (a rotation vector in its present heading
+/// frame: x roll, y pitch, z 0) and that heading (rad). The rotation relative to the
+/// equilibrium at `heading` is split as yaw · pitch · roll (ZYX); the tilt is what is left
+/// once the yaw is taken out, so a hull that has yawed is tilted about its own axes, not about
+/// those of its heading at equilibrium.
+fn tilt_and_heading(
+    s: &BodyState,
+    heading: f64,
+    tilt_eq: &UnitQuaternion<f64>,
+) -> (Vector3<f64>, f64) {
+    let yaw_eq = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading);
+    let rel = yaw_eq.inverse() * s.rotation * tilt_eq.inverse();
+    let (_, _, yaw) = rel.euler_angles();
+    let tilt = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), -yaw) * rel;
+    (tilt.scaled_axis(), heading + yaw)
 }
 
 /// Linear restoring about the equilibrium: weight support m g plus −C (δz, δφ, δθ), with C the
-/// 3×3 heave–roll–pitch restoring matrix; roll and pitch moments act about the heading frame's
-/// axes.
+/// 3×3 heave–roll–pitch restoring matrix; roll and pitch moments act about the axes of the
+/// heading frame as it is now (it follows the yaw: the pitch moment of a hull that has turned
+/// does not leak into roll).
 pub fn linear_restoring(
     s: &BodyState,
     c: &Matrix3<f64>,
@@ -335,9 +352,9 @@ pub fn linear_restoring(
     tilt_eq: &UnitQuaternion<f64>,
     z_eq: f64,
 ) -> Wrench {
-    let d = deviation(s, heading, tilt_eq, z_eq);
-    let f = -c * d;
-    let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading);
+    let (tilt, now) = tilt_and_heading(s, heading, tilt_eq);
+    let f = -c * Vector3::new(s.position.z - z_eq, tilt.x, tilt.y);
+    let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), now);
     Wrench {
         force: Vector3::new(0.0, 0.0, weight + f.x),
         torque: yaw * Vector3::new(f.y, f.z, 0.0),

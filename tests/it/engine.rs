@@ -646,6 +646,60 @@ fn linear_restoring_gives_the_same_heave_decay_as_the_mesh_for_a_box() {
 }
 
 #[test]
+fn linear_restoring_follows_the_hull_when_it_yaws() {
+    // Found by testing a box with a BEM database: the pitch moment of the restoring matrix was
+    // applied about the pitch axis of the heading at equilibrium, so a hull yawed 5° took
+    // sin 5° of a large pitch moment as roll and rolled to 9.8° in calm water.
+    use keel::forces::{BodyState, linear_restoring};
+    use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+    let c = Matrix3::new(2.0e6, 0.0, 1.0e5, 0.0, 3.0e7, 0.0, 1.0e5, 0.0, 9.0e8);
+    let (heading, z_eq) = (0.3, -1.0);
+    let tilt_eq = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 0.01);
+    let at = |yaw: f64| {
+        let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading + yaw)
+            * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 0.03)
+            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.02)
+            * tilt_eq;
+        let s = BodyState {
+            position: Vector3::new(5.0, -2.0, z_eq + 0.1),
+            rotation: q,
+            linvel: Vector3::zeros(),
+            angvel: Vector3::zeros(),
+        };
+        linear_restoring(&s, &c, 1.0e7, heading, &tilt_eq, z_eq)
+    };
+    // Yawed by ψ, the same tilt gives the same force and the same moment turned by ψ (to
+    // round-off of the angles' decomposition, 1e-12 of the moment).
+    let w0 = at(0.0);
+    for yaw in [0.087, -0.5, 2.0] {
+        let w = at(yaw);
+        let turned = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw) * w0.torque;
+        assert_relative_eq!(w.force, w0.force, max_relative = 1e-12);
+        assert!(
+            (w.torque - turned).norm() <= 1e-12 * w0.torque.norm(),
+            "yaw {yaw}: {:?} against {turned:?}",
+            w.torque
+        );
+    }
+    // A box pitched 2° and yawed 5° in calm water pitches as one pitched alone, and does not
+    // roll (it has no roll–pitch coupling): before the fix it rolled to several degrees.
+    let mut pitched = box_decay(json!({ "pitch_deg": 2.0 }));
+    pitched["vessels"][0]["hydrostatics"] = json!("linear");
+    let mut yawed = pitched.clone();
+    yawed["vessels"][0]["initial"]["yaw_deg"] = json!(5.0);
+    let (a, _) = run(&pitched);
+    let (b, _) = run(&yawed);
+    let roll = col(&b, "barge.roll_deg");
+    let worst = roll.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+    // The integration's round-off only (3e-6° measured): 1e-4° against the 2° pitch.
+    assert!(worst < 1e-4, "roll reached {worst}°");
+    let (pa, pb) = (col(&a, "barge.pitch_deg"), col(&b, "barge.pitch_deg"));
+    let diff = pa.iter().zip(&pb).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    // As small: 1e-4° of 2°.
+    assert!(diff < 1e-4, "pitch differs by up to {diff}°");
+}
+
+#[test]
 fn damping_force_is_linear_plus_quadratic_in_the_heading_frame() {
     use keel::forces::{BodyState, damping};
     use nalgebra::{UnitQuaternion, Vector3};
