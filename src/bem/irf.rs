@@ -99,10 +99,18 @@ pub fn radiation_irf(db: &HydroDatabase, dt: f64, memory: f64) -> Irf {
     let mut pairs = Vec::new();
     let mut tails = Vec::new();
     let mut node_sets = Vec::new();
+    let big = |r: std::ops::Range<usize>| r.map(|k| peak(k, k)).fold(0.0, f64::max);
+    let (t, r) = (big(0..3), big(3..6));
     for i in 0..6 {
         for j in 0..6 {
+            // Negligible against its own DOFs' damping, or noise in its units (a cylinder's
+            // yaw damping, 1e-12 N·m·s, whose impulse response would be fitted as if it were
+            // a real one).
             let scale = (peak(i, i) * peak(j, j)).sqrt();
-            if peak(i, j) > 1e-6 * scale && peak(i, j) > 0.0 {
+            if peak(i, j) > 1e-6 * scale
+                && peak(i, j) > super::NOISE * super::unit_scale(t, r, i, j)
+                && peak(i, j) > 0.0
+            {
                 let (nd, p) = nodes(db, i, j);
                 pairs.push((i, j));
                 tails.push(p);

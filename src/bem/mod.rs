@@ -122,7 +122,7 @@ pub fn load_with(path: &Path, wamit: &wamit::WamitOptions) -> Result<HydroDataba
             "not a NetCDF file: expected the CDF (NetCDF-3) or HDF5 (NetCDF-4) signature",
         ));
     }
-    let db = if is_netcdf(path) {
+    let mut db = if is_netcdf(path) {
         netcdf::read(path)?
     } else {
         // Neither NetCDF nor a WAMIT file or stem (a spec given by mistake, say): said as such
@@ -141,6 +141,8 @@ pub fn load_with(path: &Path, wamit: &wamit::WamitOptions) -> Result<HydroDataba
         wamit::read_with(path, wamit)?
     };
     db.check()?;
+    let asymmetric = db.asymmetry();
+    db.warnings.extend(asymmetric);
     Ok(db)
 }
 
@@ -190,11 +192,104 @@ pub fn transfer(r: &Vector3<f64>) -> Matrix6<f64> {
     h
 }
 
+/// The six DOFs, for the checks of a whole matrix.
+const ALL_DOFS: [usize; 6] = [0, 1, 2, 3, 4, 5];
+
+/// The pairs (i, j), i < j, of `dofs`.
+fn pairs_above_diagonal(dofs: &[usize]) -> impl Iterator<Item = (usize, usize)> + '_ {
+    dofs.iter()
+        .enumerate()
+        .flat_map(move |(k, &i)| dofs[k + 1..].iter().map(move |&j| (i, j)))
+}
+
+/// How far `m[i][j]` and `m[j][i]` of a matrix in keel's DOF order may differ before it counts:
+/// 5 % of √|m_ii m_jj|, and never less than 1e-8 of the matrix's own scale in those units (the
+/// largest translational diagonal for a pair of translations, the largest rotational one for
+/// rotations, their geometric mean for a mixed pair), below which a solver's values are noise
+/// (a vertical cylinder's yaw terms come out near 1e-12).
+fn significant(m: &Matrix6<f64>, i: usize, j: usize) -> f64 {
+    let big = |r: std::ops::Range<usize>| r.map(|k| m[(k, k)].abs()).fold(0.0, f64::max);
+    0.05 * (m[(i, i)] * m[(j, j)]).abs().sqrt() + NOISE * unit_scale(big(0..3), big(3..6), i, j)
+}
+
+/// Below this fraction of its units' scale ([`unit_scale`]) a BEM coefficient is the solver's
+/// noise (a vertical cylinder's yaw terms are about 1e-18 of its pitch ones).
+pub const NOISE: f64 = 1e-8;
+
+/// The scale of coefficient (i, j) in its own units, from `t` and `r`, the largest
+/// translational and rotational diagonal magnitudes: `t` for a pair of translations, `r` for
+/// rotations, √(t r) for a mixed pair.
+pub fn unit_scale(t: f64, r: f64, i: usize, j: usize) -> f64 {
+    match (i < 3, j < 3) {
+        (true, true) => t,
+        (false, false) => r,
+        _ => (t * r).sqrt(),
+    }
+}
+
 impl HydroDatabase {
-    /// Checks shapes, finiteness, increasing frequencies and headings, symmetry of the
-    /// matrices (to 5 % of √(M_ii M_jj): a BEM solver's matrices are symmetric to its
-    /// discretisation error, about 1 % for the couplings of a coarse mesh), and
-    /// ρ, g; errors name the source and the quantity.
+    /// Warnings of the matrices that are not symmetric to 5 % of √|M_ii M_jj| (see
+    /// [`significant`]), one per quantity with the worst pair: a BEM solver's couplings on a
+    /// coarse mesh differ by several % (Capytaine's sway–roll damping of a box about its CG by
+    /// 5–40 % of √(B22 B44), the roll damping being small: B24 and B42 a factor of 10 apart).
+    /// They are used as given.
+    pub fn asymmetry(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        let mut look = |what: &str, ms: &mut dyn Iterator<Item = (String, &Matrix6<f64>)>| {
+            // The matrices with a pair beyond the allowance, and the worst pair: its ratio to
+            // the allowance, where, i, j, M_ij, M_ji, √|M_ii M_jj|.
+            let mut count = 0;
+            type Worst = (f64, String, usize, usize, f64, f64, f64);
+            let mut worst: Option<Worst> = None;
+            for (at, m) in ms {
+                let mut here = false;
+                for (i, j) in pairs_above_diagonal(&ALL_DOFS) {
+                    let (a, b) = (m[(i, j)], m[(j, i)]);
+                    let ratio = (a - b).abs() / significant(m, i, j);
+                    if ratio > 1.0 {
+                        here = true;
+                        if worst.as_ref().is_none_or(|w| ratio > w.0) {
+                            let bound = (m[(i, i)] * m[(j, j)]).abs().sqrt();
+                            worst = Some((ratio, at.clone(), i, j, a, b, bound));
+                        }
+                    }
+                }
+                count += usize::from(here);
+            }
+            if let Some((_, at, i, j, a, b, bound)) = worst {
+                out.push(format!(
+                    "{}: {what}: not symmetric to 5 % of √|M_ii M_jj| in {count} matrix(es); the worst pair, at {at}: [{i}][{j}] = {a:.6e} and [{j}][{i}] = {b:.6e}, {:.1} % of √|M_ii M_jj| = {bound:.6e} apart: used as given (a BEM mesh's discretisation error: a coarse mesh's couplings differ so)",
+                    self.source,
+                    100.0 * (a - b).abs() / bound
+                ));
+            }
+        };
+        let omega = |i: usize| format!("omega={}", self.omega[i]);
+        let mut a = self
+            .added_mass
+            .iter()
+            .enumerate()
+            .map(|(i, m)| (omega(i), m))
+            .chain(
+                self.added_mass_zero
+                    .iter()
+                    .map(|m| ("omega=0".to_string(), m)),
+            )
+            .chain(
+                self.added_mass_infinite
+                    .iter()
+                    .map(|m| ("omega=inf".to_string(), m)),
+            );
+        look("added_mass", &mut a);
+        let mut b = self.damping.iter().enumerate().map(|(i, m)| (omega(i), m));
+        look("radiation_damping", &mut b);
+        out
+    }
+
+    /// Checks shapes, finiteness, increasing frequencies and headings, the symmetry of the
+    /// matrices (a pair further apart than √|M_ii M_jj| is refused: see [`Self::asymmetry`]
+    /// for the smaller differences of a coarse mesh), and ρ, g; errors
+    /// name the source and the quantity.
     pub fn check(&self) -> Result<()> {
         let e = |what: &str, why: String| Error::spec(&self.source, what, why);
         if !(self.rho.is_finite() && (1.0..=1e5).contains(&self.rho)) {
@@ -259,7 +354,7 @@ impl HydroDatabase {
                 ),
             ));
         }
-        let matrix = |name: &str, m: &Matrix6<f64>| -> Result<()> {
+        let matrix = |name: &str, m: &Matrix6<f64>, dofs: &[usize]| -> Result<()> {
             if let Some(k) = m.iter().position(|v| !v.is_finite()) {
                 return Err(e(
                     name,
@@ -277,20 +372,22 @@ impl HydroDatabase {
                     ),
                 ));
             }
-            let scale = (0..6).map(|i| m[(i, i)].abs()).fold(0.0, f64::max);
-            for i in 0..6 {
-                for j in i + 1..6 {
-                    let s = (m[(i, i)].abs() * m[(j, j)].abs()).sqrt().max(1e-6 * scale);
-                    if (m[(i, j)] - m[(j, i)]).abs() > 0.05 * s + 1e-9 * scale {
-                        return Err(e(
-                            name,
-                            format!(
-                                "not symmetric: [{i}][{j}] = {:.6e} and [{j}][{i}] = {:.6e}",
-                                m[(i, j)],
-                                m[(j, i)]
-                            ),
-                        ));
-                    }
+            // A BEM solver's matrices are symmetric to its discretisation error: up to 40 % of
+            // √|M_ii M_jj| for the couplings of a coarse mesh (warned of: see `asymmetry`). A
+            // pair further apart than √|M_ii M_jj|, the most a coupling of a positive matrix
+            // can be, is not that but data in error (its two DOF dimensions in another order
+            // or sign, a value mistyped).
+            for (i, j) in pairs_above_diagonal(dofs) {
+                let (a, b) = (m[(i, j)], m[(j, i)]);
+                let d = (a - b).abs();
+                if d > significant(m, i, j) && d > (m[(i, i)] * m[(j, j)]).abs().sqrt() {
+                    return Err(e(
+                        name,
+                        format!(
+                            "not symmetric: [{i}][{j}] = {a:.6e} and [{j}][{i}] = {b:.6e} differ by more than √|[{i}][{i}]·[{j}][{j}]| = {:.6e} (a BEM solver's matrices are symmetric to its discretisation error, some 40 % of that at most): its two DOF dimensions may differ in order or in sign",
+                            (m[(i, i)] * m[(j, j)]).abs().sqrt()
+                        ),
+                    ));
                 }
             }
             Ok(())
@@ -301,8 +398,16 @@ impl HydroDatabase {
             .flat_map(|b| (0..6).map(move |j| b[(j, j)].abs()))
             .fold(0.0, f64::max);
         for (i, (a, b)) in self.added_mass.iter().zip(&self.damping).enumerate() {
-            matrix(&format!("added_mass[omega={}]", self.omega[i]), a)?;
-            matrix(&format!("radiation_damping[omega={}]", self.omega[i]), b)?;
+            matrix(
+                &format!("added_mass[omega={}]", self.omega[i]),
+                a,
+                &ALL_DOFS,
+            )?;
+            matrix(
+                &format!("radiation_damping[omega={}]", self.omega[i]),
+                b,
+                &ALL_DOFS,
+            )?;
             // Radiation damping takes energy out: its diagonal cannot be negative (beyond
             // the solver's noise).
             if let Some(j) = (0..6).find(|&j| b[(j, j)] < -1e-6 * bscale) {
@@ -316,16 +421,18 @@ impl HydroDatabase {
             }
         }
         if let Some(a) = &self.added_mass_zero {
-            matrix("added_mass[omega=0]", a)?;
+            matrix("added_mass[omega=0]", a, &ALL_DOFS)?;
         }
         if let Some(a) = &self.added_mass_infinite {
-            matrix("added_mass[omega=inf]", a)?;
+            matrix("added_mass[omega=inf]", a, &ALL_DOFS)?;
         }
         if let Some(c) = &self.stiffness {
-            matrix("hydrostatic_stiffness", c)?;
+            // Symmetric in heave, roll and pitch only: WAMIT's and Capytaine's stiffness also
+            // hold gravity terms such as C46 = −ρ g ∇ x_B + m g x_G, with C64 = 0.
+            matrix("hydrostatic_stiffness", c, &[2, 3, 4])?;
         }
         if let Some(m) = &self.inertia {
-            matrix("inertia_matrix", m)?;
+            matrix("inertia_matrix", m, &ALL_DOFS)?;
             // A body's mass and moments of inertia are positive.
             if let Some(j) = (0..6).find(|&j| m[(j, j)].is_nan() || m[(j, j)] <= 0.0) {
                 return Err(e(

@@ -450,6 +450,88 @@ fn keel_cli(args: &[&str]) -> (i32, String) {
 }
 
 #[test]
+fn a_coarse_meshs_asymmetry_is_warned_and_its_noise_is_not_fitted() {
+    // Found with Capytaine on a 60 × 12 m box: its sway–roll damping about the CG, B24 and
+    // B42, came out a factor of 10 apart (21 % of √(B22 B44)), and keel refused the database.
+    // A coupling that much apart is now used as given, with a warning naming the worst pair.
+    let dir = tempfile::tempdir().unwrap();
+    let src = repo("specs/bem");
+    let copy_set = |name: &str, f: &dyn Fn(&str) -> String| -> std::path::PathBuf {
+        for ext in ["1", "3", "3fk", "3sc", "hst"] {
+            let t = std::fs::read_to_string(src.join(format!("box_case_A.{ext}"))).unwrap();
+            let t = if ext == "1" { f(&t) } else { t };
+            std::fs::write(dir.path().join(format!("{name}.{ext}")), t).unwrap();
+        }
+        dir.path().join(format!("{name}.1"))
+    };
+    // Each line of the .1 file: period, i, j, A (and B at a finite frequency), 1-based DOFs.
+    let each = |t: &str, g: &dyn Fn(&[&str]) -> Option<String>| -> String {
+        t.lines()
+            .map(|l| {
+                let f: Vec<&str> = l.split_whitespace().collect();
+                g(&f).unwrap_or_else(|| l.to_string())
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    // A(0)'s roll–sway coupling −363 as −563 (WAMIT's units): 23 % of √(A22 A44) from its
+    // mirror.
+    let coarse = copy_set("coarse", &|t| {
+        t.replacen("-3.631557e+02", "-5.631557e+02", 1)
+    });
+    let (code, err) = keel_cli(&["bem", coarse.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("coarse.1: added_mass: not symmetric")
+            && err.contains("at omega=0: [1][3] = -5.772346e5 and [3][1] = -3.719293e5")
+            && err.contains("22.7 % of √|M_ii M_jj|")
+            && err.contains("used as given"),
+        "{err}"
+    );
+    // As shipped: no such warning.
+    let (code, err) = keel_cli(&["bem", src.join("box_case_A.1").to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("not symmetric"), "{err}");
+    // A body with no yaw damping (a vertical cylinder): a BEM solver gives it as noise, here
+    // 1e-12 N·m·s and 1e-13 for its couplings, 1e-16 of the pitch damping. Its impulse
+    // responses are not fitted as if they were real (they were: 20 pairs, 82 % error).
+    let quiet = copy_set("quiet", &|t| {
+        each(t, &|f| {
+            let per: f64 = f.first()?.parse().ok()?;
+            if f.len() != 5 || per <= 0.0 || (f[1] != "6" && f[2] != "6") {
+                return None;
+            }
+            let b = if f[1] == f[2] { "1e-12" } else { "1e-13" };
+            Some(format!("{} {} {} {} {b}", f[0], f[1], f[2], f[3]))
+        })
+    });
+    let irf = |db: &std::path::Path, out: &str| -> (i32, String, String) {
+        let out = dir.path().join(out);
+        let (code, err) = keel_cli(&[
+            "bem",
+            db.to_str().unwrap(),
+            "--irf",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let head = std::fs::read_to_string(out.join("irf.csv"))
+            .unwrap_or_default()
+            .lines()
+            .next()
+            .unwrap_or("")
+            .to_string();
+        (code, err, head)
+    };
+    let (code, err, head) = irf(&quiet, "quiet_irf");
+    assert_eq!(code, 0, "{err}");
+    // The pairs of the box as shipped but yaw's (K_6_6).
+    assert_eq!(
+        head, "t_s,K_1_1,K_1_5,K_2_2,K_2_4,K_3_3,K_4_2,K_4_4,K_5_1,K_5_5",
+        "{err}"
+    );
+}
+
+#[test]
 fn bad_databases_exit_2_naming_the_file_and_the_variable() {
     let dir = tempfile::tempdir().unwrap();
     let src = repo("specs/bem");
@@ -477,8 +559,10 @@ fn bad_databases_exit_2_naming_the_file_and_the_variable() {
     // period that is not in the .1.
     let word = copy_set("word");
     edit(&word, &|t| t.replacen("8.178075e+01", "eighty", 1));
+    // (A roll–sway coupling of A(0) mistyped, −363 as +3632: they differ by more than
+    // √(A22 A44) = 882, the most a coupling of a positive matrix can be.)
     let asym = copy_set("asym");
-    edit(&asym, &|t| t.replacen("-3.631557e+02", "-9.631557e+02", 1));
+    edit(&asym, &|t| t.replacen("-3.631557e+02", "3.631557e+03", 1));
     let twice = copy_set("twice");
     edit(&twice, &|t| {
         let first: Vec<&str> = t.lines().take(36).collect();
@@ -523,7 +607,10 @@ fn bad_databases_exit_2_naming_the_file_and_the_variable() {
         (&trunc, &["trunc.nc"]),
         (&junk, &["junk.nc"]),
         (&word, &["word.1", "line 1"]),
-        (&asym, &["asym.1", "added_mass[omega=0]", "not symmetric"]),
+        (
+            &asym,
+            &["asym.1", "added_mass[omega=0]", "not symmetric", "[1][3]"],
+        ),
         (&twice, &["twice.1", "line 1513", "period -1"]),
         (&period, &["period.3", "line 1", "not a period"]),
     ];

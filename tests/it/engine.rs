@@ -694,7 +694,10 @@ fn linear_restoring_follows_the_hull_when_it_yaws() {
     // The integration's round-off only (3e-6° measured): 1e-4° against the 2° pitch.
     assert!(worst < 1e-4, "roll reached {worst}°");
     let (pa, pb) = (col(&a, "barge.pitch_deg"), col(&b, "barge.pitch_deg"));
-    let diff = pa.iter().zip(&pb).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    let diff = pa
+        .iter()
+        .zip(&pb)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
     // As small: 1e-4° of 2°.
     assert!(diff < 1e-4, "pitch differs by up to {diff}°");
 }
