@@ -748,7 +748,7 @@ fn read_database(
         depth: env.depth_m,
     };
     // Named by the scene's field too (the database's own message says where in the file).
-    crate::bem::load_with(&path, &opts).map_err(|e| match e {
+    let mut db = crate::bem::load_with(&path, &opts).map_err(|e| match e {
         // (The file the error is about: a WAMIT set's .3 or .hst was blamed on its .1.)
         Error::Io { path: bad, source } => Error::spec(
             &scene.file,
@@ -759,7 +759,16 @@ fn read_database(
             Error::spec(&scene.file, format!("{field}.database"), e.to_string())
         }
         other => other,
-    })
+    })?;
+    if h.reference_point_m.is_none() && !crate::bem::is_netcdf(&path) {
+        // A WAMIT set does not say about which point its coefficients are: one taken wrongly
+        // moves every coupling (a box's roll came out 1.8 times its own).
+        db.warnings.push(format!(
+            "{}: {field}.reference_point_m is not given: the WAMIT set's coefficients are taken about its origin (WAMIT files do not state their reference point; give the one the solver used, e.g. the CG)",
+            scene.file
+        ));
+    }
+    Ok(db)
 }
 
 /// A vessel's BEM hydrodynamics: the database read and moved to the CG, its origin placed in

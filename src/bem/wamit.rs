@@ -82,6 +82,17 @@ fn rows(
     (min, max): (usize, usize),
     warnings: &mut Vec<String>,
 ) -> Result<Vec<(usize, Vec<f64>)>> {
+    rows_with(path, (min, max), warnings, |_| false)
+}
+
+/// [`rows`], where `nan_ok(row)` says whether a row may hold values that are not numbers (NaN;
+/// never ±∞).
+fn rows_with(
+    path: &Path,
+    (min, max): (usize, usize),
+    warnings: &mut Vec<String>,
+    nan_ok: impl Fn(&[f64]) -> bool,
+) -> Result<Vec<(usize, Vec<f64>)>> {
     let text = crate::spec::read_text(path)?;
     let text = if text.contains('\r') {
         text.replace("\r\n", "\n").replace('\r', "\n")
@@ -108,7 +119,9 @@ fn rows(
                 format!("expected numbers, found \"{}\"", excerpt(line)),
             )
         })?;
-        if !(min..=max).contains(&vals.len()) || vals.iter().any(|v| !v.is_finite()) {
+        let finite = vals.iter().all(|v| v.is_finite())
+            || (vals.iter().all(|v| !v.is_infinite()) && nan_ok(&vals));
+        if !(min..=max).contains(&vals.len()) || !finite {
             let count = if min == max {
                 format!("{min}")
             } else {
@@ -232,7 +245,12 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
     let mut warnings = Vec::new();
     // Blocks per period, in file order: (period, entries (first, second, Ā, B̄)).
     let mut blocks: Vec<(f64, Vec<Entry>)> = Vec::new();
-    for (n, r) in rows(&p1, (4, 5), &mut warnings)? {
+    // A limit's added mass (PER −1 or 0, four numbers) may be NaN: a limit Capytaine could not
+    // evaluate (ω = 0 in water of finite depth), dropped below with a warning.
+    let limit_row = |r: &[f64]| {
+        r.len() == 4 && (r[0] == -1.0 || r[0] == 0.0) && !r[0..3].iter().any(|v| v.is_nan())
+    };
+    for (n, r) in rows_with(&p1, (4, 5), &mut warnings, limit_row)? {
         let (i, j) = (dof(&f1, n, r[1])?, dof(&f1, n, r[2])?);
         let per = r[0];
         if per < 0.0 && per != -1.0 {
@@ -513,6 +531,8 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
     } else {
         None
     };
+    let a0 = super::netcdf::finite_limit(a0, "ω = 0", &f1, &mut warnings);
+    let ainf = super::netcdf::finite_limit(ainf, "ω = ∞", &f1, &mut warnings);
     Ok(HydroDatabase {
         source: f1,
         omega,

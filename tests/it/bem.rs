@@ -311,15 +311,29 @@ fn free_decay_of_the_box_with_its_database_has_the_bem_periods() {
 /// Steady amplitude per metre of wave (m/m, rad/m) of a mode in a regular wave of frequency ω
 /// and heading β (deg), from the engine.
 fn engine_rao(radiation: &str, omega: f64, beta: f64, mode: &str, roll_damping: f64) -> f64 {
+    engine_rao_with(radiation, omega, beta, mode, roll_damping, &[])
+}
+
+/// [`engine_rao`] with more scene settings.
+fn engine_rao_with(
+    radiation: &str,
+    omega: f64,
+    beta: f64,
+    mode: &str,
+    roll_damping: f64,
+    more: &[&str],
+) -> f64 {
     let period = 2.0 * std::f64::consts::PI / omega;
-    let sc = box_scene(&[
+    let mut sets = vec![
         "vessels.0.initial={}".to_string(),
         format!(
             r#"environment.waves={{"type": "regular", "amplitude_m": 0.1, "period_s": {period}, "heading_deg": {beta}}}"#
         ),
         format!("vessels.0.hydrodynamics.radiation={radiation}"),
         format!(r#"vessels.0.damping={{"roll_n_m_s_rad": {roll_damping}}}"#),
-    ]);
+    ];
+    sets.extend(more.iter().map(|s| s.to_string()));
+    let sc = box_scene(&sets);
     let mut w = build_world(&sc).unwrap();
     // 40 s for the start to die out, then the fit window of ten periods.
     let duration = 40.0 + 10.0 * period;
@@ -376,6 +390,55 @@ fn regular_wave_responses_match_capytaine_raos() {
                 100.0 * err
             )
         })
+    };
+    let half = jobs.len() / 2;
+    let results: Vec<String> = std::thread::scope(|s| {
+        let first = s.spawn(|| jobs[..half].iter().filter_map(check).collect::<Vec<_>>());
+        let mut out: Vec<String> = jobs[half..].iter().filter_map(check).collect();
+        out.extend(first.join().unwrap());
+        out
+    });
+    assert!(results.is_empty(), "{}", results.join("\n"));
+}
+
+#[test]
+fn oblique_seas_with_the_databases_restoring_match_capytaine_raos() {
+    // The restoring of the database's stiffness ("bem") in bow-quartering seas, where the hull
+    // yaws a little as it rolls and pitches: its pitch moment once went on acting about the
+    // pitch axis of the start and leaked into roll (a 60 × 12 m box rolled 1.1 to 2.5 times
+    // Capytaine's answer at 135°; with the mesh's restoring, 0.96 to 1.01).
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(repo("tests/data/capytaine/box_case_A.json")).unwrap(),
+    )
+    .unwrap();
+    let rao = &json["rao"]["kxx035B_kyy025L"];
+    let grid: Vec<f64> =
+        serde_json::from_value(rao["no_extra_damping"]["omega_rad_s"].clone()).unwrap();
+    let b44 = rao["B44_added_for_10pct_Nms_per_rad"].as_f64().unwrap();
+    let jobs: Vec<(f64, &str)> = [0.8, 1.2, 1.6]
+        .into_iter()
+        .flat_map(|w| [(w, "roll"), (w, "pitch")])
+        .collect();
+    let check = |&(w, mode): &(f64, &str)| {
+        let k = grid.iter().position(|g| (g - w).abs() < 1e-9).unwrap();
+        let want = rao["roll_damping_10pct_critical"]["by_heading"]["135"][mode]["amplitude"][k]
+            .as_f64()
+            .unwrap();
+        let got = engine_rao_with(
+            "convolution",
+            w,
+            135.0,
+            mode,
+            b44,
+            &[r#"vessels.0.hydrostatics="bem""#],
+        );
+        let err = (got / want - 1.0).abs();
+        println!(
+            "bem restoring {mode} β 135° ω {w}: {:+.2} %",
+            100.0 * (got / want - 1.0)
+        );
+        // The issue's bound for regular-wave responses against Capytaine: 5 %.
+        (err >= 0.05).then(|| format!("{mode} ω {w}: {got:.5} against {want:.5}"))
     };
     let half = jobs.len() / 2;
     let results: Vec<String> = std::thread::scope(|s| {
@@ -488,6 +551,32 @@ fn a_coarse_meshs_asymmetry_is_warned_and_its_noise_is_not_fitted() {
             && err.contains("used as given"),
         "{err}"
     );
+    // A limit the solver could not evaluate (Capytaine writes A(0) as NaN in water of finite
+    // depth): not used, with a warning; the rest is read. And what a WAMIT set does not say
+    // (depth, reference point) is said.
+    let limit = copy_set("limit", &|t| {
+        each(t, &|f| {
+            (f.len() == 4 && f[0] == "-1.000000e+00")
+                .then(|| format!("{} {} {} nan", f[0], f[1], f[2]))
+        })
+    });
+    let (code, err) = keel_cli(&["bem", limit.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("limit.1: the added mass at ω = 0 is not a number")
+            && err.contains("not used")
+            && err.contains("does not state its water depth")
+            && err.contains("does not state its reference point"),
+        "{err}"
+    );
+    let (code, err) = keel_cli(&["bem", limit.to_str().unwrap(), "--reference-point", "0,0,0"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("reference point"), "{err}");
+    // NaN at a finite frequency is still refused.
+    let nan_at_finite = copy_set("nanfinite", &|t| t.replacen("1.033197e+01", "nan", 1));
+    let (code, err) = keel_cli(&["bem", nan_at_finite.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("nanfinite.1") && err.contains("line"), "{err}");
     // As shipped: no such warning.
     let (code, err) = keel_cli(&["bem", src.join("box_case_A.1").to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");

@@ -555,6 +555,20 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
     };
     let db = keel::bem::load_with(&args.database, &opts)?;
     warnings.extend(db.warnings.iter().cloned());
+    if !keel::bem::is_netcdf(&args.database) {
+        // What a WAMIT set does not say, said (a reference point taken wrongly moves every
+        // coupling: a box's roll came out 1.8 times its own).
+        warnings.push(format!(
+            "{}: a WAMIT set does not state its water depth: read as deep water",
+            db.source
+        ));
+        if args.reference_point.is_none() {
+            warnings.push(format!(
+                "{}: a WAMIT set does not state its reference point: taken at the origin (--reference-point gives it, e.g. the CG the solver used)",
+                db.source
+            ));
+        }
+    }
     let rep = analysis::bem_report(&db, mass.as_ref(), args.omega)?;
     let mut text = if args.json {
         json_pretty(&rep)
