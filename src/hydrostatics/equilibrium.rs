@@ -5,7 +5,9 @@
 //! Method: for given heel and trim the waterplane offset is found by a safeguarded Newton
 //! iteration on the monotone submerged volume (dV/dd = Awp); heel and trim are then found by
 //! Newton's method on the two horizontal components of the lever B − G, with a finite-difference
-//! Jacobian, a step limit and backtracking.
+//! Jacobian, a step limit and backtracking. With G off the centreline the root taken is the
+//! stable one the ship reaches from upright: beyond a small list, the transverse offset of G
+//! is applied in steps from zero, following the stable branch (see `heeled`).
 //!
 //! Perpendiculars: AP at `APP` (else the aft end of the design waterline), FP at `FPP` (else the
 //! fore end of the design waterline). `draft_mean` is the mean of the drafts at AP and FP; trim
@@ -229,6 +231,77 @@ fn solve_angles(
     (rr.amax() < 1e-6).then_some((heel, trim, d, s))
 }
 
+/// Why [`heeled`] found no equilibrium.
+enum Heeled {
+    /// The solver did not converge.
+    NotFound,
+    /// The heeling lever exceeds the righting lever's maximum: the last stable heel (rad) and
+    /// the fraction of the transverse offset of G at which it was found.
+    BeyondStability((f64, f64)),
+}
+
+/// Transverse metacentric height (m) of a solved state at heel/trim with waterplane offset `d`.
+fn gmt_of(s: &Submerged, cog: &Vector3<f64>, (heel, trim, d): (f64, f64, f64)) -> f64 {
+    let plane = Waterplane::from_angles(heel, trim, d);
+    s.i_t / s.volume + (s.centroid - cog).dot(&plane.normal)
+}
+
+/// Largest heel (rad) at which a root of the free solve is taken without following the load
+/// from upright: within it, a stable root is the one reached from upright on every hull
+/// tested; beyond it the GZ curve may have turned (a second, unstable root at a larger heel).
+const DIRECT_HEEL: f64 = 10.0 * std::f64::consts::PI / 180.0;
+
+/// The heeled equilibrium of a ship whose G is off the centreline (`cog.y` ≠ 0), stable and
+/// reached from upright (`upright`: its trim and waterplane offset, `gmt_u` its GMt), as the
+/// ship heels when the weight moves off the centreline.
+///
+/// Newton's method from the small-angle heel atan(−TCG/GMt) converges to the root nearest to
+/// it, which for a large heel can be the unstable one past the GZ curve's maximum (a box with
+/// its G 1.2 m off the centreline was reported at 40.9° with GMt −0.77 m, its stable heel being
+/// 32.3°). A root within [`DIRECT_HEEL`] with a positive GMt is taken as it is; otherwise the
+/// transverse offset of G is applied in steps from zero, each solve starting from the last
+/// stable state, so that the stable branch is followed; a step that lands on an unstable root
+/// or fails is halved. Should the steps shrink below 1/1024 of the offset, the heeling lever is
+/// beyond the greatest righting lever: no stable equilibrium.
+fn heeled(
+    clipper: &Clipper,
+    cog: &Vector3<f64>,
+    target: f64,
+    (trim_u, d_u): (f64, f64),
+    gmt_u: f64,
+) -> std::result::Result<(f64, f64, f64, Submerged), Heeled> {
+    let heel0 = (-cog.y / gmt_u).atan();
+    if let Some(r) = solve_angles(clipper, cog, target, heel0, trim_u, d_u, true)
+        && r.0.abs() <= DIRECT_HEEL
+        && gmt_of(&r.3, cog, (r.0, r.1, r.2)) > 0.0
+    {
+        return Ok(r);
+    }
+    let (mut at, mut step) = (0.0f64, 0.125f64);
+    let (mut heel, mut trim, mut d) = (0.0, trim_u, d_u);
+    let mut found: Option<(f64, f64, f64, Submerged)> = None;
+    while at < 1.0 {
+        let next = (at + step).min(1.0);
+        let g = Vector3::new(cog.x, cog.y * next, cog.z);
+        let stable = solve_angles(clipper, &g, target, heel, trim, d, true)
+            .filter(|r| gmt_of(&r.3, &g, (r.0, r.1, r.2)) > 0.0);
+        match stable {
+            Some(r) => {
+                (heel, trim, d) = (r.0, r.1, r.2);
+                at = next;
+                found = Some(r);
+                step = (2.0 * step).min(0.125);
+            }
+            None if step > 1.0 / 1024.0 => step *= 0.5,
+            None if found.is_some() || at > 0.0 => {
+                return Err(Heeled::BeyondStability((heel, at)));
+            }
+            None => return Err(Heeled::NotFound),
+        }
+    }
+    found.ok_or(Heeled::NotFound)
+}
+
 /// Perpendiculars (x_AP, x_FP) of a ship, m.
 pub fn perpendiculars(ship: &Ship) -> (f64, f64) {
     let design = ship.offsets.at_draft(ship.design.draft);
@@ -303,9 +376,17 @@ pub fn floating_condition(
         )));
     }
     let (heel, trim, d, _) = if cog.y.abs() > 0.0 {
-        let heel0 = (-cog.y / gmt_u).atan();
-        solve_angles(&clipper, &cog, target, heel0, trim_u, d_u, true)
-            .ok_or_else(|| fail("heel and trim"))?
+        heeled(&clipper, &cog, target, (trim_u, d_u), gmt_u).map_err(|e| match e {
+            Heeled::NotFound => fail("heel and trim"),
+            Heeled::BeyondStability(heel) => Error::Physics(format!(
+                "{}: no stable heeled equilibrium: the off-centre G (TCG {:.3} m, KG {:.3} m) heels the ship past its greatest righting lever (the last stable heel found is {:.1}°, at {:.0} % of that TCG): it would capsize",
+                ship.name,
+                cog.y,
+                cog.z,
+                heel.0.to_degrees(),
+                100.0 * heel.1
+            )),
+        })?
     } else {
         (0.0, trim_u, d_u, s_u)
     };

@@ -352,6 +352,116 @@ fn heeling_moment_gives_the_expected_list() {
     assert!(phi > 0.0, "G to starboard lowers starboard");
 }
 
+/// The transverse lever (B − G)·t of a B × D rectangular section floating with area `area`
+/// (m²) at heel φ (rad), G at (y, z) in the section, clipped exactly (the waterline found by
+/// bisection): the section's own GZ-type residual, zero at equilibrium.
+fn section_lever(b: f64, d: f64, area: f64, g: (f64, f64), phi: f64) -> f64 {
+    // The world's up in the section (y, z) of a hull heeled by φ about +x (starboard, −y,
+    // down for φ > 0: up is Rᵀ z = (sin φ, cos φ)), and along the waterline.
+    let (n, t) = ((phi.sin(), phi.cos()), (phi.cos(), -phi.sin()));
+    let corners = [(-b / 2.0, 0.0), (b / 2.0, 0.0), (b / 2.0, d), (-b / 2.0, d)];
+    let clip = |c: f64| -> (f64, (f64, f64)) {
+        // The polygon below the line n·p = c (Sutherland–Hodgman on one edge).
+        let mut poly = Vec::new();
+        for k in 0..4 {
+            let (p, q) = (corners[k], corners[(k + 1) % 4]);
+            let (hp, hq) = (n.0 * p.0 + n.1 * p.1 - c, n.0 * q.0 + n.1 * q.1 - c);
+            if hp <= 0.0 {
+                poly.push(p);
+            }
+            if (hp < 0.0) != (hq < 0.0) && hp != hq {
+                let s = hp / (hp - hq);
+                poly.push((p.0 + s * (q.0 - p.0), p.1 + s * (q.1 - p.1)));
+            }
+        }
+        let (mut a, mut cy, mut cz) = (0.0, 0.0, 0.0);
+        for k in 0..poly.len() {
+            let (p, q) = (poly[k], poly[(k + 1) % poly.len()]);
+            let x = p.0 * q.1 - q.0 * p.1;
+            a += x / 2.0;
+            cy += (p.0 + q.0) * x / 6.0;
+            cz += (p.1 + q.1) * x / 6.0;
+        }
+        (a, (cy / a, cz / a))
+    };
+    let (mut lo, mut hi) = (-b - d, b + d);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if clip(mid).0 < area {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    let (_, c) = clip(0.5 * (lo + hi));
+    (c.0 - g.0) * t.0 + (c.1 - g.1) * t.1
+}
+
+#[test]
+fn an_off_centre_g_lists_to_the_stable_root_reached_from_upright() {
+    // Found by testing: a 60 × 12 × 6 m box at 2.5 m draft with G 1.2 m to port at KG 4.5 m
+    // (GMt 1.55 m upright) has two heeled roots, 32.25° (stable) and 40.95° (unstable, past
+    // the GZ curve's top). Newton's method from the small-angle list atan(TCG/GMt) = 37.7°
+    // converged to the unstable one, and keel reported 40.9° with GMt −0.77 m.
+    let ship = box_ship(60.0, 12.0, 6.0);
+    let model = crate::common::model(&ship);
+    let mut w = model.weigh(&keel::loading::LoadingCondition::design(&ship));
+    let (tcg, kg) = (1.2, 4.5);
+    w.mass = 1025.0 * 60.0 * 12.0 * 2.5;
+    w.cg = Vector3::new(30.0, tcg, kg);
+    let fc = model.floating_condition(&w, 1025.0).unwrap();
+    // The section's roots on the side G is on (port down: φ < 0), by a scan and bisection.
+    let f = |phi: f64| section_lever(12.0, 6.0, 30.0, (tcg, kg), phi);
+    let mut roots = Vec::new();
+    let steps = 600;
+    for k in 0..steps {
+        let (a, b) = (
+            -(k as f64) * 1.2f64.to_radians() / 10.0,
+            -((k + 1) as f64) * 1.2f64.to_radians() / 10.0,
+        );
+        if f(a).signum() != f(b).signum() {
+            let (mut lo, mut hi) = (a, b);
+            for _ in 0..100 {
+                let mid = 0.5 * (lo + hi);
+                if f(mid).signum() == f(lo).signum() {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
+            }
+            roots.push(0.5 * (lo + hi));
+        }
+    }
+    assert!(
+        roots.len() >= 2,
+        "the case has a stable and an unstable root: {roots:?}"
+    );
+    // keel's heel is the first (stable) root, to the solver's tolerance (1e-10 m on the lever
+    // over a lever slope of about 1 m/rad: 1e-9 rad; 1e-7 rad allowed).
+    assert!(
+        (fc.heel - roots[0]).abs() < 1e-7,
+        "heel {}° against the stable root {}° (roots {:?})",
+        fc.heel.to_degrees(),
+        roots[0].to_degrees(),
+        roots.iter().map(|r| r.to_degrees()).collect::<Vec<_>>()
+    );
+    assert!(fc.gmt > 0.0, "GMt {} at the reported heel", fc.gmt);
+    assert!(
+        fc.trim_angle.abs() < 1e-9,
+        "a prism with G at mid-length does not trim"
+    );
+    // G further out than the greatest righting lever allows: no stable equilibrium, said.
+    w.cg = Vector3::new(30.0, 2.5, kg);
+    let e = model
+        .floating_condition(&w, 1025.0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("no stable heeled equilibrium") && e.contains("capsize"),
+        "{e}"
+    );
+}
+
 #[test]
 fn scaling_scales_volume_by_each_factor() {
     let base = keel::spec::load(&crate::common::repo("specs/vesseljs/PX121.json")).unwrap();
