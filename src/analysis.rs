@@ -157,7 +157,8 @@ pub fn gz(l: &LoadedShip, max_heel_deg: f64, step_deg: f64) -> Result<(GzReport,
         fc.submerged.volume,
         max_heel_deg.to_radians(),
         n,
-    )?;
+    )
+    .map_err(named(l.model.name()))?;
     let rep = GzReport::new(
         l.model.name(),
         &curve,
@@ -215,6 +216,16 @@ pub fn jensen_ship(l: &LoadedShip, even_keel: Option<(f64, f64)>) -> Result<(Jen
         },
         fc.mass,
     ))
+}
+
+/// A physics error of a model that does not know the ship's name, said with it (`NAME: …`).
+fn named(ship: &str) -> impl Fn(Error) -> Error + '_ {
+    move |e| match e {
+        Error::Physics(m) if !m.starts_with(&format!("{ship}: ")) => {
+            Error::Physics(format!("{ship}: {m}"))
+        }
+        other => other,
+    }
 }
 
 /// The settings of an RAO evaluation (`keel rao`'s options, SI but for the named units).
@@ -419,7 +430,7 @@ impl Rao {
             heading: heading_deg.to_radians(),
             speed: s.speed_kn * crate::units::KNOT,
         };
-        let r = jensen(&self.ship, &w, &self.params)?;
+        let r = jensen(&self.ship, &w, &self.params).map_err(named(&self.name))?;
         Ok(self.report(&r, period, heading_deg))
     }
 
@@ -534,12 +545,13 @@ pub fn bem_report(
             "a frequency above 0 rad/s, up to 100 rad/s",
         )?;
         // Above its highest frequency the database says nothing (below its lowest, A tends
-        // to A(0) and B to 0).
+        // to A(0) and B to 0). Within 1e-6 of it is it: a WAMIT set's periods are written to
+        // six digits (2 rad/s read back as 1.99999978).
         let top = db.omega.last().copied().unwrap_or(0.0);
         finite_in(
             "--omega",
             w,
-            w <= top * (1.0 + 1e-9),
+            w <= top * (1.0 + 1e-6),
             &format!("at most the database's highest frequency {top} rad/s"),
         )?;
     }

@@ -29,7 +29,7 @@ use std::path::Path;
 
 use nalgebra::{Complex, Matrix3, Matrix6, Vector3};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, shown};
 
 /// Largest magnitude of any coefficient accepted (SI units): beyond every real hull
 /// (a 400 m ship's pitch added inertia is about 1e12 kg·m²).
@@ -452,7 +452,10 @@ impl HydroDatabase {
             {
                 return Err(e(
                     "wave_direction",
-                    format!("expected headings within ±2π rad (±360°), found {h}"),
+                    format!(
+                        "expected headings within ±2π rad (±360°), found {h} rad ({}°)",
+                        shown(h.to_degrees())
+                    ),
                 ));
             }
             for (i, h) in self.headings.windows(2).enumerate() {

@@ -391,6 +391,18 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
         check_polar(&file, &rows3)?;
         for (n, r) in rows3 {
             let i = dof(&file, n, r[2])?;
+            // BETA is in degrees in WAMIT's files (said here, with the file's own line, rather
+            // than later in radians as the database's).
+            if r[1].abs() > 360.0 {
+                return Err(Error::spec(
+                    &file,
+                    format!("line {n}"),
+                    format!(
+                        "expected a wave heading BETA within ±360°, found {}°",
+                        shown(r[1])
+                    ),
+                ));
+            }
             if r[0] <= 0.0 {
                 return Err(Error::spec(
                     &file,

@@ -253,6 +253,15 @@ impl HydroReport {
             0.0
         };
         r.wetted_area_m2 = s.wetted_area;
+        // With a KG, the metacentric heights of the inclined waterplane: BM + (B − G)·n with G
+        // on the centreline at KG above B's station (for a small further heel or trim about the
+        // pose: the slope of the righting lever there), not the upright ones.
+        if let Some(kg) = r.kg_m {
+            let g = nalgebra::Vector3::new(s.centroid.x, 0.0, kg);
+            let bg_n = (s.centroid - g).dot(&plane.normal);
+            r.gmt_m = Some(r.bmt_m + bg_n);
+            r.gml_m = Some(r.bml_m + bg_n);
+        }
         // The form coefficients and waterline dimensions are the upright hull's: at a heel or
         // trim asked for they would be of another waterplane (at 60° of heel and 1 mm of
         // draft: a breadth of 6 mm beside 2,600 t displaced).

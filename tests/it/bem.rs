@@ -621,6 +621,48 @@ fn a_coarse_meshs_asymmetry_is_warned_and_its_noise_is_not_fitted() {
 }
 
 #[test]
+fn a_wamit_sets_rounded_top_frequency_and_its_headings_in_degrees() {
+    // WAMIT writes periods to six digits: 2 rad/s comes back as 1.99999978, and `--omega 2`
+    // was refused as above the database. Within 1e-6 of the top is the top.
+    let one = repo("specs/bem/box_case_A.1");
+    let text = std::fs::read_to_string(&one).unwrap();
+    let least = text
+        .lines()
+        .filter_map(|l| l.split_whitespace().next()?.parse::<f64>().ok())
+        .filter(|&p| p > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let top = 2.0 * std::f64::consts::PI / least;
+    let ask = |w: f64| keel_cli(&["bem", one.to_str().unwrap(), "--omega", &format!("{w}")]);
+    let (code, err) = ask(top * (1.0 + 5e-7));
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = ask(top * (1.0 + 1e-4));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--omega") && err.contains("highest frequency"),
+        "{err}"
+    );
+    // A heading beyond ±360° in a .3 file is named there, at its line, in degrees (it was
+    // named in the .1 file, in radians).
+    let dir = tempfile::tempdir().unwrap();
+    for ext in ["1", "3", "3fk", "3sc", "hst"] {
+        let mut t = std::fs::read_to_string(repo(&format!("specs/bem/box_case_A.{ext}"))).unwrap();
+        if ext == "3" {
+            let first = t.lines().next().unwrap().to_string();
+            let f: Vec<&str> = first.split_whitespace().collect();
+            let bad = format!("{} 400.0 {}", f[0], f[2..].join(" "));
+            t = t.replacen(&first, &bad, 1);
+        }
+        std::fs::write(dir.path().join(format!("head.{ext}")), t).unwrap();
+    }
+    let (code, err) = keel_cli(&["bem", dir.path().join("head.1").to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("head.3: line 1") && err.contains("found 400°"),
+        "{err}"
+    );
+}
+
+#[test]
 fn bad_databases_exit_2_naming_the_file_and_the_variable() {
     let dir = tempfile::tempdir().unwrap();
     let src = repo("specs/bem");

@@ -877,3 +877,47 @@ fn hydrostatics_at_a_pose_leave_out_the_upright_form_coefficients() {
     let r: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(r["cb"].as_f64().unwrap() > 0.3 && r["bwl_m"].as_f64().unwrap() > 10.0);
 }
+
+#[test]
+fn a_posed_hull_s_metacentric_heights_are_those_of_its_waterplane() {
+    // Found by testing: at a heel and trim, `--draft --kg` gave KB and BMt of the inclined
+    // waterplane but GMt of the upright one. GM is now BM + (B − G)·n of the inclined
+    // waterplane (G on the centreline at KG), and at no heel or trim the upright KB + BM − KG.
+    let json = |args: &[&str]| -> serde_json::Value {
+        let (code, out, err) = keel(args);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    let base = [
+        "hydro",
+        "specs/vesseljs/barge.json",
+        "--draft",
+        "1",
+        "--kg",
+        "2",
+        "--json",
+    ];
+    let upright = json(&base);
+    let mut zero = base.to_vec();
+    zero.extend(["--heel-deg", "0", "--trim-deg", "0"]);
+    let zero = json(&zero);
+    for k in ["gmt_m", "gml_m"] {
+        // The pose's clip of the mesh against the offsets' integrals: 1e-9 m.
+        let (a, b) = (upright[k].as_f64().unwrap(), zero[k].as_f64().unwrap());
+        assert!((a - b).abs() < 1e-9, "{k}: {a} upright, {b} posed at 0°");
+    }
+    let mut posed = base.to_vec();
+    posed.extend(["--heel-deg", "10", "--trim-deg", "1"]);
+    let v = json(&posed);
+    let f = |k: &str| v[k].as_f64().unwrap();
+    let n = keel::hydrostatics::Waterplane::from_angles(10f64.to_radians(), 1f64.to_radians(), 0.0)
+        .normal;
+    let bg_n = nalgebra::Vector3::new(0.0, f("tcb_m"), f("kb_m") - 2.0).dot(&n);
+    // Round-off of the report's own numbers.
+    assert!((f("gmt_m") - (f("bmt_m") + bg_n)).abs() < 1e-12, "{v}");
+    assert!((f("gml_m") - (f("bml_m") + bg_n)).abs() < 1e-12, "{v}");
+    assert!(
+        (f("gmt_m") - (f("kb_m") + f("bmt_m") - 2.0)).abs() > 1e-3,
+        "not the upright sum"
+    );
+}
