@@ -622,11 +622,23 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
     for (i, m) in models.iter().enumerate() {
         if let Some(why) = crate::sim::unstable_added_mass(m, sp.simulation.engine.added_mass_bound)
         {
-            return Err(Error::spec(
-                &scene.file,
-                format!("vessels[{i}].added_mass"),
-                why,
-            ));
+            // With a database the added mass is its own: say which, and at what frequency.
+            let (field, why) = match &m.hydro {
+                Some(h) => {
+                    let at = match h.radiation {
+                        Radiation::Constant { omega, .. } => {
+                            format!("A(ω) at ω = {omega:.4} rad/s")
+                        }
+                        _ => "A(∞)".to_string(),
+                    };
+                    (
+                        format!("vessels[{i}].hydrodynamics.database"),
+                        format!("{why} ({at} of {})", h.db.source),
+                    )
+                }
+                None => (format!("vessels[{i}].added_mass"), why),
+            };
+            return Err(Error::spec(&scene.file, field, why));
         }
     }
     let mut world = SimWorld::build(WorldSetup {

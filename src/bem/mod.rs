@@ -141,8 +141,8 @@ pub fn load_with(path: &Path, wamit: &wamit::WamitOptions) -> Result<HydroDataba
         wamit::read_with(path, wamit)?
     };
     db.check()?;
-    let asymmetric = db.asymmetry();
-    db.warnings.extend(asymmetric);
+    let doubtful = [db.asymmetry(), db.negative_added_mass()].concat();
+    db.warnings.extend(doubtful);
     Ok(db)
 }
 
@@ -283,6 +283,37 @@ impl HydroDatabase {
         look("added_mass", &mut a);
         let mut b = self.damping.iter().enumerate().map(|(i, m)| (omega(i), m));
         look("radiation_damping", &mut b);
+        out
+    }
+
+    /// Warnings of diagonal added masses below zero (beyond the solver's noise), one per DOF:
+    /// possible near the resonance of water trapped in a moonpool or a gap, more often a
+    /// mesh's error, and a run's added mass then is what the database gives.
+    pub fn negative_added_mass(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for j in 0..6 {
+            let scale = self
+                .added_mass
+                .iter()
+                .map(|a| a[(j, j)].abs())
+                .fold(0.0, f64::max);
+            let below: Vec<usize> = (0..self.omega.len())
+                .filter(|&k| self.added_mass[k][(j, j)] < -1e-6 * scale)
+                .collect();
+            if let Some(&k) = below.iter().min_by(|&&a, &&b| {
+                self.added_mass[a][(j, j)].total_cmp(&self.added_mass[b][(j, j)])
+            }) {
+                out.push(format!(
+                    "{}: added_mass: the {} diagonal [{j}][{j}] is negative at {} of {} frequencies (the least {:.4e} at omega={}): possible near a resonance of water trapped in a moonpool or a gap, more often a mesh's error; used as given",
+                    self.source,
+                    DOF_NAMES[j],
+                    below.len(),
+                    self.omega.len(),
+                    self.added_mass[k][(j, j)],
+                    self.omega[k]
+                ));
+            }
+        }
         out
     }
 

@@ -577,10 +577,34 @@ fn a_coarse_meshs_asymmetry_is_warned_and_its_noise_is_not_fitted() {
     let (code, err) = keel_cli(&["bem", nan_at_finite.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("nanfinite.1") && err.contains("line"), "{err}");
+    // A negative heave added mass at one frequency: used as given, and said.
+    let negative = copy_set("negative", &|t| {
+        let mut lines: Vec<String> = t.lines().map(str::to_string).collect();
+        let k = lines
+            .iter()
+            .position(|l| {
+                let f: Vec<&str> = l.split_whitespace().collect();
+                f.len() == 5
+                    && f[0].parse::<f64>().is_ok_and(|p| p > 0.0)
+                    && f[1] == "3"
+                    && f[2] == "3"
+            })
+            .expect("a heave row at a finite period");
+        let f: Vec<String> = lines[k].split_whitespace().map(str::to_string).collect();
+        lines[k] = format!("{} {} {} -{} {}", f[0], f[1], f[2], f[3], f[4]);
+        lines.join("\n") + "\n"
+    });
+    let (code, err) = keel_cli(&["bem", negative.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("negative.1: added_mass: the heave diagonal [2][2] is negative at 1 of"),
+        "{err}"
+    );
     // As shipped: no such warning.
     let (code, err) = keel_cli(&["bem", src.join("box_case_A.1").to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     assert!(!err.contains("not symmetric"), "{err}");
+    assert!(!err.contains("is negative"), "{err}");
     // A body with no yaw damping (a vertical cylinder): a BEM solver gives it as noise, here
     // 1e-12 N·m·s and 1e-13 for its couplings, 1e-16 of the pitch damping. Its impulse
     // responses are not fitted as if they were real (they were: 20 pairs, 82 % error).
