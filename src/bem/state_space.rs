@@ -6,7 +6,8 @@
 //! order p by least squares on samples every 0.05 s up to where K has decayed to 1e-3 of its
 //! peak (before the taper), the roots of its characteristic polynomial (eigenvalues of the
 //! companion matrix), unstable roots reflected inside the unit circle, and the residues c_r by
-//! complex least squares. Orders 2 to 16 are tried and the lowest whose relative RMS error is
+//! complex least squares with the area under the fit, Re Σ −c_r/λ_r, held to the sampled K's
+//! (the damping at low frequency, B(0), which the drift of a moored or free hull feels). Orders 2 to 16 are tried and the lowest whose relative RMS error is
 //! below 1 % is kept (else the best); the error is reported per pair.
 //!
 //! Time stepping: each mode's state s(t) = ∫₀ᵗ e^{λ(t−τ)} v(τ) dτ is advanced exactly for a
@@ -106,12 +107,20 @@ fn fit_pair(k: &[f64], dt: f64) -> PronyFit {
         .step_by(q)
         .copied()
         .collect();
+    // The fit keeps the area under K, ∫K dt = B(0) (zero for a body in deep water, whose
+    // radiation damping vanishes at low frequency): unconstrained, Prony's residues left the
+    // area at several % of the peak times a second, a damping at low frequency of either sign
+    // (a 60 × 12 m box's yaw got −2.1e7 N·m·s, cancelling most of the drift damping, and
+    // yawed 7° in oblique waves).
+    let area: f64 = k.windows(2).map(|w| 0.5 * (w[0] + w[1]) * dt).sum();
     let mut best: Option<PronyFit> = None;
     for p in (2..=16).step_by(2) {
         if y.len() < 3 * p {
             break;
         }
-        let Some(fit) = prony(&y, p, h) else { continue };
+        let Some(fit) = prony(&y, p, h, area) else {
+            continue;
+        };
         let better = best.as_ref().is_none_or(|b| fit.2 < b.2);
         let done = fit.2 < 0.01;
         if better {
@@ -124,8 +133,9 @@ fn fit_pair(k: &[f64], dt: f64) -> PronyFit {
     best.unwrap_or((Vec::new(), Vec::new(), 1.0))
 }
 
-/// Prony's method of order p on samples y every h (s).
-fn prony(y: &[f64], p: usize, h: f64) -> Option<PronyFit> {
+/// Prony's method of order p on samples y every h (s), its residues constrained to the area
+/// `area` under the fitted K (∫₀^∞ Re Σ c e^{λt} dt = Re Σ −c/λ).
+fn prony(y: &[f64], p: usize, h: f64, area: f64) -> Option<PronyFit> {
     let n = y.len();
     // Linear prediction y[k] = −Σ a_m y[k − m], k = p … n − 1.
     let rows = n - p;
@@ -153,10 +163,12 @@ fn prony(y: &[f64], p: usize, h: f64) -> Option<PronyFit> {
     if z.is_empty() {
         return None;
     }
-    // Residues by complex least squares: y[k] ≈ Σ c_r z_r^k, written as a real system.
+    // Residues by complex least squares: y[k] ≈ Σ c_r z_r^k, written as a real system, and a
+    // last row, weighted to hold, for the area: Re Σ −c_r/λ_r = −Σ (cr λr + ci λi)/|λ|².
     let m = z.len();
-    let mut big = DMatrix::<f64>::zeros(2 * n, 2 * m);
-    let mut rhs = DVector::<f64>::zeros(2 * n);
+    let poles: Vec<Complex<f64>> = z.iter().map(|zr| zr.ln() / h).collect();
+    let mut big = DMatrix::<f64>::zeros(2 * n + 1, 2 * m);
+    let mut rhs = DVector::<f64>::zeros(2 * n + 1);
     for k in 0..n {
         for (r, zr) in z.iter().enumerate() {
             let w = zr.powu(k as u32);
@@ -168,11 +180,19 @@ fn prony(y: &[f64], p: usize, h: f64) -> Option<PronyFit> {
         }
         rhs[k] = y[k];
     }
+    // (The row in samples' units: the area over h, weighted by 10 √n so that it holds to
+    // about 1e-3 of the samples' misfit.)
+    let weight = 10.0 * (n as f64).sqrt() / h;
+    for (r, l) in poles.iter().enumerate() {
+        let l2 = l.norm_sqr();
+        big[(2 * n, 2 * r)] = -weight * l.re / l2;
+        big[(2 * n, 2 * r + 1)] = -weight * l.im / l2;
+    }
+    rhs[2 * n] = weight * area;
     let sol = big.svd(true, true).solve(&rhs, 1e-12).ok()?;
     let residues: Vec<Complex<f64>> = (0..m)
         .map(|r| Complex::new(sol[2 * r], sol[2 * r + 1]))
         .collect();
-    let poles: Vec<Complex<f64>> = z.iter().map(|zr| zr.ln() / h).collect();
     let (mut e2, mut y2) = (0.0, 0.0);
     for (k, yk) in y.iter().enumerate() {
         let t = k as f64 * h;

@@ -687,6 +687,45 @@ fn a_wamit_sets_rounded_top_frequency_and_its_headings_in_degrees() {
 }
 
 #[test]
+fn the_state_space_fit_keeps_the_area_under_each_impulse_response() {
+    // ∫K dt is the damping at low frequency, B(0) (zero in deep water). Prony's residues left
+    // it at 1–4 % of each kernel's peak times a second, of either sign: for a 60 × 12 m box
+    // the yaw kernel's −2.1e7 N·m·s cancelled most of the drift damping, and the hull yawed
+    // 7° in oblique waves where the convolution of the same kernel yawed 0.5°.
+    let db = bem::load(&repo("specs/bem/box_case_A.nc")).unwrap();
+    let dt = 0.01;
+    let irf = keel::bem::irf::radiation_irf(&db, dt, 60.0);
+    let sys = keel::bem::state_space::RadiationSystem::fit(&irf);
+    assert_eq!(sys.pairs.len(), irf.pairs.len());
+    for p in &sys.pairs {
+        let k: Vec<f64> = irf.k.iter().map(|m| m[(p.i, p.j)]).collect();
+        let area: f64 = k.windows(2).map(|w| 0.5 * (w[0] + w[1]) * dt).sum();
+        let fitted: f64 = p
+            .poles
+            .iter()
+            .zip(&p.residues)
+            .map(|(l, c)| (-c / l).re)
+            .sum();
+        let peak = k.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        // The constraint holds to 1e-4 of the peak times a second (it was 1e-2 to 4e-2).
+        assert!(
+            (fitted - area).abs() < 1e-4 * peak,
+            "K_{}_{}: fitted area {fitted:e} against {area:e} (peak {peak:e})",
+            p.i + 1,
+            p.j + 1
+        );
+        // And the fit is still a fit: the relative RMS error the runs report, below 5 %.
+        assert!(
+            p.error < 0.05,
+            "K_{}_{}: error {}",
+            p.i + 1,
+            p.j + 1,
+            p.error
+        );
+    }
+}
+
+#[test]
 fn bad_databases_exit_2_naming_the_file_and_the_variable() {
     let dir = tempfile::tempdir().unwrap();
     let src = repo("specs/bem");
