@@ -23,6 +23,10 @@ use crate::units::KNOT;
 /// The structural coefficient K used when a spec gives none (the value of every public spec).
 pub const DEFAULT_K: f64 = 0.032;
 
+/// The least main dimension (LOA, BOA, Depth) of a hull, m: 1 mm, the least draft `--draft`
+/// takes.
+pub const MIN_DIMENSION: f64 = 1e-3;
+
 struct Ctx<'a> {
     file: &'a str,
     warnings: Vec<String>,
@@ -55,6 +59,22 @@ impl Ctx<'_> {
                 path(),
                 format!(
                     "expected a positive number up to {MAX_SPEC_NUMBER:e}, found {}",
+                    shown(v)
+                ),
+            ))
+        }
+    }
+
+    /// A main dimension of the hull (LOA, BOA, Depth): at least [`MIN_DIMENSION`] (a hull of
+    /// 1e-300 m was read, and its hydrostatics printed as zeros).
+    fn dimension(&self, path: impl FnOnce() -> String, v: f64) -> Result<f64> {
+        if v.is_finite() && (MIN_DIMENSION..=MAX_SPEC_NUMBER).contains(&v) {
+            Ok(v)
+        } else {
+            Err(self.err(
+                path(),
+                format!(
+                    "expected a length from {MIN_DIMENSION} m to {MAX_SPEC_NUMBER:e} m, found {}",
                     shown(v)
                 ),
             ))
@@ -203,13 +223,17 @@ fn hull_dimensions(cx: &Ctx, spec: &ShipSpec) -> Result<HullDimensions> {
             format!("expected a value in [0, 1], found {d}"),
         ));
     }
-    let loa = cx.positive(|| format!("{p}.LOA"), a.loa)?;
+    let loa = cx.dimension(|| format!("{p}.LOA"), a.loa)?;
     // The perpendiculars lie on the hull's length (x from the aft end of the offsets).
     let perpendicular = |name: &str, v: Option<f64>| -> Result<Option<f64>> {
         match opt(name, v)? {
             Some(x) if !(0.0..=loa).contains(&x) => Err(cx.err(
                 format!("{p}.{name}"),
-                format!("expected an x from 0 to LOA = {loa} m (from the aft end of the offsets), found {x}"),
+                format!(
+                    "expected an x from 0 to LOA = {} m (from the aft end of the offsets), found {}",
+                    shown(loa),
+                    shown(x)
+                ),
             )),
             x => Ok(x),
         }
@@ -229,8 +253,8 @@ fn hull_dimensions(cx: &Ctx, spec: &ShipSpec) -> Result<HullDimensions> {
     }
     Ok(HullDimensions {
         loa,
-        boa: cx.positive(|| format!("{p}.BOA"), a.boa)?,
-        depth: cx.positive(|| format!("{p}.Depth"), a.depth)?,
+        boa: cx.dimension(|| format!("{p}.BOA"), a.boa)?,
+        depth: cx.dimension(|| format!("{p}.Depth"), a.depth)?,
         app,
         fpp,
         prismatic_length_ratio: plr,
@@ -339,7 +363,9 @@ fn offsets_grid(cx: &Ctx, spec: &ShipSpec, dims: &HullDimensions) -> Result<Offs
                     ),
                 ));
             }
-            any |= v > 0.0;
+            // (A half-breadth below a hundredth of a millimetre counts as none: a table of
+            // 1e-320 was read as a hull of no volume.)
+            any |= v * dims.boa / 2.0 >= 1e-2 * MIN_DIMENSION;
             out.push(v * dims.boa / 2.0);
         }
         h.push(out);
@@ -347,7 +373,7 @@ fn offsets_grid(cx: &Ctx, spec: &ShipSpec, dims: &HullDimensions) -> Result<Offs
     if !any {
         return Err(cx.err(
             format!("{p}.table"),
-            "every half-breadth is zero or null: there is no hull",
+            "every half-breadth is zero, null or below 0.01 mm: there is no hull",
         ));
     }
     let top_valid = (0..n)

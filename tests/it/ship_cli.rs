@@ -921,3 +921,45 @@ fn a_posed_hull_s_metacentric_heights_are_those_of_its_waterplane() {
         "not the upright sum"
     );
 }
+
+#[test]
+fn a_hull_of_no_size_is_refused() {
+    // Found by testing: a LOA of 1e-300 m, or half-breadths of 1e-320, were read, and their
+    // hydrostatics printed as zeros with exit 0 (the messages of the first had numbers hundreds
+    // of digits long).
+    let (_d, path) = edited_block_case(|v| {
+        v["structure"]["hull"]["attributes"]["LOA"] = serde_json::json!(1e-300);
+    });
+    let (code, _, err) = keel(&["hydro", &path]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("structure.hull.attributes.LOA: expected a length from 0.001 m")
+            && err.len() < 400,
+        "{err}"
+    );
+    let (_d, path) = edited_block_case(|v| {
+        let t = v["structure"]["hull"]["halfBreadths"]["table"].clone();
+        let tiny: Vec<Vec<serde_json::Value>> = t
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|row| {
+                row.as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| {
+                        x.as_f64()
+                            .map_or(serde_json::Value::Null, |_| serde_json::json!(1e-320))
+                    })
+                    .collect()
+            })
+            .collect();
+        v["structure"]["hull"]["halfBreadths"]["table"] = serde_json::json!(tiny);
+    });
+    let (code, _, err) = keel(&["hydro", &path, "--draft", "1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("structure.hull.halfBreadths.table") && err.contains("there is no hull"),
+        "{err}"
+    );
+}
