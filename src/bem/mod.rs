@@ -228,8 +228,9 @@ pub fn unit_scale(t: f64, r: f64, i: usize, j: usize) -> f64 {
 }
 
 impl HydroDatabase {
-    /// Warnings of the matrices that are not symmetric to 5 % of √|M_ii M_jj| (see
-    /// [`significant`]), one per quantity with the worst pair: a BEM solver's couplings on a
+    /// Warnings of the matrices that are not symmetric to 5 % of √|M_ii M_jj| (and beyond the
+    /// solver's noise, 1e-8 of the scale of their units), one per quantity with the worst
+    /// pair: a BEM solver's couplings on a
     /// coarse mesh differ by several % (Capytaine's sway–roll damping of a box about its CG by
     /// 5–40 % of √(B22 B44), the roll damping being small: B24 and B42 a factor of 10 apart).
     /// They are used as given.
