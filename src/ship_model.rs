@@ -150,10 +150,10 @@ impl ShipOptions {
         } else {
             validate(spec, file, name)?
         };
+        crate::weights::check_hull_steel(&mut ship, file).map_err(note)?;
         if scaled {
             ship.warnings = self.own_warnings(&ship.warnings, spec, file, name);
         }
-        crate::weights::check_hull_steel(&mut ship, file).map_err(note)?;
         // The mesh grows with the offsets table times the refinement squared: a fine table at
         // a high refinement would take gigabytes (refused before anything is built).
         let bound = crate::hull::mesh::triangle_bound(ship.grid(), self.refinement);

@@ -292,14 +292,24 @@ impl HydroDatabase {
     /// mesh's error, and a run's added mass then is what the database gives.
     pub fn negative_added_mass(&self) -> Vec<String> {
         let mut out = Vec::new();
+        let big = |r: std::ops::Range<usize>| {
+            self.added_mass
+                .iter()
+                .flat_map(|a| r.clone().map(move |k| a[(k, k)].abs()))
+                .fold(0.0, f64::max)
+        };
+        let (t, r) = (big(0..3), big(3..6));
         for j in 0..6 {
             let scale = self
                 .added_mass
                 .iter()
                 .map(|a| a[(j, j)].abs())
                 .fold(0.0, f64::max);
+            // Below its own scale, and beyond the solver's noise in its units (a cylinder's
+            // yaw added mass is ±1e-12 of its pitch one).
+            let floor = (1e-6 * scale).max(NOISE * unit_scale(t, r, j, j));
             let below: Vec<usize> = (0..self.omega.len())
-                .filter(|&k| self.added_mass[k][(j, j)] < -1e-6 * scale)
+                .filter(|&k| self.added_mass[k][(j, j)] < -floor)
                 .collect();
             if let Some(&k) = below.iter().min_by(|&&a, &&b| {
                 self.added_mass[a][(j, j)].total_cmp(&self.added_mass[b][(j, j)])

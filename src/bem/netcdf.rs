@@ -454,7 +454,7 @@ pub(super) fn finite_limit(
     match a {
         Some(m) if m.iter().any(|v| v.is_nan()) => {
             warnings.push(format!(
-                "{file}: the added mass at {which} is not a number (a limit the solver could not evaluate: Capytaine cannot at ω = 0 in water of finite depth): not used"
+                "{file}: the added mass at {which} is not a number (a limit the solver could not evaluate, as Capytaine cannot at ω = 0 in water of finite depth): not used"
             ));
             None
         }

@@ -324,7 +324,7 @@ pub fn deviation(
 }
 
 /// The body's tilt relative to its equilibrium (a rotation vector in its present heading
-/// frame: x roll, y pitch, z 0) and that heading (rad). The rotation relative to the
+/// frame: x roll, y pitch; its z, −φθ/2 to second order, is not used) and that heading (rad). The rotation relative to the
 /// equilibrium at `heading` is split as yaw · pitch · roll (ZYX); the tilt is what is left
 /// once the yaw is taken out, so a hull that has yawed is tilted about its own axes, not about
 /// those of its heading at equilibrium.

@@ -261,8 +261,9 @@ const DIRECT_HEEL: f64 = 10.0 * std::f64::consts::PI / 180.0;
 /// 32.3°). A root within [`DIRECT_HEEL`] with a positive GMt is taken as it is; otherwise the
 /// transverse offset of G is applied in steps from zero, each solve starting from the last
 /// stable state, so that the stable branch is followed; a step that lands on an unstable root
-/// or fails is halved. Should the steps shrink below 1/1024 of the offset, the heeling lever is
-/// beyond the greatest righting lever: no stable equilibrium.
+/// or fails is halved. Should the steps shrink below 1/1024 of the offset past a stable state,
+/// the heeling lever is beyond the greatest righting lever: no stable equilibrium (a solve
+/// that fails at the first step is said as not converging).
 fn heeled(
     clipper: &Clipper,
     cog: &Vector3<f64>,
@@ -283,20 +284,22 @@ fn heeled(
     while at < 1.0 {
         let next = (at + step).min(1.0);
         let g = Vector3::new(cog.x, cog.y * next, cog.z);
-        let stable = solve_angles(clipper, &g, target, heel, trim, d, true)
-            .filter(|r| gmt_of(&r.3, &g, (r.0, r.1, r.2)) > 0.0);
-        match stable {
-            Some(r) => {
+        // A converged root, and its GMt.
+        let root = solve_angles(clipper, &g, target, heel, trim, d, true)
+            .map(|r| (gmt_of(&r.3, &g, (r.0, r.1, r.2)), r));
+        match root {
+            Some((gmt, r)) if gmt > 0.0 => {
                 (heel, trim, d) = (r.0, r.1, r.2);
                 at = next;
                 found = Some(r);
                 step = (2.0 * step).min(0.125);
             }
-            None if step > 1.0 / 1024.0 => step *= 0.5,
-            None if found.is_some() || at > 0.0 => {
-                return Err(Heeled::BeyondStability((heel, at)));
-            }
-            None => return Err(Heeled::NotFound),
+            _ if step > 1.0 / 1024.0 => step *= 0.5,
+            // The least step lands on an unstable root or finds none: the stable branch has
+            // ended. (Its GMt need not have fallen to zero there: the GZ curve's top is often
+            // a kink, where the deck edge immerses or the bilge emerges.)
+            _ if at > 0.0 => return Err(Heeled::BeyondStability((heel, at))),
+            _ => return Err(Heeled::NotFound),
         }
     }
     found.ok_or(Heeled::NotFound)

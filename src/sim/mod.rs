@@ -479,8 +479,13 @@ impl SimWorld {
                     * Matrix3::from_diagonal(&e.eigenvalues.map(|l| 1.0 / l.max(1e-300).sqrt()))
                     * e.eigenvectors.transpose();
                 msqrt.fixed_view_mut::<3, 3>(3, 3).copy_from(&inv_sqrt);
-                let sym = 0.5 * (delta + delta.transpose());
-                let rho = SymmetricEigen::new(msqrt * sym * msqrt).eigenvalues.amax();
+                // (ΔA as it is: a database's couplings need not be symmetric, and the
+                // iteration converges on the whole matrix, not on its symmetric part.)
+                let rho = (msqrt * delta * msqrt)
+                    .complex_eigenvalues()
+                    .iter()
+                    .map(|z| z.norm())
+                    .fold(0.0, f64::max);
                 if rho.is_nan() || rho >= params.added_mass_bound {
                     return Err(Error::input(
                         format!("vessel {}: hydrodynamics.database", m.id),

@@ -565,7 +565,7 @@ fn a_coarse_meshs_asymmetry_is_warned_and_its_noise_is_not_fitted() {
     assert!(
         err.contains("limit.1: the added mass at ω = 0 is not a number")
             && err.contains("not used")
-            && err.contains("does not state its water depth")
+            && !err.contains("water depth")
             && err.contains("does not state its reference point"),
         "{err}"
     );
@@ -614,8 +614,13 @@ fn a_coarse_meshs_asymmetry_is_warned_and_its_noise_is_not_fitted() {
             if f.len() != 5 || per <= 0.0 || (f[1] != "6" && f[2] != "6") {
                 return None;
             }
-            let b = if f[1] == f[2] { "1e-12" } else { "1e-13" };
-            Some(format!("{} {} {} {} {b}", f[0], f[1], f[2], f[3]))
+            // (Its added mass too, the diagonal a negative noise.)
+            let (a, b) = if f[1] == f[2] {
+                ("-1e-12", "1e-12")
+            } else {
+                ("1e-13", "1e-13")
+            };
+            Some(format!("{} {} {} {a} {b}", f[0], f[1], f[2]))
         })
     });
     let irf = |db: &std::path::Path, out: &str| -> (i32, String, String) {
@@ -637,6 +642,8 @@ fn a_coarse_meshs_asymmetry_is_warned_and_its_noise_is_not_fitted() {
     };
     let (code, err, head) = irf(&quiet, "quiet_irf");
     assert_eq!(code, 0, "{err}");
+    // Noise is not warned of as a negative added mass.
+    assert!(!err.contains("is negative"), "{err}");
     // The pairs of the box as shipped but yaw's (K_6_6).
     assert_eq!(
         head, "t_s,K_1_1,K_1_5,K_2_2,K_2_4,K_3_3,K_4_2,K_4_4,K_5_1,K_5_5",

@@ -557,11 +557,8 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
     warnings.extend(db.warnings.iter().cloned());
     if !keel::bem::is_netcdf(&args.database) {
         // What a WAMIT set does not say, said (a reference point taken wrongly moves every
-        // coupling: a box's roll came out 1.8 times its own).
-        warnings.push(format!(
-            "{}: a WAMIT set does not state its water depth: read as deep water",
-            db.source
-        ));
+        // coupling: a box's roll came out 1.8 times its own). Its depth, which nothing here
+        // depends on, is said in the summary.
         if args.reference_point.is_none() {
             warnings.push(format!(
                 "{}: a WAMIT set does not state its reference point: taken at the origin (--reference-point gives it, e.g. the CG the solver used)",
@@ -591,8 +588,14 @@ fn bem(args: &BemArgs, warnings: &mut Vec<String>) -> Result<String> {
             rep.headings_deg,
             rep.rho_kg_m3,
             rep.g_m_s2,
-            rep.water_depth_m
-                .map_or("deep".to_string(), |h| format!("{h} m")),
+            match rep.water_depth_m {
+                Some(h) => format!("{h} m"),
+                // (A WAMIT set does not state its depth.)
+                None if !keel::bem::is_netcdf(&args.database) => {
+                    "not stated (a WAMIT set: read as deep)".to_string()
+                }
+                None => "deep".to_string(),
+            },
             rep.reference_point_m[0],
             rep.reference_point_m[1],
             rep.reference_point_m[2],
