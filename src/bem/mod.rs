@@ -192,6 +192,25 @@ pub fn transfer(r: &Vector3<f64>) -> Matrix6<f64> {
     h
 }
 
+/// A limit of the added mass (`which`, ω = 0 or ∞) if it is finite; one with a value that is
+/// not a number (a solver's limit it could not evaluate) is dropped with a warning.
+fn finite_limit(
+    a: Option<Matrix6<f64>>,
+    which: &str,
+    file: &str,
+    warnings: &mut Vec<String>,
+) -> Option<Matrix6<f64>> {
+    match a {
+        Some(m) if m.iter().any(|v| v.is_nan()) => {
+            warnings.push(format!(
+                "{file}: the added mass at {which} is not a number (a limit the solver could not evaluate, as Capytaine cannot at ω = 0 in water of finite depth): not used"
+            ));
+            None
+        }
+        other => other,
+    }
+}
+
 /// The six DOFs, for the checks of a whole matrix.
 const ALL_DOFS: [usize; 6] = [0, 1, 2, 3, 4, 5];
 

@@ -418,8 +418,8 @@ fn read_dataset(r: &Reader) -> Result<HydroDatabase> {
     }
     // A limit the solver could not evaluate (Capytaine writes A(0) as NaN in water of finite
     // depth) is not used, with a warning; the finite frequencies are checked as ever.
-    let a0 = finite_limit(a0, "ω = 0", r.file, &mut warnings);
-    let ainf = finite_limit(ainf, "ω = ∞", r.file, &mut warnings);
+    let a0 = super::finite_limit(a0, "ω = 0", r.file, &mut warnings);
+    let ainf = super::finite_limit(ainf, "ω = ∞", r.file, &mut warnings);
     Ok(HydroDatabase {
         source: r.file.to_string(),
         omega,
@@ -441,23 +441,4 @@ fn read_dataset(r: &Reader) -> Result<HydroDatabase> {
         reference_point,
         warnings,
     })
-}
-
-/// A limit of the added mass (`which`, ω = 0 or ∞) if it is finite; one with a value that is
-/// not a number (a solver's limit it could not evaluate) is dropped with a warning.
-pub(super) fn finite_limit(
-    a: Option<Matrix6<f64>>,
-    which: &str,
-    file: &str,
-    warnings: &mut Vec<String>,
-) -> Option<Matrix6<f64>> {
-    match a {
-        Some(m) if m.iter().any(|v| v.is_nan()) => {
-            warnings.push(format!(
-                "{file}: the added mass at {which} is not a number (a limit the solver could not evaluate, as Capytaine cannot at ω = 0 in water of finite depth): not used"
-            ));
-            None
-        }
-        other => other,
-    }
 }

@@ -543,8 +543,8 @@ pub fn read_with(path: &Path, opts: &WamitOptions) -> Result<HydroDatabase> {
     } else {
         None
     };
-    let a0 = super::netcdf::finite_limit(a0, "ω = 0", &f1, &mut warnings);
-    let ainf = super::netcdf::finite_limit(ainf, "ω = ∞", &f1, &mut warnings);
+    let a0 = super::finite_limit(a0, "ω = 0", &f1, &mut warnings);
+    let ainf = super::finite_limit(ainf, "ω = ∞", &f1, &mut warnings);
     Ok(HydroDatabase {
         source: f1,
         omega,

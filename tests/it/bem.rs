@@ -344,25 +344,56 @@ fn engine_rao_with(
     if mode == "heave" { a } else { a.to_radians() }
 }
 
+/// Capytaine's regular-wave responses of the case A box (kxx 0.35 B, kyy 0.25 L).
+struct CaseARaos(serde_json::Value);
+
+impl CaseARaos {
+    fn load() -> Self {
+        let json: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(repo("tests/data/capytaine/box_case_A.json")).unwrap(),
+        )
+        .unwrap();
+        CaseARaos(json["rao"]["kxx035B_kyy025L"].clone())
+    }
+
+    /// The roll damping added for 10 % of critical, N·m·s/rad.
+    fn b44(&self) -> f64 {
+        self.0["B44_added_for_10pct_Nms_per_rad"].as_f64().unwrap()
+    }
+
+    /// The amplitude of `mode` in `variant` at heading `beta` (degrees, as the file names it)
+    /// and ω `w` (one of the file's frequencies).
+    fn amplitude(&self, variant: &str, beta: &str, mode: &str, w: f64) -> f64 {
+        let grid: Vec<f64> =
+            serde_json::from_value(self.0["no_extra_damping"]["omega_rad_s"].clone()).unwrap();
+        let k = grid.iter().position(|g| (g - w).abs() < 1e-9).unwrap();
+        self.0[variant]["by_heading"][beta][mode]["amplitude"][k]
+            .as_f64()
+            .unwrap()
+    }
+}
+
+/// The failures `check` finds in `jobs`, the jobs split between two threads.
+fn failures_on_two_threads<J: Sync>(
+    jobs: &[J],
+    check: impl Fn(&J) -> Option<String> + Sync,
+) -> Vec<String> {
+    let half = jobs.len() / 2;
+    std::thread::scope(|s| {
+        let first = s.spawn(|| jobs[..half].iter().filter_map(&check).collect::<Vec<_>>());
+        let mut out: Vec<String> = jobs[half..].iter().filter_map(&check).collect();
+        out.extend(first.join().unwrap());
+        out
+    })
+}
+
 /// (radiation, ω, (mode, heading, Capytaine's variant, extra roll damping)).
 type Job<'a> = (&'a str, f64, (&'a str, f64, &'a str, f64));
 
 #[test]
 fn regular_wave_responses_match_capytaine_raos() {
-    let json: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(repo("tests/data/capytaine/box_case_A.json")).unwrap(),
-    )
-    .unwrap();
-    let rao = &json["rao"]["kxx035B_kyy025L"];
-    let grid: Vec<f64> =
-        serde_json::from_value(rao["no_extra_damping"]["omega_rad_s"].clone()).unwrap();
-    let b44 = rao["B44_added_for_10pct_Nms_per_rad"].as_f64().unwrap();
-    let reference = |variant: &str, beta: &str, mode: &str, w: f64| -> f64 {
-        let k = grid.iter().position(|g| (g - w).abs() < 1e-9).unwrap();
-        rao[variant]["by_heading"][beta][mode]["amplitude"][k]
-            .as_f64()
-            .unwrap()
-    };
+    let raos = CaseARaos::load();
+    let b44 = raos.b44();
     let omegas = [0.6, 0.8, 1.0, 1.2, 1.4, 1.6, 1.8, 2.0];
     // (mode, heading, Capytaine's variant, extra roll damping)
     let cases = [
@@ -380,7 +411,7 @@ fn regular_wave_responses_match_capytaine_raos() {
     }
     let check = |&(r, w, (mode, beta, variant, b)): &Job| {
         let got = engine_rao(r, w, beta, mode, b);
-        let want = reference(variant, &format!("{beta}"), mode, w);
+        let want = raos.amplitude(variant, &format!("{beta}"), mode, w);
         let err = (got / want - 1.0).abs();
         println!("{r} {mode} ω {w}: {:+.2} %", 100.0 * (got / want - 1.0));
         // The bound: 5 %.
@@ -391,13 +422,7 @@ fn regular_wave_responses_match_capytaine_raos() {
             )
         })
     };
-    let half = jobs.len() / 2;
-    let results: Vec<String> = std::thread::scope(|s| {
-        let first = s.spawn(|| jobs[..half].iter().filter_map(check).collect::<Vec<_>>());
-        let mut out: Vec<String> = jobs[half..].iter().filter_map(check).collect();
-        out.extend(first.join().unwrap());
-        out
-    });
+    let results = failures_on_two_threads(&jobs, check);
     assert!(results.is_empty(), "{}", results.join("\n"));
 }
 
@@ -407,23 +432,14 @@ fn oblique_seas_with_the_databases_restoring_match_capytaine_raos() {
     // yaws a little as it rolls and pitches: its pitch moment once went on acting about the
     // pitch axis of the start and leaked into roll (a 60 × 12 m box rolled 1.1 to 2.5 times
     // Capytaine's answer at 135°; with the mesh's restoring, 0.96 to 1.01).
-    let json: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(repo("tests/data/capytaine/box_case_A.json")).unwrap(),
-    )
-    .unwrap();
-    let rao = &json["rao"]["kxx035B_kyy025L"];
-    let grid: Vec<f64> =
-        serde_json::from_value(rao["no_extra_damping"]["omega_rad_s"].clone()).unwrap();
-    let b44 = rao["B44_added_for_10pct_Nms_per_rad"].as_f64().unwrap();
+    let raos = CaseARaos::load();
+    let b44 = raos.b44();
     let jobs: Vec<(f64, &str)> = [0.8, 1.2, 1.6]
         .into_iter()
         .flat_map(|w| [(w, "roll"), (w, "pitch")])
         .collect();
     let check = |&(w, mode): &(f64, &str)| {
-        let k = grid.iter().position(|g| (g - w).abs() < 1e-9).unwrap();
-        let want = rao["roll_damping_10pct_critical"]["by_heading"]["135"][mode]["amplitude"][k]
-            .as_f64()
-            .unwrap();
+        let want = raos.amplitude("roll_damping_10pct_critical", "135", mode, w);
         let got = engine_rao_with(
             "convolution",
             w,
@@ -440,13 +456,7 @@ fn oblique_seas_with_the_databases_restoring_match_capytaine_raos() {
         // The bound for regular-wave responses against Capytaine: 5 %.
         (err >= 0.05).then(|| format!("{mode} ω {w}: {got:.5} against {want:.5}"))
     };
-    let half = jobs.len() / 2;
-    let results: Vec<String> = std::thread::scope(|s| {
-        let first = s.spawn(|| jobs[..half].iter().filter_map(check).collect::<Vec<_>>());
-        let mut out: Vec<String> = jobs[half..].iter().filter_map(check).collect();
-        out.extend(first.join().unwrap());
-        out
-    });
+    let results = failures_on_two_threads(&jobs, check);
     assert!(results.is_empty(), "{}", results.join("\n"));
 }
 
