@@ -685,6 +685,8 @@ fn linear_restoring_follows_the_hull_when_it_yaws() {
     // roll (it has no roll–pitch coupling): before the fix it rolled to several degrees.
     let mut pitched = box_decay(json!({ "pitch_deg": 2.0 }));
     pitched["vessels"][0]["hydrostatics"] = json!("linear");
+    // At the shipped decay scene's step.
+    pitched["simulation"]["dt_s"] = json!(0.01);
     let mut yawed = pitched.clone();
     yawed["vessels"][0]["initial"]["yaw_deg"] = json!(5.0);
     let (a, _) = run(&pitched);
