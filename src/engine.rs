@@ -32,7 +32,21 @@ pub struct EngineParams {
     /// rebuilt, deg (default 0.2: a phase error below k L/2 · 0.0035, 0.1 % of the load for
     /// λ ≥ L).
     pub fk_rebuild_yaw_deg: f64,
+    /// Time between evaluations of the nonlinear Froude–Krylov wrench on the wetted mesh in
+    /// waves, s (default: none, every step). Between evaluations the vertical force and the
+    /// roll and pitch moments are the linear restoring at the step's own pose plus the rest of
+    /// the last evaluations (wave loads, the nonlinear part of the restoring), extrapolated in
+    /// time by the quadratic through the last three; the stiff feedback of the hull's own
+    /// motion is never delayed. The extrapolation's error is at most (ω Δ)³ of a component of
+    /// frequency ω; a scene is refused beyond ω Δ = [`MAX_FK_OMEGA_DT`] for its fastest
+    /// component. A whole number of time steps.
+    pub froude_krylov_dt_s: Option<f64>,
 }
+
+/// The largest ω Δ accepted for [`EngineParams::froude_krylov_dt_s`] (ω the fastest wave
+/// component's frequency, rad/s; Δ the interval, s): the quadratic extrapolation's error
+/// bound (ω Δ)³ is then 0.8 % of that component's load.
+pub const MAX_FK_OMEGA_DT: f64 = 0.2;
 
 impl Default for EngineParams {
     fn default() -> Self {
@@ -45,6 +59,7 @@ impl Default for EngineParams {
             energy_growth_factor: 1.5,
             low_frequency_time_s: 30.0,
             fk_rebuild_yaw_deg: 0.2,
+            froude_krylov_dt_s: None,
         }
     }
 }
@@ -68,6 +83,17 @@ impl EngineParams {
             ("low_frequency_time_s", self.low_frequency_time_s, 1.0, 1e4),
             ("fk_rebuild_yaw_deg", self.fk_rebuild_yaw_deg, 1e-3, 10.0),
         ];
+        if let Some(d) = self.froude_krylov_dt_s
+            && !(d.is_finite() && d > 0.0 && d <= 100.0)
+        {
+            return Err((
+                "froude_krylov_dt_s",
+                format!(
+                    "expected a time above 0 and at most 100 s (or null: every step), found {}",
+                    crate::error::shown(d)
+                ),
+            ));
+        }
         for (name, v, lo, hi) in ranges {
             if !(v.is_finite() && v >= lo && v <= hi) {
                 return Err((
@@ -77,6 +103,27 @@ impl EngineParams {
             }
         }
         Ok(())
+    }
+
+    /// Why [`EngineParams::froude_krylov_dt_s`] is too long for a sea whose fastest component
+    /// has the frequency `omega` (rad/s) at time steps of `dt` (s), if it is.
+    pub fn fk_interval_problem(&self, omega: f64, dt: f64) -> Option<String> {
+        let d = self.froude_krylov_dt_s?;
+        if omega * d <= MAX_FK_OMEGA_DT {
+            return None;
+        }
+        let steps = (MAX_FK_OMEGA_DT / omega / dt).floor();
+        let hint = if steps >= 2.0 {
+            format!("use at most {} s ({steps} steps)", steps * dt)
+        } else {
+            "use null (every step)".to_string()
+        };
+        Some(format!(
+            "{d} s is too long for the fastest wave component ({omega:.3} rad/s, a period of {:.2} s): ω Δ = {:.3} is beyond {MAX_FK_OMEGA_DT}, where the extrapolation between evaluations may be off by (ω Δ)³ = {:.1} % of its load; {hint}",
+            2.0 * std::f64::consts::PI / omega,
+            omega * d,
+            100.0 * (omega * d).powi(3)
+        ))
     }
 
     /// [`EngineParams::fk_rebuild_yaw_deg`] in rad.

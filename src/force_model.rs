@@ -117,6 +117,60 @@ pub struct HydrostaticsAndWaves {
     /// What the last still-water clip found wholly under water (the clusters are the
     /// vessel's, shared: `VesselModel::prepared`).
     calm: crate::hydrostatics::clip::WetMemo,
+    /// Time between evaluations of the nonlinear wrench, s (`EngineParams::froude_krylov_dt_s`;
+    /// `None`: every call).
+    nl_interval: Option<f64>,
+    /// The last evaluations' part beyond the linear restoring, extrapolated between them.
+    nl_rest: Extrapolated,
+}
+
+/// The last (up to) three samples of a smooth function of time, and their extrapolation: the
+/// vertical force (N) and the roll and pitch moments (N·m, world axes) of the nonlinear
+/// Froude–Krylov wrench less the linear restoring at the same pose.
+#[derive(Debug, Clone, Copy, Default)]
+struct Extrapolated {
+    /// Sample times, s, the latest last (of the last `n`).
+    t: [f64; 3],
+    /// The samples.
+    v: [Vector3<f64>; 3],
+    /// How many samples are held (0–3).
+    n: usize,
+}
+
+impl Extrapolated {
+    /// Whether a sample is due at `t` (s) for samples every `interval` (s) taken at steps of
+    /// `dt` (s): none yet, or the latest at least an interval ago (less half a step, for
+    /// round-off in the times).
+    fn due(&self, t: f64, interval: f64, dt: f64) -> bool {
+        self.n == 0 || t >= self.t[2] + interval - 0.5 * dt || t < self.t[2]
+    }
+
+    /// Adds a sample at `t` (s; later than the held ones: earlier ones are dropped).
+    fn push(&mut self, t: f64, v: Vector3<f64>) {
+        if self.n > 0 && t <= self.t[2] {
+            self.n = 0;
+        }
+        self.t = [self.t[1], self.t[2], t];
+        self.v = [self.v[1], self.v[2], v];
+        self.n = (self.n + 1).min(3);
+    }
+
+    /// The polynomial through the held samples (constant, line or parabola) at `t` (s).
+    fn at(&self, t: f64) -> Vector3<f64> {
+        let [t0, t1, t2] = self.t;
+        let [v0, v1, v2] = self.v;
+        match self.n {
+            0 => Vector3::zeros(),
+            1 => v2,
+            2 => v2 + (v2 - v1) * ((t - t2) / (t2 - t1)),
+            _ => {
+                let l0 = (t - t1) * (t - t2) / ((t0 - t1) * (t0 - t2));
+                let l1 = (t - t0) * (t - t2) / ((t1 - t0) * (t1 - t2));
+                let l2 = (t - t0) * (t - t1) / ((t2 - t0) * (t2 - t1));
+                v0 * l0 + v1 * l1 + v2 * l2
+            }
+        }
+    }
 }
 
 /// The slow (low-frequency) horizontal position and yaw of a body: a first-order low-pass
@@ -158,6 +212,8 @@ impl HydrostaticsAndWaves {
             rebuild_yaw: params.fk_rebuild_yaw(),
             fk: None,
             calm: Default::default(),
+            nl_interval: params.froude_krylov_dt_s,
+            nl_rest: Extrapolated::default(),
         }
     }
 
@@ -200,6 +256,7 @@ impl ForceModel for HydrostaticsAndWaves {
     fn sea_changed(&mut self) {
         self.fk1 = None;
         self.fk = None;
+        self.nl_rest = Extrapolated::default();
     }
 
     fn wrench(&mut self, cx: &ForceContext) -> Wrench {
@@ -216,6 +273,29 @@ impl ForceModel for HydrostaticsAndWaves {
         };
         match (m.hydrostatics, m.excitation, wave) {
             (Hydrostatics::Mesh, Excitation::FroudeKrylov, true) => {
+                let restoring = |s: &BodyState| {
+                    let l = linear_restoring(
+                        s,
+                        &m.restoring,
+                        m.mass * g,
+                        m.heading,
+                        &m.tilt_eq,
+                        m.z_eq,
+                    );
+                    Vector3::new(l.force.z, l.torque.x, l.torque.y)
+                };
+                let lin = first_order();
+                if let Some(interval) = self.nl_interval
+                    && !self.nl_rest.due(t, interval, cx.dt)
+                {
+                    // Between evaluations: the linear restoring at this pose (the hull's own
+                    // stiff feedback, undelayed) plus the rest, extrapolated.
+                    let v = restoring(&s) + self.nl_rest.at(t);
+                    return Wrench {
+                        force: Vector3::new(lin.force.x, lin.force.y, v.x),
+                        torque: Vector3::new(v.y, v.z, lin.torque.z),
+                    };
+                }
                 let fk = match &mut self.fk {
                     Some(fk) if fk.fits(&m.mesh) => fk,
                     slot => {
@@ -228,8 +308,26 @@ impl ForceModel for HydrostaticsAndWaves {
                         slot.insert(fk)
                     }
                 };
-                let nl = fk.wrench(&m.mesh, &s, sea, t, rho, g);
-                let lin = first_order();
+                let mut rest = |t: f64| {
+                    let nl = fk.wrench(&m.mesh, &s, sea, t, rho, g);
+                    (nl, Vector3::new(nl.force.z, nl.torque.x, nl.torque.y) - restoring(&s))
+                };
+                let nl = match self.nl_interval {
+                    None => fk.wrench(&m.mesh, &s, sea, t, rho, g),
+                    Some(interval) => {
+                        if self.nl_rest.n == 0 {
+                            // The first evaluation: two more an interval and two before, at
+                            // the same pose, so that the extrapolation starts as a parabola.
+                            for back in [2.0, 1.0] {
+                                let (_, r) = rest(t - back * interval);
+                                self.nl_rest.push(t - back * interval, r);
+                            }
+                        }
+                        let (nl, r) = rest(t);
+                        self.nl_rest.push(t, r);
+                        nl
+                    }
+                };
                 Wrench {
                     force: Vector3::new(lin.force.x, lin.force.y, nl.force.z),
                     torque: Vector3::new(nl.torque.x, nl.torque.y, lin.torque.z),

@@ -28,7 +28,9 @@ use crate::scene::{
 };
 use crate::ship_model::{LoadedShip, ShipModel, ShipOptions};
 use crate::sim::{LoadModel, SimWorld, WorldSetup};
-use crate::vessel::{Excitation, MotionMode, Radiation, VesselHydro, VesselInputs, VesselModel};
+use crate::vessel::{
+    Excitation, Hydrostatics, MotionMode, Radiation, VesselHydro, VesselInputs, VesselModel,
+};
 use crate::waves::{IrregularSeaParams, RegularWave, Sea, Spectrum};
 
 /// Default mesh refinement of the engine's hulls: the offsets' own cells, fanned into four
@@ -650,6 +652,20 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
                 "simulation.duration_s: the significant amplitudes are taken after the ramp and five natural periods ({settle:.0} s), but from no later than half the record: in {} s they take in part of the start-up; run for at least {:.0} s for settled values",
                 sp.simulation.duration_s,
                 2.0 * settle
+            ));
+        }
+    }
+    // The interval of the nonlinear wave loads against the fastest wave they must follow.
+    if models
+        .iter()
+        .any(|m| m.hydrostatics == Hydrostatics::Mesh && m.excitation == Excitation::FroudeKrylov)
+    {
+        let omega = sea.components.iter().map(|w| w.omega).fold(0.0, f64::max);
+        if let Some(why) = sp.simulation.engine.fk_interval_problem(omega, sp.simulation.dt_s) {
+            return Err(Error::spec(
+                &scene.file,
+                "simulation.engine.froude_krylov_dt_s",
+                why,
             ));
         }
     }

@@ -11,7 +11,7 @@ pub mod spectrum;
 
 use nalgebra::Vector3;
 
-pub use spectrum::{IrregularSeaParams, Spectrum};
+pub use spectrum::{DEFAULT_BAND, IrregularSeaParams, Spectrum};
 
 /// The steepest regular wave, H/λ: the breaking limit 1/7 (Michell's limit, 0.142, rounded).
 pub const BREAKING_STEEPNESS: f64 = 1.0 / 7.0;

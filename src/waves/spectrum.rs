@@ -121,6 +121,9 @@ pub fn jonswap_normalisation(gamma: f64) -> f64 {
     a
 }
 
+/// The band of frequencies an irregular sea is realised over, as multiples of ωp.
+pub const DEFAULT_BAND: (f64, f64) = (0.5, 4.0);
+
 /// How to realise a spectrum as regular components.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IrregularSeaParams {
@@ -149,7 +152,7 @@ impl IrregularSeaParams {
             spreading: None,
             components: 200,
             seed,
-            band: (0.5, 4.0),
+            band: DEFAULT_BAND,
             depth: None,
         }
     }
