@@ -310,7 +310,10 @@ impl ForceModel for HydrostaticsAndWaves {
                 };
                 let mut rest = |t: f64| {
                     let nl = fk.wrench(&m.mesh, &s, sea, t, rho, g);
-                    (nl, Vector3::new(nl.force.z, nl.torque.x, nl.torque.y) - restoring(&s))
+                    (
+                        nl,
+                        Vector3::new(nl.force.z, nl.torque.x, nl.torque.y) - restoring(&s),
+                    )
                 };
                 let nl = match self.nl_interval {
                     None => fk.wrench(&m.mesh, &s, sea, t, rho, g),
@@ -766,5 +769,58 @@ impl ForceModel for Gyroscopic {
             force: Vector3::zeros(),
             torque: -(r * om_b.cross(&(i_b * om_b))),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_extrapolation_is_exact_for_a_parabola_and_within_its_bound_for_a_wave() {
+        // A parabola through any three samples is itself: exact to round-off (1e-9 of values
+        // of order 10), ahead of the samples and between them.
+        let f = |t: f64| Vector3::new(3.0 * t * t - 2.0 * t + 1.0, -t * t, 5.0 * t);
+        let mut e = Extrapolated::default();
+        for t in [0.1, 0.15, 0.2] {
+            e.push(t, f(t));
+        }
+        for t in [0.2, 0.21, 0.24, 0.12] {
+            assert!((e.at(t) - f(t)).norm() < 1e-9, "{t}");
+        }
+        // A wave cos(ω t) sampled every Δ: ahead by up to Δ the parabola is off by at most
+        // (ω Δ)³ (the remainder term's bound), and by more than a tenth of it (the bound is
+        // what it says: tight within ten).
+        for omega_dt in [0.02, 0.1, 0.2] {
+            let (omega, d) = (0.7, omega_dt / 0.7);
+            let mut worst: f64 = 0.0;
+            for k in 0..200 {
+                let t0 = 0.37 * k as f64;
+                let mut e = Extrapolated::default();
+                for j in 0..3 {
+                    let t = t0 + j as f64 * d;
+                    e.push(t, Vector3::new((omega * t).cos(), 0.0, 0.0));
+                }
+                for q in 0..10 {
+                    let t = t0 + 2.0 * d + q as f64 * d / 10.0;
+                    worst = worst.max((e.at(t).x - (omega * t).cos()).abs());
+                }
+            }
+            let bound = omega_dt.powi(3);
+            assert!(
+                worst <= bound && worst > 0.1 * bound,
+                "{omega_dt}: {worst} vs {bound}"
+            );
+        }
+        // Fewer samples: held, then a line; a sample earlier than the latest starts afresh.
+        let mut e = Extrapolated::default();
+        assert_eq!(e.at(1.0), Vector3::zeros());
+        e.push(1.0, Vector3::new(2.0, 0.0, 0.0));
+        assert_eq!(e.at(1.5).x, 2.0);
+        e.push(2.0, Vector3::new(4.0, 0.0, 0.0));
+        assert!((e.at(2.5).x - 5.0).abs() < 1e-12);
+        assert!(!e.due(2.5, 1.0, 0.01) && e.due(2.995, 1.0, 0.01) && e.due(1.5, 1.0, 0.01));
+        e.push(1.5, Vector3::new(7.0, 0.0, 0.0));
+        assert_eq!((e.n, e.at(9.0).x), (1, 7.0));
     }
 }

@@ -661,7 +661,11 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
         .any(|m| m.hydrostatics == Hydrostatics::Mesh && m.excitation == Excitation::FroudeKrylov)
     {
         let omega = sea.components.iter().map(|w| w.omega).fold(0.0, f64::max);
-        if let Some(why) = sp.simulation.engine.fk_interval_problem(omega, sp.simulation.dt_s) {
+        if let Some(why) = sp
+            .simulation
+            .engine
+            .fk_interval_problem(omega, sp.simulation.dt_s)
+        {
             return Err(Error::spec(
                 &scene.file,
                 "simulation.engine.froude_krylov_dt_s",

@@ -1219,7 +1219,8 @@ fn check(s: &Scene) -> Result<()> {
         }
     }
     if let Some(d) = sp.simulation.engine.froude_krylov_dt_s {
-        check_fk_interval(sp, d).map_err(|r| e("simulation.engine.froude_krylov_dt_s".into(), r))?;
+        check_fk_interval(sp, d)
+            .map_err(|r| e("simulation.engine.froude_krylov_dt_s".into(), r))?;
     }
     if sp.vessels.is_empty() {
         return Err(e(

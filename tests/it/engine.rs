@@ -995,3 +995,95 @@ fn hulls_that_overlap_at_the_start_are_said() {
     assert!(said(5.0 + 13.4, 270.0, 9.0) && !said(5.0 + 13.6, 270.0, 9.0));
     assert!(said(5.0 + 8.9, 90.0, 9.0) && !said(5.0 + 9.1, 90.0, 9.0));
 }
+
+#[test]
+fn wave_loads_evaluated_every_five_steps_keep_the_shipped_regular_wave_run() {
+    // The shipped `psv_regular_waves` takes the pressure on the wetted mesh every 0.05 s
+    // (`simulation.engine.froude_krylov_dt_s`), the rest of each step being the linear
+    // restoring at its pose plus the parabola through the last three evaluations. Against the
+    // same scene with the pressure evaluated at every step.
+    let path = repo("scenes/psv_regular_waves.json");
+    let shipped = keel::scene::load(&path, &[]).unwrap();
+    assert_eq!(
+        shipped.spec.simulation.engine.froude_krylov_dt_s,
+        Some(0.05)
+    );
+    let every = keel::scene::load(
+        &path,
+        &["simulation.engine.froude_krylov_dt_s=null".to_string()],
+    )
+    .unwrap();
+    let series = |sc: &Scene| {
+        let mut w = build_world(sc).unwrap();
+        let (ts, err) = simulate(&mut w, sc.spec.simulation.duration_s, 0.05, |_| {});
+        assert!(err.is_none(), "{err:?}");
+        ts
+    };
+    let (a, b) = (series(&shipped), series(&every));
+    for name in ["psv.heave_m", "psv.roll_deg", "psv.pitch_deg"] {
+        let (x, y) = (col(&a, name), col(&b, name));
+        let range =
+            y.iter().cloned().fold(f64::MIN, f64::max) - y.iter().cloned().fold(f64::MAX, f64::min);
+        let off = x
+            .iter()
+            .zip(&y)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max);
+        // Measured 0.002–0.003 % of the range over the 120 s. The extrapolation's own bound is
+        // (ω Δ)³ = 4e-5 of the wave load; 2e-4 leaves room for the mesh's kinks (the
+        // waterline crossing vertices) and stays far below what holding the last evaluation's
+        // rest gives (its delay of Δ/2 is 1° of the wave's phase: measured 0.73 % of the
+        // heave's range).
+        assert!(off < 2e-4 * range, "{name}: {off} of {range}");
+    }
+}
+
+#[test]
+fn a_froude_krylov_interval_is_checked_against_the_step_and_the_waves() {
+    let dir = tempfile::tempdir().unwrap();
+    let keel = env!("CARGO_BIN_EXE_keel");
+    let scene = repo("scenes/psv_regular_waves.json");
+    let run = |set: &str| {
+        let out = Command::new(keel)
+            .args(["run", "--quiet", "--duration", "1", "--out"])
+            .arg(dir.path().join("out"))
+            .arg(&scene)
+            .args(["--set", set])
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).to_string(),
+        )
+    };
+    let path = "simulation.engine.froude_krylov_dt_s";
+    for (value, says) in [
+        ("0.015", "whole number of time steps"),
+        ("0.005", "whole number of time steps"),
+        ("-1", "above 0"),
+        ("\"x\"", path),
+        // ω Δ = 0.349 for the 9 s wave: at most 0.28 s (28 steps).
+        ("0.5", "use at most 0.28 s (28 steps)"),
+    ] {
+        let (code, err) = run(&format!("{path}={value}"));
+        assert_eq!(code, Some(2), "{value}: {err}");
+        assert!(err.contains(path) && err.contains(says), "{value}: {err}");
+    }
+    // With linear hydrostatics no vessel takes the mesh's pressure: not the waves' concern.
+    let out = Command::new(keel)
+        .args(["run", "--quiet", "--duration", "1", "--out"])
+        .arg(dir.path().join("lin"))
+        .arg(&scene)
+        .args(["--set", &format!("{path}=0.5")])
+        .args(["--set", "vessels.0.hydrostatics=linear"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // 0.28 s is accepted.
+    let (code, err) = run(&format!("{path}=0.28"));
+    assert_eq!(code, Some(0), "{err}");
+}
