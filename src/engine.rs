@@ -39,7 +39,8 @@ pub struct EngineParams {
     /// time by the quadratic through the last three; the stiff feedback of the hull's own
     /// motion is never delayed. The extrapolation's error is at most (ω Δ)³ of a component of
     /// frequency ω; a scene is refused beyond ω Δ = [`MAX_FK_OMEGA_DT`] for its fastest
-    /// component. A whole number of time steps.
+    /// component. An evaluation is taken at the first step at least Δ after the last (less
+    /// half a step for round-off), so at every step when Δ is at most the step.
     pub froude_krylov_dt_s: Option<f64>,
 }
 
@@ -114,7 +115,7 @@ impl EngineParams {
         }
         let steps = (MAX_FK_OMEGA_DT / omega / dt).floor();
         let hint = if steps >= 2.0 {
-            format!("use at most {} s ({steps} steps)", steps * dt)
+            format!("use at most {:.6} s ({steps} steps)", steps * dt)
         } else {
             "use null (every step)".to_string()
         };

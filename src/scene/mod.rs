@@ -560,20 +560,6 @@ pub struct SimulationSpec {
     pub engine: EngineParams,
 }
 
-/// Checks `simulation.engine.froude_krylov_dt_s` = `d` (s) against the time step: a whole
-/// number of steps (the waves it must follow are checked by the runner, which knows which
-/// vessels take Froude–Krylov on their mesh).
-fn check_fk_interval(sp: &SceneSpec, d: f64) -> std::result::Result<(), String> {
-    let dt = sp.simulation.dt_s;
-    let n = d / dt;
-    if n < 1.0 - 1e-9 || (n - n.round()).abs() > 1e-6 * n {
-        return Err(format!(
-            "expected a whole number of time steps (simulation.dt_s = {dt} s), found {d} s ({n:.4} steps)"
-        ));
-    }
-    Ok(())
-}
-
 /// The range of `simulation.dt_s` a scene may ask for, s.
 pub const DT_RANGE_S: (f64, f64) = (1e-5, 1.0);
 
@@ -1217,10 +1203,6 @@ fn check(s: &Scene) -> Result<()> {
                 pos("environment.waves.spreading_s", s)?;
             }
         }
-    }
-    if let Some(d) = sp.simulation.engine.froude_krylov_dt_s {
-        check_fk_interval(sp, d)
-            .map_err(|r| e("simulation.engine.froude_krylov_dt_s".into(), r))?;
     }
     if sp.vessels.is_empty() {
         return Err(e(

@@ -1058,12 +1058,12 @@ fn a_froude_krylov_interval_is_checked_against_the_step_and_the_waves() {
     };
     let path = "simulation.engine.froude_krylov_dt_s";
     for (value, says) in [
-        ("0.015", "whole number of time steps"),
-        ("0.005", "whole number of time steps"),
         ("-1", "above 0"),
+        ("0", "above 0"),
+        ("1e300", "at most 100 s"),
         ("\"x\"", path),
         // ω Δ = 0.349 for the 9 s wave: at most 0.28 s (28 steps).
-        ("0.5", "use at most 0.28 s (28 steps)"),
+        ("0.5", "use at most 0.280000 s (28 steps)"),
     ] {
         let (code, err) = run(&format!("{path}={value}"));
         assert_eq!(code, Some(2), "{value}: {err}");
@@ -1083,7 +1083,10 @@ fn a_froude_krylov_interval_is_checked_against_the_step_and_the_waves() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    // 0.28 s is accepted.
-    let (code, err) = run(&format!("{path}=0.28"));
-    assert_eq!(code, Some(0), "{err}");
+    // 0.28 s is accepted, and so is an interval of no whole number of steps (taken at the
+    // first step at least that long after the last) or shorter than a step (every step).
+    for value in ["0.28", "0.037", "0.004"] {
+        let (code, err) = run(&format!("{path}={value}"));
+        assert_eq!(code, Some(0), "{value}: {err}");
+    }
 }
