@@ -151,12 +151,31 @@
 //! 174.8 µs after (best 57× real time); 10_psv_waves 86.5–105.8 µs and psv_irregular_seas
 //! 86.0–112.8 µs in both builds (their code did not change).
 
+//! 2026-12-17, later: the wave loads on the mesh evaluated every 0.05 s (five steps;
+//! `simulation.engine.froude_krylov_dt_s`, as the shipped wave scenes take them) between
+//! which the linear restoring at the step's pose plus the parabola through the last three
+//! evaluations' rest stands in. One run in a fast window (1_psv_calm 4.39 µs):
+//! 1_psv_waves_fk_0.05 7.25 µs (1,379× real time) against 1_psv_waves 16.5 µs (605×), 2.28×;
+//! 10_psv_waves_fk_0.05 36.4 µs (275×) against 10_psv_waves 124.8 µs (80×), 3.4×;
+//! psv_irregular_seas (as shipped) 21.9 µs (457×) against psv_irregular_seas_every_step 83.0 µs
+//! (120×), 3.8×. Instructions per `psv_regular_waves` step (callgrind, one thread): 154 k every
+//! step, 51 k as shipped.
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use serde_json::json;
 
 fn world(n: usize, waves: serde_json::Value) -> keel::sim::SimWorld {
+    world_with(n, waves, json!({}))
+}
+
+/// [`world`] with `simulation.engine` set to `engine`.
+fn world_with(
+    n: usize,
+    waves: serde_json::Value,
+    engine: serde_json::Value,
+) -> keel::sim::SimWorld {
     let spec = format!("{}/specs/vesseljs/PX121.json", env!("CARGO_MANIFEST_DIR"));
     let side = (n as f64).sqrt().ceil() as usize;
     let vessels: Vec<_> = (0..n)
@@ -164,7 +183,7 @@ fn world(n: usize, waves: serde_json::Value) -> keel::sim::SimWorld {
         .collect();
     let scene = json!({
         "name": "bench", "environment": { "waves": waves }, "vessels": vessels,
-        "simulation": { "dt_s": 0.01, "duration_s": 1 }
+        "simulation": { "dt_s": 0.01, "duration_s": 1, "engine": engine }
     });
     // Built in memory: the spec path is absolute.
     let sc = keel::scene::Scene::from_value(scene, "<bench>", std::path::Path::new("."), &[])
@@ -193,6 +212,18 @@ fn engine(c: &mut Criterion) {
         );
         let name = format!("step/{n}_psv_{}", if calm { "calm" } else { "waves" });
         c.bench_function(&name, |b| {
+            b.iter(|| black_box(&mut w).step().expect("steps"))
+        });
+    }
+    // The wave loads on the mesh evaluated every 0.05 s (five steps), as the shipped wave
+    // scenes take them (`simulation.engine.froude_krylov_dt_s`): against `step/1_psv_waves`
+    // and `step/10_psv_waves` (every step) in the same run. A bench iteration is one step, so
+    // the median is over steps with and without an evaluation, one in five with.
+    for n in [1, 10] {
+        let wave =
+            json!({ "type": "regular", "amplitude_m": 1.0, "period_s": 9.0, "heading_deg": 150 });
+        let mut w = world_with(n, wave, json!({ "froude_krylov_dt_s": 0.05 }));
+        c.bench_function(&format!("step/{n}_psv_waves_fk_0.05"), |b| {
             b.iter(|| black_box(&mut w).step().expect("steps"))
         });
     }
@@ -256,28 +287,40 @@ fn clip(c: &mut Criterion) {
 fn irregular(c: &mut Criterion) {
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/psv_irregular_seas.json");
-    let sc = keel::scene::load(&path, &[]).expect("scene");
-    let mut w = keel::runner::build_world(&sc).expect("world");
-    let tris: usize = w.vessel_models().map(|m| m.mesh.triangles.len()).sum();
-    eprintln!("psv_irregular_seas: {tris} triangles");
-    for _ in 0..2000 {
-        w.step().expect("steps");
+    // As shipped (the wave loads on the mesh every 0.05 s), and with them at every step.
+    for (name, sets) in [
+        ("step/psv_irregular_seas", vec![]),
+        (
+            "step/psv_irregular_seas_every_step",
+            vec!["simulation.engine.froude_krylov_dt_s=null".to_string()],
+        ),
+    ] {
+        let sc = keel::scene::load(&path, &sets).expect("scene");
+        let mut w = keel::runner::build_world(&sc).expect("world");
+        let tris: usize = w.vessel_models().map(|m| m.mesh.triangles.len()).sum();
+        eprintln!("psv_irregular_seas: {tris} triangles");
+        for _ in 0..2000 {
+            w.step().expect("steps");
+        }
+        c.bench_function(name, |b| {
+            b.iter(|| black_box(&mut w).step().expect("steps"))
+        });
     }
-    c.bench_function("step/psv_irregular_seas", |b| {
-        b.iter(|| black_box(&mut w).step().expect("steps"))
-    });
 }
 
 /// The wave steps again with the Froude–Krylov evaluation in the portable four-lane arithmetic
 /// (`wide`'s; two SSE2 halves on x86-64) rather than AVX where the CPU has it: the same bits,
-/// to quote the AVX path against the portable one in the same run.
+/// to quote the AVX path against the portable one in the same run (`step/1_psv_waves` and
+/// `step/psv_irregular_seas_every_step`: every step evaluated).
 fn portable(c: &mut Criterion) {
     let wave =
         json!({ "type": "regular", "amplitude_m": 1.0, "period_s": 9.0, "heading_deg": 150 });
     let mut w = world(1, wave);
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/psv_irregular_seas.json");
-    let sc = keel::scene::load(&path, &[]).expect("scene");
+    // At every step, as `step/psv_irregular_seas_every_step`.
+    let every = ["simulation.engine.froude_krylov_dt_s=null".to_string()];
+    let sc = keel::scene::load(&path, &every).expect("scene");
     let mut irr = keel::runner::build_world(&sc).expect("world");
     for _ in 0..2000 {
         irr.step().expect("steps");
