@@ -300,7 +300,11 @@ pub struct SimWorld {
     origin: Vector3<f64>,
     rho: f64,
     g: f64,
+    /// Simulated time, s: `steps` × `dt` (not a running sum, whose round-off put a step at
+    /// 30.039999999998308 s and a schedule's change at 30.04 s a step late).
     t: f64,
+    /// Steps taken.
+    steps: u64,
     dt: f64,
     params: EngineParams,
     custom_forces: bool,
@@ -737,6 +741,7 @@ impl SimWorld {
             rho,
             g,
             t: 0.0,
+            steps: 0,
             dt,
             params,
             custom_forces: false,
@@ -1019,7 +1024,7 @@ impl SimWorld {
     /// Advances the world by one time step. Errors name the time and the body when a state
     /// becomes non-finite or runs away.
     pub fn step(&mut self) -> Result<()> {
-        let t1 = self.t + self.dt;
+        let t1 = (self.steps + 1) as f64 * self.dt;
         let lead = self.force_lead() * self.dt;
         let states: Vec<Option<BodyState>> = (0..self.vessels.len())
             .map(|i| {
@@ -1055,6 +1060,7 @@ impl SimWorld {
         }
         self.world.step_with_events(&CarrierFilter, &());
         self.t = t1;
+        self.steps += 1;
         let max_v = self.params.max_speed_m_s;
         let max_w = self.params.max_angular_speed_rad_s;
         for (i, v) in self.vessels.iter_mut().enumerate() {

@@ -1090,3 +1090,23 @@ fn a_froude_krylov_interval_is_checked_against_the_step_and_the_waves() {
         assert_eq!(code, Some(0), "{value}: {err}");
     }
 }
+
+#[test]
+fn simulated_time_is_the_step_count_times_the_step() {
+    // Found by hostile testing: the time was a running sum of dt, so after 3,004 steps of
+    // 0.01 s it was 30.039999999998308 s, event times carried that, and a schedule's change
+    // at 30.04 s came a step late. It is now steps × dt: exactly the double nearest 30.04.
+    let sc = keel::scene::load(
+        &repo("scenes/barge_free_decay.json"),
+        &["simulation.duration_s=31".to_string()],
+    )
+    .unwrap();
+    let mut w = build_world(&sc).unwrap();
+    let mut sum = 0.0;
+    for _ in 0..3004 {
+        w.step().unwrap();
+        sum += 0.01;
+    }
+    assert_eq!(w.time(), 30.04);
+    assert_ne!(sum, 30.04, "the running sum this replaces is off");
+}
