@@ -826,8 +826,11 @@ fn diagnose_tagged(doc: &Value, e: Error) -> Error {
     struct Regular {
         amplitude_m: f64,
         period_s: f64,
-        heading_deg: Option<f64>,
-        phase_deg: Option<f64>,
+        // As in `WavesSpec`: a field with a default may be left out, not given as null.
+        #[serde(default)]
+        heading_deg: f64,
+        #[serde(default)]
+        phase_deg: f64,
     }
     #[derive(Deserialize)]
     #[allow(dead_code)]
@@ -835,11 +838,15 @@ fn diagnose_tagged(doc: &Value, e: Error) -> Error {
     struct Spectral {
         hs_m: f64,
         tp_s: f64,
-        gamma: Option<f64>,
-        heading_deg: Option<f64>,
+        #[serde(default)]
+        gamma: f64,
+        #[serde(default)]
+        heading_deg: f64,
         spreading_s: Option<f64>,
-        components: Option<usize>,
-        seed: Option<u64>,
+        #[serde(default)]
+        components: usize,
+        #[serde(default)]
+        seed: u64,
     }
     #[derive(Deserialize)]
     #[allow(dead_code)]
@@ -849,7 +856,8 @@ fn diagnose_tagged(doc: &Value, e: Error) -> Error {
         tip_m: [f64; 3],
         span_m: Option<f64>,
         load: LoadSpec,
-        winch: Option<Vec<WinchPoint>>,
+        #[serde(default)]
+        winch: Vec<WinchPoint>,
         wire: Option<WireSpec>,
         winch_control: Option<WinchControlSpec>,
     }

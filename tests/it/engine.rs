@@ -589,6 +589,24 @@ fn bad_scenes_exit_2_naming_the_field() {
             },
             "environment.waves.period_s",
         ),
+        // A field with a default given as null names itself (it named `environment.waves`).
+        (
+            {
+                let mut v = calm_scene("barge", 1.0);
+                v["environment"]["waves"] =
+                    json!({ "type": "jonswap", "hs_m": 1, "tp_s": 8, "gamma": null });
+                v
+            },
+            "environment.waves.gamma: invalid type: null",
+        ),
+        (
+            {
+                let mut v = calm_scene("barge", 1.0);
+                v["environment"]["waves"] = json!({ "type": "regular", "amplitude_m": 1, "period_s": 8, "phase_deg": null });
+                v
+            },
+            "environment.waves.phase_deg: invalid type: null",
+        ),
         (
             {
                 let mut v = calm_scene("barge", 1.0);
