@@ -54,6 +54,29 @@ impl LoadingCondition {
                 ),
             ));
         }
+        // A fill that can change nothing (no content: no capacity or no density; and a CG
+        // that does not move with fullness) is a mistake in the name, not a loading.
+        let inert = |k: &usize| {
+            let o = &ship.objects[*k];
+            o.content_density * o.volume_capacity == 0.0
+                && matches!(o.cg, crate::ship::CgRule::Fixed(_))
+        };
+        if hits.iter().all(inert) {
+            let o = &ship.objects[hits[0]];
+            return Err(Error::input(
+                format!("--fill {name}"),
+                format!(
+                    "{} no content to fill (volume capacity {} m³, content density {} kg/m³) and a CG that does not move with fullness: the fill would change nothing",
+                    if hits.len() == 1 {
+                        format!("object {} has", o.id)
+                    } else {
+                        format!("none of the {} objects of the group has", hits.len())
+                    },
+                    o.volume_capacity,
+                    o.content_density
+                ),
+            ));
+        }
         for k in hits {
             self.states[k].fullness = fullness;
         }

@@ -56,6 +56,33 @@ fn fill_by_group_and_id_changes_the_weight() {
 }
 
 #[test]
+fn a_fill_that_can_change_nothing_is_refused() {
+    // Found by hostile testing: `--fill DryBulk3=0.9` on PX121 was taken without a word, but
+    // its base object has no capacity, no content density and a fixed CG: the loading did
+    // not change. A tank (capacity and density) and an object whose CG moves with fullness
+    // are filled as before.
+    let ship = public("PX121");
+    let mut l = LoadingCondition::design(&ship);
+    let e = l
+        .apply_fills(&ship, &["DryBulk3=0.9".into()])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("--fill DryBulk3") && e.contains("would change nothing"),
+        "{e}"
+    );
+    assert_eq!(l, LoadingCondition::design(&ship));
+    let tank = ship
+        .objects
+        .iter()
+        .find(|o| o.content_density * o.volume_capacity > 0.0)
+        .unwrap();
+    let before = crate::common::model(&ship).weigh(&l).mass;
+    l.apply_fills(&ship, &[format!("{}=1", tank.id)]).unwrap();
+    assert!(crate::common::model(&ship).weigh(&l).mass != before);
+}
+
+#[test]
 fn an_objects_own_fill_wins_over_its_groups_in_either_order() {
     // Tank3 is one of the barge's two "ballast tanks" (35 m³ each, filled with 1025 kg/m³).
     let ship = public("barge");
