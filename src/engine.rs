@@ -38,15 +38,16 @@ pub struct EngineParams {
     /// the last evaluations (wave loads, the nonlinear part of the restoring), extrapolated in
     /// time by the quadratic through the last three; the stiff feedback of the hull's own
     /// motion is never delayed. The extrapolation's error is at most (ω Δ)³ of a component of
-    /// frequency ω; a scene is refused beyond ω Δ = [`MAX_FK_OMEGA_DT`] for its fastest
-    /// component. An evaluation is taken at the first step at least Δ after the last (less
-    /// half a step for round-off), so at every step when Δ is at most the step.
+    /// frequency ω, wave or the hull's own heave, roll or pitch (the nonlinear restoring
+    /// moves with them); a scene is refused beyond ω Δ = [`MAX_FK_OMEGA_DT`] for the fastest.
+    /// An evaluation is taken at the first step at least Δ after the last (less
+    /// half a step), so at every step when Δ is at most the step.
     pub froude_krylov_dt_s: Option<f64>,
 }
 
-/// The largest ω Δ accepted for [`EngineParams::froude_krylov_dt_s`] (ω the fastest wave
-/// component's frequency, rad/s; Δ the interval, s): the quadratic extrapolation's error
-/// bound (ω Δ)³ is then 0.8 % of that component's load.
+/// The largest ω Δ accepted for [`EngineParams::froude_krylov_dt_s`] (ω the sea's frequency
+/// or a hull's natural frequency, rad/s; Δ the interval, s): the quadratic extrapolation's
+/// error bound (ω Δ)³ is then 0.8 % of what varies at ω.
 pub const MAX_FK_OMEGA_DT: f64 = 0.2;
 
 impl Default for EngineParams {
@@ -106,10 +107,27 @@ impl EngineParams {
         Ok(())
     }
 
-    /// Why [`EngineParams::froude_krylov_dt_s`] is too long for a sea whose fastest component
-    /// has the frequency `omega` (rad/s) at time steps of `dt` (s), if it is.
-    pub fn fk_interval_problem(&self, omega: f64, dt: f64) -> Option<String> {
+    /// The interval between evaluations [`EngineParams::froude_krylov_dt_s`] gives at time
+    /// steps of `dt` (s): the whole number of steps at least the interval less half a step, at
+    /// least one (`None`: every step).
+    pub fn fk_interval(&self, dt: f64) -> Option<f64> {
         let d = self.froude_krylov_dt_s?;
+        Some((d / dt - 0.5 - 1e-9).ceil().max(1.0) * dt)
+    }
+
+    /// Why [`EngineParams::froude_krylov_dt_s`] is too long, at time steps of `dt` (s), for
+    /// the fastest of `rates`: (frequency, rad/s; what it is, e.g. "the wave of 9 s" or
+    /// "vessel psv's roll, 2.15 s"), if it is.
+    pub fn fk_interval_problem(
+        &self,
+        rates: impl IntoIterator<Item = (f64, String)>,
+        dt: f64,
+    ) -> Option<String> {
+        let d = self.fk_interval(dt)?;
+        let (omega, what) = rates
+            .into_iter()
+            .filter(|(w, _)| w.is_finite())
+            .fold((0.0, String::new()), |a, b| if b.0 > a.0 { b } else { a });
         if omega * d <= MAX_FK_OMEGA_DT {
             return None;
         }
@@ -119,11 +137,17 @@ impl EngineParams {
         } else {
             "use null (every step)".to_string()
         };
+        let off = 100.0 * (omega * d).powi(3);
+        let off = if off > 100.0 {
+            "more than 100 %".to_string()
+        } else {
+            format!("{off:.1} %")
+        };
         Some(format!(
-            "{d} s is too long for the fastest wave component ({omega:.3} rad/s, a period of {:.2} s): ω Δ = {:.3} is beyond {MAX_FK_OMEGA_DT}, where the extrapolation between evaluations may be off by (ω Δ)³ = {:.1} % of its load; {hint}",
-            2.0 * std::f64::consts::PI / omega,
+            "{} s ({} steps of {dt} s) is too long for {what} at {omega:.3} rad/s: ω Δ = {:.3} is beyond {MAX_FK_OMEGA_DT}, where the wave load and the nonlinear restoring extrapolated between evaluations may be off by (ω Δ)³, {off}; {hint}",
+            self.froude_krylov_dt_s.unwrap_or(d),
+            (d / dt).round(),
             omega * d,
-            100.0 * (omega * d).powi(3)
         ))
     }
 

@@ -28,9 +28,7 @@ use crate::scene::{
 };
 use crate::ship_model::{LoadedShip, ShipModel, ShipOptions};
 use crate::sim::{LoadModel, SimWorld, WorldSetup};
-use crate::vessel::{
-    Excitation, Hydrostatics, MotionMode, Radiation, VesselHydro, VesselInputs, VesselModel,
-};
+use crate::vessel::{Excitation, MotionMode, Radiation, VesselHydro, VesselInputs, VesselModel};
 use crate::waves::{IrregularSeaParams, RegularWave, Sea, Spectrum};
 
 /// Default mesh refinement of the engine's hulls: the offsets' own cells, fanned into four
@@ -250,23 +248,60 @@ fn scene_waves(scene: &Scene) -> (Sea, Option<RegularWave>) {
         }
         Some(w) => {
             let ir = w.irregular().expect("calm and regular are matched above");
-            let spectrum = match ir.gamma {
-                Some(gamma) => Spectrum::Jonswap {
-                    hs: ir.hs_m,
-                    tp: ir.tp_s,
-                    gamma,
-                },
-                None => Spectrum::PiersonMoskowitz {
-                    hs: ir.hs_m,
-                    tp: ir.tp_s,
-                },
-            };
+            let spectrum = spectrum_of(&ir);
             let mut p = IrregularSeaParams::new(spectrum, ir.heading_deg.to_radians(), ir.seed);
             p.spreading = ir.spreading_s;
             p.components = ir.components;
             p.depth = env.depth_m;
             (Sea::of(p.realise(g)), None)
         }
+    }
+}
+
+/// The spectrum of an irregular sea.
+fn spectrum_of(ir: &crate::scene::IrregularSpec) -> Spectrum {
+    match ir.gamma {
+        Some(gamma) => Spectrum::Jonswap {
+            hs: ir.hs_m,
+            tp: ir.tp_s,
+            gamma,
+        },
+        None => Spectrum::PiersonMoskowitz {
+            hs: ir.hs_m,
+            tp: ir.tp_s,
+        },
+    }
+}
+
+/// The frequency of a scene's sea the wave loads' extrapolation must follow (rad/s) and what
+/// it is: the regular wave's; for an irregular sea (m₆/m₀)^{1/6} of its spectrum over the band
+/// it is realised in, so that (ω Δ)³ is the extrapolation's RMS error against the RMS of the
+/// elevation (whatever frequencies the seed draws); `None` in still water.
+fn fastest_wave(scene: &Scene) -> Option<(f64, String)> {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    match &scene.spec.environment.waves {
+        None | Some(WavesSpec::Calm {}) => None,
+        Some(WavesSpec::Regular {
+            amplitude_m,
+            period_s,
+            ..
+        }) => {
+            (*amplitude_m != 0.0).then(|| (two_pi / period_s, format!("the wave of {period_s} s")))
+        }
+        Some(w) => w.irregular().filter(|ir| ir.hs_m > 0.0).map(|ir| {
+            let sp = spectrum_of(&ir);
+            let wp = sp.omega_peak();
+            let (lo, hi) = crate::waves::DEFAULT_BAND;
+            let m0 = sp.moment_with(0, lo * wp, hi * wp, 4000);
+            let m6 = sp.moment_with(6, lo * wp, hi * wp, 4000);
+            (
+                (m6 / m0).powf(1.0 / 6.0),
+                format!(
+                    "the sea (Tp {} s; its spectrum's (m6/m0)^(1/6) over {lo}–{hi} ωp)",
+                    ir.tp_s
+                ),
+            )
+        }),
     }
 }
 
@@ -655,23 +690,19 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
             ));
         }
     }
-    // The interval of the nonlinear wave loads against the fastest wave they must follow.
-    if models
-        .iter()
-        .any(|m| m.hydrostatics == Hydrostatics::Mesh && m.excitation == Excitation::FroudeKrylov)
-    {
-        let omega = sea.components.iter().map(|w| w.omega).fold(0.0, f64::max);
-        if let Some(why) = sp
-            .simulation
-            .engine
-            .fk_interval_problem(omega, sp.simulation.dt_s)
-        {
-            return Err(Error::spec(
-                &scene.file,
-                "simulation.engine.froude_krylov_dt_s",
-                why,
-            ));
-        }
+    // The interval of the nonlinear wave loads against the fastest wave and hull motion they
+    // must follow.
+    if let Some(why) = crate::sim::fk_interval_problem(
+        &models,
+        fastest_wave(scene),
+        &sp.simulation.engine,
+        sp.simulation.dt_s,
+    ) {
+        return Err(Error::spec(
+            &scene.file,
+            "simulation.engine.froude_krylov_dt_s",
+            why,
+        ));
     }
     // (The engine checks this too, without the file to name.)
     for (i, m) in models.iter().enumerate() {

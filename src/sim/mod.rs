@@ -382,6 +382,43 @@ fn body_state(rb: &RigidBody, o: &Vector3<f64>) -> BodyState {
     }
 }
 
+/// Why `params.froude_krylov_dt_s` is too long (at time steps of `dt`, s) for the free vessels
+/// of `models` that take Froude–Krylov on their mesh: against `wave` (the fastest wave
+/// component's frequency, rad/s, and what it is) and each such vessel's heave, roll and pitch
+/// natural frequencies, if it is (`None` also when no vessel takes it or the sea is calm).
+pub fn fk_interval_problem<'a>(
+    models: impl IntoIterator<Item = &'a VesselModel>,
+    wave: Option<(f64, String)>,
+    params: &EngineParams,
+    dt: f64,
+) -> Option<String> {
+    let wave = wave.filter(|(w, _)| *w > 0.0)?;
+    params.froude_krylov_dt_s?;
+    let mesh_fk: Vec<&VesselModel> = models
+        .into_iter()
+        .filter(|m| {
+            m.motion == MotionMode::Free
+                && m.hydrostatics == crate::vessel::Hydrostatics::Mesh
+                && m.excitation == crate::vessel::Excitation::FroudeKrylov
+        })
+        .collect();
+    if mesh_fk.is_empty() {
+        return None;
+    }
+    let modes = mesh_fk.iter().flat_map(|m| {
+        m.natural_periods()
+            .into_iter()
+            .zip(["heave", "roll", "pitch"])
+            .map(move |(p, mode)| {
+                (
+                    2.0 * std::f64::consts::PI / p,
+                    format!("vessel {}'s {mode} (natural period {p:.2} s)", m.id),
+                )
+            })
+    });
+    params.fk_interval_problem(std::iter::once(wave).chain(modes), dt)
+}
+
 /// Why vessel `m`'s surge or sway added mass is too far from its heave added mass for the
 /// explicit correction (more than `bound` times m + A33 apart), if it is.
 pub fn unstable_added_mass(m: &VesselModel, bound: f64) -> Option<String> {
@@ -1383,6 +1420,15 @@ impl SimWorld {
                 format!("vessel {}", v.model.id),
                 "its motion or excitation is the closed form of the scene's wave: change the scene's waves instead",
             ));
+        }
+        let fastest = sea.components.iter().map(|w| w.omega).fold(0.0, f64::max);
+        if let Some(why) = fk_interval_problem(
+            self.vessels.iter().map(|v| &v.model),
+            Some((fastest, "the new sea's fastest component".to_string())),
+            &self.params,
+            self.dt,
+        ) {
+            return Err(Error::input("simulation.engine.froude_krylov_dt_s", why));
         }
         self.sea = sea;
         for v in &mut self.vessels {

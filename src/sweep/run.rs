@@ -155,12 +155,23 @@ pub fn run_case(
         wall_s: 0.0,
     };
     let mut verdict = false;
+    let mut refused = false;
     let mut run = || -> Result<Option<()>> {
         if let Some(why) = &case.invalid {
             return Err(Error::input("case", format!("not run: {why}")));
         }
         let scene = sweep.case_scene(case)?;
-        let mut world = crate::runner::build_world(&scene)?;
+        // A world the runner refuses to build (bad input for this case, e.g. an interval of
+        // the wave loads too long for its sea) is a case not run, as one the scene checks
+        // refuse, not a run that failed.
+        let mut world = match crate::runner::build_world(&scene) {
+            Ok(w) => w,
+            Err(e) if e.exit_code() == 2 => {
+                refused = true;
+                return Err(Error::input("case", format!("not run: {e}")));
+            }
+            Err(e) => return Err(e),
+        };
         let ramp = scene.spec.simulation.ramp_s;
         let channels = Channels::of_world(&world);
         let mut sink = CriteriaSink::default();
@@ -224,6 +235,7 @@ pub fn run_case(
     };
     let outcome = run();
     result.verdict = verdict;
+    result.ran &= !refused;
     match outcome {
         Ok(None) => return None,
         Ok(Some(())) => result.pass = result.passes.iter().all(|p| *p),
@@ -510,7 +522,18 @@ pub fn run_sweep(
 /// be read, a model that diverges everywhere), if none did: it has no result to report. Its
 /// record is in `out`, if it was written to a folder.
 pub fn none_ran(sweep: &Sweep, results: &[CaseResult], out: Option<&Path>) -> Option<Error> {
-    let ran: Vec<&CaseResult> = results.iter().filter(|r| r.ran).collect();
+    // The cases tried: those the scene checks let through (run, or refused when their world
+    // was built).
+    let ran: Vec<&CaseResult> = results
+        .iter()
+        .filter(|r| {
+            r.ran
+                || sweep
+                    .cases
+                    .iter()
+                    .any(|c| c.index == r.case && c.invalid.is_none())
+        })
+        .collect();
     if ran.is_empty() || ran.iter().any(|r| r.error.is_empty() || r.verdict) {
         return None;
     }

@@ -1080,8 +1080,11 @@ fn a_froude_krylov_interval_is_checked_against_the_step_and_the_waves() {
         ("0", "above 0"),
         ("1e300", "at most 100 s"),
         ("\"x\"", path),
-        // ω Δ = 0.349 for the 9 s wave: at most 0.28 s (28 steps).
-        ("0.5", "use at most 0.280000 s (28 steps)"),
+        // PX121's heave (7.53 s) is faster than the 9 s wave: ω Δ = 0.417, at most 0.23 s.
+        ("0.5", "vessel psv's heave (natural period 7.53 s)"),
+        ("0.5", "use at most 0.230000 s (23 steps)"),
+        // A whole number of steps at least the interval less half a step: 0.236 s is 24.
+        ("0.236", "0.236 s (24 steps of 0.01 s)"),
     ] {
         let (code, err) = run(&format!("{path}={value}"));
         assert_eq!(code, Some(2), "{value}: {err}");
@@ -1101,9 +1104,53 @@ fn a_froude_krylov_interval_is_checked_against_the_step_and_the_waves() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    // 0.28 s is accepted, and so is an interval of no whole number of steps (taken at the
+    // A vessel held fixed takes no wave loads: not refused.
+    let out = Command::new(keel)
+        .args(["run", "--quiet", "--duration", "1", "--out"])
+        .arg(dir.path().join("fixed"))
+        .arg(&scene)
+        .args(["--set", &format!("{path}=0.5")])
+        .args(["--set", "vessels.0.motion=fixed"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // An irregular sea is judged by its spectrum, not by the frequencies a seed draws: the
+    // same verdict and words for every seed (the drawn fastest component made seeds 3–5 of
+    // one sea refused and 1, 2, 6 not).
+    let irregular = repo("scenes/psv_irregular_seas.json");
+    let words: Vec<(bool, String)> = (1..=6)
+        .map(|seed| {
+            let sets = [
+                "environment.waves.tp_s=2.5".to_string(),
+                "environment.waves.hs_m=0.2".to_string(),
+                format!("environment.waves.seed={seed}"),
+            ];
+            let sc = keel::scene::load(&irregular, &sets).unwrap();
+            match build_world(&sc) {
+                Ok(_) => (true, String::new()),
+                Err(e) => (false, e.to_string()),
+            }
+        })
+        .collect();
+    assert!(
+        words.iter().all(|w| *w == words[0]) && !words[0].0,
+        "{words:?}"
+    );
+    // A sea set on a running world is held to the same bound.
+    let sc = keel::scene::load(&scene, &[format!("{path}=0.2")]).unwrap();
+    let mut w = build_world(&sc).unwrap();
+    let short = keel::waves::RegularWave::new(0.5, 3.0, 0.0, 0.0, None, 9.81);
+    let e = w.set_sea(keel::waves::Sea::regular(short)).unwrap_err();
+    assert!(e.to_string().contains(path) && e.exit_code() == 2, "{e}");
+    let long = keel::waves::RegularWave::new(0.5, 12.0, 0.0, 0.0, None, 9.81);
+    w.set_sea(keel::waves::Sea::regular(long)).unwrap();
+    // 0.23 s is accepted (and 0.235 s, 23 steps), and so is an interval of no whole number of steps (taken at the
     // first step at least that long after the last) or shorter than a step (every step).
-    for value in ["0.28", "0.037", "0.004"] {
+    for value in ["0.23", "0.235", "0.037", "0.004"] {
         let (code, err) = run(&format!("{path}={value}"));
         assert_eq!(code, Some(0), "{value}: {err}");
     }
@@ -1127,4 +1174,49 @@ fn simulated_time_is_the_step_count_times_the_step() {
     }
     assert_eq!(w.time(), 30.04);
     assert_ne!(sum, 30.04, "the running sum this replaces is off");
+}
+
+#[test]
+fn a_froude_krylov_interval_follows_the_hulls_own_motion_too() {
+    // Found by hostile testing: the interval was held only to the waves, but the rest it
+    // extrapolates holds the nonlinear restoring, which moves with the hull's own heave, roll
+    // and pitch. The barge (roll period 2.15 s) decaying from 40° of roll in a 16 s swell was
+    // accepted at 0.5 s (the swell allows it) and rolled on for 40 s where every step stops
+    // in 10 s (37.8° apart). The interval is now held to the natural frequencies as well.
+    let scene = |d: Value| {
+        json!({
+            "name": "t",
+            "environment": { "waves": { "type": "regular", "amplitude_m": 1.0, "period_s": 16, "heading_deg": 90 } },
+            "vessels": [ { "id": "v", "spec": spec_path("barge"), "initial": { "roll_deg": 40, "heave_m": 0.3 } } ],
+            "simulation": { "dt_s": 0.01, "duration_s": 30, "engine": { "froude_krylov_dt_s": d } },
+            "output": { "sample_dt_s": 0.05 }
+        })
+    };
+    let e = build_world(&in_memory(&scene(json!(0.5))))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("simulation.engine.froude_krylov_dt_s")
+            && e.contains("vessel v's roll (natural period 2.15 s)")
+            && e.contains("use at most 0.060000 s (6 steps)"),
+        "{e}"
+    );
+    assert_eq!(e.len(), e.trim().len());
+    // At the longest accepted, against every step: measured 0.24 % of the pitch's range and
+    // less for heave and roll; 1 % is four times that and a fifth of what 0.2 s gave (5 % in
+    // roll, 10.6 % in pitch).
+    let (a, _) = run(&scene(json!(0.06)));
+    let (b, _) = run(&scene(Value::Null));
+    for name in ["v.heave_m", "v.roll_deg", "v.pitch_deg"] {
+        let (x, y) = (col(&a, name), col(&b, name));
+        let range =
+            y.iter().cloned().fold(f64::MIN, f64::max) - y.iter().cloned().fold(f64::MAX, f64::min);
+        let off = x
+            .iter()
+            .zip(&y)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max);
+        assert!(off < 0.01 * range, "{name}: {off} of {range}");
+    }
 }

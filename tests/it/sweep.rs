@@ -761,3 +761,54 @@ fn a_sweep_whose_every_case_capsizes_is_an_answer_not_a_failure() {
         "{cases}"
     );
 }
+
+#[test]
+fn a_case_whose_world_is_refused_is_not_run_rather_than_failed() {
+    // Found by hostile testing: a case the runner refuses when it builds the world (here the
+    // wave loads' interval, too long for a 2 s sea) counted as a run that failed, so its
+    // column's limit read 0, `below_grid`, as if the smallest height had failed. It is now
+    // `not_run`, as a case the scene checks refuse; when every case is refused so, the sweep
+    // fails (exit 2).
+    let dir = tempfile::tempdir().unwrap();
+    let scene = repo("scenes/aframe_lift.json");
+    let sweep = |tp: &str| {
+        serde_json::json!({
+            "scene": scene, "duration_s": 10, "ramp_s": 2,
+            "set": ["environment.waves={\"type\": \"jonswap\", \"hs_m\": 0.2, \"tp_s\": 8.0, \"heading_deg\": 180, \"components\": 20, \"seed\": 1}"],
+            "grid": { "waves.heading_deg": [180], "waves.tp_s": serde_json::from_str::<serde_json::Value>(tp).unwrap(), "waves.hs_m": [0.2, 0.4] },
+            "criteria": [ { "name": "roll", "channel": "psv.roll_deg", "statistic": "max", "limit": 10.0 } ]
+        })
+    };
+    let f = dir.path().join("s.json");
+    std::fs::write(&f, sweep("[2, 8]").to_string()).unwrap();
+    let out = dir.path().join("out");
+    let (code, err) = keel(&[
+        "sweep",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let ops = std::fs::read_to_string(out.join("operability.csv")).unwrap();
+    assert!(ops.contains("180,2,0,not_run\n"), "{ops}");
+    assert!(ops.contains("180,8,0.4,above_grid\n"), "{ops}");
+    let cases = std::fs::read_to_string(out.join("cases.csv")).unwrap();
+    assert!(
+        cases.contains("not run:") && cases.contains("froude_krylov_dt_s"),
+        "{cases}"
+    );
+    std::fs::write(&f, sweep("[2]").to_string()).unwrap();
+    let (code, err) = keel(&[
+        "sweep",
+        f.to_str().unwrap(),
+        "--out",
+        dir.path().join("none").to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("no case ran to its end") && err.contains("froude_krylov_dt_s"),
+        "{err}"
+    );
+}

@@ -40,13 +40,23 @@ fn sweep(args: &SweepArgs) -> Result<String> {
     let start = std::time::Instant::now();
     let summarise = |o: &keel::sweep::run::SweepOutcome, what: &str| {
         let passed = o.results.iter().filter(|r| r.pass).count();
-        let failed_runs = o.results.iter().filter(|r| !r.error.is_empty()).count();
+        let failed_runs = o
+            .results
+            .iter()
+            .filter(|r| r.ran && !r.error.is_empty())
+            .count();
+        let not_run = o.results.iter().filter(|r| !r.ran).count();
         format!(
-            "{what}: {} cases ({} passed, {} failed, {} runs with errors{}) in {:.1} s, written to {}",
+            "{what}: {} cases ({} passed, {} failed, {} runs with errors{}{}) in {:.1} s, written to {}",
             o.results.len(),
             passed,
             o.results.len() - passed,
             failed_runs,
+            if not_run > 0 {
+                format!(", {not_run} not run: their inputs refused")
+            } else {
+                String::new()
+            },
             if o.skipped > 0 {
                 format!(", {} already done", o.skipped)
             } else {
