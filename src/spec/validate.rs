@@ -658,6 +658,19 @@ fn check_base<'a>(cx: &mut Ctx, b: &'a BaseObjectSpec<'a>, path: BasePath) -> Re
                 cx.finite(|| format!("{mp}.cgs[{k}][{a}]"), *v)?;
             }
         }
+        // Outside its fullnesses the CG is the nearest end's: say so when a loading can fall
+        // there (every shipped mapping runs from 0 to 1).
+        let (lo, hi) = (m.fullnesses[0], m.fullnesses[m.fullnesses.len() - 1]);
+        if lo > 0.0 || hi < 1.0 {
+            cx.warnings.push(format!(
+                "{}: {mp}.fullnesses: covers fullness {} to {} only: outside that the CG is the nearest end's ({} below, {} above)",
+                cx.file,
+                shown(lo),
+                shown(hi),
+                shown(lo),
+                shown(hi)
+            ));
+        }
         // Checked: collected straight into the shared list (one allocation).
         CgRule::Mapping(
             m.fullnesses

@@ -234,6 +234,30 @@ fn a_tank_larger_than_its_box_or_without_one_is_said() {
 }
 
 #[test]
+fn a_cg_mapping_that_does_not_span_every_fullness_is_said() {
+    // A loading below a mapping's first fullness (or above its last) took the nearest end's
+    // CG without a word. Every shipped mapping runs from 0 to 1, and none is said.
+    let dir = tempfile::tempdir().unwrap();
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(repo("specs/vesseljs/barge.json")).unwrap())
+            .unwrap();
+    let (code, _, err) = keel(&["hydro", "specs/vesseljs/barge.json"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("covers fullness"), "{err}");
+    v["baseObjects"][0]["weightInformation"]["fullnessCGMapping"]["fullnesses"][0] = 0.2.into();
+    let path = dir.path().join("barge.json");
+    std::fs::write(&path, v.to_string()).unwrap();
+    let (code, _, err) = keel(&["hydro", path.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains(
+            "baseObjects[0].weightInformation.fullnessCGMapping.fullnesses: covers fullness 0.2 to 1 only"
+        ),
+        "{err}"
+    );
+}
+
+#[test]
 fn a_fill_that_an_even_keel_evaluation_does_not_use_is_said() {
     // Found by hostile testing: taken without a word, as if it had changed the answer.
     let (code, _, err) = keel(&[
