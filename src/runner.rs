@@ -614,17 +614,7 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
         }
         // A hanging point inside its own hull: the wire and the load pass through it (a load
         // does not collide with the vessel that carries it).
-        let g = &grids[vi];
-        let (x0, x1) = (
-            g.x[0].min(g.x[g.x.len() - 1]),
-            g.x[0].max(g.x[g.x.len() - 1]),
-        );
-        if tip.x > x0
-            && tip.x < x1
-            && tip.z > g.z_bottom()
-            && tip.z < g.z_top()
-            && tip.y.abs() < g.half_breadth(tip.x, tip.z)
-        {
+        if inside_hull(&grids[vi], &tip) {
             warnings.push(format!(
                 "equipment[{qi}].tip_m: ({}, {}, {}) m is inside vessel {vessel}'s hull (ship frame): its load hangs through the hull, which it does not collide with",
                 tip.x, tip.y, tip.z
@@ -737,9 +727,63 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
         dt: sp.simulation.dt_s,
         params: sp.simulation.engine,
     })?;
+    warnings.extend(loads_that_start_in_a_body(&world, &grids));
     world.warnings = warnings;
     world.set_sea_floor(sp.environment.depth_m);
     Ok(world)
+}
+
+/// Whether a point of the ship frame (m) is inside the hull of the offsets `g` (between its
+/// end stations, base and top, within the half-breadth there).
+fn inside_hull(g: &crate::hull::OffsetGrid, p: &nalgebra::Vector3<f64>) -> bool {
+    let (x0, x1) = (
+        g.x[0].min(g.x[g.x.len() - 1]),
+        g.x[0].max(g.x[g.x.len() - 1]),
+    );
+    p.x > x0
+        && p.x < x1
+        && p.z > g.z_bottom()
+        && p.z < g.z_top()
+        && p.y.abs() < g.half_breadth(p.x, p.z)
+}
+
+/// The warnings of loads that start inside another vessel's hull (rapier pushes a body out of
+/// another violently; a load does not collide with its own carrier) or inside one another:
+/// their centres inside the hull, or closer than the sum of their inscribed radii (so that
+/// they surely overlap). `grids[j]` are vessel j's offsets.
+fn loads_that_start_in_a_body(world: &SimWorld, grids: &[crate::hull::OffsetGrid]) -> Vec<String> {
+    let vessels: Vec<&VesselModel> = world.vessel_models().collect();
+    let loads: Vec<&LoadModel> = world.load_models().collect();
+    let at: Vec<nalgebra::Vector3<f64>> = (0..loads.len())
+        .map(|i| world.load_state(i).position)
+        .collect();
+    let inscribed = |l: &LoadModel| l.size.map_or(l.radius, |s| 0.5 * s.min());
+    let mut out = Vec::new();
+    for (i, l) in loads.iter().enumerate() {
+        for (j, v) in vessels.iter().enumerate() {
+            if j == l.vessel {
+                continue;
+            }
+            let s = world.vessel_state(j);
+            let local = s.rotation.inverse() * (at[i] - s.position) + v.cg_ship;
+            if grids.get(j).is_some_and(|g| inside_hull(g, &local)) {
+                out.push(format!(
+                    "load {} starts inside vessel {}'s hull (at ({:.2}, {:.2}, {:.2}) m in its ship frame): the collision pushes it out at the first steps",
+                    l.id, v.id, local.x, local.y, local.z
+                ));
+            }
+        }
+        for k in 0..i {
+            let d = (at[i] - at[k]).norm();
+            if d < inscribed(l) + inscribed(loads[k]) {
+                out.push(format!(
+                    "loads {} and {} start inside one another (their centres {d:.2} m apart): the collision pushes them apart at the first steps",
+                    loads[k].id, l.id
+                ));
+            }
+        }
+    }
+    out
 }
 
 /// A hull's plan outline in the world at its start (x, y, m): each station at its widest

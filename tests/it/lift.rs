@@ -1031,3 +1031,41 @@ fn a_tilted_box_load_reaches_deeper_than_its_upright_half_height() {
     let turned = UnitQuaternion::from_euler_angles(0.3, -1.1, 2.0);
     assert_eq!(depth_below_centre(None, 1.5, &turned), 1.5);
 }
+
+#[test]
+fn a_load_that_starts_inside_another_hull_or_load_is_said() {
+    // Neither was said (found by hostile testing): a load whose rope starts it inside the
+    // barge beside its carrier, or two loads hung at one tip, are thrown apart by the
+    // collision at the first steps. The shipped psv_barge_lift (0.5 m clear) is not warned.
+    let path = repo("scenes/psv_barge_lift.json");
+    let warnings = |sets: &[&str], extra_load: bool| {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let mut sc = keel::scene::load(&path, &sets).unwrap();
+        if extra_load {
+            let mut second = sc.spec.equipment[0].clone();
+            let keel::scene::EquipmentSpec::AFrame { load, .. } = &mut second;
+            load.id = "second".into();
+            sc.spec.equipment.push(second);
+        }
+        build_world(&sc).unwrap().warnings
+    };
+    let has = |w: &[String], s: &str| w.iter().any(|m| m.contains(s));
+    let shipped = warnings(&[], false);
+    assert!(!has(&shipped, "starts inside") && !has(&shipped, "inside one another"));
+    let deep = warnings(
+        &[
+            "equipment.0.winch=[{\"t_s\": 0, \"rope_length_m\": 14}]",
+            "equipment.0.load.rope_length_m=14",
+        ],
+        false,
+    );
+    assert!(
+        has(&deep, "load container starts inside vessel barge's hull"),
+        "{deep:?}"
+    );
+    let two = warnings(&[], true);
+    assert!(
+        has(&two, "loads container and second start inside one another"),
+        "{two:?}"
+    );
+}
