@@ -728,6 +728,8 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
         params: sp.simulation.engine,
     })?;
     warnings.extend(loads_that_start_in_a_body(&world, &grids));
+    // The engine's own notes of the start (a loaded start it could not estimate) after ours.
+    warnings.append(&mut world.warnings);
     world.warnings = warnings;
     world.set_sea_floor(sp.environment.depth_m);
     Ok(world)

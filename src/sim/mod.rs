@@ -71,7 +71,9 @@ impl PhysicsHooks for CarrierFilter {
 /// hydrostatics), then Newton steps with that matrix on the clipped hull's buoyancy for mesh
 /// hydrostatics (the linear step alone left PX121, heeled 2.9° by a 20 t side load, 3.7 %
 /// short). A vessel started at its unloaded equilibrium rolled through twice that heel at
-/// the start, in calm water (tested: the roll stays within 1e-3° of its start).
+/// the start, in calm water (tested: the roll stays within 1e-3° of its start). A vessel the
+/// estimate would move by 1 (m or rad) or more starts at its own equilibrium, and is named
+/// in the notes returned beside the offsets.
 fn loaded_start(
     vessels: &[VesselModel],
     loads: &[LoadModel],
@@ -79,8 +81,9 @@ fn loaded_start(
     sea: &Sea,
     rho: f64,
     g: f64,
-) -> Vec<[f64; 4]> {
+) -> (Vec<[f64; 4]>, Vec<String>) {
     let mut out = initial.to_vec();
+    let mut notes = Vec::new();
     for (i, m) in vessels.iter().enumerate() {
         if m.motion != MotionMode::Free || !loads.iter().any(|l| l.vessel == i) {
             continue;
@@ -132,9 +135,14 @@ fn loaded_start(
             out[i][0] += x[0];
             out[i][1] += x[1];
             out[i][2] += x[2];
+        } else {
+            notes.push(format!(
+                "vessel {}: the loads hanging from it pull it further from its own equilibrium than its restoring can estimate (1 m or 1 rad, or no settled pose at all): it starts at its own equilibrium and the loads pull it from there (a load this heavy may sink or capsize it)",
+                m.id
+            ));
         }
     }
-    out
+    (out, notes)
 }
 
 /// A load on an elastic wire from a vessel's A-frame, paid out by a winch.
@@ -556,7 +564,7 @@ impl SimWorld {
             let c = vessels.iter().map(|m| m.position).sum::<Vector2<f64>>() / n;
             Vector3::new(c.x, c.y, 0.0)
         };
-        let initial = loaded_start(&vessels, &loads, &initial, &sea, rho, g);
+        let (initial, start_notes) = loaded_start(&vessels, &loads, &initial, &sea, rho, g);
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -(g as f32));
         world.integration_parameters.dt = dt as f32;
@@ -773,7 +781,7 @@ impl SimWorld {
             vessels: sim_vessels,
             loads: sim_loads,
             sea,
-            warnings: Vec::new(),
+            warnings: start_notes,
             origin,
             rho,
             g,

@@ -1069,3 +1069,32 @@ fn a_load_that_starts_inside_another_hull_or_load_is_said() {
         "{two:?}"
     );
 }
+
+#[test]
+fn a_load_too_heavy_for_the_loaded_start_is_said() {
+    // The start where the loads hold their vessel was dropped without a word when the
+    // estimate moved it 1 m or 1 rad or more (5,000 t at PX121's stern): it starts at its own
+    // equilibrium, and now says so. The shipped lift is not warned.
+    let path = repo("scenes/aframe_lift.json");
+    let warnings = |sets: &[&str]| {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let sc = keel::scene::load(&path, &sets).unwrap();
+        build_world(&sc).unwrap().warnings
+    };
+    let said = |w: &[String]| {
+        w.iter()
+            .any(|m| m.contains("than its restoring can estimate"))
+    };
+    assert!(!said(&warnings(&[])));
+    let heavy = warnings(&[
+        "equipment.0.load.mass_kg=5e6",
+        "equipment.0.wire.ea_n=1e12",
+        "simulation.dt_s=0.001",
+    ]);
+    assert!(
+        heavy
+            .iter()
+            .any(|m| m.starts_with("vessel psv: the loads hanging from it pull it further")),
+        "{heavy:?}"
+    );
+}
