@@ -301,7 +301,9 @@ class Simulation:
     def set_waves(self, amplitude_m: float, period_s: float = 10.0, heading_deg: float = 180.0,
                   phase_deg: float = 0.0) -> None:
         """Replaces the sea with a regular wave from now on (still water when ``amplitude_m``
-        is 0). Refused for prescribed motion and closed-form excitation."""
+        is 0). Refused for prescribed motion and closed-form excitation, beyond the breaking
+        limits a scene has, and for a wave too fast for the scene's wave-load interval
+        (``simulation.engine.froude_krylov_dt_s``)."""
         _call(self._native.set_waves, amplitude_m, period_s, heading_deg, phase_deg)
 
 

@@ -525,7 +525,8 @@ impl Simulation {
     }
 
     /// Replaces the sea with a regular wave (amplitude m, period s, heading deg, phase deg), or
-    /// still water when `amplitude_m` is 0; refused beyond the breaking limits a scene has.
+    /// still water when `amplitude_m` is 0; refused beyond the breaking limits a scene has and
+    /// for a wave too fast for the scene's wave-load interval (`froude_krylov_dt_s`).
     #[pyo3(signature = (amplitude_m, period_s, heading_deg, phase_deg=0.0))]
     fn set_waves(
         &mut self,

@@ -90,6 +90,13 @@ def test_waves_set_from_python_move_the_ship():
     assert 0.1 < (max(heave) - min(heave)) / 2 < 1.0
     with pytest.raises(keel.InputError):
         sim.set_waves(0.5, period_s=-1)
+    # With the wave loads on the mesh every 0.3 s (`simulation.engine.froude_krylov_dt_s`),
+    # a 2 s wave is too fast to extrapolate between evaluations (ω Δ = 0.94): refused, as a
+    # scene with it is.
+    sparse = keel.Simulation(scene.set("simulation.engine", {"froude_krylov_dt_s": 0.3}))
+    with pytest.raises(keel.InputError) as e:
+        sparse.set_waves(0.1, period_s=2.0, heading_deg=90)
+    assert "froude_krylov_dt_s" in str(e.value)
 
 
 def test_errors_are_exceptions_with_their_fields(tmp_path):
