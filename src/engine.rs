@@ -45,6 +45,12 @@ pub struct EngineParams {
     pub froude_krylov_dt_s: Option<f64>,
 }
 
+/// An interval `d` (s) as the steps of `dt` (s) give it: the whole number of steps at least
+/// `d` less half a step (the nearest, a tie to the fewer), at least one.
+pub fn interval_in_steps(d: f64, dt: f64) -> f64 {
+    (d / dt - 0.5 - 1e-9).ceil().max(1.0) * dt
+}
+
 /// The largest ω Δ accepted for [`EngineParams::froude_krylov_dt_s`] (ω the sea's frequency
 /// or a hull's natural frequency, rad/s; Δ the interval, s): the quadratic extrapolation's
 /// error bound (ω Δ)³ is then 0.8 % of what varies at ω.
@@ -111,8 +117,7 @@ impl EngineParams {
     /// steps of `dt` (s): the whole number of steps at least the interval less half a step, at
     /// least one (`None`: every step).
     pub fn fk_interval(&self, dt: f64) -> Option<f64> {
-        let d = self.froude_krylov_dt_s?;
-        Some((d / dt - 0.5 - 1e-9).ceil().max(1.0) * dt)
+        Some(interval_in_steps(self.froude_krylov_dt_s?, dt))
     }
 
     /// Why [`EngineParams::froude_krylov_dt_s`] is too long, at time steps of `dt` (s), for

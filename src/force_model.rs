@@ -138,9 +138,9 @@ struct Extrapolated {
 }
 
 impl Extrapolated {
-    /// Whether a sample is due at `t` (s) for samples every `interval` (s) taken at steps of
-    /// `dt` (s): none yet, or the latest at least an interval ago (less half a step, for
-    /// round-off in the times).
+    /// Whether a sample is due at `t` (s) for samples every `interval` (s, as the steps give
+    /// it: [`crate::engine::interval_in_steps`]) taken at steps of `dt` (s): none yet, or the
+    /// latest an interval ago (less half a step, for round-off in the times).
     fn due(&self, t: f64, interval: f64, dt: f64) -> bool {
         self.n == 0 || t >= self.t[2] + interval - 0.5 * dt || t < self.t[2]
     }
@@ -285,7 +285,10 @@ impl ForceModel for HydrostaticsAndWaves {
                     Vector3::new(l.force.z, l.torque.x, l.torque.y)
                 };
                 let lin = first_order();
-                if let Some(interval) = self.nl_interval
+                let interval = self
+                    .nl_interval
+                    .map(|d| crate::engine::interval_in_steps(d, cx.dt));
+                if let Some(interval) = interval
                     && !self.nl_rest.due(t, interval, cx.dt)
                 {
                     // Between evaluations: the linear restoring at this pose (the hull's own
@@ -315,7 +318,7 @@ impl ForceModel for HydrostaticsAndWaves {
                         Vector3::new(nl.force.z, nl.torque.x, nl.torque.y) - restoring(&s),
                     )
                 };
-                let nl = match self.nl_interval {
+                let nl = match interval {
                     None => fk.wrench(&m.mesh, &s, sea, t, rho, g),
                     Some(interval) => {
                         if self.nl_rest.n == 0 {

@@ -276,7 +276,8 @@ fn spectrum_of(ir: &crate::scene::IrregularSpec) -> Spectrum {
 /// The frequency of a scene's sea the wave loads' extrapolation must follow (rad/s) and what
 /// it is: the regular wave's; for an irregular sea (m₆/m₀)^{1/6} of its spectrum over the band
 /// it is realised in, so that (ω Δ)³ is the extrapolation's RMS error against the RMS of the
-/// elevation (whatever frequencies the seed draws); `None` in still water.
+/// elevation (whatever frequencies the seed draws); 0 for a sea of no height (its components
+/// are there, so the hull's own modes are still held to the interval); `None` in still water.
 fn fastest_wave(scene: &Scene) -> Option<(f64, String)> {
     let two_pi = 2.0 * std::f64::consts::PI;
     match &scene.spec.environment.waves {
@@ -285,10 +286,15 @@ fn fastest_wave(scene: &Scene) -> Option<(f64, String)> {
             amplitude_m,
             period_s,
             ..
-        }) => {
-            (*amplitude_m != 0.0).then(|| (two_pi / period_s, format!("the wave of {period_s} s")))
-        }
-        Some(w) => w.irregular().filter(|ir| ir.hs_m > 0.0).map(|ir| {
+        }) => Some(if *amplitude_m != 0.0 {
+            (two_pi / period_s, format!("the wave of {period_s} s"))
+        } else {
+            (0.0, String::new())
+        }),
+        Some(w) => w.irregular().map(|ir| {
+            if ir.hs_m == 0.0 {
+                return (0.0, String::new());
+            }
             let sp = spectrum_of(&ir);
             let wp = sp.omega_peak();
             let (lo, hi) = crate::waves::DEFAULT_BAND;
@@ -684,7 +690,7 @@ pub fn build_world(scene: &Scene) -> Result<SimWorld> {
     // must follow.
     if let Some(why) = crate::sim::fk_interval_problem(
         &models,
-        fastest_wave(scene),
+        fastest_wave(scene).filter(|_| !sea.components.is_empty()),
         &sp.simulation.engine,
         sp.simulation.dt_s,
     ) {
@@ -749,10 +755,11 @@ fn inside_hull(g: &crate::hull::OffsetGrid, p: &nalgebra::Vector3<f64>) -> bool 
         && p.y.abs() < g.half_breadth(p.x, p.z)
 }
 
-/// The warnings of loads that start inside another vessel's hull (rapier pushes a body out of
-/// another violently; a load does not collide with its own carrier) or inside one another:
-/// their centres inside the hull, or closer than the sum of their inscribed radii (so that
-/// they surely overlap). `grids[j]` are vessel j's offsets.
+/// The warnings of loads that start inside another vessel's hull (its collision shape is the
+/// hull's surface: a load across it is thrown out violently, one wholly inside stays there; a
+/// load does not collide with its own carrier) or inside one another (loads do not collide
+/// with each other): their centres inside the hull, or closer than the sum of their inscribed
+/// radii (so that they surely overlap). `grids[j]` are vessel j's offsets.
 fn loads_that_start_in_a_body(world: &SimWorld, grids: &[crate::hull::OffsetGrid]) -> Vec<String> {
     let vessels: Vec<&VesselModel> = world.vessel_models().collect();
     let loads: Vec<&LoadModel> = world.load_models().collect();
@@ -770,7 +777,7 @@ fn loads_that_start_in_a_body(world: &SimWorld, grids: &[crate::hull::OffsetGrid
             let local = s.rotation.inverse() * (at[i] - s.position) + v.cg_ship;
             if grids.get(j).is_some_and(|g| inside_hull(g, &local)) {
                 out.push(format!(
-                    "load {} starts inside vessel {}'s hull (at ({:.2}, {:.2}, {:.2}) m in its ship frame): the collision pushes it out at the first steps",
+                    "load {} starts inside vessel {}'s hull (at ({:.2}, {:.2}, {:.2}) m in its ship frame): the hull is a surface to the collision, so a load across it is thrown out at the first steps and one wholly inside hangs there",
                     l.id, v.id, local.x, local.y, local.z
                 ));
             }
@@ -779,7 +786,7 @@ fn loads_that_start_in_a_body(world: &SimWorld, grids: &[crate::hull::OffsetGrid
             let d = (at[i] - at[k]).norm();
             if d < inscribed(l) + inscribed(loads[k]) {
                 out.push(format!(
-                    "loads {} and {} start inside one another (their centres {d:.2} m apart): the collision pushes them apart at the first steps",
+                    "loads {} and {} start inside one another (their centres {d:.2} m apart): loads do not collide with one another, so they hang through each other",
                     loads[k].id, l.id
                 ));
             }

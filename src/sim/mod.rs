@@ -110,6 +110,10 @@ fn loaded_start(
             f
         };
         let Some(c_inv) = m.restoring.try_inverse() else {
+            notes.push(format!(
+                "vessel {}: its restoring matrix is singular, so where its loads hold it cannot be estimated: it starts at its own equilibrium and the loads pull it from there",
+                m.id
+            ));
             continue;
         };
         // Solved about the vessel's own equilibrium (at its initial yaw); the scene's initial
@@ -391,16 +395,17 @@ fn body_state(rb: &RigidBody, o: &Vector3<f64>) -> BodyState {
 }
 
 /// Why `params.froude_krylov_dt_s` is too long (at time steps of `dt`, s) for the free vessels
-/// of `models` that take Froude–Krylov on their mesh: against `wave` (the fastest wave
-/// component's frequency, rad/s, and what it is) and each such vessel's heave, roll and pitch
-/// natural frequencies, if it is (`None` also when no vessel takes it or the sea is calm).
+/// of `models` that take Froude–Krylov on their mesh: against `wave` (the sea's frequency,
+/// rad/s, 0 for a sea of no height, and what it is; `None`: still water, no components) and
+/// each such vessel's heave, roll and pitch natural frequencies, if it is (`None` also when no
+/// vessel takes it).
 pub fn fk_interval_problem<'a>(
     models: impl IntoIterator<Item = &'a VesselModel>,
     wave: Option<(f64, String)>,
     params: &EngineParams,
     dt: f64,
 ) -> Option<String> {
-    let wave = wave.filter(|(w, _)| *w > 0.0)?;
+    let wave = wave?;
     params.froude_krylov_dt_s?;
     let mesh_fk: Vec<&VesselModel> = models
         .into_iter()
@@ -1429,10 +1434,20 @@ impl SimWorld {
                 "its motion or excitation is the closed form of the scene's wave: change the scene's waves instead",
             ));
         }
-        let fastest = sea.components.iter().map(|w| w.omega).fold(0.0, f64::max);
+        // The sea's (Σ a² ω⁶ / Σ a²)^{1/6}: a regular wave's ω, an irregular sea's discrete
+        // (m₆/m₀)^{1/6} (the scene's check takes its spectrum's).
+        let (a2, a2w6) = sea.components.iter().fold((0.0, 0.0), |(s, t), w| {
+            let a2 = w.amplitude * w.amplitude;
+            (s + a2, t + a2 * w.omega.powi(6))
+        });
+        let omega = if a2 > 0.0 {
+            (a2w6 / a2).powf(1.0 / 6.0)
+        } else {
+            0.0
+        };
         if let Some(why) = fk_interval_problem(
             self.vessels.iter().map(|v| &v.model),
-            Some((fastest, "the new sea's fastest component".to_string())),
+            (!sea.components.is_empty()).then(|| (omega, "the new sea".to_string())),
             &self.params,
             self.dt,
         ) {

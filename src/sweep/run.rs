@@ -376,6 +376,29 @@ fn prepare(out: &Path, resume: bool, existed: bool) -> Result<()> {
     write_manifest(out, "running")
 }
 
+/// Removes from `out`'s `cases/` the results no case of `sweep` has now: those of an earlier
+/// plan's cases that a resumed sweep ran again (their files changed, so did their hashes).
+/// Left there they piled up, and a merge of the folder met two results of one case.
+fn drop_superseded(out: &Path, sweep: &Sweep) -> Result<()> {
+    let current: std::collections::HashSet<String> = sweep
+        .cases
+        .iter()
+        .map(|c| format!("{}.json", sweep.case_hash(c)))
+        .collect();
+    let dir = out.join("cases");
+    for e in std::fs::read_dir(&dir)
+        .map_err(|e| out_error(&dir, e))?
+        .flatten()
+    {
+        let name = e.file_name().to_string_lossy().to_string();
+        // (Files being written, `.…tmp-…`, are another writer's business.)
+        if !name.starts_with('.') && name.ends_with(".json") && !current.contains(&name) {
+            std::fs::remove_file(e.path()).map_err(|x| out_error(&e.path(), x))?;
+        }
+    }
+    Ok(())
+}
+
 /// Runs a sweep (or one shard of it) into `out`, calling `progress(done, total)` as cases
 /// finish; stops cleanly (stored cases kept, the manifest marked) when `stop` is set.
 pub fn run_sweep(
@@ -472,6 +495,9 @@ pub fn run_sweep(
     if let Some(e) = failures.into_iter().next() {
         return Err(e);
     }
+    if opts.resume {
+        drop_superseded(out, sweep)?;
+    }
     let results: Vec<CaseResult> = mine
         .iter()
         .filter_map(|c| read_store(out, &sweep.case_hash(c)))
@@ -530,8 +556,8 @@ pub fn none_ran(sweep: &Sweep, results: &[CaseResult], out: Option<&Path>) -> Op
             r.ran
                 || sweep
                     .cases
-                    .iter()
-                    .any(|c| c.index == r.case && c.invalid.is_none())
+                    .get(r.case)
+                    .is_some_and(|c| c.index == r.case && c.invalid.is_none())
         })
         .collect();
     if ran.is_empty() || ran.iter().any(|r| r.error.is_empty() || r.verdict) {

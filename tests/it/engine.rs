@@ -1203,6 +1203,18 @@ fn a_froude_krylov_interval_follows_the_hulls_own_motion_too() {
         "{e}"
     );
     assert_eq!(e.len(), e.trim().len());
+    // A wave of no height still puts the hull's pressure through the interval (its component
+    // is there): held to the roll as well (found by review: it ran, 49.6° of roll apart).
+    let mut flat = scene(json!(0.5));
+    flat["environment"]["waves"]["amplitude_m"] = json!(0.0);
+    let e = build_world(&in_memory(&flat)).err().unwrap().to_string();
+    assert!(e.contains("vessel v's roll"), "{e}");
+    flat["environment"]["waves"] = json!({ "type": "jonswap", "hs_m": 0.0, "tp_s": 8.0 });
+    let e = build_world(&in_memory(&flat)).err().unwrap().to_string();
+    assert!(e.contains("vessel v's roll"), "{e}");
+    // Still water takes no wave loads on the mesh: not held to it.
+    flat["environment"]["waves"] = Value::Null;
+    build_world(&in_memory(&flat)).unwrap();
     // At the longest accepted, against every step: measured 0.24 % of the pitch's range and
     // less for heave and roll; 1 % is four times that and a fifth of what 0.2 s gave (5 % in
     // roll, 10.6 % in pitch).

@@ -390,6 +390,13 @@ fn resume_runs_again_a_case_whose_own_spec_was_edited() {
     assert_eq!(heave(&resumed, 1), heave(&fresh, 1));
     assert_ne!(heave(&resumed, 1), heave(&first, 1));
     assert_eq!(heave(&resumed, 0), heave(&first, 0));
+    // The superseded result of case 1 is gone (it piled up beside the new one, and a merge of
+    // the folder met two results of one case, refused as another sweep's): the folder holds
+    // one result per case, and merges to the fresh run's answer.
+    let stored = std::fs::read_dir(out.join("cases")).unwrap().count();
+    assert_eq!(stored, 2);
+    let merged = merge(std::slice::from_ref(&out), &dir.join("merged")).unwrap();
+    assert_eq!(heave(&merged, 1), heave(&fresh, 1));
 }
 
 fn keel(args: &[&str]) -> (i32, String) {
