@@ -6,6 +6,12 @@
 //! Definitions (after DNV-RP-H103 §4.7 and DNV-ST-N001's lifting criteria):
 //! * static tension: the load's weight in air, m g (the wire's own weight excluded);
 //! * DAF: the largest tension over the static tension;
+//! * DAF on the submerged weight: the largest ratio of the tension to the tension that would
+//!   hold the load and its paid-out wire at rest at that step (their weight less the buoyancy
+//!   of the load's wet part: DNV-RP-H103 §5's static force of a deep lowering), over the
+//!   steps where that is at least a tenth of the weight in air (a load that nearly floats has
+//!   no meaningful ratio). In air with a light wire it is the DAF; a long wire's weight or a
+//!   submerged load's buoyancy, which the DAF counts as dynamic, it does not;
 //! * a **slack event**: the tension falls below [`SLACK_FRACTION`] of the static tension while
 //!   the load hangs (not while it rests on a deck: setting a load down slackens the wire by
 //!   design). The wire counts as taut again once the tension is back above
@@ -41,6 +47,9 @@ pub struct HookSample {
     pub tip_acceleration: Vector3<f64>,
     /// Force of the wire on the vessel at the tip (world), N.
     pub reaction: Vector3<f64>,
+    /// The tension that would hold the load and its paid-out wire at rest now: their weight
+    /// less the buoyancy of the load's wet part, N.
+    pub at_rest: f64,
 }
 
 /// The statistics of one load (the `loads.<id>` fields of `summary.json`).
@@ -54,6 +63,10 @@ pub struct HookLoad {
     pub min_tension_n: f64,
     /// max_tension_n / static_tension_n.
     pub daf: f64,
+    /// The largest tension over the tension at rest of the same step (the submerged weight of
+    /// the load and its wire), over the steps where that is at least a tenth of
+    /// `static_tension_n` (0 when none).
+    pub daf_submerged_weight: f64,
     /// Number of slack events.
     pub slack_events: usize,
     /// Their start times, s.
@@ -100,6 +113,7 @@ impl HookLoad {
             max_tension_n: 0.0,
             min_tension_n: 0.0,
             daf: 0.0,
+            daf_submerged_weight: 0.0,
             slack_events: 0,
             slack_times_s: Vec::new(),
             snap_events: 0,
@@ -147,6 +161,9 @@ impl HookLoad {
             self.min_tension_n = s.tension;
         }
         self.daf = if w > 0.0 { self.max_tension_n / w } else { 0.0 };
+        if s.at_rest >= 0.1 * w && s.at_rest > 0.0 {
+            self.daf_submerged_weight = self.daf_submerged_weight.max(s.tension / s.at_rest);
+        }
         if !self.slack && s.tension < SLACK_FRACTION * w {
             self.slack = true;
             self.armed = true;

@@ -1238,6 +1238,8 @@ impl SimWorld {
                 tip_velocity: tip_vel,
                 tip_acceleration: tip_acc,
                 reaction: -l.wire_force,
+                at_rest: l.model.weight(self.g, l.winch.length_m)
+                    - self.rho * self.g * l.model.hydro.volume_m3 * l.submerged,
             });
         }
         Ok(())

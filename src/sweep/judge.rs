@@ -29,11 +29,14 @@ pub enum Statistic {
     SnapEvents,
     /// Largest wire tension of a load, N.
     MaxTension,
+    /// A load's DAF on the submerged weight of the load and its wire
+    /// ([`HookLoad::daf_submerged_weight`]).
+    DafSubmergedWeight,
 }
 
 impl Statistic {
     /// The names in sweep files.
-    pub const NAMES: [&'static str; 10] = [
+    pub const NAMES: [&'static str; 11] = [
         "max",
         "min",
         "max_abs",
@@ -44,6 +47,7 @@ impl Statistic {
         "slack_events",
         "snap_events",
         "max_tension",
+        "daf_submerged_weight",
     ];
 
     /// The statistic of a name.
@@ -60,6 +64,7 @@ impl Statistic {
             SlackEvents,
             SnapEvents,
             MaxTension,
+            DafSubmergedWeight,
         ];
         Self::NAMES.iter().position(|n| *n == name).map(|k| all[k])
     }
@@ -68,7 +73,11 @@ impl Statistic {
     pub fn is_hook_load(self) -> bool {
         matches!(
             self,
-            Statistic::Daf | Statistic::SlackEvents | Statistic::SnapEvents | Statistic::MaxTension
+            Statistic::Daf
+                | Statistic::SlackEvents
+                | Statistic::SnapEvents
+                | Statistic::MaxTension
+                | Statistic::DafSubmergedWeight
         )
     }
 
@@ -84,6 +93,8 @@ impl Statistic {
             Statistic::SlackEvents => Some(h.slack_events as f64),
             Statistic::SnapEvents => Some(h.snap_events as f64),
             Statistic::MaxTension => Some(h.max_tension_n),
+            // None when no step qualified (a load that nearly floats throughout).
+            Statistic::DafSubmergedWeight => Some(h.daf_submerged_weight).filter(|d| *d > 0.0),
             _ => None,
         }
     }

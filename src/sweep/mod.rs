@@ -74,7 +74,7 @@ pub struct CriterionSpec {
     /// statistics a load's id or any of its channels.
     pub channel: String,
     /// Statistic: `max`, `min`, `max_abs`, `mean`, `std`, `significant_amplitude`, `daf`,
-    /// `slack_events`, `snap_events`, `max_tension`.
+    /// `daf_submerged_weight`, `slack_events`, `snap_events`, `max_tension`.
     pub statistic: String,
     /// Limit, in the channel's unit.
     pub limit: f64,

@@ -299,6 +299,7 @@ fn hook_load_statistics_count_slack_and_snap_events() {
             tip_velocity: z,
             tip_acceleration: z,
             reaction: nalgebra::Vector3::new(0.3 * tension, 0.0, -tension),
+            at_rest: w,
         })
     };
     // Hanging, then slack (twice below 10 % with chatter: one event), then a snap of 3 W.
@@ -1097,4 +1098,44 @@ fn a_load_too_heavy_for_the_loaded_start_is_said() {
             .any(|m| m.starts_with("vessel psv: the loads hanging from it pull it further")),
         "{heavy:?}"
     );
+}
+
+#[test]
+fn the_daf_on_the_submerged_weight_counts_neither_the_wire_nor_buoyancy_as_dynamic() {
+    // A 5 t load held still on 1,000 m of 1.6 kg/m wire in calm water (found by hostile
+    // testing): the DAF on the weight in air, the definition `daf` keeps, is 1.32, the
+    // wire's own 1.6 t read as dynamic load. On the submerged weight of the load and its wire
+    // it is 1 to the wire's damped settling (1e-5). A submerged sphere (0.52 m³) on a short
+    // wire: `daf` 0.89 (its buoyancy), 1 on the submerged weight.
+    let scene = |rope: f64, wire_mass: f64, volume: f64| {
+        json!({
+            "name": "still",
+            "vessels": [ { "id": "psv", "spec": repo("specs/vesseljs/PX121.json"), "motion": "fixed" } ],
+            "equipment": [ { "type": "a_frame", "vessel": "psv", "tip_m": [1.5, 0, 19.9],
+                "load": { "id": "load", "mass_kg": 5000, "radius_m": 0.5, "rope_length_m": rope, "volume_m3": volume },
+                "wire": { "ea_n": 1.9e7, "damping_ratio": 0.02, "mass_kg_m": wire_mass } } ],
+            "simulation": { "dt_s": 0.01, "duration_s": 20 },
+            "output": { "sample_dt_s": 0.05 }
+        })
+    };
+    let stats = |v: Value| {
+        let sc = Scene::from_value(v, "<test>", std::path::Path::new("."), &[]).unwrap();
+        let mut w = build_world(&sc).unwrap();
+        let (_, err) = simulate(&mut w, 20.0, 0.05, |_| {});
+        assert!(err.is_none(), "{err:?}");
+        w.hook_load(0).clone()
+    };
+    let deep = stats(scene(1000.0, 1.6, 0.0));
+    let wire = 1.6 * 1000.0 * 9.81;
+    assert_relative_eq!(deep.daf, (49_050.0 + wire) / 49_050.0, max_relative = 1e-3);
+    assert_relative_eq!(deep.daf_submerged_weight, 1.0, max_relative = 1e-4);
+    let sphere = 4.0 / 3.0 * std::f64::consts::PI * 0.125;
+    let wet = stats(scene(30.0, 0.0, sphere));
+    let buoyancy = 1025.0 * 9.81 * sphere;
+    assert_relative_eq!(wet.daf, 1.0 - buoyancy / 49_050.0, max_relative = 1e-3);
+    assert_relative_eq!(wet.daf_submerged_weight, 1.0, max_relative = 1e-4);
+    // A sweep criterion can take it.
+    let s = keel::sweep::judge::Statistic::parse("daf_submerged_weight").unwrap();
+    assert!(s.is_hook_load());
+    assert_eq!(s.of_hook_load(&deep), Some(deep.daf_submerged_weight));
 }
