@@ -1829,6 +1829,13 @@ pub struct LoadSummary {
     pub swing_y_period_s: Option<f64>,
     /// Pendulum period 2π √(L/g) at the final rope length, s.
     pub pendulum_period_s: f64,
+    /// The pendulum period in water at the final rope length and submerged fraction f, s:
+    /// 2π √(L (m + C_a ρ V_a f) / ((m − ρ V f) g)), the horizontal added mass (the mean of the
+    /// x and y coefficients) in the inertia and the buoyancy out of the restoring (the wire's
+    /// mass left out, as in `pendulum_period_s`). Only for a load that ends at least partly
+    /// under water and heavier than the water it displaces.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pendulum_period_in_water_s: Option<f64>,
 }
 
 /// Start of the statistics of an irregular-sea record: after the waves' ramp (s) and five
@@ -2024,6 +2031,16 @@ pub fn summarise_stats(
                 swing_x_period_s: period(LoadQuantity::SwingX),
                 swing_y_period_s: period(LoadQuantity::SwingY),
                 pendulum_period_s: 2.0 * std::f64::consts::PI * (len / g).sqrt(),
+                pendulum_period_in_water_s: {
+                    let f = world.load_submerged_fraction(li);
+                    let h = &l.hydro;
+                    let rho = scene.spec.environment.water_density_kg_m3;
+                    let ca = 0.5 * (h.added_mass_coefficient[0] + h.added_mass_coefficient[1]);
+                    let inertia = l.mass + ca * rho * h.added_mass_volume_m3 * f;
+                    let weight = l.mass - rho * h.volume_m3 * f;
+                    (f > 0.0 && weight > 0.0)
+                        .then(|| 2.0 * std::f64::consts::PI * (len * inertia / (weight * g)).sqrt())
+                },
             },
         );
     }

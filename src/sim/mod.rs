@@ -1389,6 +1389,11 @@ impl SimWorld {
         self.loads[i].winch.length_m
     }
 
+    /// The submerged fraction of load i at the last step (0 dry to 1 wholly under water).
+    pub fn load_submerged_fraction(&self, i: usize) -> f64 {
+        self.loads[i].submerged
+    }
+
     /// Winch line speed of load i now (payout positive), m/s.
     pub fn load_winch_speed(&self, i: usize) -> f64 {
         self.loads[i].winch.speed_m_s

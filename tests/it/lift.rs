@@ -1139,3 +1139,58 @@ fn the_daf_on_the_submerged_weight_counts_neither_the_wire_nor_buoyancy_as_dynam
     assert!(s.is_hook_load());
     assert_eq!(s.of_hook_load(&deep), Some(deep.daf_submerged_weight));
 }
+
+#[test]
+fn a_submerged_pendulum_swings_at_its_period_in_water() {
+    // `pendulum_period_s` is the dry 2π √(L/g); a load swinging under water has its buoyancy
+    // out of the restoring and its added mass in the inertia. A 5 t sphere of 0.52 m³ on
+    // 30 m, wholly under water: 11.94 s against 10.99 s dry, and the record swings at
+    // 11.954 s. The 0.5 % tolerance: the wire's stretch lengthens the pendulum by 0.23 %
+    // (0.12 % of the period) and the drag's damping shifts it by less.
+    let dir = tempfile::tempdir().unwrap();
+    let scene = |rope: f64| {
+        json!({
+            "name": "swing",
+            "vessels": [ { "id": "psv", "spec": repo("specs/vesseljs/PX121.json"), "motion": "fixed" } ],
+            "equipment": [ { "type": "a_frame", "vessel": "psv", "tip_m": [1.5, 0, 19.9],
+                "load": { "id": "load", "mass_kg": 5000, "radius_m": 0.5, "rope_length_m": rope,
+                          "volume_m3": 4.0 / 3.0 * std::f64::consts::PI * 0.125, "initial_swing_deg": [0, 3] },
+                "wire": { "ea_n": 1.9e7, "damping_ratio": 0.02, "mass_kg_m": 0 } } ],
+            "simulation": { "dt_s": 0.01, "duration_s": 120 },
+            "output": { "sample_dt_s": 0.05 }
+        })
+    };
+    let summary = |rope: f64| -> Value {
+        let path = dir.path().join(format!("s{rope}.json"));
+        std::fs::write(&path, scene(rope).to_string()).unwrap();
+        let out = dir.path().join(format!("o{rope}"));
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_keel"))
+            .args(["run", "--quiet", "--out"])
+            .arg(&out)
+            .arg(&path)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+    };
+    let s = summary(30.0);
+    let l = &s["loads"]["load"];
+    let (wet, dry, swing) = (
+        l["pendulum_period_in_water_s"].as_f64().unwrap(),
+        l["pendulum_period_s"].as_f64().unwrap(),
+        l["swing_x_period_s"].as_f64().unwrap(),
+    );
+    let (m, rho_v) = (5000.0, 1025.0 * 4.0 / 3.0 * std::f64::consts::PI * 0.125);
+    let want =
+        2.0 * std::f64::consts::PI * (30.0 * (m + 0.5 * rho_v) / ((m - rho_v) * 9.81)).sqrt();
+    assert_relative_eq!(wet, want, max_relative = 1e-9);
+    assert_relative_eq!(swing, wet, max_relative = 0.005);
+    assert!(swing > 1.08 * dry, "{swing} vs {dry}");
+    // In air (4 m from a tip 12 m above the water) there is none.
+    let s = summary(4.0);
+    assert!(
+        s["loads"]["load"]
+            .get("pendulum_period_in_water_s")
+            .is_none()
+    );
+}
