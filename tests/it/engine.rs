@@ -1061,19 +1061,21 @@ fn a_froude_krylov_interval_is_checked_against_the_step_and_the_waves() {
     let dir = tempfile::tempdir().unwrap();
     let keel = env!("CARGO_BIN_EXE_keel");
     let scene = repo("scenes/psv_regular_waves.json");
-    let run = |set: &str| {
-        let out = Command::new(keel)
-            .args(["run", "--quiet", "--duration", "1", "--out"])
+    let run_with = |sets: &[&str]| {
+        let mut cmd = Command::new(keel);
+        cmd.args(["run", "--quiet", "--duration", "1", "--out"])
             .arg(dir.path().join("out"))
-            .arg(&scene)
-            .args(["--set", set])
-            .output()
-            .unwrap();
+            .arg(&scene);
+        for set in sets {
+            cmd.args(["--set", set]);
+        }
+        let out = cmd.output().unwrap();
         (
             out.status.code(),
             String::from_utf8_lossy(&out.stderr).to_string(),
         )
     };
+    let run = |set: &str| run_with(&[set]);
     let path = "simulation.engine.froude_krylov_dt_s";
     for (value, says) in [
         ("-1", "above 0"),
@@ -1090,34 +1092,12 @@ fn a_froude_krylov_interval_is_checked_against_the_step_and_the_waves() {
         assert_eq!(code, Some(2), "{value}: {err}");
         assert!(err.contains(path) && err.contains(says), "{value}: {err}");
     }
-    // With linear hydrostatics no vessel takes the mesh's pressure: not the waves' concern.
-    let out = Command::new(keel)
-        .args(["run", "--quiet", "--duration", "1", "--out"])
-        .arg(dir.path().join("lin"))
-        .arg(&scene)
-        .args(["--set", &format!("{path}=0.5")])
-        .args(["--set", "vessels.0.hydrostatics=linear"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    // A vessel held fixed takes no wave loads: not refused.
-    let out = Command::new(keel)
-        .args(["run", "--quiet", "--duration", "1", "--out"])
-        .arg(dir.path().join("fixed"))
-        .arg(&scene)
-        .args(["--set", &format!("{path}=0.5")])
-        .args(["--set", "vessels.0.motion=fixed"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    // With linear hydrostatics no vessel takes the mesh's pressure, and a vessel held fixed
+    // takes no wave loads: neither is the waves' concern.
+    for other in ["vessels.0.hydrostatics=linear", "vessels.0.motion=fixed"] {
+        let (code, err) = run_with(&[&format!("{path}=0.5"), other]);
+        assert_eq!(code, Some(0), "{other}: {err}");
+    }
     // An irregular sea is judged by its spectrum, not by the frequencies a seed draws: the
     // same verdict and words for every seed (the drawn fastest component made seeds 3–5 of
     // one sea refused and 1, 2, 6 not).
